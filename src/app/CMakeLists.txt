@@ -1,0 +1,18 @@
+add_library(reactdem_app_lib
+  progress.cpp
+  provenance.cpp
+  run_output.cpp
+  scenario.cpp)
+target_include_directories(reactdem_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(reactdem_app_lib PUBLIC reactdem_dem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(reactdem_app_lib PRIVATE
+  REACTDEM_GIT_COMMIT="${REACTDEM_GIT_COMMIT}"
+  REACTDEM_VERSION="${PROJECT_VERSION}"
+  REACTDEM_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  REACTDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+reactdem_warnings(reactdem_app_lib)
+
+add_executable(reactdem main.cpp)
+target_link_libraries(reactdem PRIVATE reactdem_app_lib)
+target_compile_definitions(reactdem PRIVATE REACTDEM_VERSION="${PROJECT_VERSION}")
+reactdem_warnings(reactdem)

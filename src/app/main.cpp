@@ -1,0 +1,87 @@
+// reactdem command line. Every error ends here as one clear message and a non-zero status:
+// 2 bad input, 3 model/solver failure, 4 file I/O failure, 1 anything else. Never a stack trace.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "app/default_scenario.hpp"
+#include "app/run_output.hpp"
+#include "app/scenario.hpp"
+#include "common/error.hpp"
+#include "io/atomic_file.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"reactdem: CO2-driven chemo-mechanical alteration of cemented sandstone (bonded-particle DEM)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("reactdem ") + REACTDEM_VERSION);
+
+  rd::app::RunOptions run;
+  std::string out_dir = "out";
+  auto* cmd_run = app.add_subcommand("run", "run a scenario (the embedded default without a file)");
+  cmd_run->add_option("scenario", run.scenario_file, "scenario YAML file")->check(CLI::ExistingFile);
+  cmd_run->add_option("--out,-o", out_dir, "output folder (created)")->capture_default_str();
+  cmd_run->add_option("--threads,-j", run.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 4096));
+  cmd_run->add_flag("--quiet,-q", run.quiet, "no progress output");
+  cmd_run->add_option("--set", run.overrides, "override a scenario value: KEY.PATH=VALUE (repeatable)");
+  bool check_only = false;
+  cmd_run->add_flag("--check", check_only, "validate the scenario and print the effective configuration; run nothing");
+
+  auto* cmd_default = app.add_subcommand("default-scenario", "print the embedded default scenario YAML");
+
+  std::string h5, hist, csv;
+  auto* cmd_export = app.add_subcommand("export", "export a history table of a run file to CSV");
+  cmd_export->add_option("run_file", h5, "run HDF5 file (out/run.h5)")->required();
+  cmd_export->add_option("--history", hist, "history name (e.g. compression)")->required();
+  cmd_export->add_option("--csv", csv, "CSV file to write (- for standard output)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (cmd_run->parsed()) {
+      run.out = out_dir;
+      if (check_only) {
+        auto doc = rd::app::load_scenario(run);
+        rd::app::parse_compression_scenario(*doc);
+        std::cout << doc->effective().dump(2) << "\n";
+        return 0;
+      }
+      const nlohmann::json s = rd::app::run_scenario(run);
+      if (!run.quiet) {
+        const auto& c = s["compression"];
+        fmt::print("reactdem: {} particles, {} bonds, porosity {:.3f}\n", s["sample"]["particles"].get<long>(),
+                   s["sample"]["bonds"].get<long>(), s["sample"]["porosity"].get<double>());
+        fmt::print("  confining stress {:.3g} MPa: peak deviatoric stress {:.3f} MPa at axial strain {:.4f}\n",
+                   c["confining_stress_Pa"].get<double>() / 1e6, c["peak_deviatoric_stress_Pa"].get<double>() / 1e6,
+                   c["axial_strain_at_peak"].get<double>());
+        fmt::print("  bonds broken: {} tension, {} shear; max inertia number {:.2e}; wall time {:.1f} s\n",
+                   c["bonds_broken_tension"].get<long>(), c["bonds_broken_shear"].get<long>(),
+                   c["max_inertia_number"].get<double>(), s["run"]["wall_time_s"].get<double>());
+        fmt::print("  results in {}/ (summary.json, run.h5, run.xdmf, histories/*.csv)\n", out_dir);
+      }
+    } else if (cmd_default->parsed()) {
+      std::cout << rd::app::kDefaultScenario;
+    } else if (cmd_export->parsed()) {
+      const rd::io::Table t = rd::app::read_history(h5, hist);
+      if (csv == "-") std::cout << rd::io::to_csv(t);
+      else rd::io::write_text_atomic(csv, rd::io::to_csv(t));
+    }
+  } catch (const rd::InputError& e) {
+    fmt::print(stderr, "reactdem: error: {}\n", e.what());
+    return 2;
+  } catch (const rd::ModelError& e) {
+    fmt::print(stderr, "reactdem: model error: {}\n", e.what());
+    return 3;
+  } catch (const rd::IoError& e) {
+    fmt::print(stderr, "reactdem: file error: {}\n", e.what());
+    return 4;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "reactdem: unexpected error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

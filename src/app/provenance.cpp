@@ -1,0 +1,46 @@
+#include "app/provenance.hpp"
+
+#include <CLI/Version.hpp>
+#include <Eigen/Core>
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+
+#include "io/hdf5_file.hpp"
+
+#ifndef REACTDEM_GIT_COMMIT
+#define REACTDEM_GIT_COMMIT "unknown"
+#endif
+
+namespace rd::app {
+
+nlohmann::json provenance(int threads) {
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char date[64];
+  std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return {
+      {"program", "reactdem"},
+      {"version", REACTDEM_VERSION},
+      {"git_commit", REACTDEM_GIT_COMMIT},
+      {"compiler", fmt::format("g++ {}", __VERSION__)},
+      {"build_type", REACTDEM_BUILD_TYPE},
+      {"libraries",
+       {{"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+        {"hdf5", io::hdf5_version()},
+        {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
+        {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
+                                      NLOHMANN_JSON_VERSION_PATCH)},
+        {"cli11", CLI11_VERSION},
+        {"openmp", _OPENMP}}},
+      {"threads", threads},
+      {"host", host},
+      {"date_utc", date},
+  };
+}
+
+}  // namespace rd::app

@@ -1,0 +1,176 @@
+#include "app/run_output.hpp"
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "common/text.hpp"
+#include "io/atomic_file.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/xdmf.hpp"
+
+namespace rd::app {
+
+namespace fs = std::filesystem;
+
+Snapshot capture(const dem::DemEngine& engine, const std::string& label) {
+  const auto& p = engine.particles();
+  const auto& b = engine.bonds();
+  Snapshot s;
+  s.time = engine.time();
+  s.label = label;
+  const std::size_t n = p.size();
+  s.position.resize(3 * n);
+  s.velocity.resize(3 * n);
+  s.force.resize(3 * n);
+  s.radius.resize(n);
+  s.id.resize(n);
+  s.mineral.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    for (int k = 0; k < 3; ++k) {
+      s.position[3 * i + static_cast<std::size_t>(k)] = p.x(k, ii);
+      s.velocity[3 * i + static_cast<std::size_t>(k)] = p.v(k, ii);
+      s.force[3 * i + static_cast<std::size_t>(k)] = p.f(k, ii);
+    }
+    s.radius[i] = p.radius[ii];
+    s.id[i] = p.id[i];
+    s.mineral[i] = static_cast<std::int64_t>(p.mineral[i]);
+  }
+  const std::size_t m = b.size();
+  const auto& bf = engine.bond_forces();
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto kk = static_cast<Eigen::Index>(k);
+    s.connectivity.push_back(b.i[k]);
+    s.connectivity.push_back(b.j[k]);
+    s.bond_id.push_back(b.id[k]);
+    s.cement.push_back(static_cast<std::int64_t>(b.cement[k]));
+    s.bond_radius.push_back(b.radius[kk]);
+    s.bond_normal_force.push_back(b.fn[kk]);
+    for (int c = 0; c < 3; ++c) s.bond_force.push_back(kk < bf.cols() ? bf(c, kk) : 0.0);
+  }
+  return s;
+}
+
+RunOutput::RunOutput(fs::path dir, nlohmann::json config, nlohmann::json provenance)
+    : dir_(std::move(dir)), config_(std::move(config)), provenance_(std::move(provenance)) {
+  std::error_code ec;
+  fs::create_directories(dir_ / "histories", ec);
+  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {} (choose another --out)", dir_.string(), ec.message()));
+}
+
+io::Table& RunOutput::history(const std::string& name, const std::vector<std::string>& columns) {
+  auto it = histories_.find(name);
+  if (it == histories_.end()) it = histories_.emplace(name, io::Table(columns)).first;
+  return it->second;
+}
+
+void RunOutput::write(bool complete) {
+  const fs::path target = dir_ / "run.h5";
+  const fs::path tmp = io::temp_path(target);
+  {
+    io::H5Writer h(tmp.string());
+    h.write_text("/config", config_.dump(2));
+    h.write_text("/provenance", provenance_.dump(2));
+    h.attribute("/", "status", complete ? "complete" : "partial");
+    h.attribute("/", "git_commit", provenance_.value("git_commit", "unknown"));
+    h.group("/histories");
+    for (const auto& [name, t] : histories_) {
+      const std::string g = "/histories/" + name;
+      h.group(g);
+      h.attribute(g, "columns", join(t.columns, ","));
+      for (std::size_t c = 0; c < t.columns.size(); ++c) h.write(g + "/" + t.columns[c], t.data[c]);
+    }
+    h.group("/snapshots");
+    std::vector<io::XdmfSnapshot> xs;
+    for (std::size_t k = 0; k < snapshots_.size(); ++k) {
+      const Snapshot& s = snapshots_[k];
+      const std::string g = fmt::format("/snapshots/{:04d}", k);
+      h.group(g);
+      h.attribute(g, "time_s", s.time);
+      h.attribute(g, "label", s.label);
+      h.write(g + "/particles/position", s.position, 3);
+      h.write(g + "/particles/velocity", s.velocity, 3);
+      h.write(g + "/particles/force", s.force, 3);
+      h.write(g + "/particles/radius", s.radius);
+      h.write(g + "/particles/id", s.id);
+      h.write(g + "/particles/mineral", s.mineral);
+      h.write(g + "/bonds/connectivity", s.connectivity, 2);
+      h.write(g + "/bonds/id", s.bond_id);
+      h.write(g + "/bonds/cement", s.cement);
+      h.write(g + "/bonds/radius", s.bond_radius);
+      h.write(g + "/bonds/normal_force", s.bond_normal_force);
+      h.write(g + "/bonds/force", s.bond_force, 3);
+      io::XdmfSnapshot x;
+      x.time = s.time;
+      x.group = g;
+      x.particles = s.radius.size();
+      x.bonds = s.bond_radius.size();
+      x.particle_attributes = {{"radius", g + "/particles/radius", 1, false},
+                               {"velocity", g + "/particles/velocity", 3, false},
+                               {"force", g + "/particles/force", 3, false},
+                               {"mineral", g + "/particles/mineral", 1, true},
+                               {"id", g + "/particles/id", 1, true}};
+      x.bond_attributes = {{"radius", g + "/bonds/radius", 1, false},
+                           {"normal_force", g + "/bonds/normal_force", 1, false},
+                           {"force", g + "/bonds/force", 3, false},
+                           {"cement", g + "/bonds/cement", 1, true}};
+      xs.push_back(x);
+    }
+    // Bond-break events.
+    const std::string e = "/events/bond_breaks";
+    h.group(e);
+    std::vector<std::int64_t> bid, pi, pj, cause;
+    std::vector<double> t, pos;
+    for (const auto& ev : events_) {
+      bid.push_back(ev.bond_id);
+      pi.push_back(ev.particle_i);
+      pj.push_back(ev.particle_j);
+      cause.push_back(static_cast<std::int64_t>(ev.cause));
+      t.push_back(ev.time);
+      for (int c = 0; c < 3; ++c) pos.push_back(ev.position[c]);
+    }
+    h.write(e + "/bond_id", bid);
+    h.write(e + "/particle_i", pi);
+    h.write(e + "/particle_j", pj);
+    h.write(e + "/time_s", t);
+    h.write(e + "/position_m", pos, 3);
+    h.write(e + "/cause", cause);
+    h.attribute(e, "cause_names", "0=tension,1=shear,2=dissolved,3=removed");
+    h.close();
+    io::write_text_atomic(dir_ / "run.xdmf", io::xdmf_text("run.h5", xs));
+  }
+  io::commit(tmp, target);
+  for (const auto& [name, t] : histories_) io::write_text_atomic(dir_ / "histories" / (name + ".csv"), io::to_csv(t));
+}
+
+void RunOutput::write_summary(nlohmann::json summary) const {
+  summary["provenance"] = provenance_;
+  summary["effective_config"] = config_;
+  io::write_text_atomic(dir_ / "summary.json", summary.dump(2) + "\n");
+}
+
+io::Table read_history(const std::string& h5file, const std::string& name) {
+  io::H5Reader r(h5file);
+  if (!r.exists("/histories/" + name)) {
+    const auto names = r.exists("/histories") ? r.members("/histories") : std::vector<std::string>{};
+    throw InputError(fmt::format("{}: no history '{}'{}; histories in this file: {}", h5file, name,
+                                 did_you_mean(name, names), names.empty() ? "none" : join(names)));
+  }
+  const std::string g = "/histories/" + name;
+  std::vector<std::string> cols;
+  std::string c, all = r.attribute(g, "columns");
+  for (char ch : all) {
+    if (ch == ',') {
+      cols.push_back(c);
+      c.clear();
+    } else {
+      c += ch;
+    }
+  }
+  if (!c.empty()) cols.push_back(c);
+  io::Table t(cols);
+  for (std::size_t k = 0; k < cols.size(); ++k) t.data[k] = r.read_doubles(g + "/" + cols[k]);
+  return t;
+}
+
+}  // namespace rd::app

@@ -1,0 +1,59 @@
+// reactdem: what a run leaves in its output folder.
+//   summary.json          headline numbers
+//   run.h5                effective config, provenance, histories (tables), particle and bond
+//                         snapshots, bond-break events; rewritten atomically at every checkpoint
+//                         (attribute status = "partial" until the run completes)
+//   run.xdmf              ParaView sidecar for the snapshots in run.h5
+//   histories/<name>.csv  CSV copies of the history tables
+#pragma once
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dem/engine.hpp"
+#include "io/table.hpp"
+
+namespace rd::app {
+
+struct Snapshot {
+  double time = 0.0;
+  std::string label;
+  std::vector<double> position, velocity, force;   // N x 3 row-major
+  std::vector<double> radius;
+  std::vector<std::int64_t> id, mineral;
+  std::vector<std::int64_t> connectivity;          // M x 2 particle indices of this snapshot
+  std::vector<std::int64_t> bond_id, cement;
+  std::vector<double> bond_radius, bond_normal_force, bond_force;  // bond_force M x 3 (on j)
+};
+
+/// Captures a snapshot of the engine's particles and bonds.
+Snapshot capture(const dem::DemEngine& engine, const std::string& label);
+
+class RunOutput {
+ public:
+  RunOutput(std::filesystem::path dir, nlohmann::json config, nlohmann::json provenance);
+
+  /// The table of a named history (created with `columns` on first use).
+  io::Table& history(const std::string& name, const std::vector<std::string>& columns);
+  void add_snapshot(Snapshot s) { snapshots_.push_back(std::move(s)); }
+  void set_events(const std::vector<dem::BondEvent>& ev) { events_ = ev; }
+  /// Writes run.h5 (+ XDMF, CSVs) atomically; `complete` marks the final write.
+  void write(bool complete);
+  /// Writes summary.json atomically (the provenance and effective config are added).
+  void write_summary(nlohmann::json summary) const;
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  nlohmann::json config_, provenance_;
+  std::map<std::string, io::Table> histories_;
+  std::vector<Snapshot> snapshots_;
+  std::vector<dem::BondEvent> events_;
+};
+
+/// Reads a history table back from a run file (for `reactdem export`).
+io::Table read_history(const std::string& h5file, const std::string& name);
+
+}  // namespace rd::app

@@ -1,0 +1,46 @@
+// reactdem: scenarios. One YAML file describes a run; parse_* validates all of it before any
+// work starts, so a bad key fails in milliseconds, not after an hour of simulation.
+#pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/config.hpp"
+#include "dem/compression.hpp"
+#include "dem/engine.hpp"
+#include "dem/sample_builder.hpp"
+
+namespace rd::app {
+
+struct OutputSpec {
+  long snapshots = 4;               ///< particle/bond snapshots over the loading (>= 2: first and last)
+  double checkpoint_interval = 60;  ///< wall-clock seconds between rewrites of run.h5 (s)
+  bool plot = true;                 ///< write PNG plots (needs python3-matplotlib)
+};
+
+struct CompressionScenario {
+  std::string title;
+  unsigned long seed = 1;
+  dem::DemParams dem;
+  dem::SampleSpec sample;
+  dem::CompressionSpec test;
+  OutputSpec output;
+};
+
+struct RunOptions {
+  std::string scenario_file;            ///< empty: the embedded default
+  std::filesystem::path out = "out";
+  int threads = 0;                      ///< 0: OpenMP default
+  bool quiet = false;
+  std::vector<std::string> overrides;   ///< --set KEY=VALUE
+};
+
+/// Loads the scenario file (or the default) and applies the overrides.
+std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt);
+/// Validates and reads a compression scenario; every key is checked.
+CompressionScenario parse_compression_scenario(ConfigDocument& doc);
+/// Runs a scenario; returns the summary written to summary.json.
+nlohmann::json run_scenario(const RunOptions& opt);
+
+}  // namespace rd::app

@@ -1,0 +1,321 @@
+#include "common/config.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "common/text.hpp"
+
+namespace rd {
+namespace {
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : path) {
+    if (c == '.') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t idx, const YAML::Node& value) {
+  const std::string& k = parts[idx];
+  if (idx + 1 == parts.size()) {
+    node[k] = value;
+    return;
+  }
+  const YAML::Node& cnode = node;
+  if (!cnode[k] || !cnode[k].IsMap()) node[k] = YAML::Node(YAML::NodeType::Map);
+  set_path(node[k], parts, idx + 1, value);
+}
+
+std::string describe_range(const Range& r, Dim dim) {
+  std::string u;
+  if (dim != Dim::dimensionless) u.append(" ").append(si_unit(dim));
+  const bool lo = std::isfinite(r.lo), hi = std::isfinite(r.hi);
+  if (lo && hi) return fmt::format("between {:g} and {:g}{}", r.lo, r.hi, u);
+  if (lo) return fmt::format("{} {:g}{}", r.lo_open ? ">" : ">=", r.lo, u);
+  if (hi) return fmt::format("<= {:g}{}", r.hi, u);
+  return "any value";
+}
+
+std::string dim_name(Dim d) {
+  switch (d) {
+    case Dim::dimensionless: return "number";
+    case Dim::length: return "length";
+    case Dim::time: return "time";
+    case Dim::pressure: return "pressure (stress)";
+    case Dim::temperature: return "temperature";
+    case Dim::density: return "density";
+    case Dim::velocity: return "velocity";
+    case Dim::rate: return "rate";
+    case Dim::mass: return "mass";
+    case Dim::area: return "area";
+    case Dim::angle: return "angle";
+  }
+  return "value";
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- ConfigDocument
+
+std::unique_ptr<ConfigDocument> ConfigDocument::from_file(const std::string& filename) {
+  std::ifstream in(filename);
+  if (!in) throw InputError(fmt::format("{}: cannot open the scenario file (check the path)", filename));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_string(ss.str(), filename);
+}
+
+std::unique_ptr<ConfigDocument> ConfigDocument::from_string(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("{}:{}:{}: YAML syntax error: {} (fix the indentation or quoting there)", name,
+                                 e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap())
+    throw InputError(fmt::format("{}:1:1: the scenario must be a YAML map of sections (e.g. 'dem:'), found a {}",
+                                 name, root.IsSequence() ? "list" : "scalar"));
+  return std::unique_ptr<ConfigDocument>(new ConfigDocument(root, name));
+}
+
+void ConfigDocument::apply_override(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set {}: expected KEY.PATH=VALUE (e.g. --set dem.bond.lambda=0.5)", assignment));
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("--set {}: the value is not valid YAML: {}", assignment, e.msg));
+  }
+  if (value.IsNull()) throw InputError(fmt::format("--set {}: the value is empty", assignment));
+  const auto parts = split_path(path);
+  for (const auto& p : parts)
+    if (p.empty()) throw InputError(fmt::format("--set {}: the key path has an empty part", assignment));
+  set_path(root_, parts, 0, value);
+  overrides_[path] = "--set " + assignment;
+}
+
+void ConfigDocument::record(const std::string& path, nlohmann::json value) {
+  nlohmann::json* cur = &effective_;
+  for (const auto& p : split_path(path)) cur = &(*cur)[p];
+  *cur = std::move(value);
+}
+
+const std::string* ConfigDocument::override_origin(const std::string& path) const {
+  // An override of a whole section counts for every key below it.
+  for (const auto& [p, origin] : overrides_)
+    if (path == p || path.rfind(p + ".", 0) == 0) return &origin;
+  return nullptr;
+}
+
+// ---------------------------------------------------------------- ConfigNode
+
+ConfigNode::ConfigNode(ConfigDocument* doc, YAML::Node node, std::string path)
+    : doc_(doc), node_(std::move(node)), path_(std::move(path)) {}
+
+YAML::Node ConfigNode::get(const std::string& key) const {
+  if (!node_.IsDefined() || !node_.IsMap()) return YAML::Node();
+  const YAML::Node& cn = node_;
+  return cn[key];
+}
+
+bool ConfigNode::has(const std::string& key) const {
+  const YAML::Node n = get(key);
+  return n.IsDefined() && !n.IsNull();
+}
+
+void ConfigNode::mark_known(const std::string& key) {
+  for (const auto& k : known_)
+    if (k == key) return;
+  known_.push_back(key);
+}
+
+std::string ConfigNode::where(const std::string& key) const {
+  if (const std::string* o = doc_->override_origin(key_path(key))) return *o;
+  const YAML::Node n = get(key);
+  const YAML::Mark m = (n.IsDefined() && !n.Mark().is_null()) ? n.Mark() : node_.Mark();
+  if (m.is_null()) return doc_->filename();
+  return fmt::format("{}:{}:{}", doc_->filename(), m.line + 1, m.column + 1);
+}
+
+void ConfigNode::fail(const std::string& key, const std::string& what) const {
+  throw InputError(fmt::format("{}: {}: {}", where(key), key_path(key), what));
+}
+
+std::string ConfigNode::found(const YAML::Node& n) const {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  return "nothing";
+}
+
+ConfigNode ConfigNode::section(const std::string& key) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  const bool present = n.IsDefined() && !n.IsNull();
+  if (present && !n.IsMap()) fail(key, fmt::format("expected a section (a map of keys), found {}", found(n)));
+  return ConfigNode(doc_, present ? n : YAML::Node(YAML::NodeType::Map), key_path(key));
+}
+
+std::vector<ConfigNode> ConfigNode::list(const std::string& key) {
+  mark_known(key);
+  std::vector<ConfigNode> out;
+  const YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsSequence()) fail(key, fmt::format("expected a list of sections ('- key: value' items), found {}", found(n)));
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsMap())
+      throw InputError(fmt::format("{}: {}[{}]: expected a map, found {}", where(key), key_path(key), i, found(n[i])));
+    out.emplace_back(doc_, n[i], fmt::format("{}[{}]", key_path(key), i));
+  }
+  return out;
+}
+
+double ConfigNode::quantity(const std::string& key, Dim dim, std::optional<double> def, Range range) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  double v = 0.0;
+  if (!n.IsDefined() || n.IsNull()) {
+    if (!def) fail(key, fmt::format("required {} in {} is missing; add '{}: <value>'", dim_name(dim), si_unit(dim), key));
+    v = *def;
+  } else {
+    if (!n.IsScalar()) fail(key, fmt::format("expected a {} in {}, found {}", dim_name(dim), si_unit(dim), found(n)));
+    std::string why;
+    const auto q = parse_quantity(n.Scalar(), dim, &why);
+    if (!q) fail(key, fmt::format("expected {}, found '{}'", why, n.Scalar()));
+    v = *q;
+  }
+  const bool below = range.lo_open ? !(v > range.lo) : !(v >= range.lo);
+  if (below || !(v <= range.hi))
+    fail(key, fmt::format("expected a {} {}, found {:g} {}", dim_name(dim), describe_range(range, dim), v, si_unit(dim)));
+  doc_->record(key_path(key), v);
+  return v;
+}
+
+long ConfigNode::integer(const std::string& key, std::optional<long> def, long lo, long hi) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  long v = 0;
+  if (!n.IsDefined() || n.IsNull()) {
+    if (!def) fail(key, fmt::format("required integer is missing; add '{}: <integer>'", key));
+    v = *def;
+  } else {
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      v = n.as<long>();
+    } catch (const YAML::Exception&) {
+      fail(key, fmt::format("expected an integer, found {}", found(n)));
+    }
+  }
+  if (v < lo || v > hi) fail(key, fmt::format("expected an integer between {} and {}, found {}", lo, hi, v));
+  doc_->record(key_path(key), v);
+  return v;
+}
+
+bool ConfigNode::boolean(const std::string& key, std::optional<bool> def) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  bool v = false;
+  if (!n.IsDefined() || n.IsNull()) {
+    if (!def) fail(key, "required true/false value is missing");
+    v = *def;
+  } else {
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      v = n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, fmt::format("expected true or false, found {}", found(n)));
+    }
+  }
+  doc_->record(key_path(key), v);
+  return v;
+}
+
+std::string ConfigNode::string(const std::string& key, std::optional<std::string> def) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  std::string v;
+  if (!n.IsDefined() || n.IsNull()) {
+    if (!def) fail(key, "required text value is missing");
+    v = *def;
+  } else {
+    if (!n.IsScalar()) fail(key, fmt::format("expected a text value, found {}", found(n)));
+    v = n.Scalar();
+  }
+  doc_->record(key_path(key), v);
+  return v;
+}
+
+std::string ConfigNode::choice(const std::string& key, const std::vector<std::string>& options,
+                               std::optional<std::string> def) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  if (n.IsDefined() && !n.IsNull() && !n.IsScalar())
+    fail(key, fmt::format("expected one of {}, found {}", join(options), found(n)));
+  const std::string v = string(key, def);
+  for (const auto& o : options)
+    if (o == v) return v;
+  fail(key, fmt::format("expected one of {}, found '{}'{}", join(options), v, did_you_mean(v, options)));
+}
+
+std::vector<double> ConfigNode::quantities(const std::string& key, Dim dim, std::optional<std::vector<double>> def,
+                                           Range range) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  std::vector<double> out;
+  if (!n.IsDefined() || n.IsNull()) {
+    if (!def) fail(key, fmt::format("required list of {} values is missing", dim_name(dim)));
+    out = *def;
+  } else {
+    if (!n.IsSequence()) fail(key, fmt::format("expected a list like [1, 2, 3] ({}), found {}", si_unit(dim), found(n)));
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      std::string why;
+      const auto q = n[i].IsScalar() ? parse_quantity(n[i].Scalar(), dim, &why) : std::nullopt;
+      if (!q) fail(key, fmt::format("item {}: expected {}, found {}", i, why.empty() ? dim_name(dim) : why, found(n[i])));
+      const bool below = range.lo_open ? !(*q > range.lo) : !(*q >= range.lo);
+      if (below || !(*q <= range.hi))
+        fail(key, fmt::format("item {}: expected {}, found {:g}", i, describe_range(range, dim), *q));
+      out.push_back(*q);
+    }
+  }
+  doc_->record(key_path(key), out);
+  return out;
+}
+
+void ConfigNode::finish() {
+  if (!node_.IsDefined() || !node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.Scalar();
+    bool ok = false;
+    for (const auto& known : known_) ok = ok || known == k;
+    if (ok) continue;
+    std::string loc;
+    if (const std::string* o = doc_->override_origin(key_path(k))) {
+      loc = *o;
+    } else {
+      const YAML::Mark m = kv.first.Mark();
+      loc = fmt::format("{}:{}:{}", doc_->filename(), m.line + 1, m.column + 1);
+    }
+    throw InputError(fmt::format("{}: {}: unknown key{}; the keys allowed here are: {}", loc, key_path(k),
+                                 did_you_mean(k, known_), join(known_)));
+  }
+}
+
+}  // namespace rd

@@ -1,0 +1,10 @@
+add_library(reactdem_dem
+  compression.cpp
+  dem_config.cpp
+  engine.cpp
+  neighbor.cpp
+  sample_builder.cpp
+  storage.cpp)
+target_include_directories(reactdem_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(reactdem_dem PUBLIC reactdem_common Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
+reactdem_warnings(reactdem_dem)

@@ -1,0 +1,48 @@
+// reactdem DEM: parallel-bond storage, one global structure of arrays (DESIGN.md section 2).
+// Physics: Potyondy & Cundall (2004), IJRMMS 41:1329, parallel bond, section 2.2 (eqs. 5-14 there);
+// equations restated in ../shared/reference/published.md. Section properties are derived from the
+// current radius, never cached: A = pi R^2, I = pi R^4 / 4, J = pi R^4 / 2.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/particles.hpp"
+
+namespace rd::dem {
+
+/// Why a bond left the model.
+enum class BreakCause : std::uint8_t { tension = 0, shear, dissolved, removed };
+inline constexpr const char* kBreakCauseNames[] = {"tension", "shear", "dissolved", "removed"};
+
+struct BondStore {
+  std::vector<std::int64_t> id;        ///< stable bond id
+  std::vector<std::int32_t> i, j;      ///< particle slots; id of i < id of j
+  Eigen::VectorXd radius;              ///< current cement radius Rb (m); shrinks with dissolution
+  Eigen::VectorXd radius0;             ///< radius at installation (m)
+  Eigen::VectorXd length0;             ///< centre distance at installation (m)
+  Eigen::VectorXd fn;                  ///< normal force, compression positive (N)
+  Eigen::Matrix3Xd fs;                 ///< shear force acting on particle j (N)
+  Eigen::VectorXd mt;                  ///< twisting moment on j about n (N m)
+  Eigen::Matrix3Xd mb;                 ///< bending moment on j (N m)
+  Eigen::Matrix3Xd n_prev;             ///< unit normal of the previous step (rotates fs, mb)
+  Eigen::VectorXd sigma_c;             ///< tensile strength (Pa)
+  Eigen::VectorXd tau_c;               ///< shear strength (Pa)
+  std::vector<Mineral> cement;         ///< cement mineral
+
+  std::size_t size() const { return id.size(); }
+  void resize(std::size_t n);
+  void move_slot(std::size_t from, std::size_t to);
+};
+
+/// A bond that left the model (bond-break event).
+struct BondEvent {
+  std::int64_t bond_id;
+  std::int64_t particle_i, particle_j;  ///< stable particle ids
+  double time;                          ///< (s)
+  Eigen::Vector3d position;             ///< bond centre (m)
+  BreakCause cause;
+};
+
+}  // namespace rd::dem

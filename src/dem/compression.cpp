@@ -1,0 +1,183 @@
+#include "dem/compression.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "common/error.hpp"
+
+namespace rd::dem {
+namespace {
+
+struct Geometry {
+  double height, width_x, width_y, radius, volume;
+};
+
+Geometry geometry(const DemEngine& e) {
+  const auto z = e.extent(2), x = e.extent(0), y = e.extent(1);
+  Geometry g{z.second - z.first, x.second - x.first, y.second - y.first, 0.0, e.sample_volume()};
+  if (const CylinderWall* c = e.cylinder()) g.radius = c->mean_radius();
+  return g;
+}
+
+double lateral_stress(const DemEngine& e) {
+  if (const CylinderWall* c = e.cylinder()) {
+    double f = 0.0, a = 0.0;
+    const double h = (c->z_hi - c->z_lo) / c->n_z, dth = 2.0 * std::numbers::pi / c->n_theta;
+    for (int k = 0; k < c->segments(); ++k) {
+      f += c->force[static_cast<std::size_t>(k)];
+      a += c->radius[static_cast<std::size_t>(k)] * dth * h;
+    }
+    return a > 0.0 ? f / a : 0.0;
+  }
+  double s = 0.0;
+  int n = 0;
+  for (const auto& w : e.walls())
+    if (std::fabs(w.normal.z()) < 0.5) {
+      s += w.stress;
+      ++n;
+    }
+  return n ? s / n : 0.0;
+}
+
+double axial_stress(const DemEngine& e) {
+  double s = 0.0;
+  int n = 0;
+  for (const auto& w : e.walls())
+    if (std::fabs(w.normal.z()) > 0.5) {
+      s += w.stress;
+      ++n;
+    }
+  return n ? s / n : 0.0;
+}
+
+void set_lateral(DemEngine& e, WallMode mode, double stress) {
+  for (auto& w : e.walls_mut())
+    if (std::fabs(w.normal.z()) < 0.5) {
+      w.mode = mode;
+      w.target_stress = stress;
+    }
+  if (CylinderWall* c = e.cylinder_mut()) {
+    c->rigid = mode != WallMode::servo;
+    c->target_stress = stress;
+    if (c->rigid) std::fill(c->velocity.begin(), c->velocity.end(), 0.0);
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& compression_columns() {
+  static const std::vector<std::string> cols{
+      "time_s", "step", "axial_strain", "lateral_strain", "volumetric_strain", "axial_stress_Pa",
+      "lateral_stress_Pa", "deviatoric_stress_Pa", "love_zz_Pa", "love_mean_Pa", "porosity", "coordination",
+      "kinetic_energy_J", "unbalanced_ratio", "inertia_number", "bonds_intact", "bonds_broken_tension",
+      "bonds_broken_shear", "bonds_dissolved"};
+  return cols;
+}
+
+std::vector<double> to_vector(const CompressionRow& r) {
+  return {r.time, static_cast<double>(r.step), r.axial_strain, r.lateral_strain, r.volumetric_strain, r.axial_stress,
+          r.lateral_stress, r.deviatoric_stress, r.love_zz, r.love_mean, r.porosity, r.coordination, r.kinetic_energy,
+          r.unbalanced_ratio, r.inertia_number, static_cast<double>(r.bonds_intact), static_cast<double>(r.broken_tension),
+          static_cast<double>(r.broken_shear), static_cast<double>(r.broken_dissolved)};
+}
+
+CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs) {
+  CompressionResult res;
+  const double s3 = spec.confining_stress;
+
+  // 1. Uniaxial: the lateral walls leave. Then consolidation to sigma_3 (isotropic).
+  if (spec.lateral == LateralBoundary::free) {
+    auto& ws = engine.walls_mut();
+    ws.erase(std::remove_if(ws.begin(), ws.end(), [](const PlanarWall& w) { return std::fabs(w.normal.z()) < 0.5; }),
+             ws.end());
+    engine.clear_cylinder();
+    engine.invalidate_neighbors();
+  }
+  PlanarWall* bottom = nullptr;
+  PlanarWall* top = nullptr;
+  for (auto& w : engine.walls_mut()) {
+    if (w.name == "bottom") bottom = &w;
+    if (w.name == "top") top = &w;
+  }
+  if (!bottom || !top) throw ModelError("compression test needs platens named 'bottom' and 'top' (build the sample first)");
+  if (s3 > 0.0) {
+    bottom->mode = top->mode = WallMode::servo;
+    bottom->target_stress = top->target_stress = s3;
+    set_lateral(engine, spec.lateral == LateralBoundary::servo ? WallMode::servo : WallMode::fixed, s3);
+    const long chunk = 200;
+    while (res.consolidation_steps < spec.max_consolidation_steps) {
+      engine.run(chunk);
+      res.consolidation_steps += chunk;
+      const double ea = std::fabs(axial_stress(engine) / s3 - 1.0);
+      const double el = spec.lateral == LateralBoundary::servo ? std::fabs(lateral_stress(engine) / s3 - 1.0) : 0.0;
+      if (ea < spec.consolidation_tolerance && el < spec.consolidation_tolerance &&
+          engine.unbalanced_ratio() < 1e-2)
+        break;
+    }
+  }
+  // 2. Axial loading at constant strain rate: each platen moves at eps_dot H / 2.
+  const Geometry g0 = geometry(engine);
+  const double vplaten = 0.5 * spec.strain_rate * g0.height;
+  bottom->mode = top->mode = WallMode::velocity;
+  bottom->velocity = top->velocity = vplaten;
+  if (spec.lateral == LateralBoundary::servo) set_lateral(engine, WallMode::servo, s3);
+  else set_lateral(engine, WallMode::fixed, 0.0);
+
+  double mean_d = 0.0;
+  for (Eigen::Index i = 0; i < engine.particles().radius.size(); ++i) mean_d += 2.0 * engine.particles().radius[i];
+  mean_d /= std::max<double>(1.0, static_cast<double>(engine.particles().size()));
+  const double rho_dyn = engine.params().density * engine.params().density_scaling;
+
+  auto record = [&]() {
+    const Measurements m = engine.measure();
+    const Geometry g = geometry(engine);
+    CompressionRow r{};
+    r.time = engine.time();
+    r.step = engine.steps();
+    r.axial_strain = 1.0 - g.height / g0.height;
+    if (engine.cylinder()) r.lateral_strain = 1.0 - g.radius / g0.radius;
+    else r.lateral_strain = 1.0 - 0.5 * (g.width_x / g0.width_x + g.width_y / g0.width_y);
+    r.volumetric_strain = 1.0 - g.volume / g0.volume;
+    r.axial_stress = axial_stress(engine);
+    r.lateral_stress = spec.lateral == LateralBoundary::free ? 0.0 : lateral_stress(engine);
+    r.deviatoric_stress = r.axial_stress - r.lateral_stress;
+    r.love_zz = m.stress_contacts(2, 2);
+    r.love_mean = m.stress_contacts.trace() / 3.0;
+    r.porosity = m.porosity;
+    r.coordination = m.coordination;
+    r.kinetic_energy = m.kinetic_energy;
+    r.unbalanced_ratio = m.unbalanced_ratio;
+    const double p = std::fmax((r.axial_stress + 2.0 * r.lateral_stress) / 3.0, 1.0);
+    r.inertia_number = spec.strain_rate * mean_d * std::sqrt(rho_dyn / p);
+    r.bonds_intact = m.bonds_intact;
+    r.broken_tension = m.bonds_broken[static_cast<std::size_t>(BreakCause::tension)];
+    r.broken_shear = m.bonds_broken[static_cast<std::size_t>(BreakCause::shear)];
+    r.broken_dissolved = m.bonds_broken[static_cast<std::size_t>(BreakCause::dissolved)];
+    res.rows.push_back(r);
+    if (r.deviatoric_stress > res.peak_deviatoric_stress) {
+      res.peak_deviatoric_stress = r.deviatoric_stress;
+      res.axial_strain_at_peak = r.axial_strain;
+    }
+    if (r.axial_strain > 1e-4) res.max_inertia_number = std::fmax(res.max_inertia_number, r.inertia_number);
+    if (spec.lateral == LateralBoundary::servo && s3 > 0.0 && r.axial_strain > 1e-4)
+      res.max_confining_error = std::fmax(res.max_confining_error, std::fabs(r.lateral_stress / s3 - 1.0));
+    if (obs) obs(engine, r);
+    return r;
+  };
+  record();
+  while (true) {
+    engine.run(spec.history_interval);
+    res.loading_steps += spec.history_interval;
+    const CompressionRow r = record();
+    if (r.axial_strain >= spec.strain_limit) break;
+    if (spec.post_peak_drop > 0.0 && r.axial_strain > res.axial_strain_at_peak &&
+        r.deviatoric_stress < (1.0 - spec.post_peak_drop) * res.peak_deviatoric_stress)
+      break;
+  }
+  return res;
+}
+
+}  // namespace rd::dem

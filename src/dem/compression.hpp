@@ -1,0 +1,58 @@
+// reactdem DEM: servo-controlled compression tests on a built sample.
+//   triaxial: every wall a stress servo to sigma_3, then both platens move at a constant axial
+//             strain rate while the lateral wall (cylinder segments or side walls) holds sigma_3;
+//   uniaxial: sigma_3 = 0, lateral walls removed;
+//   oedometric: rigid lateral wall (zero lateral strain), constant axial strain rate.
+// Strains are from wall positions (compression positive); stresses from wall forces.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/engine.hpp"
+
+namespace rd::dem {
+
+enum class LateralBoundary : std::uint8_t { servo, rigid, free };
+
+struct CompressionSpec {
+  double confining_stress = 1e6;      ///< sigma_3 (Pa), compression positive
+  LateralBoundary lateral = LateralBoundary::servo;
+  double strain_rate = 1.0;           ///< axial strain rate (1/s), both platens share it
+  double strain_limit = 0.02;         ///< stop at this axial strain (-)
+  double post_peak_drop = 0.0;        ///< also stop when q < (1 - drop) q_peak after the peak (-); 0 = off
+  long history_interval = 200;        ///< steps between history rows
+  double consolidation_tolerance = 0.01;  ///< relative servo error accepted before loading (-)
+  long max_consolidation_steps = 200000;
+};
+
+/// One row of the time history (SI, compression positive).
+struct CompressionRow {
+  double time, axial_strain, lateral_strain, volumetric_strain;
+  double axial_stress, lateral_stress, deviatoric_stress;
+  double love_zz, love_mean;
+  double porosity, coordination, kinetic_energy, unbalanced_ratio, inertia_number;
+  long step, bonds_intact, broken_tension, broken_shear, broken_dissolved;
+};
+
+/// Column names of CompressionRow, with units, in the order of to_vector().
+const std::vector<std::string>& compression_columns();
+std::vector<double> to_vector(const CompressionRow& r);
+
+struct CompressionResult {
+  std::vector<CompressionRow> rows;
+  long consolidation_steps = 0;
+  long loading_steps = 0;
+  double peak_deviatoric_stress = 0.0;
+  double axial_strain_at_peak = 0.0;
+  double max_inertia_number = 0.0;
+  double max_confining_error = 0.0;   ///< max |sigma_lat / sigma_3 - 1| during loading (-)
+};
+
+/// Observer called after every history row (and may write snapshots / checkpoints).
+using CompressionObserver = std::function<void(const DemEngine&, const CompressionRow&)>;
+
+/// Runs the test on the sample held by `engine` (walls "bottom"/"top" + lateral boundary).
+CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs = {});
+
+}  // namespace rd::dem

@@ -1,0 +1,88 @@
+// reactdem DEM: contact laws, a closed set (std::variant) dispatched once per step; the force
+// loop is a template on the law, so no virtual call is made per contact.
+//
+// Both laws share the tangential and rolling parts: an incremental tangential spring with
+// Coulomb limit |Ft| <= mu Fn (Cundall & Strack 1979), and optional elastic-plastic rolling
+// resistance (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206:269, "type A", their eqs. 9-12)
+// with kr = 2.25 kn mu_r^2 R*^2 (Iwashita & Oda 1998, as used by Ai et al.) and |Mr| <= mu_r R* Fn.
+#pragma once
+#include <cmath>
+#include <numbers>
+#include <variant>
+
+namespace rd::dem {
+
+/// How a contact is evaluated at given overlap: elastic normal force and the stiffnesses and
+/// damping coefficients used for the tangential spring and the dashpots.
+struct ContactCoeffs {
+  double fn_elastic;  ///< elastic normal force (N), >= 0
+  double kn;          ///< tangent normal stiffness dF/d(delta) (N/m), for time-step estimates and rolling
+  double kt;          ///< tangential spring stiffness (N/m)
+  double gn;          ///< normal dashpot coefficient (N s/m)
+  double gt;          ///< tangential dashpot coefficient (N s/m)
+};
+
+/// Dashpot ratio beta for a target coefficient of restitution e of a linear spring-dashpot:
+/// e = exp(-pi beta / sqrt(1 - beta^2))  <=>  beta = -ln e / sqrt(pi^2 + ln^2 e)
+/// (e.g. Poeschel & Schwager 2005, Computational Granular Dynamics, eq. 3.21).
+inline double damping_ratio_from_restitution(double e) {
+  if (e >= 1.0) return 0.0;
+  const double l = std::log(e);
+  return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+}
+
+/// Linear contact with stiffness from the particle modulus (PFC's "deformability" form):
+/// kn = E pi rc^2 / L with L = Ri + Rj and rc = min(Ri, Rj) ("min" convention, PFC 5 linear
+/// deformability) or rc = (Ri + Rj)/2 ("mean"); kt = kn / kn_kt. Wall contacts use the mirror
+/// image of the particle (Rj = Ri). Viscous dashpots with ratio beta: g = 2 beta sqrt(m* k).
+struct LinearLaw {
+  double E = 1e9;          ///< particle modulus (Pa)
+  double kn_kt = 2.5;      ///< stiffness ratio kN/kT (-)
+  double mu = 0.5;         ///< Coulomb friction coefficient (-)
+  double beta = 0.0;       ///< normal and tangential dashpot ratio (-), from the restitution
+  bool rc_mean = false;    ///< false: rc = min(Ri, Rj); true: rc = (Ri + Rj)/2
+  double mu_roll = 0.0;    ///< rolling-resistance coefficient (-), 0 = none
+
+  ContactCoeffs coeffs(double ri, double rj, double /*reff*/, double meff, double delta) const {
+    const double rc = rc_mean ? 0.5 * (ri + rj) : std::fmin(ri, rj);
+    const double kn = E * std::numbers::pi * rc * rc / (ri + rj);
+    const double kt = kn / kn_kt;
+    return {kn * delta, kn, kt, 2.0 * beta * std::sqrt(meff * kn), 2.0 * beta * std::sqrt(meff * kt)};
+  }
+};
+
+/// Hertz normal force with Mindlin (no-slip) tangential stiffness, both from E and nu:
+/// Fn = 4/3 E* sqrt(R*) delta^1.5 (Hertz 1882; Johnson 1985, Contact Mechanics, eq. 4.22),
+/// kt = 8 G* sqrt(R* delta) (Mindlin 1949), E* = E / (2 (1 - nu^2)), G* = E / (4 (2 - nu)(1 + nu))
+/// for identical materials. Damping as in the Tsuji et al. (1992) form used by LIGGGHTS and LAMMPS
+/// hertz/material: g = 2 sqrt(5/6) beta' sqrt(S m*), S = 2 E* sqrt(R* delta) (normal) or kt.
+struct HertzMindlinLaw {
+  double E = 1e9;          ///< Young's modulus (Pa)
+  double nu = 0.3;         ///< Poisson ratio (-)
+  double mu = 0.5;         ///< Coulomb friction coefficient (-)
+  double beta = 0.0;       ///< -ln e / sqrt(pi^2 + ln^2 e) (-)
+  double mu_roll = 0.0;    ///< rolling-resistance coefficient (-), 0 = none
+
+  double e_star() const { return E / (2.0 * (1.0 - nu * nu)); }
+  double g_star() const { return E / (4.0 * (2.0 - nu) * (1.0 + nu)); }
+
+  ContactCoeffs coeffs(double /*ri*/, double /*rj*/, double reff, double meff, double delta) const {
+    const double a = std::sqrt(reff * delta);
+    const double es = e_star();
+    const double sn = 2.0 * es * a;
+    const double st = 8.0 * g_star() * a;
+    constexpr double c = 1.8257418583505538;  // 2 sqrt(5/6)
+    return {4.0 / 3.0 * es * a * delta, sn, st, c * beta * std::sqrt(sn * meff), c * beta * std::sqrt(st * meff)};
+  }
+};
+
+using ContactLaw = std::variant<LinearLaw, HertzMindlinLaw>;
+
+inline double friction_of(const ContactLaw& law) {
+  return std::visit([](const auto& l) { return l.mu; }, law);
+}
+inline double rolling_of(const ContactLaw& law) {
+  return std::visit([](const auto& l) { return l.mu_roll; }, law);
+}
+
+}  // namespace rd::dem

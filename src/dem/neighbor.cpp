@@ -1,0 +1,101 @@
+#include "dem/neighbor.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "common/error.hpp"
+
+namespace rd::dem {
+
+void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radius,
+                         const std::vector<std::int64_t>& id, double skin, double max_cells_per_particle,
+                         NeighborList& out) {
+  const auto n = static_cast<std::int32_t>(x.cols());
+  out.offset.assign(static_cast<std::size_t>(n) + 1, 0);
+  out.partner.clear();
+  out.rev_offset.assign(static_cast<std::size_t>(n) + 1, 0);
+  out.rev_entry.clear();
+  if (n == 0) return;
+
+  const Eigen::Vector3d lo = x.rowwise().minCoeff(), hi = x.rowwise().maxCoeff();
+  const double rmax = radius.maxCoeff();
+  double cell = 2.0 * rmax + skin;
+  const Eigen::Vector3d ext = (hi - lo).cwiseMax(cell);
+  // Bound the grid: cells <= max_cells_per_particle * N (grow the cell if needed).
+  const double budget = std::max(8.0, max_cells_per_particle * n);
+  while ((std::floor(ext.x() / cell) + 1) * (std::floor(ext.y() / cell) + 1) * (std::floor(ext.z() / cell) + 1) >
+         budget) {
+    cell *= 1.26;
+  }
+  if (!std::isfinite(cell) || cell > 1e3 * (ext.maxCoeff() + 1.0))
+    throw ModelError(fmt::format("neighbour grid cannot be built (particle extent {:g} m); raise "
+                                 "dem.neighbor.max_cells_per_particle or check for particles that escaped",
+                                 ext.maxCoeff()));
+  const int nx = static_cast<int>(std::floor(ext.x() / cell)) + 1;
+  const int ny = static_cast<int>(std::floor(ext.y() / cell)) + 1;
+  const int nz = static_cast<int>(std::floor(ext.z() / cell)) + 1;
+  const double inv = 1.0 / cell;
+  std::vector<std::int32_t> cell_of(static_cast<std::size_t>(n));
+  std::vector<std::int32_t> head(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
+  auto cidx = [&](int a, int b, int c) { return (static_cast<std::size_t>(c) * ny + b) * nx + a; };
+  for (std::int32_t i = 0; i < n; ++i) {
+    const int a = std::min(nx - 1, static_cast<int>((x(0, i) - lo.x()) * inv));
+    const int b = std::min(ny - 1, static_cast<int>((x(1, i) - lo.y()) * inv));
+    const int c = std::min(nz - 1, static_cast<int>((x(2, i) - lo.z()) * inv));
+    cell_of[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(cidx(a, b, c));
+    ++head[cidx(a, b, c) + 1];
+  }
+  std::partial_sum(head.begin(), head.end(), head.begin());
+  std::vector<std::int32_t> sorted(static_cast<std::size_t>(n));
+  {
+    std::vector<std::int32_t> fill(head.begin(), head.end() - 1);
+    for (std::int32_t i = 0; i < n; ++i) sorted[static_cast<std::size_t>(fill[cell_of[i]]++)] = i;
+  }
+
+  std::vector<std::pair<std::int64_t, std::int32_t>> cand;
+  out.partner.reserve(static_cast<std::size_t>(n) * 8);
+  for (std::int32_t i = 0; i < n; ++i) {
+    cand.clear();
+    const std::size_t ci = static_cast<std::size_t>(cell_of[static_cast<std::size_t>(i)]);
+    const int a = static_cast<int>(ci % nx), b = static_cast<int>((ci / nx) % ny), c = static_cast<int>(ci / (nx * ny));
+    const Eigen::Vector3d xi = x.col(i);
+    const double ri = radius[i];
+    const std::int64_t idi = id[static_cast<std::size_t>(i)];
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int cc = c + dc;
+      if (cc < 0 || cc >= nz) continue;
+      for (int db = -1; db <= 1; ++db) {
+        const int bb = b + db;
+        if (bb < 0 || bb >= ny) continue;
+        for (int da = -1; da <= 1; ++da) {
+          const int aa = a + da;
+          if (aa < 0 || aa >= nx) continue;
+          const std::size_t k = cidx(aa, bb, cc);
+          for (std::int32_t s = head[k]; s < head[k + 1]; ++s) {
+            const std::int32_t j = sorted[static_cast<std::size_t>(s)];
+            if (id[static_cast<std::size_t>(j)] <= idi) continue;
+            const double cut = ri + radius[j] + skin;
+            if ((x.col(j) - xi).squaredNorm() < cut * cut) cand.emplace_back(id[static_cast<std::size_t>(j)], j);
+          }
+        }
+      }
+    }
+    std::sort(cand.begin(), cand.end());
+    for (const auto& p : cand) out.partner.push_back(p.second);
+    out.offset[static_cast<std::size_t>(i) + 1] = static_cast<std::int32_t>(out.partner.size());
+  }
+
+  // Reverse CSR: for each particle, the entries where it is the partner, in entry order.
+  for (std::int32_t p : out.partner) ++out.rev_offset[static_cast<std::size_t>(p) + 1];
+  std::partial_sum(out.rev_offset.begin(), out.rev_offset.end(), out.rev_offset.begin());
+  out.rev_entry.resize(out.partner.size());
+  std::vector<std::int32_t> fill(out.rev_offset.begin(), out.rev_offset.end() - 1);
+  for (std::size_t e = 0; e < out.partner.size(); ++e)
+    out.rev_entry[static_cast<std::size_t>(fill[static_cast<std::size_t>(out.partner[e])]++)] =
+        static_cast<std::int32_t>(e);
+}
+
+}  // namespace rd::dem

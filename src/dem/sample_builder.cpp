@@ -1,0 +1,141 @@
+#include "dem/sample_builder.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "common/error.hpp"
+
+namespace rd::dem {
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+void set_wall_modes(DemEngine& e, WallMode mode, double stress) {
+  for (auto& w : e.walls_mut()) {
+    w.mode = mode;
+    w.target_stress = stress;
+    w.current_velocity = 0.0;
+  }
+  if (CylinderWall* c = e.cylinder_mut()) {
+    c->rigid = mode != WallMode::servo;
+    c->target_stress = stress;
+    std::fill(c->velocity.begin(), c->velocity.end(), 0.0);
+  }
+}
+}  // namespace
+
+BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937_64& rng,
+                         const std::function<void(const std::string&, double)>& progress) {
+  if (engine.particles().size() != 0) throw ModelError("build_sample needs an empty engine");
+  const bool cyl = spec.shape == SampleShape::cylinder;
+  const double R = 0.5 * spec.diameter;
+  const double volume = cyl ? kPi * R * R * spec.height : spec.box.prod();
+  const double H = cyl ? spec.height : spec.box.z();
+
+  // Draw grain sizes until their volume fills (1 - porosity) of the container.
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::lognormal_distribution<double> lnd(std::log(spec.d_median), spec.sigma_ln);
+  std::vector<double> radii;
+  double solid = 0.0;
+  const double target_solid = (1.0 - spec.porosity) * volume;
+  while (solid < target_solid) {
+    double d = spec.distribution == SizeDistribution::uniform_diameter ? spec.d_min + (spec.d_max - spec.d_min) * u01(rng)
+                                                                       : lnd(rng);
+    d = std::clamp(d, 0.2 * spec.d_min, 5.0 * spec.d_max);
+    const double r = 0.5 * d;
+    radii.push_back(r);
+    solid += 4.0 / 3.0 * kPi * r * r * r;
+    if (radii.size() > 50'000'000)
+      throw ModelError("sample.*: more than 5e7 grains requested; reduce the sample size or raise the grain size");
+  }
+  // Remove the last grain if that brings the porosity closer to the target.
+  if (radii.size() > 1) {
+    const double r = radii.back(), v = 4.0 / 3.0 * kPi * r * r * r;
+    if (std::fabs(solid - v - target_solid) < std::fabs(solid - target_solid)) {
+      radii.pop_back();
+      solid -= v;
+    }
+  }
+  // Random centres at a third of the final size, inside the container by a full radius.
+  constexpr double kStart = 0.35;
+  for (double r : radii) {
+    Eigen::Vector3d x;
+    if (cyl) {
+      const double rr = (R - r) * std::sqrt(u01(rng)), th = 2.0 * kPi * u01(rng);
+      x = Eigen::Vector3d(rr * std::cos(th), rr * std::sin(th), r + (H - 2.0 * r) * u01(rng));
+    } else {
+      x = Eigen::Vector3d(r + (spec.box.x() - 2 * r) * u01(rng), r + (spec.box.y() - 2 * r) * u01(rng),
+                          r + (spec.box.z() - 2 * r) * u01(rng));
+    }
+    const Mineral m = u01(rng) < spec.calcite_grain_fraction ? Mineral::calcite : Mineral::quartz;
+    engine.add_particle(x, kStart * r, m);
+  }
+  // Container.
+  auto wall = [&](const char* name, Eigen::Vector3d p, Eigen::Vector3d n) {
+    PlanarWall w;
+    w.name = name;
+    w.point = p;
+    w.normal = n;
+    engine.add_wall(w);
+  };
+  wall("bottom", {0, 0, 0}, {0, 0, 1});
+  wall("top", {0, 0, H}, {0, 0, -1});
+  if (cyl) {
+    CylinderWall c;
+    c.init(R, spec.n_z, spec.n_theta);
+    c.rigid = true;
+    c.z_lo = 0.0;
+    c.z_hi = H;
+    engine.set_cylinder(c);
+  } else {
+    wall("x_lo", {0, 0, 0}, {1, 0, 0});
+    wall("x_hi", {spec.box.x(), 0, 0}, {-1, 0, 0});
+    wall("y_lo", {0, 0, 0}, {0, 1, 0});
+    wall("y_hi", {0, spec.box.y(), 0}, {0, -1, 0});
+  }
+
+  BuildReport rep;
+  // Frictionless expansion in stages; the final time step is fixed by the full-size grains.
+  const ContactLaw law = engine.params().contact;
+  ContactLaw frictionless = law;
+  std::visit([](auto& l) { l.mu = 0.0; l.mu_roll = 0.0; }, frictionless);
+  engine.set_contact_law(frictionless);
+  const std::vector<double> stages{0.55, 0.75, 0.9, 1.0};
+  for (std::size_t s = 0; s < stages.size(); ++s) {
+    for (std::size_t i = 0; i < radii.size(); ++i) engine.set_particle_radius(i, stages[s] * radii[i]);
+    engine.set_time_step(engine.critical_time_step());
+    const RelaxResult r = engine.relax(spec.relax_tolerance, spec.max_steps_per_stage);
+    rep.steps += r.steps;
+    if (progress) progress("radius expansion", static_cast<double>(s + 1) / static_cast<double>(stages.size() + 1));
+  }
+  rep.porosity_packed = engine.measure().porosity;
+  engine.set_contact_law(law);
+  // Consolidation to the seating stress, all walls servo.
+  set_wall_modes(engine, WallMode::servo, spec.seating_stress);
+  const long chunk = 500;
+  long used = 0;
+  while (used < 10 * spec.max_steps_per_stage) {
+    engine.run(chunk);
+    used += chunk;
+    double worst = 0.0;
+    for (const auto& w : engine.walls()) worst = std::fmax(worst, std::fabs(w.stress / spec.seating_stress - 1.0));
+    if (const CylinderWall* c = engine.cylinder()) {
+      double f = 0.0, a = 0.0;
+      for (int k = 0; k < c->segments(); ++k) {
+        f += c->force[static_cast<std::size_t>(k)];
+        a += c->radius[static_cast<std::size_t>(k)] * 2.0 * kPi / c->n_theta * (c->z_hi - c->z_lo) / c->n_z;
+      }
+      worst = std::fmax(worst, std::fabs(f / a / spec.seating_stress - 1.0));
+    }
+    if (worst < 0.01 && engine.unbalanced_ratio() < spec.relax_tolerance) break;
+  }
+  rep.steps += used;
+  if (progress) progress("consolidation", 1.0);
+  set_wall_modes(engine, WallMode::fixed, 0.0);
+  rep.porosity_consolidated = engine.measure().porosity;
+  rep.particles = engine.particles().size();
+  return rep;
+}
+
+}  // namespace rd::dem

@@ -1,0 +1,34 @@
+#include "io/table.hpp"
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "common/text.hpp"
+
+namespace rd::io {
+
+void Table::append(const std::vector<double>& row) {
+  if (row.size() != columns.size())
+    throw IoError(fmt::format("table row has {} values for {} columns", row.size(), columns.size()));
+  for (std::size_t c = 0; c < row.size(); ++c) data[c].push_back(row[c]);
+}
+
+const std::vector<double>& Table::column(const std::string& name) const {
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (columns[c] == name) return data[c];
+  throw IoError(fmt::format("no column '{}'{}; columns: {}", name, did_you_mean(name, columns), join(columns)));
+}
+
+std::string to_csv(const Table& t) {
+  std::string out = join(t.columns, ",") + "\n";
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    for (std::size_t c = 0; c < t.columns.size(); ++c) {
+      if (c) out += ',';
+      out += fmt::format("{:.17g}", t.data[c][r]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace rd::io

@@ -1,0 +1,57 @@
+#include "io/xdmf.hpp"
+
+#include <fmt/format.h>
+
+namespace rd::io {
+namespace {
+std::string item(const std::string& h5, const std::string& path, std::size_t rows, int cols, bool integer) {
+  const std::string dims = cols > 1 ? fmt::format("{} {}", rows, cols) : fmt::format("{}", rows);
+  return fmt::format(
+      "          <DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}</DataItem>\n", dims,
+      integer ? "Int" : "Float", integer ? 8 : 8, h5, path);
+}
+std::string attrs(const std::string& h5, const std::vector<XdmfAttribute>& list, std::size_t rows, const char* center) {
+  std::string out;
+  for (const auto& a : list) {
+    out += fmt::format("        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n", a.name,
+                       a.components == 3 ? "Vector" : "Scalar", center);
+    out += item(h5, a.dataset, rows, a.components, a.integer);
+    out += "        </Attribute>\n";
+  }
+  return out;
+}
+}  // namespace
+
+std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& snaps) {
+  std::string out =
+      "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
+  out += "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& s : snaps) {
+    out += fmt::format("      <Grid Name=\"particles_{}\" GridType=\"Uniform\">\n", s.group);
+    out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", s.time);
+    out += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\"/>\n",
+                       s.particles);
+    out += "        <Geometry GeometryType=\"XYZ\">\n" + item(h5, s.group + "/particles/position", s.particles, 3, false) +
+           "        </Geometry>\n";
+    out += attrs(h5, s.particle_attributes, s.particles, "Node");
+    out += "      </Grid>\n";
+  }
+  out += "    </Grid>\n";
+  out += "    <Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& s : snaps) {
+    out += fmt::format("      <Grid Name=\"bonds_{}\" GridType=\"Uniform\">\n", s.group);
+    out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", s.time);
+    out += fmt::format("        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">\n",
+                       s.bonds);
+    out += item(h5, s.group + "/bonds/connectivity", s.bonds, 2, true);
+    out += "        </Topology>\n";
+    out += "        <Geometry GeometryType=\"XYZ\">\n" + item(h5, s.group + "/particles/position", s.particles, 3, false) +
+           "        </Geometry>\n";
+    out += attrs(h5, s.bond_attributes, s.bonds, "Cell");
+    out += "      </Grid>\n";
+  }
+  out += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  return out;
+}
+
+}  // namespace rd::io

@@ -1,0 +1,29 @@
+// reactdem: XDMF 3 sidecar so ParaView opens the particle and bond snapshots of a run HDF5 file
+// (the Cabana HDF5ParticleOutput idea: heavy data in HDF5, light XML beside it).
+#pragma once
+#include <string>
+#include <vector>
+
+namespace rd::io {
+
+struct XdmfAttribute {
+  std::string name;
+  std::string dataset;     ///< HDF5 path inside the run file
+  int components = 1;      ///< 1 scalar, 3 vector
+  bool integer = false;
+};
+
+struct XdmfSnapshot {
+  double time = 0.0;
+  std::string group;          ///< e.g. /snapshots/0003
+  std::size_t particles = 0;
+  std::size_t bonds = 0;
+  std::vector<XdmfAttribute> particle_attributes;  ///< node data
+  std::vector<XdmfAttribute> bond_attributes;      ///< cell data on line cells
+};
+
+/// XML text of a temporal collection with a "particles" (Polyvertex) and "bonds" (Polyline,
+/// 2 nodes per cell) grid per snapshot; `h5_name` is the run file's name relative to the XDMF.
+std::string xdmf_text(const std::string& h5_name, const std::vector<XdmfSnapshot>& snaps);
+
+}  // namespace rd::io

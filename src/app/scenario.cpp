@@ -71,7 +71,9 @@ namespace {
 void plot(const fs::path& out, bool quiet) {
   const fs::path script = fs::path(REACTDEM_SOURCE_DIR) / "scripts" / "plot_history.py";
   if (!fs::exists(script)) return;
-  const std::string cmd = fmt::format("python3 '{}' '{}' > '{}' 2>&1", script.string(), out.string(),
+  // Debian's interpreter (python3-matplotlib is a Debian package), whatever python3 is first on PATH.
+  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = fmt::format("{} '{}' '{}' > '{}' 2>&1", py, script.string(), out.string(),
                                       (out / "plot.log").string());
   if (std::system(cmd.c_str()) != 0 && !quiet)
     fmt::print(stderr, "warning: plotting failed (see {}); the data files are complete\n", (out / "plot.log").string());

@@ -13,6 +13,7 @@ Mineral parse_mineral(ConfigNode& node, const std::string& key, const std::strin
 DemParams parse_dem_params(ConfigNode dem) {
   DemParams p;
   p.density = dem.quantity("density", Dim::density, 2650.0, Range::positive());
+  p.wall_friction = dem.number("wall_friction", 0.0, Range::non_negative());
   p.local_damping = dem.number("local_damping", 0.7, Range::between(0.0, 0.99));
   p.density_scaling = dem.number("density_scaling", 1.0, Range::between(1.0, 1e12));
   p.time_step = dem.quantity("time_step", Dim::time, 0.0, Range::non_negative());

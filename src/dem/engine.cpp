@@ -525,7 +525,10 @@ void DemEngine::bond_forces_and_breaks() {
 }
 
 template <class Law>
-void DemEngine::wall_forces(const Law& law) {
+void DemEngine::wall_forces(const Law& particle_law) {
+  Law law = particle_law;  // walls: same stiffness and damping, their own friction
+  law.mu = params_.wall_friction;
+  law.mu_roll = 0.0;
   const double dt = dt_;
   const bool lim = params_.limit_damping;
   for (std::size_t w = 0; w < walls_.size(); ++w) {

@@ -50,6 +50,7 @@ struct DemParams {
   ContactLaw contact = LinearLaw{};
   bool limit_damping = false;     ///< true: clamp the damped normal force at >= 0 (no attraction)
   double density = 2650.0;        ///< grain density (kg/m^3)
+  double wall_friction = 0.0;     ///< Coulomb friction of walls (-); 0 = frictionless platens (PFC practice)
   double local_damping = 0.7;     ///< Cundall local damping alpha (-), PFC's default 0.7
   double density_scaling = 1.0;   ///< mass multiplier for quasi-static runs (-)
   double time_step = 0.0;         ///< fixed dt (s); 0 = automatic (safety * critical)

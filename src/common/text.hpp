@@ -9,7 +9,8 @@ namespace rd {
 /// Levenshtein edit distance between a and b (number of single-character edits).
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
-/// The candidate closest to `word` by edit distance, or "" when none is within max(2, |word|/3).
+/// The candidate that `word` (3+ characters) begins, else the closest by edit distance, or ""
+/// when none is within max(2, |word|/3).
 std::string closest_match(std::string_view word, const std::vector<std::string>& candidates);
 
 /// " (did you mean 'x'?)" or "" when there is no close candidate.

@@ -14,6 +14,35 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
+// Below this many items a loop runs on one thread: a parallel region costs more than the work.
+// (Results do not depend on it: every loop writes its own slots.)
+constexpr std::int64_t kParallelMin = 512;
+
+/// Runs f(i) for i in [0, n): on the OpenMP team (static schedule) when n is large, serially
+/// otherwise (entering an OpenMP region costs more than a small loop). Every f writes its own
+/// slots only, so the result does not depend on the thread count.
+template <class F>
+inline void parallel_for(std::int64_t n, F&& f) {
+  if (n > kParallelMin) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) f(i);
+  } else {
+    for (std::int64_t i = 0; i < n; ++i) f(i);
+  }
+}
+
+/// As parallel_for; returns true if any f(i) returned true.
+template <class F>
+inline bool parallel_any(std::int64_t n, F&& f) {
+  int any = 0;
+  if (n > kParallelMin) {
+#pragma omp parallel for schedule(static) reduction(max : any)
+    for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);
+  } else {
+    for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);
+  }
+  return any != 0;
+}
 
 inline std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
@@ -421,8 +450,7 @@ void DemEngine::pair_forces(const Law& law) {
   const bool lim = params_.limit_damping;
   const double scale = params_.density_scaling;
   const Vec3 g = params_.gravity;
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::int64_t i) {
     const Vec3 xi = p_.x.col(i), vi = p_.v.col(i), wi = p_.omega.col(i);
     const double Ri = p_.radius[i], mi = p_.mass[i] * scale;
     Vec3 fi = p_.mass[i] * g, ti = Vec3::Zero();
@@ -458,7 +486,7 @@ void DemEngine::pair_forces(const Law& law) {
     }
     p_.f.col(i) = fi;
     p_.torque.col(i) = ti;
-  }
+  });
 }
 
 void DemEngine::bond_forces_and_breaks() {
@@ -466,8 +494,7 @@ void DemEngine::bond_forces_and_breaks() {
   if (nb == 0) return;
   const double dt = dt_;
   const double E = params_.bond.E, kn_kt = params_.bond.kn_kt;
-#pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < nb; ++k) {
+  parallel_for(nb, [&](std::int64_t k) {
     const std::int32_t a = b_.i[static_cast<std::size_t>(k)], b = b_.j[static_cast<std::size_t>(k)];
     const Vec3 xa = p_.x.col(a), xb = p_.x.col(b);
     const Vec3 wa = p_.omega.col(a), wb = p_.omega.col(b);
@@ -514,14 +541,14 @@ void DemEngine::bond_forces_and_breaks() {
       bf_.col(k).setZero();
       bti_.col(k).setZero();
       btj_.col(k).setZero();
-      continue;
+      return;
     }
     const Vec3 F = fn * nrm + fs;  // on b
     const Vec3 M = mt * nrm + mb;  // on b
     bf_.col(k) = F;
     btj_.col(k) = rb.cross(F) + M;
     bti_.col(k) = ra.cross(-F) - M;
-  }
+  });
 }
 
 template <class Law>
@@ -609,8 +636,7 @@ void DemEngine::compute_forces() {
   std::visit([&](const auto& law) { wall_forces(law); }, params_.contact);
   // Gather, per particle in a fixed order: entries where it is the partner, then its bonds.
   const auto n = static_cast<std::int64_t>(p_.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::int64_t i) {
     Vec3 f = p_.f.col(i), t = p_.torque.col(i);
     for (std::int32_t r = nl_.rev_offset[static_cast<std::size_t>(i)]; r < nl_.rev_offset[static_cast<std::size_t>(i) + 1]; ++r) {
       const std::int32_t e = nl_.rev_entry[static_cast<std::size_t>(r)];
@@ -629,7 +655,7 @@ void DemEngine::compute_forces() {
     }
     p_.f.col(i) = f;
     p_.torque.col(i) = t;
-  }
+  });
   // Walls act last, serially, in wall and candidate order.
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Vec3 nrm = -walls_[w].normal;
@@ -662,20 +688,20 @@ void DemEngine::kick_and_drift() {
   const auto n = static_cast<std::int64_t>(p_.size());
   const double dt = dt_, alpha = params_.local_damping, scale = params_.density_scaling;
   const double lim2 = 0.25 * skin() * skin();
-  int rebuild = 0;
-#pragma omp parallel for schedule(static) reduction(max : rebuild)
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (p_.flags[static_cast<std::size_t>(i)] & kFixed) continue;
-    const double m = p_.mass[i] * scale, I = p_.inertia[i] * scale;
-    Vec3 f = p_.f.col(i), t = p_.torque.col(i);
-    if (alpha > 0.0) {
-      f -= alpha * f.cwiseAbs().cwiseProduct(sgn(p_.v.col(i)));
-      t -= alpha * t.cwiseAbs().cwiseProduct(sgn(p_.omega.col(i)));
+  const bool rebuild = parallel_any(n, [&](std::int64_t i) {
+    Vec3 v = p_.v.col(i), w = p_.omega.col(i);
+    if (!(p_.flags[static_cast<std::size_t>(i)] & kFixed)) {  // fixed: moves with its prescribed v, omega
+      const double m = p_.mass[i] * scale, I = p_.inertia[i] * scale;
+      Vec3 f = p_.f.col(i), t = p_.torque.col(i);
+      if (alpha > 0.0) {
+        f -= alpha * f.cwiseAbs().cwiseProduct(sgn(v));
+        t -= alpha * t.cwiseAbs().cwiseProduct(sgn(w));
+      }
+      v += dt / m * f;
+      w += dt / I * t;
+      p_.v.col(i) = v;
+      p_.omega.col(i) = w;
     }
-    const Vec3 v = p_.v.col(i) + dt / m * f;
-    const Vec3 w = p_.omega.col(i) + dt / I * t;
-    p_.v.col(i) = v;
-    p_.omega.col(i) = w;
     p_.x.col(i) += dt * v;
     // Quaternion: q <- exp(dt w / 2) q (exact rotation for constant w over the step).
     const double wn = w.norm();
@@ -686,8 +712,8 @@ void DemEngine::kick_and_drift() {
       q = (dq * q).normalized();
       p_.q.col(i) << q.w(), q.x(), q.y(), q.z();
     }
-    if ((p_.x.col(i) - x_ref_.col(i)).squaredNorm() > lim2) rebuild = 1;
-  }
+    return (p_.x.col(i) - x_ref_.col(i)).squaredNorm() > lim2;
+  });
   if (rebuild) need_rebuild_ = true;
 }
 

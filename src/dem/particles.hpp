@@ -13,6 +13,7 @@ enum class Mineral : std::uint8_t { quartz = 0, calcite, dolomite, hematite, ine
 inline constexpr const char* kMineralNames[] = {"quartz", "calcite", "dolomite", "hematite", "inert"};
 
 /// Per-particle flag bits.
+/// kFixed: the particle moves with its prescribed velocity and spin; forces do not change them.
 enum ParticleFlag : std::uint8_t { kFixed = 1 };
 
 struct ParticleStore {

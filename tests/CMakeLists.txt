@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(reactdem_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE reactdem_app_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE REACTDEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  reactdem_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${label} ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endfunction()
+
+reactdem_test(test_unit unit
+  unit/test_config.cpp
+  unit/test_io.cpp
+  unit/test_neighbor.cpp
+  unit/test_engine_api.cpp)
+reactdem_test(test_physics physics
+  physics/test_contacts.cpp
+  physics/test_bonds.cpp
+  physics/test_conservation.cpp
+  physics/test_servo_determinism.cpp)
+reactdem_test(test_input_errors unit
+  input_errors/test_input_errors.cpp)
+
+# Command-line behaviour: exit codes, messages, outputs of a short default run, export.
+add_test(NAME cli.default_run_and_export
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+set_tests_properties(cli.default_run_and_export PROPERTIES LABELS regression TIMEOUT 600)

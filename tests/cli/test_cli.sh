@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Command-line behaviour: a short default run writes every promised output; export works; bad
+# input gives one message and a non-zero status, never a crash.
+set -u
+exe=$1; out=$2
+rm -rf "$out"; mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$exe" --help > "$out/help.txt" || fail "--help"
+"$exe" run --help | grep -q -- "--set" || fail "run --help lacks --set"
+
+# Short default run (strain limit lowered by --set).
+"$exe" run --out "$out/run" --quiet --threads 2 --set test.strain_limit=0.004 || fail "default run"
+for f in summary.json run.h5 run.xdmf histories/compression.csv; do
+  [ -s "$out/run/$f" ] || fail "missing $f"
+done
+grep -q '"peak_deviatoric_stress_Pa"' "$out/run/summary.json" || fail "summary lacks the peak"
+grep -q '"strain_limit": 0.004' "$out/run/summary.json" || fail "effective config lacks the override"
+ls "$out/run"/*.tmp 2>/dev/null && fail "temporary files left behind"
+
+# Export a history table.
+"$exe" export "$out/run/run.h5" --history compression --csv "$out/exp.csv" || fail "export"
+head -1 "$out/exp.csv" | grep -q '^time_s,step,axial_strain' || fail "export header"
+cmp -s "$out/exp.csv" "$out/run/histories/compression.csv" || fail "export differs from the CSV copy"
+msg=$("$exe" export "$out/run/run.h5" --history compresion --csv - 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "export of unknown history: rc $rc"
+echo "$msg" | grep -q "did you mean 'compression'" || fail "export message: $msg"
+
+# Bad input: exit status 2 with the file:line:col message.
+msg=$("$exe" run "$(dirname "$0")/../input_errors/unknown_key.yaml" --out "$out/bad" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "bad scenario: rc $rc"
+echo "$msg" | grep -q "unknown_key.yaml:6:5" || fail "bad scenario message: $msg"
+[ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line of error: $msg"
+msg=$("$exe" run --set dem.bond.lambda=abc --out "$out/bad" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "bad override: rc $rc"
+echo "$msg" | grep -q -- "--set dem.bond.lambda=abc" || fail "override message: $msg"
+msg=$("$exe" export /nonexistent.h5 --history compression --csv - 2>&1); rc=$?
+[ $rc -eq 4 ] || fail "missing run file: rc $rc ($msg)"
+"$exe" run --check --set dem.bond.lambda=0.7 | grep -q '"lambda": 0.7' || fail "--check"
+echo "cli tests passed"

@@ -1,0 +1,2 @@
+# expect: scenario: expected one of compression, found 'triaxal'
+scenario: triaxal

@@ -1,0 +1,59 @@
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "dem/neighbor.hpp"
+
+using namespace rd::dem;
+
+TEST(NeighborList, MatchesBruteForceAndIsOrderedById) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1e-3), ur(20e-6, 50e-6);
+  const int n = 600;
+  Eigen::Matrix3Xd x(3, n);
+  Eigen::VectorXd r(n);
+  std::vector<std::int64_t> id(n);
+  for (int i = 0; i < n; ++i) {
+    x.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    r[i] = ur(rng);
+    id[static_cast<std::size_t>(i)] = (i * 7919) % n;  // ids are not slot order
+  }
+  const double skin = 5e-6;
+  NeighborList nl;
+  build_neighbor_list(x, r, id, skin, 8.0, nl);
+  std::set<std::pair<int, int>> brute, got;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (id[static_cast<std::size_t>(i)] < id[static_cast<std::size_t>(j)] && (x.col(i) - x.col(j)).norm() < r[i] + r[j] + skin)
+        brute.insert({i, j});
+  for (int i = 0; i < n; ++i) {
+    std::int64_t last = -1;
+    for (int e = nl.offset[static_cast<std::size_t>(i)]; e < nl.offset[static_cast<std::size_t>(i) + 1]; ++e) {
+      const int j = nl.partner[static_cast<std::size_t>(e)];
+      got.insert({i, j});
+      EXPECT_GT(id[static_cast<std::size_t>(j)], last);
+      last = id[static_cast<std::size_t>(j)];
+    }
+  }
+  EXPECT_EQ(got, brute);
+  // Reverse index lists every entry once, under its partner.
+  std::size_t rev = 0;
+  for (int j = 0; j < n; ++j)
+    for (int k = nl.rev_offset[static_cast<std::size_t>(j)]; k < nl.rev_offset[static_cast<std::size_t>(j) + 1]; ++k) {
+      EXPECT_EQ(nl.partner[static_cast<std::size_t>(nl.rev_entry[static_cast<std::size_t>(k)])], j);
+      ++rev;
+    }
+  EXPECT_EQ(rev, nl.entries());
+}
+
+TEST(NeighborList, SpreadOutParticlesStillBuildWithinTheCellBudget) {
+  Eigen::Matrix3Xd x(3, 3);
+  x.col(0) = Eigen::Vector3d(0, 0, 0);
+  x.col(1) = Eigen::Vector3d(10.0, 0, 0);
+  x.col(2) = Eigen::Vector3d(0, 10.0, 10.0);
+  Eigen::VectorXd r = Eigen::VectorXd::Constant(3, 1e-5);
+  NeighborList nl;
+  build_neighbor_list(x, r, {0, 1, 2}, 1e-6, 8.0, nl);
+  EXPECT_EQ(nl.entries(), 0u);
+}

@@ -43,11 +43,22 @@ struct LinearLaw {
   bool rc_mean = false;    ///< false: rc = min(Ri, Rj); true: rc = (Ri + Rj)/2
   double mu_roll = 0.0;    ///< rolling-resistance coefficient (-), 0 = none
 
-  ContactCoeffs coeffs(double ri, double rj, double /*reff*/, double meff, double delta) const {
-    const double rc = rc_mean ? 0.5 * (ri + rj) : std::fmin(ri, rj);
-    const double kn = E * std::numbers::pi * rc * rc / (ri + rj);
-    const double kt = kn / kn_kt;
-    return {kn * delta, kn, kt, 2.0 * beta * std::sqrt(meff * kn), 2.0 * beta * std::sqrt(meff * kt)};
+  /// The law with its constants evaluated once (the force loop calls coeffs per contact).
+  struct Prepared {
+    double e_pi, inv_ratio, two_beta, sqrt_inv_ratio, mu, mu_roll;
+    bool rc_mean;
+    ContactCoeffs coeffs(double ri, double rj, double /*reff*/, double meff, double delta) const {
+      const double rc = rc_mean ? 0.5 * (ri + rj) : (ri < rj ? ri : rj);
+      const double kn = e_pi * rc * rc / (ri + rj);
+      const double gn = two_beta * std::sqrt(meff * kn);
+      return {kn * delta, kn, kn * inv_ratio, gn, gn * sqrt_inv_ratio};
+    }
+  };
+  Prepared prepare() const {
+    return {E * std::numbers::pi, 1.0 / kn_kt, 2.0 * beta, std::sqrt(1.0 / kn_kt), mu, mu_roll, rc_mean};
+  }
+  ContactCoeffs coeffs(double ri, double rj, double reff, double meff, double delta) const {
+    return prepare().coeffs(ri, rj, reff, meff, delta);
   }
 };
 
@@ -66,13 +77,23 @@ struct HertzMindlinLaw {
   double e_star() const { return E / (2.0 * (1.0 - nu * nu)); }
   double g_star() const { return E / (4.0 * (2.0 - nu) * (1.0 + nu)); }
 
-  ContactCoeffs coeffs(double /*ri*/, double /*rj*/, double reff, double meff, double delta) const {
-    const double a = std::sqrt(reff * delta);
-    const double es = e_star();
-    const double sn = 2.0 * es * a;
-    const double st = 8.0 * g_star() * a;
+  /// The law with its material constants evaluated once (the force loop calls coeffs per contact).
+  struct Prepared {
+    double es, gs8, c_beta, gt_over_gn, mu, mu_roll;
+    ContactCoeffs coeffs(double /*ri*/, double /*rj*/, double reff, double meff, double delta) const {
+      const double a = std::sqrt(reff * delta);
+      const double sn = 2.0 * es * a;
+      // gt / gn = sqrt(St / Sn) = sqrt(4 G* / E*): one square root serves both dashpots.
+      const double gn = c_beta * std::sqrt(sn * meff);
+      return {4.0 / 3.0 * es * a * delta, sn, gs8 * a, gn, gn * gt_over_gn};
+    }
+  };
+  Prepared prepare() const {
     constexpr double c = 1.8257418583505538;  // 2 sqrt(5/6)
-    return {4.0 / 3.0 * es * a * delta, sn, st, c * beta * std::sqrt(sn * meff), c * beta * std::sqrt(st * meff)};
+    return {e_star(), 8.0 * g_star(), c * beta, std::sqrt(4.0 * g_star() / e_star()), mu, mu_roll};
+  }
+  ContactCoeffs coeffs(double ri, double rj, double reff, double meff, double delta) const {
+    return prepare().coeffs(ri, rj, reff, meff, delta);
   }
 };
 

@@ -48,22 +48,17 @@ inline std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
 }
 
-/// Keeps a history vector in the current tangent plane with its length unchanged (rotation of
-/// the contact frame; the LAMMPS/LIGGGHTS "shear history rotation").
-inline void rotate_into_plane(Vec3& u, const Vec3& n) {
-  const double u2 = u.squaredNorm();
-  if (u2 == 0.0) return;
-  u -= u.dot(n) * n;
-  const double m2 = u.squaredNorm();
-  if (m2 > 0.0) u *= std::sqrt(u2 / m2);
-}
+/// Projects a history vector onto the current tangent plane (the contact frame rotated by less
+/// than 1e-3 rad in a step; as LAMMPS gran/*/history does, the length is not restored: the loss is
+/// second order in the rotation per step).
+[[gnu::always_inline]] inline void project_into_plane(Vec3& u, const Vec3& n) { u -= u.dot(n) * n; }
 
 /// One contact: the law's normal force, incremental tangential spring with Coulomb limit, and
 /// optional rolling resistance. `n` points from body i to body j, `vr` is the velocity of j
 /// relative to i at the contact point, `wrel` = omega_j - omega_i. Returns the force on j, the
 /// rolling moment on j and the normal tangent stiffness.
-template <class Law>
-inline void contact_kernel(const Law& law, bool limit_damping, double ri, double rj, double reff, double meff,
+template <bool Rolling, class Law>
+[[gnu::always_inline]] inline void contact_kernel(const Law& law, bool limit_damping, double ri, double rj, double reff, double meff,
                            double delta, const Vec3& n, const Vec3& vr, const Vec3& wrel, double dt, Vec3& us,
                            Vec3& ur, Vec3& force_j, Vec3& mroll_j, double& kn) {
   const ContactCoeffs c = law.coeffs(ri, rj, reff, meff, delta);
@@ -72,23 +67,23 @@ inline void contact_kernel(const Law& law, bool limit_damping, double ri, double
   const Vec3 vt = vr - vn * n;
   double fn = c.fn_elastic - c.gn * vn;
   if (limit_damping && fn < 0.0) fn = 0.0;
-  rotate_into_plane(us, n);
+  project_into_plane(us, n);
   us += vt * dt;
   Vec3 ft = -c.kt * us - c.gt * vt;
-  const double fmax = law.mu * std::fmax(fn, 0.0);
+  const double fmax = law.mu * (fn > 0.0 ? fn : 0.0);
   const double ft2 = ft.squaredNorm();
   if (ft2 > fmax * fmax) {
     ft *= (ft2 > 0.0 ? fmax / std::sqrt(ft2) : 0.0);
     us = -(ft + c.gt * vt) / c.kt;  // spring stretched to the sliding limit
   }
   force_j = fn * n + ft;
-  if (law.mu_roll > 0.0) {
-    rotate_into_plane(ur, n);
+  if constexpr (Rolling) {
+    project_into_plane(ur, n);
     const Vec3 wt = wrel - wrel.dot(n) * n;
     ur += wt * dt;
     const double kr = 2.25 * c.kn * law.mu_roll * law.mu_roll * reff * reff;
     Vec3 m = -kr * ur;
-    const double mmax = law.mu_roll * reff * std::fmax(fn, 0.0);
+    const double mmax = law.mu_roll * reff * (fn > 0.0 ? fn : 0.0);
     const double m2 = m.squaredNorm();
     if (m2 > mmax * mmax) {
       m *= (m2 > 0.0 ? mmax / std::sqrt(m2) : 0.0);
@@ -359,6 +354,7 @@ void DemEngine::rebuild(const HistoryKeyed& h) {
   ur_.setZero(3, ne);
   pf_.setZero(3, ne);
   ptj_.setZero(3, ne);
+  touch_.assign(static_cast<std::size_t>(ne), 0);
   const std::size_t n = p_.size();
   if (!h.pair_key.empty()) {
     for (std::size_t i = 0; i < n; ++i)
@@ -443,13 +439,15 @@ void DemEngine::rebuild_bond_index() {
 
 // ----------------------------------------------------------------------------- forces
 
-template <class Law>
-void DemEngine::pair_forces(const Law& law) {
+template <bool Rolling, class Law>
+void DemEngine::pair_forces_impl(const Law& full_law) {
+  const typename Law::Prepared law = full_law.prepare();
   const auto n = static_cast<std::int64_t>(p_.size());
   const double dt = dt_;
   const bool lim = params_.limit_damping;
   const double scale = params_.density_scaling;
   const Vec3 g = params_.gravity;
+  constexpr bool rolling = Rolling;
   parallel_for(n, [&](std::int64_t i) {
     const Vec3 xi = p_.x.col(i), vi = p_.v.col(i), wi = p_.omega.col(i);
     const double Ri = p_.radius[i], mi = p_.mass[i] * scale;
@@ -461,10 +459,11 @@ void DemEngine::pair_forces(const Law& law) {
       const double sum = Ri + Rj;
       const double d2 = d.squaredNorm();
       if (d2 >= sum * sum) {
-        if (us_(0, e) != 0.0 || us_(1, e) != 0.0 || us_(2, e) != 0.0) us_.col(e).setZero();
-        if (ur_(0, e) != 0.0 || ur_(1, e) != 0.0 || ur_(2, e) != 0.0) ur_.col(e).setZero();
-        pf_.col(e).setZero();
-        ptj_.col(e).setZero();
+        if (touch_[static_cast<std::size_t>(e)]) {  // contact lost: history and stored force go
+          touch_[static_cast<std::size_t>(e)] = 0;
+          us_.col(e).setZero();
+          if constexpr (rolling) ur_.col(e).setZero();
+        }
         continue;
       }
       const double dist = std::sqrt(d2);
@@ -474,19 +473,32 @@ void DemEngine::pair_forces(const Law& law) {
       const Vec3 wj = p_.omega.col(j);
       const Vec3 vr = (p_.v.col(j) + wj.cross(rj)) - (vi + wi.cross(ri));
       const double mj = p_.mass[j] * scale;
-      Vec3 us = us_.col(e), ur = ur_.col(e), F, M;
+      Vec3 us = us_.col(e), ur, F, M;
+      if constexpr (rolling) ur = ur_.col(e);
       double kn;
-      contact_kernel(law, lim, Ri, Rj, Ri * Rj / sum, mi * mj / (mi + mj), delta, nrm, vr, wj - wi, dt, us, ur, F, M, kn);
+      contact_kernel<Rolling>(law, lim, Ri, Rj, Ri * Rj / sum, mi * mj / (mi + mj), delta, nrm, vr, wj - wi, dt, us, ur, F, M, kn);
       us_.col(e) = us;
-      ur_.col(e) = ur;
+      if constexpr (rolling) ur_.col(e) = ur;
+      touch_[static_cast<std::size_t>(e)] = 1;
       fi -= F;
-      ti += ri.cross(-F) - M;
       pf_.col(e) = F;
-      ptj_.col(e) = rj.cross(F) + M;
+      if constexpr (rolling) {
+        ti += ri.cross(-F) - M;
+        ptj_.col(e) = rj.cross(F) + M;
+      } else {
+        ti -= ri.cross(F);
+        ptj_.col(e) = rj.cross(F);
+      }
     }
     p_.f.col(i) = fi;
     p_.torque.col(i) = ti;
   });
+}
+
+template <class Law>
+void DemEngine::pair_forces(const Law& law) {
+  if (law.mu_roll > 0.0) pair_forces_impl<true>(law);
+  else pair_forces_impl<false>(law);
 }
 
 void DemEngine::bond_forces_and_breaks() {
@@ -553,8 +565,8 @@ void DemEngine::bond_forces_and_breaks() {
 
 template <class Law>
 void DemEngine::wall_forces(const Law& particle_law) {
-  Law law = particle_law;  // walls: same stiffness and damping, their own friction
-  law.mu = params_.wall_friction;
+  typename Law::Prepared law = particle_law.prepare();  // walls: same stiffness and damping,
+  law.mu = params_.wall_friction;                       // their own friction, no rolling
   law.mu_roll = 0.0;
   const double dt = dt_;
   const bool lim = params_.limit_damping;
@@ -579,7 +591,7 @@ void DemEngine::wall_forces(const Law& particle_law) {
       const Vec3 vr = vw - (p_.v.col(i) + wi.cross(ri));
       Vec3 us = wall_us_[w].col(cc), ur = Vec3::Zero(), F, M;
       double kn;
-      contact_kernel(law, lim, R, R, R, dyn_mass(static_cast<std::size_t>(i)), delta, nrm, vr, -wi, dt, us, ur, F, M, kn);
+      contact_kernel<false>(law, lim, R, R, R, dyn_mass(static_cast<std::size_t>(i)), delta, nrm, vr, -wi, dt, us, ur, F, M, kn);
       wall_us_[w].col(cc) = us;
       wall_f_[w].col(cc) = F;
       wall_kn_[w][c] = kn;
@@ -620,7 +632,7 @@ void DemEngine::wall_forces(const Law& particle_law) {
     const Vec3 vr = cy.velocity[static_cast<std::size_t>(s)] * nrm - (p_.v.col(i) + wi.cross(ri));
     Vec3 us = cyl_us_.col(cc), ur = Vec3::Zero(), F, M;
     double kn;
-    contact_kernel(law, lim, R, R, R, dyn_mass(static_cast<std::size_t>(i)), delta, nrm, vr, -wi, dt, us, ur, F, M, kn);
+    contact_kernel<false>(law, lim, R, R, R, dyn_mass(static_cast<std::size_t>(i)), delta, nrm, vr, -wi, dt, us, ur, F, M, kn);
     cyl_us_.col(cc) = us;
     cyl_f_.col(cc) = F;
     cyl_kn_[c] = kn;
@@ -640,6 +652,7 @@ void DemEngine::compute_forces() {
     Vec3 f = p_.f.col(i), t = p_.torque.col(i);
     for (std::int32_t r = nl_.rev_offset[static_cast<std::size_t>(i)]; r < nl_.rev_offset[static_cast<std::size_t>(i) + 1]; ++r) {
       const std::int32_t e = nl_.rev_entry[static_cast<std::size_t>(r)];
+      if (!touch_[static_cast<std::size_t>(e)]) continue;
       f += pf_.col(e);
       t += ptj_.col(e);
     }
@@ -703,11 +716,12 @@ void DemEngine::kick_and_drift() {
       p_.omega.col(i) = w;
     }
     p_.x.col(i) += dt * v;
-    // Quaternion: q <- exp(dt w / 2) q (exact rotation for constant w over the step).
-    const double wn = w.norm();
-    if (wn > 0.0) {
-      const double h = 0.5 * wn * dt, s = std::sin(h) / wn;
-      const Eigen::Quaterniond dq(std::cos(h), s * w.x(), s * w.y(), s * w.z());
+    // Quaternion: q <- exp(dt w / 2) q, with cos h and sin h / h (h = |w| dt / 2) to third order
+    // (the rotation per step is < 1e-3 rad in any stable run: error < 1e-13), then renormalised.
+    const double wn2 = w.squaredNorm();
+    if (wn2 > 0.0) {
+      const double h2 = 0.25 * wn2 * dt * dt, c = 1.0 - 0.5 * h2, s = 0.5 * dt * (1.0 - h2 / 6.0);
+      const Eigen::Quaterniond dq(c, s * w.x(), s * w.y(), s * w.z());
       Eigen::Quaterniond q(p_.q(0, i), p_.q(1, i), p_.q(2, i), p_.q(3, i));
       q = (dq * q).normalized();
       p_.q.col(i) << q.w(), q.x(), q.y(), q.z();
@@ -918,11 +932,9 @@ double DemEngine::unbalanced_ratio() const {
     unbal += (p_.f.col(ii) - p_.mass[ii] * params_.gravity).norm();
   }
   for (Eigen::Index e = 0; e < pf_.cols(); ++e) {
-    const double f = pf_.col(e).norm();
-    if (f > 0.0) {
-      contact += f;
-      ++nc;
-    }
+    if (!touch_[static_cast<std::size_t>(e)]) continue;
+    contact += pf_.col(e).norm();
+    ++nc;
   }
   for (Eigen::Index k = 0; k < bf_.cols(); ++k) {
     contact += bf_.col(k).norm();
@@ -961,8 +973,8 @@ Measurements DemEngine::measure() const {
   std::vector<std::uint64_t> touching;
   for (std::size_t i = 0; i < n && n == p_.size(); ++i)
     for (std::int32_t e = nl_.offset[i]; e < nl_.offset[i + 1]; ++e) {
+      if (!touch_[static_cast<std::size_t>(e)]) continue;
       const Vec3 F = pf_.col(e);
-      if (F.squaredNorm() == 0.0) continue;
       const auto j = static_cast<Eigen::Index>(nl_.partner[static_cast<std::size_t>(e)]);
       s += F * (p_.x.col(j) - p_.x.col(static_cast<Eigen::Index>(i))).transpose();
       ++contacts;

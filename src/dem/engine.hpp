@@ -172,6 +172,7 @@ class DemEngine {
   void rebuild_bond_index();
   void compute_forces();
   template <class Law> void pair_forces(const Law& law);
+  template <bool Rolling, class Law> void pair_forces_impl(const Law& law);
   template <class Law> void wall_forces(const Law& law);
   void bond_forces_and_breaks();
   void kick_and_drift();
@@ -196,7 +197,8 @@ class DemEngine {
   // neighbour list and contact state, aligned with its entries
   NeighborList nl_;
   Eigen::Matrix3Xd us_, ur_;        // tangential / rolling history per entry (m), (rad)
-  Eigen::Matrix3Xd pf_, ptj_;       // force on partner, torque on partner per entry
+  Eigen::Matrix3Xd pf_, ptj_;       // force on partner, torque on partner per entry (valid where touch_)
+  std::vector<std::uint8_t> touch_; // 1 while the pair of an entry is in contact
   Eigen::Matrix3Xd x_ref_;          // positions at the last rebuild
   std::vector<double> wall_ref_;    // wall offsets at the last rebuild
   std::vector<double> cyl_ref_;

@@ -1,0 +1,125 @@
+// reactdem DEM throughput benchmark on the shared peer problem (../shared/peers/dem/README.md):
+// 8000 spheres (50-100 um), Hertz-Mindlin with friction mu = 0.5, restitution 0.5, E = 1 GPa,
+// nu = 0.3, six planar walls (friction 0.5 as in the LAMMPS/LIGGGHTS inputs), top wall moving
+// down at 0.146 m/s, dt = 2e-8 s, skin 12.5 um, no local damping.
+//
+// usage: bench_dem PACKDIR MODE NSTEPS [REPLICATE] [THREADS]
+//   MODE hertz | bonded (parallel bonds on every initial contact, same compression)
+//   REPLICATE 1 (8000 grains), 8 (2x2x2 copies: 64,000), or 0.125 (the grains of one octant: ~1000)
+// prints one JSON line: particles, bonds, steps, loop_s, particle_steps_per_s, threads, peak_rss_kb
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "dem/engine.hpp"
+
+using namespace rd::dem;
+
+static long peak_rss_kb() {
+  std::ifstream s("/proc/self/status");
+  for (std::string line; std::getline(s, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::cerr << "usage: bench_dem PACKDIR hertz|bonded NSTEPS [REPLICATE] [THREADS]\n";
+    return 2;
+  }
+  const std::string dir = argv[1], mode = argv[2];
+  const long nsteps = std::stol(argv[3]);
+  const double rep = argc > 4 ? std::stod(argv[4]) : 1.0;
+  if (argc > 5) omp_set_num_threads(std::stoi(argv[5]));
+  std::ifstream box(dir + "/box.txt");
+  double lo[3], hi[3];
+  box >> lo[0] >> hi[0] >> lo[1] >> hi[1] >> lo[2] >> hi[2];
+  if (!box) {
+    std::cerr << dir << "/box.txt: cannot read the six wall positions\n";
+    return 2;
+  }
+  std::vector<Eigen::Vector4d> grains;
+  std::ifstream pk(dir + "/packing.txt");
+  for (double x, y, z, r; pk >> x >> y >> z >> r;) grains.emplace_back(x, y, z, r);
+  if (grains.empty()) {
+    std::cerr << dir << "/packing.txt: no grains read\n";
+    return 2;
+  }
+
+  DemParams p;
+  HertzMindlinLaw h;
+  h.E = 1e9;
+  h.nu = 0.3;
+  h.mu = 0.5;
+  h.beta = damping_ratio_from_restitution(0.5);
+  p.contact = h;
+  p.wall_friction = 0.5;
+  p.local_damping = 0.0;
+  p.skin = 12.5e-6;
+  p.bond.lambda = 0.5;
+  p.bond.E = 1e9;
+  p.bond.sigma_c = p.bond.tau_c = 1e6;  // as YADE's cohesive variant (yade_bench.py, coh = 1e6 Pa)
+  p.bond.gap_tolerance = 0.0;
+  DemEngine e(p);
+
+  const double L[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  int copies = 1;
+  double span[3] = {L[0], L[1], L[2]};
+  if (rep > 1.5) {  // 2 x 2 x 2 copies (64,000 grains)
+    copies = 2;
+    for (double& s : span) s *= 2;
+  }
+  for (int a = 0; a < copies; ++a)
+    for (int b = 0; b < copies; ++b)
+      for (int c = 0; c < copies; ++c)
+        for (const auto& g : grains) {
+          Eigen::Vector3d x(g[0] + a * L[0], g[1] + b * L[1], g[2] + c * L[2]);
+          if (rep < 0.5) {  // one octant of the box
+            bool in = true;
+            for (int k = 0; k < 3; ++k) in = in && x[k] < lo[k] + 0.5 * L[k];
+            if (!in) continue;
+            for (int k = 0; k < 3; ++k) span[k] = 0.5 * L[k];
+          }
+          e.add_particle(x, g[3]);
+        }
+  auto wall = [&](Eigen::Vector3d pt, Eigen::Vector3d n, double v) {
+    PlanarWall w;
+    w.point = pt;
+    w.normal = n;
+    w.mode = v != 0.0 ? WallMode::velocity : WallMode::fixed;
+    w.velocity = v;
+    e.add_wall(w);
+  };
+  const Eigen::Vector3d o(lo[0], lo[1], lo[2]);
+  wall(o, {1, 0, 0}, 0);
+  wall(o + Eigen::Vector3d(span[0], 0, 0), {-1, 0, 0}, 0);
+  wall(o, {0, 1, 0}, 0);
+  wall(o + Eigen::Vector3d(0, span[1], 0), {0, -1, 0}, 0);
+  wall(o, {0, 0, 1}, 0);
+  wall(o + Eigen::Vector3d(0, 0, span[2]), {0, 0, -1}, 0.146);
+  e.set_time_step(2e-8);
+  std::size_t nb = 0;
+  if (mode == "bonded") {
+    std::mt19937_64 rng(1);
+    nb = e.install_bonds(rng);
+  } else if (mode != "hertz") {
+    std::cerr << "MODE must be hertz or bonded, got '" << mode << "'\n";
+    return 2;
+  }
+  e.step();  // set-up (first neighbour build) outside the timed loop, as the peers' "run" excludes setup
+  const auto t0 = std::chrono::steady_clock::now();
+  e.run(nsteps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double n = static_cast<double>(e.particles().size());
+  std::printf(
+      "{\"mode\": \"%s\", \"particles\": %zu, \"bonds\": %zu, \"bonds_left\": %zu, \"steps\": %ld, \"loop_s\": %.4f, "
+      "\"particle_steps_per_s\": %.4g, \"threads\": %d, \"rebuilds\": %ld, \"top_wall_stress_Pa\": %.4g, "
+      "\"peak_rss_kb\": %ld}\n",
+      mode.c_str(), e.particles().size(), nb, e.bonds().size(), nsteps, s, n * nsteps / s, omp_get_max_threads(),
+      e.neighbor_rebuilds(), e.walls()[5].stress, peak_rss_kb());
+  return 0;
+}

@@ -18,13 +18,14 @@ constexpr double kPi = std::numbers::pi;
 // (Results do not depend on it: every loop writes its own slots.)
 constexpr std::int64_t kParallelMin = 512;
 
-/// Runs f(i) for i in [0, n): on the OpenMP team (static schedule) when n is large, serially
+/// Runs f(i) for i in [0, n): on the OpenMP team (static chunks of 64, interleaved so that grains
+/// sorted by size do not load one thread) when n is large, serially
 /// otherwise (entering an OpenMP region costs more than a small loop). Every f writes its own
 /// slots only, so the result does not depend on the thread count.
 template <class F>
 inline void parallel_for(std::int64_t n, F&& f) {
   if (n > kParallelMin) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 64)
     for (std::int64_t i = 0; i < n; ++i) f(i);
   } else {
     for (std::int64_t i = 0; i < n; ++i) f(i);
@@ -36,7 +37,7 @@ template <class F>
 inline bool parallel_any(std::int64_t n, F&& f) {
   int any = 0;
   if (n > kParallelMin) {
-#pragma omp parallel for schedule(static) reduction(max : any)
+#pragma omp parallel for schedule(static, 64) reduction(max : any)
     for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);
   } else {
     for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);

@@ -74,6 +74,7 @@ DemParams parse_dem_params(ConfigNode dem) {
     ConfigNode n = dem.section("neighbor");
     p.skin = n.quantity("skin", Dim::length, 0.0, Range::non_negative());
     p.max_cells_per_particle = n.number("max_cells_per_particle", 8.0, Range::between(1.0, 1e6));
+    p.sort_particles = n.boolean("sort_particles", true);
     n.finish();
   }
   dem.finish();

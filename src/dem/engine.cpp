@@ -18,14 +18,14 @@ constexpr double kPi = std::numbers::pi;
 // (Results do not depend on it: every loop writes its own slots.)
 constexpr std::int64_t kParallelMin = 512;
 
-/// Runs f(i) for i in [0, n): on the OpenMP team (static chunks of 64, interleaved so that grains
-/// sorted by size do not load one thread) when n is large, serially
-/// otherwise (entering an OpenMP region costs more than a small loop). Every f writes its own
-/// slots only, so the result does not depend on the thread count.
+/// Runs f(i) for i in [0, n): on the OpenMP team (dynamic chunks of 64: the cores of a shared
+/// machine do not run at the same speed, and grains near walls have fewer neighbours) when n is
+/// large, serially otherwise. Every f(i) writes its own slots only, so the result does not depend
+/// on the thread count or the schedule.
 template <class F>
 inline void parallel_for(std::int64_t n, F&& f) {
   if (n > kParallelMin) {
-#pragma omp parallel for schedule(static, 64)
+#pragma omp parallel for schedule(dynamic, 64)
     for (std::int64_t i = 0; i < n; ++i) f(i);
   } else {
     for (std::int64_t i = 0; i < n; ++i) f(i);
@@ -37,7 +37,7 @@ template <class F>
 inline bool parallel_any(std::int64_t n, F&& f) {
   int any = 0;
   if (n > kParallelMin) {
-#pragma omp parallel for schedule(static, 64) reduction(max : any)
+#pragma omp parallel for schedule(dynamic, 64) reduction(max : any)
     for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);
   } else {
     for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);
@@ -347,7 +347,59 @@ DemEngine::HistoryKeyed DemEngine::collect_history() const {
   return h;
 }
 
+void DemEngine::sort_particles() {
+  // Cell order (cells of 2 r_max + skin, z-major), ties by id: neighbours sit close in memory.
+  const std::size_t n = p_.size();
+  if (n < 2) return;
+  const Eigen::Vector3d lo = p_.x.rowwise().minCoeff();
+  const double cell = 2.0 * p_.radius.maxCoeff() + skin();
+  const Eigen::Vector3d ext = p_.x.rowwise().maxCoeff() - lo;
+  const auto nx = static_cast<std::uint64_t>(ext.x() / cell) + 1, ny = static_cast<std::uint64_t>(ext.y() / cell) + 1;
+  std::vector<std::pair<std::uint64_t, std::int64_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    const auto a = static_cast<std::uint64_t>((p_.x(0, ii) - lo.x()) / cell);
+    const auto b = static_cast<std::uint64_t>((p_.x(1, ii) - lo.y()) / cell);
+    const auto c = static_cast<std::uint64_t>((p_.x(2, ii) - lo.z()) / cell);
+    key[i] = {(c * ny + b) * nx + a, static_cast<std::int64_t>(i)};
+  }
+  std::sort(key.begin(), key.end(), [&](const auto& u, const auto& w) {
+    return u.first != w.first ? u.first < w.first : p_.id[static_cast<std::size_t>(u.second)] < p_.id[static_cast<std::size_t>(w.second)];
+  });
+  bool identity = true;
+  for (std::size_t k = 0; k < n && identity; ++k) identity = key[k].second == static_cast<std::int64_t>(k);
+  if (identity) return;
+  ParticleStore q;
+  q.resize(n);
+  std::vector<std::int32_t> new_slot(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto old = static_cast<std::size_t>(key[k].second);
+    new_slot[old] = static_cast<std::int32_t>(k);
+    const auto a = static_cast<Eigen::Index>(old), b = static_cast<Eigen::Index>(k);
+    q.id[k] = p_.id[old];
+    q.x.col(b) = p_.x.col(a);
+    q.v.col(b) = p_.v.col(a);
+    q.omega.col(b) = p_.omega.col(a);
+    q.f.col(b) = p_.f.col(a);
+    q.torque.col(b) = p_.torque.col(a);
+    q.q.col(b) = p_.q.col(a);
+    q.radius[b] = p_.radius[a];
+    q.mass[b] = p_.mass[a];
+    q.inertia[b] = p_.inertia[a];
+    q.mineral[k] = p_.mineral[old];
+    q.flags[k] = p_.flags[old];
+    slot_of_id_[static_cast<std::size_t>(q.id[k])] = static_cast<std::int64_t>(k);
+  }
+  p_ = std::move(q);
+  for (std::size_t k = 0; k < b_.size(); ++k) {
+    b_.i[k] = new_slot[static_cast<std::size_t>(b_.i[k])];
+    b_.j[k] = new_slot[static_cast<std::size_t>(b_.j[k])];
+  }
+  bonds_dirty_ = true;
+}
+
 void DemEngine::rebuild(const HistoryKeyed& h) {
+  if (params_.sort_particles) sort_particles();
   const double sk = skin();
   build_neighbor_list(p_.x, p_.radius, p_.id, sk, params_.max_cells_per_particle, nl_);
   const auto ne = static_cast<Eigen::Index>(nl_.entries());

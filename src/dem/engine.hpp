@@ -57,6 +57,7 @@ struct DemParams {
   double time_step_safety = 0.5;  ///< fraction of the critical time step (-)
   double skin = 0.0;              ///< Verlet skin (m); 0 = 0.1 * mean radius
   double max_cells_per_particle = 8.0;
+  bool sort_particles = true;     ///< reorder slots by cell at each neighbour rebuild (cache locality)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< (m/s^2)
   ServoSettings servo;
   BondParams bond;
@@ -121,7 +122,8 @@ class DemEngine {
   void set_particle_radius(std::size_t slot, double radius);
   /// Removes a particle (its bonds leave with cause "removed"); the last slot moves into `slot`.
   void remove_particle(std::size_t slot);
-  /// Slot of a stable id, or -1.
+  /// Slot of a stable id, or -1. Slots change when particles are removed and at neighbour rebuilds
+  /// (particles are kept in spatial order): hold ids, not slots, across steps.
   std::int64_t slot_of(std::int64_t id) const;
 
   // ----- read-only views
@@ -169,6 +171,7 @@ class DemEngine {
   };
   HistoryKeyed collect_history() const;
   void rebuild(const HistoryKeyed& h);
+  void sort_particles();
   void rebuild_bond_index();
   void compute_forces();
   template <class Law> void pair_forces(const Law& law);

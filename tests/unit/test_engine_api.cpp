@@ -40,8 +40,8 @@ TEST(EngineApi, RemovingAParticleRemovesItsBondsAndKeepsIds) {
   EXPECT_EQ(e.events().size(), 2u);
   for (const auto& ev : e.events()) EXPECT_EQ(ev.cause, dem::BreakCause::removed);
   EXPECT_EQ(e.slot_of(1), -1);
-  // The last particle (id 3) moved into slot 1; the remaining bond still joins ids 2 and 3.
-  EXPECT_EQ(e.slot_of(3), 1);
+  // Slots move (swap-and-pop, spatial sort); ids and slot_of() stay consistent.
+  for (std::int64_t id : {0, 2, 3}) EXPECT_EQ(e.particles().id[static_cast<std::size_t>(e.slot_of(id))], id);
   const auto& b = e.bonds();
   EXPECT_EQ(e.particles().id[static_cast<std::size_t>(b.i[0])], 2);
   EXPECT_EQ(e.particles().id[static_cast<std::size_t>(b.j[0])], 3);

@@ -14,11 +14,13 @@ reactdem_test(test_unit unit
   unit/test_config.cpp
   unit/test_io.cpp
   unit/test_neighbor.cpp
-  unit/test_engine_api.cpp)
+  unit/test_engine_api.cpp
+  unit/test_curve_metrics.cpp)
 reactdem_test(test_physics physics
   physics/test_contacts.cpp
   physics/test_bonds.cpp
   physics/test_conservation.cpp
+  physics/test_damping_rolling.cpp
   physics/test_servo_determinism.cpp)
 reactdem_test(test_input_errors unit
   input_errors/test_input_errors.cpp)

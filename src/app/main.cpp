@@ -52,16 +52,23 @@ int main(int argc, char** argv) {
       }
       const nlohmann::json s = rd::app::run_scenario(run);
       if (!run.quiet) {
-        const auto& c = s["compression"];
         fmt::print("reactdem: {} particles, {} bonds, porosity {:.3f}\n", s["sample"]["particles"].get<long>(),
                    s["sample"]["bonds"].get<long>(), s["sample"]["porosity"].get<double>());
-        fmt::print("  confining stress {:.3g} MPa: peak deviatoric stress {:.3f} MPa at axial strain {:.4f}\n",
-                   c["confining_stress_Pa"].get<double>() / 1e6, c["peak_deviatoric_stress_Pa"].get<double>() / 1e6,
-                   c["axial_strain_at_peak"].get<double>());
-        fmt::print("  bonds broken: {} tension, {} shear; max inertia number {:.2e}; wall time {:.1f} s\n",
-                   c["bonds_broken_tension"].get<long>(), c["bonds_broken_shear"].get<long>(),
-                   c["max_inertia_number"].get<double>(), s["run"]["wall_time_s"].get<double>());
-        fmt::print("  results in {}/ (summary.json, run.h5, run.xdmf, histories/*.csv)\n", out_dir);
+        for (const auto& c : s["triaxial"]) {
+          fmt::print("  sigma_3 {:.3g} MPa: peak q {:.3f} MPa at axial strain {:.4f}, E50 {:.3g} GPa, nu {:.3f}, BIp {:.3f}\n",
+                     c["confining_stress_Pa"].get<double>() / 1e6, c["peak_deviatoric_stress_Pa"].get<double>() / 1e6,
+                     c["axial_strain_at_peak"].get<double>(), c["young_modulus_Pa"].get<double>() / 1e9,
+                     c["poisson_ratio"].get<double>(), c["brittleness_index"].get<double>());
+          fmt::print("    bonds broken: {} tension, {} shear; max inertia number {:.2e}\n",
+                     c["bonds_broken_tension"].get<long>(), c["bonds_broken_shear"].get<long>(),
+                     c["max_inertia_number"].get<double>());
+        }
+        if (s.contains("mohr_coulomb"))
+          fmt::print("  Mohr-Coulomb: cohesion {:.3f} MPa, friction angle {:.1f} deg\n",
+                     s["mohr_coulomb"]["cohesion_Pa"].get<double>() / 1e6,
+                     s["mohr_coulomb"]["friction_angle_deg"].get<double>());
+        fmt::print("  wall time {:.1f} s; results in {}/ (summary.json, run.h5, run.xdmf, histories/*.csv)\n",
+                   s["run"]["wall_time_s"].get<double>(), out_dir);
       }
     } else if (cmd_default->parsed()) {
       std::cout << rd::app::kDefaultScenario;

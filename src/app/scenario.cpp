@@ -12,6 +12,7 @@
 #include "app/provenance.hpp"
 #include "app/run_output.hpp"
 #include "common/error.hpp"
+#include "dem/curve_metrics.hpp"
 #include "dem/dem_config.hpp"
 
 #ifndef REACTDEM_SOURCE_DIR
@@ -32,7 +33,7 @@ std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt) {
 CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
   CompressionScenario sc;
   ConfigNode root = doc.root();
-  root.choice("scenario", {"compression"}, "compression");
+  root.choice("scenario", {"compression", "triaxial"}, "compression");
   sc.title = root.string("title", "");
   sc.seed = static_cast<unsigned long>(root.integer("seed", 1, 0));
   sc.dem = dem::parse_dem_params(root.section("dem"));
@@ -44,9 +45,20 @@ CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
     c.lateral = lat == "servo" ? dem::LateralBoundary::servo
                 : lat == "rigid" ? dem::LateralBoundary::rigid
                                  : dem::LateralBoundary::free;
-    c.confining_stress = t.quantity("confining_stress", Dim::pressure, 1e6, Range::non_negative());
-    if (c.lateral == dem::LateralBoundary::free && c.confining_stress > 0.0)
-      t.fail("confining_stress", "must be 0 with lateral: free (uniaxial test); use lateral: servo for a triaxial test");
+    if (t.has("confining_stresses")) {
+      if (t.has("confining_stress"))
+        t.fail("confining_stress", "give either confining_stress (one test) or confining_stresses (a list), not both");
+      sc.confining = t.quantities("confining_stresses", Dim::pressure, std::nullopt, Range::non_negative());
+      if (sc.confining.empty()) t.fail("confining_stresses", "the list is empty; give one or more stresses");
+    } else {
+      sc.confining = {t.quantity("confining_stress", Dim::pressure, 1e6, Range::non_negative())};
+    }
+    for (double s3 : sc.confining)
+      if (c.lateral == dem::LateralBoundary::free && s3 > 0.0)
+        t.fail(t.has("confining_stress") ? "confining_stress" : "confining_stresses",
+               "must be 0 with lateral: free (uniaxial test); use lateral: servo for a triaxial test");
+    c.confining_stress = sc.confining.front();
+    sc.stop_after_peak = t.number("stop_after_peak", 0.0, Range::non_negative());
     c.strain_rate = t.quantity("strain_rate", Dim::rate, 1.0, Range::positive());
     c.strain_limit = t.number("strain_limit", 0.02, {0.0, 0.5, true});
     c.post_peak_drop = t.number("post_peak_drop", 0.0, Range::between(0.0, 1.0));
@@ -100,35 +112,83 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   else engine.set_time_step(engine.critical_time_step());
   const long build_steps = engine.steps();
 
-  io::Table& hist = out.history("compression", dem::compression_columns());
-  const double strain_step = sc.test.strain_limit / static_cast<double>(sc.output.snapshots - 1);
-  double next_snap = 0.0;
+  // One test per confining stress, each on a copy of the same built sample.
+  const bool single = sc.confining.size() == 1;
+  const std::size_t ntests = sc.confining.size();
+  nlohmann::json tests = nlohmann::json::array();
+  std::vector<double> peaks;
+  long consolidation_steps = 0, loading_steps = 0;
   auto last_ckpt = std::chrono::steady_clock::now();
-  const dem::CompressionResult res =
-      dem::run_compression(engine, sc.test, [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
-        hist.append(dem::to_vector(r));
-        if (r.axial_strain >= next_snap - 1e-12) {
-          out.add_snapshot(capture(e, fmt::format("axial_strain={:.4f}", r.axial_strain)));
-          next_snap += strain_step;
-        }
-        progress.update("axial loading", e.steps(), e.time(), 0.3 + 0.7 * std::fmin(1.0, r.axial_strain / sc.test.strain_limit));
-        const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last_ckpt).count() > sc.output.checkpoint_interval) {
-          out.set_events(e.events());
-          out.write(false);
-          last_ckpt = now;
-        }
-      });
+  const dem::DemEngine base = engine;
+  dem::CompressionResult first;
+  for (std::size_t k = 0; k < ntests; ++k) {
+    dem::DemEngine run = base;
+    dem::CompressionSpec spec = sc.test;
+    spec.confining_stress = sc.confining[k];
+    const std::string name = single ? "compression" : fmt::format("triaxial_{:.2f}MPa", spec.confining_stress / 1e6);
+    io::Table& hist = out.history(name, dem::compression_columns());
+    const double strain_step = spec.strain_limit / static_cast<double>(sc.output.snapshots - 1);
+    double next_snap = 0.0;
+    const double share = 0.7 / static_cast<double>(ntests);
+    const dem::CompressionResult res = dem::run_compression(
+        run, spec,
+        [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
+          hist.append(dem::to_vector(r));
+          if (r.axial_strain >= next_snap - 1e-12) {
+            out.add_snapshot(capture(e, fmt::format("{} axial_strain={:.4f}", name, r.axial_strain)));
+            next_snap += strain_step;
+          }
+          progress.update(name, e.steps(), e.time(),
+                          0.3 + share * (static_cast<double>(k) + std::fmin(1.0, r.axial_strain / spec.strain_limit)));
+          const auto now = std::chrono::steady_clock::now();
+          if (std::chrono::duration<double>(now - last_ckpt).count() > sc.output.checkpoint_interval) {
+            out.set_events(e.events());
+            out.write(false);
+            last_ckpt = now;
+          }
+        },
+        sc.stop_after_peak);
+    out.add_snapshot(capture(run, name + " final"));
+    out.set_events(run.events());
+    consolidation_steps += res.consolidation_steps;
+    loading_steps += res.loading_steps;
+    std::vector<double> ea, q, el;
+    for (const auto& r : res.rows) {
+      ea.push_back(r.axial_strain);
+      q.push_back(r.deviatoric_stress);
+      el.push_back(r.lateral_strain);
+    }
+    const dem::CurveMetrics m = dem::curve_metrics(ea, q, el);
+    peaks.push_back(m.peak_q);
+    const dem::CompressionRow& last = res.rows.back();
+    tests.push_back({{"history", name},
+                     {"confining_stress_Pa", spec.confining_stress},
+                     {"peak_deviatoric_stress_Pa", m.peak_q},
+                     {"axial_strain_at_peak", m.strain_at_peak},
+                     {"young_modulus_Pa", m.young_modulus},
+                     {"poisson_ratio", m.poisson_ratio},
+                     {"residual_deviatoric_stress_Pa", m.has_residual ? m.residual_q : last.deviatoric_stress},
+                     {"has_residual_stage", m.has_residual},
+                     {"k_ac_Pa", m.k_ac},
+                     {"brittleness_index", m.bi_p},
+                     {"brittleness_bip1", m.bi_p1},
+                     {"brittleness_bip2", m.bi_p2},
+                     {"bonds_broken_tension", last.broken_tension},
+                     {"bonds_broken_shear", last.broken_shear},
+                     {"final_axial_strain", last.axial_strain},
+                     {"final_volumetric_strain", last.volumetric_strain},
+                     {"max_confining_stress_error", res.max_confining_error},
+                     {"max_inertia_number", res.max_inertia_number},
+                     {"final_unbalanced_ratio", last.unbalanced_ratio},
+                     {"steps", res.consolidation_steps + res.loading_steps}});
+    if (k == 0) first = res;
+  }
   progress.done();
-  if (res.rows.empty() || res.rows.back().axial_strain > next_snap - strain_step + 1e-12)
-    out.add_snapshot(capture(engine, "final"));
-  out.set_events(engine.events());
   out.write(true);
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const dem::CompressionRow& last = res.rows.back();
   nlohmann::json summary = {
-      {"scenario", "compression"},
+      {"scenario", single ? "compression" : "triaxial"},
       {"title", sc.title},
       {"sample",
        {{"particles", engine.particles().size()},
@@ -137,27 +197,25 @@ nlohmann::json run_scenario(const RunOptions& opt) {
         {"porosity_after_expansion", build.porosity_packed},
         {"diameter_m", sc.sample.shape == dem::SampleShape::cylinder ? sc.sample.diameter : 0.0},
         {"height_m", sc.sample.shape == dem::SampleShape::cylinder ? sc.sample.height : sc.sample.box.z()}}},
-      {"compression",
-       {{"confining_stress_Pa", sc.test.confining_stress},
-        {"peak_deviatoric_stress_Pa", res.peak_deviatoric_stress},
-        {"axial_strain_at_peak", res.axial_strain_at_peak},
-        {"final_axial_strain", last.axial_strain},
-        {"final_volumetric_strain", last.volumetric_strain},
-        {"bonds_broken_tension", last.broken_tension},
-        {"bonds_broken_shear", last.broken_shear},
-        {"max_confining_stress_error", res.max_confining_error},
-        {"max_inertia_number", res.max_inertia_number},
-        {"final_unbalanced_ratio", last.unbalanced_ratio}}},
+      {"triaxial", tests},
+      {"compression", tests.front()},
       {"run",
        {{"time_step_s", engine.time_step()},
         {"density_scaling", sc.dem.density_scaling},
         {"build_steps", build_steps},
-        {"consolidation_steps", res.consolidation_steps},
-        {"loading_steps", res.loading_steps},
+        {"consolidation_steps", consolidation_steps},
+        {"loading_steps", loading_steps},
         {"neighbor_rebuilds", engine.neighbor_rebuilds()},
         {"threads", threads},
         {"wall_time_s", wall}}},
   };
+  if (ntests >= 2) {
+    const dem::MohrCoulomb mc = dem::mohr_coulomb_fit(sc.confining, peaks);
+    summary["mohr_coulomb"] = {{"cohesion_Pa", mc.cohesion},
+                               {"friction_angle_deg", mc.friction_angle * 180.0 / 3.14159265358979323846},
+                               {"ucs_intercept_Pa", mc.ucs},
+                               {"slope", mc.slope}};
+  }
   out.write_summary(summary);
   if (sc.output.plot) plot(opt.out, opt.quiet);
   return summary;

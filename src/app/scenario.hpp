@@ -24,7 +24,9 @@ struct CompressionScenario {
   unsigned long seed = 1;
   dem::DemParams dem;
   dem::SampleSpec sample;
-  dem::CompressionSpec test;
+  dem::CompressionSpec test;              ///< confining_stress is set per run from `confining`
+  std::vector<double> confining;          ///< sigma_3 of each test on the same sample (Pa)
+  double stop_after_peak = 0.0;           ///< also stop at this multiple of the strain at peak (-), 0 = off
   OutputSpec output;
 };
 

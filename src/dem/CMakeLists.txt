@@ -1,5 +1,6 @@
 add_library(reactdem_dem
   compression.cpp
+  curve_metrics.cpp
   dem_config.cpp
   engine.cpp
   neighbor.cpp

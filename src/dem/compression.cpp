@@ -84,7 +84,8 @@ std::vector<double> to_vector(const CompressionRow& r) {
           static_cast<double>(r.broken_shear), static_cast<double>(r.broken_dissolved)};
 }
 
-CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs) {
+CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs,
+                                  double stop_after_peak) {
   CompressionResult res;
   const double s3 = spec.confining_stress;
 
@@ -173,6 +174,9 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
     res.loading_steps += spec.history_interval;
     const CompressionRow r = record();
     if (r.axial_strain >= spec.strain_limit) break;
+    if (stop_after_peak > 0.0 && r.axial_strain > stop_after_peak * res.axial_strain_at_peak &&
+        r.deviatoric_stress < 0.9 * res.peak_deviatoric_stress)
+      break;
     if (spec.post_peak_drop > 0.0 && r.axial_strain > res.axial_strain_at_peak &&
         r.deviatoric_stress < (1.0 - spec.post_peak_drop) * res.peak_deviatoric_stress)
       break;

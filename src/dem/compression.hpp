@@ -53,6 +53,9 @@ struct CompressionResult {
 using CompressionObserver = std::function<void(const DemEngine&, const CompressionRow&)>;
 
 /// Runs the test on the sample held by `engine` (walls "bottom"/"top" + lateral boundary).
-CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs = {});
+/// `stop_after_peak` > 0 also ends the loading at that multiple of the strain at the running peak
+/// once the deviatoric stress has fallen below 90 % of it (the post-peak branch is then recorded).
+CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs = {},
+                                  double stop_after_peak = 0.0);
 
 }  // namespace rd::dem

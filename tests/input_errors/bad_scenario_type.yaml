@@ -1,2 +1,2 @@
-# expect: scenario: expected one of compression, found 'triaxal'
+# expect: scenario: expected one of compression, triaxial, found 'triaxal' (did you mean 'triaxial'?)
 scenario: triaxal

@@ -46,5 +46,32 @@ def plot_compression(out):
     os.replace(tmp, os.path.join(out, "compression.png"))
 
 
+def plot_triaxial(out):
+    hdir = os.path.join(out, "histories")
+    names = sorted(n for n in os.listdir(hdir) if n.startswith("triaxial_") and n.endswith(".csv"))
+    if not names:
+        return
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    for n in sorted(names, key=lambda n: float(n[len("triaxial_"):-len("MPa.csv")])):
+        h = read(os.path.join(hdir, n))
+        label = "sigma_3 = " + n[len("triaxial_"):-len(".csv")]
+        ea = [100 * e for e in h["axial_strain"]]
+        ax[0].plot(ea, [q / 1e6 for q in h["deviatoric_stress_Pa"]], label=label)
+        ax[1].plot(ea, [100 * e for e in h["volumetric_strain"]], label=label)
+    ax[0].set_xlabel("axial strain (%)")
+    ax[0].set_ylabel("deviatoric stress (MPa)")
+    ax[1].set_xlabel("axial strain (%)")
+    ax[1].set_ylabel("volumetric strain (%), compaction +")
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend()
+    fig.tight_layout()
+    tmp = os.path.join(out, "triaxial.png.tmp")
+    fig.savefig(tmp, dpi=110, format="png")
+    os.replace(tmp, os.path.join(out, "triaxial.png"))
+
+
 if __name__ == "__main__":
-    plot_compression(sys.argv[1])
+    if os.path.exists(os.path.join(sys.argv[1], "histories", "compression.csv")):
+        plot_compression(sys.argv[1])
+    plot_triaxial(sys.argv[1])

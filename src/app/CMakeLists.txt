@@ -2,6 +2,7 @@ add_library(reactdem_app_lib
   progress.cpp
   provenance.cpp
   run_output.cpp
+  sample_file.cpp
   scenario.cpp)
 target_include_directories(reactdem_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(reactdem_app_lib PUBLIC reactdem_dem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -27,6 +27,15 @@ int main(int argc, char** argv) {
   bool check_only = false;
   cmd_run->add_flag("--check", check_only, "validate the scenario and print the effective configuration; run nothing");
 
+  rd::app::RunOptions smp;
+  std::string smp_out = "sample";
+  auto* cmd_sample = app.add_subcommand("sample", "build a scenario's sample, bond it and save it (OUT/sample.h5)");
+  cmd_sample->add_option("scenario", smp.scenario_file, "scenario YAML file")->check(CLI::ExistingFile);
+  cmd_sample->add_option("--out,-o", smp_out, "output folder (created)")->capture_default_str();
+  cmd_sample->add_option("--threads,-j", smp.threads, "OpenMP threads")->check(CLI::Range(0, 4096));
+  cmd_sample->add_flag("--quiet,-q", smp.quiet, "no progress output");
+  cmd_sample->add_option("--set", smp.overrides, "override a scenario value: KEY.PATH=VALUE (repeatable)");
+
   auto* cmd_default = app.add_subcommand("default-scenario", "print the embedded default scenario YAML");
 
   std::string h5, hist, csv;
@@ -70,6 +79,13 @@ int main(int argc, char** argv) {
         fmt::print("  wall time {:.1f} s; results in {}/ (summary.json, run.h5, run.xdmf, histories/*.csv)\n",
                    s["run"]["wall_time_s"].get<double>(), out_dir);
       }
+    } else if (cmd_sample->parsed()) {
+      smp.out = smp_out;
+      const nlohmann::json s = rd::app::make_sample(smp);
+      if (!smp.quiet)
+        fmt::print("reactdem: sample {}: {} particles, {} bonds, porosity {:.3f}\n", s["sample"]["file"].get<std::string>(),
+                   s["sample"]["particles"].get<long>(), s["sample"]["bonds"].get<long>(),
+                   s["sample"]["porosity"].get<double>());
     } else if (cmd_default->parsed()) {
       std::cout << rd::app::kDefaultScenario;
     } else if (cmd_export->parsed()) {

@@ -157,17 +157,7 @@ io::Table read_history(const std::string& h5file, const std::string& name) {
                                  did_you_mean(name, names), names.empty() ? "none" : join(names)));
   }
   const std::string g = "/histories/" + name;
-  std::vector<std::string> cols;
-  std::string c, all = r.attribute(g, "columns");
-  for (char ch : all) {
-    if (ch == ',') {
-      cols.push_back(c);
-      c.clear();
-    } else {
-      c += ch;
-    }
-  }
-  if (!c.empty()) cols.push_back(c);
+  const std::vector<std::string> cols = split(r.attribute(g, "columns"), ',');
   io::Table t(cols);
   for (std::size_t k = 0; k < cols.size(); ++k) t.data[k] = r.read_doubles(g + "/" + cols[k]);
   return t;

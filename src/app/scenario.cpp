@@ -11,6 +11,8 @@
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
 #include "app/run_output.hpp"
+#include "app/sample_file.hpp"
+#include "io/atomic_file.hpp"
 #include "common/error.hpp"
 #include "dem/curve_metrics.hpp"
 #include "dem/dem_config.hpp"
@@ -37,7 +39,23 @@ CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
   sc.title = root.string("title", "");
   sc.seed = static_cast<unsigned long>(root.integer("seed", 1, 0));
   sc.dem = dem::parse_dem_params(root.section("dem"));
-  sc.sample = dem::parse_sample_spec(root.section("sample"));
+  {
+    ConfigNode smp = root.section("sample");
+    if (smp.has("file")) {
+      sc.sample_file = smp.string("file", std::nullopt);
+      // Relative to the scenario file's folder.
+      const fs::path f(sc.sample_file);
+      if (f.is_relative() && fs::path(doc.filename()).has_parent_path() && fs::exists(doc.filename()))
+        sc.sample_file = (fs::path(doc.filename()).parent_path() / f).string();
+      if (!fs::exists(sc.sample_file))
+        smp.fail("file", fmt::format("sample file '{}' not found; build one with 'reactdem sample SCENARIO.yaml --out DIR'",
+                                     sc.sample_file));
+      sc.sample_file_bonds = smp.choice("bonds", {"file", "install"}, "file") == "file";
+      smp.finish();
+    } else {
+      sc.sample = dem::parse_sample_spec(smp);
+    }
+  }
   {
     ConfigNode t = root.section("test");
     dem::CompressionSpec& c = sc.test;
@@ -91,7 +109,77 @@ void plot(const fs::path& out, bool quiet) {
     fmt::print(stderr, "warning: plotting failed (see {}); the data files are complete\n", (out / "plot.log").string());
 }
 
+struct SampleResult {
+  dem::BuildReport build;
+  std::size_t bonds = 0;
+  double diameter = 0.0, height = 0.0;
+};
+
+/// Builds the sample (or reads it from sample.file) and installs the bonds.
+SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& sc, std::mt19937_64& rng,
+                            Progress& progress) {
+  SampleResult r;
+  if (sc.sample_file.empty()) {
+    r.build = dem::build_sample(engine, sc.sample, rng, [&](const std::string& stage, double f) {
+      progress.update(stage, engine.steps(), engine.time(), 0.3 * f);
+    });
+    r.bonds = sc.dem.bond.lambda > 0.0 ? engine.install_bonds(rng) : 0;
+  } else {
+    r.bonds = load_sample(engine, sc.sample_file, sc.sample_file_bonds);
+    if (!sc.sample_file_bonds && sc.dem.bond.lambda > 0.0) r.bonds = engine.install_bonds(rng);
+    r.build.particles = engine.particles().size();
+    r.build.porosity_packed = r.build.porosity_consolidated = engine.measure().porosity;
+  }
+  r.build.bonds = r.bonds;
+  const auto z = engine.extent(2), x = engine.extent(0);
+  r.height = z.second - z.first;
+  r.diameter = engine.cylinder() ? 2.0 * engine.cylinder()->mean_radius() : x.second - x.first;
+  if (sc.dem.time_step > 0.0) engine.set_time_step(sc.dem.time_step);
+  else engine.set_time_step(engine.critical_time_step());
+  return r;
+}
+
 }  // namespace
+
+nlohmann::json make_sample(const RunOptions& opt) {
+  auto doc = load_scenario(opt);
+  const CompressionScenario sc = parse_compression_scenario(*doc);
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  std::error_code ec;
+  fs::create_directories(opt.out, ec);
+  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", opt.out.string(), ec.message()));
+  Progress progress(opt.quiet);
+  dem::DemEngine engine(sc.dem);
+  std::mt19937_64 rng(sc.seed);
+  const SampleResult smp = prepare_sample(engine, sc, rng, progress);
+  progress.done();
+  const nlohmann::json prov = provenance(omp_get_max_threads());
+  const std::string file = (opt.out / "sample.h5").string();
+  save_sample(engine, file, doc->effective(), prov);
+  std::array<long, 5> grains{}, cements{};
+  for (auto m : engine.particles().mineral) ++grains[static_cast<std::size_t>(m)];
+  for (auto m : engine.bonds().cement) ++cements[static_cast<std::size_t>(m)];
+  nlohmann::json by_grain, by_cement;
+  for (std::size_t m = 0; m < grains.size(); ++m) {
+    by_grain[dem::kMineralNames[m]] = grains[m];
+    by_cement[dem::kMineralNames[m]] = cements[m];
+  }
+  nlohmann::json summary = {{"sample",
+                             {{"file", file},
+                              {"particles", engine.particles().size()},
+                              {"bonds", smp.bonds},
+                              {"porosity", smp.build.porosity_consolidated},
+                              {"porosity_after_expansion", smp.build.porosity_packed},
+                              {"diameter_m", smp.diameter},
+                              {"height_m", smp.height},
+                              {"grains_by_mineral", by_grain},
+                              {"bonds_by_cement", by_cement},
+                              {"build_steps", smp.build.steps}}},
+                            {"provenance", prov},
+                            {"effective_config", doc->effective()}};
+  io::write_text_atomic(opt.out / "sample.json", summary.dump(2) + "\n");
+  return summary;
+}
 
 nlohmann::json run_scenario(const RunOptions& opt) {
   auto doc = load_scenario(opt);
@@ -104,12 +192,9 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   Progress progress(opt.quiet);
   dem::DemEngine engine(sc.dem);
   std::mt19937_64 rng(sc.seed);
-  const dem::BuildReport build = dem::build_sample(engine, sc.sample, rng, [&](const std::string& stage, double f) {
-    progress.update(stage, engine.steps(), engine.time(), 0.3 * f);
-  });
-  const std::size_t nbonds = sc.dem.bond.lambda > 0.0 ? engine.install_bonds(rng) : 0;
-  if (sc.dem.time_step > 0.0) engine.set_time_step(sc.dem.time_step);
-  else engine.set_time_step(engine.critical_time_step());
+  const SampleResult smp = prepare_sample(engine, sc, rng, progress);
+  const dem::BuildReport& build = smp.build;
+  const std::size_t nbonds = smp.bonds;
   const long build_steps = engine.steps();
 
   // One test per confining stress, each on a copy of the same built sample.
@@ -195,8 +280,9 @@ nlohmann::json run_scenario(const RunOptions& opt) {
         {"bonds", nbonds},
         {"porosity", build.porosity_consolidated},
         {"porosity_after_expansion", build.porosity_packed},
-        {"diameter_m", sc.sample.shape == dem::SampleShape::cylinder ? sc.sample.diameter : 0.0},
-        {"height_m", sc.sample.shape == dem::SampleShape::cylinder ? sc.sample.height : sc.sample.box.z()}}},
+        {"diameter_m", smp.diameter},
+        {"height_m", smp.height},
+        {"file", sc.sample_file}}},
       {"triaxial", tests},
       {"compression", tests.front()},
       {"run",

@@ -24,6 +24,8 @@ struct CompressionScenario {
   unsigned long seed = 1;
   dem::DemParams dem;
   dem::SampleSpec sample;
+  std::string sample_file;                ///< non-empty: read the sample from this file
+  bool sample_file_bonds = true;          ///< false: install new bonds with dem.bond on the read packing
   dem::CompressionSpec test;              ///< confining_stress is set per run from `confining`
   std::vector<double> confining;          ///< sigma_3 of each test on the same sample (Pa)
   double stop_after_peak = 0.0;           ///< also stop at this multiple of the strain at peak (-), 0 = off
@@ -44,5 +46,8 @@ std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt);
 CompressionScenario parse_compression_scenario(ConfigDocument& doc);
 /// Runs a scenario; returns the summary written to summary.json.
 nlohmann::json run_scenario(const RunOptions& opt);
+/// Builds (or reads) the scenario's sample, bonds it and saves it to OUT/sample.h5 (`reactdem
+/// sample`); returns a summary of the sample.
+nlohmann::json make_sample(const RunOptions& opt);
 
 }  // namespace rd::app

@@ -12,20 +12,7 @@
 namespace rd {
 namespace {
 
-std::vector<std::string> split_path(const std::string& path) {
-  std::vector<std::string> parts;
-  std::string cur;
-  for (char c : path) {
-    if (c == '.') {
-      parts.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  parts.push_back(cur);
-  return parts;
-}
+std::vector<std::string> split_path(const std::string& path) { return split(path, '.'); }
 
 void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t idx, const YAML::Node& value) {
   const std::string& k = parts[idx];

@@ -16,6 +16,9 @@ std::string closest_match(std::string_view word, const std::vector<std::string>&
 /// " (did you mean 'x'?)" or "" when there is no close candidate.
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
+/// Splits text at every `sep` ("a.b" -> {"a", "b"}; "" -> {""}).
+std::vector<std::string> split(std::string_view text, char sep);
+
 /// Joins items with ", ".
 std::string join(const std::vector<std::string>& items, std::string_view sep = ", ");
 

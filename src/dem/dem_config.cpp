@@ -1,5 +1,9 @@
 #include "dem/dem_config.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 namespace rd::dem {
 
 Mineral parse_mineral(ConfigNode& node, const std::string& key, const std::string& def) {
@@ -62,6 +66,17 @@ DemParams parse_dem_params(ConfigNode dem) {
     bp.gap_tolerance = b.number("gap_tolerance", 0.05, Range::between(0.0, 1.0));
     bp.removal_fraction = b.number("removal_fraction", 0.01, Range::between(0.0, 1.0));
     bp.cement = parse_mineral(b, "cement", "calcite");
+    if (b.has("cement_fractions")) {
+      ConfigNode cf = b.section("cement_fractions");
+      double total = 0.0;
+      for (std::size_t m = 0; m < bp.cement_fraction.size(); ++m) {
+        bp.cement_fraction[m] = cf.number(kMineralNames[m], 0.0, Range::unit_interval());
+        total += bp.cement_fraction[m];
+      }
+      cf.finish();
+      if (std::fabs(total - 1.0) > 1e-9)
+        b.fail("cement_fractions", fmt::format("the fractions must add up to 1, they add up to {:g}", total));
+    }
     b.finish();
   }
   {
@@ -108,9 +123,11 @@ SampleSpec parse_sample_spec(ConfigNode s) {
   }
   sp.porosity = s.number("porosity", 0.39, Range::between(0.26, 0.7));
   sp.seating_stress = s.quantity("seating_stress", Dim::pressure, 0.5e6, Range::positive());
+  sp.seat_by_radius = s.choice("seating", {"servo", "radius"}, "servo") == "radius";
   sp.relax_tolerance = s.number("relax_tolerance", 1e-3, Range::positive());
   sp.max_steps_per_stage = s.integer("max_steps_per_stage", 20000, 10, 100'000'000);
   sp.calcite_grain_fraction = s.number("calcite_grain_fraction", 0.0, Range::unit_interval());
+  sp.calcite_in_largest_pores = s.choice("calcite_placement", {"random", "largest_pores"}, "random") == "largest_pores";
   const double extent = sp.shape == SampleShape::box ? sp.box.minCoeff() : std::min(sp.diameter, sp.height);
   if (extent < 2.0 * sp.d_max)
     s.fail(sp.shape == SampleShape::box ? "size" : "diameter",

@@ -138,7 +138,8 @@ double DemEngine::bond_radius_for(double ri, double rj) const {
                                                    : params_.bond.lambda * std::fmin(ri, rj);
 }
 
-std::size_t DemEngine::add_bond(std::size_t a, std::size_t b, Mineral cement, double sigma_c, double tau_c) {
+std::size_t DemEngine::add_bond(std::size_t a, std::size_t b, Mineral cement, double sigma_c, double tau_c,
+                               double radius, double radius0) {
   if (p_.id[a] > p_.id[b]) std::swap(a, b);
   const auto ia = static_cast<Eigen::Index>(a), ib = static_cast<Eigen::Index>(b);
   const std::size_t k = b_.size();
@@ -150,7 +151,8 @@ std::size_t DemEngine::add_bond(std::size_t a, std::size_t b, Mineral cement, do
   const Vec3 d = p_.x.col(ib) - p_.x.col(ia);
   b_.length0[kk] = d.norm();
   b_.n_prev.col(kk) = d / d.norm();
-  b_.radius[kk] = b_.radius0[kk] = bond_radius_for(p_.radius[ia], p_.radius[ib]);
+  b_.radius0[kk] = radius0 > 0.0 ? radius0 : bond_radius_for(p_.radius[ia], p_.radius[ib]);
+  b_.radius[kk] = radius > 0.0 ? radius : b_.radius0[kk];
   b_.sigma_c[kk] = sigma_c;
   b_.tau_c[kk] = tau_c;
   b_.cement[k] = cement;
@@ -162,6 +164,9 @@ std::size_t DemEngine::install_bonds(std::mt19937_64& rng) {
   if (need_rebuild_) rebuild(collect_history());
   const BondParams& bp = params_.bond;
   std::normal_distribution<double> unit(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  double total_fraction = 0.0;
+  for (double f : bp.cement_fraction) total_fraction += f;
   std::size_t count = 0;
   // Existing bonds are not duplicated.
   std::vector<std::uint64_t> have;
@@ -178,7 +183,18 @@ std::size_t DemEngine::install_bonds(std::mt19937_64& rng) {
       // Strengths: normal distribution truncated at 10 % of the mean (P&C 2004 use mean +- std).
       const double s = std::fmax(0.1, 1.0 + bp.strength_cv * unit(rng));
       const double t = std::fmax(0.1, 1.0 + bp.strength_cv * unit(rng));
-      add_bond(i, j, bp.cement, bp.sigma_c * s, bp.tau_c * t);
+      Mineral cement = bp.cement;
+      if (total_fraction > 0.0) {
+        double u = u01(rng) * total_fraction;
+        for (std::size_t m = 0; m < bp.cement_fraction.size(); ++m) {
+          if (u < bp.cement_fraction[m] || m + 1 == bp.cement_fraction.size()) {
+            cement = static_cast<Mineral>(m);
+            break;
+          }
+          u -= bp.cement_fraction[m];
+        }
+      }
+      add_bond(i, j, cement, bp.sigma_c * s, bp.tau_c * t);
       ++count;
     }
   }
@@ -1006,6 +1022,22 @@ double DemEngine::unbalanced_ratio() const {
     }
   if (nc == 0 || contact == 0.0) return p_.size() ? (unbal > 0.0 ? 1.0 : 0.0) : 0.0;
   return (unbal / static_cast<double>(p_.size())) / (contact / static_cast<double>(nc));
+}
+
+std::vector<int> DemEngine::coordination_per_particle() const {
+  std::vector<int> c(p_.size(), 0);
+  const std::size_t n = nl_.offset.empty() ? 0 : nl_.offset.size() - 1;
+  for (std::size_t i = 0; i < n && n == p_.size(); ++i)
+    for (std::int32_t e = nl_.offset[i]; e < nl_.offset[i + 1]; ++e)
+      if (touch_[static_cast<std::size_t>(e)]) {
+        ++c[i];
+        ++c[static_cast<std::size_t>(nl_.partner[static_cast<std::size_t>(e)])];
+      }
+  for (std::size_t k = 0; k < b_.size(); ++k) {
+    ++c[static_cast<std::size_t>(b_.i[k])];
+    ++c[static_cast<std::size_t>(b_.j[k])];
+  }
+  return c;
 }
 
 Measurements DemEngine::measure() const {

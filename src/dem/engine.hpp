@@ -44,6 +44,9 @@ struct BondParams {
   double gap_tolerance = 0.0;                 ///< bond pairs with gap < tol * min(Ri, Rj) (-)
   double removal_fraction = 0.01;             ///< a bond thinner than this * radius0 is removed ("dissolved")
   Mineral cement = Mineral::calcite;          ///< default cement mineral
+  /// Fractions of bonds by cement mineral (index = Mineral), drawn per bond at installation;
+  /// all zero = every bond gets `cement`.
+  std::array<double, 5> cement_fraction{};
 };
 
 struct DemParams {
@@ -98,8 +101,10 @@ class DemEngine {
   /// Strengths are drawn from the seeded generator; cement minerals from `cement_of(rng)` or the
   /// default cement. Returns the number of bonds installed.
   std::size_t install_bonds(std::mt19937_64& rng);
-  /// Adds one bond between slots a and b with the radius from the bond rule.
-  std::size_t add_bond(std::size_t a, std::size_t b, Mineral cement, double sigma_c, double tau_c);
+  /// Adds one bond between slots a and b with the radius from the bond rule, or with the given
+  /// current and initial radii (m) when they are > 0 (a bond read back from a sample file).
+  std::size_t add_bond(std::size_t a, std::size_t b, Mineral cement, double sigma_c, double tau_c,
+                       double radius = 0.0, double radius0 = 0.0);
 
   // ----- running
   double time_step() const { return dt_; }
@@ -156,6 +161,8 @@ class DemEngine {
   /// Angular momentum about the origin, sum of m x cross v + I omega (kg m^2/s).
   Eigen::Vector3d angular_momentum() const;
   double unbalanced_ratio() const;
+  /// Number of touching contacts and intact bonds of each particle slot (mechanical coordination).
+  std::vector<int> coordination_per_particle() const;
 
   /// Forces a neighbour-list rebuild before the next step (after external edits of positions).
   void invalidate_neighbors() { need_rebuild_ = true; }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -23,6 +24,32 @@ void set_wall_modes(DemEngine& e, WallMode mode, double stress) {
     std::fill(c->velocity.begin(), c->velocity.end(), 0.0);
   }
 }
+double cylinder_stress(const DemEngine& e) {
+  const CylinderWall* c = e.cylinder();
+  double f = 0.0, a = 0.0;
+  for (int k = 0; k < c->segments(); ++k) {
+    f += c->force[static_cast<std::size_t>(k)];
+    a += c->radius[static_cast<std::size_t>(k)] * 2.0 * kPi / c->n_theta * (c->z_hi - c->z_lo) / c->n_z;
+  }
+  return a > 0.0 ? f / a : 0.0;
+}
+
+/// Mean normal stress on the container: planar walls and the lateral cylinder, area-weighted by
+/// wall count (each planar wall and the cylinder count once).
+double mean_wall_stress(const DemEngine& e) {
+  double s = 0.0;
+  int n = 0;
+  for (const auto& w : e.walls()) {
+    s += w.stress;
+    ++n;
+  }
+  if (e.cylinder()) {
+    s += 2.0 * cylinder_stress(e);  // the lateral wall stands for two principal directions
+    n += 2;
+  }
+  return n ? s / n : 0.0;
+}
+
 }  // namespace
 
 BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937_64& rng,
@@ -68,8 +95,8 @@ BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937
       x = Eigen::Vector3d(r + (spec.box.x() - 2 * r) * u01(rng), r + (spec.box.y() - 2 * r) * u01(rng),
                           r + (spec.box.z() - 2 * r) * u01(rng));
     }
-    const Mineral m = u01(rng) < spec.calcite_grain_fraction ? Mineral::calcite : Mineral::quartz;
-    engine.add_particle(x, kStart * r, m);
+    const bool calcite = !spec.calcite_in_largest_pores && u01(rng) < spec.calcite_grain_fraction;
+    engine.add_particle(x, kStart * r, calcite ? Mineral::calcite : Mineral::quartz);
   }
   // Container.
   auto wall = [&](const char* name, Eigen::Vector3d p, Eigen::Vector3d n) {
@@ -110,30 +137,59 @@ BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937
     if (progress) progress("radius expansion", static_cast<double>(s + 1) / static_cast<double>(stages.size() + 1));
   }
   rep.porosity_packed = engine.measure().porosity;
-  engine.set_contact_law(law);
-  // Consolidation to the seating stress, all walls servo.
-  set_wall_modes(engine, WallMode::servo, spec.seating_stress);
-  const long chunk = 500;
-  long used = 0;
-  while (used < 10 * spec.max_steps_per_stage) {
-    engine.run(chunk);
-    used += chunk;
-    double worst = 0.0;
-    for (const auto& w : engine.walls()) worst = std::fmax(worst, std::fabs(w.stress / spec.seating_stress - 1.0));
-    if (const CylinderWall* c = engine.cylinder()) {
-      double f = 0.0, a = 0.0;
-      for (int k = 0; k < c->segments(); ++k) {
-        f += c->force[static_cast<std::size_t>(k)];
-        a += c->radius[static_cast<std::size_t>(k)] * 2.0 * kPi / c->n_theta * (c->z_hi - c->z_lo) / c->n_z;
-      }
-      worst = std::fmax(worst, std::fabs(f / a / spec.seating_stress - 1.0));
+  if (spec.seat_by_radius) {
+    // Seating by a common radius multiplier with the container fixed (PFC's isotropic-stress
+    // installation): the sample keeps the dimensions asked for. The mean wall stress grows
+    // monotonically with the multiplier m; bracket the seating stress, then bisect to 2 %.
+    auto stress_at = [&](double m) {
+      for (std::size_t i = 0; i < radii.size(); ++i) engine.set_particle_radius(i, m * radii[i]);
+      rep.steps += engine.relax(spec.relax_tolerance, spec.max_steps_per_stage / 4).steps;
+      return mean_wall_stress(engine);
+    };
+    const double target = spec.seating_stress;
+    double lo = 1.0, hi = 1.0;
+    double s_lo = stress_at(1.0), s_hi = s_lo;
+    for (int k = 0; k < 60 && s_lo > target; ++k) s_lo = stress_at(lo *= 0.995);
+    if (s_hi <= target) hi = lo;
+    for (int k = 0; k < 60 && s_hi <= target; ++k) s_hi = stress_at(hi *= 1.005);
+    for (int k = 0; k < 20; ++k) {
+      const double m = 0.5 * (lo + hi), sm = stress_at(m);
+      if (std::fabs(sm / target - 1.0) < 0.02) break;
+      (sm > target ? hi : lo) = m;
     }
-    if (worst < 0.01 && engine.unbalanced_ratio() < spec.relax_tolerance) break;
+    engine.set_contact_law(law);
+    rep.steps += engine.relax(spec.relax_tolerance, spec.max_steps_per_stage).steps;
+    if (progress) progress("seating", 1.0);
+  } else {
+    engine.set_contact_law(law);
+    // Consolidation to the seating stress, all walls servo.
+    set_wall_modes(engine, WallMode::servo, spec.seating_stress);
+    const long chunk = 500;
+    long used = 0;
+    while (used < 10 * spec.max_steps_per_stage) {
+      engine.run(chunk);
+      used += chunk;
+      double worst = 0.0;
+      for (const auto& w : engine.walls()) worst = std::fmax(worst, std::fabs(w.stress / spec.seating_stress - 1.0));
+      if (engine.cylinder()) worst = std::fmax(worst, std::fabs(cylinder_stress(engine) / spec.seating_stress - 1.0));
+      if (worst < 0.01 && engine.unbalanced_ratio() < spec.relax_tolerance) break;
+    }
+    rep.steps += used;
+    if (progress) progress("consolidation", 1.0);
+    set_wall_modes(engine, WallMode::fixed, 0.0);
   }
-  rep.steps += used;
-  if (progress) progress("consolidation", 1.0);
-  set_wall_modes(engine, WallMode::fixed, 0.0);
   rep.porosity_consolidated = engine.measure().porosity;
+  if (spec.calcite_in_largest_pores && spec.calcite_grain_fraction > 0.0) {
+    const std::vector<int> coord = engine.coordination_per_particle();
+    std::vector<std::size_t> order(coord.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto& ids = engine.particles().id;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return coord[a] != coord[b] ? coord[a] < coord[b] : ids[a] < ids[b];
+    });
+    const auto count = static_cast<std::size_t>(std::llround(spec.calcite_grain_fraction * static_cast<double>(order.size())));
+    for (std::size_t k = 0; k < count; ++k) engine.particles_mut().mineral[order[k]] = Mineral::calcite;
+  }
   rep.particles = engine.particles().size();
   return rep;
 }

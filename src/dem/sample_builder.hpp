@@ -2,8 +2,9 @@
 // "material-genesis" procedure): particles drawn from the grain-size distribution are placed at
 // random inside the container at a fraction of their size, grown in stages to the size that gives
 // the target porosity (frictionless, with the container fixed, cycling to equilibrium between
-// stages so that no overlap artefacts remain), then consolidated with every wall a stress servo to
-// the seating stress, and bonded on every contact within the gap tolerance.
+// stages so that no overlap artefacts remain), then brought to the seating stress (by a common
+// radius multiplier in the fixed container, or with every wall a stress servo), and bonded on
+// every contact within the gap tolerance.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
@@ -28,10 +29,16 @@ struct SampleSpec {
   double d_median = 75e-6, sigma_ln = 0.2;  ///< lognormal: median diameter (m), sigma of ln d (-)
   double porosity = 0.39;             ///< target porosity of the packing before consolidation (-)
   double seating_stress = 0.5e6;      ///< consolidation stress (Pa)
+  /// true: reach the seating stress by a common radius multiplier in the fixed container (the
+  /// sample keeps its dimensions and porosity); false: every wall a stress servo (it moves).
+  bool seat_by_radius = false;
   double relax_tolerance = 1e-3;      ///< unbalanced-force ratio accepted at each stage (-)
   long max_steps_per_stage = 20000;
   int n_z = 10, n_theta = 12;         ///< lateral servo segments (cylinder)
   double calcite_grain_fraction = 0.0;  ///< fraction of grains made pore-filling calcite (-)
+  /// Where the calcite grains go: at random, or the grains with the fewest contacts after
+  /// consolidation (those sitting loose in the largest pores; ties by id).
+  bool calcite_in_largest_pores = false;
 };
 
 struct BuildReport {

@@ -8,6 +8,7 @@
 #include "app/default_scenario.hpp"
 #include "app/run_output.hpp"
 #include "app/scenario.hpp"
+#include "app/studies.hpp"
 #include "common/error.hpp"
 #include "io/atomic_file.hpp"
 
@@ -35,6 +36,27 @@ int main(int argc, char** argv) {
   cmd_sample->add_option("--threads,-j", smp.threads, "OpenMP threads")->check(CLI::Range(0, 4096));
   cmd_sample->add_flag("--quiet,-q", smp.quiet, "no progress output");
   cmd_sample->add_option("--set", smp.overrides, "override a scenario value: KEY.PATH=VALUE (repeatable)");
+
+  rd::app::SweepOptions sw;
+  std::string sw_out = "sweep";
+  std::string sw_mode = "oat";
+  auto* cmd_sweep = app.add_subcommand("sweep", "map macro-properties against micro-parameters (one at a time or a grid)");
+  cmd_sweep->add_option("scenario", sw.scenario_file, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  cmd_sweep->add_option("--param,-p", sw.params, "KEY=LO:HI:N, e.g. dem.bond.lambda=0.3:1.0:5 (repeatable)")->required();
+  cmd_sweep->add_option("--mode", sw_mode, "oat (one at a time around the scenario) or grid")
+      ->check(CLI::IsMember({"oat", "grid"}))->capture_default_str();
+  cmd_sweep->add_option("--out,-o", sw_out, "output folder")->capture_default_str();
+  cmd_sweep->add_option("--jobs,-j", sw.jobs, "runs at a time (one thread each)")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd_sweep->add_option("--set", sw.overrides, "override a scenario value for every run: KEY.PATH=VALUE");
+  cmd_sweep->add_flag("--quiet,-q", sw.quiet, "no progress output");
+
+  rd::app::CalibrateOptions cal;
+  std::string cal_out = "calibration";
+  auto* cmd_cal = app.add_subcommand("calibrate", "fit micro-parameters to target macro-properties (NLopt)");
+  cmd_cal->add_option("calibration", cal.calibration_file, "calibration YAML file")->required()->check(CLI::ExistingFile);
+  cmd_cal->add_option("--out,-o", cal_out, "output folder")->capture_default_str();
+  cmd_cal->add_option("--threads,-j", cal.jobs, "OpenMP threads per evaluation")->check(CLI::Range(1, 4096));
+  cmd_cal->add_flag("--quiet,-q", cal.quiet, "no progress output");
 
   auto* cmd_default = app.add_subcommand("default-scenario", "print the embedded default scenario YAML");
 
@@ -86,6 +108,17 @@ int main(int argc, char** argv) {
         fmt::print("reactdem: sample {}: {} particles, {} bonds, porosity {:.3f}\n", s["sample"]["file"].get<std::string>(),
                    s["sample"]["particles"].get<long>(), s["sample"]["bonds"].get<long>(),
                    s["sample"]["porosity"].get<double>());
+    } else if (cmd_sweep->parsed()) {
+      sw.out = sw_out;
+      sw.grid = sw_mode == "grid";
+      const nlohmann::json r = rd::app::run_sweep(sw);
+      if (!sw.quiet) fmt::print("reactdem: {} runs; table {}/sweep.csv, report {}/sweep.json\n", r["rows"].size(), sw_out, sw_out);
+    } else if (cmd_cal->parsed()) {
+      cal.out = cal_out;
+      const nlohmann::json r = rd::app::run_calibration(cal);
+      if (!cal.quiet)
+        fmt::print("reactdem: calibrated {} after {} evaluations (objective {:.3g}); {}/calibrated.yaml, {}/fit_report.json\n",
+                   r["calibrated"].dump(), r["evaluations"].get<long>(), r["best_objective"].get<double>(), cal_out, cal_out);
     } else if (cmd_default->parsed()) {
       std::cout << rd::app::kDefaultScenario;
     } else if (cmd_export->parsed()) {

@@ -21,6 +21,7 @@ reactdem_test(test_physics physics
   physics/test_bonds.cpp
   physics/test_conservation.cpp
   physics/test_damping_rolling.cpp
+  physics/test_triaxial.cpp
   physics/test_servo_determinism.cpp)
 reactdem_test(test_input_errors unit
   input_errors/test_input_errors.cpp)
@@ -29,3 +30,6 @@ reactdem_test(test_input_errors unit
 add_test(NAME cli.default_run_and_export
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
 set_tests_properties(cli.default_run_and_export PROPERTIES LABELS regression TIMEOUT 600)
+add_test(NAME cli.sample_sweep_calibrate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_studies.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/studies_out)
+set_tests_properties(cli.sample_sweep_calibrate PROPERTIES LABELS regression TIMEOUT 900)

@@ -263,6 +263,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
                      {"final_axial_strain", last.axial_strain},
                      {"final_volumetric_strain", last.volumetric_strain},
                      {"max_confining_stress_error", res.max_confining_error},
+                     {"max_confining_stress_error_to_peak", res.max_confining_error_to_peak},
                      {"max_inertia_number", res.max_inertia_number},
                      {"final_unbalanced_ratio", last.unbalanced_ratio},
                      {"steps", res.consolidation_steps + res.loading_steps}});

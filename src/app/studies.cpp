@@ -203,9 +203,9 @@ nlohmann::json run_calibration(const CalibrateOptions& opt) {
     (void)s;
   }
   for (const auto& kv : YAML::LoadFile(opt.calibration_file)["set"]) {
-    std::stringstream ss;
-    ss << kv.second;
-    base.push_back(kv.first.Scalar() + "=" + ss.str());
+    YAML::Emitter em;
+    em << YAML::Flow << kv.second;
+    base.push_back(kv.first.Scalar() + "=" + em.c_str());
   }
   struct Param {
     std::string key, unit;
@@ -346,8 +346,9 @@ nlohmann::json run_calibration(const CalibrateOptions& opt) {
   nlohmann::json calibrated;
   const auto best_over = history[ib]["overrides"].get<std::vector<std::string>>();
   for (std::size_t i = 0; i < params.size(); ++i) {
-    const std::string& o = best_over[i];
-    calibrated[params[i].key] = o.substr(o.find('=') + 1);
+    std::string v = best_over[i].substr(best_over[i].find('=') + 1);
+    if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+    calibrated[params[i].key] = v;
   }
   nlohmann::json report = {{"scenario", scenario},
                            {"algorithm", algorithm},

@@ -132,6 +132,9 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
   mean_d /= std::max<double>(1.0, static_cast<double>(engine.particles().size()));
   const double rho_dyn = engine.params().density * engine.params().density_scaling;
 
+  std::vector<std::pair<double, double>> errors;  // (axial strain, servo error) per row
+  double sum_axial = 0.0, sum_lateral = 0.0;
+  long n_mean = 0;  // 0: the first row reads the walls once
   auto record = [&]() {
     const Measurements m = engine.measure();
     const Geometry g = geometry(engine);
@@ -142,8 +145,10 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
     if (engine.cylinder()) r.lateral_strain = 1.0 - g.radius / g0.radius;
     else r.lateral_strain = 1.0 - 0.5 * (g.width_x / g0.width_x + g.width_y / g0.width_y);
     r.volumetric_strain = 1.0 - g.volume / g0.volume;
-    r.axial_stress = axial_stress(engine);
-    r.lateral_stress = spec.lateral == LateralBoundary::free ? 0.0 : lateral_stress(engine);
+    r.axial_stress = n_mean ? sum_axial / static_cast<double>(n_mean) : axial_stress(engine);
+    r.lateral_stress = spec.lateral == LateralBoundary::free ? 0.0
+                       : n_mean                            ? sum_lateral / static_cast<double>(n_mean)
+                                                           : lateral_stress(engine);
     r.deviatoric_stress = r.axial_stress - r.lateral_stress;
     r.love_zz = m.stress_contacts(2, 2);
     r.love_mean = m.stress_contacts.trace() / 3.0;
@@ -163,14 +168,25 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
       res.axial_strain_at_peak = r.axial_strain;
     }
     if (r.axial_strain > 1e-4) res.max_inertia_number = std::fmax(res.max_inertia_number, r.inertia_number);
-    if (spec.lateral == LateralBoundary::servo && s3 > 0.0 && r.axial_strain > 1e-4)
-      res.max_confining_error = std::fmax(res.max_confining_error, std::fabs(r.lateral_stress / s3 - 1.0));
+    if (spec.lateral == LateralBoundary::servo && s3 > 0.0 && r.axial_strain > 1e-4) {
+      const double err = std::fabs(r.lateral_stress / s3 - 1.0);
+      res.max_confining_error = std::fmax(res.max_confining_error, err);
+      errors.emplace_back(r.axial_strain, err);
+    }
     if (obs) obs(engine, r);
     return r;
   };
   record();
   while (true) {
-    engine.run(spec.history_interval);
+    // Wall stresses of a row are means over its interval (a transducer's reading, not one step's
+    // fluctuation when bonds break in an avalanche).
+    sum_axial = sum_lateral = 0.0;
+    for (long k = 0; k < spec.history_interval; ++k) {
+      engine.step();
+      sum_axial += axial_stress(engine);
+      if (spec.lateral != LateralBoundary::free) sum_lateral += lateral_stress(engine);
+    }
+    n_mean = spec.history_interval;
     res.loading_steps += spec.history_interval;
     const CompressionRow r = record();
     if (r.axial_strain >= spec.strain_limit) break;
@@ -181,6 +197,8 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
         r.deviatoric_stress < (1.0 - spec.post_peak_drop) * res.peak_deviatoric_stress)
       break;
   }
+  for (const auto& [strain, err] : errors)
+    if (strain <= res.axial_strain_at_peak) res.max_confining_error_to_peak = std::fmax(res.max_confining_error_to_peak, err);
   return res;
 }
 

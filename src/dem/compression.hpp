@@ -26,7 +26,8 @@ struct CompressionSpec {
   long max_consolidation_steps = 200000;
 };
 
-/// One row of the time history (SI, compression positive).
+/// One row of the time history (SI, compression positive). Wall stresses are means over the
+/// steps since the previous row; everything else is read at the row's step.
 struct CompressionRow {
   double time, axial_strain, lateral_strain, volumetric_strain;
   double axial_stress, lateral_stress, deviatoric_stress;
@@ -47,6 +48,7 @@ struct CompressionResult {
   double axial_strain_at_peak = 0.0;
   double max_inertia_number = 0.0;
   double max_confining_error = 0.0;   ///< max |sigma_lat / sigma_3 - 1| during loading (-)
+  double max_confining_error_to_peak = 0.0;  ///< the same up to the peak of q (-)
 };
 
 /// Observer called after every history row (and may write snapshots / checkpoints).

@@ -834,6 +834,9 @@ void DemEngine::update_walls() {
   if (!cylinder_) return;
   CylinderWall& cy = *cylinder_;
   const double hz = (cy.z_hi - cy.z_lo) / cy.n_z, dth = 2.0 * kPi / cy.n_theta;
+  double k_mean = 0.0;
+  for (double k : cy.stiffness) k_mean += k;
+  k_mean /= static_cast<double>(std::max(1, cy.segments()));
   for (int s = 0; s < cy.segments(); ++s) {
     const auto k = static_cast<std::size_t>(s);
     const double area = cy.radius[k] * dth * hz;
@@ -842,11 +845,16 @@ void DemEngine::update_walls() {
       cy.velocity[k] = 0.0;
       continue;
     }
-    // Outward motion (v > 0) when the stress exceeds the target.
+    // Outward motion (v > 0) when the stress exceeds the target. A segment with few or no
+    // contacts (facing a shear band or a void) uses a quarter of the mean segment stiffness, so it
+    // approaches at a speed set by the stress it misses instead of at v_max (no bang-bang).
+    const double k_eff = std::fmax(cy.stiffness[k], 0.25 * k_mean);
     double v;
-    if (cy.stiffness[k] > 0.0) v = sv.alpha * area * (cy.stress[k] - cy.target_stress) / (cy.stiffness[k] * dt);
+    if (k_eff > 0.0) v = sv.alpha * area * (cy.stress[k] - cy.target_stress) / (k_eff * dt);
     else v = -sv.v_max;
-    cy.velocity[k] = std::clamp(v, -sv.v_max, sv.v_max);
+    // Retreat may be faster than approach: moving away cannot create contacts, so it cannot
+    // overshoot into the sample (a failing sample pushes its lateral wall out quickly).
+    cy.velocity[k] = std::clamp(v, -sv.v_max, 10.0 * sv.v_max);
     cy.radius[k] += cy.velocity[k] * dt;
     if (k < cyl_ref_.size() && std::fabs(cy.radius[k] - cyl_ref_[k]) > 0.5 * sk) need_rebuild_ = true;
   }

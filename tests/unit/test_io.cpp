@@ -90,3 +90,65 @@ TEST(RunOutput, HistoryMissingNamesTheAvailableOnes) {
   }
   fs::remove_all(dir);
 }
+
+#include <random>
+
+#include "app/sample_file.hpp"
+#include "dem/sample_builder.hpp"
+
+TEST(SampleFile, RoundTripKeepsGrainsWallsAndBonds) {
+  dem::DemParams p;
+  p.bond.cement_fraction = {0.0, 0.5, 0.2, 0.3, 0.0};
+  dem::DemEngine a(p);
+  std::mt19937_64 rng(1);
+  dem::SampleSpec s;
+  s.shape = dem::SampleShape::cylinder;
+  s.diameter = 0.35e-3;
+  s.height = 0.5e-3;
+  s.n_z = 2;
+  s.n_theta = 4;
+  s.calcite_grain_fraction = 0.2;
+  dem::build_sample(a, s, rng);
+  a.install_bonds(rng);
+  a.set_bond_radius(0, 0.5 * a.bonds().radius[0]);  // a dissolved bond keeps its radii
+  const fs::path f = fs::temp_directory_path() / "reactdem_sample_rt.h5";
+  app::save_sample(a, f.string(), {{"x", 1}}, {{"git_commit", "test"}});
+  dem::DemEngine b(p);
+  EXPECT_EQ(app::load_sample(b, f.string(), true), a.bonds().size());
+  ASSERT_EQ(b.particles().size(), a.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    EXPECT_EQ(b.particles().x.col(ii), a.particles().x.col(ii));
+    EXPECT_EQ(b.particles().radius[ii], a.particles().radius[ii]);
+    EXPECT_EQ(b.particles().mineral[i], a.particles().mineral[i]);
+  }
+  ASSERT_EQ(b.bonds().size(), a.bonds().size());
+  for (std::size_t k = 0; k < a.bonds().size(); ++k) {
+    const auto kk = static_cast<Eigen::Index>(k);
+    // Same two grains (ids are renumbered on reading; compare positions, in either order).
+    const Eigen::Vector3d ai = a.particles().x.col(a.bonds().i[k]), aj = a.particles().x.col(a.bonds().j[k]);
+    const Eigen::Vector3d bi = b.particles().x.col(b.bonds().i[k]), bj = b.particles().x.col(b.bonds().j[k]);
+    EXPECT_TRUE((ai == bi && aj == bj) || (ai == bj && aj == bi)) << "bond " << k;
+    EXPECT_EQ(b.bonds().radius[kk], a.bonds().radius[kk]);
+    EXPECT_EQ(b.bonds().radius0[kk], a.bonds().radius0[kk]);
+    EXPECT_EQ(b.bonds().sigma_c[kk], a.bonds().sigma_c[kk]);
+    EXPECT_EQ(b.bonds().cement[k], a.bonds().cement[k]);
+  }
+  EXPECT_EQ(b.walls().size(), a.walls().size());
+  const dem::CylinderWall* cb = b.cylinder();
+  const dem::CylinderWall* ca = a.cylinder();
+  ASSERT_TRUE(ca != nullptr && cb != nullptr);
+  ASSERT_EQ(cb->radius.size(), ca->radius.size());
+  for (std::size_t k = 0; k < ca->radius.size(); ++k) EXPECT_EQ(cb->radius[k], ca->radius[k]);
+  // Cement fractions drawn per bond: all three minerals present, none of the zero-fraction ones.
+  std::array<int, 5> count{};
+  for (auto m : a.bonds().cement) ++count[static_cast<std::size_t>(m)];
+  EXPECT_GT(count[1], 0);
+  EXPECT_GT(count[2], 0);
+  EXPECT_GT(count[3], 0);
+  EXPECT_EQ(count[0] + count[4], 0);
+  dem::DemEngine c(p);
+  EXPECT_EQ(app::load_sample(c, f.string(), false), 0u);
+  EXPECT_EQ(c.bonds().size(), 0u);
+  fs::remove(f);
+}

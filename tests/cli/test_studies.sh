@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# reactdem sample / sweep / calibrate on a tiny sample. The calibration must recover the tensile
+# strength that produced its targets (a known parameter set).
+set -u
+exe=$1; out=$2; here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$out"; mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+py=/usr/bin/python3; [ -x $py ] || py=python3
+cat > "$out/tiny.yaml" <<'YAML'
+scenario: triaxial
+seed: 5
+dem:
+  density_scaling: 100
+  bond: {lambda: 0.5, tensile_strength: 10 MPa, shear_strength: 10 MPa}
+sample: {shape: cylinder, diameter: 0.4 mm, height: 0.8 mm, segments_z: 3, segments_theta: 6}
+test: {confining_stresses: [0.5 MPa, 3 MPa], strain_rate: 20 /s, strain_limit: 0.03, stop_after_peak: 1.6}
+output: {snapshots: 2, plot: false}
+YAML
+"$exe" sample "$out/tiny.yaml" --out "$out/sample" -q || fail "sample"
+[ -s "$out/sample/sample.h5" ] || fail "no sample.h5"
+# Truth: the strength 14 MPa gives the target peak.
+"$exe" run "$out/tiny.yaml" --out "$out/truth" -q --set "dem.bond.tensile_strength=14 MPa" \
+  --set "sample={file: \"$out/sample/sample.h5\", bonds: install}" || fail "truth run"
+target=$($py -c "import json;t=json.load(open('$out/truth/summary.json'))['triaxial'];print(', '.join(str(x['peak_deviatoric_stress_Pa']) for x in t))")
+cat > "$out/cal.yaml" <<YAML
+scenario: tiny.yaml
+parameters:
+  - {key: dem.bond.tensile_strength, unit: MPa, min: 4, max: 30, start: 8}
+targets:
+  peak_deviatoric_stress: [$target]
+optimizer: {algorithm: bobyqa, max_evaluations: 25, relative_tolerance: 1e-4}
+YAML
+"$exe" calibrate "$out/cal.yaml" --out "$out/cal" -q || fail "calibrate"
+$py - "$out/cal/fit_report.json" <<'PY' || fail "calibration did not recover 14 MPa"
+import json, sys
+r = json.load(open(sys.argv[1]))
+v = float(r["calibrated"]["dem.bond.tensile_strength"].split()[0])
+print("recovered", v, "MPa after", r["evaluations"], "evaluations; objective", r["best_objective"])
+# The peak strength is a step function of sigma_c on a finite sample (each bond breaks at its own
+# threshold), so the fit is as good as the resolution of the map: 3 %.
+sys.exit(0 if abs(v / 14.0 - 1) < 0.03 else 1)
+PY
+[ -s "$out/cal/calibrated.yaml" ] || fail "no calibrated.yaml"
+"$exe" run "$out/cal/calibrated.yaml" --check > /dev/null || fail "calibrated.yaml does not validate"
+# Sweep, one at a time, two jobs.
+"$exe" sweep "$out/tiny.yaml" --param dem.bond.lambda=0.3:0.7:2 --out "$out/sweep" -j 2 -q || fail "sweep"
+[ "$(wc -l < "$out/sweep/sweep.csv")" -eq 4 ] || fail "sweep.csv should have a header and 3 rows"
+msg=$("$exe" sweep "$out/tiny.yaml" --param dem.bond.lambda=0.3:0.7 --out "$out/bad" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "bad --param rc $rc"
+echo "$msg" | grep -q "expected LO:HI:N" || fail "bad --param message: $msg"
+echo "studies tests passed"

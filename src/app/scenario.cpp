@@ -81,6 +81,7 @@ CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
     c.strain_limit = t.number("strain_limit", 0.02, {0.0, 0.5, true});
     c.post_peak_drop = t.number("post_peak_drop", 0.0, Range::between(0.0, 1.0));
     c.history_interval = t.integer("history_interval", 200, 1, 100'000'000);
+    c.min_strain = t.number("min_strain", 0.005, Range::between(0.0, 0.5));
     c.consolidation_tolerance = t.number("consolidation_tolerance", 0.01, Range::positive());
     c.max_consolidation_steps = t.integer("max_consolidation_steps", 200000, 0);
     t.finish();

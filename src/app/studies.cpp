@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
-#include <sstream>
 
 #include "app/ensemble.hpp"
 #include "app/scenario.hpp"
@@ -196,17 +195,8 @@ nlohmann::json run_calibration(const CalibrateOptions& opt) {
   std::string scenario = root.string("scenario", std::nullopt);
   if (fs::path(scenario).is_relative()) scenario = (fs::path(opt.calibration_file).parent_path() / scenario).string();
   if (!fs::exists(scenario)) root.fail("scenario", fmt::format("scenario file '{}' not found", scenario));
-  std::vector<std::string> base;
-  {
-    ConfigNode s = root.section("set");
-    // Every key of `set` is a KEY.PATH: VALUE override of the base scenario (validated below).
-    (void)s;
-  }
-  for (const auto& kv : YAML::LoadFile(opt.calibration_file)["set"]) {
-    YAML::Emitter em;
-    em << YAML::Flow << kv.second;
-    base.push_back(kv.first.Scalar() + "=" + em.c_str());
-  }
+  std::vector<std::string> base;  // overrides of the base scenario, validated with it below
+  for (const auto& [k, v] : root.raw_entries("set")) base.push_back(k + "=" + v);
   struct Param {
     std::string key, unit;
     double lo, hi, start, scale;

@@ -286,6 +286,21 @@ std::vector<double> ConfigNode::quantities(const std::string& key, Dim dim, std:
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> ConfigNode::raw_entries(const std::string& key) {
+  mark_known(key);
+  std::vector<std::pair<std::string, std::string>> out;
+  const YAML::Node n = get(key);
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsMap()) fail(key, fmt::format("expected a map of KEY.PATH: VALUE entries, found {}", found(n)));
+  for (const auto& kv : n) {
+    YAML::Emitter em;
+    em << YAML::Flow << kv.second;
+    out.emplace_back(kv.first.Scalar(), em.c_str());
+  }
+  doc_->record(key_path(key), "(entries)");
+  return out;
+}
+
 void ConfigNode::finish() {
   if (!node_.IsDefined() || !node_.IsMap()) return;
   for (const auto& kv : node_) {

@@ -60,6 +60,10 @@ class ConfigNode {
   std::vector<double> quantities(const std::string& key, Dim dim, std::optional<std::vector<double>> def,
                                  Range range = {});
 
+  /// The entries of a sub-map as (key, value in YAML flow text), for values that are themselves
+  /// configuration (a calibration's `set:` overrides). Missing: empty.
+  std::vector<std::pair<std::string, std::string>> raw_entries(const std::string& key);
+
   /// Rejects keys of this map that were never asked for (InputError with "did you mean").
   /// Call after every key of the section has been read.
   void finish();

@@ -190,6 +190,7 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
     res.loading_steps += spec.history_interval;
     const CompressionRow r = record();
     if (r.axial_strain >= spec.strain_limit) break;
+    if (r.axial_strain < spec.min_strain) continue;
     if (stop_after_peak > 0.0 && r.axial_strain > stop_after_peak * res.axial_strain_at_peak &&
         r.deviatoric_stress < 0.9 * res.peak_deviatoric_stress)
       break;

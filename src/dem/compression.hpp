@@ -22,6 +22,8 @@ struct CompressionSpec {
   double strain_limit = 0.02;         ///< stop at this axial strain (-)
   double post_peak_drop = 0.0;        ///< also stop when q < (1 - drop) q_peak after the peak (-); 0 = off
   long history_interval = 200;        ///< steps between history rows
+  double min_strain = 0.005;          ///< no post-peak stop below this axial strain (-): the start of
+                                      ///< loading has stress transients of a few % of sigma_3
   double consolidation_tolerance = 0.01;  ///< relative servo error accepted before loading (-)
   long max_consolidation_steps = 200000;
 };

@@ -26,9 +26,9 @@ with open(dst, "w") as f:
             f"{sm['diameter_m']*1e3:.3f} x {sm['height_m']*1e3:.3f} mm\n\n")
     f.write(f"Whole run (build + 3 tests): wall {wall}, {s['run']['wall_time_s']:.1f} s by the program, peak RSS {rss/1024:.0f} MB, "
             f"time step {s['run']['time_step_s']:.3g} s with density scaling {s['run']['density_scaling']:g}, build steps {s['run']['build_steps']}\n\n")
-    f.write("| sigma_3 MPa | steps | peak q MPa | strain at peak | E50 GPa | nu | BIp | max inertia number | max servo error (to peak) |\n|---|---|---|---|---|---|---|---|---|\n")
+    f.write("| sigma_3 MPa | steps | wall s | peak q MPa | strain at peak | E50 GPa | nu | BIp | max inertia number | max servo error (to peak) |\n|---|---|---|---|---|---|---|---|---|---|\n")
     for r in s["triaxial"]:
-        f.write(f"| {r['confining_stress_Pa']/1e6:.2f} | {r['steps']} | {r['peak_deviatoric_stress_Pa']/1e6:.2f} | {r['axial_strain_at_peak']:.4f} | "
+        f.write(f"| {r['confining_stress_Pa']/1e6:.2f} | {r['steps']} | {r.get('wall_time_s', float('nan')):.1f} | {r['peak_deviatoric_stress_Pa']/1e6:.2f} | {r['axial_strain_at_peak']:.4f} | "
                 f"{r['young_modulus_Pa']/1e9:.3f} | {r['poisson_ratio']:.3f} | {r['brittleness_index']:.3f} | {r['max_inertia_number']:.2e} | "
                 f"{r['max_confining_stress_error']:.3f} ({r['max_confining_stress_error_to_peak']:.3f}) |\n")
     if "mohr_coulomb" in s:

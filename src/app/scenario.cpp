@@ -208,6 +208,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   const dem::DemEngine base = engine;
   dem::CompressionResult first;
   for (std::size_t k = 0; k < ntests; ++k) {
+    const auto test_wall0 = std::chrono::steady_clock::now();
     dem::DemEngine run = base;
     dem::CompressionSpec spec = sc.test;
     spec.confining_stress = sc.confining[k];
@@ -267,7 +268,8 @@ nlohmann::json run_scenario(const RunOptions& opt) {
                      {"max_confining_stress_error_to_peak", res.max_confining_error_to_peak},
                      {"max_inertia_number", res.max_inertia_number},
                      {"final_unbalanced_ratio", last.unbalanced_ratio},
-                     {"steps", res.consolidation_steps + res.loading_steps}});
+                     {"steps", res.consolidation_steps + res.loading_steps},
+                     {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - test_wall0).count()}});
     if (k == 0) first = res;
   }
   progress.done();

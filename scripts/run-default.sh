@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake --preset release > /dev/null
-cmake --build build -j"$(nproc)"
+cmake --build build -j"$(nproc)" --target reactdem
 ./build/src/app/reactdem run --out out "$@"

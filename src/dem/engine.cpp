@@ -538,9 +538,12 @@ void DemEngine::pair_forces_impl(const Law& full_law) {
       const double dist = std::sqrt(d2);
       const Vec3 nrm = d / dist;
       const double delta = sum - dist;
-      const Vec3 ri = (Ri - 0.5 * delta) * nrm, rj = -(Rj - 0.5 * delta) * nrm;
+      // Branch vectors to the contact point: ri = li n, rj = -lj n. Both cross products of a side
+      // share n, so one cross product serves each pair: w_i x r_i + ... = (li wi + lj wj) x n and
+      // r_i x F = li (n x F), r_j x F = -lj (n x F).
+      const double li = Ri - 0.5 * delta, lj = Rj - 0.5 * delta;
       const Vec3 wj = p_.omega.col(j);
-      const Vec3 vr = (p_.v.col(j) + wj.cross(rj)) - (vi + wi.cross(ri));
+      const Vec3 vr = (p_.v.col(j) - vi) - (li * wi + lj * wj).cross(nrm);
       const double mj = p_.mass[j] * scale;
       Vec3 us = us_.col(e), ur, F, M;
       if constexpr (rolling) ur = ur_.col(e);
@@ -551,12 +554,13 @@ void DemEngine::pair_forces_impl(const Law& full_law) {
       touch_[static_cast<std::size_t>(e)] = 1;
       fi -= F;
       pf_.col(e) = F;
+      const Vec3 nxf = nrm.cross(F);
       if constexpr (rolling) {
-        ti += ri.cross(-F) - M;
-        ptj_.col(e) = rj.cross(F) + M;
+        ti -= li * nxf + M;
+        ptj_.col(e) = M - lj * nxf;
       } else {
-        ti -= ri.cross(F);
-        ptj_.col(e) = rj.cross(F);
+        ti -= li * nxf;
+        ptj_.col(e) = -lj * nxf;
       }
     }
     p_.f.col(i) = fi;
@@ -592,8 +596,10 @@ void DemEngine::bond_forces_and_breaks() {
     fs -= fs.dot(nrm) * nrm;
     mb -= mb.dot(nrm) * nrm;
     const double gap_half = 0.5 * (dist - Ra - Rb);
-    const Vec3 ra = (Ra + gap_half) * nrm, rb = -(Rb + gap_half) * nrm;
-    const Vec3 vr = (p_.v.col(b) + wb.cross(rb)) - (p_.v.col(a) + wa.cross(ra));
+    // Branch vectors to the bond centre: ra = la n, rb = -lb n (one cross product each side, as
+    // in the contact loop).
+    const double la = Ra + gap_half, lb = Rb + gap_half;
+    const Vec3 vr = (p_.v.col(b) - p_.v.col(a)) - (la * wa + lb * wb).cross(nrm);
     const double vn = vr.dot(nrm);
     const Vec3 vt = vr - vn * nrm;
     const double R = b_.radius[k];
@@ -627,8 +633,9 @@ void DemEngine::bond_forces_and_breaks() {
     const Vec3 F = fn * nrm + fs;  // on b
     const Vec3 M = mt * nrm + mb;  // on b
     bf_.col(k) = F;
-    btj_.col(k) = rb.cross(F) + M;
-    bti_.col(k) = ra.cross(-F) - M;
+    const Vec3 nxf = nrm.cross(F);
+    btj_.col(k) = M - lb * nxf;
+    bti_.col(k) = -la * nxf - M;
   });
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include "dem/engine.hpp"
+#include "dem/sample_builder.hpp"
 
 namespace rd::test {
 
@@ -26,6 +27,17 @@ inline dem::DemParams undamped_linear(double E = 1e9, double mu = 0.5) {
 inline void add_pair(dem::DemEngine& e, double R, double d) {
   e.add_particle(Eigen::Vector3d(-0.5 * d, 0, 0), R);
   e.add_particle(Eigen::Vector3d(0.5 * d, 0, 0), R);
+}
+
+/// A small cylindrical sample spec (diameter d, height h, nz x ntheta lateral segments).
+inline dem::SampleSpec small_cylinder(double d, double h, int nz, int ntheta) {
+  dem::SampleSpec s;
+  s.shape = dem::SampleShape::cylinder;
+  s.diameter = d;
+  s.height = h;
+  s.n_z = nz;
+  s.n_theta = ntheta;
+  return s;
 }
 
 }  // namespace rd::test

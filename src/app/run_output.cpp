@@ -53,9 +53,7 @@ Snapshot capture(const dem::DemEngine& engine, const std::string& label) {
 
 RunOutput::RunOutput(fs::path dir, nlohmann::json config, nlohmann::json provenance)
     : dir_(std::move(dir)), config_(std::move(config)), provenance_(std::move(provenance)) {
-  std::error_code ec;
-  fs::create_directories(dir_ / "histories", ec);
-  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {} (choose another --out)", dir_.string(), ec.message()));
+  io::ensure_dir(dir_ / "histories");
 }
 
 io::Table& RunOutput::history(const std::string& name, const std::vector<std::string>& columns) {

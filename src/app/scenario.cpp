@@ -97,6 +97,17 @@ CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
   return sc;
 }
 
+std::unique_ptr<ConfigDocument> validated_scenario(const std::string& file, const std::vector<std::string>& overrides,
+                                                   CompressionScenario* out) {
+  RunOptions o;
+  o.scenario_file = file;
+  o.overrides = overrides;
+  auto doc = load_scenario(o);
+  const CompressionScenario sc = parse_compression_scenario(*doc);
+  if (out) *out = sc;
+  return doc;
+}
+
 namespace {
 
 void plot(const fs::path& out, bool quiet) {
@@ -146,9 +157,7 @@ nlohmann::json make_sample(const RunOptions& opt) {
   auto doc = load_scenario(opt);
   const CompressionScenario sc = parse_compression_scenario(*doc);
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  std::error_code ec;
-  fs::create_directories(opt.out, ec);
-  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", opt.out.string(), ec.message()));
+  io::ensure_dir(opt.out);
   Progress progress(opt.quiet);
   dem::DemEngine engine(sc.dem);
   std::mt19937_64 rng(sc.seed);

@@ -44,6 +44,9 @@ struct RunOptions {
 std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt);
 /// Validates and reads a compression scenario; every key is checked.
 CompressionScenario parse_compression_scenario(ConfigDocument& doc);
+/// Loads `file` with `overrides` and validates it; returns the document (its effective config).
+std::unique_ptr<ConfigDocument> validated_scenario(const std::string& file, const std::vector<std::string>& overrides,
+                                                   CompressionScenario* out = nullptr);
 /// Runs a scenario; returns the summary written to summary.json.
 nlohmann::json run_scenario(const RunOptions& opt);
 /// Builds (or reads) the scenario's sample, bonds it and saves it to OUT/sample.h5 (`reactdem

@@ -65,11 +65,9 @@ void plot_sweep(const fs::path& out) {
 }
 
 std::size_t count_tests(const std::string& scenario, const std::vector<std::string>& overrides) {
-  RunOptions o;
-  o.scenario_file = scenario;
-  o.overrides = overrides;
-  auto doc = load_scenario(o);
-  return parse_compression_scenario(*doc).confining.size();
+  CompressionScenario sc;
+  validated_scenario(scenario, overrides, &sc);
+  return sc.confining.size();
 }
 
 }  // namespace
@@ -108,16 +106,11 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
       for (const auto& v : p.values) sets.push_back({p.key + "=" + v});
   }
   for (const auto& s : sets) {
-    RunOptions o;
-    o.scenario_file = opt.scenario_file;
-    o.overrides = opt.overrides;
-    o.overrides.insert(o.overrides.end(), s.begin(), s.end());
-    auto doc = load_scenario(o);
-    parse_compression_scenario(*doc);
+    std::vector<std::string> o = opt.overrides;
+    o.insert(o.end(), s.begin(), s.end());
+    validated_scenario(opt.scenario_file, o);
   }
-  std::error_code ec;
-  fs::create_directories(opt.out, ec);
-  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", opt.out.string(), ec.message()));
+  io::ensure_dir(opt.out);
   std::vector<std::string> base = opt.overrides;
   if (!touches_sample) {
     const auto s = shared_sample(opt.scenario_file, opt.overrides, opt.out, opt.quiet);
@@ -253,17 +246,12 @@ nlohmann::json run_calibration(const CalibrateOptions& opt) {
   std::vector<double> x0;
   for (const auto& p : params) x0.push_back((p.start - p.lo) / (p.hi - p.lo));
   {
-    RunOptions o;
-    o.scenario_file = scenario;
-    o.overrides = base;
+    std::vector<std::string> o = base;
     const auto extra = overrides_for(x0);
-    o.overrides.insert(o.overrides.end(), extra.begin(), extra.end());
-    auto d = load_scenario(o);
-    parse_compression_scenario(*d);
+    o.insert(o.end(), extra.begin(), extra.end());
+    validated_scenario(scenario, o);
   }
-  std::error_code ec;
-  fs::create_directories(opt.out, ec);
-  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", opt.out.string(), ec.message()));
+  io::ensure_dir(opt.out);
   std::vector<std::string> shared = base;
   bool touches_sample = false;
   for (const auto& p : params) touches_sample = touches_sample || p.key.rfind("sample.", 0) == 0;
@@ -353,12 +341,9 @@ nlohmann::json run_calibration(const CalibrateOptions& opt) {
   // The calibrated scenario: the base scenario's effective configuration with the best values
   // (JSON is valid YAML: `reactdem run OUT/calibrated.yaml` runs it).
   {
-    RunOptions o;
-    o.scenario_file = scenario;
-    o.overrides = base;
-    o.overrides.insert(o.overrides.end(), best_over.begin(), best_over.end());
-    auto d = load_scenario(o);
-    parse_compression_scenario(*d);
+    std::vector<std::string> o = base;
+    o.insert(o.end(), best_over.begin(), best_over.end());
+    const auto d = validated_scenario(scenario, o);
     io::write_text_atomic(opt.out / "calibrated.yaml",
                           "# calibrated by reactdem calibrate " + opt.calibration_file + "\n" + d->effective().dump(2) + "\n");
   }

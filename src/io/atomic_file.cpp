@@ -21,6 +21,13 @@ void commit(const std::filesystem::path& temp, const std::filesystem::path& targ
   if (ec) throw IoError(fmt::format("{}: cannot move the finished file into place: {}", target.string(), ec.message()));
 }
 
+void ensure_dir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw IoError(fmt::format("{}: cannot create the output folder: {} (choose another --out)", dir.string(), ec.message()));
+}
+
 void write_text_atomic(const std::filesystem::path& target, const std::string& text) {
   const auto tmp = temp_path(target);
   {

@@ -8,6 +8,7 @@
 
 #include "dem/compression.hpp"
 #include "dem/sample_builder.hpp"
+#include "../test_util.hpp"
 
 using namespace rd;
 using dem::DemEngine;
@@ -26,12 +27,7 @@ dem::SampleSpec small_box() {
   return s;
 }
 dem::SampleSpec small_cylinder() {
-  dem::SampleSpec s;
-  s.shape = dem::SampleShape::cylinder;
-  s.diameter = 0.45e-3;
-  s.height = 0.6e-3;
-  s.n_z = 3;
-  s.n_theta = 6;
+  dem::SampleSpec s = test::small_cylinder(0.45e-3, 0.6e-3, 3, 6);
   s.seating_stress = 1e6;
   return s;
 }

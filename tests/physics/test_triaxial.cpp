@@ -9,6 +9,7 @@
 #include "dem/compression.hpp"
 #include "dem/curve_metrics.hpp"
 #include "dem/sample_builder.hpp"
+#include "../test_util.hpp"
 
 using namespace rd;
 using dem::DemEngine;
@@ -34,13 +35,7 @@ struct Series {
 Series run_series(double lambda, const std::vector<double>& s3) {
   DemEngine e(params(lambda));
   std::mt19937_64 rng(3);
-  dem::SampleSpec s;
-  s.shape = dem::SampleShape::cylinder;
-  s.diameter = 0.4e-3;
-  s.height = 0.8e-3;
-  s.n_z = 3;
-  s.n_theta = 6;
-  dem::build_sample(e, s, rng);
+  dem::build_sample(e, test::small_cylinder(0.4e-3, 0.8e-3, 3, 6), rng);
   if (lambda > 0) e.install_bonds(rng);
   e.set_time_step(e.critical_time_step());
   Series out;

@@ -93,6 +93,7 @@ TEST(RunOutput, HistoryMissingNamesTheAvailableOnes) {
 
 #include <random>
 
+#include "../test_util.hpp"
 #include "app/sample_file.hpp"
 #include "dem/sample_builder.hpp"
 
@@ -101,12 +102,7 @@ TEST(SampleFile, RoundTripKeepsGrainsWallsAndBonds) {
   p.bond.cement_fraction = {0.0, 0.5, 0.2, 0.3, 0.0};
   dem::DemEngine a(p);
   std::mt19937_64 rng(1);
-  dem::SampleSpec s;
-  s.shape = dem::SampleShape::cylinder;
-  s.diameter = 0.35e-3;
-  s.height = 0.5e-3;
-  s.n_z = 2;
-  s.n_theta = 4;
+  dem::SampleSpec s = test::small_cylinder(0.35e-3, 0.5e-3, 2, 4);
   s.calcite_grain_fraction = 0.2;
   dem::build_sample(a, s, rng);
   a.install_bonds(rng);

@@ -31,6 +31,7 @@ endif()
 add_subdirectory(src/common)
 add_subdirectory(src/io)
 add_subdirectory(src/dem)
+add_subdirectory(src/chem)
 add_subdirectory(src/app)
 
 if(REACTDEM_TESTS)

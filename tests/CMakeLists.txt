@@ -15,7 +15,10 @@ reactdem_test(test_unit unit
   unit/test_io.cpp
   unit/test_neighbor.cpp
   unit/test_engine_api.cpp
-  unit/test_curve_metrics.cpp)
+  unit/test_curve_metrics.cpp
+  unit/test_thermo_db.cpp)
+target_link_libraries(test_unit PRIVATE reactdem_chem)
+target_compile_definitions(test_unit PRIVATE REACTDEM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 reactdem_test(test_physics physics
   physics/test_contacts.cpp
   physics/test_bonds.cpp

@@ -1,0 +1,332 @@
+#include "chem/thermo_db.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace rd::chem {
+namespace {
+
+constexpr double kR = 8.31446261815324;   // J/(mol K), CODATA 2018
+constexpr double kT25 = 298.15;           // K
+constexpr double kAtm = 101325.0;         // Pa
+
+std::string trim(const std::string& s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+std::vector<std::string> tokens(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string t; in >> t;) out.push_back(t);
+  return out;
+}
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool to_number(const std::string& t, double& v) {
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  return r.ec == std::errc{} && r.ptr == t.data() + t.size();
+}
+
+/// The keyword blocks of PHREEQC (manual, chapter 3); a column-0 word is a keyword only if listed.
+const std::set<std::string>& keywords() {
+  static const std::set<std::string> k{
+      "SOLUTION_MASTER_SPECIES", "SOLUTION_SPECIES", "PHASES", "EXCHANGE_MASTER_SPECIES", "EXCHANGE_SPECIES",
+      "SURFACE_MASTER_SPECIES", "SURFACE_SPECIES", "RATES", "END", "LLNL_AQUEOUS_MODEL_PARAMETERS",
+      "NAMED_EXPRESSIONS", "GAS_BINARY_PARAMETERS", "PITZER", "SIT", "ISOTOPES", "ISOTOPE_RATIOS", "ISOTOPE_ALPHAS",
+      "CALCULATE_VALUES", "KINETICS", "SOLUTION", "EQUILIBRIUM_PHASES", "GAS_PHASE", "MEAN_GAMMAS", "KNOBS",
+      "PRINT", "SELECTED_OUTPUT", "USER_PUNCH", "USER_PRINT", "TITLE", "SOLUTION_SPREAD", "REACTION",
+      "REACTION_TEMPERATURE", "REACTION_PRESSURE", "INCREMENTAL_REACTIONS", "SAVE", "USE", "MIX", "EXCHANGE",
+      "SURFACE", "TRANSPORT", "ADVECTION", "INVERSE_MODELING", "DATABASE"};
+  return k;
+}
+
+class Parser {
+ public:
+  Parser(std::string name, ThermoDatabase& db) : name_(std::move(name)), db_(db) {}
+
+  void line(const std::string& raw, int lineno) {
+    line_ = lineno;
+    std::string s = raw;
+    if (const auto h = s.find('#'); h != std::string::npos) s = s.substr(0, h);
+    if (trim(s).empty()) return;
+    const bool col0 = !std::isspace(static_cast<unsigned char>(s[0]));
+    const auto first = tokens(s);
+    if (col0 && keywords().count(first[0])) {
+      block_ = first[0];
+      if (block_ != "SOLUTION_MASTER_SPECIES" && block_ != "SOLUTION_SPECIES" && block_ != "PHASES" &&
+          block_ != "GAS_BINARY_PARAMETERS" && block_ != "END" && !warned_.count(block_)) {
+        warned_.insert(block_);
+        db_.warnings.push_back(fmt::format("{}:{}: keyword {} is not used by reactdem; block skipped", name_, line_, block_));
+      }
+      return;
+    }
+    // Statements separated by ';' ("-log_k -8.45; -delta_h -3.15 kcal").
+    std::size_t a = 0;
+    while (a <= s.size()) {
+      const std::size_t b = std::min(s.find(';', a), s.size());
+      const std::string st = trim(s.substr(a, b - a));
+      if (!st.empty()) statement(st, col0 && a == 0);
+      a = b + 1;
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(fmt::format("{}:{}: {} (block {})", name_, line_, what, block_.empty() ? "none" : block_));
+  }
+
+  double number(const std::string& t, const char* what) const {
+    double v = 0.0;
+    if (!to_number(t, v)) fail(fmt::format("expected a number for {}, found '{}'", what, t));
+    return v;
+  }
+
+  std::vector<ReactionTerm> reaction(const std::string& st) const {
+    const auto eq = st.find('=');
+    std::vector<ReactionTerm> out;
+    auto side = [&](const std::string& text, double sign) {
+      const auto t = tokens(text);
+      double pending = 0.0;
+      bool has_pending = false;
+      for (const auto& tok : t) {
+        if (tok == "+") continue;
+        double v = 0.0;
+        if (to_number(tok, v)) {
+          pending = v;
+          has_pending = true;
+          continue;
+        }
+        // A leading coefficient glued to the name ("2H2O", "0.5O2").
+        std::size_t k = 0;
+        while (k < tok.size() && (std::isdigit(static_cast<unsigned char>(tok[k])) || tok[k] == '.')) ++k;
+        double c = has_pending ? pending : 1.0;
+        std::string sp = tok;
+        if (k > 0 && k < tok.size() && !has_pending) {
+          c = number(tok.substr(0, k), "a reaction coefficient");
+          sp = tok.substr(k);
+        }
+        out.push_back({sign * c, sp});
+        has_pending = false;
+      }
+      if (has_pending) fail("a reaction coefficient is not followed by a species");
+    };
+    side(st.substr(0, eq), 1.0);
+    side(st.substr(eq + 1), -1.0);
+    if (out.empty()) fail("empty reaction");
+    return out;
+  }
+
+  /// Options shared by species and phases; returns false if the option is not one of them.
+  bool logk_option(const std::string& opt, const std::vector<std::string>& t, LogK& k) {
+    if (opt == "log_k" || opt == "logk" || opt == "l") {
+      if (t.size() < 2) fail("log_k needs a value");
+      k.log_k25 = number(t[1], "log_k");
+      return true;
+    }
+    if (opt == "delta_h" || opt == "deltah") {
+      if (t.size() < 2) fail("delta_h needs a value");
+      double v = number(t[1], "delta_h");
+      const std::string unit = t.size() > 2 ? lower(t[2]) : "kj";
+      if (unit == "kcal" || unit == "kcal/mol") v *= 4184.0;
+      else if (unit == "cal" || unit == "cal/mol") v *= 4.184;
+      else if (unit == "kj" || unit == "kj/mol") v *= 1000.0;
+      else if (unit == "j" || unit == "j/mol") v *= 1.0;
+      else fail(fmt::format("delta_h unit '{}' not understood (kJ, kcal, cal or J)", t[2]));
+      k.delta_h = v;
+      return true;
+    }
+    if (opt == "analytic" || opt == "analytical" || opt == "analytical_expression" || opt == "a_e") {
+      k.analytic.fill(0.0);
+      for (std::size_t i = 1; i < t.size() && i <= 6; ++i) k.analytic[i - 1] = number(t[i], "-analytical_expression");
+      k.has_analytic = true;
+      return true;
+    }
+    return false;
+  }
+
+  void unknown_option(const std::string& opt) {
+    const std::string key = block_ + " -" + opt;
+    if (warned_.count(key)) return;
+    warned_.insert(key);
+    db_.warnings.push_back(fmt::format("{}:{}: option -{} in {} is not used by reactdem; ignored", name_, line_, opt, block_));
+  }
+
+  void statement(const std::string& st, bool col0) {
+    if (block_ == "SOLUTION_MASTER_SPECIES") {
+      const auto t = tokens(st);
+      if (t.size() < 3) fail("a master species row needs: element species alkalinity [gfw_formula] [element_gfw]");
+      MasterSpecies m{t[0], t[1], number(t[2], "alkalinity"), t.size() > 3 ? t[3] : "", 0.0};
+      if (t.size() > 4) m.element_gfw = number(t[4], "element_gfw");
+      db_.master.push_back(m);
+    } else if (block_ == "SOLUTION_SPECIES") {
+      if (st.find('=') != std::string::npos && st[0] != '-') {
+        AqueousSpecies s;
+        s.reaction = reaction(st);
+        s.line = line_;
+        // The species defined is the first one on the right-hand side (PHREEQC manual,
+        // SOLUTION_SPECIES: "H2O = OH- + H+" defines OH-).
+        std::string name;
+        for (const auto& r : s.reaction)
+          if (r.coef < 0 && name.empty()) name = r.species;
+        s.name = name.empty() ? s.reaction.back().species : name;
+        const std::string& nm = s.name;
+        s.charge = charge_of(nm);
+        s.primary = s.reaction.size() == 2 && s.reaction[0].species == s.reaction[1].species;
+        db_.species.push_back(s);
+        return;
+      }
+      if (db_.species.empty()) fail(fmt::format("option '{}' before any species reaction", st));
+      option(st, &db_.species.back(), nullptr);
+    } else if (block_ == "PHASES") {
+      if (st.find('=') != std::string::npos && st[0] != '-') {
+        if (db_.phases.empty() || !db_.phases.back().reaction.empty()) fail(fmt::format("reaction '{}' without a phase name before it", st));
+        Phase& p = db_.phases.back();
+        p.reaction = reaction(st);
+        p.formula = p.reaction.front().species;
+        return;
+      }
+      const auto t = tokens(st);
+      if (col0 || (t.size() == 1 && st[0] != '-' && !std::isdigit(static_cast<unsigned char>(st[0])))) {
+        if (col0 || t.size() == 1) {
+          Phase p;
+          p.name = t[0];
+          p.line = line_;
+          db_.phases.push_back(p);
+          return;
+        }
+      }
+      if (db_.phases.empty()) fail(fmt::format("option '{}' before any phase", st));
+      option(st, nullptr, &db_.phases.back());
+    } else if (block_ == "GAS_BINARY_PARAMETERS") {
+      const auto t = tokens(st);
+      if (t.size() != 3) fail("a gas binary parameter row needs: gas1 gas2 k12");
+      db_.gas_binary.push_back({t[0], t[1], number(t[2], "k12")});
+    }
+    // Statements of skipped blocks are ignored (the block was reported once).
+  }
+
+  void option(const std::string& st, AqueousSpecies* s, Phase* p) {
+    const auto t = tokens(st);
+    std::string opt = lower(t[0]);
+    while (!opt.empty() && opt[0] == '-') opt.erase(opt.begin());
+    LogK& k = s ? s->log_k : p->log_k;
+    if (logk_option(opt, t, k)) return;
+    if (opt == "gamma" && s) {
+      if (t.size() < 3) fail("-gamma needs a (Angstrom) and b (kg/mol)");
+      s->gamma = std::array<double, 2>{number(t[1], "-gamma a"), number(t[2], "-gamma b")};
+      return;
+    }
+    if (opt == "vm") {
+      if (s) {
+        s->vm.clear();
+        for (std::size_t i = 1; i < t.size(); ++i) s->vm.push_back(number(t[i], "-Vm"));
+      } else {
+        if (t.size() < 2) fail("-Vm needs a molar volume");
+        double v = number(t[1], "-Vm");
+        const std::string unit = t.size() > 2 ? lower(t[2]) : "cm3/mol";
+        if (unit != "cm3/mol" && unit != "cm3") fail(fmt::format("-Vm unit '{}' not understood (cm3/mol)", t[2]));
+        p->molar_volume = v * 1e-6;
+      }
+      return;
+    }
+    if (p && (opt == "t_c" || opt == "p_c" || opt == "omega")) {
+      if (t.size() < 2) fail(fmt::format("-{} needs a value", opt));
+      const double v = number(t[1], opt.c_str());
+      if (opt == "t_c") p->t_c = v;
+      else if (opt == "p_c") p->p_c = v * kAtm;  // atm in the database
+      else p->omega = v;
+      return;
+    }
+    unknown_option(opt);
+  }
+
+  std::string name_;
+  ThermoDatabase& db_;
+  std::string block_;
+  int line_ = 0;
+  std::set<std::string> warned_;
+};
+
+}  // namespace
+
+double LogK::at(double T) const {
+  if (has_analytic) {
+    const auto& a = analytic;
+    return a[0] + a[1] * T + a[2] / T + a[3] * std::log10(T) + a[4] / (T * T) + a[5] * T * T;
+  }
+  return log_k25 - delta_h / (kR * std::log(10.0)) * (1.0 / T - 1.0 / kT25);
+}
+
+double charge_of(const std::string& sp) {
+  // Trailing "+", "-", "+2", "-3" (after the formula); "e-" is the electron.
+  std::size_t k = sp.size();
+  while (k > 0 && std::isdigit(static_cast<unsigned char>(sp[k - 1]))) --k;
+  if (k == 0 || (sp[k - 1] != '+' && sp[k - 1] != '-')) return 0.0;
+  const double sign = sp[k - 1] == '+' ? 1.0 : -1.0;
+  // "Fe(OH)2+" -> +1; the digits after the sign are the magnitude.
+  if (k == sp.size()) {
+    // Repeated signs ("SO4--") count each.
+    std::size_t n = 0;
+    while (k > 0 && sp[k - 1] == (sign > 0 ? '+' : '-')) {
+      --k;
+      ++n;
+    }
+    return sign * static_cast<double>(n);
+  }
+  return sign * std::stod(sp.substr(k));
+}
+
+const Phase* ThermoDatabase::phase(const std::string& n) const {
+  for (const auto& p : phases)
+    if (p.name == n) return &p;
+  return nullptr;
+}
+const AqueousSpecies* ThermoDatabase::aqueous(const std::string& n) const {
+  for (const auto& s : species)
+    if (s.name == n) return &s;
+  return nullptr;
+}
+const MasterSpecies* ThermoDatabase::master_of(const std::string& e) const {
+  for (const auto& m : master)
+    if (m.element == e) return &m;
+  return nullptr;
+}
+
+ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name) {
+  ThermoDatabase db;
+  db.filename = name;
+  Parser p(name, db);
+  std::istringstream in(text);
+  int n = 0;
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    p.line(l, ++n);
+  }
+  return db;
+}
+
+ThermoDatabase read_phreeqc_database(const std::string& filename) {
+  std::ifstream in(filename, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the thermodynamic database (check the path)", filename));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_phreeqc_database(ss.str(), filename);
+}
+
+}  // namespace rd::chem

@@ -1,0 +1,93 @@
+// reactdem chemistry: thermodynamic data read from PHREEQC-format databases (phreeqc.dat,
+// llnl.dat, pitzer.dat; Parkhurst & Appelo 2013, USGS Techniques and Methods 6-A43, "Description
+// of Data Blocks"), so that users point reactdem at the database they already trust.
+// Read: SOLUTION_MASTER_SPECIES, SOLUTION_SPECIES and PHASES (reaction, log_k, delta_h,
+// -analytical_expression, -gamma, -Vm, and the gas critical constants -T_c, -P_c, -Omega), and
+// GAS_BINARY_PARAMETERS. Every other keyword block is skipped with one warning naming it; every
+// option not understood gives one warning per option name, never a silent misreading.
+// SI inside: K, J/mol, Pa, m^3/mol.
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rd::chem {
+
+/// One term of a reaction: coefficient (> 0 on the left-hand side of the database's equation,
+/// < 0 on the right) and species name.
+struct ReactionTerm {
+  double coef = 0.0;
+  std::string species;
+};
+
+/// log10 K as a function of temperature.
+/// With an analytical expression (PHREEQC manual, -analytical_expression):
+///   log K = A1 + A2 T + A3 / T + A4 log10 T + A5 / T^2 + A6 T^2   (T in K);
+/// otherwise the van't Hoff equation with constant reaction enthalpy:
+///   log K(T) = log K(298.15) - dH / (R ln 10) (1/T - 1/298.15).
+struct LogK {
+  double log_k25 = 0.0;                ///< log10 K at 25 C (-)
+  double delta_h = 0.0;                ///< reaction enthalpy (J/mol)
+  std::array<double, 6> analytic{};    ///< A1..A6
+  bool has_analytic = false;
+  double at(double temperature) const; ///< log10 K at T (K)
+};
+
+struct MasterSpecies {
+  std::string element;       ///< "Ca", "C(4)", "Fe(+3)"
+  std::string species;       ///< master species "Ca+2"
+  double alkalinity = 0.0;   ///< contribution to alkalinity (eq/mol)
+  std::string gfw_formula;   ///< formula or number for the gram formula weight
+  double element_gfw = 0.0;  ///< g/mol of the element (0 if not given)
+};
+
+struct AqueousSpecies {
+  std::string name;                   ///< "CaHCO3+"
+  double charge = 0.0;                ///< from the name's suffix ("+2", "-", ...)
+  std::vector<ReactionTerm> reaction; ///< association reaction as written in the database
+  bool primary = false;               ///< identity reaction ("Ca+2 = Ca+2"): a master species
+  LogK log_k;
+  std::optional<std::array<double, 2>> gamma;  ///< WATEQ Debye-Hueckel a (Angstrom) and b (kg/mol)
+  std::vector<double> vm;             ///< -Vm parameters as in the database (Redlich-type, see phreeqc.dat)
+  int line = 0;                       ///< line of the reaction in the file
+};
+
+struct Phase {
+  std::string name;                   ///< "Calcite", "CO2(g)"
+  std::string formula;                ///< left-hand side of the dissolution reaction ("CaCO3")
+  std::vector<ReactionTerm> reaction; ///< dissolution reaction as written
+  LogK log_k;
+  double molar_volume = 0.0;          ///< -Vm (m^3/mol), 0 if not given
+  double t_c = 0.0, p_c = 0.0, omega = 0.0;  ///< gas critical temperature (K), pressure (Pa), acentric factor
+  int line = 0;
+};
+
+struct GasBinaryParameter {
+  std::string gas1, gas2;
+  double k12 = 0.0;  ///< Peng-Robinson binary interaction parameter (-)
+};
+
+struct ThermoDatabase {
+  std::string filename;
+  std::vector<MasterSpecies> master;
+  std::vector<AqueousSpecies> species;
+  std::vector<Phase> phases;
+  std::vector<GasBinaryParameter> gas_binary;
+  std::vector<std::string> warnings;  ///< one per skipped keyword and per unknown option name
+
+  const Phase* phase(const std::string& name) const;
+  const AqueousSpecies* aqueous(const std::string& name) const;
+  const MasterSpecies* master_of(const std::string& element) const;
+};
+
+/// Reads a PHREEQC-format database. Malformed numbers or reactions: InputError with file:line
+/// and what was expected.
+ThermoDatabase read_phreeqc_database(const std::string& filename);
+/// The same from text (`name` stands for the file name in messages).
+ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name);
+
+/// Charge of a species from its name: "Ca+2" -> 2, "CO3-2" -> -2, "H+" -> 1, "e-" -> -1, "H2O" -> 0.
+double charge_of(const std::string& species);
+
+}  // namespace rd::chem

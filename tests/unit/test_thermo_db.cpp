@@ -1,0 +1,121 @@
+// PHREEQC-format database reader against values read off the files by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "chem/thermo_db.hpp"
+#include "common/error.hpp"
+
+using namespace rd::chem;
+
+namespace {
+const std::string kDb = std::string(REACTDEM_SHARED_DIR) + "/reference/phreeqc/databases/";
+}
+
+TEST(ThermoDb, ReadsPhreeqcDat) {
+  const ThermoDatabase db = read_phreeqc_database(kDb + "phreeqc.dat");
+  ASSERT_NE(db.master_of("Ca"), nullptr);
+  EXPECT_EQ(db.master_of("Ca")->species, "Ca+2");
+  EXPECT_DOUBLE_EQ(db.master_of("Ca")->element_gfw, 40.08);
+  ASSERT_NE(db.master_of("Fe(+3)"), nullptr);
+  EXPECT_DOUBLE_EQ(db.master_of("Fe(+3)")->alkalinity, -2.0);
+  EXPECT_GT(db.species.size(), 200u);
+  EXPECT_GT(db.phases.size(), 50u);
+
+  // Ca+2 + CO3-2 = CaCO3, -log_k 3.224, -delta_h 3.545 kcal, -analytic (4 terms).
+  const AqueousSpecies* cc = db.aqueous("CaCO3");
+  ASSERT_NE(cc, nullptr);
+  EXPECT_EQ(cc->reaction.size(), 3u);
+  EXPECT_DOUBLE_EQ(cc->log_k.log_k25, 3.224);
+  EXPECT_DOUBLE_EQ(cc->log_k.delta_h, 3.545 * 4184.0);
+  EXPECT_TRUE(cc->log_k.has_analytic);
+  EXPECT_DOUBLE_EQ(cc->log_k.analytic[3], 485.818);
+  EXPECT_EQ(cc->charge, 0.0);
+  const AqueousSpecies* oh = db.aqueous("OH-");  // H2O = OH- + H+
+  ASSERT_NE(oh, nullptr);
+  EXPECT_EQ(oh->charge, -1.0);
+  EXPECT_DOUBLE_EQ(oh->log_k.log_k25, -14.0);
+  const AqueousSpecies* co2aq = db.aqueous("CO2");  // CO3-2 + 2 H+ = CO2 + H2O
+  ASSERT_NE(co2aq, nullptr);
+  EXPECT_EQ(co2aq->reaction.size(), 4u);
+  const AqueousSpecies* na = db.aqueous("Na+");
+  ASSERT_NE(na, nullptr);
+  EXPECT_TRUE(na->primary);
+  ASSERT_TRUE(na->gamma.has_value());  // the second -gamma line of Na+ wins (4.08 0.082)
+  EXPECT_DOUBLE_EQ((*na->gamma)[0], 4.08);
+  EXPECT_EQ(na->vm.size(), 10u);
+
+  // Calcite: -log_k -8.45 and -analytic -67.87 -5.1813e-2 0 30.25746. By hand, the expression gives
+  // -67.87 - 0.051813 * 298.15 + 30.25746 * log10(298.15) = -8.448 at 25 C and -8.685 at 50 C.
+  const Phase* cal = db.phase("Calcite");
+  ASSERT_NE(cal, nullptr);
+  EXPECT_EQ(cal->formula, "CaCO3");
+  EXPECT_NEAR(cal->log_k.at(298.15), -8.448, 1e-3);
+  EXPECT_NEAR(cal->log_k.at(323.15), -8.685, 1e-3);
+  EXPECT_NEAR(cal->molar_volume, 36.9e-6, 1e-12);
+
+  // Hematite: van't Hoff from -log_k -4.008, -delta_h -30.845 kcal: at 50 C
+  // -4.008 - (-30.845 * 4184) / (8.3145 ln 10) (1/323.15 - 1/298.15) = -5.757.
+  const Phase* hem = db.phase("Hematite");
+  ASSERT_NE(hem, nullptr);
+  EXPECT_FALSE(hem->log_k.has_analytic);
+  EXPECT_NEAR(hem->log_k.at(323.15), -5.757, 2e-3);
+  ASSERT_EQ(hem->reaction.size(), 4u);
+  EXPECT_EQ(hem->reaction[1].species, "H+");
+  EXPECT_DOUBLE_EQ(hem->reaction[1].coef, 6.0);
+  EXPECT_DOUBLE_EQ(hem->reaction[2].coef, -2.0);
+
+  // CO2(g): critical constants (Peng-Robinson), P_c in atm in the file.
+  const Phase* co2 = db.phase("CO2(g)");
+  ASSERT_NE(co2, nullptr);
+  EXPECT_DOUBLE_EQ(co2->t_c, 304.2);
+  EXPECT_NEAR(co2->p_c, 72.86 * 101325.0, 1e-6);
+  EXPECT_DOUBLE_EQ(co2->omega, 0.225);
+  bool binary = false;
+  for (const auto& g : db.gas_binary) binary = binary || (g.gas1 == "H2O(g)" && g.gas2 == "CO2(g)" && g.k12 == 0.19);
+  EXPECT_TRUE(binary);
+
+  // Skipped keywords and options are reported once each, never silently.
+  bool exchange = false, dw = false;
+  for (const auto& w : db.warnings) {
+    exchange = exchange || w.find("keyword EXCHANGE_MASTER_SPECIES") != std::string::npos;
+    dw = dw || w.find("option -dw in SOLUTION_SPECIES") != std::string::npos;
+  }
+  EXPECT_TRUE(exchange);
+  EXPECT_TRUE(dw);
+}
+
+TEST(ThermoDb, ReadsLlnlAndPitzer) {
+  const ThermoDatabase llnl = read_phreeqc_database(kDb + "llnl.dat");
+  EXPECT_NE(llnl.phase("Calcite"), nullptr);
+  EXPECT_NE(llnl.phase("Hematite"), nullptr);
+  EXPECT_GT(llnl.species.size(), 1000u);
+  const ThermoDatabase pz = read_phreeqc_database(kDb + "pitzer.dat");
+  EXPECT_NE(pz.phase("Calcite"), nullptr);
+  bool pitzer_skipped = false;
+  for (const auto& w : pz.warnings) pitzer_skipped = pitzer_skipped || w.find("keyword PITZER") != std::string::npos;
+  EXPECT_TRUE(pitzer_skipped);  // Pitzer parameters are not read yet: said, not ignored
+}
+
+TEST(ThermoDb, ChargeFromName) {
+  EXPECT_EQ(charge_of("Ca+2"), 2.0);
+  EXPECT_EQ(charge_of("CO3-2"), -2.0);
+  EXPECT_EQ(charge_of("HCO3-"), -1.0);
+  EXPECT_EQ(charge_of("H+"), 1.0);
+  EXPECT_EQ(charge_of("e-"), -1.0);
+  EXPECT_EQ(charge_of("Fe(OH)2+"), 1.0);
+  EXPECT_EQ(charge_of("H2O"), 0.0);
+  EXPECT_EQ(charge_of("CO2"), 0.0);
+}
+
+TEST(ThermoDb, MalformedNumberNamesFileAndLine) {
+  const std::string text = "PHASES\nCalcite\n\tCaCO3 = CO3-2 + Ca+2\n\t-log_k -8.4x\n";
+  try {
+    parse_phreeqc_database(text, "my.dat");
+    FAIL();
+  } catch (const rd::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("my.dat:4"), std::string::npos) << m;
+    EXPECT_NE(m.find("expected a number for log_k, found '-8.4x'"), std::string::npos) << m;
+  }
+}

@@ -117,15 +117,18 @@ void RunOutput::write(bool complete) {
     // Bond-break events.
     const std::string e = "/events/bond_breaks";
     h.group(e);
-    std::vector<std::int64_t> bid, pi, pj, cause;
+    std::vector<std::int64_t> bid, pi, pj, cause, test;
     std::vector<double> t, pos;
-    for (const auto& ev : events_) {
-      bid.push_back(ev.bond_id);
-      pi.push_back(ev.particle_i);
-      pj.push_back(ev.particle_j);
-      cause.push_back(static_cast<std::int64_t>(ev.cause));
-      t.push_back(ev.time);
-      for (int c = 0; c < 3; ++c) pos.push_back(ev.position[c]);
+    for (const auto& [k, list] : events_) {
+      for (const auto& ev : list) {
+        test.push_back(k);
+        bid.push_back(ev.bond_id);
+        pi.push_back(ev.particle_i);
+        pj.push_back(ev.particle_j);
+        cause.push_back(static_cast<std::int64_t>(ev.cause));
+        t.push_back(ev.time);
+        for (int c = 0; c < 3; ++c) pos.push_back(ev.position[c]);
+      }
     }
     h.write(e + "/bond_id", bid);
     h.write(e + "/particle_i", pi);
@@ -133,7 +136,9 @@ void RunOutput::write(bool complete) {
     h.write(e + "/time_s", t);
     h.write(e + "/position_m", pos, 3);
     h.write(e + "/cause", cause);
+    h.write(e + "/test", test);
     h.attribute(e, "cause_names", "0=tension,1=shear,2=dissolved,3=removed");
+    h.attribute(e, "test", "index of the test in the series (summary.json triaxial[i])");
     h.close();
     io::write_text_atomic(dir_ / "run.xdmf", io::xdmf_text("run.h5", xs));
   }

@@ -38,7 +38,8 @@ class RunOutput {
   /// The table of a named history (created with `columns` on first use).
   io::Table& history(const std::string& name, const std::vector<std::string>& columns);
   void add_snapshot(Snapshot s) { snapshots_.push_back(std::move(s)); }
-  void set_events(const std::vector<dem::BondEvent>& ev) { events_ = ev; }
+  /// The bond-break events of test `test` (a triaxial series runs several on one sample).
+  void set_events(int test, const std::vector<dem::BondEvent>& ev) { events_[test] = ev; }
   /// Writes run.h5 (+ XDMF, CSVs) atomically; `complete` marks the final write.
   void write(bool complete);
   /// Writes summary.json atomically (the provenance and effective config are added).
@@ -50,7 +51,7 @@ class RunOutput {
   nlohmann::json config_, provenance_;
   std::map<std::string, io::Table> histories_;
   std::vector<Snapshot> snapshots_;
-  std::vector<dem::BondEvent> events_;
+  std::map<int, std::vector<dem::BondEvent>> events_;
 };
 
 /// Reads a history table back from a run file (for `reactdem export`).

@@ -215,7 +215,6 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   long consolidation_steps = 0, loading_steps = 0;
   auto last_ckpt = std::chrono::steady_clock::now();
   const dem::DemEngine base = engine;
-  dem::CompressionResult first;
   for (std::size_t k = 0; k < ntests; ++k) {
     const auto test_wall0 = std::chrono::steady_clock::now();
     dem::DemEngine run = base;
@@ -238,14 +237,14 @@ nlohmann::json run_scenario(const RunOptions& opt) {
                           0.3 + share * (static_cast<double>(k) + std::fmin(1.0, r.axial_strain / spec.strain_limit)));
           const auto now = std::chrono::steady_clock::now();
           if (std::chrono::duration<double>(now - last_ckpt).count() > sc.output.checkpoint_interval) {
-            out.set_events(e.events());
+            out.set_events(static_cast<int>(k), e.events());
             out.write(false);
             last_ckpt = now;
           }
         },
         sc.stop_after_peak);
     out.add_snapshot(capture(run, name + " final"));
-    out.set_events(run.events());
+    out.set_events(static_cast<int>(k), run.events());
     consolidation_steps += res.consolidation_steps;
     loading_steps += res.loading_steps;
     std::vector<double> ea, q, el;
@@ -279,7 +278,6 @@ nlohmann::json run_scenario(const RunOptions& opt) {
                      {"final_unbalanced_ratio", last.unbalanced_ratio},
                      {"steps", res.consolidation_steps + res.loading_steps},
                      {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - test_wall0).count()}});
-    if (k == 0) first = res;
   }
   progress.done();
   out.write(true);

@@ -80,6 +80,7 @@ TEST(RunOutput, HistoryMissingNamesTheAvailableOnes) {
   const fs::path dir = fs::temp_directory_path() / "reactdem_runout";
   app::RunOutput out(dir, {{"a", 1}}, {{"git_commit", "x"}});
   out.history("compression", {"time_s"}).append({1.0});
+  out.set_events(0, {});
   out.write(true);
   EXPECT_EQ(app::read_history((dir / "run.h5").string(), "compression").column("time_s")[0], 1.0);
   try {

@@ -18,7 +18,9 @@ reactdem_test(test_unit unit
   unit/test_curve_metrics.cpp
   unit/test_thermo_db.cpp)
 target_link_libraries(test_unit PRIVATE reactdem_chem)
-target_compile_definitions(test_unit PRIVATE REACTDEM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+# ../shared beside the checkout (reference databases and published numbers; CI has it there).
+set(REACTDEM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "the shared reference folder")
+target_compile_definitions(test_unit PRIVATE REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}")
 reactdem_test(test_physics physics
   physics/test_contacts.cpp
   physics/test_bonds.cpp

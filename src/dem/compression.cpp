@@ -23,15 +23,7 @@ Geometry geometry(const DemEngine& e) {
 }
 
 double lateral_stress(const DemEngine& e) {
-  if (const CylinderWall* c = e.cylinder()) {
-    double f = 0.0, a = 0.0;
-    const double h = (c->z_hi - c->z_lo) / c->n_z, dth = 2.0 * std::numbers::pi / c->n_theta;
-    for (int k = 0; k < c->segments(); ++k) {
-      f += c->force[static_cast<std::size_t>(k)];
-      a += c->radius[static_cast<std::size_t>(k)] * dth * h;
-    }
-    return a > 0.0 ? f / a : 0.0;
-  }
+  if (const CylinderWall* c = e.cylinder()) return c->mean_stress();
   double s = 0.0;
   int n = 0;
   for (const auto& w : e.walls())

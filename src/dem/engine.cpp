@@ -840,13 +840,12 @@ void DemEngine::update_walls() {
   }
   if (!cylinder_) return;
   CylinderWall& cy = *cylinder_;
-  const double hz = (cy.z_hi - cy.z_lo) / cy.n_z, dth = 2.0 * kPi / cy.n_theta;
   double k_mean = 0.0;
   for (double k : cy.stiffness) k_mean += k;
   k_mean /= static_cast<double>(std::max(1, cy.segments()));
   for (int s = 0; s < cy.segments(); ++s) {
     const auto k = static_cast<std::size_t>(s);
-    const double area = cy.radius[k] * dth * hz;
+    const double area = cy.segment_area(k);
     cy.stress[k] = area > 0.0 ? cy.force[k] / area : 0.0;
     if (cy.rigid) {
       cy.velocity[k] = 0.0;

@@ -24,16 +24,6 @@ void set_wall_modes(DemEngine& e, WallMode mode, double stress) {
     std::fill(c->velocity.begin(), c->velocity.end(), 0.0);
   }
 }
-double cylinder_stress(const DemEngine& e) {
-  const CylinderWall* c = e.cylinder();
-  double f = 0.0, a = 0.0;
-  for (int k = 0; k < c->segments(); ++k) {
-    f += c->force[static_cast<std::size_t>(k)];
-    a += c->radius[static_cast<std::size_t>(k)] * 2.0 * kPi / c->n_theta * (c->z_hi - c->z_lo) / c->n_z;
-  }
-  return a > 0.0 ? f / a : 0.0;
-}
-
 /// Mean normal stress on the container: planar walls and the lateral cylinder, area-weighted by
 /// wall count (each planar wall and the cylinder count once).
 double mean_wall_stress(const DemEngine& e) {
@@ -44,7 +34,7 @@ double mean_wall_stress(const DemEngine& e) {
     ++n;
   }
   if (e.cylinder()) {
-    s += 2.0 * cylinder_stress(e);  // the lateral wall stands for two principal directions
+    s += 2.0 * e.cylinder()->mean_stress();  // the lateral wall stands for two principal directions
     n += 2;
   }
   return n ? s / n : 0.0;
@@ -171,7 +161,7 @@ BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937
       used += chunk;
       double worst = 0.0;
       for (const auto& w : engine.walls()) worst = std::fmax(worst, std::fabs(w.stress / spec.seating_stress - 1.0));
-      if (engine.cylinder()) worst = std::fmax(worst, std::fabs(cylinder_stress(engine) / spec.seating_stress - 1.0));
+      if (engine.cylinder()) worst = std::fmax(worst, std::fabs(engine.cylinder()->mean_stress() / spec.seating_stress - 1.0));
       if (worst < 0.01 && engine.unbalanced_ratio() < spec.relax_tolerance) break;
     }
     rep.steps += used;

@@ -64,6 +64,19 @@ struct CylinderWall {
     stress.assign(radius.size(), 0.0);
     velocity.assign(radius.size(), 0.0);
   }
+  /// Area of segment k (m^2): r_k * (2 pi / n_theta) * (z_hi - z_lo) / n_z.
+  double segment_area(std::size_t k) const {
+    return radius[k] * (6.283185307179586 / n_theta) * (z_hi - z_lo) / n_z;
+  }
+  /// Mean radial stress of the wall: total force over total area (Pa), compression positive.
+  double mean_stress() const {
+    double f = 0.0, a = 0.0;
+    for (std::size_t k = 0; k < radius.size(); ++k) {
+      f += force[k];
+      a += segment_area(k);
+    }
+    return a > 0.0 ? f / a : 0.0;
+  }
   double mean_radius() const {
     double s = 0.0;
     for (double r : radius) s += r;

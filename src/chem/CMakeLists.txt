@@ -1,6 +1,18 @@
 # Chemistry: knows nothing of DEM or the pore network.
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+find_library(SUNDIALS_CVODE_LIB sundials_cvode REQUIRED)
+find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial REQUIRED)
+find_library(SUNDIALS_SUNLINSOLDENSE_LIB sundials_sunlinsoldense REQUIRED)
+find_library(SUNDIALS_SUNMATRIXDENSE_LIB sundials_sunmatrixdense REQUIRED)
 add_library(reactdem_chem
-  thermo_db.cpp)
+  thermo_db.cpp
+  water.cpp
+  system.cpp
+  speciation.cpp
+  peng_robinson.cpp
+  brine.cpp)
 target_include_directories(reactdem_chem PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(reactdem_chem PUBLIC reactdem_common fmt::fmt)
+target_include_directories(reactdem_chem SYSTEM PRIVATE ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(reactdem_chem PUBLIC reactdem_common fmt::fmt Eigen3::Eigen
+  PRIVATE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_SUNLINSOLDENSE_LIB} ${SUNDIALS_SUNMATRIXDENSE_LIB})
 reactdem_warnings(reactdem_chem)

@@ -69,8 +69,10 @@ class Parser {
     const auto first = tokens(s);
     if (col0 && keywords().count(first[0])) {
       block_ = first[0];
+      if (block_ == "LLNL_AQUEOUS_MODEL_PARAMETERS" && !db_.llnl) db_.llnl = LlnlParameters{};
       if (block_ != "SOLUTION_MASTER_SPECIES" && block_ != "SOLUTION_SPECIES" && block_ != "PHASES" &&
-          block_ != "GAS_BINARY_PARAMETERS" && block_ != "END" && !warned_.count(block_)) {
+          block_ != "GAS_BINARY_PARAMETERS" && block_ != "LLNL_AQUEOUS_MODEL_PARAMETERS" && block_ != "END" &&
+          !warned_.count(block_)) {
         warned_.insert(block_);
         db_.warnings.push_back(fmt::format("{}:{}: keyword {} is not used by reactdem; block skipped", name_, line_, block_));
       }
@@ -213,12 +215,36 @@ class Parser {
       }
       if (db_.phases.empty()) fail(fmt::format("option '{}' before any phase", st));
       option(st, nullptr, &db_.phases.back());
+    } else if (block_ == "LLNL_AQUEOUS_MODEL_PARAMETERS") {
+      llnl_statement(st);
     } else if (block_ == "GAS_BINARY_PARAMETERS") {
       const auto t = tokens(st);
       if (t.size() != 3) fail("a gas binary parameter row needs: gas1 gas2 k12");
       db_.gas_binary.push_back({t[0], t[1], number(t[2], "k12")});
     }
     // Statements of skipped blocks are ignored (the block was reported once).
+  }
+
+  // -temperatures, -dh_a, -dh_b, -bdot, -co2_coefs; the numbers may continue on the next lines.
+  void llnl_statement(const std::string& st) {
+    auto t = tokens(st);
+    std::size_t i0 = 0;
+    if (t[0][0] == '-' && !std::isdigit(static_cast<unsigned char>(t[0].size() > 1 ? t[0][1] : 'x'))) {
+      llnl_key_ = lower(t[0].substr(1));
+      i0 = 1;
+    }
+    LlnlParameters& L = *db_.llnl;
+    std::vector<double>* dst = llnl_key_ == "temperatures" ? &L.temperatures_c
+                               : llnl_key_ == "dh_a"       ? &L.dh_a
+                               : llnl_key_ == "dh_b"       ? &L.dh_b
+                               : llnl_key_ == "bdot"       ? &L.bdot
+                               : llnl_key_ == "co2_coefs"  ? &L.co2_coefs
+                                                           : nullptr;
+    if (!dst) {
+      unknown_option(llnl_key_);
+      return;
+    }
+    for (std::size_t i = i0; i < t.size(); ++i) dst->push_back(number(t[i], llnl_key_.c_str()));
   }
 
   void option(const std::string& st, AqueousSpecies* s, Phase* p) {
@@ -230,6 +256,11 @@ class Parser {
     if (opt == "gamma" && s) {
       if (t.size() < 3) fail("-gamma needs a (Angstrom) and b (kg/mol)");
       s->gamma = std::array<double, 2>{number(t[1], "-gamma a"), number(t[2], "-gamma b")};
+      return;
+    }
+    if (opt == "llnl_gamma" && s) {
+      if (t.size() < 2) fail("-llnl_gamma needs the ion size (Angstrom)");
+      s->llnl_gamma = number(t[1], "-llnl_gamma");
       return;
     }
     if (opt == "vm") {
@@ -261,6 +292,7 @@ class Parser {
   std::string block_;
   int line_ = 0;
   std::set<std::string> warned_;
+  std::string llnl_key_;
 };
 
 }  // namespace
@@ -321,12 +353,36 @@ ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string
   return db;
 }
 
-ThermoDatabase read_phreeqc_database(const std::string& filename) {
+namespace {
+std::string slurp(const std::string& filename) {
   std::ifstream in(filename, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the thermodynamic database (check the path)", filename));
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_phreeqc_database(ss.str(), filename);
+  return ss.str();
+}
+
+template <class T, class Key>
+void replace_or_add(std::vector<T>& into, const std::vector<T>& from, Key key) {
+  for (const auto& item : from) {
+    auto it = std::find_if(into.begin(), into.end(), [&](const T& x) { return key(x) == key(item); });
+    if (it != into.end()) *it = item;
+    else into.push_back(item);
+  }
+}
+}  // namespace
+
+ThermoDatabase read_phreeqc_database(const std::string& filename) {
+  return parse_phreeqc_database(slurp(filename), filename);
+}
+
+void merge_phreeqc_definitions(ThermoDatabase& db, const std::string& filename) {
+  const ThermoDatabase extra = parse_phreeqc_database(slurp(filename), filename);
+  replace_or_add(db.master, extra.master, [](const MasterSpecies& m) { return m.element; });
+  replace_or_add(db.species, extra.species, [](const AqueousSpecies& s) { return s.name; });
+  replace_or_add(db.phases, extra.phases, [](const Phase& p) { return p.name; });
+  for (const auto& g : extra.gas_binary) db.gas_binary.push_back(g);
+  for (const auto& w : extra.warnings) db.warnings.push_back(w);
 }
 
 }  // namespace rd::chem

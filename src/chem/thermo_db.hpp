@@ -49,6 +49,7 @@ struct AqueousSpecies {
   bool primary = false;               ///< identity reaction ("Ca+2 = Ca+2"): a master species
   LogK log_k;
   std::optional<std::array<double, 2>> gamma;  ///< WATEQ Debye-Hueckel a (Angstrom) and b (kg/mol)
+  std::optional<double> llnl_gamma;   ///< B-dot ion size (Angstrom), llnl.dat -llnl_gamma
   std::vector<double> vm;             ///< -Vm parameters as in the database (Redlich-type, see phreeqc.dat)
   int line = 0;                       ///< line of the reaction in the file
 };
@@ -68,8 +69,16 @@ struct GasBinaryParameter {
   double k12 = 0.0;  ///< Peng-Robinson binary interaction parameter (-)
 };
 
+/// llnl.dat's LLNL_AQUEOUS_MODEL_PARAMETERS: B-dot model tables over temperature.
+struct LlnlParameters {
+  std::vector<double> temperatures_c;  ///< C
+  std::vector<double> dh_a, dh_b, bdot;
+  std::vector<double> co2_coefs;       ///< Drummond (1981) polynomial, 5 values
+};
+
 struct ThermoDatabase {
   std::string filename;
+  std::optional<LlnlParameters> llnl;
   std::vector<MasterSpecies> master;
   std::vector<AqueousSpecies> species;
   std::vector<Phase> phases;
@@ -86,6 +95,9 @@ struct ThermoDatabase {
 ThermoDatabase read_phreeqc_database(const std::string& filename);
 /// The same from text (`name` stands for the file name in messages).
 ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name);
+/// Adds the definitions of a second file (e.g. the data blocks of a PHREEQC input) to `db`; a species,
+/// phase or master species defined again replaces the earlier one, as in PHREEQC.
+void merge_phreeqc_definitions(ThermoDatabase& db, const std::string& filename);
 
 /// Charge of a species from its name: "Ca+2" -> 2, "CO3-2" -> -2, "H+" -> 1, "e-" -> -1, "H2O" -> 0.
 double charge_of(const std::string& species);

@@ -48,6 +48,9 @@ std::string dim_name(Dim d) {
     case Dim::mass: return "mass";
     case Dim::area: return "area";
     case Dim::angle: return "angle";
+    case Dim::molar_energy: return "molar energy";
+    case Dim::amount: return "amount of substance";
+    case Dim::specific_area: return "specific surface area";
   }
   return "value";
 }

@@ -20,7 +20,7 @@ struct UnitDef {
 // Conversion factors: exact SI definitions (BIPM SI brochure, 9th ed.); psi = 6894.757293168 Pa,
 // atm = 101325 Pa, bar = 1e5 Pa (exact by definition).
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::array<UnitDef, 40> kUnits{{
+constexpr UnitDef kUnits[] = {
     {"m", Dim::length, 1.0, 0.0},          {"cm", Dim::length, 1e-2, 0.0},
     {"mm", Dim::length, 1e-3, 0.0},        {"um", Dim::length, 1e-6, 0.0},
     {"µm", Dim::length, 1e-6, 0.0},        {"nm", Dim::length, 1e-9, 0.0},
@@ -41,7 +41,12 @@ constexpr std::array<UnitDef, 40> kUnits{{
     {"m^2", Dim::area, 1.0, 0.0},          {"cm2", Dim::area, 1e-4, 0.0},
     {"rad", Dim::angle, 1.0, 0.0},         {"deg", Dim::angle, kPi / 180.0, 0.0},
     {"%", Dim::dimensionless, 1e-2, 0.0},  {"-", Dim::dimensionless, 1.0, 0.0},
-}};
+    {"J/mol", Dim::molar_energy, 1.0, 0.0}, {"kJ/mol", Dim::molar_energy, 1e3, 0.0},
+    {"kcal/mol", Dim::molar_energy, 4184.0, 0.0}, {"mol", Dim::amount, 1.0, 0.0},
+    {"mmol", Dim::amount, 1e-3, 0.0},      {"umol", Dim::amount, 1e-6, 0.0},
+    {"m2/g", Dim::specific_area, 1e3, 0.0}, {"m2/kg", Dim::specific_area, 1.0, 0.0},
+    {"cm2/g", Dim::specific_area, 0.1, 0.0},
+};
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -64,6 +69,9 @@ std::string_view si_unit(Dim d) {
     case Dim::mass: return "kg";
     case Dim::area: return "m2";
     case Dim::angle: return "rad";
+    case Dim::molar_energy: return "J/mol";
+    case Dim::amount: return "mol";
+    case Dim::specific_area: return "m2/kg";
   }
   return "?";
 }

@@ -21,6 +21,9 @@ enum class Dim {
   mass,          // kg
   area,          // m^2
   angle,         // rad
+  molar_energy,  // J/mol (activation energies)
+  amount,        // mol
+  specific_area, // m^2/kg
 };
 
 /// SI unit name of a dimension ("Pa", "m", ...).

@@ -1,0 +1,106 @@
+#include "chem/brine.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "chem/peng_robinson.hpp"
+#include "common/error.hpp"
+
+namespace rd::chem {
+
+namespace {
+constexpr double kAtm = 101325.0;
+constexpr double kMw = 0.01801528;  // kg/mol
+
+int need_phase(const ChemicalSystem& sys, const std::string& name, const char* why) {
+  const int p = sys.phase_index(name);
+  if (p < 0)
+    throw InputError(fmt::format("phase {} ({}) is not in the chemical system: add it to chemistry.phases or its "
+                                 "elements to chemistry.components", name, why));
+  return p;
+}
+}  // namespace
+
+Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
+  Brine b;
+  SpeciationInput& in = b.input;
+  in.temperature = r.temperature;
+  in.pressure = r.pressure;
+  in.totals = Eigen::VectorXd::Constant(sys.n_basis(), kTraceTotal);
+  in.water_moles = r.water_kg / kMw;
+  for (const auto& [comp, molal] : r.molalities) {
+    const int j = sys.basis_index(comp);
+    if (j <= 0) throw InputError(fmt::format("brine component '{}' is not in chemistry.components", comp));
+    in.totals[j] += molal * r.water_kg;
+  }
+  std::vector<PhaseConstraint> cons;
+  for (const auto& m : r.equilibrate_with) cons.push_back({need_phase(sys, m, "equilibrate_with"), 0.0});
+  int ico2 = -1, ih2o = -1;
+  if (r.co2_saturated) {
+    ico2 = need_phase(sys, r.co2_gas, "CO2 saturation");
+    cons.push_back({ico2, 0.0});
+    if (r.water_vapour && r.co2_fugacity_atm <= 0) ih2o = need_phase(sys, r.h2o_gas, "water vapour in the gas");
+  }
+  SpeciationInput work = in;
+  work.constraints = cons;
+  const double P_atm = r.pressure / kAtm;
+  double y_h2o = 0.0;
+  std::vector<PrComponent> pr;
+  std::vector<double> k;
+  if (ico2 >= 0 && r.co2_fugacity_atm <= 0) {
+    if (sys.t_c[ico2] <= 0 || sys.p_c_atm[ico2] <= 0)
+      throw InputError(fmt::format("gas {} needs -T_c and -P_c in the database for Peng-Robinson", r.co2_gas));
+    pr.push_back({sys.t_c[ico2], sys.p_c_atm[ico2], sys.omega[ico2]});
+    k = {0.0};
+    if (ih2o >= 0) {
+      pr.push_back({sys.t_c[ih2o], sys.p_c_atm[ih2o], sys.omega[ih2o]});
+      const double k12 = sys.gas_k12_h2o[ico2];
+      k = {0.0, k12, k12, 0.0};
+    }
+  }
+  for (int it = 0; it < 50; ++it) {
+    if (ico2 >= 0) {
+      double lf;
+      if (r.co2_fugacity_atm > 0) {
+        lf = std::log10(r.co2_fugacity_atm);
+      } else {
+        std::vector<double> y{1.0 - y_h2o};
+        if (ih2o >= 0) y.push_back(y_h2o);
+        const auto lnphi = peng_robinson_ln_phi(pr, y, k, r.temperature, P_atm);
+        b.phi_co2 = std::exp(lnphi[0]);
+        if (ih2o >= 0) b.phi_h2o = std::exp(lnphi[1]);
+        lf = std::log10(b.phi_co2 * (1.0 - y_h2o) * P_atm);
+      }
+      work.constraints.back().log10_target = lf;
+      b.fugacity_co2_atm = std::pow(10.0, lf);
+    }
+    speciate(sys, work, b.state);
+    if (ih2o < 0) break;
+    const Eigen::VectorXd si = saturation_indices(sys, b.state);
+    const double y_new = std::pow(10.0, si[ih2o]) / (b.phi_h2o * P_atm);
+    const bool done = std::abs(y_new - y_h2o) < 1e-12;
+    y_h2o = y_new;
+    if (done) break;
+  }
+  b.y_h2o = y_h2o;
+  b.p_co2_atm = (1.0 - y_h2o) * P_atm;
+  for (std::size_t c = 0; c < r.equilibrate_with.size(); ++c)
+    b.mineral_dissolved.emplace_back(r.equilibrate_with[c], b.state.xi[static_cast<Eigen::Index>(c)]);
+  if (ico2 >= 0) b.co2_dissolved = b.state.xi[b.state.xi.size() - 1];
+  // The closed system that the equilibrated brine is.
+  in.totals = component_totals(sys, b.state);
+  in.totals[0] = kTraceTotal;
+  for (int j = 1; j < sys.n_basis(); ++j) in.totals[j] = std::max(in.totals[j], kTraceTotal);
+  in.water_moles = water_component(sys, b.state);
+  in.charge = solution_charge(sys, b.state);
+  in.constraints.clear();
+  // Re-speciate as a closed system: the same state, now without constraints.
+  AqueousState closed = b.state;
+  closed.xi.resize(0);
+  speciate(sys, in, closed);
+  b.state = closed;
+  return b;
+}
+
+}  // namespace rd::chem

@@ -1,0 +1,46 @@
+// reactdem chemistry: a brine from a recipe (molalities of the components), optionally saturated
+// with a CO2 + H2O gas phase at a fixed total pressure and equilibrated with minerals.
+//
+// Gas saturation (as PHREEQC's GAS_PHASE -fixed_pressure with Peng-Robinson gases): the gas holds
+// CO2(g) and H2O(g) at total pressure P; each gas i satisfies  log10(phi_i y_i P/atm) = SI_i  with
+// the pressure-corrected log K of its dissolution reaction; y_H2O = f_H2O/(phi_H2O P) from the
+// water activity; phi from Peng-Robinson (peng_robinson.hpp) at the mixture composition; iterated
+// until y_H2O changes by less than 1e-12. The gas is a reservoir (its amount does not limit the
+// solution); the solution's water mass follows from the H2O balance.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "chem/speciation.hpp"
+
+namespace rd::chem {
+
+struct BrineRecipe {
+  double temperature = 323.15;  ///< K
+  double pressure = 1e7;        ///< Pa
+  double water_kg = 1.0;        ///< kg of solvent water before equilibration
+  std::vector<std::pair<std::string, double>> molalities;  ///< component -> mol/kg water ("Na", 1.0)
+  bool co2_saturated = false;
+  std::string co2_gas = "CO2(g)";
+  std::string h2o_gas = "H2O(g)";
+  bool water_vapour = true;     ///< include H2O(g) in the gas (Peng-Robinson mixture)
+  double co2_fugacity_atm = -1; ///< if > 0: CO2 at this fugacity instead of the gas-phase equilibrium
+  std::vector<std::string> equilibrate_with;  ///< minerals brought to SI = 0
+};
+
+struct Brine {
+  SpeciationInput input;  ///< closed-system totals of the equilibrated brine (no constraints left)
+  AqueousState state;
+  double fugacity_co2_atm = 0, phi_co2 = 1, phi_h2o = 1, y_h2o = 0, p_co2_atm = 0;
+  std::vector<std::pair<std::string, double>> mineral_dissolved;  ///< mol dissolved to reach SI = 0
+  double co2_dissolved = 0;  ///< mol CO2 taken up from the gas
+};
+
+/// Every component total is at least this (mol): a component absent from the recipe is numerically
+/// zero but keeps the Newton iteration finite.
+inline constexpr double kTraceTotal = 1e-30;
+
+Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& recipe);
+
+}  // namespace rd::chem

@@ -1,0 +1,438 @@
+#include "chem/speciation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "common/error.hpp"
+#include "common/text.hpp"
+
+namespace rd::chem {
+
+namespace {
+constexpr double kLn10 = 2.302585092994046;
+constexpr double kMw = 0.01801528;  // kg/mol of H2O
+constexpr double kMaxStep = 4.0;    // largest change of ln m per Newton step
+constexpr double kTol = 1e-12;      // scaled residual at convergence
+constexpr int kMaxIter = 200;
+}  // namespace
+
+void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
+  const double z = sys.z[i];
+  const double s = std::sqrt(std::max(I, 1e-30));
+  const double z2a = z * z * c.dh_a;
+  switch (sys.gamma_kind[i]) {
+    case 0: {  // extended Debye-Hueckel with b (WATEQ)
+      const double d = 1.0 + c.dh_b * sys.gamma_a[i] * s;
+      lg = -z2a * s / d + sys.gamma_b[i] * I;
+      dlg = -z2a / (2.0 * s * d * d) + sys.gamma_b[i];
+      return;
+    }
+    case 1: {  // Davies
+      lg = -z2a * (s / (1.0 + s) - 0.3 * I);
+      dlg = -z2a * (1.0 / (2.0 * s * (1.0 + s) * (1.0 + s)) - 0.3);
+      return;
+    }
+    case 2:  // neutral, Setschenow b I
+      lg = sys.gamma_b[i] * I;
+      dlg = sys.gamma_b[i];
+      return;
+    case 4: {  // CO2, Drummond (1981): ln gamma = (c1 + c2 T + c3/T) I - (c4 + c5 T) I/(1 + I)
+      const auto& k = sys.co2_coefs;
+      const double T = c.temperature;
+      const double a = k[0] + k[1] * T + k[2] / T, b = k[3] + k[4] * T;
+      lg = (a * I - b * I / (1.0 + I)) / kLn10;
+      dlg = (a - b / ((1.0 + I) * (1.0 + I))) / kLn10;
+      return;
+    }
+    case 5: {  // B-dot (Helgeson 1969)
+      const double d = 1.0 + c.dh_b * sys.gamma_a[i] * s;
+      lg = -z2a * s / d + c.bdot * I;
+      dlg = -z2a / (2.0 * s * d * d) + c.bdot;
+      return;
+    }
+    default:
+      lg = 0.0;
+      dlg = 0.0;
+  }
+}
+
+double AqueousState::ph() const { return -(ln_m[0] / kLn10 + log_gamma[0]); }
+double AqueousState::activity_log10(int i) const { return ln_m[i] / kLn10 + log_gamma[i]; }
+double AqueousState::molality(const ChemicalSystem& s, const std::string& sp) const {
+  const int i = s.species_index(sp);
+  return i < 0 ? 0.0 : std::exp(ln_m[i]);
+}
+
+Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState& st) {
+  const int nb = sys.n_basis();
+  Eigen::VectorXd la(nb);
+  for (int j = 0; j < nb; ++j) la[j] = st.activity_log10(j);
+  return sys.phase_nu * la + sys.phase_nu_w * (st.ln_aw / kLn10) - st.cond.phase_log_k;
+}
+
+Eigen::VectorXd component_totals(const ChemicalSystem& sys, const AqueousState& st) {
+  const Eigen::VectorXd m = st.ln_m.array().exp();
+  return st.water_kg * (sys.nu.transpose() * m);
+}
+double water_component(const ChemicalSystem& sys, const AqueousState& st) {
+  const Eigen::VectorXd m = st.ln_m.array().exp();
+  return st.water_kg * (1.0 / kMw + sys.nu_w.dot(m));
+}
+double solution_charge(const ChemicalSystem& sys, const AqueousState& st) {
+  double q = 0.0;
+  for (int i = 0; i < static_cast<int>(sys.species.size()); ++i) q += sys.z[i] * std::exp(st.ln_m[i]);
+  return q * st.water_kg;
+}
+
+namespace {
+
+struct Newton {
+  const ChemicalSystem& sys;
+  const SpeciationInput& in;
+  AqueousState& st;
+  int nb, ns, nc, n;
+  // Index of the unknowns.
+  int iI, iAw, iW, iXi;
+  Eigen::VectorXd lg, dlg, m;
+  Eigen::MatrixXd D;  // d ln m_i / d (ln m_b, I, ln a_w)
+
+  Newton(const ChemicalSystem& s, const SpeciationInput& i, AqueousState& a)
+      : sys(s), in(i), st(a), nb(s.n_basis()), ns(static_cast<int>(s.species.size())),
+        nc(static_cast<int>(i.constraints.size())) {
+    iI = nb;
+    iAw = nb + 1;
+    iW = nb + 2;
+    iXi = nb + 3;
+    n = nb + 3 + nc;
+    lg.resize(ns);
+    dlg.resize(ns);
+    m.resize(ns);
+    D.resize(ns, nb + 2);
+  }
+
+  // Species from the unknowns x = (ln m_b, I, ln a_w, W, xi).
+  void species(const Eigen::VectorXd& x) {
+    const double I = x[iI];
+    for (int i = 0; i < ns; ++i) activity_coefficient(sys, st.cond, i, I, lg[i], dlg[i]);
+    for (int i = 0; i < ns; ++i) {
+      double lnm, dI;
+      if (i < nb) {
+        lnm = x[i];
+        dI = 0.0;
+      } else {
+        lnm = kLn10 * (st.cond.log_k[i] - lg[i]) + sys.nu_w[i] * x[iAw];
+        dI = -kLn10 * dlg[i];
+        for (int j = 0; j < nb; ++j) {
+          const double v = sys.nu(i, j);
+          if (v == 0.0) continue;
+          lnm += v * (x[j] + kLn10 * lg[j]);
+          dI += v * kLn10 * dlg[j];
+        }
+      }
+      m[i] = std::exp(std::min(lnm, 300.0));
+      D.row(i).setZero();
+      if (i < nb) D(i, i) = 1.0;
+      else D.row(i).head(nb) = sys.nu.row(i);
+      D(i, nb) = dI;
+      D(i, nb + 1) = i < nb ? 0.0 : sys.nu_w[i];
+    }
+  }
+
+  // Scaled residual (and Jacobian if J != nullptr).
+  void residual(const Eigen::VectorXd& x, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+    species(x);
+    const double W = x[iW];
+    F.resize(n);
+    if (J) J->setZero(n, n);
+    // Mass balances j >= 1 and the charge balance (row 0).
+    for (int j = 0; j < nb; ++j) {
+      double sum = 0.0, scale = 0.0;
+      Eigen::RowVectorXd dsum = Eigen::RowVectorXd::Zero(nb + 2);
+      for (int i = 0; i < ns; ++i) {
+        const double c = j == 0 ? sys.z[i] : sys.nu(i, j);
+        if (c == 0.0) continue;
+        sum += c * m[i];
+        scale += std::abs(c) * m[i];
+        if (J) dsum += c * m[i] * D.row(i);
+      }
+      double target = j == 0 ? in.charge : in.totals[j];
+      double rhs_scale = std::abs(target);
+      for (int k = 0; k < nc && j > 0; ++k) {
+        target += sys.phase_nu(in.constraints[k].phase, j) * x[iXi + k];
+        rhs_scale = std::max(rhs_scale, std::abs(sys.phase_nu(in.constraints[k].phase, j) * x[iXi + k]));
+      }
+      const double s = std::max({W * scale, rhs_scale, 1e-30});
+      F[j] = (W * sum - target) / s;
+      if (J) {
+        J->row(j).head(nb + 2) = W * dsum / s;
+        (*J)(j, iW) = sum / s;
+        for (int k = 0; k < nc && j > 0; ++k) (*J)(j, iXi + k) = -sys.phase_nu(in.constraints[k].phase, j) / s;
+      }
+    }
+    // Ionic strength.
+    {
+      double sum = 0.0;
+      Eigen::RowVectorXd d = Eigen::RowVectorXd::Zero(nb + 2);
+      for (int i = 0; i < ns; ++i) {
+        if (sys.z[i] == 0.0) continue;
+        const double c = 0.5 * sys.z[i] * sys.z[i];
+        sum += c * m[i];
+        if (J) d += c * m[i] * D.row(i);
+      }
+      const double s = std::max(x[iI], 1e-12);
+      F[iI] = (x[iI] - sum) / s;
+      if (J) {
+        J->row(iI).head(nb + 2) = -d / s;
+        (*J)(iI, iI) += 1.0 / s;
+      }
+    }
+    // Water activity.
+    {
+      double sum = 0.0;
+      Eigen::RowVectorXd d = Eigen::RowVectorXd::Zero(nb + 2);
+      for (int i = 0; i < ns; ++i) {
+        sum += m[i];
+        if (J) d += m[i] * D.row(i);
+      }
+      const double aw = std::max(1.0 - 0.017 * sum, 1e-3);
+      F[iAw] = x[iAw] - std::log(aw);
+      if (J) {
+        J->row(iAw).head(nb + 2) = 0.017 * d / aw;
+        (*J)(iAw, iAw) += 1.0;
+      }
+    }
+    // Water (H2O component).
+    {
+      double sum = 0.0;
+      Eigen::RowVectorXd d = Eigen::RowVectorXd::Zero(nb + 2);
+      for (int i = 0; i < ns; ++i) {
+        const double c = sys.nu_w[i];
+        if (c == 0.0) continue;
+        sum += c * m[i];
+        if (J) d += c * m[i] * D.row(i);
+      }
+      double target = in.water_moles;
+      for (int k = 0; k < nc; ++k) target += sys.phase_nu_w[in.constraints[k].phase] * x[iXi + k];
+      const double s = std::max(in.water_moles, 1e-30);
+      F[iW] = (W * (1.0 / kMw + sum) - target) / s;
+      if (J) {
+        J->row(iW).head(nb + 2) = W * d / s;
+        (*J)(iW, iW) = (1.0 / kMw + sum) / s;
+        for (int k = 0; k < nc; ++k) (*J)(iW, iXi + k) = -sys.phase_nu_w[in.constraints[k].phase] / s;
+      }
+    }
+    // Phase constraints.
+    for (int k = 0; k < nc; ++k) {
+      const int p = in.constraints[k].phase;
+      double f = sys.phase_nu_w[p] * x[iAw] - kLn10 * (st.cond.phase_log_k[p] + in.constraints[k].log10_target);
+      for (int j = 0; j < nb; ++j) {
+        const double v = sys.phase_nu(p, j);
+        if (v == 0.0) continue;
+        f += v * (x[j] + kLn10 * lg[j]);
+        if (J) {
+          (*J)(iXi + k, j) += v;
+          (*J)(iXi + k, iI) += v * kLn10 * dlg[j];
+        }
+      }
+      if (J) (*J)(iXi + k, iAw) += sys.phase_nu_w[p];
+      F[iXi + k] = f;
+    }
+  }
+
+  // Crude start: H+ at 1e-7, constrained components from their constraint, the others from their
+  // totals, then a few Gauss-Seidel sweeps of one-dimensional mass balances.
+  void cold_start(Eigen::VectorXd& x) {
+    x = Eigen::VectorXd::Zero(n);
+    if (x.size() == 0) return;
+    x[0] = std::log(1e-7);
+    x[iW] = in.water_moles * kMw;
+    x[iAw] = 0.0;
+    std::vector<int> fixed_by(nb, -1);
+    // Constraints with the fewest candidate components choose first.
+    std::vector<int> corder(nc);
+    for (int k = 0; k < nc; ++k) corder[k] = k;
+    auto candidates = [&](int k) {
+      int c = 0;
+      for (int j = 1; j < nb; ++j) c += sys.phase_nu(in.constraints[k].phase, j) != 0.0;
+      return c;
+    };
+    std::stable_sort(corder.begin(), corder.end(), [&](int a, int b) { return candidates(a) < candidates(b); });
+    for (int k : corder) {
+      const int p = in.constraints[k].phase;
+      int best = -1;
+      for (int j = 1; j < nb; ++j)
+        if (sys.phase_nu(p, j) != 0.0 && fixed_by[j] < 0 && (best < 0 || std::abs(sys.phase_nu(p, j)) > std::abs(sys.phase_nu(p, best))))
+          best = j;
+      if (best >= 0) fixed_by[best] = k;
+    }
+    double I0 = 0.0;
+    for (int j = 1; j < nb; ++j) {
+      x[j] = std::log(std::max(in.totals[j] / x[iW], 1e-20));
+      I0 += 0.5 * sys.z[j] * sys.z[j] * std::exp(x[j]);
+    }
+    x[iI] = std::max(I0, 1e-7);
+    // ln m_j of a component fixed by a constraint, the other unknowns held.
+    auto from_constraints = [&]() {
+      for (int j = 1; j < nb; ++j) {
+        if (fixed_by[j] < 0) continue;
+        const int k = fixed_by[j], p = in.constraints[k].phase;
+        double f = sys.phase_nu_w[p] * x[iAw] - kLn10 * (st.cond.phase_log_k[p] + in.constraints[k].log10_target);
+        for (int l = 0; l < nb; ++l)
+          if (sys.phase_nu(p, l) != 0.0 && l != j) f += sys.phase_nu(p, l) * (x[l] + kLn10 * lg[l]);
+        x[j] = -(f + sys.phase_nu(p, j) * kLn10 * lg[j]) / sys.phase_nu(p, j);
+      }
+    };
+    // One-dimensional mass balances of the free components (other unknowns held).
+    auto balance_components = [&]() {
+        for (int j = 1; j < nb; ++j) {
+          if (fixed_by[j] >= 0 || in.totals[j] <= 0.0) continue;
+          for (int it = 0; it < 20; ++it) {  // 1-D Newton on ln m_j, other basis species held
+            species(x);
+            double sum = 0.0, dsum = 0.0;
+            for (int i = 0; i < ns; ++i) {
+              const double v = sys.nu(i, j);
+              if (v == 0.0) continue;
+              sum += v * m[i];
+              dsum += v * v * m[i];
+            }
+            const double g = std::log(std::max(sum, 1e-300)) - std::log(in.totals[j] / x[iW]);
+            const double step = std::clamp(-g * sum / std::max(dsum, 1e-300), -kMaxStep, kMaxStep);
+            x[j] += step;
+            if (std::abs(step) < 1e-6) break;
+          }
+        }
+      };
+    for (int sweep = 0; sweep < 8; ++sweep) {
+      species(x);
+      from_constraints();
+      balance_components();
+      // Charge balance on H+ by bisection in ln m_H.
+      double lo = std::log(1e-15), hi = std::log(10.0);
+      for (int it = 0; it < 60; ++it) {
+        x[0] = 0.5 * (lo + hi);
+        from_constraints();
+        balance_components();
+        from_constraints();
+        species(x);
+        double q = 0.0;
+        for (int i = 0; i < ns; ++i) q += sys.z[i] * m[i];
+        (q * x[iW] > in.charge ? hi : lo) = x[0];
+      }
+      double I = 0.0, sm = 0.0;
+      for (int i = 0; i < ns; ++i) {
+        I += 0.5 * sys.z[i] * sys.z[i] * m[i];
+        sm += m[i];
+      }
+      x[iI] = std::max(I, 1e-12);
+      x[iAw] = std::log(std::max(1.0 - 0.017 * sm, 1e-3));
+    }
+    // xi from the mass balance of the component each constraint fixes.
+    species(x);
+    for (int j = 1; j < nb; ++j) {
+      if (fixed_by[j] < 0) continue;
+      double sum = 0.0;
+      for (int i = 0; i < ns; ++i) sum += sys.nu(i, j) * m[i];
+      x[iXi + fixed_by[j]] = (x[iW] * sum - in.totals[j]) / sys.phase_nu(in.constraints[fixed_by[j]].phase, j);
+    }
+  }
+
+  void to_state(const Eigen::VectorXd& x) {
+    species(x);
+    st.ln_m.resize(ns);
+    for (int i = 0; i < ns; ++i) st.ln_m[i] = std::log(std::max(m[i], 1e-300));
+    st.log_gamma = lg;
+    st.ionic_strength = x[iI];
+    st.ln_aw = x[iAw];
+    st.water_kg = x[iW];
+    st.xi = x.tail(nc);
+  }
+
+  void from_state(Eigen::VectorXd& x) const {
+    x.resize(n);
+    x.head(nb) = st.ln_m.head(nb);
+    x[iI] = st.ionic_strength;
+    x[iAw] = st.ln_aw;
+    x[iW] = st.water_kg;
+    for (int k = 0; k < nc; ++k) x[iXi + k] = k < st.xi.size() ? st.xi[k] : 0.0;
+  }
+
+  int solve(Eigen::VectorXd& x) {
+    Eigen::VectorXd F, Fn, dx, xn;
+    Eigen::MatrixXd J;
+    residual(x, F, &J);
+    for (int it = 1; it <= kMaxIter; ++it) {
+      Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+      dx = lu.solve(-F);
+      if (!dx.allFinite()) return -1;
+      // Limit the step.
+      double lim = 1.0;
+      for (int j = 0; j < nb; ++j) lim = std::min(lim, kMaxStep / std::max(std::abs(dx[j]), 1e-300));
+      if (x[iI] + lim * dx[iI] <= 0.0) lim = std::min(lim, 0.5 * x[iI] / std::abs(dx[iI]));
+      if (x[iW] + lim * dx[iW] <= 0.0) lim = std::min(lim, 0.5 * x[iW] / std::abs(dx[iW]));
+      lim = std::min(lim, 1.0);
+      const double f0 = F.squaredNorm();
+      double t = lim;
+      for (int ls = 0; ls < 12; ++ls) {
+        xn = x + t * dx;
+        residual(xn, Fn, nullptr);
+        if (Fn.allFinite() && Fn.squaredNorm() < (1.0 - 1e-4 * t) * f0) break;
+        t *= 0.5;
+      }
+      x = xn;
+      residual(x, F, &J);
+      if (std::getenv("REACTDEM_DEBUG_SPECIATION")) {
+        Eigen::Index imax = 0;
+        F.cwiseAbs().maxCoeff(&imax);
+        std::fprintf(stderr, "it %d |F| %.3e worst row %ld step %.3g I %.4g\n", it, F.lpNorm<Eigen::Infinity>(),
+                     static_cast<long>(imax), t, x[iI]);
+      }
+      if (F.lpNorm<Eigen::Infinity>() < kTol) return it;
+      if ((t * dx).head(nb + 2).lpNorm<Eigen::Infinity>() < 1e-15 && F.lpNorm<Eigen::Infinity>() < 1e-9) return it;
+    }
+    return -1;
+  }
+};
+
+}  // namespace
+
+void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& st) {
+  if (in.totals.size() != sys.n_basis())
+    throw ModelError(fmt::format("speciation: {} totals given for {} components", in.totals.size(), sys.n_basis()));
+  Newton nw(sys, in, st);
+  Eigen::VectorXd x;
+  const bool warm = st.valid && st.ln_m.size() == static_cast<Eigen::Index>(sys.species.size()) &&
+                    st.xi.size() == static_cast<Eigen::Index>(in.constraints.size());
+  double I_cond = warm ? st.ionic_strength : -1.0;
+  if (!warm || st.cond.temperature != in.temperature || st.cond.pressure != in.pressure)
+    evaluate_conditions(sys, in.temperature, in.pressure, std::max(I_cond, 0.0), st.cond);
+  if (warm) nw.from_state(x);
+  else nw.cold_start(x);
+  int total = 0;
+  for (int outer = 0; outer < 30; ++outer) {
+    int it = nw.solve(x);
+    if (it < 0 && warm && outer == 0) {  // a warm start that fails gets a cold one
+      nw.cold_start(x);
+      it = nw.solve(x);
+    }
+    if (it < 0) {
+      st.valid = false;
+      std::vector<std::string> comps(sys.basis.begin() + 1, sys.basis.end());
+      throw ModelError(fmt::format("speciation did not converge (T = {:.2f} K, P = {:.4g} Pa, components {}); "
+                                   "check that the totals are positive and the constraints compatible",
+                                   in.temperature, in.pressure, join(comps, ", ")));
+    }
+    total += it;
+    const double I = x[nw.iI];
+    if (std::abs(I - st.cond.ionic_strength) <= 1e-10 * std::max(I, 1e-12)) break;
+    evaluate_conditions(sys, in.temperature, in.pressure, I, st.cond);
+  }
+  nw.to_state(x);
+  st.iterations = total;
+  st.valid = true;
+}
+
+}  // namespace rd::chem

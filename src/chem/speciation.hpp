@@ -1,0 +1,75 @@
+// reactdem chemistry: aqueous speciation by Newton's method (one cell at a time; the workspace is
+// per cell, so cells run in parallel without shared state).
+//
+// Unknowns: ln m of the basis species, the ionic strength I, ln a_w, the mass of water W (kg) and the
+// moles xi transferred from every phase held at a given saturation (mineral equilibrium, or a gas at
+// a given fugacity). Equations:
+//   mass balance of every component j >= 1:  W sum_i nu_ij m_i = T_j + sum_c nu_cj xi_c
+//   charge balance (replaces the H+ balance): W sum_i z_i m_i = Q
+//   water:                                    W (1/M_w + sum_i nu_iw m_i) = T_w + sum_c nu_cw xi_c
+//   ionic strength:                           I = 1/2 sum_i z_i^2 m_i
+//   water activity (PHREEQC's form, Parkhurst & Appelo 2013 eq. 2-19): a_w = 1 - 0.017 sum_i m_i
+//   phase c:                                  log IAP_c - log K_c = target_c (0, or log10 fugacity/atm)
+// with the mass action law for every secondary species
+//   ln m_i = ln K_i + sum_j nu_ij (ln m_j + ln gamma_j) + nu_iw ln a_w - ln gamma_i.
+// The Jacobian is analytic (including d ln gamma/dI); steps are limited to 4 in ln m and damped by a
+// backtracking line search on the scaled residual. log K depends weakly on I (molar volumes); it is
+// re-evaluated until I is consistent to 1e-10 relative.
+#pragma once
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "chem/system.hpp"
+
+namespace rd::chem {
+
+/// A phase held at a fixed saturation during speciation.
+struct PhaseConstraint {
+  int phase = -1;           ///< index into ChemicalSystem::phase
+  double log10_target = 0;  ///< SI for minerals (0 = equilibrium); log10 fugacity (atm) for gases
+};
+
+struct SpeciationInput {
+  double temperature = 298.15;  ///< K
+  double pressure = 101325.0;   ///< Pa
+  Eigen::VectorXd totals;       ///< mol of every basis component (entry 0, H+, is not used: charge balance)
+  double water_moles = 55.508;  ///< mol of the H2O component (1 kg of water = 55.508 mol)
+  double charge = 0.0;          ///< net charge of the solution (mol of elementary charge)
+  std::vector<PhaseConstraint> constraints;
+};
+
+/// The converged state of one solution.
+struct AqueousState {
+  Eigen::VectorXd ln_m;      ///< per species, ln molality (mol/kg)
+  Eigen::VectorXd log_gamma; ///< per species, log10 activity coefficient
+  double ionic_strength = 0; ///< mol/kg
+  double ln_aw = 0;          ///< ln activity of water
+  double water_kg = 1;       ///< kg
+  Eigen::VectorXd xi;        ///< mol dissolved from each constrained phase (negative: precipitated/exsolved)
+  Conditions cond;           ///< log K at the state's (T, P, I)
+  int iterations = 0;
+  bool valid = false;        ///< a converged state (usable as a warm start)
+
+  double ph() const;                                          ///< -log10 a(H+)
+  double molality(const ChemicalSystem& s, const std::string& species) const;
+  double activity_log10(int species) const;
+};
+
+/// Solves the speciation. Warm-starts from `state` if it is valid, else from crude guesses.
+/// Throws ModelError naming the components if it does not converge.
+void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& state);
+
+/// Saturation index log10(IAP/K) of every phase.
+Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState& st);
+/// Total moles of every basis component in solution (entry 0: total H+ component).
+Eigen::VectorXd component_totals(const ChemicalSystem& sys, const AqueousState& st);
+/// Moles of the H2O component in solution (free water plus H2O bound in the formation reactions).
+double water_component(const ChemicalSystem& sys, const AqueousState& st);
+/// Net charge of the solution (mol).
+double solution_charge(const ChemicalSystem& sys, const AqueousState& st);
+
+/// log10 gamma and its derivative d(log10 gamma)/dI of species i at ionic strength I.
+void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg);
+
+}  // namespace rd::chem

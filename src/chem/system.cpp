@@ -1,0 +1,466 @@
+#include "chem/system.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <optional>
+
+#include "common/error.hpp"
+#include "common/text.hpp"
+
+namespace rd::chem {
+
+namespace {
+constexpr double kR = 8.31446261815324;  // J/(mol K)
+constexpr double kAtm = 101325.0;        // Pa
+
+struct Formation {
+  Eigen::VectorXd nu;
+  double nu_w = 0.0;
+  std::vector<ReactionRef> refs;
+};
+
+void add_refs(std::vector<ReactionRef>& into, const std::vector<ReactionRef>& from, double c) {
+  for (const auto& r : from) into.push_back({r.reaction, r.coef * c});
+}
+
+std::string normalise_valence(const std::string& e) {
+  // "Fe(3)" -> "Fe(+3)" as phreeqc.dat writes it; other spellings pass unchanged.
+  const auto a = e.find('(');
+  if (a == std::string::npos || e.back() != ')') return e;
+  const std::string v = e.substr(a + 1, e.size() - a - 2);
+  if (!v.empty() && std::isdigit(static_cast<unsigned char>(v[0]))) return e.substr(0, a) + "(+" + v + ")";
+  return e;
+}
+}  // namespace
+
+ActivityModel parse_activity_model(const std::string& n) {
+  if (n == "wateq" || n == "debye-hueckel" || n == "phreeqc") return ActivityModel::kWateq;
+  if (n == "davies") return ActivityModel::kDavies;
+  if (n == "bdot" || n == "b-dot" || n == "llnl") return ActivityModel::kBDot;
+  if (n == "ideal") return ActivityModel::kIdeal;
+  throw InputError(fmt::format("activity model '{}' is not known (wateq, davies, bdot, ideal)", n));
+}
+
+std::string to_string(ActivityModel m) {
+  switch (m) {
+    case ActivityModel::kWateq: return "wateq";
+    case ActivityModel::kDavies: return "davies";
+    case ActivityModel::kBDot: return "bdot";
+    case ActivityModel::kIdeal: return "ideal";
+  }
+  return "?";
+}
+
+std::vector<std::pair<std::string, double>> parse_formula(const std::string& formula) {
+  std::map<std::string, double> counts;
+  std::string f = formula;
+  // Strip the charge suffix ("+2", "-", "+++").
+  std::size_t end = f.size();
+  while (end > 0 && std::isdigit(static_cast<unsigned char>(f[end - 1]))) --end;
+  if (end > 0 && (f[end - 1] == '+' || f[end - 1] == '-')) {
+    while (end > 0 && (f[end - 1] == '+' || f[end - 1] == '-')) --end;
+    f = f.substr(0, end);
+  }
+  std::function<void(const std::string&, double)> parse = [&](const std::string& s, double mult) {
+    std::size_t i = 0;
+    auto read_count = [&](double dflt) {
+      std::size_t j = i;
+      while (j < s.size() && (std::isdigit(static_cast<unsigned char>(s[j])) || s[j] == '.')) ++j;
+      const double c = j > i ? std::stod(s.substr(i, j - i)) : dflt;
+      i = j;
+      return c;
+    };
+    while (i < s.size()) {
+      const char c = s[i];
+      if (c == ':') {
+        ++i;
+        const double m = read_count(1.0);
+        parse(s.substr(i), mult * m);
+        return;
+      }
+      if (c == '(') {
+        int depth = 1;
+        std::size_t j = i + 1;
+        while (j < s.size() && depth > 0) {
+          if (s[j] == '(') ++depth;
+          if (s[j] == ')') --depth;
+          ++j;
+        }
+        const std::string inner = s.substr(i + 1, j - i - 2);
+        i = j;
+        parse(inner, mult * read_count(1.0));
+      } else if (std::isupper(static_cast<unsigned char>(c))) {
+        std::size_t j = i + 1;
+        while (j < s.size() && std::islower(static_cast<unsigned char>(s[j]))) ++j;
+        const std::string el = s.substr(i, j - i);
+        i = j;
+        counts[el] += mult * read_count(1.0);
+      } else {
+        ++i;  // 'e' of e-, stray characters
+      }
+    }
+  };
+  parse(f, 1.0);
+  return {counts.begin(), counts.end()};
+}
+
+int ChemicalSystem::species_index(const std::string& n) const {
+  const auto it = std::find(species.begin(), species.end(), n);
+  return it == species.end() ? -1 : static_cast<int>(it - species.begin());
+}
+int ChemicalSystem::phase_index(const std::string& n) const {
+  const auto it = std::find(phase.begin(), phase.end(), n);
+  return it == phase.end() ? -1 : static_cast<int>(it - phase.begin());
+}
+int ChemicalSystem::basis_index(const std::string& n) const {
+  for (int j = 0; j < n_basis(); ++j)
+    if (basis[j] == n || basis_element[j] == n || basis_element[j] == normalise_valence(n)) return j;
+  return -1;
+}
+
+ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) {
+  ChemicalSystem sys;
+  sys.activity = opt.activity;
+  if (opt.activity_from_database && db.llnl) sys.activity = ActivityModel::kBDot;
+  if (sys.activity == ActivityModel::kBDot) {
+    if (!db.llnl || db.llnl->temperatures_c.empty() || db.llnl->dh_a.size() != db.llnl->temperatures_c.size() ||
+        db.llnl->dh_b.size() != db.llnl->temperatures_c.size() || db.llnl->bdot.size() != db.llnl->temperatures_c.size())
+      throw InputError(fmt::format("{}: the B-dot model needs LLNL_AQUEOUS_MODEL_PARAMETERS with -temperatures, "
+                                   "-dh_a, -dh_b and -bdot of equal length (as in llnl.dat)", db.filename));
+    for (double t : db.llnl->temperatures_c) sys.llnl_t.push_back(t + 273.15);
+    sys.llnl_a = db.llnl->dh_a;
+    sys.llnl_b = db.llnl->dh_b;
+    sys.llnl_bdot = db.llnl->bdot;
+    for (std::size_t i = 0; i < 5 && i < db.llnl->co2_coefs.size(); ++i) sys.co2_coefs[i] = db.llnl->co2_coefs[i];
+  }
+
+  // Last definition of each species wins (as in PHREEQC).
+  std::map<std::string, int> by_name;
+  for (int i = 0; i < static_cast<int>(db.species.size()); ++i) by_name[db.species[i].name] = i;
+
+  sys.basis.push_back("H+");
+  sys.basis_element.push_back("H(1)");
+  for (const auto& c : opt.components) {
+    const MasterSpecies* m = db.master_of(c);
+    if (!m) m = db.master_of(normalise_valence(c));
+    if (!m) {
+      std::vector<std::string> names;
+      for (const auto& x : db.master) names.push_back(x.element);
+      throw InputError(fmt::format("{}: component '{}' has no SOLUTION_MASTER_SPECIES entry{}", db.filename, c,
+                                   did_you_mean(c, names)));
+    }
+    if (m->species == "H+" || m->species == "H2O" || m->species == "e-")
+      throw InputError(fmt::format("component '{}': H and O are always in the system; list the other elements", c));
+    if (std::find(sys.basis.begin(), sys.basis.end(), m->species) != sys.basis.end())
+      throw InputError(fmt::format("component '{}' is listed twice (its master species is {})", c, m->species));
+    if (!by_name.count(m->species))
+      throw InputError(fmt::format("{}: master species {} of '{}' has no SOLUTION_SPECIES reaction", db.filename,
+                                   m->species, c));
+    sys.basis.push_back(m->species);
+    sys.basis_element.push_back(m->element);
+  }
+  const int nb = sys.n_basis();
+
+  // Formation reactions by recursive rewriting into the basis.
+  std::map<std::string, std::optional<Formation>> memo;
+  std::map<std::string, int> reaction_of;  // species name -> index into sys.reactions
+  std::vector<std::vector<std::pair<std::string, double>>> volume_names;  // parallel to sys.reactions
+  std::function<const Formation*(const std::string&)> form = [&](const std::string& name) -> const Formation* {
+    if (auto it = memo.find(name); it != memo.end()) return it->second ? &*it->second : nullptr;
+    memo[name] = std::nullopt;  // guards against cycles
+    Formation f;
+    f.nu = Eigen::VectorXd::Zero(nb);
+    const auto bi = std::find(sys.basis.begin(), sys.basis.end(), name);
+    if (bi != sys.basis.end()) {
+      f.nu[bi - sys.basis.begin()] = 1.0;
+      memo[name] = f;
+      return &*memo[name];
+    }
+    if (name == "e-" || name == "H2O") return nullptr;
+    const auto di = by_name.find(name);
+    if (di == by_name.end()) return nullptr;
+    const AqueousSpecies& s = db.species[di->second];
+    if (s.primary) return nullptr;  // a master species of an element not selected
+    bool defined = false;
+    DbReaction r;
+    r.log_k = s.log_k;
+    std::vector<std::pair<std::string, double>> vol;
+    const int ridx = static_cast<int>(sys.reactions.size());
+    sys.reactions.push_back(r);
+    volume_names.emplace_back();
+    f.refs.push_back({ridx, 1.0});
+    for (const auto& t : s.reaction) {
+      if (t.coef < 0 && !defined && t.species == name) {
+        defined = true;
+        vol.emplace_back(name, 1.0);
+        continue;
+      }
+      // Reactants (coef > 0) enter the formation with +coef, other products with -|coef|.
+      const double c = t.coef;
+      vol.emplace_back(t.species, -c);
+      if (t.species == "H2O") {
+        f.nu_w += c;
+        continue;
+      }
+      const Formation* sub = form(t.species);
+      if (!sub) return nullptr;
+      f.nu += c * sub->nu;
+      f.nu_w += c * sub->nu_w;
+      add_refs(f.refs, sub->refs, c);
+    }
+    volume_names[ridx] = vol;
+    reaction_of[name] = ridx;
+    memo[name] = f;
+    return &*memo[name];
+  };
+
+  // Species: basis first, then every expressible database species (in database order, last definition).
+  std::vector<std::string> names = sys.basis;
+  std::vector<Formation> forms;
+  for (const auto& b : sys.basis) forms.push_back(*form(b));
+  std::vector<int> order;
+  for (const auto& [name, idx] : by_name) order.push_back(idx);
+  std::sort(order.begin(), order.end());
+  for (int idx : order) {
+    const auto& s = db.species[idx];
+    if (s.name == "H2O" || s.name == "e-" || std::find(names.begin(), names.end(), s.name) != names.end()) continue;
+    if (const Formation* f = form(s.name)) {
+      names.push_back(s.name);
+      forms.push_back(*f);
+    }
+  }
+  const int ns = static_cast<int>(names.size());
+  sys.species = names;
+  sys.z.resize(ns);
+  sys.nu = Eigen::MatrixXd::Zero(ns, nb);
+  sys.nu_w = Eigen::VectorXd::Zero(ns);
+  sys.gamma_kind.resize(ns);
+  sys.gamma_a.assign(ns, 0.0);
+  sys.gamma_b.assign(ns, 0.0);
+  sys.vm.assign(ns, {});
+  sys.vm_n.assign(ns, 0);
+  sys.formation.resize(ns);
+  for (int i = 0; i < ns; ++i) {
+    const AqueousSpecies& s = db.species[by_name.at(names[i])];
+    sys.z[i] = s.charge;
+    sys.nu.row(i) = forms[i].nu.transpose();
+    sys.nu_w[i] = forms[i].nu_w;
+    sys.formation[i] = forms[i].refs;
+    for (std::size_t k = 0; k < s.vm.size() && k < 10; ++k) sys.vm[i][k] = s.vm[k];
+    sys.vm_n[i] = static_cast<int>(std::min<std::size_t>(s.vm.size(), 10));
+    int kind = 0;
+    switch (sys.activity) {
+      case ActivityModel::kWateq:
+        if (s.gamma) {
+          kind = 0;
+          sys.gamma_a[i] = (*s.gamma)[0];
+          sys.gamma_b[i] = (*s.gamma)[1];
+        } else {
+          kind = s.charge != 0.0 ? 1 : 2;
+          sys.gamma_b[i] = 0.1;
+        }
+        break;
+      case ActivityModel::kDavies:
+        kind = s.charge != 0.0 ? 1 : 2;
+        sys.gamma_b[i] = 0.1;
+        break;
+      case ActivityModel::kBDot:
+        if (s.charge != 0.0) {
+          kind = 5;
+          sys.gamma_a[i] = s.llnl_gamma.value_or(s.gamma ? (*s.gamma)[0] : 4.0);
+        } else {
+          kind = names[i] == "CO2" ? 4 : 3;
+        }
+        break;
+      case ActivityModel::kIdeal: kind = 3; break;
+    }
+    sys.gamma_kind[i] = kind;
+  }
+
+  // Phases.
+  std::vector<std::string> wanted = opt.phases;
+  for (const auto& w : wanted)
+    if (!db.phase(w)) {
+      std::vector<std::string> pn;
+      for (const auto& p : db.phases) pn.push_back(p.name);
+      throw InputError(fmt::format("{}: phase '{}' is not in the database{}", db.filename, w, did_you_mean(w, pn)));
+    }
+  std::map<std::string, int> phase_by_name;
+  for (int i = 0; i < static_cast<int>(db.phases.size()); ++i) phase_by_name[db.phases[i].name] = i;
+  std::vector<int> porder;
+  for (const auto& [n, i] : phase_by_name)
+    if (wanted.empty() || std::find(wanted.begin(), wanted.end(), n) != wanted.end()) porder.push_back(i);
+  std::sort(porder.begin(), porder.end());
+  std::vector<Eigen::VectorXd> pnu;
+  std::vector<double> pnuw;
+  for (int pi : porder) {
+    const Phase& p = db.phases[pi];
+    if (p.reaction.size() < 2) continue;
+    Formation f;
+    f.nu = Eigen::VectorXd::Zero(nb);
+    DbReaction r;
+    r.log_k = p.log_k;
+    r.solid_volume = p.molar_volume * 1e6;
+    const int ridx = static_cast<int>(sys.reactions.size());
+    std::vector<std::pair<std::string, double>> vol;
+    bool ok = true;
+    std::vector<ReactionRef> refs{{ridx, 1.0}};
+    for (std::size_t k = 1; k < p.reaction.size() && ok; ++k) {
+      const auto& t = p.reaction[k];
+      const double c = -t.coef;  // dissolution products positive
+      vol.emplace_back(t.species, c);
+      if (t.species == "H2O") {
+        f.nu_w += c;
+        continue;
+      }
+      const Formation* sub = form(t.species);
+      if (!sub) {
+        ok = false;
+        break;
+      }
+      f.nu += c * sub->nu;
+      f.nu_w += c * sub->nu_w;
+      add_refs(refs, sub->refs, -c);
+    }
+    if (!ok) {
+      if (!wanted.empty())
+        throw InputError(fmt::format("{}:{}: phase {} cannot be written with the components {} (add the missing "
+                                     "element to chemistry.components)", db.filename, p.line, p.name,
+                                     join(opt.components, ", ")));
+      continue;
+    }
+    sys.reactions.push_back(r);
+    volume_names.push_back(vol);
+    sys.phase.push_back(p.name);
+    pnu.push_back(f.nu);
+    pnuw.push_back(f.nu_w);
+    sys.phase_formation.push_back(refs);
+    sys.phase_vm.push_back(p.molar_volume * 1e6);
+    sys.t_c.push_back(p.t_c);
+    sys.p_c_atm.push_back(p.p_c / kAtm);
+    sys.omega.push_back(p.omega);
+    double k12 = 0.0;
+    for (const auto& g : db.gas_binary)
+      if ((g.gas1 == "H2O(g)" && g.gas2 == p.name) || (g.gas2 == "H2O(g)" && g.gas1 == p.name)) k12 = g.k12;
+    sys.gas_k12_h2o.push_back(k12);
+  }
+  const int np = static_cast<int>(sys.phase.size());
+  sys.phase_nu = Eigen::MatrixXd::Zero(np, nb);
+  sys.phase_nu_w = Eigen::VectorXd::Zero(np);
+  for (int p = 0; p < np; ++p) {
+    sys.phase_nu.row(p) = pnu[p].transpose();
+    sys.phase_nu_w[p] = pnuw[p];
+  }
+
+  // Resolve the volume terms to species indices (-1 = H2O; H+ and e- carry no volume).
+  for (std::size_t r = 0; r < sys.reactions.size(); ++r) {
+    for (const auto& [n, c] : volume_names[r]) {
+      if (n == "H2O") {
+        sys.reactions[r].volume_terms.emplace_back(-1, c);
+        continue;
+      }
+      const int si = sys.species_index(n);
+      if (si >= 0 && n != "H+" && n != "e-") sys.reactions[r].volume_terms.emplace_back(si, c);
+    }
+  }
+
+  // Element composition of the basis (and of H2O, last column).
+  std::map<std::string, int> el;
+  std::vector<std::vector<std::pair<std::string, double>>> comp;
+  for (int j = 0; j <= nb; ++j) {
+    comp.push_back(parse_formula(j < nb ? sys.basis[j] : "H2O"));
+    for (const auto& [e, c] : comp.back()) el.emplace(e, 0);
+  }
+  int k = 0;
+  for (auto& [e, i] : el) {
+    i = k++;
+    sys.elements.push_back(e);
+  }
+  sys.basis_composition = Eigen::MatrixXd::Zero(static_cast<int>(el.size()), nb + 1);
+  for (int j = 0; j <= nb; ++j)
+    for (const auto& [e, c] : comp[j]) sys.basis_composition(el[e], j) = c;
+  return sys;
+}
+
+namespace {
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double v) {
+  if (v <= x.front()) return y.front();
+  if (v >= x.back()) return y.back();
+  std::size_t i = 1;
+  while (x[i] < v) ++i;
+  const double w = (v - x[i - 1]) / (x[i] - x[i - 1]);
+  return y[i - 1] + w * (y[i] - y[i - 1]);
+}
+}  // namespace
+
+void evaluate_conditions(const ChemicalSystem& sys, double T, double P, double I, Conditions& c) {
+  c.temperature = T;
+  c.pressure = P;
+  c.ionic_strength = I;
+  c.water = water_properties(T, P);
+  const WaterProperties& w = c.water;
+  if (sys.activity == ActivityModel::kBDot) {
+    c.dh_a = interpolate(sys.llnl_t, sys.llnl_a, T);
+    c.dh_b = interpolate(sys.llnl_t, sys.llnl_b, T);
+    c.bdot = interpolate(sys.llnl_t, sys.llnl_bdot, T);
+  } else {
+    c.dh_a = w.dh_a;
+    c.dh_b = w.dh_b;
+    c.bdot = 0.0;
+  }
+  // Molar volumes (cm3/mol) of the species at (T, P, I).
+  const int ns = static_cast<int>(sys.species.size());
+  const double pb_s = 2600.0 + std::max(P, w.p_sat) / 1e5;  // bar
+  const double tk_s = T - 228.0;
+  const double sqrt_i = std::sqrt(std::max(I, 0.0));
+  std::vector<double> V(ns, 0.0);
+  for (int i = 0; i < ns; ++i) {
+    if (sys.vm_n[i] == 0) continue;
+    const auto& a = sys.vm[i];
+    double v = 41.84 * (0.1 * a[0] + 100.0 * a[1] / pb_s + (a[2] + 1e4 * a[3] / pb_s) / tk_s) - 1e5 * a[4] * w.q_born;
+    const double zi = sys.z[i];
+    if (zi != 0.0) {
+      const double a0 = a[5];
+      v += zi * zi * 0.5 * w.dh_av * (a0 < 1e-5 ? sqrt_i : sqrt_i / (1.0 + a0 * w.dh_b * sqrt_i));
+      if (a[6] != 0.0 || a[7] != 0.0 || a[8] != 0.0) {
+        const double bi = a[6] + a[7] / tk_s + a[8] * tk_s;
+        const double i4 = (sys.vm_n[i] < 10 || a[9] == 0.0) ? 1.0 : a[9];
+        v += bi * (i4 == 1.0 ? I : std::pow(std::max(I, 0.0), i4));
+      }
+    }
+    V[i] = v;
+  }
+  const double v_h2o = 18.016 / (w.density / 1e3);
+  const double dp = P - kAtm;
+  std::vector<double> lk(sys.reactions.size());
+  for (std::size_t r = 0; r < sys.reactions.size(); ++r) {
+    const DbReaction& R = sys.reactions[r];
+    double l = R.log_k.at(T);
+    if (dp > 0 && !R.zero_volume) {
+      double dv = -R.solid_volume;
+      for (const auto& [si, coef] : R.volume_terms) dv += coef * (si < 0 ? v_h2o : V[si]);
+      l -= dv * 1e-6 * dp / (std::log(10.0) * kR * T);
+    }
+    lk[r] = l;
+  }
+  c.log_k.resize(ns);
+  for (int i = 0; i < ns; ++i) {
+    double s = 0.0;
+    for (const auto& ref : sys.formation[i]) s += ref.coef * lk[ref.reaction];
+    c.log_k[i] = s;
+  }
+  const int np = static_cast<int>(sys.phase.size());
+  c.phase_log_k.resize(np);
+  for (int p = 0; p < np; ++p) {
+    double s = 0.0;
+    for (const auto& ref : sys.phase_formation[p]) s += ref.coef * lk[ref.reaction];
+    c.phase_log_k[p] = s;
+  }
+}
+
+}  // namespace rd::chem

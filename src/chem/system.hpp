@@ -1,0 +1,131 @@
+// reactdem chemistry: the chemical system of one problem, built once from a PHREEQC-format database
+// and shared read-only by every cell. Structure of arrays over species and phases; no strings in
+// the per-cell work (names are kept for output only).
+//
+// Basis ("components"): H+, H2O, and one master species per element valence the user selects
+// ("Na", "Cl", "C" or "C(4)", "Ca", "Fe(3)", "Fe(2)", "C(-4)", ...). Redox states are decoupled:
+// every selected valence is its own component and no reaction with e- is included (as PHREEQC's
+// hematite reference case does with its redox-free Fe(III); Fe(II) produced by a reductive mechanism
+// stays Fe(II)). Every database species whose reaction can be rewritten into the basis (directly or
+// through other included species, e.g. (CO2)2 through CO2) is included.
+//
+// log K(T, P, I) of a formation reaction is the sum of the database reactions it is built from, each
+//   log K(T) (analytical expression or van't Hoff, see thermo_db.hpp)
+//   - dV (P - P0) / (R T ln 10),  P0 = 1 atm, only for P > P0   (phreeqc.dat, closing notes),
+// with dV from the molar volumes of the species (Redlich-type equation of Appelo, Parkhurst & Post
+// 2014, GCA 125:49, eq. 7-9, as stated at the end of phreeqc.dat):
+//   Vm = 41.84 (0.1 a1 + 100 a2/(2600 + p) + a3/(T - 228) + 1e4 a4/((2600 + p)(T - 228)))
+//        - 1e5 W QBrn + z^2/2 Av sqrt(I)/(1 + a0 B sqrt(I)) + (i1 + i2/(T - 228) + i3 (T - 228)) I^i4
+// (p in bar, Vm in cm3/mol), H2O: 18.016/rho; mineral volumes from -Vm of the phase.
+#pragma once
+#include <Eigen/Dense>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "chem/thermo_db.hpp"
+#include "chem/water.hpp"
+
+namespace rd::chem {
+
+/// Activity-coefficient models (log10 gamma; I = ionic strength, mol/kg).
+enum class ActivityModel {
+  kWateq,   ///< phreeqc.dat: -gamma a b -> -A z^2 sqrt(I)/(1 + B a sqrt(I)) + b I (Truesdell & Jones
+            ///< 1974); no -gamma: Davies (1962) -A z^2 (sqrt(I)/(1+sqrt(I)) - 0.3 I) for ions and the
+            ///< Setschenow form 0.1 I for neutral species (Parkhurst & Appelo 2013, eq. 2-3..2-5)
+  kDavies,  ///< Davies for every ion, 0.1 I for neutral species
+  kBDot,    ///< llnl.dat (Helgeson 1969): -A z^2 sqrt(I)/(1 + B a sqrt(I)) + Bdot I; neutral species 0,
+            ///< CO2 by Drummond (1981) with the database's -co2_coefs
+  kIdeal    ///< gamma = 1
+};
+
+ActivityModel parse_activity_model(const std::string& name);  ///< "wateq", "davies", "bdot", "ideal"
+std::string to_string(ActivityModel m);
+
+struct SystemOptions {
+  std::vector<std::string> components;  ///< element valences besides H and O: "Na", "Cl", "C", "Ca", ...
+  std::vector<std::string> phases;      ///< phases wanted for saturation indices and equilibria (all
+                                        ///< phases that can be written in the basis when empty)
+  ActivityModel activity = ActivityModel::kWateq;
+  bool activity_from_database = true;   ///< B-dot when the database has LLNL_AQUEOUS_MODEL_PARAMETERS
+};
+
+/// An own-reaction of the database that a formation reaction is built from.
+struct ReactionRef {
+  int reaction = 0;   ///< index into ChemicalSystem::reactions
+  double coef = 0.0;
+};
+
+/// One database reaction (species association or phase dissolution) for log K(T, P, I).
+struct DbReaction {
+  LogK log_k;
+  std::vector<std::pair<int, double>> volume_terms;  ///< (species index in the system or -1 = H2O, coef of
+                                                     ///< the species on the product side)
+  double solid_volume = 0.0;  ///< cm3/mol of the phase (dissolution reactions)
+  bool zero_volume = false;   ///< H2O(g): no pressure term (PHREEQC convention)
+};
+
+struct ChemicalSystem {
+  // Basis: 0 = H+, 1.. = selected master species. H2O is separate.
+  std::vector<std::string> basis;             ///< master species names ("H+", "Na+", "CO3-2", ...)
+  std::vector<std::string> basis_element;     ///< "H(1)", "Na", "C(4)", ...
+  int n_basis() const { return static_cast<int>(basis.size()); }
+
+  // Species (the first n_basis are the basis species themselves), SoA.
+  std::vector<std::string> species;
+  std::vector<double> z;                 ///< charge
+  Eigen::MatrixXd nu;                    ///< n_species x n_basis formation coefficients
+  Eigen::VectorXd nu_w;                  ///< H2O coefficient of the formation reaction
+  std::vector<int> gamma_kind;           ///< 0 extended DH (a, b), 1 Davies, 2 neutral b I, 3 ideal, 4 CO2 Drummond
+  std::vector<double> gamma_a, gamma_b;  ///< Angstrom, kg/mol
+  std::vector<std::array<double, 10>> vm;  ///< -Vm parameters (raw database values)
+  std::vector<int> vm_n;                 ///< how many -Vm parameters were given (0 = no volume)
+  std::vector<std::vector<ReactionRef>> formation;  ///< log K of formation = sum coef log K(reaction)
+
+  // Phases, SoA.
+  std::vector<std::string> phase;
+  Eigen::MatrixXd phase_nu;              ///< n_phases x n_basis dissolution coefficients (products)
+  Eigen::VectorXd phase_nu_w;
+  std::vector<std::vector<ReactionRef>> phase_formation;
+  std::vector<double> phase_vm;          ///< cm3/mol (0 if not given)
+  std::vector<double> t_c, p_c_atm, omega;  ///< gases: critical T (K), P (atm), acentric factor
+  std::vector<double> gas_k12_h2o;       ///< binary parameter with H2O(g) (GAS_BINARY_PARAMETERS)
+
+  std::vector<DbReaction> reactions;
+  ActivityModel activity = ActivityModel::kWateq;
+  // B-dot tables (llnl.dat).
+  std::vector<double> llnl_t, llnl_a, llnl_b, llnl_bdot;
+  std::array<double, 5> co2_coefs{};
+
+  // Element composition of the basis species, for conservation checks.
+  std::vector<std::string> elements;     ///< "C", "Ca", "Cl", "H", "Na", "O", ...
+  Eigen::MatrixXd basis_composition;     ///< n_elements x (n_basis + 1) (last column: H2O)
+
+  int species_index(const std::string& name) const;  ///< -1 if absent
+  int phase_index(const std::string& name) const;
+  int basis_index(const std::string& name_or_element) const;
+};
+
+/// Builds the system. InputError (naming the database) for unknown components or phases, with the
+/// closest names the database has.
+ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& options);
+
+/// Per-cell thermodynamic conditions: log10 K of every species and phase at (T, P, I).
+struct Conditions {
+  double temperature = 298.15;  ///< K
+  double pressure = 101325.0;   ///< Pa
+  WaterProperties water;
+  Eigen::VectorXd log_k;        ///< per species (formation), log10
+  Eigen::VectorXd phase_log_k;  ///< per phase (dissolution into the basis), log10
+  double dh_a = 0.5, dh_b = 0.33, bdot = 0.04;  ///< activity-model parameters at T
+  double ionic_strength = -1.0; ///< I at which the pressure terms were evaluated
+};
+
+/// log K of everything at (T, P, I); I enters through the ionic-strength terms of the molar volumes.
+void evaluate_conditions(const ChemicalSystem& sys, double temperature, double pressure, double ionic_strength,
+                         Conditions& out);
+
+/// Element counts of a formula ("CaHCO3+", "(CO2)2", "Fe2(OH)2+4"); the charge suffix is ignored.
+std::vector<std::pair<std::string, double>> parse_formula(const std::string& formula);
+
+}  // namespace rd::chem

@@ -8,6 +8,9 @@
 #include "app/default_scenario.hpp"
 #include "app/run_output.hpp"
 #include "app/scenario.hpp"
+#include "app/chem_scenario.hpp"
+#include "common/units.hpp"
+#include <cmath>
 #include "app/studies.hpp"
 #include "common/error.hpp"
 #include "io/atomic_file.hpp"
@@ -60,6 +63,20 @@ int main(int argc, char** argv) {
 
   auto* cmd_default = app.add_subcommand("default-scenario", "print the embedded default scenario YAML");
 
+  rd::app::BrineCommand brine;
+  std::string brine_t = "50 degC", brine_p = "10 MPa";
+  bool brine_json = false;
+  auto* cmd_brine = app.add_subcommand("brine", "equilibrium state of a (CO2-saturated) NaCl brine");
+  cmd_brine->add_option("--temperature", brine_t, "temperature, e.g. 50degC or 323.15 K")->capture_default_str();
+  cmd_brine->add_option("--pressure", brine_p, "pressure, e.g. 10MPa")->capture_default_str();
+  cmd_brine->add_option("--nacl", brine.nacl, "NaCl molality (mol/kg water)")->capture_default_str();
+  cmd_brine->add_flag("--co2-saturated", brine.co2_saturated, "saturate with a CO2-H2O gas at the pressure (Peng-Robinson)");
+  cmd_brine->add_option("--equilibrate-with", brine.equilibrate_with, "mineral brought to equilibrium (repeatable)");
+  cmd_brine->add_option("--database", brine.database, "PHREEQC-format database (default: builtin)")->capture_default_str();
+  cmd_brine->add_option("--components", brine.components, "element valences besides H and O")->capture_default_str();
+  cmd_brine->add_option("--activity-model", brine.activity, "database, wateq, davies, bdot or ideal")->capture_default_str();
+  cmd_brine->add_flag("--json", brine_json, "print the whole state as JSON");
+
   std::string h5, hist, csv;
   auto* cmd_export = app.add_subcommand("export", "export a history table of a run file to CSV");
   cmd_export->add_option("run_file", h5, "run HDF5 file (out/run.h5)")->required();
@@ -75,10 +92,31 @@ int main(int argc, char** argv) {
   try {
     if (cmd_run->parsed()) {
       run.out = out_dir;
+      auto peek = rd::app::load_scenario(run);
+      const bool batch = rd::app::scenario_kind(*peek) == "batch";
       if (check_only) {
         auto doc = rd::app::load_scenario(run);
-        rd::app::parse_compression_scenario(*doc);
+        if (batch) rd::app::parse_batch_scenario(*doc);
+        else rd::app::parse_compression_scenario(*doc);
         std::cout << doc->effective().dump(2) << "\n";
+        return 0;
+      }
+      if (batch) {
+        const nlohmann::json s = rd::app::run_batch_scenario(run);
+        if (!run.quiet) {
+          const auto& f = s["final_solution"];
+          fmt::print("reactdem: batch kinetics, {} s of CPU in CVODE ({} right-hand sides, {:.2f} us each)\n",
+                     s["integration"]["cpu_integration_s"].get<double>(), s["integration"]["rhs_evaluations"].get<long>(),
+                     s["integration"]["cpu_per_rhs_us"].get<double>());
+          fmt::print("  initial pH {:.4f}, final pH {:.4f}\n", s["initial_solution"]["pH"].get<double>(), f["pH"].get<double>());
+          for (const auto& m : s["minerals"])
+            fmt::print("  {}: dissolved {:.6g} mol, t50 {:.4g} s, t99 {:.4g} s, final SI {:.3g}\n", m["phase"].get<std::string>(),
+                       m["dissolved_final_mol"].get<double>(), m["t50_s"].is_number() ? m["t50_s"].get<double>() : NAN,
+                       m["t99_s"].is_number() ? m["t99_s"].get<double>() : NAN, m["saturation_index_final"].get<double>());
+          fmt::print("  conservation: max relative element error {:.2e}; results in {}/ (summary.json, run.h5, "
+                     "histories/kinetics.csv, kinetics.png)\n",
+                     s["conservation"]["max_relative_element_error"].get<double>(), out_dir);
+        }
         return 0;
       }
       const nlohmann::json s = rd::app::run_scenario(run);
@@ -119,6 +157,23 @@ int main(int argc, char** argv) {
       if (!cal.quiet)
         fmt::print("reactdem: calibrated {} after {} evaluations (objective {:.3g}); {}/calibrated.yaml, {}/fit_report.json\n",
                    r["calibrated"].dump(), r["evaluations"].get<long>(), r["best_objective"].get<double>(), cal_out, cal_out);
+    } else if (cmd_brine->parsed()) {
+      std::string why;
+      const auto T = rd::parse_quantity(brine_t, rd::Dim::temperature, &why);
+      if (!T) throw rd::InputError(fmt::format("--temperature '{}': {}", brine_t, why));
+      const auto P = rd::parse_quantity(brine_p, rd::Dim::pressure, &why);
+      if (!P) throw rd::InputError(fmt::format("--pressure '{}': {}", brine_p, why));
+      brine.temperature = *T;
+      brine.pressure = *P;
+      const nlohmann::json j = rd::app::brine_report(brine);
+      if (brine_json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        fmt::print("pH {:.4f}, ionic strength {:.4f} mol/kg, CO2 {:.5g} mol/kg, a(H2O) {:.5f}\n", j["pH"].get<double>(),
+                   j["ionic_strength_molal"].get<double>(), j["CO2_molal"].get<double>(), j["water_activity"].get<double>());
+        for (const auto& [el, m] : j["molalities"].items()) fmt::print("  {:8s} {:.6g} mol/kg\n", el, m.get<double>());
+        for (const auto& [ph, si] : j["saturation_indices"].items()) fmt::print("  SI {:12s} {:8.4f}\n", ph, si.get<double>());
+      }
     } else if (cmd_default->parsed()) {
       std::cout << rd::app::kDefaultScenario;
     } else if (cmd_export->parsed()) {

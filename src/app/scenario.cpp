@@ -1,4 +1,5 @@
 #include "app/scenario.hpp"
+#include "app/plotting.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -35,7 +36,9 @@ std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt) {
 CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
   CompressionScenario sc;
   ConfigNode root = doc.root();
-  root.choice("scenario", {"compression", "triaxial"}, "compression");
+  root.choice("scenario", {"compression", "triaxial", "batch"}, "compression");
+  if (root.string("scenario", "compression") == "batch")
+    root.fail("scenario", "a batch (chemistry) scenario is run by reactdem run, not by the DEM commands");
   sc.title = root.string("title", "");
   sc.seed = static_cast<unsigned long>(root.integer("seed", 1, 0));
   sc.dem = dem::parse_dem_params(root.section("dem"));
@@ -109,17 +112,6 @@ std::unique_ptr<ConfigDocument> validated_scenario(const std::string& file, cons
 }
 
 namespace {
-
-void plot(const fs::path& out, bool quiet) {
-  const fs::path script = fs::path(REACTDEM_SOURCE_DIR) / "scripts" / "plot_history.py";
-  if (!fs::exists(script)) return;
-  // Debian's interpreter (python3-matplotlib is a Debian package), whatever python3 is first on PATH.
-  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = fmt::format("{} '{}' '{}' > '{}' 2>&1", py, script.string(), out.string(),
-                                      (out / "plot.log").string());
-  if (std::system(cmd.c_str()) != 0 && !quiet)
-    fmt::print(stderr, "warning: plotting failed (see {}); the data files are complete\n", (out / "plot.log").string());
-}
 
 struct SampleResult {
   dem::BuildReport build;
@@ -314,7 +306,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
                                {"slope", mc.slope}};
   }
   out.write_summary(summary);
-  if (sc.output.plot) plot(opt.out, opt.quiet);
+  if (sc.output.plot) run_plot_script("plot_history.py", opt.out, opt.quiet);
   return summary;
 }
 

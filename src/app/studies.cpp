@@ -1,4 +1,5 @@
 #include "app/studies.hpp"
+#include "app/plotting.hpp"
 
 #include <fmt/format.h>
 
@@ -54,14 +55,6 @@ std::vector<std::string> shared_sample(const std::string& scenario, const std::v
     fmt::print("reactdem: shared sample {} ({} particles)\n", s["sample"]["file"].get<std::string>(),
                s["sample"]["particles"].get<long>());
   return {"sample={file: \"" + fs::absolute(s["sample"]["file"].get<std::string>()).string() + "\", bonds: install}"};
-}
-
-void plot_sweep(const fs::path& out) {
-  const fs::path script = fs::path(REACTDEM_SOURCE_DIR) / "scripts" / "plot_sweep.py";
-  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  if (!fs::exists(script)) return;
-  const std::string cmd = fmt::format("{} '{}' '{}' > '{}' 2>&1", py, script.string(), out.string(), (out / "plot.log").string());
-  if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: sweep plots failed (see {})\n", (out / "plot.log").string());
 }
 
 std::size_t count_tests(const std::string& scenario, const std::vector<std::string>& overrides) {
@@ -176,7 +169,7 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
     report["range_of_each_property_over_each_parameter"] = sens;
   }
   io::write_text_atomic(opt.out / "sweep.json", report.dump(2) + "\n");
-  plot_sweep(opt.out);
+  run_plot_script("plot_sweep.py", opt.out, false);
   return report;
 }
 

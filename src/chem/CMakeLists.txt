@@ -10,7 +10,9 @@ add_library(reactdem_chem
   system.cpp
   speciation.cpp
   peng_robinson.cpp
-  brine.cpp)
+  brine.cpp
+  rates.cpp
+  batch.cpp)
 target_include_directories(reactdem_chem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(reactdem_chem SYSTEM PRIVATE ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(reactdem_chem PUBLIC reactdem_common fmt::fmt Eigen3::Eigen

@@ -289,6 +289,24 @@ std::vector<double> ConfigNode::quantities(const std::string& key, Dim dim, std:
   return out;
 }
 
+std::vector<std::string> ConfigNode::strings(const std::string& key, std::optional<std::vector<std::string>> def) {
+  mark_known(key);
+  const YAML::Node n = get(key);
+  std::vector<std::string> out;
+  if (!n.IsDefined() || n.IsNull()) {
+    if (!def) fail(key, "required list of names is missing");
+    out = *def;
+  } else {
+    if (!n.IsSequence()) fail(key, fmt::format("expected a list like [A, B], found {}", found(n)));
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (!n[i].IsScalar()) fail(key, fmt::format("item {}: expected a name, found {}", i, found(n[i])));
+      out.push_back(n[i].Scalar());
+    }
+  }
+  doc_->record(key_path(key), out);
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> ConfigNode::raw_entries(const std::string& key) {
   mark_known(key);
   std::vector<std::pair<std::string, std::string>> out;
@@ -301,6 +319,13 @@ std::vector<std::pair<std::string, std::string>> ConfigNode::raw_entries(const s
     out.emplace_back(kv.first.Scalar(), em.c_str());
   }
   doc_->record(key_path(key), "(entries)");
+  return out;
+}
+
+std::vector<std::string> ConfigNode::keys() const {
+  std::vector<std::string> out;
+  if (!node_.IsDefined() || !node_.IsMap()) return out;
+  for (const auto& kv : node_) out.push_back(kv.first.Scalar());
   return out;
 }
 

@@ -38,6 +38,8 @@ class ConfigNode {
 
   const std::string& path() const { return path_; }
   bool has(const std::string& key) const;
+  /// The keys of this map in file order (for maps whose keys are data, e.g. species names).
+  std::vector<std::string> keys() const;
 
   /// A sub-map. Missing: an empty section (all defaults). Present but not a map: InputError.
   ConfigNode section(const std::string& key);
@@ -56,6 +58,8 @@ class ConfigNode {
   /// One of `options`; anything else is an error listing them with a "did you mean".
   std::string choice(const std::string& key, const std::vector<std::string>& options,
                      std::optional<std::string> def);
+  /// A list of strings (a YAML sequence of scalars).
+  std::vector<std::string> strings(const std::string& key, std::optional<std::vector<std::string>> def);
   /// A list of quantities, each checked like quantity().
   std::vector<double> quantities(const std::string& key, Dim dim, std::optional<std::vector<double>> def,
                                  Range range = {});

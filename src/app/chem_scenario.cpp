@@ -1,0 +1,410 @@
+#include "app/chem_scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "app/plotting.hpp"
+#include "app/provenance.hpp"
+#include "app/run_output.hpp"
+#include "common/error.hpp"
+#include "common/text.hpp"
+
+#ifndef REACTDEM_SOURCE_DIR
+#define REACTDEM_SOURCE_DIR "."
+#endif
+
+namespace rd::app {
+
+namespace fs = std::filesystem;
+using namespace rd::chem;
+
+namespace {
+constexpr double kAtm = 101325.0;
+
+std::unique_ptr<ChemistrySetup> make_chemistry(const std::string& database, const std::vector<std::string>& extra,
+                                               const SystemOptions& opts) {
+  auto c = std::make_unique<ChemistrySetup>();
+  c->database_file = database;
+  c->db = read_phreeqc_database(database);
+  for (const auto& e : extra) merge_phreeqc_definitions(c->db, e);
+  c->sys = build_system(c->db, opts);
+  return c;
+}
+
+std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::string& scenario_file) {
+  const std::string dbname = node.string("database", "builtin");
+  const std::string db = resolve_database(dbname, scenario_file);
+  if (!fs::exists(db))
+    node.fail("database", fmt::format("database '{}' not found (looked for {}); give a PHREEQC-format file or 'builtin'",
+                                      dbname, db));
+  std::vector<std::string> extra;
+  SystemOptions opts;
+  opts.components = node.strings("components", std::vector<std::string>{"Na", "Cl", "C", "Ca"});
+  opts.phases = node.strings("phases", std::vector<std::string>{});
+  for (const auto& e : node.strings("extra_definitions", std::vector<std::string>{})) {
+    extra.push_back(resolve_database(e, scenario_file));
+    if (!fs::exists(extra.back()))
+      node.fail("extra_definitions", fmt::format("file '{}' not found (looked for {})", e, extra.back()));
+  }
+  const std::string act = node.choice("activity_model", {"database", "wateq", "davies", "bdot", "ideal"}, "database");
+  opts.activity_from_database = act == "database";
+  if (act != "database") opts.activity = parse_activity_model(act);
+  node.finish();
+  try {
+    return make_chemistry(db, extra, opts);
+  } catch (const InputError& e) {
+    node.fail("components", e.what());
+  }
+}
+
+double molar_mass(const ThermoDatabase& db, const std::string& formula) {
+  std::map<std::string, double> gfw;
+  for (const auto& m : db.master)
+    if (m.element.find('(') == std::string::npos && m.element_gfw > 0) gfw[m.element] = m.element_gfw;
+  double mm = 0.0;
+  for (const auto& [e, c] : parse_formula(formula)) {
+    const auto it = gfw.find(e);
+    if (it == gfw.end()) throw InputError(fmt::format("no gram formula weight for element {} of {}", e, formula));
+    mm += c * it->second;
+  }
+  return mm * 1e-3;  // kg/mol
+}
+
+std::vector<double> read_times(ConfigNode& out) {
+  std::vector<double> t;
+  if (out.has("times")) {
+    if (out.has("time_grid")) out.fail("times", "give times or time_grid, not both");
+    t = out.quantities("times", Dim::time, std::nullopt, Range::positive());
+  } else {
+    ConfigNode g = out.section("time_grid");
+    const double from = g.quantity("from", Dim::time, 1e-3, Range::positive());
+    const double to = g.quantity("to", Dim::time, 1e6, Range::positive());
+    const long per = g.integer("per_decade", 10, 1, 1000);
+    g.finish();
+    if (to <= from) out.fail("time_grid", "time_grid.to must be later than time_grid.from");
+    const long n = static_cast<long>(std::ceil(std::log10(to / from) * static_cast<double>(per) - 1e-9));
+    for (long i = 0; i <= n; ++i) t.push_back(std::min(to, from * std::pow(10.0, static_cast<double>(i) / per)));
+  }
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] <= t[i - 1]) out.fail("times", "output times must increase");
+  return t;
+}
+
+// Time at which f(t) first reaches `level` (log-linear interpolation), NaN if never.
+double crossing_time(const std::vector<double>& t, const std::vector<double>& f, double level) {
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (f[i] >= level && f[i - 1] < level) {
+      if (t[i - 1] <= 0.0) return t[i];
+      const double w = (level - f[i - 1]) / (f[i] - f[i - 1]);
+      return std::exp(std::log(t[i - 1]) + w * (std::log(t[i]) - std::log(t[i - 1])));
+    }
+  }
+  return std::nan("");
+}
+
+nlohmann::json solution_json(const ChemicalSystem& sys, const AqueousState& st) {
+  nlohmann::json j;
+  j["pH"] = st.ph();
+  j["ionic_strength_molal"] = st.ionic_strength;
+  j["water_activity"] = std::exp(st.ln_aw);
+  j["water_kg"] = st.water_kg;
+  const Eigen::VectorXd T = component_totals(sys, st);
+  nlohmann::json el;
+  for (int b = 1; b < sys.n_basis(); ++b) el[sys.basis_element[b]] = T[b] / st.water_kg;
+  j["molalities"] = el;
+  const double co2 = st.molality(sys, "CO2") + 2.0 * st.molality(sys, "(CO2)2");
+  j["CO2_molal"] = co2;
+  nlohmann::json si;
+  const Eigen::VectorXd s = saturation_indices(sys, st);
+  for (int p = 0; p < static_cast<int>(sys.phase.size()); ++p) si[sys.phase[p]] = s[p];
+  j["saturation_indices"] = si;
+  nlohmann::json sp;
+  for (int i = 0; i < static_cast<int>(sys.species.size()); ++i) sp[sys.species[i]] = std::exp(st.ln_m[i]);
+  j["species_molal"] = sp;
+  return j;
+}
+
+BrineRecipe read_brine(ConfigNode b) {
+  BrineRecipe r;
+  r.temperature = b.quantity("temperature", Dim::temperature, 323.15, Range::between(273.15, 573.15));
+  r.pressure = b.quantity("pressure", Dim::pressure, 1e7, Range::between(1e3, 1e8));
+  r.water_kg = b.quantity("water", Dim::mass, 1.0, Range::positive());
+  ConfigNode m = b.section("molalities");
+  for (const auto& k : m.keys()) r.molalities.emplace_back(k, m.number(k, std::nullopt, Range::non_negative()));
+  m.finish();
+  r.co2_saturated = b.boolean("co2_saturated", false);
+  r.water_vapour = b.boolean("water_vapour", true);
+  if (b.has("co2_fugacity")) r.co2_fugacity_atm = b.quantity("co2_fugacity", Dim::pressure, std::nullopt, Range::positive()) / kAtm;
+  r.equilibrate_with = b.strings("equilibrate_with", std::vector<std::string>{});
+  b.finish();
+  return r;
+}
+}  // namespace
+
+std::string scenario_kind(ConfigDocument& doc) {
+  return doc.root().choice("scenario", {"compression", "triaxial", "batch"}, "compression");
+}
+
+std::string resolve_database(const std::string& name, const std::string& scenario_file) {
+  const fs::path data = fs::path(REACTDEM_SOURCE_DIR) / "data";
+  if (name == "builtin") return (data / "reactdem_co2brine.dat").string();
+  const fs::path p(name);
+  if (p.is_absolute()) return name;
+  if (!scenario_file.empty() && fs::exists(scenario_file)) {
+    const fs::path local = fs::path(scenario_file).parent_path() / p;
+    if (fs::exists(local)) return local.string();
+  }
+  if (fs::exists(p)) return p.string();
+  return (data / p).string();
+}
+
+BatchScenario parse_batch_scenario(ConfigDocument& doc) {
+  BatchScenario sc;
+  ConfigNode root = doc.root();
+  root.choice("scenario", {"compression", "triaxial", "batch"}, "compression");
+  root.string("title", "");
+  sc.chem = read_chemistry(root.section("chemistry"), doc.filename());
+  const ChemicalSystem& sys = sc.chem->sys;
+  sc.brine = read_brine(root.section("brine"));
+  for (const auto& [c, m] : sc.brine.molalities)
+    if (sys.basis_index(c) <= 0)
+      root.section("brine").section("molalities").fail(c, fmt::format("component '{}' is not in chemistry.components ({})",
+                                                                       c, join(std::vector<std::string>(sys.basis_element.begin() + 1, sys.basis_element.end()))));
+  BatchProblem& p = sc.problem;
+  p.sys = &sc.chem->sys;
+  const std::string system = root.choice("system", {"closed", "open"}, "closed");
+  p.open_co2 = system == "open";
+  if (p.open_co2 && !sc.brine.co2_saturated)
+    root.fail("system", "an open system keeps CO2(g) at the saturation fugacity: set brine.co2_saturated: true");
+  {
+    ConfigNode k = root.section("kinetics");
+    auto minerals = k.list("minerals");
+    if (minerals.empty()) k.fail("minerals", "a batch scenario needs at least one kinetic mineral");
+    for (auto& mn : minerals) {
+      KineticMineral m;
+      m.name = mn.string("phase", std::nullopt);
+      m.phase = sys.phase_index(m.name);
+      if (m.phase < 0) mn.fail("phase", fmt::format("phase '{}' is not in the chemical system{}", m.name, did_you_mean(m.name, sys.phase)));
+      m.moles0 = mn.quantity("moles", Dim::amount, 1.0, Range::non_negative());
+      const std::string formula = sc.chem->db.phase(m.name)->formula;
+      m.molar_mass = molar_mass(sc.chem->db, formula);
+      const std::string am = mn.choice("area_model", {"constant", "grain", "specific"}, "constant");
+      m.area_model = am == "constant" ? AreaModel::kConstant : am == "grain" ? AreaModel::kGrain : AreaModel::kSpecific;
+      if (m.area_model == AreaModel::kSpecific) m.specific_area = mn.quantity("specific_area", Dim::specific_area, std::nullopt, Range::positive());
+      else m.area0 = mn.quantity("area", Dim::area, std::nullopt, Range::positive());
+      const int mi = static_cast<int>(p.minerals.size());
+      p.minerals.push_back(m);
+      auto add_reaction = [&](ConfigNode& r, const std::string& name, bool custom_allowed) {
+        KineticReaction kr;
+        kr.name = name;
+        kr.mineral = mi;
+        if (custom_allowed && r.has("reaction")) {
+          const std::string text = r.string("reaction", std::nullopt);
+          try {
+            parse_kinetic_reaction(sys, formula, text, kr.nu, kr.nu_w);
+          } catch (const InputError& e) {
+            r.fail("reaction", e.what());
+          }
+        } else {
+          phase_reaction(sys, m.phase, kr.nu, kr.nu_w);
+        }
+        auto law = std::shared_ptr<RateLaw>(make_rate_law(r.section("rate"), sys));
+        sc.laws.push_back(law);
+        kr.law = law;
+        p.reactions.push_back(kr);
+      };
+      if (mn.has("reactions")) {
+        if (mn.has("rate")) mn.fail("rate", "give rate (one reaction) or reactions (a list), not both");
+        for (auto& r : mn.list("reactions")) {
+          const std::string nm = r.string("name", "dissolution");
+          add_reaction(r, m.name + ":" + nm, true);
+          r.finish();
+        }
+      } else {
+        add_reaction(mn, m.name, false);
+      }
+      mn.finish();
+    }
+    k.finish();
+  }
+  {
+    ConfigNode s = root.section("solver");
+    p.rtol = s.number("rtol", 1e-9, Range::between(1e-14, 1e-2));
+    p.atol = s.quantity("atol", Dim::amount, 1e-15, Range::positive());
+    p.max_steps = s.integer("max_steps", 200000, 10);
+    s.finish();
+  }
+  {
+    ConfigNode o = root.section("output");
+    p.times = read_times(o);
+    sc.plot = o.boolean("plot", true);
+    o.finish();
+  }
+  root.finish();
+  return sc;
+}
+
+nlohmann::json run_batch_scenario(const RunOptions& opt) {
+  auto doc = load_scenario(opt);
+  BatchScenario sc = parse_batch_scenario(*doc);
+  const ChemicalSystem& sys = sc.chem->sys;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Brine brine = make_brine(sys, sc.brine);
+  BatchProblem& p = sc.problem;
+  p.initial = brine.input;
+  p.phi_co2 = brine.phi_co2;
+  p.co2_fugacity_atm = brine.fugacity_co2_atm;
+  const BatchResult res = run_batch(p);
+
+  // Table.
+  std::vector<std::string> cols{"t_s", "pH"};
+  const int nb = sys.n_basis();
+  for (int b = 1; b < nb; ++b) {
+    std::string e = sys.basis_element[b];
+    if (e.find('(') != std::string::npos) {
+      // "Fe(+3)" -> "Fe3", "C(-4)" -> "C-4" in column names.
+      std::string v = e.substr(e.find('(') + 1);
+      v.pop_back();
+      if (!v.empty() && v[0] == '+') v.erase(v.begin());
+      e = e.substr(0, e.find('(')) + v;
+    }
+    cols.push_back(e + "_molal");
+  }
+  const bool has_ca = sys.basis_index("Ca") > 0;
+  if (!has_ca) cols.push_back("Ca_molal");
+  cols.push_back("Fe_molal");
+  for (const auto& m : p.minerals) cols.push_back("SI_" + m.name);
+  for (const auto& m : p.minerals) cols.push_back("dissolved_" + m.name + "_mol");
+  for (const auto& r : p.reactions) cols.push_back("rate_" + r.name + "_mol_s");
+  for (const auto& c : {"ionic_strength_molal", "water_kg", "fCO2_atm", "a_H2O"}) cols.push_back(c);
+  io::Table table(cols);
+  std::vector<int> fe_basis;
+  for (int b = 1; b < nb; ++b)
+    if (sys.basis_element[b].rfind("Fe", 0) == 0) fe_basis.push_back(b);
+  std::vector<std::vector<double>> dissolved(p.minerals.size());
+  std::vector<double> times;
+  for (const auto& rec : res.records) {
+    std::vector<double> row{rec.t, rec.state.ph()};
+    const Eigen::VectorXd T = component_totals(sys, rec.state);
+    for (int b = 1; b < nb; ++b) row.push_back(T[b] / rec.state.water_kg);
+    if (!has_ca) row.push_back(0.0);
+    double fe = 0.0;
+    for (int b : fe_basis) fe += T[b] / rec.state.water_kg;
+    row.push_back(fe);
+    for (const auto& m : p.minerals) row.push_back(rec.si[m.phase]);
+    std::vector<double> d(p.minerals.size(), 0.0);
+    for (std::size_t k = 0; k < p.reactions.size(); ++k) d[p.reactions[k].mineral] += rec.extents[static_cast<Eigen::Index>(k)];
+    for (std::size_t m = 0; m < d.size(); ++m) {
+      row.push_back(d[m]);
+      dissolved[m].push_back(d[m]);
+    }
+    for (std::size_t k = 0; k < p.reactions.size(); ++k) row.push_back(rec.rates[static_cast<Eigen::Index>(k)]);
+    row.push_back(rec.state.ionic_strength);
+    row.push_back(rec.state.water_kg);
+    row.push_back(rec.f_co2_atm);
+    row.push_back(std::exp(rec.state.ln_aw));
+    table.append(row);
+    times.push_back(rec.t);
+  }
+
+  // Conservation: element totals of solution + reacted minerals against t = 0.
+  const Eigen::VectorXd e0 = element_totals(sys, res.records.front().state);
+  double cons = 0.0;
+  double charge = 0.0;
+  for (const auto& rec : res.records) {
+    Eigen::VectorXd moved = Eigen::VectorXd::Zero(nb + 1);
+    for (std::size_t k = 0; k < p.reactions.size(); ++k) {
+      moved.head(nb) += p.reactions[k].nu * rec.extents[static_cast<Eigen::Index>(k)];
+      moved[nb] += p.reactions[k].nu_w * rec.extents[static_cast<Eigen::Index>(k)];
+    }
+    if (p.open_co2 && rec.state.xi.size() > 0) {
+      const int g = sys.phase_index("CO2(g)");
+      moved.head(nb) += sys.phase_nu.row(g).transpose() * rec.state.xi[0];
+      moved[nb] += sys.phase_nu_w[g] * rec.state.xi[0];
+    }
+    const Eigen::VectorXd now = element_totals(sys, rec.state);
+    const Eigen::VectorXd diff = now - e0 - sys.basis_composition * moved;
+    for (int e = 0; e < diff.size(); ++e)
+      cons = std::max(cons, std::abs(diff[e]) / std::max({std::abs(e0[e]), std::abs(now[e]), 1e-300}));
+    double scale = 0.0;
+    for (int i = 0; i < static_cast<int>(sys.species.size()); ++i) scale += std::abs(sys.z[i]) * std::exp(rec.state.ln_m[i]);
+    charge = std::max(charge, std::abs(solution_charge(sys, rec.state)) / (scale * rec.state.water_kg));
+  }
+
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  nlohmann::json minerals = nlohmann::json::array();
+  for (std::size_t m = 0; m < p.minerals.size(); ++m) {
+    const double fin = dissolved[m].back();
+    nlohmann::json mj{{"phase", p.minerals[m].name},
+                      {"dissolved_final_mol", fin},
+                      {"t50_s", fin > 0 ? crossing_time(times, dissolved[m], 0.5 * fin) : std::nan("")},
+                      {"t99_s", fin > 0 ? crossing_time(times, dissolved[m], 0.99 * fin) : std::nan("")},
+                      {"saturation_index_final", res.records.back().si[p.minerals[m].phase]}};
+    minerals.push_back(mj);
+  }
+  const long nrhs = res.stats.rhs_evals + res.stats.rhs_evals_jacobian;
+  nlohmann::json summary{
+      {"scenario", "batch"},
+      {"initial_solution", solution_json(sys, res.records.front().state)},
+      {"brine",
+       {{"CO2_fugacity_atm", brine.fugacity_co2_atm},
+        {"CO2_fugacity_coefficient", brine.phi_co2},
+        {"y_H2O_gas", brine.y_h2o},
+        {"CO2_dissolved_mol", brine.co2_dissolved}}},
+      {"final_solution", solution_json(sys, res.records.back().state)},
+      {"minerals", minerals},
+      {"conservation", {{"max_relative_element_error", cons}, {"max_relative_charge_imbalance", charge}}},
+      {"integration",
+       {{"cvode_steps", res.stats.steps},
+        {"rhs_evaluations", nrhs},
+        {"jacobian_evaluations", res.stats.jacobian_evals},
+        {"speciation_solves", res.stats.speciations},
+        {"speciation_newton_iterations", res.stats.speciation_iterations},
+        {"cpu_integration_s", res.stats.cpu_integration_s},
+        {"cpu_per_rhs_us", 1e6 * res.stats.cpu_integration_s / std::max<long>(res.stats.speciations, 1)}}},
+      {"activity_model", to_string(sys.activity)},
+      {"database", sc.chem->database_file},
+      {"run", {{"wall_time_s", wall}}}};
+  RunOutput out(opt.out, doc->effective(), provenance(1));
+  io::Table& h = out.history("kinetics", cols);
+  h = table;
+  out.write(true);
+  out.write_summary(summary);
+  if (sc.plot) run_plot_script("plot_kinetics.py", opt.out, opt.quiet);
+  return summary;
+}
+
+nlohmann::json brine_report(const BrineCommand& c) {
+  SystemOptions opts;
+  opts.components = c.components;
+  opts.activity_from_database = c.activity == "database";
+  if (!opts.activity_from_database) opts.activity = parse_activity_model(c.activity);
+  const std::string db = resolve_database(c.database, "");
+  if (!fs::exists(db)) throw InputError(fmt::format("--database: '{}' not found (a PHREEQC-format file, or builtin)", c.database));
+  const auto chem = make_chemistry(db, {}, opts);
+  BrineRecipe r;
+  r.temperature = c.temperature;
+  r.pressure = c.pressure;
+  r.molalities = {{"Na", c.nacl}, {"Cl", c.nacl}};
+  r.co2_saturated = c.co2_saturated;
+  r.equilibrate_with = c.equilibrate_with;
+  const Brine b = make_brine(chem->sys, r);
+  nlohmann::json j = solution_json(chem->sys, b.state);
+  j["temperature_K"] = c.temperature;
+  j["pressure_Pa"] = c.pressure;
+  j["database"] = db;
+  j["activity_model"] = to_string(chem->sys.activity);
+  if (c.co2_saturated)
+    j["gas"] = {{"CO2_fugacity_atm", b.fugacity_co2_atm}, {"CO2_fugacity_coefficient", b.phi_co2},
+                {"y_H2O", b.y_h2o}, {"CO2_partial_pressure_atm", b.p_co2_atm}};
+  nlohmann::json md;
+  for (const auto& [m, x] : b.mineral_dissolved) md[m] = x;
+  if (!md.empty()) j["mineral_dissolved_mol"] = md;
+  return j;
+}
+
+}  // namespace rd::app

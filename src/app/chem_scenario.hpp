@@ -1,0 +1,63 @@
+// reactdem: chemistry scenarios and the `brine` command (the YAML boundary of src/chem).
+//
+//   scenario: batch
+//   chemistry: {database: builtin | FILE, extra_definitions: [FILE...], components: [Na, Cl, C, Ca],
+//               phases: [...], activity_model: database | wateq | davies | bdot | ideal}
+//   brine: {temperature, pressure, water, molalities: {Na: 1, Cl: 1}, co2_saturated, co2_fugacity,
+//           water_vapour, equilibrate_with: [...]}
+//   system: closed | open            (open: CO2(g) kept at the saturation fugacity)
+//   kinetics: {minerals: [{phase, moles, area, area_model, specific_area, rate | reactions}]}
+//   solver: {rtol, atol, max_steps}
+//   output: {time_grid: {from, to, per_decade} | times: [...], plot}
+// Outputs: summary.json, run.h5 (config, provenance, the `kinetics` table), histories/kinetics.csv,
+// kinetics.png.
+#pragma once
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/scenario.hpp"
+#include "chem/batch.hpp"
+#include "chem/brine.hpp"
+
+namespace rd::app {
+
+/// The `scenario:` key of a document ("compression", "triaxial", "batch").
+std::string scenario_kind(ConfigDocument& doc);
+
+struct ChemistrySetup {
+  chem::ThermoDatabase db;
+  chem::ChemicalSystem sys;
+  std::string database_file;
+};
+
+/// Resolves a database name: "builtin" is data/reactdem_co2brine.dat; a relative path is taken
+/// from the scenario's folder, then from data/.
+std::string resolve_database(const std::string& name, const std::string& scenario_file);
+
+struct BatchScenario {
+  std::unique_ptr<ChemistrySetup> chem;
+  chem::BrineRecipe brine;
+  chem::BatchProblem problem;   ///< `initial` and `phi_co2` are filled when the brine is made
+  std::vector<std::shared_ptr<chem::RateLaw>> laws;
+  bool plot = true;
+};
+
+/// Reads and validates every key of a batch scenario (builds the chemical system).
+BatchScenario parse_batch_scenario(ConfigDocument& doc);
+/// Runs a batch scenario; returns the summary (also in OUT/summary.json).
+nlohmann::json run_batch_scenario(const RunOptions& opt);
+
+struct BrineCommand {
+  double temperature = 323.15, pressure = 1e7, nacl = 0.0;
+  bool co2_saturated = false;
+  std::vector<std::string> equilibrate_with;
+  std::vector<std::string> components{"Na", "Cl", "C", "Ca", "Mg", "Fe(3)"};
+  std::string database = "builtin";
+  std::string activity = "database";
+};
+/// `reactdem brine`: the equilibrium state as JSON.
+nlohmann::json brine_report(const BrineCommand& cmd);
+
+}  // namespace rd::app

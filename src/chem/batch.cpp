@@ -1,0 +1,229 @@
+#include "chem/batch.hpp"
+
+#include <cvode/cvode.h>
+#include <fmt/format.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <ctime>
+#include <map>
+
+#include "chem/brine.hpp"
+#include "common/error.hpp"
+
+namespace rd::chem {
+
+namespace {
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Rhs {
+  const BatchProblem& p;
+  AqueousState ws;     // warm start, per reactor
+  SpeciationInput in;  // work copy
+  int co2g = -1;
+  long speciations = 0, iterations = 0;
+  std::string last_error;
+
+  explicit Rhs(const BatchProblem& pr) : p(pr), in(pr.initial) {
+    co2g = p.sys->phase_index("CO2(g)");
+    if (p.open_co2) {
+      if (co2g < 0) throw InputError("an open system needs the phase CO2(g) in the chemical system");
+      in.constraints = {{co2g, std::log10(p.co2_fugacity_atm)}};
+    }
+  }
+
+  // Totals at extents y; false if a total would be negative.
+  bool totals(const double* y) {
+    in.totals = p.initial.totals;
+    in.water_moles = p.initial.water_moles;
+    for (std::size_t k = 0; k < p.reactions.size(); ++k) {
+      in.totals += p.reactions[k].nu * y[k];
+      in.water_moles += p.reactions[k].nu_w * y[k];
+    }
+    for (int j = 1; j < in.totals.size(); ++j)
+      if (in.totals[j] <= 0.0) return false;
+    return in.water_moles > 0.0;
+  }
+
+  void rates(const double* y, double* ydot, Eigen::VectorXd* si_out, double* fco2_out) {
+    speciate(*p.sys, in, ws);
+    ++speciations;
+    iterations += ws.iterations;
+    const Eigen::VectorXd si = saturation_indices(*p.sys, ws);
+    RateInput ri;
+    ri.sys = p.sys;
+    ri.state = &ws;
+    ri.temperature = in.temperature;
+    ri.f_co2_atm = co2g >= 0 ? std::pow(10.0, si[co2g]) : 0.0;
+    ri.phi_co2 = p.phi_co2;
+    std::vector<double> moles(p.minerals.size());
+    for (std::size_t m = 0; m < p.minerals.size(); ++m) moles[m] = p.minerals[m].moles0;
+    for (std::size_t k = 0; k < p.reactions.size(); ++k) moles[p.reactions[k].mineral] -= y[k];
+    for (std::size_t k = 0; k < p.reactions.size(); ++k) {
+      const auto& R = p.reactions[k];
+      const auto& M = p.minerals[R.mineral];
+      ri.log10_omega = si[M.phase];
+      const double n = moles[R.mineral];
+      double r = R.law->specific_rate(ri) * M.area(std::max(n, 0.0));
+      if (n <= 0.0 && r > 0.0) r = 0.0;  // nothing left to dissolve
+      ydot[k] = r;
+    }
+    if (si_out) *si_out = si;
+    if (fco2_out) *fco2_out = ri.f_co2_atm;
+  }
+};
+
+int cvode_rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
+  auto* r = static_cast<Rhs*>(user);
+  const double* yy = N_VGetArrayPointer(y);
+  if (!r->totals(yy)) return 1;  // recoverable: CVODE retries with a smaller step
+  try {
+    r->rates(yy, N_VGetArrayPointer(ydot), nullptr, nullptr);
+  } catch (const ModelError& e) {
+    r->last_error = e.what();
+    return 1;
+  }
+  return 0;
+}
+
+void check(int flag, const char* what) {
+  if (flag < 0) throw ModelError(fmt::format("CVODE: {} failed (flag {})", what, flag));
+}
+}  // namespace
+
+double KineticMineral::area(double n) const {
+  switch (area_model) {
+    case AreaModel::kConstant: return area0;
+    case AreaModel::kGrain: return moles0 > 0 ? area0 * std::pow(std::max(n, 0.0) / moles0, 2.0 / 3.0) : 0.0;
+    case AreaModel::kSpecific: return specific_area * molar_mass * std::max(n, 0.0);
+  }
+  return area0;
+}
+
+Eigen::VectorXd element_totals(const ChemicalSystem& sys, const AqueousState& st) {
+  Eigen::VectorXd c(sys.n_basis() + 1);
+  c.head(sys.n_basis()) = component_totals(sys, st);
+  c[sys.n_basis()] = water_component(sys, st);
+  return sys.basis_composition * c;
+}
+
+void phase_reaction(const ChemicalSystem& sys, int phase, Eigen::VectorXd& nu, double& nu_w) {
+  nu = sys.phase_nu.row(phase).transpose();
+  nu_w = sys.phase_nu_w[phase];
+}
+
+void parse_kinetic_reaction(const ChemicalSystem& sys, const std::string& mineral_formula, const std::string& text,
+                            Eigen::VectorXd& nu, double& nu_w) {
+  const ThermoDatabase tmp = parse_phreeqc_database("PHASES\nX\n" + text + "\n", "reaction");
+  const auto& terms = tmp.phases.at(0).reaction;
+  if (terms.empty() || terms[0].species != mineral_formula)
+    throw InputError(fmt::format("reaction '{}' must start with the mineral formula {}", text, mineral_formula));
+  nu = Eigen::VectorXd::Zero(sys.n_basis());
+  nu_w = 0.0;
+  std::map<std::string, double> balance;
+  double charge = 0.0;
+  for (const auto& [e, c] : parse_formula(mineral_formula)) balance[e] += c;
+  for (std::size_t k = 1; k < terms.size(); ++k) {
+    const double c = -terms[k].coef;  // products positive
+    const std::string& sp = terms[k].species;
+    for (const auto& [e, n] : parse_formula(sp)) balance[e] -= c * n;
+    charge += c * charge_of(sp);
+    if (sp == "H2O") {
+      nu_w += c;
+      continue;
+    }
+    const int i = sys.species_index(sp);
+    if (i < 0) throw InputError(fmt::format("reaction '{}': species {} is not in the chemical system", text, sp));
+    nu += c * sys.nu.row(i).transpose();
+    nu_w += c * sys.nu_w[i];
+  }
+  for (const auto& [e, v] : balance)
+    if (std::abs(v) > 1e-9)
+      throw InputError(fmt::format("reaction '{}' does not balance element {} (off by {:g})", text, e, v));
+  if (std::abs(charge) > 1e-9)
+    throw InputError(fmt::format("reaction '{}' does not balance charge (off by {:g})", text, charge));
+}
+
+BatchResult run_batch(const BatchProblem& p) {
+  if (!p.sys) throw ModelError("batch: no chemical system");
+  const int n = static_cast<int>(p.reactions.size());
+  if (n == 0) throw InputError("batch: no kinetic reactions (kinetics.minerals is empty)");
+  Rhs rhs(p);
+  BatchResult res;
+  auto record = [&](double t, const double* y) {
+    BatchRecord rec;
+    rec.t = t;
+    if (!rhs.totals(y)) throw ModelError(fmt::format("batch: a component total became negative at t = {:g} s", t));
+    rec.rates.resize(n);
+    rhs.rates(y, rec.rates.data(), &rec.si, &rec.f_co2_atm);
+    rec.state = rhs.ws;
+    rec.extents = Eigen::Map<const Eigen::VectorXd>(y, n);
+    res.records.push_back(std::move(rec));
+  };
+  std::vector<double> y0(n, 0.0);
+  record(0.0, y0.data());
+
+  SUNContext ctx = nullptr;
+  check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+  N_Vector y = N_VNew_Serial(n, ctx);
+  for (int k = 0; k < n; ++k) NV_Ith_S(y, k) = 0.0;
+  void* mem = CVodeCreate(CV_BDF, ctx);
+  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
+  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
+  auto cleanup = [&]() {
+    CVodeFree(&mem);
+    SUNLinSolFree(LS);
+    SUNMatDestroy(A);
+    N_VDestroy(y);
+    SUNContext_Free(&ctx);
+  };
+  try {
+    check(CVodeInit(mem, cvode_rhs, 0.0, y), "CVodeInit");
+    check(CVodeSStolerances(mem, p.rtol, p.atol), "CVodeSStolerances");
+    check(CVodeSetUserData(mem, &rhs), "CVodeSetUserData");
+    check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
+    check(CVodeSetMaxNumSteps(mem, p.max_steps), "CVodeSetMaxNumSteps");
+    check(CVodeSetMaxErrTestFails(mem, 20), "CVodeSetMaxErrTestFails");
+    check(CVodeSetMaxConvFails(mem, 50), "CVodeSetMaxConvFails");
+    double t = 0.0;
+    for (double tout : p.times) {
+      if (tout <= t) continue;
+      const double c0 = cpu_seconds();
+      const int flag = CVode(mem, tout, y, &t, CV_NORMAL);
+      res.stats.cpu_integration_s += cpu_seconds() - c0;
+      if (flag < 0)
+        throw ModelError(fmt::format("CVODE failed at t = {:g} s (flag {}){}", t, flag,
+                                     rhs.last_error.empty() ? "" : ": " + rhs.last_error));
+      const long spec = rhs.speciations, its = rhs.iterations;
+      record(t, N_VGetArrayPointer(y));
+      rhs.speciations = spec;  // output speciations are not part of the integration's cost
+      rhs.iterations = its;
+    }
+    long v = 0;
+    CVodeGetNumSteps(mem, &v);
+    res.stats.steps = v;
+    CVodeGetNumRhsEvals(mem, &v);
+    res.stats.rhs_evals = v;
+    CVodeGetNumLinRhsEvals(mem, &v);
+    res.stats.rhs_evals_jacobian = v;
+    CVodeGetNumJacEvals(mem, &v);
+    res.stats.jacobian_evals = v;
+    CVodeGetNumNonlinSolvIters(mem, &v);
+    res.stats.newton_iters = v;
+    res.stats.speciations = rhs.speciations;
+    res.stats.speciation_iterations = rhs.iterations;
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  cleanup();
+  return res;
+}
+
+}  // namespace rd::chem

@@ -1,0 +1,89 @@
+// reactdem chemistry: batch reactor with kinetic minerals, integrated by SUNDIALS CVODE (BDF,
+// Newton iteration, dense direct linear solver, CVODE's difference-quotient Jacobian).
+//
+// Formulation ("reaction extents"): the state is the extent y_k (mol) of every kinetic reaction k;
+// the solution's component totals are T = T0 + sum_k nu_k y_k (and the water component likewise), so
+// every element and the charge are conserved by construction; the speciation is solved inside the
+// right-hand side,  dy_k/dt = A_m(n_m) r_k(speciate(T(y))),  n_m = n_m0 - sum_{k of m} y_k.
+// Open systems keep CO2(g) at a fixed fugacity as an equilibrium constraint of the speciation (the
+// gas is then a source of C, H and O; its transfer is reported).
+// Reactive surface area (m^2): constant A0; "grain": A0 (n/n0)^(2/3) (shrinking grains,
+// Lasaga 1998); "specific": s M n (m^2/kg x kg/mol x mol). The coupler sets areas per cell.
+#pragma once
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "chem/rates.hpp"
+
+namespace rd::chem {
+
+enum class AreaModel { kConstant, kGrain, kSpecific };
+
+struct KineticMineral {
+  std::string name;
+  int phase = -1;             ///< phase index (for Omega)
+  double moles0 = 1.0;        ///< mol at t = 0
+  double molar_mass = 0.1;    ///< kg/mol
+  AreaModel area_model = AreaModel::kConstant;
+  double area0 = 1.0;         ///< m^2 at t = 0 (constant, grain)
+  double specific_area = 0;   ///< m^2/kg (specific)
+  double area(double moles) const;  ///< m^2 at the current amount
+};
+
+struct KineticReaction {
+  std::string name;           ///< "Calcite", "Hematite:reductive"
+  int mineral = 0;            ///< index into BatchProblem::minerals
+  Eigen::VectorXd nu;         ///< basis coefficients released per mol of mineral (dissolution)
+  double nu_w = 0.0;          ///< H2O released per mol
+  std::shared_ptr<const RateLaw> law;
+};
+
+struct BatchProblem {
+  const ChemicalSystem* sys = nullptr;
+  SpeciationInput initial;    ///< the solution at t = 0 (closed-system totals)
+  double phi_co2 = 1.0;       ///< for the partial-pressure P_CO2 convention
+  std::vector<KineticMineral> minerals;
+  std::vector<KineticReaction> reactions;
+  bool open_co2 = false;      ///< keep CO2(g) at `co2_fugacity_atm`
+  double co2_fugacity_atm = 0;
+  double rtol = 1e-9;         ///< CVODE relative tolerance
+  double atol = 1e-15;        ///< CVODE absolute tolerance (mol)
+  long max_steps = 200000;
+  std::vector<double> times;  ///< output times (s), increasing, > 0
+};
+
+/// Reaction written as "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O": the first term
+/// is the mineral; the others must be species of the system. Checks the element and charge balance.
+void parse_kinetic_reaction(const ChemicalSystem& sys, const std::string& mineral_formula, const std::string& text,
+                            Eigen::VectorXd& nu, double& nu_w);
+/// The dissolution reaction of a phase in the basis.
+void phase_reaction(const ChemicalSystem& sys, int phase, Eigen::VectorXd& nu, double& nu_w);
+
+struct BatchRecord {
+  double t = 0;
+  AqueousState state;
+  Eigen::VectorXd extents;    ///< mol per reaction
+  Eigen::VectorXd rates;      ///< mol/s per reaction
+  Eigen::VectorXd si;         ///< per phase
+  double f_co2_atm = 0;
+};
+
+struct BatchStats {
+  long steps = 0, rhs_evals = 0, rhs_evals_jacobian = 0, jacobian_evals = 0, newton_iters = 0, speciations = 0,
+       speciation_iterations = 0;
+  double cpu_integration_s = 0;  ///< CPU seconds inside CVode()
+};
+
+struct BatchResult {
+  std::vector<BatchRecord> records;  ///< t = 0 and every requested time
+  BatchStats stats;
+};
+
+BatchResult run_batch(const BatchProblem& problem);
+
+/// Element totals (mol) of a solution state, in the order of ChemicalSystem::elements.
+Eigen::VectorXd element_totals(const ChemicalSystem& sys, const AqueousState& st);
+
+}  // namespace rd::chem

@@ -16,7 +16,8 @@ reactdem_test(test_unit unit
   unit/test_neighbor.cpp
   unit/test_engine_api.cpp
   unit/test_curve_metrics.cpp
-  unit/test_thermo_db.cpp)
+  unit/test_thermo_db.cpp
+  unit/test_chem_core.cpp)
 target_link_libraries(test_unit PRIVATE reactdem_chem)
 # ../shared beside the checkout (reference databases and published numbers; CI has it there).
 set(REACTDEM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "the shared reference folder")
@@ -27,7 +28,10 @@ reactdem_test(test_physics physics
   physics/test_conservation.cpp
   physics/test_damping_rolling.cpp
   physics/test_triaxial.cpp
-  physics/test_servo_determinism.cpp)
+  physics/test_servo_determinism.cpp
+  physics/test_chem_phreeqc.cpp
+  physics/test_rate_laws.cpp)
+target_compile_definitions(test_physics PRIVATE REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}" REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
 reactdem_test(test_input_errors unit
   input_errors/test_input_errors.cpp)
 

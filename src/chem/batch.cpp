@@ -27,7 +27,7 @@ struct Rhs {
   AqueousState ws;     // warm start, per reactor
   SpeciationInput in;  // work copy
   int co2g = -1;
-  long speciations = 0, iterations = 0;
+  long speciations = 0, iterations = 0, jacobians = 0;
   std::string last_error;
 
   explicit Rhs(const BatchProblem& pr) : p(pr), in(pr.initial) {
@@ -46,8 +46,14 @@ struct Rhs {
       in.totals += p.reactions[k].nu * y[k];
       in.water_moles += p.reactions[k].nu_w * y[k];
     }
-    for (int j = 1; j < in.totals.size(); ++j)
-      if (in.totals[j] <= 0.0) return false;
+    // A total may undershoot zero by the integrator's absolute tolerance as a reactant runs out;
+    // the rates are then evaluated at the trace amount (rate ~ 0). Larger deficits are errors that
+    // make CVODE retry with a smaller step.
+    const double allowed = 1e4 * p.atol;
+    for (int j = 1; j < in.totals.size(); ++j) {
+      if (in.totals[j] < -allowed) return false;
+      in.totals[j] = std::max(in.totals[j], kTraceTotal);
+    }
     return in.water_moles > 0.0;
   }
 
@@ -89,6 +95,36 @@ int cvode_rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
     r->last_error = e.what();
     return 1;
   }
+  return 0;
+}
+
+// Finite-difference Jacobian (forward differences). The increment of extent k is
+//   h_k = 1e-7 max(|y_k|, y_typ_k),  y_typ_k = max(1e-8 n_m0, 1e3 atol),
+// far above the speciation's noise (scaled residual 1e-12, i.e. relative rate noise ~1e-12) and
+// small enough for the curvature of the rate law (relative error ~h). CVODE's own difference
+// quotient scales its increment with 1/ewt, which for a tiny atol at y = 0 falls into that noise.
+int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector, N_Vector) {
+  auto* r = static_cast<Rhs*>(user);
+  const int n = static_cast<int>(N_VGetLength(y));
+  double* yy = N_VGetArrayPointer(y);
+  const double* f0 = N_VGetArrayPointer(fy);
+  double* f1 = N_VGetArrayPointer(tmp1);
+  for (int k = 0; k < n; ++k) {
+    const double typ = std::max(1e-8 * r->p.minerals[r->p.reactions[k].mineral].moles0, 1e3 * r->p.atol);
+    double h = 1e-7 * std::max(std::abs(yy[k]), typ);
+    const double yk = yy[k];
+    yy[k] = yk + h;
+    int flag = cvode_rhs(t, y, tmp1, user);
+    if (flag != 0) {  // a total would go negative: difference backwards
+      h = -h;
+      yy[k] = yk + h;
+      flag = cvode_rhs(t, y, tmp1, user);
+    }
+    yy[k] = yk;
+    if (flag != 0) return flag;
+    for (int i = 0; i < n; ++i) SM_ELEMENT_D(J, i, k) = (f1[i] - f0[i]) / h;
+  }
+  ++r->jacobians;
   return 0;
 }
 
@@ -188,6 +224,7 @@ BatchResult run_batch(const BatchProblem& p) {
     check(CVodeSStolerances(mem, p.rtol, p.atol), "CVodeSStolerances");
     check(CVodeSetUserData(mem, &rhs), "CVodeSetUserData");
     check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
     check(CVodeSetMaxNumSteps(mem, p.max_steps), "CVodeSetMaxNumSteps");
     check(CVodeSetMaxErrTestFails(mem, 20), "CVodeSetMaxErrTestFails");
     check(CVodeSetMaxConvFails(mem, 50), "CVodeSetMaxConvFails");
@@ -210,10 +247,9 @@ BatchResult run_batch(const BatchProblem& p) {
     res.stats.steps = v;
     CVodeGetNumRhsEvals(mem, &v);
     res.stats.rhs_evals = v;
-    CVodeGetNumLinRhsEvals(mem, &v);
-    res.stats.rhs_evals_jacobian = v;
     CVodeGetNumJacEvals(mem, &v);
     res.stats.jacobian_evals = v;
+    res.stats.rhs_evals_jacobian = v * n;
     CVodeGetNumNonlinSolvIters(mem, &v);
     res.stats.newton_iters = v;
     res.stats.speciations = rhs.speciations;

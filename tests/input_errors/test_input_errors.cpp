@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "app/scenario.hpp"
+#include "app/chem_scenario.hpp"
 #include "common/error.hpp"
 
 namespace fs = std::filesystem;
@@ -37,7 +38,8 @@ TEST_P(InputErrors, FailsWithTheExpectedMessage) {
     o.scenario_file = file.string();
     o.overrides = overrides;
     auto doc = rd::app::load_scenario(o);
-    rd::app::parse_compression_scenario(*doc);
+    if (rd::app::scenario_kind(*doc) == "batch") rd::app::parse_batch_scenario(*doc);
+    else rd::app::parse_compression_scenario(*doc);
   } catch (const rd::InputError& e) {
     msg = e.what();
   }

@@ -1,0 +1,263 @@
+// reactdem chemistry against PHREEQC 3 on phreeqc.dat (../shared/reference/phreeqc/cases/, computed
+// with PHREEQC 3, October 2025 release, by the *.pqi inputs kept beside the results), and against
+// measured pH of CO2-saturated water (Toews, Shroll & Wai 1995, Anal. Chem. 67:4040).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "chem/batch.hpp"
+#include "chem/brine.hpp"
+
+using namespace rd::chem;
+
+namespace {
+const std::string kRef = std::string(REACTDEM_SHARED_DIR) + "/reference/phreeqc/";
+
+struct Csv {
+  std::vector<std::string> cols;
+  std::vector<std::vector<std::string>> rows;
+  int col(const std::string& n) const {
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      if (cols[i] == n) return static_cast<int>(i);
+    return -1;
+  }
+  double num(std::size_t r, const std::string& n) const { return std::stod(rows[r][col(n)]); }
+};
+
+Csv read_csv(const std::string& f) {
+  Csv c;
+  std::ifstream in(f);
+  EXPECT_TRUE(in.good()) << f;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> v;
+    std::stringstream ss(line);
+    for (std::string t; std::getline(ss, t, ',');) v.push_back(t);
+    if (c.cols.empty()) c.cols = v;
+    else c.rows.push_back(v);
+  }
+  return c;
+}
+
+ChemicalSystem phreeqc_system(const std::vector<std::string>& comps, const std::string& extra = "") {
+  ThermoDatabase db = read_phreeqc_database(kRef + "databases/phreeqc.dat");
+  if (!extra.empty()) merge_phreeqc_definitions(db, extra);
+  SystemOptions o;
+  o.components = comps;
+  return build_system(db, o);
+}
+
+// First time at which f reaches `level`, log-linear between samples.
+double crossing(const std::vector<double>& t, const std::vector<double>& f, double level) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (f[i] >= level && f[i - 1] < level && t[i - 1] > 0) {
+      const double w = (level - f[i - 1]) / (f[i] - f[i - 1]);
+      return std::exp(std::log(t[i - 1]) + w * std::log(t[i] / t[i - 1]));
+    }
+  return NAN;
+}
+
+BrineRecipe reference_brine(double P, double nacl) {
+  BrineRecipe r;
+  r.temperature = 323.15;
+  r.pressure = P;
+  r.molalities = {{"Na", nacl}, {"Cl", nacl}};
+  r.co2_saturated = true;
+  return r;
+}
+
+struct KineticRun {
+  std::vector<double> t, ca, fe;
+  BatchResult res;
+};
+
+KineticRun run_mineral(const ChemicalSystem& sys, const std::string& phase, const std::string& preset, double area,
+                       double rtol, const std::vector<double>& times) {
+  const Brine b = make_brine(sys, reference_brine(1e7, 1.0));
+  BatchProblem p;
+  p.sys = &sys;
+  p.initial = b.input;
+  p.phi_co2 = b.phi_co2;
+  KineticMineral m;
+  m.name = phase;
+  m.phase = sys.phase_index(phase);
+  m.moles0 = 1.0;
+  m.area0 = area;
+  p.minerals.push_back(m);
+  KineticReaction k;
+  k.name = phase;
+  phase_reaction(sys, m.phase, k.nu, k.nu_w);
+  k.law = palandri_kharaka(preset, sys);
+  p.reactions.push_back(k);
+  p.times = times;
+  p.rtol = rtol;
+  p.atol = 1e-22;
+  KineticRun out;
+  out.res = run_batch(p);
+  const int ca = sys.basis_index("Ca"), fe = std::max(sys.basis_index("Fe(+3)"), sys.basis_index("Fh"));
+  for (const auto& r : out.res.records) {
+    const Eigen::VectorXd T = component_totals(sys, r.state);
+    out.t.push_back(r.t);
+    out.ca.push_back(ca > 0 ? T[ca] / r.state.water_kg : 0.0);
+    out.fe.push_back(fe > 0 ? T[fe] / r.state.water_kg : 0.0);
+  }
+  return out;
+}
+
+std::vector<double> reference_times(const Csv& c) {
+  std::vector<double> t;
+  for (std::size_t r = 0; r < c.rows.size(); ++r)
+    if (c.num(r, "t_s") > 0) t.push_back(c.num(r, "t_s"));
+  return t;
+}
+}  // namespace
+
+// CO2 solubility and pH at 50 C, 1-20 MPa, 0-3 mol/kg NaCl, with and without calcite (24 states).
+// Tolerances from the issue: CO2 molality within 0.5 %, pH within 0.01; Ca within 0.5 % (the same
+// speciation accuracy).
+TEST(PhreeqcEquilibrium, Co2SolubilityAndPhAt50C) {
+  const ChemicalSystem sys = phreeqc_system({"Na", "Cl", "C", "Ca"});
+  const Csv c = read_csv(kRef + "cases/equilibrium_phreeqc_50C.csv");
+  ASSERT_EQ(c.rows.size(), 24u);
+  double worst_co2 = 0, worst_ph = 0;
+  for (std::size_t r = 0; r < c.rows.size(); ++r) {
+    BrineRecipe rec = reference_brine(c.num(r, "P_MPa") * 1e6, c.num(r, "NaCl_molal"));
+    if (c.num(r, "calcite") > 0) rec.equilibrate_with = {"Calcite"};
+    const Brine b = make_brine(sys, rec);
+    const double co2 = b.state.molality(sys, "CO2") + 2.0 * b.state.molality(sys, "(CO2)2");
+    const double ref_co2 = c.num(r, "mCO2_solubility");
+    const double rel = std::abs(co2 / ref_co2 - 1.0);
+    const double dph = std::abs(b.state.ph() - c.num(r, "pH"));
+    worst_co2 = std::max(worst_co2, rel);
+    worst_ph = std::max(worst_ph, dph);
+    EXPECT_LT(rel, 0.005) << "row " << r << ": CO2 " << co2 << " vs PHREEQC " << ref_co2;
+    EXPECT_LT(dph, 0.01) << "row " << r << ": pH " << b.state.ph() << " vs PHREEQC " << c.num(r, "pH");
+    EXPECT_NEAR(b.phi_co2, c.num(r, "phi_CO2"), 1e-3 * c.num(r, "phi_CO2")) << "row " << r;
+    if (c.num(r, "calcite") > 0) {
+      const double ca = component_totals(sys, b.state)[sys.basis_index("Ca")] / b.state.water_kg;
+      EXPECT_NEAR(ca, c.num(r, "Ca_molal"), 0.005 * c.num(r, "Ca_molal")) << "row " << r;
+    }
+  }
+  RecordProperty("worst_co2_relative", std::to_string(worst_co2));
+  RecordProperty("worst_pH", std::to_string(worst_ph));
+  std::printf("PHREEQC equilibrium grid: worst CO2 deviation %.3f %%, worst pH deviation %.4f\n", 100 * worst_co2, worst_ph);
+}
+
+// Batch calcite (A = 0.01 m2): t50, t99 and final Ca within 1 % of PHREEQC (issue tolerance).
+TEST(PhreeqcKinetics, CalciteClosedA001) {
+  const ChemicalSystem sys = phreeqc_system({"Na", "Cl", "C", "Ca"});
+  const Csv c = read_csv(kRef + "cases/kinetics_calcite_A0.01_closed_phreeqc.csv");
+  std::vector<double> rt, rca;
+  for (std::size_t r = 0; r < c.rows.size(); ++r) {
+    rt.push_back(c.num(r, "t_s"));
+    rca.push_back(c.num(r, "Ca_molal"));
+  }
+  const double ref_final = rca.back();
+  const double ref_t50 = crossing(rt, rca, 0.5 * ref_final), ref_t99 = crossing(rt, rca, 0.99 * ref_final);
+  EXPECT_NEAR(ref_t50, 34.56, 0.05);  // the values the reference README states
+  EXPECT_NEAR(ref_t99, 140.2, 0.2);
+  const KineticRun k = run_mineral(sys, "Calcite", "calcite", 0.01, 1e-9, reference_times(c));
+  const double fin = k.ca.back();
+  const double t50 = crossing(k.t, k.ca, 0.5 * fin), t99 = crossing(k.t, k.ca, 0.99 * fin);
+  EXPECT_NEAR(fin, ref_final, 0.01 * ref_final);
+  EXPECT_NEAR(t50, ref_t50, 0.01 * ref_t50);
+  EXPECT_NEAR(t99, ref_t99, 0.01 * ref_t99);
+  EXPECT_NEAR(k.res.records.back().state.ph(), c.num(c.rows.size() - 1, "pH"), 0.01);
+  // The whole curve, where Ca is above 1e-6 mol/kg: within 1 %.
+  for (std::size_t i = 1; i < k.t.size() && i < rca.size(); ++i)
+    if (rca[i] > 1e-6) {
+      EXPECT_NEAR(k.ca[i], rca[i], 0.01 * rca[i]) << "t = " << k.t[i];
+    }
+  std::printf("calcite: final Ca %.7g (PHREEQC %.7g), t50 %.4g s (%.4g), t99 %.4g s (%.4g)\n", fin, ref_final, t50,
+              ref_t50, t99, ref_t99);
+}
+
+// Batch hematite with the case's own redox-free Fe(III) ("Fh") definitions, read from the PHREEQC
+// input itself: final Fe and t50 within 2 % (issue tolerance).
+TEST(PhreeqcKinetics, HematiteClosedA1NoRedox) {
+  const ChemicalSystem sys =
+      phreeqc_system({"Na", "Cl", "C", "Fh"}, kRef + "cases/kin_hematite_A1_closed_phreeqcNR.pqi");
+  const Csv c = read_csv(kRef + "cases/kinetics_hematite_A1_closed_phreeqcNR.csv");
+  std::vector<double> rt, rfe;
+  for (std::size_t r = 0; r < c.rows.size(); ++r) {
+    rt.push_back(c.num(r, "t_s"));
+    rfe.push_back(c.num(r, "Fe_molal"));
+  }
+  ThermoDatabase extra = read_phreeqc_database(kRef + "cases/kin_hematite_A1_closed_phreeqcNR.pqi");
+  ASSERT_NE(extra.phase("HematiteNR"), nullptr);
+  const KineticRun k = run_mineral(sys, "HematiteNR", "hematite", 1.0, 1e-9, reference_times(c));
+  const double fin = k.fe.back(), ref = rfe.back();
+  EXPECT_NEAR(fin, 5.03e-10, 0.02 * 5.03e-10);
+  EXPECT_NEAR(fin, ref, 0.02 * ref);
+  const double t50 = crossing(k.t, k.fe, 0.5 * fin), rt50 = crossing(rt, rfe, 0.5 * ref);
+  EXPECT_NEAR(t50, rt50, 0.02 * rt50);
+  std::printf("hematite: final Fe %.5g (PHREEQC %.5g), t50 %.4g s (%.4g)\n", fin, ref, t50, rt50);
+}
+
+// The time scale of a constant-area rate is 1/A exactly: doubling A halves t50 and t99, to the
+// integrator's tolerance (rtol 1e-10 -> relative differences well below 1e-5).
+TEST(PhreeqcKinetics, TimeToEquilibriumScalesAsOneOverArea) {
+  const ChemicalSystem sys = phreeqc_system({"Na", "Cl", "C", "Ca"});
+  std::vector<double> times;
+  for (int i = 0; i <= 120; ++i) times.push_back(1e-2 * std::pow(10.0, i / 20.0));
+  const KineticRun a = run_mineral(sys, "Calcite", "calcite", 0.01, 1e-10, times);
+  std::vector<double> half;
+  for (double t : times) half.push_back(0.5 * t);
+  const KineticRun b = run_mineral(sys, "Calcite", "calcite", 0.02, 1e-10, half);
+  // Same states at t and t/2.
+  for (std::size_t i = 1; i < a.t.size(); ++i) {
+    EXPECT_NEAR(b.ca[i], a.ca[i], 1e-5 * a.ca[i] + 1e-15) << a.t[i];
+  }
+}
+
+// Tolerance convergence: halving rtol changes the calcite answer by far less than the stated 1 %
+// accuracy (here: < 1e-4 relative in t50 and final Ca); elements and charge are conserved to 1e-10.
+TEST(BatchReactor, ToleranceConvergenceAndConservation) {
+  const ChemicalSystem sys = phreeqc_system({"Na", "Cl", "C", "Ca"});
+  std::vector<double> times;
+  for (int i = 0; i <= 90; ++i) times.push_back(1e-3 * std::pow(10.0, i / 10.0));
+  const KineticRun a = run_mineral(sys, "Calcite", "calcite", 0.01, 1e-8, times);
+  const KineticRun b = run_mineral(sys, "Calcite", "calcite", 0.01, 5e-9, times);
+  const double fa = a.ca.back(), fb = b.ca.back();
+  EXPECT_NEAR(fa, fb, 1e-4 * fb);
+  const double ta = crossing(a.t, a.ca, 0.5 * fa), tb = crossing(b.t, b.ca, 0.5 * fb);
+  EXPECT_NEAR(ta, tb, 1e-4 * tb);
+  const Eigen::VectorXd e0 = element_totals(sys, a.res.records.front().state);
+  const int nb = sys.n_basis();
+  const int cal = sys.phase_index("Calcite");
+  for (const auto& r : a.res.records) {
+    Eigen::VectorXd moved(nb + 1);
+    moved.head(nb) = sys.phase_nu.row(cal).transpose() * r.extents[0];
+    moved[nb] = sys.phase_nu_w[cal] * r.extents[0];
+    const Eigen::VectorXd now = element_totals(sys, r.state);
+    const Eigen::VectorXd d = now - e0 - sys.basis_composition * moved;
+    for (int e = 0; e < d.size(); ++e)
+      EXPECT_LT(std::abs(d[e]), 1e-10 * std::max(std::abs(now[e]), std::abs(e0[e]))) << sys.elements[e] << " t " << r.t;
+    double scale = 0;
+    for (int i = 0; i < static_cast<int>(sys.species.size()); ++i) scale += std::abs(sys.z[i]) * std::exp(r.state.ln_m[i]);
+    EXPECT_LT(std::abs(solution_charge(sys, r.state)), 1e-10 * scale * r.state.water_kg);
+  }
+}
+
+// pH of CO2-saturated pure water at 25-70 C and 7-20 MPa. Measured 2.80-2.95 (Toews et al. 1995,
+// indicator method, RSD < 1.5 %); PHREEQC on phreeqc.dat gives 3.05-3.12 (issue 4). The values are
+// printed beside both; asserted: the plausibility bound 2.7 < pH < 3.3, and the known sign of the
+// model's bias (above the measurements: it is PHREEQC's model, see PhreeqcEquilibrium).
+TEST(ToewsComparison, PhOfCo2SaturatedWater) {
+  const ChemicalSystem sys = phreeqc_system({"Na", "Cl", "C", "Ca"});
+  for (double tc : {25.0, 50.0, 70.0})
+    for (double pm : {7.0, 10.0, 20.0}) {
+      BrineRecipe r;
+      r.temperature = tc + 273.15;
+      r.pressure = pm * 1e6;
+      r.co2_saturated = true;
+      const double ph = make_brine(sys, r).state.ph();
+      std::printf("CO2-saturated water %4.0f C %4.0f MPa: pH %.3f (measured 2.80-2.95; PHREEQC 3.05-3.12)\n", tc, pm, ph);
+      EXPECT_GT(ph, 2.7);
+      EXPECT_LT(ph, 3.3);
+      EXPECT_GT(ph, 2.95);
+    }
+}

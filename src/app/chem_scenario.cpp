@@ -138,6 +138,7 @@ BrineRecipe read_brine(ConfigNode b) {
   m.finish();
   r.co2_saturated = b.boolean("co2_saturated", false);
   r.water_vapour = b.boolean("water_vapour", true);
+  r.co2_model = b.choice("co2_model", {"phreeqc", "duan_sun"}, "phreeqc");
   if (b.has("co2_fugacity")) r.co2_fugacity_atm = b.quantity("co2_fugacity", Dim::pressure, std::nullopt, Range::positive()) / kAtm;
   r.equilibrate_with = b.strings("equilibrate_with", std::vector<std::string>{});
   b.finish();
@@ -392,6 +393,7 @@ nlohmann::json brine_report(const BrineCommand& c) {
   r.molalities = {{"Na", c.nacl}, {"Cl", c.nacl}};
   r.co2_saturated = c.co2_saturated;
   r.equilibrate_with = c.equilibrate_with;
+  r.co2_model = c.co2_model;
   const Brine b = make_brine(chem->sys, r);
   nlohmann::json j = solution_json(chem->sys, b.state);
   j["temperature_K"] = c.temperature;
@@ -400,7 +402,8 @@ nlohmann::json brine_report(const BrineCommand& c) {
   j["activity_model"] = to_string(chem->sys.activity);
   if (c.co2_saturated)
     j["gas"] = {{"CO2_fugacity_atm", b.fugacity_co2_atm}, {"CO2_fugacity_coefficient", b.phi_co2},
-                {"y_H2O", b.y_h2o}, {"CO2_partial_pressure_atm", b.p_co2_atm}};
+                {"y_H2O", b.y_h2o}, {"CO2_partial_pressure_atm", b.p_co2_atm}, {"co2_model", c.co2_model},
+                {"equation_of_state", b.ideal_gas ? "ideal (no -T_c/-P_c in the database)" : "Peng-Robinson"}};
   nlohmann::json md;
   for (const auto& [m, x] : b.mineral_dissolved) md[m] = x;
   if (!md.empty()) j["mineral_dissolved_mol"] = md;

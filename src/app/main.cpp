@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
   cmd_brine->add_option("--database", brine.database, "PHREEQC-format database (default: builtin)")->capture_default_str();
   cmd_brine->add_option("--components", brine.components, "element valences besides H and O")->capture_default_str();
   cmd_brine->add_option("--activity-model", brine.activity, "database, wateq, davies, bdot or ideal")->capture_default_str();
+  cmd_brine->add_option("--co2-model", brine.co2_model, "phreeqc (Peng-Robinson + log K) or duan_sun")
+      ->check(CLI::IsMember({"phreeqc", "duan_sun"}))
+      ->capture_default_str();
   cmd_brine->add_flag("--json", brine_json, "print the whole state as JSON");
 
   std::string h5, hist, csv;

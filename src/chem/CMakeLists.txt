@@ -11,6 +11,7 @@ add_library(reactdem_chem
   speciation.cpp
   peng_robinson.cpp
   brine.cpp
+  duan_sun.cpp
   rates.cpp
   batch.cpp)
 target_include_directories(reactdem_chem PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "chem/duan_sun.hpp"
 #include "chem/peng_robinson.hpp"
 #include "common/error.hpp"
 
@@ -12,6 +13,7 @@ namespace rd::chem {
 namespace {
 constexpr double kAtm = 101325.0;
 constexpr double kMw = 0.01801528;  // kg/mol
+constexpr double kLn10 = 2.302585092994046;
 
 int need_phase(const ChemicalSystem& sys, const std::string& name, const char* why) {
   const int p = sys.phase_index(name);
@@ -48,9 +50,12 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   double y_h2o = 0.0;
   std::vector<PrComponent> pr;
   std::vector<double> k;
-  if (ico2 >= 0 && r.co2_fugacity_atm <= 0) {
-    if (sys.t_c[ico2] <= 0 || sys.p_c_atm[ico2] <= 0)
-      throw InputError(fmt::format("gas {} needs -T_c and -P_c in the database for Peng-Robinson", r.co2_gas));
+  // Without critical constants in the database (llnl.dat) the gases are ideal (phi = 1), as PHREEQC
+  // treats gases without -T_c/-P_c.
+  const bool ideal = ico2 >= 0 && (sys.t_c[ico2] <= 0 || sys.p_c_atm[ico2] <= 0 ||
+                                   (ih2o >= 0 && (sys.t_c[ih2o] <= 0 || sys.p_c_atm[ih2o] <= 0)));
+  b.ideal_gas = ideal;
+  if (ico2 >= 0 && r.co2_fugacity_atm <= 0 && !ideal) {
     pr.push_back({sys.t_c[ico2], sys.p_c_atm[ico2], sys.omega[ico2]});
     k = {0.0};
     if (ih2o >= 0) {
@@ -65,11 +70,13 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
       if (r.co2_fugacity_atm > 0) {
         lf = std::log10(r.co2_fugacity_atm);
       } else {
-        std::vector<double> y{1.0 - y_h2o};
-        if (ih2o >= 0) y.push_back(y_h2o);
-        const auto lnphi = peng_robinson_ln_phi(pr, y, k, r.temperature, P_atm);
-        b.phi_co2 = std::exp(lnphi[0]);
-        if (ih2o >= 0) b.phi_h2o = std::exp(lnphi[1]);
+        if (!ideal) {
+          std::vector<double> y{1.0 - y_h2o};
+          if (ih2o >= 0) y.push_back(y_h2o);
+          const auto lnphi = peng_robinson_ln_phi(pr, y, k, r.temperature, P_atm);
+          b.phi_co2 = std::exp(lnphi[0]);
+          if (ih2o >= 0) b.phi_h2o = std::exp(lnphi[1]);
+        }
         lf = std::log10(b.phi_co2 * (1.0 - y_h2o) * P_atm);
       }
       work.constraints.back().log10_target = lf;
@@ -82,6 +89,35 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
     const bool done = std::abs(y_new - y_h2o) < 1e-12;
     y_h2o = y_new;
     if (done) break;
+  }
+  if (ico2 >= 0 && r.co2_model == "duan_sun") {
+    auto molal = [&](const char* c) {
+      for (const auto& [name, v] : r.molalities)
+        if (name == c) return v;
+      return 0.0;
+    };
+    const DuanSunResult ds = duan_sun_solubility(r.temperature, r.pressure, molal("Na"), molal("Cl"), molal("K"),
+                                                 molal("Ca"), molal("Mg"), 0.0);
+    b.duan_sun_m_co2 = ds.m_co2;
+    auto co2_of = [&]() { return b.state.molality(sys, "CO2") + 2.0 * b.state.molality(sys, "(CO2)2"); };
+    // Secant on log10 f for ln(m_CO2) = ln(m_DS); m is nearly proportional to f.
+    double lf0 = work.constraints.back().log10_target, g0 = std::log(co2_of() / ds.m_co2);
+    double lf1 = lf0 - g0 / kLn10;
+    for (int it = 0; it < 30; ++it) {
+      work.constraints.back().log10_target = lf1;
+      speciate(sys, work, b.state);
+      const double g1 = std::log(co2_of() / ds.m_co2);
+      if (std::abs(g1) < 1e-12) break;
+      const double lf2 = lf1 - g1 * (lf1 - lf0) / (g1 - g0);
+      lf0 = lf1;
+      g0 = g1;
+      lf1 = lf2;
+    }
+    b.fugacity_co2_atm = std::pow(10.0, work.constraints.back().log10_target);
+    b.phi_co2 = ds.phi_co2;
+    y_h2o = 1.0 - ds.y_co2;
+  } else if (r.co2_model != "phreeqc") {
+    throw InputError(fmt::format("CO2 model '{}' is not known (phreeqc, duan_sun)", r.co2_model));
   }
   b.y_h2o = y_h2o;
   b.p_co2_atm = (1.0 - y_h2o) * P_atm;

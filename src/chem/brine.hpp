@@ -27,6 +27,10 @@ struct BrineRecipe {
   bool water_vapour = true;     ///< include H2O(g) in the gas (Peng-Robinson mixture)
   double co2_fugacity_atm = -1; ///< if > 0: CO2 at this fugacity instead of the gas-phase equilibrium
   std::vector<std::string> equilibrate_with;  ///< minerals brought to SI = 0
+  /// CO2 solubility model: "phreeqc" (Peng-Robinson gas + pressure-corrected log K of CO2(g), as
+  /// phreeqc.dat) or "duan_sun" (Duan & Sun 2003, duan_sun.hpp: the CO2 molality CO2 + 2 (CO2)2 is
+  /// set to theirs by adjusting the CO2 fugacity; the rest of the speciation as in the database).
+  std::string co2_model = "phreeqc";
 };
 
 struct Brine {
@@ -35,6 +39,8 @@ struct Brine {
   double fugacity_co2_atm = 0, phi_co2 = 1, phi_h2o = 1, y_h2o = 0, p_co2_atm = 0;
   std::vector<std::pair<std::string, double>> mineral_dissolved;  ///< mol dissolved to reach SI = 0
   double co2_dissolved = 0;  ///< mol CO2 taken up from the gas
+  double duan_sun_m_co2 = 0; ///< Duan & Sun's molality (co2_model duan_sun)
+  bool ideal_gas = false;    ///< the database has no critical constants for the gases: phi = 1
 };
 
 /// Every component total is at least this (mol): a component absent from the recipe is numerically

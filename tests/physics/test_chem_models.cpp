@@ -1,0 +1,90 @@
+// CO2 solubility by Duan & Sun (2003) against published values, and the B-dot activity model of
+// llnl.dat against its own tables.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "chem/brine.hpp"
+#include "chem/duan_sun.hpp"
+
+using namespace rd::chem;
+
+namespace {
+const std::string kDb = std::string(REACTDEM_SHARED_DIR) + "/reference/phreeqc/databases/";
+}
+
+// Spycher & Pruess model values used as expected results by GEOS's unit tests (0.15 mol/kg NaCl;
+// ../shared/reference/published.md), as CO2 mole fractions x = m/(m + 55.508 + 2 m_NaCl). Duan & Sun
+// state about 7 % against data; Spycher & Pruess fit the same data: the two must agree within 7 %.
+TEST(DuanSun, AgreesWithSpycherPruessWithinTheModelAccuracy) {
+  struct Point { double T, P, x; };
+  const Point pts[] = {{323.15, 1e6, 3.3277e-3}, {323.15, 5e6, 1.36880e-2}, {323.15, 1e7, 1.98936e-2},
+                       {353.15, 1e7, 1.54456e-2}, {283.15, 1e7, 3.01769e-2}};
+  for (const auto& p : pts) {
+    const DuanSunResult r = duan_sun_solubility(p.T, p.P, 0.15, 0.15);
+    const double x = r.m_co2 / (r.m_co2 + 55.508 + 0.3);
+    EXPECT_NEAR(x, p.x, 0.07 * p.x) << "T " << p.T << " P " << p.P;
+    std::printf("Duan-Sun %.2f K %.0f MPa: x %.4e (Spycher-Pruess %.4e, %+.1f %%)\n", p.T, p.P / 1e6, x, p.x,
+                100 * (x / p.x - 1));
+  }
+}
+
+// Against PHREEQC on phreeqc.dat at 50 C and 10 MPa (an independent model) within the 7 % of Duan &
+// Sun at 0 and 1 mol/kg NaCl; at 3 mol/kg the two salting-out models part by about 10 % (printed, not
+// asserted: neither is the measurement). Solubility falls with NaCl; the fugacity coefficient is
+// close to Peng-Robinson's 0.618 (within 5 %).
+TEST(DuanSun, BesidePhreeqcAndSaltingOut) {
+  const double ref[3] = {1.131264, 0.97192, 0.717412};  // mCO2_solubility at 10 MPa, 0/1/3 m NaCl
+  double prev = 1e9;
+  for (int k = 0; k < 3; ++k) {
+    const double na = k == 0 ? 0.0 : (k == 1 ? 1.0 : 3.0);
+    const DuanSunResult r = duan_sun_solubility(323.15, 1e7, na, na);
+    if (k < 2) EXPECT_NEAR(r.m_co2, ref[k], 0.07 * ref[k]) << na;
+    std::printf("Duan-Sun 50 C 10 MPa %.0f m NaCl: %.4f mol/kg (PHREEQC phreeqc.dat %.4f, %+.1f %%)\n", na, r.m_co2,
+                ref[k], 100 * (r.m_co2 / ref[k] - 1));
+    EXPECT_LT(r.m_co2, prev);
+    prev = r.m_co2;
+    EXPECT_NEAR(r.phi_co2, 0.618, 0.05 * 0.618);
+  }
+  // The brine option sets the speciated CO2 molality to Duan & Sun's.
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C", "Ca"};
+  const ChemicalSystem sys = build_system(read_phreeqc_database(kDb + "phreeqc.dat"), o);
+  BrineRecipe rec;
+  rec.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
+  rec.co2_saturated = true;
+  rec.co2_model = "duan_sun";
+  const Brine b = make_brine(sys, rec);
+  const double m = b.state.molality(sys, "CO2") + 2 * b.state.molality(sys, "(CO2)2");
+  EXPECT_NEAR(m, b.duan_sun_m_co2, 1e-9 * m);
+  EXPECT_GT(b.state.ph(), 2.9);
+  EXPECT_LT(b.state.ph(), 3.3);
+}
+
+// llnl.dat selects B-dot; A, B and Bdot are the tabulated values at 25 C and linear between table
+// temperatures; CO2's Drummond (1981) coefficient at I = 1, 50 C by hand:
+// ln g = (-1.0312 + 0.0012806 T + 255.9/T) I - (0.4445 - 0.001606 T) I/(1 + I) = 0.211758.
+TEST(BDot, LlnlTablesAndDrummondCo2) {
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C"};
+  const ChemicalSystem sys = build_system(read_phreeqc_database(kDb + "llnl.dat"), o);
+  EXPECT_EQ(sys.activity, ActivityModel::kBDot);
+  Conditions c;
+  evaluate_conditions(sys, 298.15, 101325.0, 0.0, c);
+  EXPECT_NEAR(c.dh_a, 0.5114, 1e-12);
+  EXPECT_NEAR(c.dh_b, 0.3288, 1e-12);
+  EXPECT_NEAR(c.bdot, 0.041, 1e-12);
+  evaluate_conditions(sys, 323.15, 101325.0, 0.0, c);
+  EXPECT_NEAR(c.dh_a, 0.5114 + (0.5465 - 0.5114) * 25.0 / 35.0, 1e-12);
+  const int co2 = sys.species_index("CO2");
+  ASSERT_GE(co2, 0);
+  double lg, d;
+  activity_coefficient(sys, c, co2, 1.0, lg, d);
+  EXPECT_NEAR(lg * std::log(10.0), 0.211758, 2e-6);
+  // An ion: -A z^2 sqrt(I)/(1 + B a sqrt(I)) + Bdot I with llnl's ion size for Na+ (4 Angstrom).
+  const int na = sys.species_index("Na+");
+  activity_coefficient(sys, c, na, 0.5, lg, d);
+  const double s = std::sqrt(0.5);
+  EXPECT_NEAR(lg, -c.dh_a * s / (1 + c.dh_b * sys.gamma_a[na] * s) + c.bdot * 0.5, 1e-14);
+  EXPECT_DOUBLE_EQ(sys.gamma_a[na], 4.0);
+}

@@ -39,7 +39,9 @@ TEST(DuanSun, BesidePhreeqcAndSaltingOut) {
   for (int k = 0; k < 3; ++k) {
     const double na = k == 0 ? 0.0 : (k == 1 ? 1.0 : 3.0);
     const DuanSunResult r = duan_sun_solubility(323.15, 1e7, na, na);
-    if (k < 2) EXPECT_NEAR(r.m_co2, ref[k], 0.07 * ref[k]) << na;
+    if (k < 2) {
+      EXPECT_NEAR(r.m_co2, ref[k], 0.07 * ref[k]) << na;
+    }
     std::printf("Duan-Sun 50 C 10 MPa %.0f m NaCl: %.4f mol/kg (PHREEQC phreeqc.dat %.4f, %+.1f %%)\n", na, r.m_co2,
                 ref[k], 100 * (r.m_co2 / ref[k] - 1));
     EXPECT_LT(r.m_co2, prev);

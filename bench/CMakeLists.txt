@@ -1,3 +1,6 @@
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE reactdem_dem)
 reactdem_warnings(bench_dem)
+add_executable(bench_chem bench_chem.cpp)
+target_link_libraries(bench_chem PRIVATE reactdem_chem)
+reactdem_warnings(bench_chem)

@@ -90,169 +90,170 @@ double solution_charge(const ChemicalSystem& sys, const AqueousState& st) {
 
 namespace {
 
+// Rows of the balance matrix A (n_rows x n_species): 0 charge, 1..nb-1 components, nb water,
+// nb+1 ionic strength (z^2/2), nb+2 sum of molalities (water activity).
+void balance_matrix(const ChemicalSystem& sys, Eigen::MatrixXd& A) {
+  const int nb = sys.n_basis(), ns = static_cast<int>(sys.species.size());
+  A.resize(nb + 3, ns);
+  for (int i = 0; i < ns; ++i) {
+    A(0, i) = sys.z[i];
+    for (int j = 1; j < nb; ++j) A(j, i) = sys.nu(i, j);
+    A(nb, i) = sys.nu_w[i];
+    A(nb + 1, i) = 0.5 * sys.z[i] * sys.z[i];
+    A(nb + 2, i) = 1.0;
+  }
+}
+
 struct Newton {
   const ChemicalSystem& sys;
   const SpeciationInput& in;
   AqueousState& st;
+  SpeciationWorkspace& w;
   int nb, ns, nc, n;
-  // Index of the unknowns.
   int iI, iAw, iW, iXi;
-  Eigen::VectorXd lg, dlg, m;
-  Eigen::MatrixXd D;  // d ln m_i / d (ln m_b, I, ln a_w)
 
   Newton(const ChemicalSystem& s, const SpeciationInput& i, AqueousState& a)
-      : sys(s), in(i), st(a), nb(s.n_basis()), ns(static_cast<int>(s.species.size())),
+      : sys(s), in(i), st(a), w(a.work), nb(s.n_basis()), ns(static_cast<int>(s.species.size())),
         nc(static_cast<int>(i.constraints.size())) {
     iI = nb;
     iAw = nb + 1;
     iW = nb + 2;
     iXi = nb + 3;
     n = nb + 3 + nc;
-    lg.resize(ns);
-    dlg.resize(ns);
-    m.resize(ns);
-    D.resize(ns, nb + 2);
+    if (w.A.rows() != nb + 3 || w.A.cols() != ns) {
+      balance_matrix(sys, w.A);
+      w.lg.resize(ns);
+      w.dlg.resize(ns);
+      w.m.resize(ns);
+      w.D.resize(ns, nb + 2);
+      w.AM.resize(nb + 3, ns);
+      w.AMD.resize(nb + 3, nb + 2);
+      w.sums.resize(nb + 3);
+    }
+    w.F.resize(n);
+    w.Fn.resize(n);
+    w.dx.resize(n);
+    w.xn.resize(n);
+    w.J.resize(n, n);
   }
 
-  // Species from the unknowns x = (ln m_b, I, ln a_w, W, xi).
-  void species(const Eigen::VectorXd& x) {
+  // Species from the unknowns x = (ln m_b, I, ln a_w, W, xi): molalities m, d ln m/d(ln m_b, I, ln a_w).
+  void species(const Eigen::VectorXd& x, bool all_phases = false) {
     const double I = x[iI];
-    for (int i = 0; i < ns; ++i) activity_coefficient(sys, st.cond, i, I, lg[i], dlg[i]);
+    update_log_k(sys, I, st.cond, all_phases || nc > 0);
+    const Eigen::VectorXd& lk = st.cond.log_k;
+    const Eigen::VectorXd& dlk = st.cond.dlog_k;
+    for (int i = 0; i < ns; ++i) activity_coefficient(sys, st.cond, i, I, w.lg[i], w.dlg[i]);
+    w.D.setZero();
     for (int i = 0; i < ns; ++i) {
-      double lnm, dI;
+      double lnm;
       if (i < nb) {
         lnm = x[i];
-        dI = 0.0;
+        w.D(i, i) = 1.0;
       } else {
-        lnm = kLn10 * (st.cond.log_k[i] - lg[i]) + sys.nu_w[i] * x[iAw];
-        dI = -kLn10 * dlg[i];
+        lnm = kLn10 * (lk[i] - w.lg[i]) + sys.nu_w[i] * x[iAw];
+        double dI = kLn10 * (dlk[i] - w.dlg[i]);
         for (int j = 0; j < nb; ++j) {
           const double v = sys.nu(i, j);
           if (v == 0.0) continue;
-          lnm += v * (x[j] + kLn10 * lg[j]);
-          dI += v * kLn10 * dlg[j];
+          lnm += v * (x[j] + kLn10 * w.lg[j]);
+          dI += v * kLn10 * w.dlg[j];
+          w.D(i, j) = v;
         }
+        w.D(i, nb) = dI;
+        w.D(i, nb + 1) = sys.nu_w[i];
       }
-      m[i] = std::exp(std::min(lnm, 300.0));
-      D.row(i).setZero();
-      if (i < nb) D(i, i) = 1.0;
-      else D.row(i).head(nb) = sys.nu.row(i);
-      D(i, nb) = dI;
-      D(i, nb + 1) = i < nb ? 0.0 : sys.nu_w[i];
+      w.m[i] = std::exp(std::min(lnm, 300.0));
     }
   }
 
-  // Scaled residual (and Jacobian if J != nullptr).
-  void residual(const Eigen::VectorXd& x, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+  // Scaled residual F (and Jacobian w.J if `jac`).
+  void residual(const Eigen::VectorXd& x, Eigen::VectorXd& F, bool jac) {
     species(x);
     const double W = x[iW];
-    F.resize(n);
-    if (J) J->setZero(n, n);
-    // Mass balances j >= 1 and the charge balance (row 0).
+    w.sums.noalias() = w.A * w.m;
+    if (jac) {
+      w.AM.noalias() = w.A * w.m.asDiagonal();
+      w.AMD.noalias() = w.AM * w.D;
+      w.J.setZero();
+    }
+    // Charge (row 0) and component balances: W sum_i A_ji m_i = target_j.
     for (int j = 0; j < nb; ++j) {
-      double sum = 0.0, scale = 0.0;
-      Eigen::RowVectorXd dsum = Eigen::RowVectorXd::Zero(nb + 2);
-      for (int i = 0; i < ns; ++i) {
-        const double c = j == 0 ? sys.z[i] : sys.nu(i, j);
-        if (c == 0.0) continue;
-        sum += c * m[i];
-        scale += std::abs(c) * m[i];
-        if (J) dsum += c * m[i] * D.row(i);
-      }
       double target = j == 0 ? in.charge : in.totals[j];
-      double rhs_scale = std::abs(target);
+      double scale = std::abs(target);
       for (int k = 0; k < nc && j > 0; ++k) {
-        target += sys.phase_nu(in.constraints[k].phase, j) * x[iXi + k];
-        rhs_scale = std::max(rhs_scale, std::abs(sys.phase_nu(in.constraints[k].phase, j) * x[iXi + k]));
+        const double c = sys.phase_nu(in.constraints[k].phase, j);
+        target += c * x[iXi + k];
+        scale = std::max(scale, std::abs(c * x[iXi + k]));
       }
-      const double s = std::max({W * scale, rhs_scale, 1e-30});
-      F[j] = (W * sum - target) / s;
-      if (J) {
-        J->row(j).head(nb + 2) = W * dsum / s;
-        (*J)(j, iW) = sum / s;
-        for (int k = 0; k < nc && j > 0; ++k) (*J)(j, iXi + k) = -sys.phase_nu(in.constraints[k].phase, j) / s;
+      double abs_sum = 0.0;
+      for (int i = 0; i < ns; ++i) abs_sum += std::abs(w.A(j, i)) * w.m[i];
+      const double sc = std::max({W * abs_sum, scale, 1e-30});
+      F[j] = (W * w.sums[j] - target) / sc;
+      if (jac) {
+        w.J.row(j).head(nb + 2) = (W / sc) * w.AMD.row(j);
+        w.J(j, iW) = w.sums[j] / sc;
+        for (int k = 0; k < nc && j > 0; ++k) w.J(j, iXi + k) = -sys.phase_nu(in.constraints[k].phase, j) / sc;
       }
     }
     // Ionic strength.
     {
-      double sum = 0.0;
-      Eigen::RowVectorXd d = Eigen::RowVectorXd::Zero(nb + 2);
-      for (int i = 0; i < ns; ++i) {
-        if (sys.z[i] == 0.0) continue;
-        const double c = 0.5 * sys.z[i] * sys.z[i];
-        sum += c * m[i];
-        if (J) d += c * m[i] * D.row(i);
-      }
-      const double s = std::max(x[iI], 1e-12);
-      F[iI] = (x[iI] - sum) / s;
-      if (J) {
-        J->row(iI).head(nb + 2) = -d / s;
-        (*J)(iI, iI) += 1.0 / s;
+      const double sc = std::max(x[iI], 1e-12);
+      F[iI] = (x[iI] - w.sums[nb + 1]) / sc;
+      if (jac) {
+        w.J.row(iI).head(nb + 2) = -w.AMD.row(nb + 1) / sc;
+        w.J(iI, iI) += 1.0 / sc;
       }
     }
     // Water activity.
     {
-      double sum = 0.0;
-      Eigen::RowVectorXd d = Eigen::RowVectorXd::Zero(nb + 2);
-      for (int i = 0; i < ns; ++i) {
-        sum += m[i];
-        if (J) d += m[i] * D.row(i);
-      }
-      const double aw = std::max(1.0 - 0.017 * sum, 1e-3);
+      const double aw = std::max(1.0 - 0.017 * w.sums[nb + 2], 1e-3);
       F[iAw] = x[iAw] - std::log(aw);
-      if (J) {
-        J->row(iAw).head(nb + 2) = 0.017 * d / aw;
-        (*J)(iAw, iAw) += 1.0;
+      if (jac) {
+        w.J.row(iAw).head(nb + 2) = (0.017 / aw) * w.AMD.row(nb + 2);
+        w.J(iAw, iAw) += 1.0;
       }
     }
     // Water (H2O component).
     {
-      double sum = 0.0;
-      Eigen::RowVectorXd d = Eigen::RowVectorXd::Zero(nb + 2);
-      for (int i = 0; i < ns; ++i) {
-        const double c = sys.nu_w[i];
-        if (c == 0.0) continue;
-        sum += c * m[i];
-        if (J) d += c * m[i] * D.row(i);
-      }
       double target = in.water_moles;
       for (int k = 0; k < nc; ++k) target += sys.phase_nu_w[in.constraints[k].phase] * x[iXi + k];
-      const double s = std::max(in.water_moles, 1e-30);
-      F[iW] = (W * (1.0 / kMw + sum) - target) / s;
-      if (J) {
-        J->row(iW).head(nb + 2) = W * d / s;
-        (*J)(iW, iW) = (1.0 / kMw + sum) / s;
-        for (int k = 0; k < nc; ++k) (*J)(iW, iXi + k) = -sys.phase_nu_w[in.constraints[k].phase] / s;
+      const double sc = std::max(in.water_moles, 1e-30);
+      F[iW] = (W * (1.0 / kMw + w.sums[nb]) - target) / sc;
+      if (jac) {
+        w.J.row(iW).head(nb + 2) = (W / sc) * w.AMD.row(nb);
+        w.J(iW, iW) = (1.0 / kMw + w.sums[nb]) / sc;
+        for (int k = 0; k < nc; ++k) w.J(iW, iXi + k) = -sys.phase_nu_w[in.constraints[k].phase] / sc;
       }
     }
     // Phase constraints.
     for (int k = 0; k < nc; ++k) {
       const int p = in.constraints[k].phase;
       double f = sys.phase_nu_w[p] * x[iAw] - kLn10 * (st.cond.phase_log_k[p] + in.constraints[k].log10_target);
+      if (jac) w.J(iXi + k, iI) -= kLn10 * st.cond.phase_dlog_k[p];
       for (int j = 0; j < nb; ++j) {
         const double v = sys.phase_nu(p, j);
         if (v == 0.0) continue;
-        f += v * (x[j] + kLn10 * lg[j]);
-        if (J) {
-          (*J)(iXi + k, j) += v;
-          (*J)(iXi + k, iI) += v * kLn10 * dlg[j];
+        f += v * (x[j] + kLn10 * w.lg[j]);
+        if (jac) {
+          w.J(iXi + k, j) += v;
+          w.J(iXi + k, iI) += v * kLn10 * w.dlg[j];
         }
       }
-      if (J) (*J)(iXi + k, iAw) += sys.phase_nu_w[p];
+      if (jac) w.J(iXi + k, iAw) += sys.phase_nu_w[p];
       F[iXi + k] = f;
     }
   }
 
   // Crude start: H+ at 1e-7, constrained components from their constraint, the others from their
-  // totals, then a few Gauss-Seidel sweeps of one-dimensional mass balances.
+  // totals, then a few Gauss-Seidel sweeps of one-dimensional mass balances and a bisection of the
+  // charge balance on ln m_H+.
   void cold_start(Eigen::VectorXd& x) {
     x = Eigen::VectorXd::Zero(n);
     if (x.size() == 0) return;
     x[0] = std::log(1e-7);
     x[iW] = in.water_moles * kMw;
-    x[iAw] = 0.0;
     std::vector<int> fixed_by(nb, -1);
-    // Constraints with the fewest candidate components choose first.
     std::vector<int> corder(nc);
     for (int k = 0; k < nc; ++k) corder[k] = k;
     auto candidates = [&](int k) {
@@ -260,12 +261,14 @@ struct Newton {
       for (int j = 1; j < nb; ++j) c += sys.phase_nu(in.constraints[k].phase, j) != 0.0;
       return c;
     };
+    // Constraints with the fewest candidate components choose first.
     std::stable_sort(corder.begin(), corder.end(), [&](int a, int b) { return candidates(a) < candidates(b); });
     for (int k : corder) {
       const int p = in.constraints[k].phase;
       int best = -1;
       for (int j = 1; j < nb; ++j)
-        if (sys.phase_nu(p, j) != 0.0 && fixed_by[j] < 0 && (best < 0 || std::abs(sys.phase_nu(p, j)) > std::abs(sys.phase_nu(p, best))))
+        if (sys.phase_nu(p, j) != 0.0 && fixed_by[j] < 0 &&
+            (best < 0 || std::abs(sys.phase_nu(p, j)) > std::abs(sys.phase_nu(p, best))))
           best = j;
       if (best >= 0) fixed_by[best] = k;
     }
@@ -275,37 +278,35 @@ struct Newton {
       I0 += 0.5 * sys.z[j] * sys.z[j] * std::exp(x[j]);
     }
     x[iI] = std::max(I0, 1e-7);
-    // ln m_j of a component fixed by a constraint, the other unknowns held.
     auto from_constraints = [&]() {
       for (int j = 1; j < nb; ++j) {
         if (fixed_by[j] < 0) continue;
         const int k = fixed_by[j], p = in.constraints[k].phase;
         double f = sys.phase_nu_w[p] * x[iAw] - kLn10 * (st.cond.phase_log_k[p] + in.constraints[k].log10_target);
         for (int l = 0; l < nb; ++l)
-          if (sys.phase_nu(p, l) != 0.0 && l != j) f += sys.phase_nu(p, l) * (x[l] + kLn10 * lg[l]);
-        x[j] = -(f + sys.phase_nu(p, j) * kLn10 * lg[j]) / sys.phase_nu(p, j);
+          if (sys.phase_nu(p, l) != 0.0 && l != j) f += sys.phase_nu(p, l) * (x[l] + kLn10 * w.lg[l]);
+        x[j] = -(f + sys.phase_nu(p, j) * kLn10 * w.lg[j]) / sys.phase_nu(p, j);
       }
     };
-    // One-dimensional mass balances of the free components (other unknowns held).
     auto balance_components = [&]() {
-        for (int j = 1; j < nb; ++j) {
-          if (fixed_by[j] >= 0 || in.totals[j] <= 0.0) continue;
-          for (int it = 0; it < 20; ++it) {  // 1-D Newton on ln m_j, other basis species held
-            species(x);
-            double sum = 0.0, dsum = 0.0;
-            for (int i = 0; i < ns; ++i) {
-              const double v = sys.nu(i, j);
-              if (v == 0.0) continue;
-              sum += v * m[i];
-              dsum += v * v * m[i];
-            }
-            const double g = std::log(std::max(sum, 1e-300)) - std::log(in.totals[j] / x[iW]);
-            const double step = std::clamp(-g * sum / std::max(dsum, 1e-300), -kMaxStep, kMaxStep);
-            x[j] += step;
-            if (std::abs(step) < 1e-6) break;
+      for (int j = 1; j < nb; ++j) {
+        if (fixed_by[j] >= 0 || in.totals[j] <= 0.0) continue;
+        for (int it = 0; it < 20; ++it) {  // 1-D Newton on ln m_j, the other basis species held
+          species(x);
+          double sum = 0.0, dsum = 0.0;
+          for (int i = 0; i < ns; ++i) {
+            const double v = sys.nu(i, j);
+            if (v == 0.0) continue;
+            sum += v * w.m[i];
+            dsum += v * v * w.m[i];
           }
+          const double g = std::log(std::max(sum, 1e-300)) - std::log(in.totals[j] / x[iW]);
+          const double step = std::clamp(-g * sum / std::max(dsum, 1e-300), -kMaxStep, kMaxStep);
+          x[j] += step;
+          if (std::abs(step) < 1e-6) break;
         }
-      };
+      }
+    };
     for (int sweep = 0; sweep < 8; ++sweep) {
       species(x);
       from_constraints();
@@ -319,13 +320,13 @@ struct Newton {
         from_constraints();
         species(x);
         double q = 0.0;
-        for (int i = 0; i < ns; ++i) q += sys.z[i] * m[i];
+        for (int i = 0; i < ns; ++i) q += sys.z[i] * w.m[i];
         (q * x[iW] > in.charge ? hi : lo) = x[0];
       }
       double I = 0.0, sm = 0.0;
       for (int i = 0; i < ns; ++i) {
-        I += 0.5 * sys.z[i] * sys.z[i] * m[i];
-        sm += m[i];
+        I += 0.5 * sys.z[i] * sys.z[i] * w.m[i];
+        sm += w.m[i];
       }
       x[iI] = std::max(I, 1e-12);
       x[iAw] = std::log(std::max(1.0 - 0.017 * sm, 1e-3));
@@ -335,16 +336,16 @@ struct Newton {
     for (int j = 1; j < nb; ++j) {
       if (fixed_by[j] < 0) continue;
       double sum = 0.0;
-      for (int i = 0; i < ns; ++i) sum += sys.nu(i, j) * m[i];
+      for (int i = 0; i < ns; ++i) sum += sys.nu(i, j) * w.m[i];
       x[iXi + fixed_by[j]] = (x[iW] * sum - in.totals[j]) / sys.phase_nu(in.constraints[fixed_by[j]].phase, j);
     }
   }
 
   void to_state(const Eigen::VectorXd& x) {
-    species(x);
+    species(x, true);
     st.ln_m.resize(ns);
-    for (int i = 0; i < ns; ++i) st.ln_m[i] = std::log(std::max(m[i], 1e-300));
-    st.log_gamma = lg;
+    for (int i = 0; i < ns; ++i) st.ln_m[i] = std::log(std::max(w.m[i], 1e-300));
+    st.log_gamma = w.lg;
     st.ionic_strength = x[iI];
     st.ln_aw = x[iAw];
     st.water_kg = x[iW];
@@ -360,38 +361,40 @@ struct Newton {
     for (int k = 0; k < nc; ++k) x[iXi + k] = k < st.xi.size() ? st.xi[k] : 0.0;
   }
 
+  // Damped Newton; returns the iterations or -1.
   int solve(Eigen::VectorXd& x) {
-    Eigen::VectorXd F, Fn, dx, xn;
-    Eigen::MatrixXd J;
-    residual(x, F, &J);
+    Eigen::VectorXd& F = w.F;
+    residual(x, F, true);
+    if (F.lpNorm<Eigen::Infinity>() < kTol) return 0;
     for (int it = 1; it <= kMaxIter; ++it) {
-      Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
-      dx = lu.solve(-F);
-      if (!dx.allFinite()) return -1;
-      // Limit the step.
+      w.lu.compute(w.J);
+      w.dx.noalias() = w.lu.solve(-F);
+      if (!w.dx.allFinite()) return -1;
       double lim = 1.0;
-      for (int j = 0; j < nb; ++j) lim = std::min(lim, kMaxStep / std::max(std::abs(dx[j]), 1e-300));
-      if (x[iI] + lim * dx[iI] <= 0.0) lim = std::min(lim, 0.5 * x[iI] / std::abs(dx[iI]));
-      if (x[iW] + lim * dx[iW] <= 0.0) lim = std::min(lim, 0.5 * x[iW] / std::abs(dx[iW]));
-      lim = std::min(lim, 1.0);
+      for (int j = 0; j < nb; ++j) lim = std::min(lim, kMaxStep / std::max(std::abs(w.dx[j]), 1e-300));
+      if (x[iI] + lim * w.dx[iI] <= 0.0) lim = std::min(lim, 0.5 * x[iI] / std::abs(w.dx[iI]));
+      if (x[iW] + lim * w.dx[iW] <= 0.0) lim = std::min(lim, 0.5 * x[iW] / std::abs(w.dx[iW]));
       const double f0 = F.squaredNorm();
       double t = lim;
+      // Full steps near the solution (quadratic convergence); backtracking otherwise. The first
+      // trial also assembles the Jacobian, which is then the next iteration's when it is accepted.
+      bool have_jac = false;
       for (int ls = 0; ls < 12; ++ls) {
-        xn = x + t * dx;
-        residual(xn, Fn, nullptr);
-        if (Fn.allFinite() && Fn.squaredNorm() < (1.0 - 1e-4 * t) * f0) break;
+        w.xn = x + t * w.dx;
+        residual(w.xn, w.Fn, ls == 0);
+        have_jac = ls == 0;
+        if (w.Fn.allFinite() && (w.Fn.squaredNorm() < (1.0 - 1e-4 * t) * f0 || w.Fn.lpNorm<Eigen::Infinity>() < kTol))
+          break;
         t *= 0.5;
       }
-      x = xn;
-      residual(x, F, &J);
-      if (std::getenv("REACTDEM_DEBUG_SPECIATION")) {
-        Eigen::Index imax = 0;
-        F.cwiseAbs().maxCoeff(&imax);
-        std::fprintf(stderr, "it %d |F| %.3e worst row %ld step %.3g I %.4g\n", it, F.lpNorm<Eigen::Infinity>(),
-                     static_cast<long>(imax), t, x[iI]);
-      }
-      if (F.lpNorm<Eigen::Infinity>() < kTol) return it;
-      if ((t * dx).head(nb + 2).lpNorm<Eigen::Infinity>() < 1e-15 && F.lpNorm<Eigen::Infinity>() < 1e-9) return it;
+      x = w.xn;
+      F = w.Fn;
+      const double fmax = F.lpNorm<Eigen::Infinity>();
+      if (std::getenv("REACTDEM_DEBUG_SPECIATION"))
+        std::fprintf(stderr, "it %d |F| %.3e step %.3g I %.4g\n", it, fmax, t, x[iI]);
+      if (fmax < kTol) return it;
+      if (!have_jac) residual(x, F, true);
+      if ((t * w.dx).head(nb + 2).lpNorm<Eigen::Infinity>() < 1e-15 && fmax < 1e-9) return it;
     }
     return -1;
   }
@@ -402,36 +405,29 @@ struct Newton {
 void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& st) {
   if (in.totals.size() != sys.n_basis())
     throw ModelError(fmt::format("speciation: {} totals given for {} components", in.totals.size(), sys.n_basis()));
-  Newton nw(sys, in, st);
-  Eigen::VectorXd x;
   const bool warm = st.valid && st.ln_m.size() == static_cast<Eigen::Index>(sys.species.size()) &&
                     st.xi.size() == static_cast<Eigen::Index>(in.constraints.size());
-  double I_cond = warm ? st.ionic_strength : -1.0;
-  if (!warm || st.cond.temperature != in.temperature || st.cond.pressure != in.pressure)
-    evaluate_conditions(sys, in.temperature, in.pressure, std::max(I_cond, 0.0), st.cond);
+  if (st.cond.temperature != in.temperature || st.cond.pressure != in.pressure ||
+      st.cond.log_k0.size() != static_cast<Eigen::Index>(sys.species.size()))
+    evaluate_conditions(sys, in.temperature, in.pressure, st.cond);
+  Newton nw(sys, in, st);
+  Eigen::VectorXd& x = st.work.x;
   if (warm) nw.from_state(x);
   else nw.cold_start(x);
-  int total = 0;
-  for (int outer = 0; outer < 30; ++outer) {
-    int it = nw.solve(x);
-    if (it < 0 && warm && outer == 0) {  // a warm start that fails gets a cold one
-      nw.cold_start(x);
-      it = nw.solve(x);
-    }
-    if (it < 0) {
-      st.valid = false;
-      std::vector<std::string> comps(sys.basis.begin() + 1, sys.basis.end());
-      throw ModelError(fmt::format("speciation did not converge (T = {:.2f} K, P = {:.4g} Pa, components {}); "
-                                   "check that the totals are positive and the constraints compatible",
-                                   in.temperature, in.pressure, join(comps, ", ")));
-    }
-    total += it;
-    const double I = x[nw.iI];
-    if (std::abs(I - st.cond.ionic_strength) <= 1e-10 * std::max(I, 1e-12)) break;
-    evaluate_conditions(sys, in.temperature, in.pressure, I, st.cond);
+  int it = nw.solve(x);
+  if (it < 0 && warm) {  // a warm start that fails gets a cold one
+    nw.cold_start(x);
+    it = nw.solve(x);
+  }
+  if (it < 0) {
+    st.valid = false;
+    std::vector<std::string> comps(sys.basis.begin() + 1, sys.basis.end());
+    throw ModelError(fmt::format("speciation did not converge (T = {:.2f} K, P = {:.4g} Pa, components {}); "
+                                 "check that the totals are positive and the constraints compatible",
+                                 in.temperature, in.pressure, join(comps, ", ")));
   }
   nw.to_state(x);
-  st.iterations = total;
+  st.iterations = it;
   st.valid = true;
 }
 

@@ -13,8 +13,8 @@
 // with the mass action law for every secondary species
 //   ln m_i = ln K_i + sum_j nu_ij (ln m_j + ln gamma_j) + nu_iw ln a_w - ln gamma_i.
 // The Jacobian is analytic (including d ln gamma/dI); steps are limited to 4 in ln m and damped by a
-// backtracking line search on the scaled residual. log K depends weakly on I (molar volumes); it is
-// re-evaluated until I is consistent to 1e-10 relative.
+// backtracking line search on the scaled residual. log K depends on I through the molar volumes;
+// that dependence (and its derivative) is part of every iteration (system.hpp, update_log_k).
 #pragma once
 #include <Eigen/Dense>
 #include <string>
@@ -39,6 +39,14 @@ struct SpeciationInput {
   std::vector<PhaseConstraint> constraints;
 };
 
+/// Buffers of the Newton iteration, kept with the state so that repeated solves (one per
+/// right-hand side) do not allocate.
+struct SpeciationWorkspace {
+  Eigen::MatrixXd A, D, AM, AMD, J;
+  Eigen::VectorXd lg, dlg, m, sums, F, Fn, dx, xn, x;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+};
+
 /// The converged state of one solution.
 struct AqueousState {
   Eigen::VectorXd ln_m;      ///< per species, ln molality (mol/kg)
@@ -48,6 +56,7 @@ struct AqueousState {
   double water_kg = 1;       ///< kg
   Eigen::VectorXd xi;        ///< mol dissolved from each constrained phase (negative: precipitated/exsolved)
   Conditions cond;           ///< log K at the state's (T, P, I)
+  SpeciationWorkspace work;
   int iterations = 0;
   bool valid = false;        ///< a converged state (usable as a warm start)
 

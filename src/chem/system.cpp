@@ -369,6 +369,18 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
     }
   }
 
+  // Volume of each species in the formation reactions (for the ionic-strength terms of log K).
+  sys.vol_w = Eigen::MatrixXd::Zero(ns, ns);
+  for (int i = 0; i < ns; ++i)
+    for (const auto& ref : sys.formation[i])
+      for (const auto& [si, coef] : sys.reactions[ref.reaction].volume_terms)
+        if (si >= 0) sys.vol_w(i, si) += ref.coef * coef;
+  sys.phase_vol_w = Eigen::MatrixXd::Zero(np, ns);
+  for (int p = 0; p < np; ++p)
+    for (const auto& ref : sys.phase_formation[p])
+      for (const auto& [si, coef] : sys.reactions[ref.reaction].volume_terms)
+        if (si >= 0) sys.phase_vol_w(p, si) += ref.coef * coef;
+
   // Element composition of the basis (and of H2O, last column).
   std::map<std::string, int> el;
   std::vector<std::vector<std::pair<std::string, double>>> comp;
@@ -398,10 +410,10 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 }
 }  // namespace
 
-void evaluate_conditions(const ChemicalSystem& sys, double T, double P, double I, Conditions& c) {
+void evaluate_conditions(const ChemicalSystem& sys, double T, double P, Conditions& c) {
   c.temperature = T;
   c.pressure = P;
-  c.ionic_strength = I;
+  c.ionic_strength = -1.0;
   c.water = water_properties(T, P);
   const WaterProperties& w = c.water;
   if (sys.activity == ActivityModel::kBDot) {
@@ -413,54 +425,103 @@ void evaluate_conditions(const ChemicalSystem& sys, double T, double P, double I
     c.dh_b = w.dh_b;
     c.bdot = 0.0;
   }
-  // Molar volumes (cm3/mol) of the species at (T, P, I).
+  // Molar volumes (cm3/mol) of the species at (T, P) and I = 0; the I terms' coefficients.
   const int ns = static_cast<int>(sys.species.size());
   const double pb_s = 2600.0 + std::max(P, w.p_sat) / 1e5;  // bar
   const double tk_s = T - 228.0;
-  const double sqrt_i = std::sqrt(std::max(I, 0.0));
   std::vector<double> V(ns, 0.0);
+  c.vm_b = Eigen::VectorXd::Zero(ns);
+  c.vm_i4 = Eigen::VectorXd::Ones(ns);
   for (int i = 0; i < ns; ++i) {
     if (sys.vm_n[i] == 0) continue;
     const auto& a = sys.vm[i];
-    double v = 41.84 * (0.1 * a[0] + 100.0 * a[1] / pb_s + (a[2] + 1e4 * a[3] / pb_s) / tk_s) - 1e5 * a[4] * w.q_born;
-    const double zi = sys.z[i];
-    if (zi != 0.0) {
-      const double a0 = a[5];
-      v += zi * zi * 0.5 * w.dh_av * (a0 < 1e-5 ? sqrt_i : sqrt_i / (1.0 + a0 * w.dh_b * sqrt_i));
-      if (a[6] != 0.0 || a[7] != 0.0 || a[8] != 0.0) {
-        const double bi = a[6] + a[7] / tk_s + a[8] * tk_s;
-        const double i4 = (sys.vm_n[i] < 10 || a[9] == 0.0) ? 1.0 : a[9];
-        v += bi * (i4 == 1.0 ? I : std::pow(std::max(I, 0.0), i4));
-      }
+    V[i] = 41.84 * (0.1 * a[0] + 100.0 * a[1] / pb_s + (a[2] + 1e4 * a[3] / pb_s) / tk_s) - 1e5 * a[4] * w.q_born;
+    if (sys.z[i] != 0.0 && (a[6] != 0.0 || a[7] != 0.0 || a[8] != 0.0)) {
+      c.vm_b[i] = a[6] + a[7] / tk_s + a[8] * tk_s;
+      c.vm_i4[i] = (sys.vm_n[i] < 10 || a[9] == 0.0) ? 1.0 : a[9];
     }
-    V[i] = v;
   }
   const double v_h2o = 18.016 / (w.density / 1e3);
   const double dp = P - kAtm;
+  c.kappa = dp > 0 ? 1e-6 * dp / (std::log(10.0) * kR * T) : 0.0;
   std::vector<double> lk(sys.reactions.size());
   for (std::size_t r = 0; r < sys.reactions.size(); ++r) {
     const DbReaction& R = sys.reactions[r];
     double l = R.log_k.at(T);
-    if (dp > 0 && !R.zero_volume) {
+    if (dp > 0) {
       double dv = -R.solid_volume;
       for (const auto& [si, coef] : R.volume_terms) dv += coef * (si < 0 ? v_h2o : V[si]);
-      l -= dv * 1e-6 * dp / (std::log(10.0) * kR * T);
+      l -= c.kappa * dv;
     }
     lk[r] = l;
   }
-  c.log_k.resize(ns);
+  c.log_k0.resize(ns);
   for (int i = 0; i < ns; ++i) {
     double s = 0.0;
     for (const auto& ref : sys.formation[i]) s += ref.coef * lk[ref.reaction];
-    c.log_k[i] = s;
+    c.log_k0[i] = s;
   }
   const int np = static_cast<int>(sys.phase.size());
-  c.phase_log_k.resize(np);
+  c.phase_log_k0.resize(np);
   for (int p = 0; p < np; ++p) {
     double s = 0.0;
     for (const auto& ref : sys.phase_formation[p]) s += ref.coef * lk[ref.reaction];
-    c.phase_log_k[p] = s;
+    c.phase_log_k0[p] = s;
   }
+}
+
+void update_log_k(const ChemicalSystem& sys, double I, Conditions& c, bool phases) {
+  const int ns = static_cast<int>(sys.species.size());
+  c.ionic_strength = I;
+  if (c.kappa == 0.0) {
+    c.log_k = c.log_k0;
+    c.phase_log_k = c.phase_log_k0;
+    c.dlog_k = Eigen::VectorXd::Zero(ns);
+    c.phase_dlog_k = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sys.phase.size()));
+    return;
+  }
+  Eigen::VectorXd& u = c.u;
+  Eigen::VectorXd& du = c.du;
+  u.setZero(ns);
+  du.setZero(ns);
+  const double s = std::sqrt(std::max(I, 1e-30));
+  const double av = c.water.dh_av, B = c.water.dh_b;
+  for (int i = 0; i < ns; ++i) {
+    const double z = sys.z[i];
+    if (z == 0.0 || sys.vm_n[i] == 0) continue;
+    const double a0 = sys.vm[i][5];
+    const double h = 0.5 * z * z * av;
+    if (a0 < 1e-5) {
+      u[i] = h * s;
+      du[i] = h / (2.0 * s);
+    } else {
+      const double d = 1.0 + a0 * B * s;
+      u[i] = h * s / d;
+      du[i] = h / (2.0 * s * d * d);
+    }
+    if (c.vm_b[i] != 0.0) {
+      const double i4 = c.vm_i4[i];
+      if (i4 == 1.0) {
+        u[i] += c.vm_b[i] * I;
+        du[i] += c.vm_b[i];
+      } else {
+        u[i] += c.vm_b[i] * std::pow(std::max(I, 0.0), i4);
+        du[i] += c.vm_b[i] * i4 * std::pow(std::max(I, 1e-30), i4 - 1.0);
+      }
+    }
+  }
+  c.log_k = c.log_k0;
+  c.log_k.noalias() -= c.kappa * (sys.vol_w * u);
+  c.dlog_k.noalias() = -c.kappa * (sys.vol_w * du);
+  if (!phases) return;
+  c.phase_log_k = c.phase_log_k0;
+  c.phase_log_k.noalias() -= c.kappa * (sys.phase_vol_w * u);
+  c.phase_dlog_k.noalias() = -c.kappa * (sys.phase_vol_w * du);
+}
+
+void evaluate_conditions(const ChemicalSystem& sys, double T, double P, double I, Conditions& c) {
+  evaluate_conditions(sys, T, P, c);
+  update_log_k(sys, I, c, true);
 }
 
 }  // namespace rd::chem

@@ -62,7 +62,6 @@ struct DbReaction {
   std::vector<std::pair<int, double>> volume_terms;  ///< (species index in the system or -1 = H2O, coef of
                                                      ///< the species on the product side)
   double solid_volume = 0.0;  ///< cm3/mol of the phase (dissolution reactions)
-  bool zero_volume = false;   ///< H2O(g): no pressure term (PHREEQC convention)
 };
 
 struct ChemicalSystem {
@@ -92,6 +91,8 @@ struct ChemicalSystem {
   std::vector<double> gas_k12_h2o;       ///< binary parameter with H2O(g) (GAS_BINARY_PARAMETERS)
 
   std::vector<DbReaction> reactions;
+  Eigen::MatrixXd vol_w;        ///< n_species x n_species: volume of species s in the formation of i
+  Eigen::MatrixXd phase_vol_w;  ///< n_phases x n_species: the same for the phase dissolutions
   ActivityModel activity = ActivityModel::kWateq;
   // B-dot tables (llnl.dat).
   std::vector<double> llnl_t, llnl_a, llnl_b, llnl_bdot;
@@ -110,18 +111,31 @@ struct ChemicalSystem {
 /// closest names the database has.
 ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& options);
 
-/// Per-cell thermodynamic conditions: log10 K of every species and phase at (T, P, I).
+/// Per-cell thermodynamic conditions: log10 K of every species and phase at (T, P), split into the
+/// part at I = 0 and the ionic-strength terms of the molar volumes, so that log K(I) is cheap inside
+/// the Newton iteration:  log K(I) = log K0 - kappa sum_s W_is u_s(I),  kappa = (P - P0)/(R T ln 10),
+///   u_s(I) = z_s^2/2 Av sqrt(I)/(1 + a0_s B sqrt(I)) + b_s(T) I^i4_s   (cm3/mol).
 struct Conditions {
-  double temperature = 298.15;  ///< K
-  double pressure = 101325.0;   ///< Pa
+  double temperature = -1;      ///< K
+  double pressure = -1;         ///< Pa
   WaterProperties water;
-  Eigen::VectorXd log_k;        ///< per species (formation), log10
-  Eigen::VectorXd phase_log_k;  ///< per phase (dissolution into the basis), log10
+  Eigen::VectorXd log_k0;       ///< per species (formation) at I = 0, log10
+  Eigen::VectorXd phase_log_k0; ///< per phase at I = 0
+  double kappa = 0;             ///< 1e-6 (P - P0)/(R T ln 10), 1/(cm3/mol); 0 for P <= P0
+  Eigen::VectorXd vm_b, vm_i4;  ///< per species: b_s(T) and i4_s of the ionic-strength volume term
   double dh_a = 0.5, dh_b = 0.33, bdot = 0.04;  ///< activity-model parameters at T
-  double ionic_strength = -1.0; ///< I at which the pressure terms were evaluated
+  // At the ionic strength of the last update_log_k():
+  double ionic_strength = -1;
+  Eigen::VectorXd log_k, phase_log_k;    ///< log10 K at I
+  Eigen::VectorXd dlog_k, phase_dlog_k;  ///< d log10 K / dI
+  Eigen::VectorXd u, du;                 ///< work: ionic-strength volume terms (cm3/mol)
 };
 
-/// log K of everything at (T, P, I); I enters through the ionic-strength terms of the molar volumes.
+/// The (T, P) part of log K of everything (and the activity-model parameters at T).
+void evaluate_conditions(const ChemicalSystem& sys, double temperature, double pressure, Conditions& out);
+/// log K and d log K/dI at ionic strength I (after evaluate_conditions); the phases' only if `phases`.
+void update_log_k(const ChemicalSystem& sys, double ionic_strength, Conditions& c, bool phases = true);
+/// Both, for callers that want log K at (T, P, I) at once.
 void evaluate_conditions(const ChemicalSystem& sys, double temperature, double pressure, double ionic_strength,
                          Conditions& out);
 

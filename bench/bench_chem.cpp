@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "usage: bench_chem DATABASE [REPEATS]\n");
     return 2;
   }
-  const int repeats = argc > 2 ? std::atoi(argv[2]) : 20;
+  const int repeats = argc > 2 ? std::atoi(argv[2]) : 20;  // 0: no batch run
   const double c0 = cpu();
   SystemOptions o;
   o.components = {"Na", "Cl", "C", "Ca"};
@@ -69,6 +69,13 @@ int main(int argc, char** argv) {
     per_rhs.push_back(last.stats.cpu_integration_s / static_cast<double>(last.stats.speciations));
   }
   const int ca = sys.basis_index("Ca");
+  if (repeats <= 0) {  // setup and speciation loops only (the baseline of instruction counts)
+    integ.push_back(0.0);
+    per_rhs.push_back(0.0);
+    last.records.push_back({});
+    last.records.back().state = b.state;
+    last.stats.speciations = 1;
+  }
   const auto& fin = last.records.back().state;
   const double ca_final = component_totals(sys, fin)[ca] / fin.water_kg;
 

@@ -380,6 +380,14 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
 }
 
 nlohmann::json brine_report(const BrineCommand& c) {
+  // The ranges of the water-property fits (water.hpp) and of Peng-Robinson's use here.
+  if (c.temperature < 273.15 || c.temperature > 573.15)
+    throw InputError(fmt::format("--temperature: {:g} K is outside 0-300 C (a bare number is kelvin; write e.g. 50degC)",
+                                 c.temperature));
+  if (c.pressure < 1e3 || c.pressure > 1e8)
+    throw InputError(fmt::format("--pressure: {:g} Pa is outside 1 kPa - 100 MPa (a bare number is pascal; write e.g. "
+                                 "10MPa)", c.pressure));
+  if (c.nacl < 0 || c.nacl > 6) throw InputError(fmt::format("--nacl: {:g} mol/kg is outside 0-6", c.nacl));
   SystemOptions opts;
   opts.components = c.components;
   opts.activity_from_database = c.activity == "database";

@@ -14,15 +14,41 @@ namespace {
 
 std::vector<std::string> split_path(const std::string& path) { return split(path, '.'); }
 
-void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t idx, const YAML::Node& value) {
-  const std::string& k = parts[idx];
+// "minerals[2]" -> ("minerals", 2); a plain key -> (key, -1).
+std::pair<std::string, long> indexed(const std::string& part) {
+  const auto b = part.find('[');
+  if (b == std::string::npos || part.back() != ']') return {part, -1};
+  const std::string num = part.substr(b + 1, part.size() - b - 2);
+  if (num.empty() || num.find_first_not_of("0123456789") != std::string::npos) return {part, -1};
+  return {part.substr(0, b), std::stol(num)};
+}
+
+// Sets parts[idx..] below `node`; list items are addressed as "key[i]" (the form error messages use).
+void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t idx, const YAML::Node& value,
+              const std::string& assignment) {
+  const auto [k, item] = indexed(parts[idx]);
+  const YAML::Node& cnode = node;
+  if (item >= 0) {
+    if (!cnode[k] || !cnode[k].IsSequence())
+      throw InputError(fmt::format("--set {}: '{}' is not a list in the scenario", assignment, k));
+    YAML::Node seq = node[k];
+    if (static_cast<std::size_t>(item) >= seq.size())
+      throw InputError(fmt::format("--set {}: '{}' has {} item(s); index {} is out of range", assignment, k, seq.size(), item));
+    if (idx + 1 == parts.size()) {
+      seq[static_cast<std::size_t>(item)] = value;
+      return;
+    }
+    YAML::Node elem = seq[static_cast<std::size_t>(item)];
+    if (!elem.IsMap()) throw InputError(fmt::format("--set {}: item {} of '{}' is not a map", assignment, item, k));
+    set_path(elem, parts, idx + 1, value, assignment);
+    return;
+  }
   if (idx + 1 == parts.size()) {
     node[k] = value;
     return;
   }
-  const YAML::Node& cnode = node;
   if (!cnode[k] || !cnode[k].IsMap()) node[k] = YAML::Node(YAML::NodeType::Map);
-  set_path(node[k], parts, idx + 1, value);
+  set_path(node[k], parts, idx + 1, value, assignment);
 }
 
 std::string describe_range(const Range& r, Dim dim) {
@@ -85,7 +111,8 @@ std::unique_ptr<ConfigDocument> ConfigDocument::from_string(const std::string& t
 void ConfigDocument::apply_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set {}: expected KEY.PATH=VALUE (e.g. --set dem.bond.lambda=0.5)", assignment));
+    throw InputError(fmt::format("--set {}: expected KEY.PATH=VALUE (e.g. --set dem.bond.lambda=0.5, or "
+                                 "--set kinetics.minerals[0].area=0.02m2 for an item of a list)", assignment));
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   YAML::Node value;
@@ -98,7 +125,7 @@ void ConfigDocument::apply_override(const std::string& assignment) {
   const auto parts = split_path(path);
   for (const auto& p : parts)
     if (p.empty()) throw InputError(fmt::format("--set {}: the key path has an empty part", assignment));
-  set_path(root_, parts, 0, value);
+  set_path(root_, parts, 0, value, assignment);
   overrides_[path] = "--set " + assignment;
 }
 

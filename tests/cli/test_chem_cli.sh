@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Chemistry from the command line: the three batch examples run with one command each and write
+# every promised output (summary.json, run.h5, histories/kinetics.csv with the issue's columns,
+# kinetics.png); --set reaches chemistry values (list items too); `reactdem brine` answers as text
+# and JSON; bad chemistry input exits 2 with the file:line:col message.
+set -u
+exe=$1; out=$2; inputs=$(cd "$(dirname "$0")/../../inputs/chem" && pwd)
+rm -rf "$out"; mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+py=/usr/bin/python3; [ -x $py ] || py=python3
+
+for ex in batch_calcite batch_hematite batch_mixed; do
+  "$exe" run "$inputs/$ex.yaml" --out "$out/$ex" --quiet || fail "$ex"
+  for f in summary.json run.h5 histories/kinetics.csv; do [ -s "$out/$ex/$f" ] || fail "$ex: missing $f"; done
+  head -1 "$out/$ex/histories/kinetics.csv" | grep -q '^t_s,pH,' || fail "$ex: CSV header"
+  for c in Ca_molal Fe_molal; do head -1 "$out/$ex/histories/kinetics.csv" | grep -q "$c" || fail "$ex: no $c column"; done
+  if $py -c "import matplotlib" 2> /dev/null; then [ -s "$out/$ex/kinetics.png" ] || fail "$ex: no kinetics.png"; fi
+  $py - "$out/$ex/summary.json" <<'PY' || fail "$ex: summary"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["conservation"]["max_relative_element_error"] < 1e-10, s["conservation"]
+assert s["integration"]["rhs_evaluations"] > 0
+assert "effective_config" in s and "provenance" in s
+PY
+done
+head -1 "$out/batch_calcite/histories/kinetics.csv" | grep -q 'SI_Calcite' || fail "no SI_Calcite"
+head -1 "$out/batch_calcite/histories/kinetics.csv" | grep -q 'dissolved_Calcite_mol' || fail "no dissolved_Calcite_mol"
+# PHREEQC's t50 for this case is 34.56 s (../shared/reference/README.md); 1 % as in the physics test.
+$py - "$out/batch_calcite/summary.json" <<'PY' || fail "calcite t50"
+import json, sys
+m = json.load(open(sys.argv[1]))["minerals"][0]
+assert abs(m["t50_s"] / 34.56 - 1) < 0.01, m
+PY
+
+# --set reaches list items and chemistry values: doubling the area halves t50.
+"$exe" run "$inputs/batch_calcite.yaml" --out "$out/area2" --quiet --set 'kinetics.minerals[0].area=0.02 m2' || fail "--set area"
+$py - "$out/batch_calcite/summary.json" "$out/area2/summary.json" <<'PY' || fail "area scaling"
+import json, sys
+a = json.load(open(sys.argv[1]))["minerals"][0]["t50_s"]; b = json.load(open(sys.argv[2]))["minerals"][0]["t50_s"]
+assert abs(a / b - 2) < 1e-3, (a, b)
+PY
+msg=$("$exe" run "$inputs/batch_calcite.yaml" --out "$out/bad" --set 'kinetics.minerals[4].area=1' 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "bad list index: rc $rc"
+echo "$msg" | grep -q "index 4 is out of range" || fail "bad list index message: $msg"
+"$exe" run "$inputs/batch_calcite.yaml" --check > "$out/check.json" || fail "--check"
+grep -q '"palandri_kharaka_calcite"' "$out/check.json" || fail "--check lacks the effective config"
+
+# brine: text and JSON.
+"$exe" brine --temperature 50degC --pressure 10MPa --nacl 1 --co2-saturated --equilibrate-with Calcite > "$out/brine.txt" || fail "brine"
+grep -q '^pH 4.899' "$out/brine.txt" || fail "brine pH: $(head -1 "$out/brine.txt")"
+"$exe" brine --temperature 50degC --pressure 10MPa --nacl 1 --co2-saturated --json > "$out/brine.json" || fail "brine --json"
+$py - "$out/brine.json" <<'PY' || fail "brine json"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert abs(j["pH"] - 3.0684) < 0.005, j["pH"]
+assert abs(j["CO2_molal"] / 0.97192 - 1) < 0.005, j["CO2_molal"]
+for k in ("molalities", "saturation_indices", "ionic_strength_molal", "gas"):
+    assert k in j, k
+PY
+"$exe" brine --nacl 1 --co2-saturated --co2-model duan_sun --json > "$out/brine_ds.json" || fail "brine duan_sun"
+msg=$("$exe" brine --temperature 50 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "brine bad temperature: rc $rc"
+echo "$msg" | grep -q -- "--temperature: 50 K is outside 0-300 C" || fail "brine temperature message: $msg"
+msg=$("$exe" brine --nacl 1 --equilibrate-with Calcit 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "brine unknown mineral: rc $rc ($msg)"
+echo "PASS"

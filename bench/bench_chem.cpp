@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   // right-hand sides) and cold (crude start).
   SpeciationInput in = b.input;
   AqueousState st = b.state;
-  const int n_warm = 20000;
+  const int n_warm = repeats > 1 ? 20000 : 200;  // fewer under callgrind (repeats 0 and 1)
   double t0 = cpu();
   long iters = 0;
   for (int i = 0; i < n_warm; ++i) {
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     iters += st.iterations;
   }
   const double warm_us = 1e6 * (cpu() - t0) / n_warm;
-  const int n_cold = 500;
+  const int n_cold = repeats > 1 ? 500 : 5;
   t0 = cpu();
   for (int i = 0; i < n_cold; ++i) {
     AqueousState cold;

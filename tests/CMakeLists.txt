@@ -31,7 +31,8 @@ reactdem_test(test_physics physics
   physics/test_servo_determinism.cpp
   physics/test_chem_phreeqc.cpp
   physics/test_rate_laws.cpp
-  physics/test_chem_models.cpp)
+  physics/test_chem_models.cpp
+  physics/test_batch_reactor.cpp)
 target_compile_definitions(test_physics PRIVATE REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}" REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
 reactdem_test(test_input_errors unit
   input_errors/test_input_errors.cpp)

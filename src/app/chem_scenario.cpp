@@ -139,6 +139,7 @@ BrineRecipe read_brine(ConfigNode b) {
   r.co2_saturated = b.boolean("co2_saturated", false);
   r.water_vapour = b.boolean("water_vapour", true);
   r.co2_model = b.choice("co2_model", {"phreeqc", "duan_sun"}, "phreeqc");
+  if (b.has("ph")) r.ph = b.number("ph", std::nullopt, Range::between(-2, 16));
   if (b.has("co2_fugacity")) r.co2_fugacity_atm = b.quantity("co2_fugacity", Dim::pressure, std::nullopt, Range::positive()) / kAtm;
   r.equilibrate_with = b.strings("equilibrate_with", std::vector<std::string>{});
   b.finish();
@@ -369,6 +370,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
         {"cpu_per_rhs_us", 1e6 * res.stats.cpu_integration_s / std::max<long>(res.stats.speciations, 1)}}},
       {"activity_model", to_string(sys.activity)},
       {"database", sc.chem->database_file},
+      {"database_warnings", sc.chem->db.warnings},
       {"run", {{"wall_time_s", wall}}}};
   RunOutput out(opt.out, doc->effective(), provenance(1));
   io::Table& h = out.history("kinetics", cols);
@@ -402,11 +404,14 @@ nlohmann::json brine_report(const BrineCommand& c) {
   r.co2_saturated = c.co2_saturated;
   r.equilibrate_with = c.equilibrate_with;
   r.co2_model = c.co2_model;
+  if (c.ph) r.ph = *c.ph;
   const Brine b = make_brine(chem->sys, r);
   nlohmann::json j = solution_json(chem->sys, b.state);
   j["temperature_K"] = c.temperature;
   j["pressure_Pa"] = c.pressure;
   j["database"] = db;
+  j["charge_eq_per_kgw"] = b.input.charge / b.state.water_kg;
+  j["database_warnings"] = chem->db.warnings;
   j["activity_model"] = to_string(chem->sys.activity);
   if (c.co2_saturated)
     j["gas"] = {{"CO2_fugacity_atm", b.fugacity_co2_atm}, {"CO2_fugacity_coefficient", b.phi_co2},

@@ -4,7 +4,8 @@
 //   chemistry: {database: builtin | FILE, extra_definitions: [FILE...], components: [Na, Cl, C, Ca],
 //               phases: [...], activity_model: database | wateq | davies | bdot | ideal}
 //   brine: {temperature, pressure, water, molalities: {Na: 1, Cl: 1}, co2_saturated, co2_fugacity,
-//           co2_model: phreeqc | duan_sun, water_vapour, equilibrate_with: [...]}
+//           co2_model: phreeqc | duan_sun, ph (fixed; default charge balance), water_vapour,
+//           equilibrate_with: [...]}
 //   system: closed | open            (open: CO2(g) kept at the saturation fugacity)
 //   kinetics: {minerals: [{phase, moles, area, area_model, specific_area, rate | reactions}]}
 //   solver: {rtol, atol, max_steps}
@@ -13,6 +14,7 @@
 // kinetics.png.
 #pragma once
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -57,6 +59,7 @@ struct BrineCommand {
   std::string database = "builtin";
   std::string activity = "database";
   std::string co2_model = "phreeqc";  ///< or duan_sun
+  std::optional<double> ph;           ///< fixed pH instead of the charge balance
 };
 /// `reactdem brine`: the equilibrium state as JSON.
 nlohmann::json brine_report(const BrineCommand& cmd);

@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
   cmd_brine->add_option("--co2-model", brine.co2_model, "phreeqc (Peng-Robinson + log K) or duan_sun")
       ->check(CLI::IsMember({"phreeqc", "duan_sun"}))
       ->capture_default_str();
+  double brine_ph = -100.0;
+  cmd_brine->add_option("--ph", brine_ph, "fix the pH instead of balancing the charge on H+");
   cmd_brine->add_flag("--json", brine_json, "print the whole state as JSON");
 
   std::string h5, hist, csv;
@@ -168,6 +170,7 @@ int main(int argc, char** argv) {
       if (!P) throw rd::InputError(fmt::format("--pressure '{}': {}", brine_p, why));
       brine.temperature = *T;
       brine.pressure = *P;
+      if (brine_ph > -99.0) brine.ph = brine_ph;
       const nlohmann::json j = rd::app::brine_report(brine);
       if (brine_json) {
         std::cout << j.dump(2) << "\n";

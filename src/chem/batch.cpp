@@ -99,32 +99,50 @@ int cvode_rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
 }
 
 // Finite-difference Jacobian (forward differences). The increment of extent k is
-//   h_k = 1e-7 max(|y_k|, y_typ_k),  y_typ_k = max(1e-8 n_m0, 1e3 atol),
-// far above the speciation's noise (scaled residual 1e-12, i.e. relative rate noise ~1e-12) and
-// small enough for the curvature of the rate law (relative error ~h). CVODE's own difference
+//   h_k = 1e-6 max(|y_k|, y_typ_k),  y_typ_k = max(1e-3 n_m0, 1e3 atol):
+// the rate change J h must stand well above the speciation's noise (relative ~1e-13 of the rate),
+// which an increment relative to y alone does not near y = 0 (a first Jacobian at 1e-6 mol of
+// calcite was 1 % off with h = 1e-13); the truncation error is ~h/y_typ. CVODE's own difference
 // quotient scales its increment with 1/ewt, which for a tiny atol at y = 0 falls into that noise.
-int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector, N_Vector) {
-  auto* r = static_cast<Rhs*>(user);
-  const int n = static_cast<int>(N_VGetLength(y));
-  double* yy = N_VGetArrayPointer(y);
-  const double* f0 = N_VGetArrayPointer(fy);
-  double* f1 = N_VGetArrayPointer(tmp1);
+// Column k of the Jacobian by a forward difference in y_k; f0 = f(y). Returns 0 or the RHS's flag.
+int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double* J /* column-major n x n */) {
   for (int k = 0; k < n; ++k) {
-    const double typ = std::max(1e-8 * r->p.minerals[r->p.reactions[k].mineral].moles0, 1e3 * r->p.atol);
-    double h = 1e-7 * std::max(std::abs(yy[k]), typ);
+    const double typ = std::max(1e-3 * r.p.minerals[r.p.reactions[k].mineral].moles0, 1e3 * r.p.atol);
+    double h = 1e-6 * std::max(std::abs(yy[k]), typ);
     const double yk = yy[k];
+    auto eval = [&]() {
+      if (!r.totals(yy)) return 1;
+      try {
+        r.rates(yy, f1, nullptr, nullptr);
+      } catch (const ModelError& e) {
+        r.last_error = e.what();
+        return 1;
+      }
+      return 0;
+    };
     yy[k] = yk + h;
-    int flag = cvode_rhs(t, y, tmp1, user);
+    int flag = eval();
     if (flag != 0) {  // a total would go negative: difference backwards
       h = -h;
       yy[k] = yk + h;
-      flag = cvode_rhs(t, y, tmp1, user);
+      flag = eval();
     }
     yy[k] = yk;
     if (flag != 0) return flag;
-    for (int i = 0; i < n; ++i) SM_ELEMENT_D(J, i, k) = (f1[i] - f0[i]) / h;
+    for (int i = 0; i < n; ++i) J[static_cast<std::size_t>(k) * n + i] = (f1[i] - f0[i]) / h;
   }
-  ++r->jacobians;
+  ++r.jacobians;
+  return 0;
+}
+
+int cvode_jac(sunrealtype, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector, N_Vector) {
+  auto* r = static_cast<Rhs*>(user);
+  const int n = static_cast<int>(N_VGetLength(y));
+  std::vector<double> jac(static_cast<std::size_t>(n) * n);
+  const int flag = fd_jacobian(*r, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), N_VGetArrayPointer(tmp1), n, jac.data());
+  if (flag != 0) return flag;
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < n; ++i) SM_ELEMENT_D(J, i, k) = jac[static_cast<std::size_t>(k) * n + i];
   return 0;
 }
 
@@ -132,6 +150,26 @@ void check(int flag, const char* what) {
   if (flag < 0) throw ModelError(fmt::format("CVODE: {} failed (flag {})", what, flag));
 }
 }  // namespace
+
+Eigen::VectorXd batch_rates(const BatchProblem& p, const Eigen::VectorXd& y) {
+  Rhs r(p);
+  Eigen::VectorXd f(y.size());
+  if (!r.totals(y.data())) throw ModelError("batch_rates: a component total is negative at these extents");
+  r.rates(y.data(), f.data(), nullptr, nullptr);
+  return f;
+}
+
+Eigen::MatrixXd batch_jacobian(const BatchProblem& p, const Eigen::VectorXd& y) {
+  Rhs r(p);
+  const int n = static_cast<int>(y.size());
+  Eigen::VectorXd yy = y, f0(n), f1(n);
+  if (!r.totals(yy.data())) throw ModelError("batch_jacobian: a component total is negative at these extents");
+  r.rates(yy.data(), f0.data(), nullptr, nullptr);
+  Eigen::MatrixXd J(n, n);
+  if (fd_jacobian(r, yy.data(), f0.data(), f1.data(), n, J.data()) != 0)
+    throw ModelError("batch_jacobian: the rates could not be evaluated near these extents");
+  return J;
+}
 
 double KineticMineral::area(double n) const {
   switch (area_model) {

@@ -83,6 +83,11 @@ struct BatchResult {
 
 BatchResult run_batch(const BatchProblem& problem);
 
+/// dy/dt at extents y (mol/s per reaction), and the finite-difference Jacobian CVODE is given
+/// (forward differences, h_k = 1e-6 max(|y_k|, max(1e-3 n_m0, 1e3 atol))).
+Eigen::VectorXd batch_rates(const BatchProblem& problem, const Eigen::VectorXd& y);
+Eigen::MatrixXd batch_jacobian(const BatchProblem& problem, const Eigen::VectorXd& y);
+
 /// Element totals (mol) of a solution state, in the order of ChemicalSystem::elements.
 Eigen::VectorXd element_totals(const ChemicalSystem& sys, const AqueousState& st);
 

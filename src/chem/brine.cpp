@@ -46,6 +46,7 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   }
   SpeciationInput work = in;
   work.constraints = cons;
+  work.fixed_ph = r.ph;
   const double P_atm = r.pressure / kAtm;
   double y_h2o = 0.0;
   std::vector<PrComponent> pr;

@@ -8,6 +8,7 @@
 // until y_H2O changes by less than 1e-12. The gas is a reservoir (its amount does not limit the
 // solution); the solution's water mass follows from the H2O balance.
 #pragma once
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +28,7 @@ struct BrineRecipe {
   bool water_vapour = true;     ///< include H2O(g) in the gas (Peng-Robinson mixture)
   double co2_fugacity_atm = -1; ///< if > 0: CO2 at this fugacity instead of the gas-phase equilibrium
   std::vector<std::string> equilibrate_with;  ///< minerals brought to SI = 0
+  std::optional<double> ph;     ///< fixed pH instead of the charge balance (the charge is reported)
   /// CO2 solubility model: "phreeqc" (Peng-Robinson gas + pressure-corrected log K of CO2(g), as
   /// phreeqc.dat) or "duan_sun" (Duan & Sun 2003, duan_sun.hpp: the CO2 molality CO2 + 2 (CO2)2 is
   /// set to theirs by adjusting the CO2 fugacity; the rest of the speciation as in the database).

@@ -179,6 +179,14 @@ struct Newton {
     }
     // Charge (row 0) and component balances: W sum_i A_ji m_i = target_j.
     for (int j = 0; j < nb; ++j) {
+      if (j == 0 && in.fixed_ph) {  // ln m_H + ln gamma_H = -pH ln 10
+        F[0] = x[0] + kLn10 * w.lg[0] + kLn10 * *in.fixed_ph;
+        if (jac) {
+          w.J(0, 0) = 1.0;
+          w.J(0, iI) = kLn10 * w.dlg[0];
+        }
+        continue;
+      }
       double target = j == 0 ? in.charge : in.totals[j];
       double scale = std::abs(target);
       for (int k = 0; k < nc && j > 0; ++k) {
@@ -311,9 +319,10 @@ struct Newton {
       species(x);
       from_constraints();
       balance_components();
-      // Charge balance on H+ by bisection in ln m_H.
+      // Charge balance on H+ by bisection in ln m_H (or the given pH).
       double lo = std::log(1e-15), hi = std::log(10.0);
-      for (int it = 0; it < 60; ++it) {
+      if (in.fixed_ph) lo = hi = -kLn10 * (*in.fixed_ph + w.lg[0]);
+      for (int it = 0; it < (in.fixed_ph ? 1 : 60); ++it) {
         x[0] = 0.5 * (lo + hi);
         from_constraints();
         balance_components();
@@ -429,6 +438,22 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
   nw.to_state(x);
   st.iterations = it;
   st.valid = true;
+}
+
+void speciate_cells(const ChemicalSystem& sys, const std::vector<SpeciationInput>& in, std::vector<AqueousState>& st) {
+  const long n = static_cast<long>(in.size());
+  st.resize(in.size());
+  std::vector<std::string> errors(in.size());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long c = 0; c < n; ++c) {
+    try {
+      speciate(sys, in[static_cast<std::size_t>(c)], st[static_cast<std::size_t>(c)]);
+    } catch (const std::exception& e) {
+      errors[static_cast<std::size_t>(c)] = e.what();
+    }
+  }
+  for (std::size_t c = 0; c < errors.size(); ++c)
+    if (!errors[c].empty()) throw ModelError(fmt::format("cell {}: {}", c, errors[c]));
 }
 
 }  // namespace rd::chem

@@ -5,7 +5,7 @@
 // moles xi transferred from every phase held at a given saturation (mineral equilibrium, or a gas at
 // a given fugacity). Equations:
 //   mass balance of every component j >= 1:  W sum_i nu_ij m_i = T_j + sum_c nu_cj xi_c
-//   charge balance (replaces the H+ balance): W sum_i z_i m_i = Q
+//   charge balance (replaces the H+ balance): W sum_i z_i m_i = Q   (or a fixed pH: ln a_H+ given)
 //   water:                                    W (1/M_w + sum_i nu_iw m_i) = T_w + sum_c nu_cw xi_c
 //   ionic strength:                           I = 1/2 sum_i z_i^2 m_i
 //   water activity (PHREEQC's form, Parkhurst & Appelo 2013 eq. 2-19): a_w = 1 - 0.017 sum_i m_i
@@ -17,6 +17,7 @@
 // that dependence (and its derivative) is part of every iteration (system.hpp, update_log_k).
 #pragma once
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ struct SpeciationInput {
   Eigen::VectorXd totals;       ///< mol of every basis component (entry 0, H+, is not used: charge balance)
   double water_moles = 55.508;  ///< mol of the H2O component (1 kg of water = 55.508 mol)
   double charge = 0.0;          ///< net charge of the solution (mol of elementary charge)
+  /// Charge-balance option: by default H+ follows from the charge balance (Q = `charge`); with a
+  /// fixed pH the H+ activity is given instead and the solution's charge is whatever results.
+  std::optional<double> fixed_ph;
   std::vector<PhaseConstraint> constraints;
 };
 
@@ -68,6 +72,11 @@ struct AqueousState {
 /// Solves the speciation. Warm-starts from `state` if it is valid, else from crude guesses.
 /// Throws ModelError naming the components if it does not converge.
 void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& state);
+
+/// Speciates many cells, one input and one state per cell, in parallel over cells (OpenMP). The cells
+/// are independent, so the results do not depend on the number of threads. The first failing cell
+/// (lowest index) is reported as a ModelError naming it.
+void speciate_cells(const ChemicalSystem& sys, const std::vector<SpeciationInput>& in, std::vector<AqueousState>& states);
 
 /// Saturation index log10(IAP/K) of every phase.
 Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState& st);

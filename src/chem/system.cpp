@@ -126,6 +126,10 @@ int ChemicalSystem::basis_index(const std::string& n) const {
 ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) {
   ChemicalSystem sys;
   sys.activity = opt.activity;
+  if (opt.activity_from_database && db.pitzer)
+    throw InputError(fmt::format("{}: this database is made for the Pitzer (or SIT) model, which reactdem does not "
+                                 "implement yet; use phreeqc.dat or llnl.dat, or set chemistry.activity_model "
+                                 "(davies, wateq) to accept that approximation knowingly", db.filename));
   if (opt.activity_from_database && db.llnl) sys.activity = ActivityModel::kBDot;
   if (sys.activity == ActivityModel::kBDot) {
     if (!db.llnl || db.llnl->temperatures_c.empty() || db.llnl->dh_a.size() != db.llnl->temperatures_c.size() ||

@@ -70,6 +70,7 @@ class Parser {
     if (col0 && keywords().count(first[0])) {
       block_ = first[0];
       if (block_ == "LLNL_AQUEOUS_MODEL_PARAMETERS" && !db_.llnl) db_.llnl = LlnlParameters{};
+      if (block_ == "PITZER" || block_ == "SIT") db_.pitzer = true;
       if (block_ != "SOLUTION_MASTER_SPECIES" && block_ != "SOLUTION_SPECIES" && block_ != "PHASES" &&
           block_ != "GAS_BINARY_PARAMETERS" && block_ != "LLNL_AQUEOUS_MODEL_PARAMETERS" && block_ != "END" &&
           !warned_.count(block_)) {

@@ -79,6 +79,7 @@ struct LlnlParameters {
 struct ThermoDatabase {
   std::string filename;
   std::optional<LlnlParameters> llnl;
+  bool pitzer = false;  ///< the file has a PITZER or SIT block (pitzer.dat, sit.dat)
   std::vector<MasterSpecies> master;
   std::vector<AqueousSpecies> species;
   std::vector<Phase> phases;

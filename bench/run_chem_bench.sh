@@ -30,7 +30,7 @@ python3 - "$tmp/bench.json" "$proc" "$ir1" "$ir0" "$out/chem_${day}_${commit}" "
 import json, platform, subprocess, sys
 b = json.load(open(sys.argv[1])); wall, user, sysc, rss = sys.argv[2].split()
 ir1, ir0 = int(sys.argv[3]), int(sys.argv[4]) if sys.argv[4] else 0
-cpu = open("/proc/cpuinfo").read().split("model name")[1].split("\n")[0].strip(": ")
+cpu = open("/proc/cpuinfo").read().split("model name")[1].split("\n")[0].split(":", 1)[1].strip()
 res = {"machine": cpu, "cores": subprocess.check_output(["nproc"]).decode().strip(), "date": sys.argv[7],
        "commit": sys.argv[6], "bench": b,
        "process": {"wall_s": float(wall), "user_s": float(user), "sys_s": float(sysc), "max_rss_kb": int(rss)},

@@ -61,10 +61,15 @@ struct Rhs {
     speciate(*p.sys, in, ws);
     ++speciations;
     iterations += ws.iterations;
-    const Eigen::VectorXd si = saturation_indices(*p.sys, ws);
+    rates_at(y, ws, ydot, si_out, fco2_out);
+  }
+
+  // The rates at extents y with the solution in state `st` (already speciated).
+  void rates_at(const double* y, const AqueousState& st, double* ydot, Eigen::VectorXd* si_out, double* fco2_out) const {
+    const Eigen::VectorXd si = saturation_indices(*p.sys, st);
     RateInput ri;
     ri.sys = p.sys;
-    ri.state = &ws;
+    ri.state = &st;
     ri.temperature = in.temperature;
     ri.f_co2_atm = co2g >= 0 ? std::pow(10.0, si[co2g]) : 0.0;
     ri.phi_co2 = p.phi_co2;
@@ -98,46 +103,68 @@ int cvode_rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
   return 0;
 }
 
-// Finite-difference Jacobian (forward differences). The increment of extent k is
-//   h_k = 1e-6 max(|y_k|, y_typ_k),  y_typ_k = max(1e-3 n_m0, 1e3 atol):
-// the rate change J h must stand well above the speciation's noise (relative ~1e-13 of the rate),
-// which an increment relative to y alone does not near y = 0 (a first Jacobian at 1e-6 mol of
-// calcite was 1 % off with h = 1e-13); the truncation error is ~h/y_typ. CVODE's own difference
-// quotient scales its increment with 1/ewt, which for a tiny atol at y = 0 falls into that noise.
-// Column k of the Jacobian by a forward difference in y_k; f0 = f(y). Returns 0 or the RHS's flag.
+// CVODE's own difference quotient re-solves the speciation at y + h with h ~ 1/ewt, which for a tiny
+// atol at y = 0 falls into the Newton solver's noise (a Jacobian 1 % off at 1e-6 mol of calcite, and
+// a wrong solution with atol = 1e-22): hence fd_jacobian below.
+// Column k of the Jacobian, d f/d y_k, by a forward difference in y_k with increment
+// h = 1e-5 max(|y_k|, 1e-8 n_m0, 1e3 atol) (the rate change J h stays ~1e-8 of the rate or more, far
+// above round-off). The solution at y + h e_k is the first-order response of the speciation
+// (perturbed_state: no Newton solve, hence no solver noise in the difference) when that response is
+// small (|d ln m| <= 1e-3 for every basis species: linearisation error ~5e-7); otherwise (a component at trace level,
+// e.g. Ca at t = 0, where ln m is far from linear in the total) the speciation is solved again at
+// y + h. f0 = f(y) with the solution speciated at y (r.ws). Returns 0, or 1 when a rate cannot be
+// evaluated.
 int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double* J /* column-major n x n */) {
+  AqueousState moved;
+  const AqueousState at_y = r.ws;
+  const SpeciationInput in_y = r.in;
+  const int nb = r.p.sys->n_basis();
   for (int k = 0; k < n; ++k) {
-    const double typ = std::max(1e-3 * r.p.minerals[r.p.reactions[k].mineral].moles0, 1e3 * r.p.atol);
-    double h = 1e-6 * std::max(std::abs(yy[k]), typ);
+    const auto& R = r.p.reactions[k];
+    const double typ = std::max(1e-8 * r.p.minerals[R.mineral].moles0, 1e3 * r.p.atol);
+    double h = 1e-5 * std::max(std::abs(yy[k]), typ);
     const double yk = yy[k];
-    auto eval = [&]() {
-      if (!r.totals(yy)) return 1;
-      try {
-        r.rates(yy, f1, nullptr, nullptr);
-      } catch (const ModelError& e) {
-        r.last_error = e.what();
-        return 1;
-      }
-      return 0;
-    };
+    // Forward, or backward where the forward step would take a reactant's total below zero (a
+    // reductant running out).
     yy[k] = yk + h;
-    int flag = eval();
-    if (flag != 0) {  // a total would go negative: difference backwards
+    const bool forward_ok = r.totals(yy);
+    if (!forward_ok) {
       h = -h;
       yy[k] = yk + h;
-      flag = eval();
+      if (!r.totals(yy)) {
+        yy[k] = yk;
+        return 1;
+      }
     }
-    yy[k] = yk;
-    if (flag != 0) return flag;
+    try {
+      perturbed_state(*r.p.sys, in_y, at_y, R.nu, R.nu_w, h, moved);
+      double change = 0.0;
+      for (int j = 0; j < nb; ++j) change = std::max(change, std::abs(moved.ln_m[j] - at_y.ln_m[j]));
+      if (change <= 1e-3) {
+        r.rates_at(yy, moved, f1, nullptr, nullptr);
+      } else {
+        r.ws = at_y;
+        r.rates(yy, f1, nullptr, nullptr);  // r.in holds the totals at yy (r.totals above)
+      }
+      yy[k] = yk;
+    } catch (const ModelError& e) {
+      yy[k] = yk;
+      r.last_error = e.what();
+      return 1;
+    }
     for (int i = 0; i < n; ++i) J[static_cast<std::size_t>(k) * n + i] = (f1[i] - f0[i]) / h;
   }
+  r.ws = at_y;
+  r.in = in_y;
   ++r.jacobians;
   return 0;
 }
 
-int cvode_jac(sunrealtype, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector, N_Vector) {
+int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector, N_Vector) {
   auto* r = static_cast<Rhs*>(user);
   const int n = static_cast<int>(N_VGetLength(y));
+  // The solution state at y (the last RHS call may have been elsewhere); fy is f(y) from CVODE.
+  if (cvode_rhs(t, y, tmp1, user) != 0) return 1;
   std::vector<double> jac(static_cast<std::size_t>(n) * n);
   const int flag = fd_jacobian(*r, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), N_VGetArrayPointer(tmp1), n, jac.data());
   if (flag != 0) return flag;
@@ -162,7 +189,7 @@ Eigen::VectorXd batch_rates(const BatchProblem& p, const Eigen::VectorXd& y) {
 Eigen::MatrixXd batch_jacobian(const BatchProblem& p, const Eigen::VectorXd& y) {
   Rhs r(p);
   const int n = static_cast<int>(y.size());
-  Eigen::VectorXd yy = y, f0(n), f1(n);
+  Eigen::VectorXd yy = y, f0(n), f1(n);  // rates() leaves the state at y in r.ws
   if (!r.totals(yy.data())) throw ModelError("batch_jacobian: a component total is negative at these extents");
   r.rates(yy.data(), f0.data(), nullptr, nullptr);
   Eigen::MatrixXd J(n, n);

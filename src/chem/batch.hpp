@@ -1,5 +1,6 @@
 // reactdem chemistry: batch reactor with kinetic minerals, integrated by SUNDIALS CVODE (BDF,
-// Newton iteration, dense direct linear solver, CVODE's difference-quotient Jacobian).
+// Newton iteration, dense direct linear solver, a finite-difference Jacobian along the speciation's
+// sensitivity, see batch_jacobian).
 //
 // Formulation ("reaction extents"): the state is the extent y_k (mol) of every kinetic reaction k;
 // the solution's component totals are T = T0 + sum_k nu_k y_k (and the water component likewise), so
@@ -83,8 +84,10 @@ struct BatchResult {
 
 BatchResult run_batch(const BatchProblem& problem);
 
-/// dy/dt at extents y (mol/s per reaction), and the finite-difference Jacobian CVODE is given
-/// (forward differences, h_k = 1e-6 max(|y_k|, max(1e-3 n_m0, 1e3 atol))).
+/// dy/dt at extents y (mol/s per reaction), and the Jacobian CVODE is given: forward differences,
+/// h_k = 1e-5 max(|y_k|, 1e-8 n_m0, 1e3 atol), with the solution at y + h from the speciation's
+/// first-order response to the totals (perturbed_state, no solver noise) where that response is
+/// small, else from a new speciation.
 Eigen::VectorXd batch_rates(const BatchProblem& problem, const Eigen::VectorXd& y);
 Eigen::MatrixXd batch_jacobian(const BatchProblem& problem, const Eigen::VectorXd& y);
 

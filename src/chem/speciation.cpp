@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "common/error.hpp"
 #include "common/text.hpp"
@@ -399,8 +397,6 @@ struct Newton {
       x = w.xn;
       F = w.Fn;
       const double fmax = F.lpNorm<Eigen::Infinity>();
-      if (std::getenv("REACTDEM_DEBUG_SPECIATION"))
-        std::fprintf(stderr, "it %d |F| %.3e step %.3g I %.4g\n", it, fmax, t, x[iI]);
       if (fmax < kTol) return it;
       if (!have_jac) residual(x, F, true);
       if ((t * w.dx).head(nb + 2).lpNorm<Eigen::Infinity>() < 1e-15 && fmax < 1e-9) return it;
@@ -438,6 +434,31 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
   nw.to_state(x);
   st.iterations = it;
   st.valid = true;
+}
+
+void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const AqueousState& st,
+                     const Eigen::VectorXd& dT, double dTw, double eps, AqueousState& out) {
+  out = st;
+  Newton nw(sys, in, out);
+  Eigen::VectorXd x;
+  nw.from_state(x);
+  nw.residual(x, out.work.F, true);
+  // dF/dT: the balance rows are (W sum - T)/scale; at F = 0 the scale's own change is second order.
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nw.n);
+  const double W = x[nw.iW];
+  for (int j = 1; j < nw.nb; ++j) {
+    double abs_sum = 0.0;
+    for (int i = 0; i < nw.ns; ++i) abs_sum += std::abs(out.work.A(j, i)) * out.work.m[i];
+    double scale = std::abs(in.totals[j]);
+    for (int k = 0; k < nw.nc; ++k)
+      scale = std::max(scale, std::abs(sys.phase_nu(in.constraints[k].phase, j) * x[nw.iXi + k]));
+    rhs[j] = dT[j] / std::max({W * abs_sum, scale, 1e-30});
+  }
+  rhs[nw.iW] = dTw / std::max(in.water_moles, 1e-30);
+  out.work.lu.compute(out.work.J);
+  const Eigen::VectorXd dx = out.work.lu.solve(rhs);
+  x += eps * dx;
+  nw.to_state(x);
 }
 
 void speciate_cells(const ChemicalSystem& sys, const std::vector<SpeciationInput>& in, std::vector<AqueousState>& st) {

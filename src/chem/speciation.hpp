@@ -73,6 +73,13 @@ struct AqueousState {
 /// Throws ModelError naming the components if it does not converge.
 void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& state);
 
+/// First-order change of a converged state when the component totals move by eps * (dT, dTw)
+/// (dT per basis component, entry 0 unused; dTw for the H2O component): x + eps J^-1 (dF/dT) (dT, dTw),
+/// with J the Newton Jacobian at the state (implicit-function theorem). No new Newton solve, hence
+/// no solver noise: what a finite-difference Jacobian of rates with respect to totals needs.
+void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const AqueousState& state,
+                     const Eigen::VectorXd& dT, double dTw, double eps, AqueousState& out);
+
 /// Speciates many cells, one input and one state per cell, in parallel over cells (OpenMP). The cells
 /// are independent, so the results do not depend on the number of threads. The first failing cell
 /// (lowest index) is reported as a ModelError naming it.

@@ -77,9 +77,11 @@ TEST(BatchReactor, EndStatesAreTheEquilibria) {
   EXPECT_LT(component_totals(sys, sc)[ca], component_totals(sys, so)[ca]);
 }
 
-// The Jacobian CVODE gets (forward differences) against a central difference with a larger step:
-// agreement to 1e-4 relative (the forward difference's truncation error is ~h = 1e-7 relative; the
-// central one's ~(1e-4)^2), far from and near equilibrium.
+// The Jacobian CVODE gets (forward differences along the speciation's linear response) against a
+// central difference of fully re-solved rates with a larger step h = 1e-3 max(y, 1e-5 mol): agreement
+// to 1e-4 relative (the reference's truncation error ~(h/y)^2 = 1e-6, its solver noise ~1e-13 of the
+// rate / (J h) < 1e-5; the forward difference's ~1e-5 (h/y) and ~5e-7 (linearisation)), far from
+// and near equilibrium.
 TEST(BatchReactor, FiniteDifferenceJacobian) {
   const ChemicalSystem sys = make_system();
   const Brine b = make_brine(sys, co2_brine());
@@ -88,7 +90,7 @@ TEST(BatchReactor, FiniteDifferenceJacobian) {
     Eigen::VectorXd yy(1);
     yy[0] = y;
     const double J = batch_jacobian(p, yy)(0, 0);
-    const double h = 1e-4 * y;
+    const double h = 1e-3 * std::max(y, 1e-5);
     Eigen::VectorXd a = yy, c = yy;
     a[0] += h;
     c[0] -= h;

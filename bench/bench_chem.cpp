@@ -43,21 +43,7 @@ int main(int argc, char** argv) {
   const Brine b = make_brine(sys, r);
   const double setup = cpu() - c0;
 
-  BatchProblem p;
-  p.sys = &sys;
-  p.initial = b.input;
-  p.phi_co2 = b.phi_co2;
-  KineticMineral m;
-  m.name = "Calcite";
-  m.phase = sys.phase_index("Calcite");
-  m.moles0 = 1.0;
-  m.area0 = 0.01;
-  p.minerals.push_back(m);
-  KineticReaction k;
-  k.name = "Calcite";
-  phase_reaction(sys, m.phase, k.nu, k.nu_w);
-  k.law = palandri_kharaka("calcite", sys);
-  p.reactions.push_back(k);
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite", sys));
   for (int i = 0; i <= 90; ++i) p.times.push_back(1e-3 * std::pow(10.0, i / 10.0));
   p.rtol = 1e-9;
 

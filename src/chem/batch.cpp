@@ -27,7 +27,7 @@ struct Rhs {
   AqueousState ws;     // warm start, per reactor
   SpeciationInput in;  // work copy
   int co2g = -1;
-  long speciations = 0, iterations = 0, jacobians = 0;
+  long speciations = 0, iterations = 0;
   std::string last_error;
 
   explicit Rhs(const BatchProblem& pr) : p(pr), in(pr.initial) {
@@ -156,7 +156,6 @@ int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double*
   }
   r.ws = at_y;
   r.in = in_y;
-  ++r.jacobians;
   return 0;
 }
 
@@ -177,6 +176,28 @@ void check(int flag, const char* what) {
   if (flag < 0) throw ModelError(fmt::format("CVODE: {} failed (flag {})", what, flag));
 }
 }  // namespace
+
+BatchProblem single_mineral_problem(const ChemicalSystem& sys, const SpeciationInput& initial, double phi_co2,
+                                    const std::string& phase, double moles, double area,
+                                    std::shared_ptr<const RateLaw> law) {
+  BatchProblem p;
+  p.sys = &sys;
+  p.initial = initial;
+  p.phi_co2 = phi_co2;
+  KineticMineral m;
+  m.name = phase;
+  m.phase = sys.phase_index(phase);
+  if (m.phase < 0) throw InputError(fmt::format("phase {} is not in the chemical system", phase));
+  m.moles0 = moles;
+  m.area0 = area;
+  p.minerals.push_back(m);
+  KineticReaction k;
+  k.name = phase;
+  phase_reaction(sys, m.phase, k.nu, k.nu_w);
+  k.law = std::move(law);
+  p.reactions.push_back(k);
+  return p;
+}
 
 Eigen::VectorXd batch_rates(const BatchProblem& p, const Eigen::VectorXd& y) {
   Rhs r(p);

@@ -84,6 +84,12 @@ struct BatchResult {
 
 BatchResult run_batch(const BatchProblem& problem);
 
+/// The common case: one kinetic mineral dissolving by its phase's reaction at constant area `area`
+/// (m^2) from `moles` (mol), in the closed solution `initial`; the output times are left empty.
+BatchProblem single_mineral_problem(const ChemicalSystem& sys, const SpeciationInput& initial, double phi_co2,
+                                    const std::string& phase, double moles, double area,
+                                    std::shared_ptr<const RateLaw> law);
+
 /// dy/dt at extents y (mol/s per reaction), and the Jacobian CVODE is given: forward differences,
 /// h_k = 1e-5 max(|y_k|, 1e-8 n_m0, 1e3 atol), with the solution at y + h from the speciation's
 /// first-order response to the totals (perturbed_state, no solver noise) where that response is

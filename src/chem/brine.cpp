@@ -25,6 +25,8 @@ int need_phase(const ChemicalSystem& sys, const std::string& name, const char* w
 }  // namespace
 
 Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
+  if (r.co2_model != "phreeqc" && r.co2_model != "duan_sun")
+    throw InputError(fmt::format("CO2 model '{}' is not known (phreeqc, duan_sun)", r.co2_model));
   Brine b;
   SpeciationInput& in = b.input;
   in.temperature = r.temperature;
@@ -117,8 +119,6 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
     b.fugacity_co2_atm = std::pow(10.0, work.constraints.back().log10_target);
     b.phi_co2 = ds.phi_co2;
     y_h2o = 1.0 - ds.y_co2;
-  } else if (r.co2_model != "phreeqc") {
-    throw InputError(fmt::format("CO2 model '{}' is not known (phreeqc, duan_sun)", r.co2_model));
   }
   b.y_h2o = y_h2o;
   b.p_co2_atm = (1.0 - y_h2o) * P_atm;

@@ -22,23 +22,9 @@ ChemicalSystem make_system() {
 }
 
 BatchProblem calcite_problem(const ChemicalSystem& sys, const Brine& b, bool open) {
-  BatchProblem p;
-  p.sys = &sys;
-  p.initial = b.input;
-  p.phi_co2 = b.phi_co2;
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite", sys));
   p.open_co2 = open;
   p.co2_fugacity_atm = b.fugacity_co2_atm;
-  KineticMineral m;
-  m.name = "Calcite";
-  m.phase = sys.phase_index("Calcite");
-  m.moles0 = 1.0;
-  m.area0 = 0.01;
-  p.minerals.push_back(m);
-  KineticReaction k;
-  k.name = "Calcite";
-  phase_reaction(sys, m.phase, k.nu, k.nu_w);
-  k.law = palandri_kharaka("calcite", sys);
-  p.reactions.push_back(k);
   p.times = {1.0, 1e2, 1e4, 1e6};
   return p;
 }

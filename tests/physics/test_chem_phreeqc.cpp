@@ -77,21 +77,7 @@ struct KineticRun {
 KineticRun run_mineral(const ChemicalSystem& sys, const std::string& phase, const std::string& preset, double area,
                        double rtol, const std::vector<double>& times) {
   const Brine b = make_brine(sys, reference_brine(1e7, 1.0));
-  BatchProblem p;
-  p.sys = &sys;
-  p.initial = b.input;
-  p.phi_co2 = b.phi_co2;
-  KineticMineral m;
-  m.name = phase;
-  m.phase = sys.phase_index(phase);
-  m.moles0 = 1.0;
-  m.area0 = area;
-  p.minerals.push_back(m);
-  KineticReaction k;
-  k.name = phase;
-  phase_reaction(sys, m.phase, k.nu, k.nu_w);
-  k.law = palandri_kharaka(preset, sys);
-  p.reactions.push_back(k);
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, phase, 1.0, area, palandri_kharaka(preset, sys));
   p.times = times;
   p.rtol = rtol;
   p.atol = 1e-22;

@@ -348,6 +348,24 @@ struct Newton {
     }
   }
 
+  // -dF/dT (dT, dTw, dQ): the change of the scaled residual when the totals move, with the species
+  // of the last species() call (at x). At F = 0 the scales' own change is second order.
+  Eigen::VectorXd total_change(const Eigen::VectorXd& x, const Eigen::VectorXd& dT, double dTw, double dQ) const {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+    const double W = x[iW];
+    for (int j = 0; j < nb; ++j) {
+      if (j == 0 && in.fixed_ph) continue;
+      double abs_sum = 0.0;
+      for (int i = 0; i < ns; ++i) abs_sum += std::abs(w.A(j, i)) * w.m[i];
+      double scale = j == 0 ? std::abs(in.charge) : std::abs(in.totals[j]);
+      for (int k = 0; k < nc && j > 0; ++k)
+        scale = std::max(scale, std::abs(sys.phase_nu(in.constraints[k].phase, j) * x[iXi + k]));
+      rhs[j] = (j == 0 ? dQ : dT[j]) / std::max({W * abs_sum, scale, 1e-30});
+    }
+    rhs[iW] = dTw / std::max(in.water_moles, 1e-30);
+    return rhs;
+  }
+
   void to_state(const Eigen::VectorXd& x) {
     species(x, true);
     st.ln_m.resize(ns);
@@ -417,8 +435,23 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
     evaluate_conditions(sys, in.temperature, in.pressure, st.cond);
   Newton nw(sys, in, st);
   Eigen::VectorXd& x = st.work.x;
-  if (warm) nw.from_state(x);
-  else nw.cold_start(x);
+  if (warm) {
+    nw.from_state(x);
+    // Predictor: the first-order response of the previous state to the change of the totals, with
+    // that state's Jacobian (what a right-hand side of the kinetics needs: 1-2 iterations fewer).
+    if (st.work.J.rows() == nw.n && st.solved_totals.size() == in.totals.size()) {
+      const Eigen::VectorXd dT = in.totals - st.solved_totals;
+      const double dTw = in.water_moles - st.solved_water, dQ = in.charge - st.solved_charge;
+      if (dT.lpNorm<Eigen::Infinity>() > 0.0 || dTw != 0.0 || dQ != 0.0) {
+        st.work.lu.compute(st.work.J);
+        Eigen::VectorXd dx = st.work.lu.solve(nw.total_change(x, dT, dTw, dQ));
+        const double big = dx.head(nw.nb).lpNorm<Eigen::Infinity>();
+        if (dx.allFinite() && big < 1.0 && x[nw.iI] + dx[nw.iI] > 0.0 && x[nw.iW] + dx[nw.iW] > 0.0) x += dx;
+      }
+    }
+  } else {
+    nw.cold_start(x);
+  }
   int it = nw.solve(x);
   if (it < 0 && warm) {  // a warm start that fails gets a cold one
     nw.cold_start(x);
@@ -434,6 +467,9 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
   nw.to_state(x);
   st.iterations = it;
   st.valid = true;
+  st.solved_totals = in.totals;
+  st.solved_water = in.water_moles;
+  st.solved_charge = in.charge;
 }
 
 void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const AqueousState& st,
@@ -443,18 +479,7 @@ void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const
   Eigen::VectorXd x;
   nw.from_state(x);
   nw.residual(x, out.work.F, true);
-  // dF/dT: the balance rows are (W sum - T)/scale; at F = 0 the scale's own change is second order.
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nw.n);
-  const double W = x[nw.iW];
-  for (int j = 1; j < nw.nb; ++j) {
-    double abs_sum = 0.0;
-    for (int i = 0; i < nw.ns; ++i) abs_sum += std::abs(out.work.A(j, i)) * out.work.m[i];
-    double scale = std::abs(in.totals[j]);
-    for (int k = 0; k < nw.nc; ++k)
-      scale = std::max(scale, std::abs(sys.phase_nu(in.constraints[k].phase, j) * x[nw.iXi + k]));
-    rhs[j] = dT[j] / std::max({W * abs_sum, scale, 1e-30});
-  }
-  rhs[nw.iW] = dTw / std::max(in.water_moles, 1e-30);
+  const Eigen::VectorXd rhs = nw.total_change(x, dT, dTw, 0.0);
   out.work.lu.compute(out.work.J);
   const Eigen::VectorXd dx = out.work.lu.solve(rhs);
   x += eps * dx;

@@ -61,6 +61,8 @@ struct AqueousState {
   Eigen::VectorXd xi;        ///< mol dissolved from each constrained phase (negative: precipitated/exsolved)
   Conditions cond;           ///< log K at the state's (T, P, I)
   SpeciationWorkspace work;
+  Eigen::VectorXd solved_totals;  ///< the input this state solves (for the warm start's predictor)
+  double solved_water = 0, solved_charge = 0;
   int iterations = 0;
   bool valid = false;        ///< a converged state (usable as a warm start)
 

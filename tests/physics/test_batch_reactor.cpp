@@ -119,7 +119,9 @@ TEST(Speciation, CellsBitIdenticalOnOneAndTwoThreads) {
 }
 
 // Fixed pH replaces the charge balance: the pH is the given one; balancing the charge it implies
-// (OH- in excess at pH 8) gives back pH 8 (the two modes are one set of equations).
+// (OH- in excess at pH 8) gives back pH 8 (the two modes are one set of equations). Tolerance: the
+// charge residual is converged to 1e-12 of sum |z| m (0.2 mol/kg), i.e. 2e-13 mol/kg against
+// m(OH-) = 1.3e-6, which moves the pH by up to 2e-13/(ln 10 x 1.3e-6) = 7e-8; 1e-7.
 TEST(Speciation, FixedPhOption) {
   const ChemicalSystem sys = make_system();
   BrineRecipe r;
@@ -128,12 +130,12 @@ TEST(Speciation, FixedPhOption) {
   r.molalities = {{"Na", 0.1}, {"Cl", 0.1}};
   r.ph = 8.0;
   const Brine b = make_brine(sys, r);
-  EXPECT_NEAR(b.state.ph(), 8.0, 1e-12);
+  EXPECT_NEAR(b.state.ph(), 8.0, 1e-7);  // b.state is the closed-system re-speciation
   const double q = b.input.charge / b.state.water_kg;
   EXPECT_LT(q, 0.0);
   EXPECT_NEAR(q, b.state.molality(sys, "H+") - b.state.molality(sys, "OH-"), 1e-3 * std::abs(q));
   SpeciationInput balanced = b.input;  // charge = the implied one, no fixed pH
   AqueousState s;
   speciate(sys, balanced, s);
-  EXPECT_NEAR(s.ph(), 8.0, 1e-9);
+  EXPECT_NEAR(s.ph(), 8.0, 1e-7);
 }

@@ -102,9 +102,21 @@ std::vector<EnsembleResult> run_ensemble(const std::string& scenario_file, const
 }
 
 std::vector<std::string> parse_range(const std::string& text, const std::string& what) {
+  // A list "a,b,c" (names or quantities) is taken as given: scenarios to compare.
+  if (text.find(',') != std::string::npos) {
+    std::vector<std::string> out;
+    for (auto v : split(text, ',')) {
+      while (!v.empty() && v.front() == ' ') v.erase(v.begin());
+      while (!v.empty() && v.back() == ' ') v.pop_back();
+      if (v.empty()) throw InputError(fmt::format("{}: an empty item in the list '{}'", what, text));
+      out.push_back(v);
+    }
+    return out;
+  }
   const auto parts = split(text, ':');
   if (parts.size() != 3)
-    throw InputError(fmt::format("{}: expected LO:HI:N (e.g. 0.3:1.0:5 or \"5 MPa:20 MPa:4\"), found '{}'", what, text));
+    throw InputError(fmt::format("{}: expected LO:HI:N (e.g. 0.3:1.0:5 or \"5 MPa:20 MPa:4\") or a list A,B,C, found '{}'",
+                                 what, text));
   auto number_unit = [&](const std::string& s, double& v, std::string& unit) {
     std::size_t a = 0;
     while (a < s.size() && s[a] == ' ') ++a;

@@ -26,7 +26,8 @@ std::vector<EnsembleResult> run_ensemble(const std::string& scenario_file, const
                                          const std::vector<EnsemblePoint>& points, int jobs, int threads_per_run = 0);
 
 /// "lo:hi:n" with an optional unit on lo and hi ("5 MPa:20 MPa:4", "0.3:1.0:5") -> n values as
-/// strings the configuration accepts ("5 MPa", "10 MPa", ...). InputError names `what`.
+/// strings the configuration accepts ("5 MPa", "10 MPa", ...); or a list "A,B,C" (names or
+/// quantities) taken as given. InputError names `what`.
 std::vector<std::string> parse_range(const std::string& text, const std::string& what);
 
 /// The value of a dotted path ("triaxial.0.peak_deviatoric_stress_Pa") in a summary, or NaN.

@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlopt.hpp>
 
+#include "app/chem_scenario.hpp"
 #include "app/ensemble.hpp"
 #include "app/scenario.hpp"
 #include "common/config.hpp"
@@ -57,6 +58,37 @@ std::vector<std::string> shared_sample(const std::string& scenario, const std::v
   return {"sample={file: \"" + fs::absolute(s["sample"]["file"].get<std::string>()).string() + "\", bonds: install}"};
 }
 
+/// For batch (chemistry) scenarios: per kinetic mineral t50, t99 and the amount dissolved, and the
+/// final pH. Empty for DEM scenarios.
+std::vector<std::pair<std::string, std::string>> batch_columns(const std::string& scenario,
+                                                               const std::vector<std::string>& overrides) {
+  RunOptions o;
+  o.scenario_file = scenario;
+  o.overrides = overrides;
+  auto doc = load_scenario(o);
+  if (scenario_kind(*doc) != "batch") return {};
+  const BatchScenario sc = parse_batch_scenario(*doc);
+  std::vector<std::pair<std::string, std::string>> c;
+  for (std::size_t k = 0; k < sc.problem.minerals.size(); ++k) {
+    const std::string& m = sc.problem.minerals[k].name;
+    c.emplace_back("t50_s_" + m, fmt::format("minerals.{}.t50_s", k));
+    c.emplace_back("t99_s_" + m, fmt::format("minerals.{}.t99_s", k));
+    c.emplace_back("dissolved_mol_" + m, fmt::format("minerals.{}.dissolved_final_mol", k));
+  }
+  c.emplace_back("final_pH", "final_solution.pH");
+  return c;
+}
+
+/// Validates one point's configuration, whatever the scenario kind.
+void validate_point(const std::string& scenario, const std::vector<std::string>& overrides) {
+  RunOptions o;
+  o.scenario_file = scenario;
+  o.overrides = overrides;
+  auto doc = load_scenario(o);
+  if (scenario_kind(*doc) == "batch") parse_batch_scenario(*doc);
+  else parse_compression_scenario(*doc);
+}
+
 std::size_t count_tests(const std::string& scenario, const std::vector<std::string>& overrides) {
   CompressionScenario sc;
   validated_scenario(scenario, overrides, &sc);
@@ -101,11 +133,13 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
   for (const auto& s : sets) {
     std::vector<std::string> o = opt.overrides;
     o.insert(o.end(), s.begin(), s.end());
-    validated_scenario(opt.scenario_file, o);
+    validate_point(opt.scenario_file, o);
   }
   io::ensure_dir(opt.out);
   std::vector<std::string> base = opt.overrides;
-  if (!touches_sample) {
+  const auto chem_cols = batch_columns(opt.scenario_file, opt.overrides);
+  const bool batch = !chem_cols.empty();
+  if (!touches_sample && !batch) {
     const auto s = shared_sample(opt.scenario_file, opt.overrides, opt.out, opt.quiet);
     base.insert(base.end(), s.begin(), s.end());
   }
@@ -114,8 +148,7 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
   if (!opt.quiet) fmt::print("reactdem: sweep of {} runs, {} at a time\n", pts.size(), opt.jobs);
   const auto res = run_ensemble(opt.scenario_file, base, pts, opt.jobs);
 
-  const std::size_t ntests = count_tests(opt.scenario_file, opt.overrides);
-  const auto macro = macro_columns(ntests);
+  const auto macro = batch ? chem_cols : macro_columns(count_tests(opt.scenario_file, opt.overrides));
   std::vector<std::string> cols{"run"};
   for (const auto& p : params) cols.push_back(p.key);
   for (const auto& m : macro) cols.push_back(m.first);

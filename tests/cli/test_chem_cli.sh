@@ -45,6 +45,19 @@ echo "$msg" | grep -q "index 4 is out of range" || fail "bad list index message:
 "$exe" run "$inputs/batch_calcite.yaml" --check > "$out/check.json" || fail "--check"
 grep -q '"palandri_kharaka_calcite"' "$out/check.json" || fail "--check lacks the effective config"
 
+# A sweep compares kinetics scenarios: the P_CO2 convention (a list of names) changes t50 by the
+# carbonate term's ratio (it is 99 % of the rate here), not the end state.
+"$exe" sweep "$inputs/batch_calcite.yaml" --param "kinetics.minerals[0].rate.pco2=fugacity_atm,partial_pressure_bar" \
+  --out "$out/sweep" --quiet -j 2 || fail "batch sweep"
+$py - "$out/sweep/sweep.json" <<'PY' || fail "batch sweep report"
+import json, sys
+rows = json.load(open(sys.argv[1]))["rows"]
+assert len(rows) == 3 and all(r["ok"] for r in rows), rows
+f, p = rows[1]["t50_s_Calcite"], rows[2]["t50_s_Calcite"]
+assert 1.3 < f / p < 1.8, (f, p)
+assert abs(rows[1]["dissolved_mol_Calcite"] / rows[2]["dissolved_mol_Calcite"] - 1) < 1e-9
+PY
+
 # brine: text and JSON.
 "$exe" brine --temperature 50degC --pressure 10MPa --nacl 1 --co2-saturated --equilibrate-with Calcite > "$out/brine.txt" || fail "brine"
 grep -q '^pH 4.899' "$out/brine.txt" || fail "brine pH: $(head -1 "$out/brine.txt")"

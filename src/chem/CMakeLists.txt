@@ -18,4 +18,6 @@ target_include_directories(reactdem_chem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(reactdem_chem SYSTEM PRIVATE ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(reactdem_chem PUBLIC reactdem_common fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_SUNLINSOLDENSE_LIB} ${SUNDIALS_SUNMATRIXDENSE_LIB})
+# Small dense products: no OpenMP inside Eigen (cells are the parallel unit; results stay bit-identical).
+target_compile_definitions(reactdem_chem PUBLIC EIGEN_DONT_PARALLELIZE)
 reactdem_warnings(reactdem_chem)

@@ -384,6 +384,15 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
     for (const auto& ref : sys.phase_formation[p])
       for (const auto& [si, coef] : sys.reactions[ref.reaction].volume_terms)
         if (si >= 0) sys.phase_vol_w(p, si) += ref.coef * coef;
+  // Sparse forms over the species whose volume depends on I (charged, with -Vm).
+  for (int k = 0; k < ns; ++k)
+    if (sys.z[k] != 0.0 && sys.vm_n[k] > 0) sys.vol_ionic.push_back(k);
+  for (int k : sys.vol_ionic) {
+    for (int i = 0; i < ns; ++i)
+      if (sys.vol_w(i, k) != 0.0) sys.vol_w_nz.push_back({i, k, sys.vol_w(i, k)});
+    for (int p = 0; p < np; ++p)
+      if (sys.phase_vol_w(p, k) != 0.0) sys.phase_vol_w_nz.push_back({p, k, sys.phase_vol_w(p, k)});
+  }
 
   // Element composition of the basis (and of H2O, last column).
   std::map<std::string, int> el;
@@ -489,10 +498,10 @@ void update_log_k(const ChemicalSystem& sys, double I, Conditions& c, bool phase
   u.setZero(ns);
   du.setZero(ns);
   const double s = std::sqrt(std::max(I, 1e-30));
+  const double ln_i = std::log(std::max(I, 1e-30));
   const double av = c.water.dh_av, B = c.water.dh_b;
-  for (int i = 0; i < ns; ++i) {
+  for (int i : sys.vol_ionic) {
     const double z = sys.z[i];
-    if (z == 0.0 || sys.vm_n[i] == 0) continue;
     const double a0 = sys.vm[i][5];
     const double h = 0.5 * z * z * av;
     if (a0 < 1e-5) {
@@ -509,18 +518,26 @@ void update_log_k(const ChemicalSystem& sys, double I, Conditions& c, bool phase
         u[i] += c.vm_b[i] * I;
         du[i] += c.vm_b[i];
       } else {
-        u[i] += c.vm_b[i] * std::pow(std::max(I, 0.0), i4);
-        du[i] += c.vm_b[i] * i4 * std::pow(std::max(I, 1e-30), i4 - 1.0);
+        const double p = std::exp(i4 * ln_i);  // I^i4
+        u[i] += c.vm_b[i] * p;
+        du[i] += c.vm_b[i] * i4 * p / std::max(I, 1e-30);
       }
     }
   }
+  // log K = log K0 - kappa W u (W sparse: the species with ionic volume terms).
   c.log_k = c.log_k0;
-  c.log_k.noalias() -= c.kappa * (sys.vol_w * u);
-  c.dlog_k.noalias() = -c.kappa * (sys.vol_w * du);
+  c.dlog_k.setZero(ns);
+  for (const auto& [i, k, wik] : sys.vol_w_nz) {
+    c.log_k[i] -= c.kappa * wik * u[k];
+    c.dlog_k[i] -= c.kappa * wik * du[k];
+  }
   if (!phases) return;
   c.phase_log_k = c.phase_log_k0;
-  c.phase_log_k.noalias() -= c.kappa * (sys.phase_vol_w * u);
-  c.phase_dlog_k.noalias() = -c.kappa * (sys.phase_vol_w * du);
+  c.phase_dlog_k.setZero(static_cast<Eigen::Index>(sys.phase.size()));
+  for (const auto& [p, k, wpk] : sys.phase_vol_w_nz) {
+    c.phase_log_k[p] -= c.kappa * wpk * u[k];
+    c.phase_dlog_k[p] -= c.kappa * wpk * du[k];
+  }
 }
 
 void evaluate_conditions(const ChemicalSystem& sys, double T, double P, double I, Conditions& c) {

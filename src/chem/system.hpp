@@ -93,6 +93,12 @@ struct ChemicalSystem {
   std::vector<DbReaction> reactions;
   Eigen::MatrixXd vol_w;        ///< n_species x n_species: volume of species s in the formation of i
   Eigen::MatrixXd phase_vol_w;  ///< n_phases x n_species: the same for the phase dissolutions
+  struct Entry {
+    int row, col;
+    double value;
+  };
+  std::vector<int> vol_ionic;                        ///< species with ionic-strength volume terms
+  std::vector<Entry> vol_w_nz, phase_vol_w_nz;       ///< the nonzeros of vol_w, phase_vol_w in those columns
   ActivityModel activity = ActivityModel::kWateq;
   // B-dot tables (llnl.dat).
   std::vector<double> llnl_t, llnl_a, llnl_b, llnl_bdot;

@@ -54,11 +54,21 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
   opts.activity_from_database = act == "database";
   if (act != "database") opts.activity = parse_activity_model(act);
   node.finish();
+  // Errors of the database files name their own file:line; those of the system's make-up are put
+  // on the scenario key that chose it.
+  auto chem = std::make_unique<ChemistrySetup>();
+  chem->database_file = db;
+  chem->db = read_phreeqc_database(db);
+  for (const auto& e : extra) merge_phreeqc_definitions(chem->db, e);
   try {
-    return make_chemistry(db, extra, opts);
+    chem->sys = build_system(chem->db, opts);
   } catch (const InputError& e) {
-    node.fail("components", e.what());
+    const std::string what = e.what();
+    if (what.find("phase") != std::string::npos && !opts.phases.empty()) node.fail("phases", what);
+    if (what.find("Pitzer") != std::string::npos) node.fail("database", what);
+    node.fail("components", what);
   }
+  return chem;
 }
 
 double molar_mass(const ThermoDatabase& db, const std::string& formula) {

@@ -65,16 +65,18 @@ int main(int argc, char** argv) {
   const auto& fin = last.records.back().state;
   const double ca_final = component_totals(sys, fin)[ca] / fin.water_kg;
 
-  // One speciation solve: warm (totals moved by 1e-6 of the calcite dissolved, as between two
-  // right-hand sides) and cold (crude start).
+  // One speciation solve: warm (totals moved by up to 1 % of the calcite dissolved between solves,
+  // as between right-hand sides of a kinetic step) and cold (crude start).
   SpeciationInput in = b.input;
   AqueousState st = b.state;
   const int n_warm = repeats > 1 ? 20000 : 200;  // fewer under callgrind (repeats 0 and 1)
   double t0 = cpu();
   long iters = 0;
+  const int cc = sys.basis_index("C");
   for (int i = 0; i < n_warm; ++i) {
-    in.totals[ca] = b.input.totals[ca] + 0.02 * (i % 2 ? 1.0 : 1.000001);
-    in.totals[sys.basis_index("C")] = b.input.totals[sys.basis_index("C")] + 0.02 * (i % 2 ? 1.0 : 1.000001);
+    const double d = 0.02 * (1.0 + 0.01 * std::sin(0.7 * i));
+    in.totals[ca] = b.input.totals[ca] + d;
+    in.totals[cc] = b.input.totals[cc] + d;
     speciate(sys, in, st);
     iters += st.iterations;
   }

@@ -16,6 +16,7 @@ constexpr double kMw = 0.01801528;  // kg/mol of H2O
 constexpr double kMaxStep = 4.0;    // largest change of ln m per Newton step
 constexpr double kTol = 1e-12;      // scaled residual at convergence
 constexpr int kMaxIter = 200;
+constexpr double kLnMin = -600.0, kLnMax = 7.0;  // the cold start keeps ln m within 1e-260..1100 mol/kg
 }  // namespace
 
 void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
@@ -120,6 +121,10 @@ struct Newton {
     n = nb + 3 + nc;
     if (w.A.rows() != nb + 3 || w.A.cols() != ns) {
       balance_matrix(sys, w.A);
+      w.positive.assign(static_cast<std::size_t>(nb), 1);
+      for (int j = 0; j < nb; ++j)
+        for (int q = 0; q < ns; ++q)
+          if (sys.nu(q, j) < 0.0) w.positive[static_cast<std::size_t>(j)] = 0;
       w.lg.resize(ns);
       w.dlg.resize(ns);
       w.m.resize(ns);
@@ -191,6 +196,18 @@ struct Newton {
         const double c = sys.phase_nu(in.constraints[k].phase, j);
         target += c * x[iXi + k];
         scale = std::max(scale, std::abs(c * x[iXi + k]));
+      }
+      // A component whose species all carry it with a positive coefficient is balanced in log form,
+      // ln(W sum) - ln(target): well scaled over any number of orders of magnitude (a trace metal
+      // that complexation hides), and the relative residual near the solution.
+      if (j > 0 && w.positive[j] && target > 0.0 && w.sums[j] > 0.0) {
+        F[j] = std::log(W * w.sums[j]) - std::log(target);
+        if (jac) {
+          w.J.row(j).head(nb + 2) = w.AMD.row(j) / w.sums[j];
+          w.J(j, iW) = 1.0 / W;
+          for (int k = 0; k < nc; ++k) w.J(j, iXi + k) = -sys.phase_nu(in.constraints[k].phase, j) / target;
+        }
+        continue;
       }
       double abs_sum = 0.0;
       for (int i = 0; i < ns; ++i) abs_sum += std::abs(w.A(j, i)) * w.m[i];
@@ -291,7 +308,7 @@ struct Newton {
         double f = sys.phase_nu_w[p] * x[iAw] - kLn10 * (st.cond.phase_log_k[p] + in.constraints[k].log10_target);
         for (int l = 0; l < nb; ++l)
           if (sys.phase_nu(p, l) != 0.0 && l != j) f += sys.phase_nu(p, l) * (x[l] + kLn10 * w.lg[l]);
-        x[j] = -(f + sys.phase_nu(p, j) * kLn10 * w.lg[j]) / sys.phase_nu(p, j);
+        x[j] = std::clamp(-(f + sys.phase_nu(p, j) * kLn10 * w.lg[j]) / sys.phase_nu(p, j), kLnMin, kLnMax);
       }
     };
     auto balance_components = [&]() {
@@ -308,7 +325,7 @@ struct Newton {
           }
           const double g = std::log(std::max(sum, 1e-300)) - std::log(in.totals[j] / x[iW]);
           const double step = std::clamp(-g * sum / std::max(dsum, 1e-300), -kMaxStep, kMaxStep);
-          x[j] += step;
+          x[j] = std::clamp(x[j] + step, kLnMin, kLnMax);
           if (std::abs(step) < 1e-6) break;
         }
       }
@@ -335,8 +352,8 @@ struct Newton {
         I += 0.5 * sys.z[i] * sys.z[i] * w.m[i];
         sm += w.m[i];
       }
-      x[iI] = std::max(I, 1e-12);
-      x[iAw] = std::log(std::max(1.0 - 0.017 * sm, 1e-3));
+      x[iI] = std::clamp(I, 1e-12, 20.0);
+      x[iAw] = std::log(std::clamp(1.0 - 0.017 * sm, 1e-3, 1.0));
     }
     // xi from the mass balance of the component each constraint fixes.
     species(x);
@@ -358,8 +375,15 @@ struct Newton {
       double abs_sum = 0.0;
       for (int i = 0; i < ns; ++i) abs_sum += std::abs(w.A(j, i)) * w.m[i];
       double scale = j == 0 ? std::abs(in.charge) : std::abs(in.totals[j]);
-      for (int k = 0; k < nc && j > 0; ++k)
+      double target = j == 0 ? in.charge : in.totals[j];
+      for (int k = 0; k < nc && j > 0; ++k) {
         scale = std::max(scale, std::abs(sys.phase_nu(in.constraints[k].phase, j) * x[iXi + k]));
+        target += sys.phase_nu(in.constraints[k].phase, j) * x[iXi + k];
+      }
+      if (j > 0 && w.positive[static_cast<std::size_t>(j)] && target > 0.0 && w.sums[j] > 0.0) {
+        rhs[j] = dT[j] / target;  // the log-form row
+        continue;
+      }
       rhs[j] = (j == 0 ? dQ : dT[j]) / std::max({W * abs_sum, scale, 1e-30});
     }
     rhs[iW] = dTw / std::max(in.water_moles, 1e-30);
@@ -425,6 +449,80 @@ struct Newton {
 
 }  // namespace
 
+namespace {
+// A mineral held at equilibrium whose components are absent (pure water + calcite) has no good crude
+// start. Each such mineral's dissolved amount xi is found first by bisection in log xi on its
+// saturation index (monotone: SI rises with the amount dissolved), solving the solution with the
+// mineral dissolved and its constraint dropped (the other absent minerals at their amounts so far);
+// that state starts the full Newton problem. Returns false when no constraint is of that kind.
+bool start_from_dissolved_minerals(const ChemicalSystem& sys, const SpeciationInput& in, Newton& nw, Eigen::VectorXd& x) {
+  const int nb = sys.n_basis(), nc = static_cast<int>(in.constraints.size());
+  std::vector<char> absent(static_cast<std::size_t>(nc), 0);
+  bool any = false;
+  for (int k = 0; k < nc; ++k) {
+    const int p = in.constraints[k].phase;
+    const std::string& name = sys.phase[p];
+    if (name.size() > 3 && name.compare(name.size() - 3, 3, "(g)") == 0) continue;  // a gas
+    for (int j = 1; j < nb; ++j)
+      if (sys.phase_nu(p, j) > 0.0 && in.totals[j] < 1e-20) absent[static_cast<std::size_t>(k)] = 1;
+    any = any || absent[static_cast<std::size_t>(k)];
+  }
+  if (!any) return false;
+  std::vector<double> xi(static_cast<std::size_t>(nc), 0.0);
+  std::vector<int> kept;
+  SpeciationInput pre = in;
+  pre.constraints.clear();
+  for (int k = 0; k < nc; ++k)
+    if (!absent[static_cast<std::size_t>(k)]) {
+      pre.constraints.push_back(in.constraints[k]);
+      kept.push_back(k);
+    }
+  const double kg = in.water_moles * kMw;
+  AqueousState ps;
+  auto solve_with = [&](void) {
+    pre.totals = in.totals;
+    pre.water_moles = in.water_moles;
+    for (int k = 0; k < nc; ++k) {
+      if (!absent[static_cast<std::size_t>(k)]) continue;
+      const int p = in.constraints[k].phase;
+      pre.totals += sys.phase_nu.row(p).transpose() * xi[static_cast<std::size_t>(k)];
+      pre.water_moles += sys.phase_nu_w[p] * xi[static_cast<std::size_t>(k)];
+    }
+    for (int j = 1; j < nb; ++j)
+      if (pre.totals[j] <= 0.0) return false;
+    try {
+      speciate(sys, pre, ps);
+    } catch (const ModelError&) {
+      ps.valid = false;
+      return false;
+    }
+    return true;
+  };
+  for (int k = 0; k < nc; ++k) {
+    if (!absent[static_cast<std::size_t>(k)]) continue;
+    const int p = in.constraints[k].phase;
+    double lo = std::log10(1e-25 * kg), hi = std::log10(10.0 * kg);
+    for (int it = 0; it < 60 && hi - lo > 1e-3; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      xi[static_cast<std::size_t>(k)] = std::pow(10.0, mid);
+      const bool ok = solve_with();
+      const double si = ok ? saturation_indices(sys, ps)[p] - in.constraints[k].log10_target : 1.0;
+      (si > 0.0 ? hi : lo) = mid;
+    }
+    xi[static_cast<std::size_t>(k)] = std::pow(10.0, lo);
+  }
+  if (!solve_with()) return false;
+  x.resize(nw.n);
+  x.head(nb) = ps.ln_m.head(nb);
+  x[nw.iI] = ps.ionic_strength;
+  x[nw.iAw] = ps.ln_aw;
+  x[nw.iW] = ps.water_kg;
+  for (int k = 0; k < nc; ++k) x[nw.iXi + k] = xi[static_cast<std::size_t>(k)];
+  for (std::size_t q = 0; q < kept.size(); ++q) x[nw.iXi + kept[q]] = ps.xi[static_cast<Eigen::Index>(q)];
+  return true;
+}
+}  // namespace
+
 void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& st) {
   if (in.totals.size() != sys.n_basis())
     throw ModelError(fmt::format("speciation: {} totals given for {} components", in.totals.size(), sys.n_basis()));
@@ -435,6 +533,7 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
     evaluate_conditions(sys, in.temperature, in.pressure, st.cond);
   Newton nw(sys, in, st);
   Eigen::VectorXd& x = st.work.x;
+  bool dissolved_start = false;
   if (warm) {
     nw.from_state(x);
     // Predictor: the first-order response of the previous state to the change of the totals, with
@@ -449,11 +548,11 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
         if (dx.allFinite() && big < 1.0 && x[nw.iI] + dx[nw.iI] > 0.0 && x[nw.iW] + dx[nw.iW] > 0.0) x += dx;
       }
     }
-  } else {
+  } else if (!(dissolved_start = start_from_dissolved_minerals(sys, in, nw, x))) {
     nw.cold_start(x);
   }
   int it = nw.solve(x);
-  if (it < 0 && warm) {  // a warm start that fails gets a cold one
+  if (it < 0 && (warm || dissolved_start)) {  // a start that fails gets the crude one
     nw.cold_start(x);
     it = nw.solve(x);
   }

@@ -18,6 +18,7 @@
 #pragma once
 #include <Eigen/Dense>
 #include <optional>
+#include <vector>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,7 @@ struct SpeciationWorkspace {
   Eigen::MatrixXd A, D, AM, AMD, J;
   Eigen::VectorXd lg, dlg, m, sums, F, Fn, dx, xn, x;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  std::vector<char> positive;  ///< per component: every species carries it with nu >= 0 (log-form row)
 };
 
 /// The converged state of one solution.

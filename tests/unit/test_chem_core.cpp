@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "chem/brine.hpp"
 #include "chem/peng_robinson.hpp"
@@ -162,4 +163,43 @@ TEST(PengRobinson, IdealLimitAndCo2At10MPa) {
   const double rho = 0.0440095 / (vm * 1e-3);
   EXPECT_NEAR(rho, 384.0, 0.08 * 384.0);
   EXPECT_NEAR(std::exp(hp[0]), 0.61843, 2e-3);
+}
+
+// Starts without the dissolved components of the minerals held at equilibrium (pure water with
+// calcite; calcite with dolomite; goethite whose Fe(III) hydrolysis hides it by ~20 orders of
+// magnitude at pH 10; a fixed pH of 12): each converges, every mineral ends at SI = 0 (1e-9), and
+// calcite alone dissolves stoichiometrically (Ca = C) to the closed-system pH of 9.9 +- 0.1
+// (Stumm & Morgan 1996, Aquatic Chemistry, calcite in pure water without CO2 exchange).
+TEST(Speciation, HardStartsFromAbsentComponents) {
+  const ChemicalSystem sys = phreeqc({"Na", "Cl", "C", "Ca", "Mg", "Fe(3)"});
+  struct Case {
+    std::vector<std::string> minerals;
+    double nacl;
+    std::optional<double> ph;
+  };
+  const std::vector<Case> cases{{{"Calcite"}, 0.0, std::nullopt},
+                                {{"Calcite", "Dolomite"}, 0.5, std::nullopt},
+                                {{"Calcite", "Goethite", "Dolomite"}, 0.1, std::nullopt},
+                                {{"Calcite"}, 0.1, 12.0},
+                                {{"Hematite"}, 0.0, std::nullopt}};
+  for (const auto& c : cases) {
+    BrineRecipe r;
+    r.temperature = 298.15;
+    r.pressure = 101325.0;
+    r.molalities = {{"Na", c.nacl}, {"Cl", c.nacl}};
+    r.equilibrate_with = c.minerals;
+    r.ph = c.ph;
+    Brine b;
+    ASSERT_NO_THROW(b = make_brine(sys, r)) << c.minerals[0] << " +" << c.minerals.size() - 1;
+    const Eigen::VectorXd si = saturation_indices(sys, b.state);
+    for (const auto& m : c.minerals) EXPECT_NEAR(si[sys.phase_index(m)], 0.0, 1e-9) << m;
+  }
+  BrineRecipe pure;
+  pure.temperature = 298.15;
+  pure.pressure = 101325.0;
+  pure.equilibrate_with = {"Calcite"};
+  const Brine b = make_brine(sys, pure);
+  const Eigen::VectorXd T = component_totals(sys, b.state);
+  EXPECT_NEAR(T[sys.basis_index("Ca")], T[sys.basis_index("C")], 1e-12);
+  EXPECT_NEAR(b.state.ph(), 9.9, 0.1);
 }

@@ -177,6 +177,11 @@ int main(int argc, char** argv) {
       } else {
         fmt::print("pH {:.4f}, ionic strength {:.4f} mol/kg, CO2 {:.5g} mol/kg, a(H2O) {:.5f}\n", j["pH"].get<double>(),
                    j["ionic_strength_molal"].get<double>(), j["CO2_molal"].get<double>(), j["water_activity"].get<double>());
+        if (j.contains("gas"))
+          fmt::print("  gas: f(CO2) {:.5g} atm, phi(CO2) {:.5f}, y(H2O) {:.5f} ({}, CO2 model {})\n",
+                     j["gas"]["CO2_fugacity_atm"].get<double>(), j["gas"]["CO2_fugacity_coefficient"].get<double>(),
+                     j["gas"]["y_H2O"].get<double>(), j["gas"]["equation_of_state"].get<std::string>(),
+                     j["gas"]["co2_model"].get<std::string>());
         for (const auto& [el, m] : j["molalities"].items()) fmt::print("  {:8s} {:.6g} mol/kg\n", el, m.get<double>());
         for (const auto& [ph, si] : j["saturation_indices"].items()) fmt::print("  SI {:12s} {:8.4f}\n", ph, si.get<double>());
       }

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   const Brine b = make_brine(sys, r);
   const double setup = cpu() - c0;
 
-  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite", sys));
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite"));
   for (int i = 0; i <= 90; ++i) p.times.push_back(1e-3 * std::pow(10.0, i / 10.0));
   p.rtol = 1e-9;
 

@@ -25,13 +25,12 @@ using namespace rd::chem;
 namespace {
 constexpr double kAtm = 101325.0;
 
-std::unique_ptr<ChemistrySetup> make_chemistry(const std::string& database, const std::vector<std::string>& extra,
-                                               const SystemOptions& opts) {
+// The database with the extra definitions merged in; the system is built by the caller.
+std::unique_ptr<ChemistrySetup> load_database(const std::string& database, const std::vector<std::string>& extra) {
   auto c = std::make_unique<ChemistrySetup>();
   c->database_file = database;
   c->db = read_phreeqc_database(database);
   for (const auto& e : extra) merge_phreeqc_definitions(c->db, e);
-  c->sys = build_system(c->db, opts);
   return c;
 }
 
@@ -56,10 +55,7 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
   node.finish();
   // Errors of the database files name their own file:line; those of the system's make-up are put
   // on the scenario key that chose it.
-  auto chem = std::make_unique<ChemistrySetup>();
-  chem->database_file = db;
-  chem->db = read_phreeqc_database(db);
-  for (const auto& e : extra) merge_phreeqc_definitions(chem->db, e);
+  auto chem = load_database(db, extra);
   try {
     chem->sys = build_system(chem->db, opts);
   } catch (const InputError& e) {
@@ -406,7 +402,8 @@ nlohmann::json brine_report(const BrineCommand& c) {
   if (!opts.activity_from_database) opts.activity = parse_activity_model(c.activity);
   const std::string db = resolve_database(c.database, "");
   if (!fs::exists(db)) throw InputError(fmt::format("--database: '{}' not found (a PHREEQC-format file, or builtin)", c.database));
-  const auto chem = make_chemistry(db, {}, opts);
+  const auto chem = load_database(db, {});
+  chem->sys = build_system(chem->db, opts);
   BrineRecipe r;
   r.temperature = c.temperature;
   r.pressure = c.pressure;

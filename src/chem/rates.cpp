@@ -75,7 +75,7 @@ std::vector<std::string> palandri_kharaka_minerals() {
   return out;
 }
 
-std::unique_ptr<TransitionStateRate> palandri_kharaka(const std::string& mineral, const ChemicalSystem& sys) {
+std::unique_ptr<TransitionStateRate> palandri_kharaka(const std::string& mineral) {
   for (const auto& row : kPk) {
     if (mineral != row.mineral) continue;
     auto law = std::make_unique<TransitionStateRate>();
@@ -86,7 +86,6 @@ std::unique_ptr<TransitionStateRate> palandri_kharaka(const std::string& mineral
     if (!std::isnan(row.neu_k)) law->mechanisms.push_back({"neutral", row.neu_k, row.neu_e * 1e3, {}, 0.0, false});
     if (!std::isnan(row.carb_k))
       law->mechanisms.push_back({"carbonate", row.carb_k, row.carb_e * 1e3, {}, row.carb_n, false});
-    (void)sys;
     return law;
   }
   throw InputError(fmt::format("no Palandri & Kharaka (2004) preset for '{}' (have: {})", mineral,
@@ -107,7 +106,7 @@ std::unique_ptr<RateLaw> make_rate_law(ConfigNode node, const ChemicalSystem& sy
   for (const auto& m : palandri_kharaka_minerals()) presets.push_back("palandri_kharaka_" + m);
   presets.push_back("none");
   const std::string preset = node.choice("preset", presets, "none");
-  if (preset != "none") law = palandri_kharaka(preset.substr(std::string("palandri_kharaka_").size()), sys);
+  if (preset != "none") law = palandri_kharaka(preset.substr(std::string("palandri_kharaka_").size()));
   else law = std::make_unique<TransitionStateRate>();
   const std::string conv = node.choice("pco2", {"fugacity_atm", "partial_pressure_bar"}, "fugacity_atm");
   law->pco2 = conv == "fugacity_atm" ? PCO2Convention::kFugacityAtm : PCO2Convention::kPartialPressureBar;

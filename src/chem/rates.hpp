@@ -78,7 +78,7 @@ std::vector<std::string> rate_models();
 /// Reads `rate:` of a kinetic reaction: model, preset, mechanisms, affinity, pco2. Errors name the key.
 std::unique_ptr<RateLaw> make_rate_law(ConfigNode node, const ChemicalSystem& sys);
 /// The Palandri & Kharaka (2004) preset of a mineral ("calcite", "hematite", ...), for tests and CLI.
-std::unique_ptr<TransitionStateRate> palandri_kharaka(const std::string& mineral, const ChemicalSystem& sys);
+std::unique_ptr<TransitionStateRate> palandri_kharaka(const std::string& mineral);
 std::vector<std::string> palandri_kharaka_minerals();
 
 }  // namespace rd::chem

@@ -374,24 +374,24 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
   }
 
   // Volume of each species in the formation reactions (for the ionic-strength terms of log K).
-  sys.vol_w = Eigen::MatrixXd::Zero(ns, ns);
+  Eigen::MatrixXd vol_w = Eigen::MatrixXd::Zero(ns, ns);
   for (int i = 0; i < ns; ++i)
     for (const auto& ref : sys.formation[i])
       for (const auto& [si, coef] : sys.reactions[ref.reaction].volume_terms)
-        if (si >= 0) sys.vol_w(i, si) += ref.coef * coef;
-  sys.phase_vol_w = Eigen::MatrixXd::Zero(np, ns);
+        if (si >= 0) vol_w(i, si) += ref.coef * coef;
+  Eigen::MatrixXd phase_vol_w = Eigen::MatrixXd::Zero(np, ns);
   for (int p = 0; p < np; ++p)
     for (const auto& ref : sys.phase_formation[p])
       for (const auto& [si, coef] : sys.reactions[ref.reaction].volume_terms)
-        if (si >= 0) sys.phase_vol_w(p, si) += ref.coef * coef;
+        if (si >= 0) phase_vol_w(p, si) += ref.coef * coef;
   // Sparse forms over the species whose volume depends on I (charged, with -Vm).
   for (int k = 0; k < ns; ++k)
     if (sys.z[k] != 0.0 && sys.vm_n[k] > 0) sys.vol_ionic.push_back(k);
   for (int k : sys.vol_ionic) {
     for (int i = 0; i < ns; ++i)
-      if (sys.vol_w(i, k) != 0.0) sys.vol_w_nz.push_back({i, k, sys.vol_w(i, k)});
+      if (vol_w(i, k) != 0.0) sys.vol_w_nz.push_back({i, k, vol_w(i, k)});
     for (int p = 0; p < np; ++p)
-      if (sys.phase_vol_w(p, k) != 0.0) sys.phase_vol_w_nz.push_back({p, k, sys.phase_vol_w(p, k)});
+      if (phase_vol_w(p, k) != 0.0) sys.phase_vol_w_nz.push_back({p, k, phase_vol_w(p, k)});
   }
 
   // Element composition of the basis (and of H2O, last column).

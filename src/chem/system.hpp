@@ -91,14 +91,14 @@ struct ChemicalSystem {
   std::vector<double> gas_k12_h2o;       ///< binary parameter with H2O(g) (GAS_BINARY_PARAMETERS)
 
   std::vector<DbReaction> reactions;
-  Eigen::MatrixXd vol_w;        ///< n_species x n_species: volume of species s in the formation of i
-  Eigen::MatrixXd phase_vol_w;  ///< n_phases x n_species: the same for the phase dissolutions
   struct Entry {
     int row, col;
     double value;
   };
   std::vector<int> vol_ionic;                        ///< species with ionic-strength volume terms
-  std::vector<Entry> vol_w_nz, phase_vol_w_nz;       ///< the nonzeros of vol_w, phase_vol_w in those columns
+  /// Volume coefficient of species `col` in the formation of species (phase) `row`, for the columns in
+  /// vol_ionic: log K(I) = log K0 - kappa sum value u_col(I).
+  std::vector<Entry> vol_w_nz, phase_vol_w_nz;
   ActivityModel activity = ActivityModel::kWateq;
   // B-dot tables (llnl.dat).
   std::vector<double> llnl_t, llnl_a, llnl_b, llnl_bdot;

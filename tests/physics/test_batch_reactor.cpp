@@ -22,7 +22,7 @@ ChemicalSystem make_system() {
 }
 
 BatchProblem calcite_problem(const ChemicalSystem& sys, const Brine& b, bool open) {
-  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite", sys));
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite"));
   p.open_co2 = open;
   p.co2_fugacity_atm = b.fugacity_co2_atm;
   p.times = {1.0, 1e2, 1e4, 1e6};

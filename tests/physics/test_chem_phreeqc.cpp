@@ -77,7 +77,7 @@ struct KineticRun {
 KineticRun run_mineral(const ChemicalSystem& sys, const std::string& phase, const std::string& preset, double area,
                        double rtol, const std::vector<double>& times) {
   const Brine b = make_brine(sys, reference_brine(1e7, 1.0));
-  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, phase, 1.0, area, palandri_kharaka(preset, sys));
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, phase, 1.0, area, palandri_kharaka(preset));
   p.times = times;
   p.rtol = rtol;
   p.atol = 1e-22;

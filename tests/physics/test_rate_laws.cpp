@@ -24,8 +24,7 @@ ChemicalSystem make_system(const std::vector<std::string>& comps) {
 
 // k(T) = k25 exp(-Ea/R (1/T - 1/298.15)); values computed by hand (python, R = 8.314462618 J/mol/K).
 TEST(RateLaws, PalandriKharakaConstantsAt25And50C) {
-  const ChemicalSystem sys = make_system({"Na", "Cl", "C", "Ca", "Mg", "Fe(3)"});
-  const auto cal = palandri_kharaka("calcite", sys);
+  const auto cal = palandri_kharaka("calcite");
   ASSERT_EQ(cal->mechanisms.size(), 3u);
   // Relative 1e-12: the same closed-form expression, only round-off differs.
   EXPECT_NEAR(cal->mechanisms[0].k(298.15), 0.5011872336272722, 1e-12);
@@ -33,15 +32,15 @@ TEST(RateLaws, PalandriKharakaConstantsAt25And50C) {
   EXPECT_NEAR(cal->mechanisms[1].k(323.15), 3.224831524387804e-06, 1e-18);
   EXPECT_NEAR(cal->mechanisms[2].k(298.15), 0.0003311311214825911, 1e-16);
   EXPECT_NEAR(cal->mechanisms[2].k(323.15), 0.0009995247892172004, 1e-15);
-  const auto hem = palandri_kharaka("hematite", sys);
+  const auto hem = palandri_kharaka("hematite");
   ASSERT_EQ(hem->mechanisms.size(), 2u);
   EXPECT_NEAR(hem->mechanisms[0].k(323.15), 3.215444974792085e-09, 1e-21);
   EXPECT_NEAR(hem->mechanisms[1].k(323.15), 1.982627300217423e-14, 1e-26);
-  const auto dol = palandri_kharaka("dolomite_disordered", sys);
+  const auto dol = palandri_kharaka("dolomite_disordered");
   EXPECT_NEAR(dol->mechanisms[0].k(323.15), 0.0019919618335824075, 1e-15);
   EXPECT_DOUBLE_EQ(dol->mechanisms[0].activities[0].second, 0.5);
   EXPECT_DOUBLE_EQ(dol->mechanisms[2].pco2_exponent, 0.5);
-  EXPECT_THROW(palandri_kharaka("calcit", sys), rd::InputError);
+  EXPECT_THROW(palandri_kharaka("calcit"), rd::InputError);
 }
 
 // The full TST rate at a speciated state: A-free specific rate equals the hand sum
@@ -52,7 +51,7 @@ TEST(RateLaws, TransitionStateRateAndAffinity) {
   r.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
   r.co2_saturated = true;
   const Brine b = make_brine(sys, r);
-  const auto law = palandri_kharaka("calcite", sys);
+  const auto law = palandri_kharaka("calcite");
   RateInput in;
   in.sys = &sys;
   in.state = &b.state;

@@ -1,0 +1,490 @@
+#include "pore/builder.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_3.h>
+#include <CGAL/Regular_triangulation_cell_base_3.h>
+#include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <unordered_map>
+
+#include "common/error.hpp"
+#include "pore/conductance.hpp"
+#include "pore/geometry.hpp"
+
+namespace rd::pore {
+
+using Eigen::Vector3d;
+
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K, Vb0>;
+using Cb0 = CGAL::Regular_triangulation_cell_base_3<K>;
+using Cb = CGAL::Triangulation_cell_base_with_info_3<int, K, Cb0>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using Rt = CGAL::Regular_triangulation_3<K, Tds>;
+using WPoint = K::Weighted_point_3;
+using Cell = Rt::Cell_handle;
+
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+};
+
+// Overlapping grain pairs (i < j) by a sweep over x.
+std::vector<std::pair<int, int>> overlapping_pairs(const Packing& p) {
+  const int n = static_cast<int>(p.grains());
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return p.centre(0, a) < p.centre(0, b); });
+  const double rmax = n > 0 ? p.radius.maxCoeff() : 0.0;
+  std::vector<std::pair<int, int>> out;
+  for (int a = 0; a < n; ++a) {
+    const int i = order[static_cast<std::size_t>(a)];
+    for (int b = a + 1; b < n; ++b) {
+      const int j = order[static_cast<std::size_t>(b)];
+      if (p.centre(0, j) - p.centre(0, i) > p.radius[i] + rmax) break;
+      const double d = (p.centre.col(i) - p.centre.col(j)).norm();
+      if (d < p.radius[i] + p.radius[j]) out.emplace_back(std::min(i, j), std::max(i, j));
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct CellData {
+  ClippedCell clip;
+  Vector3d power_centre;
+  double solid = 0;    // sectors - lenses (m^3)
+  double cement = 0;   // m^3
+  std::vector<std::pair<int, double>> grain_area;  // (grain, m^2)
+  std::vector<std::pair<int, double>> bond_area;   // (bond, m^2)
+};
+}  // namespace
+
+double Csr::row_sum(std::size_t r) const {
+  double s = 0;
+  for (auto k = offset[r]; k < offset[r + 1]; ++k) s += value[static_cast<std::size_t>(k)];
+  return s;
+}
+
+std::vector<std::string> NetworkHealth::problems() const {
+  std::vector<std::string> out;
+  if (volume_closure > 1e-9)
+    out.push_back(fmt::format("pore + solid volume differs from the sample volume by {:.3g} (relative)", volume_closure));
+  if (solid_closure > 1e-9)
+    out.push_back(fmt::format("solid volume of the cells differs from the closed form by {:.3g} of the sample", solid_closure));
+  if (hidden_grains > 0) out.push_back(fmt::format("{} grains are hidden in the regular triangulation", hidden_grains));
+  if (nonpositive_pores > 0) out.push_back(fmt::format("{} pores have a non-positive fluid volume", nonpositive_pores));
+  if (isolated_pores > 0) out.push_back(fmt::format("{} pores have no throat", isolated_pores));
+  return out;
+}
+
+void closed_form_exposure(const Packing& p, Eigen::VectorXd& grain_area, Eigen::VectorXd& ring_area,
+                          Eigen::VectorXd& ring_volume, double& solid) {
+  const std::size_t n = p.grains();
+  grain_area.resize(static_cast<Eigen::Index>(n));
+  solid = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = p.radius[static_cast<Eigen::Index>(i)];
+    grain_area[static_cast<Eigen::Index>(i)] = 4 * std::numbers::pi * r * r;
+    solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  std::unordered_map<std::uint64_t, int> bonded;
+  ring_area.resize(static_cast<Eigen::Index>(p.bonds()));
+  ring_volume.resize(static_cast<Eigen::Index>(p.bonds()));
+  for (std::size_t b = 0; b < p.bonds(); ++b) {
+    const int i = p.bond_i[b], j = p.bond_j[b];
+    bonded[pair_key(i, j)] = static_cast<int>(b);
+    const CementRing c = cement_ring(p.radius[i], p.radius[j], (p.centre.col(i) - p.centre.col(j)).norm(), p.bond_radius[static_cast<Eigen::Index>(b)]);
+    ring_area[static_cast<Eigen::Index>(b)] = c.wetted_area;
+    ring_volume[static_cast<Eigen::Index>(b)] = c.volume;
+    grain_area[i] -= c.cap_i;
+    grain_area[j] -= c.cap_j;
+    solid += c.volume;
+  }
+  for (const auto& [i, j] : overlapping_pairs(p)) {
+    const Overlap o = sphere_overlap(p.radius[i], p.radius[j], (p.centre.col(i) - p.centre.col(j)).norm());
+    solid -= o.lens;
+    if (bonded.count(pair_key(i, j))) continue;  // the caps are in the ring's (rho = max(Rb, rho_0))
+    grain_area[i] -= o.cap_i;
+    grain_area[j] -= o.cap_j;
+  }
+}
+
+PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
+  validate(p, "packing");
+  const ConductanceModel model = conductance_model(opt.conductance);
+  const Box& box = p.box;
+  const int ng = static_cast<int>(p.grains());
+  if (ng < 4) throw InputError("a pore network needs at least 4 grains");
+  const double rmax = p.radius.maxCoeff();
+  const double rmean = p.radius.mean();
+
+  // Vertices: grains, their mirror images across nearby walls, eight far corners.
+  std::vector<Vector3d> pos;
+  std::vector<double> rad;
+  std::vector<int> grain_of;  // grain index or -1
+  for (int i = 0; i < ng; ++i) {
+    pos.push_back(p.centre.col(i));
+    rad.push_back(p.radius[i]);
+    grain_of.push_back(i);
+  }
+  const double delta = opt.mirror_distance * rmax;
+  for (int i = 0; i < ng; ++i) {
+    const Vector3d x = p.centre.col(i);
+    // Per axis: the reflections to combine (none, across lo, across hi).
+    std::array<std::vector<double>, 3> choices;
+    for (int a = 0; a < 3; ++a) {
+      choices[static_cast<std::size_t>(a)].push_back(x[a]);
+      if (x[a] - box.lo[a] < delta) choices[static_cast<std::size_t>(a)].push_back(2 * box.lo[a] - x[a]);
+      if (box.hi[a] - x[a] < delta) choices[static_cast<std::size_t>(a)].push_back(2 * box.hi[a] - x[a]);
+    }
+    for (std::size_t u = 0; u < choices[0].size(); ++u)
+      for (std::size_t v = 0; v < choices[1].size(); ++v)
+        for (std::size_t w = 0; w < choices[2].size(); ++w) {
+          if (u == 0 && v == 0 && w == 0) continue;
+          pos.emplace_back(choices[0][u], choices[1][v], choices[2][w]);
+          rad.push_back(p.radius[i]);
+          grain_of.push_back(-1);
+        }
+  }
+  const Vector3d pad = Vector3d::Constant(2 * delta) + 0.5 * (box.hi - box.lo);
+  for (int c = 0; c < 8; ++c) {
+    Vector3d x;
+    for (int a = 0; a < 3; ++a) x[a] = (c >> a) & 1 ? box.hi[a] + pad[a] : box.lo[a] - pad[a];
+    pos.push_back(x);
+    rad.push_back(0.0);
+    grain_of.push_back(-1);
+  }
+
+  Rt rt;
+  {
+    std::vector<std::pair<WPoint, int>> pts;
+    pts.reserve(pos.size());
+    for (std::size_t k = 0; k < pos.size(); ++k)
+      pts.emplace_back(WPoint(K::Point_3(pos[k][0], pos[k][1], pos[k][2]), rad[k] * rad[k]), static_cast<int>(k));
+    rt.insert(pts.begin(), pts.end());
+  }
+
+  PoreNetwork net;
+  net.box = box;
+  net.viscosity = opt.viscosity;
+  net.conductance_model = opt.conductance;
+  double solid_exact = 0;
+  closed_form_exposure(p, net.grain_free_area, net.bond_ring_area, net.bond_ring_volume, solid_exact);
+  net.health.sample_volume = box.volume();
+  net.health.solid_volume_exact = solid_exact;
+
+  {
+    std::vector<char> present(static_cast<std::size_t>(ng), 0);
+    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
+      const int g = grain_of[static_cast<std::size_t>(v->info())];
+      if (g >= 0) present[static_cast<std::size_t>(g)] = 1;
+    }
+    net.health.hidden_grains = static_cast<std::size_t>(std::count(present.begin(), present.end(), 0));
+  }
+  auto P = [&](Rt::Vertex_handle v) -> const Vector3d& { return pos[static_cast<std::size_t>(v->info())]; };
+  auto G = [&](Rt::Vertex_handle v) { return grain_of[static_cast<std::size_t>(v->info())]; };
+
+  // Cells inside the box.
+  std::vector<CellData> cells;
+  std::vector<Cell> handles;
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
+    c->info() = -1;
+    const std::array<Vector3d, 4> v = {P(c->vertex(0)), P(c->vertex(1)), P(c->vertex(2)), P(c->vertex(3))};
+    ClippedCell cl = clip_tet(v, box);
+    if (!(cl.volume > 0)) continue;
+    CellData d;
+    d.clip = cl;
+    const auto pc = rt.dual(c);
+    d.power_centre = Vector3d(pc.x(), pc.y(), pc.z());
+    for (int k = 0; k < 4; ++k) {
+      const int g = G(c->vertex(k));
+      if (g < 0) continue;
+      const double om = solid_angle(v[static_cast<std::size_t>(k)], v[static_cast<std::size_t>((k + 1) % 4)],
+                                    v[static_cast<std::size_t>((k + 2) % 4)], v[static_cast<std::size_t>((k + 3) % 4)]);
+      const double r = p.radius[g];
+      d.solid += om * r * r * r / 3.0;
+      d.grain_area.emplace_back(g, om * r * r);
+    }
+    c->info() = static_cast<int>(cells.size());
+    cells.push_back(std::move(d));
+    handles.push_back(c);
+  }
+  for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c)
+    if (rt.is_infinite(c)) c->info() = -1;
+
+  // Edges between grains: bonds and overlaps, shared among the cells around them.
+  std::unordered_map<std::uint64_t, int> bond_of;
+  for (std::size_t b = 0; b < p.bonds(); ++b) bond_of[pair_key(p.bond_i[b], p.bond_j[b])] = static_cast<int>(b);
+  std::vector<char> bond_seen(p.bonds(), 0);
+  std::vector<CementRing> rings(p.bonds());
+  for (std::size_t b = 0; b < p.bonds(); ++b) {
+    const int i = p.bond_i[b], j = p.bond_j[b];
+    rings[b] = cement_ring(p.radius[i], p.radius[j], (p.centre.col(i) - p.centre.col(j)).norm(), p.bond_radius[static_cast<Eigen::Index>(b)]);
+    if (rings[b].clamped) ++net.health.bonds_clamped;
+  }
+  const double two_pi = 2 * std::numbers::pi;
+  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
+    const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
+    const int gi = G(va), gj = G(vb);
+    if (gi < 0 || gj < 0) continue;
+    const double dist = (p.centre.col(gi) - p.centre.col(gj)).norm();
+    const auto it = bond_of.find(pair_key(gi, gj));
+    const int bond = it == bond_of.end() ? -1 : it->second;
+    const Overlap ov = sphere_overlap(p.radius[gi], p.radius[gj], dist);
+    if (bond < 0 && ov.lens <= 0) continue;
+    double cap_i = ov.cap_i, cap_j = ov.cap_j;
+    if (bond >= 0) {
+      bond_seen[static_cast<std::size_t>(bond)] = 1;
+      cap_i = rings[static_cast<std::size_t>(bond)].cap_i;
+      cap_j = rings[static_cast<std::size_t>(bond)].cap_j;
+    }
+    auto circ = rt.incident_cells(*e), done = circ;
+    do {
+      const Cell c = circ;
+      const int ci = rt.is_infinite(c) ? -1 : c->info();
+      if (ci >= 0) {
+        int others[2], n = 0;
+        for (int k = 0; k < 4; ++k)
+          if (c->vertex(k) != va && c->vertex(k) != vb) others[n++] = k;
+        const double frac = dihedral_angle(P(va), P(vb), P(c->vertex(others[0])), P(c->vertex(others[1]))) / two_pi;
+        CellData& d = cells[static_cast<std::size_t>(ci)];
+        d.solid -= frac * ov.lens;
+        d.grain_area.emplace_back(gi, -frac * cap_i);
+        d.grain_area.emplace_back(gj, -frac * cap_j);
+        if (bond >= 0) {
+          d.cement += frac * rings[static_cast<std::size_t>(bond)].volume;
+          d.bond_area.emplace_back(bond, frac * rings[static_cast<std::size_t>(bond)].wetted_area);
+        }
+      }
+      ++circ;
+    } while (circ != done);
+  }
+  // Bonds whose grains are not joined by an edge: all of the ring goes to the cell holding the
+  // bond's centre; the grains' caps come off the grains' entries in that cell (made if absent).
+  for (std::size_t b = 0; b < p.bonds(); ++b) {
+    if (bond_seen[b]) continue;
+    ++net.health.bonds_not_edges;
+    const int i = p.bond_i[b], j = p.bond_j[b];
+    const Vector3d mid = 0.5 * (p.centre.col(i) + p.centre.col(j));
+    const Cell c = rt.locate(WPoint(K::Point_3(mid[0], mid[1], mid[2]), 0.0));
+    if (rt.is_infinite(c) || c->info() < 0)
+      throw ModelError(fmt::format("bond {} lies outside the pore network", p.bond_id[b]));
+    CellData& d = cells[static_cast<std::size_t>(c->info())];
+    const Overlap ov = sphere_overlap(p.radius[i], p.radius[j], (p.centre.col(i) - p.centre.col(j)).norm());
+    d.solid -= ov.lens;
+    d.cement += rings[b].volume;
+    d.bond_area.emplace_back(static_cast<int>(b), rings[b].wetted_area);
+    d.grain_area.emplace_back(i, -rings[b].cap_i);
+    d.grain_area.emplace_back(j, -rings[b].cap_j);
+  }
+
+  // Facets between kept cells: throats, and the merging of cells that share a power centre.
+  struct Facet {
+    int a, b;
+    ThroatGeometry geo;
+  };
+  std::vector<Facet> facets;
+  const int nc = static_cast<int>(cells.size());
+  UnionFind uf(nc);
+  for (int ci = 0; ci < nc; ++ci) {
+    const Cell c = handles[static_cast<std::size_t>(ci)];
+    for (int f = 0; f < 4; ++f) {
+      const Cell nbh = c->neighbor(f);
+      const int cj = rt.is_infinite(nbh) ? -1 : nbh->info();
+      if (cj <= ci) continue;  // each facet once; facets to dropped cells are not throats
+      const CellData& A = cells[static_cast<std::size_t>(ci)];
+      const CellData& B = cells[static_cast<std::size_t>(cj)];
+      const double len = (A.power_centre - B.power_centre).norm();
+      if (len < opt.merge_tolerance * rmean) {
+        uf.unite(ci, cj);
+        continue;
+      }
+      std::array<Rt::Vertex_handle, 3> fv;
+      for (int k = 0, n = 0; k < 4; ++k)
+        if (k != f) fv[static_cast<std::size_t>(n++)] = c->vertex(k);
+      const Vector3d &x0 = P(fv[0]), &x1 = P(fv[1]), &x2 = P(fv[2]);
+      const ClippedTriangle tri = clip_triangle(x0, x1, x2, box);
+      if (!(tri.area > 0)) continue;
+      double area = tri.area, perim = tri.wall_edge;
+      const std::array<const Vector3d*, 3> xs = {&x0, &x1, &x2};
+      for (int k = 0; k < 3; ++k) {
+        const int g = G(fv[static_cast<std::size_t>(k)]);
+        if (g < 0) continue;
+        const double th = corner_angle(*xs[static_cast<std::size_t>(k)], *xs[static_cast<std::size_t>((k + 1) % 3)], *xs[static_cast<std::size_t>((k + 2) % 3)]);
+        area -= 0.5 * th * p.radius[g] * p.radius[g];
+        perim += th * p.radius[g];
+      }
+      // Hydraulic radius of the throat region: tetrahedra (facet, power centre) on both sides; every
+      // vertex with a radius is solid there (mirror grains too: the wall acts as a symmetry plane).
+      double vreg = 0, vsol = 0, ssol = 0;
+      for (const Vector3d* pc : {&A.power_centre, &B.power_centre}) {
+        vreg += tet_volume(x0, x1, x2, *pc);
+        for (int k = 0; k < 3; ++k) {
+          const double r = rad[static_cast<std::size_t>(fv[static_cast<std::size_t>(k)]->info())];
+          if (r <= 0) continue;
+          const double om = solid_angle(*xs[static_cast<std::size_t>(k)], *xs[static_cast<std::size_t>((k + 1) % 3)],
+                                        *xs[static_cast<std::size_t>((k + 2) % 3)], *pc);
+          vsol += om * r * r * r / 3;
+          ssol += om * r * r;
+        }
+      }
+      Facet fc{ci, cj, {}};
+      fc.geo.hydraulic_radius = ssol > 0 ? std::max(vreg - vsol, 0.0) / ssol : 0.0;
+      fc.geo.area = std::max(area, 0.0);
+      fc.geo.perimeter = perim;
+      fc.geo.length = len;
+      const Vector3d nrm = (x1 - x0).cross(x2 - x0).normalized();
+      fc.geo.half_a = std::abs(nrm.dot(A.power_centre - x0));
+      fc.geo.half_b = std::abs(nrm.dot(B.power_centre - x0));
+      facets.push_back(fc);
+    }
+  }
+
+  // Pores = merged cells.
+  std::vector<int> pore_of(static_cast<std::size_t>(nc));
+  int np = 0;
+  {
+    std::vector<int> root_id(static_cast<std::size_t>(nc), -1);
+    for (int ci = 0; ci < nc; ++ci) {
+      const int r = uf.find(ci);
+      if (root_id[static_cast<std::size_t>(r)] < 0) root_id[static_cast<std::size_t>(r)] = np++;
+      pore_of[static_cast<std::size_t>(ci)] = root_id[static_cast<std::size_t>(r)];
+    }
+  }
+  net.health.merged_cells = static_cast<std::size_t>(nc - np);
+  net.centroid = Eigen::Matrix3Xd::Zero(3, np);
+  net.cell_volume = Eigen::VectorXd::Zero(np);
+  net.volume = Eigen::VectorXd::Zero(np);
+  net.cement_volume = Eigen::VectorXd::Zero(np);
+  net.walls.assign(static_cast<std::size_t>(np), 0);
+  net.wall_area.assign(static_cast<std::size_t>(np), {});
+  Eigen::VectorXd solid = Eigen::VectorXd::Zero(np);
+  std::vector<std::map<int, double>> garea(static_cast<std::size_t>(np)), barea(static_cast<std::size_t>(np));
+  for (int ci = 0; ci < nc; ++ci) {
+    const int q = pore_of[static_cast<std::size_t>(ci)];
+    const CellData& d = cells[static_cast<std::size_t>(ci)];
+    net.cell_volume[q] += d.clip.volume;
+    net.centroid.col(q) += d.clip.volume * d.clip.centroid;
+    solid[q] += d.solid + d.cement;
+    net.cement_volume[q] += d.cement;
+    for (int w = 0; w < 6; ++w) {
+      net.wall_area[static_cast<std::size_t>(q)][static_cast<std::size_t>(w)] += d.clip.wall_area[static_cast<std::size_t>(w)];
+      if (d.clip.wall_area[static_cast<std::size_t>(w)] > 0) net.walls[static_cast<std::size_t>(q)] |= static_cast<std::uint8_t>(1u << w);
+    }
+    for (const auto& [g, a] : d.grain_area) garea[static_cast<std::size_t>(q)][g] += a;
+    for (const auto& [b, a] : d.bond_area) barea[static_cast<std::size_t>(q)][b] += a;
+  }
+  double sum_cell = 0, sum_solid = 0, sum_pore = 0;
+  const double vol_floor = 1e-12 * net.health.sample_volume / std::max(np, 1);
+  for (int q = 0; q < np; ++q) {
+    net.centroid.col(q) /= net.cell_volume[q];
+    double v = net.cell_volume[q] - solid[q];
+    if (v <= 0) {
+      ++net.health.nonpositive_pores;
+      v = vol_floor;
+    }
+    net.volume[q] = v;
+    sum_cell += net.cell_volume[q];
+    sum_solid += solid[q];
+    sum_pore += net.cell_volume[q] - solid[q];
+  }
+  auto to_csr = [&](const std::vector<std::map<int, double>>& rows, Csr& out, bool clamp) {
+    out = Csr{};
+    for (const auto& row : rows) {
+      for (const auto& [idx, a] : row) {
+        double val = a;
+        if (clamp && val < 0) {
+          ++net.health.negative_wetted;
+          val = 0;
+        }
+        out.index.push_back(idx);
+        out.value.push_back(val);
+      }
+      out.offset.push_back(static_cast<std::int64_t>(out.index.size()));
+    }
+  };
+  to_csr(garea, net.pore_grain, true);
+  to_csr(barea, net.pore_bond, false);
+  net.health.cell_volume = sum_cell;
+  net.health.solid_volume = sum_solid;
+  net.health.pore_volume = sum_pore;
+  net.health.volume_closure = std::abs(sum_pore + sum_solid - net.health.sample_volume) / net.health.sample_volume;
+  net.health.solid_closure = std::abs(sum_solid - solid_exact) / net.health.sample_volume;
+  if (std::abs(sum_cell - net.health.sample_volume) > 1e-6 * net.health.sample_volume)
+    throw ModelError(fmt::format("the triangulation covers {:.6g} of the sample volume {:.6g} m3 (mirror_distance too small?)",
+                                 sum_cell, net.health.sample_volume));
+
+  // Throats: facets between distinct pores, parallel facets of one pair combined.
+  std::map<std::pair<int, int>, std::size_t> throat_of;
+  std::vector<double> ta, tp, tl, tg;
+  for (auto& f : facets) {
+    const int a = pore_of[static_cast<std::size_t>(f.a)], b = pore_of[static_cast<std::size_t>(f.b)];
+    if (a == b) continue;
+    f.geo.pore_volume_a = net.volume[a];
+    f.geo.pore_volume_b = net.volume[b];
+    const double g = conductance(model, f.geo, opt.viscosity);
+    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+    auto [it, fresh] = throat_of.try_emplace(key, ta.size());
+    if (fresh) {
+      net.throat_a.push_back(key.first);
+      net.throat_b.push_back(key.second);
+      ta.push_back(0);
+      tp.push_back(0);
+      tl.push_back(0);
+      tg.push_back(0);
+    }
+    const std::size_t t = it->second;
+    ta[t] += f.geo.area;
+    tp[t] += f.geo.perimeter;
+    tl[t] += f.geo.area * f.geo.length;
+    tg[t] += g;
+  }
+  const std::size_t nt = ta.size();
+  net.throat_area.resize(static_cast<Eigen::Index>(nt));
+  net.throat_perimeter.resize(static_cast<Eigen::Index>(nt));
+  net.throat_length.resize(static_cast<Eigen::Index>(nt));
+  net.conductance.resize(static_cast<Eigen::Index>(nt));
+  std::vector<int> degree(static_cast<std::size_t>(np), 0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto e = static_cast<Eigen::Index>(t);
+    net.throat_area[e] = ta[t];
+    net.throat_perimeter[e] = tp[t];
+    net.throat_length[e] = ta[t] > 0 ? tl[t] / ta[t] : 0.0;
+    net.conductance[e] = tg[t];
+    ++degree[static_cast<std::size_t>(net.throat_a[t])];
+    ++degree[static_cast<std::size_t>(net.throat_b[t])];
+  }
+  net.health.isolated_pores = static_cast<std::size_t>(std::count(degree.begin(), degree.end(), 0));
+  return net;
+}
+
+}  // namespace rd::pore

@@ -1,0 +1,138 @@
+#include "pore/flow.hpp"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <deque>
+
+#include "common/error.hpp"
+
+namespace rd::pore {
+
+FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
+  if (o.axis < 0 || o.axis > 2) throw InputError(fmt::format("flow axis {} is not 0, 1 or 2", o.axis));
+  if (o.solver != "ldlt" && o.solver != "cg") throw InputError(fmt::format("flow solver '{}' is not ldlt or cg", o.solver));
+  const int np = static_cast<int>(net.pores());
+  const auto in_bit = static_cast<std::uint8_t>(1u << (2 * o.axis)), out_bit = static_cast<std::uint8_t>(1u << (2 * o.axis + 1));
+  // 0 free, 1 inlet, 2 outlet.
+  std::vector<int> kind(static_cast<std::size_t>(np), 0);
+  FlowResult r;
+  double zin = 0, zout = 0, win = 0, wout = 0;
+  for (int q = 0; q < np; ++q) {
+    const auto w = net.walls[static_cast<std::size_t>(q)];
+    const auto& wa = net.wall_area[static_cast<std::size_t>(q)];
+    if (w & in_bit) {
+      kind[static_cast<std::size_t>(q)] = 1;
+      ++r.inlet_pores;
+      const double a = wa[static_cast<std::size_t>(2 * o.axis)];
+      zin += a * net.centroid(o.axis, q);
+      win += a;
+    } else if (w & out_bit) {
+      kind[static_cast<std::size_t>(q)] = 2;
+      ++r.outlet_pores;
+      const double a = wa[static_cast<std::size_t>(2 * o.axis + 1)];
+      zout += a * net.centroid(o.axis, q);
+      wout += a;
+    }
+  }
+  if (r.inlet_pores == 0 || r.outlet_pores == 0)
+    throw ModelError(fmt::format("the network has no pores on the {} walls of axis {}", r.inlet_pores ? "outlet" : "inlet", "xyz"[o.axis]));
+  // Adjacency, and the pores connected to a boundary.
+  const std::size_t nt = net.throats();
+  std::vector<std::vector<std::pair<int, std::size_t>>> adj(static_cast<std::size_t>(np));
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!(net.conductance[static_cast<Eigen::Index>(t)] > 0)) continue;
+    adj[static_cast<std::size_t>(net.throat_a[t])].emplace_back(net.throat_b[t], t);
+    adj[static_cast<std::size_t>(net.throat_b[t])].emplace_back(net.throat_a[t], t);
+  }
+  std::vector<char> reach(static_cast<std::size_t>(np), 0);
+  std::deque<int> queue;
+  for (int q = 0; q < np; ++q)
+    if (kind[static_cast<std::size_t>(q)]) {
+      reach[static_cast<std::size_t>(q)] = 1;
+      queue.push_back(q);
+    }
+  while (!queue.empty()) {
+    const int q = queue.front();
+    queue.pop_front();
+    for (const auto& [n, t] : adj[static_cast<std::size_t>(q)])
+      if (!reach[static_cast<std::size_t>(n)]) {
+        reach[static_cast<std::size_t>(n)] = 1;
+        queue.push_back(n);
+      }
+  }
+  std::vector<int> unk(static_cast<std::size_t>(np), -1);
+  int nu = 0;
+  for (int q = 0; q < np; ++q)
+    if (!kind[static_cast<std::size_t>(q)] && reach[static_cast<std::size_t>(q)]) unk[static_cast<std::size_t>(q)] = nu++;
+    else if (!reach[static_cast<std::size_t>(q)]) ++r.unconnected_pores;
+  auto bc = [&](int q) { return kind[static_cast<std::size_t>(q)] == 1 ? o.pressure_drop : 0.0; };
+
+  std::vector<Eigen::Triplet<double>> trip;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nu);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const double g = net.conductance[static_cast<Eigen::Index>(t)];
+    if (!(g > 0)) continue;
+    const int a = net.throat_a[t], b = net.throat_b[t];
+    const int ua = unk[static_cast<std::size_t>(a)], ub = unk[static_cast<std::size_t>(b)];
+    if (ua >= 0) trip.emplace_back(ua, ua, g);
+    if (ub >= 0) trip.emplace_back(ub, ub, g);
+    if (ua >= 0 && ub >= 0) {
+      trip.emplace_back(ua, ub, -g);
+      trip.emplace_back(ub, ua, -g);
+    } else if (ua >= 0 && kind[static_cast<std::size_t>(b)]) {
+      rhs[ua] += g * bc(b);
+    } else if (ub >= 0 && kind[static_cast<std::size_t>(a)]) {
+      rhs[ub] += g * bc(a);
+    }
+  }
+  Eigen::SparseMatrix<double> A(nu, nu);
+  A.setFromTriplets(trip.begin(), trip.end());
+  Eigen::VectorXd x(nu);
+  if (nu > 0) {
+    if (o.solver == "ldlt") {
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+      if (solver.info() != Eigen::Success) throw ModelError("flow: the pressure matrix could not be factorised");
+      x = solver.solve(rhs);
+    } else {
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+      cg.setTolerance(o.cg_tolerance);
+      cg.setMaxIterations(10 * nu + 100);
+      cg.compute(A);
+      Eigen::VectorXd guess = Eigen::VectorXd::Constant(nu, 0.5 * o.pressure_drop);
+      if (o.initial && o.initial->size() == np)
+        for (int q = 0; q < np; ++q)
+          if (unk[static_cast<std::size_t>(q)] >= 0) guess[unk[static_cast<std::size_t>(q)]] = (*o.initial)[q];
+      x = cg.solveWithGuess(rhs, guess);
+      r.iterations = static_cast<int>(cg.iterations());
+      if (cg.info() != Eigen::Success) throw ModelError(fmt::format("flow: CG did not converge ({} iterations)", cg.iterations()));
+    }
+  }
+  r.pressure = Eigen::VectorXd::Zero(np);
+  for (int q = 0; q < np; ++q) {
+    if (kind[static_cast<std::size_t>(q)]) r.pressure[q] = bc(q);
+    else if (unk[static_cast<std::size_t>(q)] >= 0) r.pressure[q] = x[unk[static_cast<std::size_t>(q)]];
+  }
+  r.throat_flux = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nt));
+  for (std::size_t t = 0; t < nt; ++t) {
+    const int a = net.throat_a[t], b = net.throat_b[t];
+    const double f = net.conductance[static_cast<Eigen::Index>(t)] * (r.pressure[a] - r.pressure[b]);
+    r.throat_flux[static_cast<Eigen::Index>(t)] = f;
+    const int ka = kind[static_cast<std::size_t>(a)], kb = kind[static_cast<std::size_t>(b)];
+    if (ka == 1 && kb != 1) r.flow_rate += f;
+    if (kb == 1 && ka != 1) r.flow_rate -= f;
+    if (kb == 2 && ka != 2) r.outflow_rate += f;
+    if (ka == 2 && kb != 2) r.outflow_rate -= f;
+  }
+  const int a1 = (o.axis + 1) % 3, a2 = (o.axis + 2) % 3;
+  r.area = (net.box.hi[a1] - net.box.lo[a1]) * (net.box.hi[a2] - net.box.lo[a2]);
+  r.length_walls = net.box.hi[o.axis] - net.box.lo[o.axis];
+  r.length_layers = zout / wout - zin / win;
+  r.permeability = r.flow_rate * net.viscosity * r.length_walls / (r.area * o.pressure_drop);
+  r.permeability_layers = r.flow_rate * net.viscosity * r.length_layers / (r.area * o.pressure_drop);
+  return r;
+}
+
+}  // namespace rd::pore

@@ -1,0 +1,43 @@
+// reactdem pore network: the packing it is built from, as plain geometry. Whoever owns the
+// particles (the DEM, a sample file, a text packing) fills this; no DEM type crosses into src/pore.
+// Units: metres.
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rd::pore {
+
+/// An axis-aligned box: the sample's six walls (platens and lateral walls), m.
+struct Box {
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero();
+  Eigen::Vector3d hi = Eigen::Vector3d::Ones();
+  double volume() const { return (hi - lo).prod(); }
+  bool contains(const Eigen::Vector3d& x) const { return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all(); }
+};
+
+struct Packing {
+  Eigen::Matrix3Xd centre;           ///< grain centres (m)
+  Eigen::VectorXd radius;            ///< grain radii (m)
+  std::vector<std::int64_t> id;      ///< stable grain ids (any order)
+  /// Cement bonds: the two grains (as indices into the arrays above) and the cement radius Rb (m).
+  std::vector<std::int64_t> bond_id;
+  std::vector<std::int32_t> bond_i, bond_j;
+  Eigen::VectorXd bond_radius;
+  Box box;                           ///< the walls
+
+  std::size_t grains() const { return static_cast<std::size_t>(radius.size()); }
+  std::size_t bonds() const { return bond_id.size(); }
+};
+
+/// Reads a text packing: one grain per line `x y z r` (m; '#' comments), and the walls from a
+/// `box.txt` beside it (`xlo xhi ylo yhi zlo zhi`, m). Errors name the file and line.
+Packing read_text_packing(const std::string& packing_file);
+
+/// Checks sizes, finiteness, positive radii, centres inside the box and bond indices; throws
+/// InputError naming `what` and the offending entry.
+void validate(const Packing& p, const std::string& what);
+
+}  // namespace rd::pore

@@ -1,0 +1,191 @@
+// Pore network: geometry against closed forms, the tiling of the sample (pore + solid = sample),
+// exposure sums against the closed-form grain and ring surfaces, and permeability against
+// Zick & Homsy (1982) for a simple-cubic array and Kozeny-Carman for a random dense packing;
+// linearity in the pressure drop and isotropy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "pore/builder.hpp"
+#include "pore/flow.hpp"
+#include "pore/geometry.hpp"
+
+using namespace rd::pore;
+using Eigen::Vector3d;
+
+namespace {
+const std::string kPacking = std::string(REACTDEM_TEST_DIR) + "/data/packing8000/packing.txt";
+
+// n^3 spheres of radius a on a cubic lattice of spacing 2a (touching), walls at the tangent planes.
+Packing simple_cubic(int n, double a, double rb = 0) {
+  Packing p;
+  p.centre.resize(3, n * n * n);
+  p.radius = Eigen::VectorXd::Constant(n * n * n, a);
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < n; ++l, ++k) {
+        p.centre.col(k) = Vector3d(a + 2 * a * i, a + 2 * a * j, a + 2 * a * l);
+        p.id.push_back(k);
+      }
+  p.box.lo = Vector3d::Zero();
+  p.box.hi = Vector3d::Constant(2 * a * n);
+  if (rb > 0) {
+    // Bond every lattice neighbour pair along x.
+    for (int q = 0; q < k; ++q)
+      for (int s = q + 1; s < k; ++s)
+        if (std::abs((p.centre.col(q) - p.centre.col(s)).norm() - 2 * a) < 1e-12 * a && std::abs(p.centre(0, q) - p.centre(0, s)) > a) {
+          p.bond_id.push_back(static_cast<std::int64_t>(p.bond_id.size()));
+          p.bond_i.push_back(q);
+          p.bond_j.push_back(s);
+        }
+    p.bond_radius = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(p.bond_id.size()), rb);
+  }
+  return p;
+}
+}  // namespace
+
+TEST(PoreGeometry, SolidAndDihedralAnglesOfACubeCorner) {
+  // The corner tetrahedron of a cube: a right-angled corner subtends 1/8 of the sphere (pi/2 sr).
+  const Vector3d o(0, 0, 0), x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  EXPECT_NEAR(solid_angle(o, x, y, z), std::numbers::pi / 2, 1e-14);
+  EXPECT_NEAR(dihedral_angle(o, x, y, z), std::numbers::pi / 2, 1e-14);
+  // Regular tetrahedron: dihedral acos(1/3), solid angle 3 acos(1/3) - pi.
+  const Vector3d a(1, 1, 1), b(1, -1, -1), c(-1, 1, -1), d(-1, -1, 1);
+  EXPECT_NEAR(dihedral_angle(a, b, c, d), std::acos(1.0 / 3.0), 1e-14);
+  EXPECT_NEAR(solid_angle(a, b, c, d), 3 * std::acos(1.0 / 3.0) - std::numbers::pi, 1e-14);
+}
+
+TEST(PoreGeometry, ClippedTetrahedronAgainstAnalyticVolumes) {
+  Box box;
+  box.lo = Vector3d::Zero();
+  box.hi = Vector3d::Ones();
+  // Tetrahedron (0,0,0), (2,0,0), (0,2,0), (0,0,2): inside the unit cube is the cube minus the corner
+  // tetrahedron x + y + z > 2 at (1,1,1): 1 - 1/6.
+  ClippedCell c = clip_tet({Vector3d(0, 0, 0), Vector3d(2, 0, 0), Vector3d(0, 2, 0), Vector3d(0, 0, 2)}, box);
+  EXPECT_NEAR(c.volume, 1.0 - 1.0 / 6.0, 1e-14);
+  EXPECT_NEAR(c.wall_area[1], 0.5, 1e-14);  // the cut on x = 1: triangle y + z <= 1
+  // A tetrahedron wholly inside.
+  c = clip_tet({Vector3d(0.1, 0.1, 0.1), Vector3d(0.9, 0.1, 0.1), Vector3d(0.1, 0.9, 0.1), Vector3d(0.1, 0.1, 0.9)}, box);
+  EXPECT_NEAR(c.volume, std::pow(0.8, 3) / 6.0, 1e-15);
+  // A triangle crossing x = 1: (0,0,.5), (2,0,.5), (0,2,.5) -> the part with x <= 1 inside y <= 1.
+  const ClippedTriangle t = clip_triangle(Vector3d(0, 0, .5), Vector3d(2, 0, .5), Vector3d(0, 2, .5), box);
+  EXPECT_NEAR(t.area, 1.0 - 0.0, 1e-14);  // unit square minus nothing (x + y <= 2 holds in it)
+  EXPECT_NEAR(t.wall_edge, 4.0, 1e-12);   // all four edges of the square lie on walls
+}
+
+TEST(PoreGeometry, CementRingAgainstSmallRadiusLimitAndQuadrature) {
+  const double ri = 1e-4, rj = 6e-5, d = ri + rj;
+  const double rstar = ri * rj / (ri + rj);
+  // Small Rb: V -> pi Rb^4 / (4 R*), A -> pi Rb^3 / R* (DESIGN.md s.3); relative error O((Rb/R)^2).
+  const double rb = 1e-3 * rj;
+  const CementRing small = cement_ring(ri, rj, d, rb);
+  EXPECT_NEAR(small.volume / (std::numbers::pi * std::pow(rb, 4) / (4 * rstar)), 1.0, 1e-5);
+  EXPECT_NEAR(small.wetted_area / (std::numbers::pi * std::pow(rb, 3) / rstar), 1.0, 1e-5);
+  // Large Rb and an overlap: the closed form against a midpoint quadrature of 2 pi rho gap(rho).
+  const double dd = 0.97 * d, rb2 = 0.8 * rj;
+  const CementRing big = cement_ring(ri, rj, dd, rb2);
+  const Overlap ov = sphere_overlap(ri, rj, dd);
+  const int n = 200000;
+  double v = 0;
+  for (int k = 0; k < n; ++k) {
+    const double rho = ov.radius + (rb2 - ov.radius) * (k + 0.5) / n;
+    v += 2 * std::numbers::pi * rho * (dd - std::sqrt(ri * ri - rho * rho) - std::sqrt(rj * rj - rho * rho));
+  }
+  v *= (rb2 - ov.radius) / n;
+  EXPECT_NEAR(big.volume / v, 1.0, 1e-8);  // midpoint rule error ~ (h/L)^2 = 2.5e-11
+  // Lens volume of equal spheres at distance d: pi (4r + d)(2r - d)^2 / 12.
+  const double r = 1.0, dl = 1.5;
+  EXPECT_NEAR(sphere_overlap(r, r, dl).lens, std::numbers::pi * (4 * r + dl) * std::pow(2 * r - dl, 2) / 12, 1e-14);
+}
+
+TEST(PoreNetwork, RandomPackingTilesTheSampleAndExposureSumsAreExact) {
+  const Packing p = read_text_packing(kPacking);
+  const PoreNetwork net = build_network(p);
+  const NetworkHealth& h = net.health;
+  // The clipped cells tile the box; the grain sectors add up to the spheres (solid angles 4 pi per
+  // grain, dihedral angles 2 pi per edge): both exact up to round-off.
+  EXPECT_LT(h.volume_closure, 1e-9);
+  EXPECT_LT(h.solid_closure, 1e-9);
+  EXPECT_EQ(h.hidden_grains, 0u);
+  EXPECT_EQ(h.isolated_pores, 0u);
+  // Solid fraction of the packing: 0.630 (../shared/peers/dem/README.md).
+  EXPECT_NEAR(1.0 - net.porosity(), 0.630, 0.005);
+  std::vector<double> grain_sum(p.grains(), 0.0);
+  for (std::size_t q = 0; q < net.pores(); ++q)
+    for (auto k = net.pore_grain.offset[q]; k < net.pore_grain.offset[q + 1]; ++k)
+      grain_sum[static_cast<std::size_t>(net.pore_grain.index[static_cast<std::size_t>(k)])] += net.pore_grain.value[static_cast<std::size_t>(k)];
+  double worst = 0;
+  for (std::size_t g = 0; g < p.grains(); ++g)
+    worst = std::max(worst, std::abs(grain_sum[g] - net.grain_free_area[static_cast<Eigen::Index>(g)]) / net.grain_free_area[static_cast<Eigen::Index>(g)]);
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_EQ(h.nonpositive_pores, 0u);
+  EXPECT_EQ(h.negative_wetted, 0u);
+}
+
+TEST(PoreNetwork, BondExposureSumsToTheRingSurface) {
+  const double a = 5e-5;
+  const Packing p = simple_cubic(4, a, 0.3 * a);
+  const PoreNetwork net = build_network(p);
+  std::vector<double> sum(p.bonds(), 0.0);
+  for (std::size_t q = 0; q < net.pores(); ++q)
+    for (auto k = net.pore_bond.offset[q]; k < net.pore_bond.offset[q + 1]; ++k)
+      sum[static_cast<std::size_t>(net.pore_bond.index[static_cast<std::size_t>(k)])] += net.pore_bond.value[static_cast<std::size_t>(k)];
+  for (std::size_t b = 0; b < p.bonds(); ++b) EXPECT_NEAR(sum[b] / net.bond_ring_area[static_cast<Eigen::Index>(b)], 1.0, 1e-9);
+  EXPECT_LT(net.health.volume_closure, 1e-9);
+  EXPECT_LT(net.health.solid_closure, 1e-9);
+  EXPECT_EQ(net.health.bonds_not_edges, 0u);
+}
+
+TEST(PoreNetwork, SimpleCubicPermeabilityAgainstZickHomsy) {
+  const double a = 5e-5;
+  // Zick & Homsy (1982), J. Fluid Mech. 115:13: touching spheres in a simple-cubic array, drag
+  // coefficient K = 42.1 at solid fraction pi/6, so k = 2 a^2 / (9 c K) = 0.0101 a^2.
+  const double k_zh = 2 * a * a / (9 * (std::numbers::pi / 6) * 42.1);
+  for (int n : {4, 6}) {
+    const Packing p = simple_cubic(n, a);
+    const PoreNetwork net = build_network(p);
+    const FlowResult f = solve_flow(net);
+    // Measured: 0.979 k_ZH for every n (the walls are mirror planes of the array, so there is no
+    // size effect). The deviation is the model's (Chareyre et al. 2012: a Poiseuille form with the
+    // throat region's hydraulic radius, alpha = 1/2); 5 % holds it while a wrong sector, area or
+    // length (each moves k by 10 % or more) fails.
+    EXPECT_NEAR(f.permeability / k_zh, 1.0, 0.05) << n;
+    EXPECT_NEAR(f.outflow_rate / f.flow_rate, 1.0, 1e-9);
+  }
+}
+
+TEST(PoreNetwork, RandomPackingPermeabilityLinearIsotropicAndNearKozenyCarman) {
+  const Packing p = read_text_packing(kPacking);
+  const PoreNetwork net = build_network(p);
+  FlowOptions o;
+  const FlowResult z1 = solve_flow(net, o);
+  o.pressure_drop = 7.5e4;
+  const FlowResult z2 = solve_flow(net, o);
+  EXPECT_NEAR(z2.permeability / z1.permeability, 1.0, 1e-9);
+  EXPECT_NEAR(z1.outflow_rate / z1.flow_rate, 1.0, 1e-9);
+  o.pressure_drop = 1e3;
+  o.axis = 0;
+  const FlowResult x = solve_flow(net, o);
+  o.axis = 1;
+  const FlowResult y = solve_flow(net, o);
+  const double phi = net.porosity();
+  double d2 = 0, d3 = 0;
+  for (Eigen::Index g = 0; g < p.radius.size(); ++g) {
+    d2 += std::pow(2 * p.radius[g], 2);
+    d3 += std::pow(2 * p.radius[g], 3);
+  }
+  const double dsauter = d3 / d2;
+  const double kc = dsauter * dsauter * phi * phi * phi / (180 * (1 - phi) * (1 - phi));
+  // Measured: k_z / KC = 1.27 (Sauter diameter, Carman's constant 180). Kozeny-Carman itself is an
+  // empirical fit with a constant between 150 and 180 and a factor-2 scatter for random packings
+  // (Carman 1937; Bear 1972, s.5.10): the network must land within that factor.
+  EXPECT_GT(z1.permeability / kc, 0.5);
+  EXPECT_LT(z1.permeability / kc, 2.0);
+  // Isotropy: the packing was compacted along z, the three directions measured within 3.1 %; the
+  // statistical spread of an 8000-grain sample's pore network permeability is a few per cent.
+  EXPECT_NEAR(x.permeability / z1.permeability, 1.0, 0.06);
+  EXPECT_NEAR(y.permeability / z1.permeability, 1.0, 0.06);
+}

@@ -141,7 +141,7 @@ void closed_form_exposure(const Packing& p, Eigen::VectorXd& grain_area, Eigen::
 PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   validate(p, "packing");
   const ConductanceModel model = conductance_model(opt.conductance);
-  const Box& box = p.box;
+  const Region& box = p.region;
   const int ng = static_cast<int>(p.grains());
   if (ng < 4) throw InputError("a pore network needs at least 4 grains");
   const double rmax = p.radius.maxCoeff();
@@ -158,22 +158,28 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   }
   const double delta = opt.mirror_distance * rmax;
   for (int i = 0; i < ng; ++i) {
-    const Vector3d x = p.centre.col(i);
-    // Per axis: the reflections to combine (none, across lo, across hi).
-    std::array<std::vector<double>, 3> choices;
-    for (int a = 0; a < 3; ++a) {
-      choices[static_cast<std::size_t>(a)].push_back(x[a]);
-      if (x[a] - box.lo[a] < delta) choices[static_cast<std::size_t>(a)].push_back(2 * box.lo[a] - x[a]);
-      if (box.hi[a] - x[a] < delta) choices[static_cast<std::size_t>(a)].push_back(2 * box.hi[a] - x[a]);
+    // Reflections across every wall within delta, and their compositions across mutually
+    // orthogonal walls (box edges and corners, platen and lateral wall).
+    std::vector<std::pair<Vector3d, std::vector<std::size_t>>> images = {{p.centre.col(i), {}}};
+    for (std::size_t w = 0; w < box.planes.size(); ++w) {
+      const HalfSpace& h = box.planes[w];
+      if (-h.distance(p.centre.col(i)) >= delta) continue;
+      const std::size_t n0 = images.size();
+      for (std::size_t k = 0; k < n0; ++k) {
+        bool orthogonal = true;
+        for (std::size_t u : images[k].second) orthogonal = orthogonal && std::abs(box.planes[u].normal.dot(h.normal)) < 1e-12;
+        if (!orthogonal) continue;
+        const Vector3d& y = images[k].first;
+        auto used = images[k].second;
+        used.push_back(w);
+        images.emplace_back(y - 2 * h.distance(y) * h.normal, std::move(used));
+      }
     }
-    for (std::size_t u = 0; u < choices[0].size(); ++u)
-      for (std::size_t v = 0; v < choices[1].size(); ++v)
-        for (std::size_t w = 0; w < choices[2].size(); ++w) {
-          if (u == 0 && v == 0 && w == 0) continue;
-          pos.emplace_back(choices[0][u], choices[1][v], choices[2][w]);
-          rad.push_back(p.radius[i]);
-          grain_of.push_back(-1);
-        }
+    for (std::size_t k = 1; k < images.size(); ++k) {
+      pos.push_back(images[k].first);
+      rad.push_back(p.radius[i]);
+      grain_of.push_back(-1);
+    }
   }
   const Vector3d pad = Vector3d::Constant(2 * delta) + 0.5 * (box.hi - box.lo);
   for (int c = 0; c < 8; ++c) {
@@ -194,12 +200,12 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   }
 
   PoreNetwork net;
-  net.box = box;
+  net.region = box;
   net.viscosity = opt.viscosity;
   net.conductance_model = opt.conductance;
   double solid_exact = 0;
   closed_form_exposure(p, net.grain_free_area, net.bond_ring_area, net.bond_ring_volume, solid_exact);
-  net.health.sample_volume = box.volume();
+  net.health.sample_volume = box.volume;
   net.health.solid_volume_exact = solid_exact;
 
   {
@@ -385,10 +391,9 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   net.cell_volume = Eigen::VectorXd::Zero(np);
   net.volume = Eigen::VectorXd::Zero(np);
   net.cement_volume = Eigen::VectorXd::Zero(np);
-  net.walls.assign(static_cast<std::size_t>(np), 0);
-  net.wall_area.assign(static_cast<std::size_t>(np), {});
   Eigen::VectorXd solid = Eigen::VectorXd::Zero(np);
-  std::vector<std::map<int, double>> garea(static_cast<std::size_t>(np)), barea(static_cast<std::size_t>(np));
+  std::vector<std::map<int, double>> garea(static_cast<std::size_t>(np)), barea(static_cast<std::size_t>(np)),
+      warea(static_cast<std::size_t>(np));
   for (int ci = 0; ci < nc; ++ci) {
     const int q = pore_of[static_cast<std::size_t>(ci)];
     const CellData& d = cells[static_cast<std::size_t>(ci)];
@@ -396,10 +401,8 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
     net.centroid.col(q) += d.clip.volume * d.clip.centroid;
     solid[q] += d.solid + d.cement;
     net.cement_volume[q] += d.cement;
-    for (int w = 0; w < 6; ++w) {
-      net.wall_area[static_cast<std::size_t>(q)][static_cast<std::size_t>(w)] += d.clip.wall_area[static_cast<std::size_t>(w)];
-      if (d.clip.wall_area[static_cast<std::size_t>(w)] > 0) net.walls[static_cast<std::size_t>(q)] |= static_cast<std::uint8_t>(1u << w);
-    }
+    for (const auto& [w, a] : d.clip.wall_area)
+      if (a > 0) warea[static_cast<std::size_t>(q)][w] += a;
     for (const auto& [g, a] : d.grain_area) garea[static_cast<std::size_t>(q)][g] += a;
     for (const auto& [b, a] : d.bond_area) barea[static_cast<std::size_t>(q)][b] += a;
   }
@@ -434,6 +437,7 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   };
   to_csr(garea, net.pore_grain, true);
   to_csr(barea, net.pore_bond, false);
+  to_csr(warea, net.pore_wall, false);
   net.health.cell_volume = sum_cell;
   net.health.solid_volume = sum_solid;
   net.health.pore_volume = sum_pore;

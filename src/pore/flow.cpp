@@ -15,26 +15,29 @@ FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
   if (o.axis < 0 || o.axis > 2) throw InputError(fmt::format("flow axis {} is not 0, 1 or 2", o.axis));
   if (o.solver != "ldlt" && o.solver != "cg") throw InputError(fmt::format("flow solver '{}' is not ldlt or cg", o.solver));
   const int np = static_cast<int>(net.pores());
-  const auto in_bit = static_cast<std::uint8_t>(1u << (2 * o.axis)), out_bit = static_cast<std::uint8_t>(1u << (2 * o.axis + 1));
+  const int in_plane = net.region.axis_plane[static_cast<std::size_t>(o.axis)][0];
+  const int out_plane = net.region.axis_plane[static_cast<std::size_t>(o.axis)][1];
+  if (in_plane < 0 || out_plane < 0)
+    throw InputError(fmt::format("flow along {}: the sample has no walls across that axis (a cylinder has them along z)", "xyz"[o.axis]));
   // 0 free, 1 inlet, 2 outlet.
   std::vector<int> kind(static_cast<std::size_t>(np), 0);
   FlowResult r;
   double zin = 0, zout = 0, win = 0, wout = 0;
   for (int q = 0; q < np; ++q) {
-    const auto w = net.walls[static_cast<std::size_t>(q)];
-    const auto& wa = net.wall_area[static_cast<std::size_t>(q)];
-    if (w & in_bit) {
-      kind[static_cast<std::size_t>(q)] = 1;
-      ++r.inlet_pores;
-      const double a = wa[static_cast<std::size_t>(2 * o.axis)];
-      zin += a * net.centroid(o.axis, q);
-      win += a;
-    } else if (w & out_bit) {
-      kind[static_cast<std::size_t>(q)] = 2;
-      ++r.outlet_pores;
-      const double a = wa[static_cast<std::size_t>(2 * o.axis + 1)];
-      zout += a * net.centroid(o.axis, q);
-      wout += a;
+    for (auto k = net.pore_wall.offset[static_cast<std::size_t>(q)]; k < net.pore_wall.offset[static_cast<std::size_t>(q) + 1]; ++k) {
+      const int w = net.pore_wall.index[static_cast<std::size_t>(k)];
+      const double a = net.pore_wall.value[static_cast<std::size_t>(k)];
+      if (w == in_plane && kind[static_cast<std::size_t>(q)] == 0) {
+        kind[static_cast<std::size_t>(q)] = 1;
+        ++r.inlet_pores;
+        zin += a * net.centroid(o.axis, q);
+        win += a;
+      } else if (w == out_plane && kind[static_cast<std::size_t>(q)] == 0) {
+        kind[static_cast<std::size_t>(q)] = 2;
+        ++r.outlet_pores;
+        zout += a * net.centroid(o.axis, q);
+        wout += a;
+      }
     }
   }
   if (r.inlet_pores == 0 || r.outlet_pores == 0)
@@ -126,9 +129,10 @@ FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
     if (kb == 2 && ka != 2) r.outflow_rate += f;
     if (ka == 2 && kb != 2) r.outflow_rate -= f;
   }
-  const int a1 = (o.axis + 1) % 3, a2 = (o.axis + 2) % 3;
-  r.area = (net.box.hi[a1] - net.box.lo[a1]) * (net.box.hi[a2] - net.box.lo[a2]);
-  r.length_walls = net.box.hi[o.axis] - net.box.lo[o.axis];
+  const auto& lo = net.region.planes[static_cast<std::size_t>(in_plane)];
+  const auto& hi = net.region.planes[static_cast<std::size_t>(out_plane)];
+  r.length_walls = hi.offset + lo.offset;  // lo's normal is -e_axis: offset = -x_lo
+  r.area = net.region.volume / r.length_walls;
   r.length_layers = zout / wout - zin / win;
   r.permeability = r.flow_rate * net.viscosity * r.length_walls / (r.area * o.pressure_drop);
   r.permeability_layers = r.flow_rate * net.viscosity * r.length_layers / (r.area * o.pressure_drop);

@@ -39,19 +39,18 @@ double tet_volume(const Vector3d& a, const Vector3d& b, const Vector3d& c, const
 namespace {
 using Polygon = std::vector<Vector3d>;
 
-// Keeps the part of a polygon with s * (x[axis] - c) <= 0; returns the points created on the plane.
-Polygon clip_polygon(const Polygon& in, int axis, double c, double s, std::vector<Vector3d>* cut) {
+// Keeps the part of a polygon with h.distance(x) <= 0; collects the points created on the plane.
+Polygon clip_polygon(const Polygon& in, const HalfSpace& h, std::vector<Vector3d>* cut) {
   Polygon out;
   const std::size_t n = in.size();
   for (std::size_t k = 0; k < n; ++k) {
     const Vector3d& p = in[k];
     const Vector3d& q = in[(k + 1) % n];
-    const double dp = s * (p[axis] - c), dq = s * (q[axis] - c);
+    const double dp = h.distance(p), dq = h.distance(q);
     if (dp <= 0) out.push_back(p);
     if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) {
       const double t = dp / (dp - dq);
-      Vector3d x = p + t * (q - p);
-      x[axis] = c;
+      const Vector3d x = p + t * (q - p);
       out.push_back(x);
       if (cut) cut->push_back(x);
     } else if (dp == 0 && cut) {
@@ -61,17 +60,17 @@ Polygon clip_polygon(const Polygon& in, int axis, double c, double s, std::vecto
   return out;
 }
 
-// Orders points lying on the plane x[axis] = c around their mean, counter-clockwise seen along
-// +s e_axis (the outward normal of the kept side), dropping duplicates.
-Polygon close_cut(std::vector<Vector3d> pts, int axis, double s) {
+// Orders points lying on the plane of h around their mean, counter-clockwise about h.normal (the
+// outward normal of the kept side), dropping duplicates.
+Polygon close_cut(std::vector<Vector3d> pts, const HalfSpace& h) {
   Polygon out;
   if (pts.size() < 3) return out;
   Vector3d m = Vector3d::Zero();
   for (const auto& p : pts) m += p;
   m /= static_cast<double>(pts.size());
-  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  const Vector3d u = h.normal.unitOrthogonal(), v = h.normal.cross(u);
   std::sort(pts.begin(), pts.end(), [&](const Vector3d& p, const Vector3d& q) {
-    return s * std::atan2(p[a2] - m[a2], p[a1] - m[a1]) < s * std::atan2(q[a2] - m[a2], q[a1] - m[a1]);
+    return std::atan2((p - m).dot(v), (p - m).dot(u)) < std::atan2((q - m).dot(v), (q - m).dot(u));
   });
   double scale = 0;
   for (const auto& p : pts) scale = std::max(scale, (p - m).norm());
@@ -89,10 +88,10 @@ double polygon_area(const Polygon& p) {
 }
 }  // namespace
 
-ClippedCell clip_tet(const std::array<Vector3d, 4>& v, const Box& box) {
+ClippedCell clip_tet(const std::array<Vector3d, 4>& v, const Region& region) {
   ClippedCell out;
   bool inside = true;
-  for (const auto& p : v) inside = inside && box.contains(p);
+  for (const auto& p : v) inside = inside && region.contains(p);
   if (inside) {
     out.volume = tet_volume(v[0], v[1], v[2], v[3]);
     out.centroid = 0.25 * (v[0] + v[1] + v[2] + v[3]);
@@ -102,27 +101,36 @@ ClippedCell clip_tet(const std::array<Vector3d, 4>& v, const Box& box) {
   std::vector<Polygon> faces = {{v[0], v[2], v[1]}, {v[0], v[1], v[3]}, {v[1], v[2], v[3]}, {v[0], v[3], v[2]}};
   if ((v[1] - v[0]).dot((v[2] - v[0]).cross(v[3] - v[0])) < 0)
     for (auto& f : faces) std::reverse(f.begin(), f.end());
-  for (int w = 0; w < 6; ++w) {
-    const int axis = w / 2;
-    const double s = (w % 2 == 0) ? -1.0 : 1.0;  // keep x >= lo, x <= hi
-    const double c = (w % 2 == 0) ? box.lo[axis] : box.hi[axis];
+  for (std::size_t w = 0; w < region.planes.size(); ++w) {
+    const HalfSpace& h = region.planes[w];
     bool any_out = false;
     for (const auto& f : faces)
-      for (const auto& p : f) any_out = any_out || s * (p[axis] - c) > 0;
+      for (const auto& p : f) any_out = any_out || h.distance(p) > 0;
     if (!any_out) continue;
     std::vector<Polygon> next;
     std::vector<Vector3d> cut;
     for (const auto& f : faces) {
-      Polygon g = clip_polygon(f, axis, c, s, &cut);
+      Polygon g = clip_polygon(f, h, &cut);
       if (g.size() >= 3) next.push_back(std::move(g));
     }
-    Polygon cap = close_cut(cut, axis, s);
+    Polygon cap = close_cut(cut, h);
     if (!cap.empty()) {
-      out.wall_area[static_cast<std::size_t>(w)] = polygon_area(cap);
+      out.wall_area.emplace_back(static_cast<int>(w), polygon_area(cap));
       next.push_back(std::move(cap));
     }
     faces = std::move(next);
     if (faces.empty()) return out;
+  }
+  // A cut face can be clipped away again by a later plane (a corner): keep only areas that remain.
+  for (auto& [w, a] : out.wall_area) {
+    double remain = 0;
+    const HalfSpace& h = region.planes[static_cast<std::size_t>(w)];
+    for (const auto& f : faces) {
+      bool on = true;
+      for (const auto& p : f) on = on && std::abs(h.distance(p)) <= 1e-12 * (region.hi - region.lo).norm();
+      if (on) remain += polygon_area(f);
+    }
+    a = remain;
   }
   // Volume and centroid by the divergence theorem, fanning every face from a reference point.
   const Vector3d o = faces[0][0];
@@ -139,28 +147,25 @@ ClippedCell clip_tet(const std::array<Vector3d, 4>& v, const Box& box) {
   return out;
 }
 
-ClippedTriangle clip_triangle(const Vector3d& a, const Vector3d& b, const Vector3d& c, const Box& box) {
+ClippedTriangle clip_triangle(const Vector3d& a, const Vector3d& b, const Vector3d& c, const Region& region) {
   ClippedTriangle out;
-  if (box.contains(a) && box.contains(b) && box.contains(c)) {
+  if (region.contains(a) && region.contains(b) && region.contains(c)) {
     out.area = 0.5 * (b - a).cross(c - a).norm();
     return out;
   }
   Polygon p = {a, b, c};
-  for (int w = 0; w < 6 && p.size() >= 3; ++w) {
-    const int axis = w / 2;
-    const double s = (w % 2 == 0) ? -1.0 : 1.0;
-    const double cc = (w % 2 == 0) ? box.lo[axis] : box.hi[axis];
-    p = clip_polygon(p, axis, cc, s, nullptr);
-  }
+  for (std::size_t w = 0; w < region.planes.size() && p.size() >= 3; ++w) p = clip_polygon(p, region.planes[w], nullptr);
   if (p.size() < 3) return out;
   out.area = polygon_area(p);
-  const double tol = 1e-9 * (box.hi - box.lo).norm();
+  const double tol = 1e-9 * (region.hi - region.lo).norm();
   for (std::size_t k = 0; k < p.size(); ++k) {
     const Vector3d& x = p[k];
     const Vector3d& y = p[(k + 1) % p.size()];
-    for (int axis = 0; axis < 3; ++axis)
-      for (double cc : {box.lo[axis], box.hi[axis]})
-        if (std::abs(x[axis] - cc) <= tol && std::abs(y[axis] - cc) <= tol) out.wall_edge += (y - x).norm();
+    for (const auto& h : region.planes)
+      if (std::abs(h.distance(x)) <= tol && std::abs(h.distance(y)) <= tol) {
+        out.wall_edge += (y - x).norm();
+        break;
+      }
   }
   return out;
 }

@@ -34,20 +34,20 @@ double dihedral_angle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, cons
 double corner_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 double tet_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Eigen::Vector3d& d);
 
-/// A tetrahedron clipped by a box.
+/// A tetrahedron clipped by the sample's walls.
 struct ClippedCell {
-  double volume = 0;              ///< m^3 inside the box
+  double volume = 0;              ///< m^3 inside the region
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  std::array<double, 6> wall_area{};  ///< m^2 of the cell's cut face on each wall (xlo xhi ylo yhi zlo zhi)
+  std::vector<std::pair<int, double>> wall_area;  ///< (plane, m^2 of the cell's cut face on it)
 };
-ClippedCell clip_tet(const std::array<Eigen::Vector3d, 4>& v, const Box& box);
+ClippedCell clip_tet(const std::array<Eigen::Vector3d, 4>& v, const Region& region);
 
-/// A triangle clipped by a box: its area inside and the length of the edges the walls cut.
+/// A triangle clipped by the walls: its area inside and the length of the edges on walls.
 struct ClippedTriangle {
   double area = 0;         ///< m^2
   double wall_edge = 0;    ///< m of boundary that lies on a wall (wetted by the wall)
 };
-ClippedTriangle clip_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Box& box);
+ClippedTriangle clip_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Region& region);
 
 /// The contact-cement ring (see the header): volume, free surface and the covered caps.
 struct CementRing {

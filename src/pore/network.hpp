@@ -22,12 +22,8 @@ struct Csr {
   double row_sum(std::size_t r) const;
 };
 
-/// Bits of PoreNetwork::walls: which walls a pore touches (its cut face on that wall has area).
-enum WallBit : std::uint8_t { kXlo = 1, kXhi = 2, kYlo = 4, kYhi = 8, kZlo = 16, kZhi = 32 };
-inline constexpr const char* kWallNames[] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
-
 struct NetworkHealth {
-  double sample_volume = 0;      ///< m^3, the box
+  double sample_volume = 0;      ///< m^3, inside the walls
   double cell_volume = 0;        ///< m^3, sum of the clipped cells (= sample volume when the cells tile it)
   double solid_volume = 0;       ///< m^3, sum over pores of grain sectors - lenses + cement
   double solid_volume_exact = 0; ///< m^3, closed form: sum 4/3 pi r^3 - lenses + cement rings
@@ -45,14 +41,13 @@ struct NetworkHealth {
 };
 
 struct PoreNetwork {
-  Box box;
+  Region region;                      ///< the walls
   // Pores.
   Eigen::Matrix3Xd centroid;          ///< m, volume-weighted centroid of the pore's cells inside the box
   Eigen::VectorXd cell_volume;        ///< m^3, the pore's cells clipped by the box
   Eigen::VectorXd volume;             ///< m^3, fluid volume
   Eigen::VectorXd cement_volume;      ///< m^3 of bond cement inside the pore
-  std::vector<std::uint8_t> walls;    ///< WallBit mask
-  std::vector<std::array<double, 6>> wall_area;  ///< m^2 of the pore's cut face on each wall
+  Csr pore_wall;                      ///< m^2 of the pore's cut face on each wall (index: Region plane)
   // Throats.
   std::vector<std::int32_t> throat_a, throat_b;  ///< pores, a < b
   Eigen::VectorXd throat_area;        ///< m^2 fluid area of the facet(s)

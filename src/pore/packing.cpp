@@ -64,23 +64,78 @@ Packing read_text_packing(const std::string& file) {
     p.box.hi[a] = b[0][static_cast<std::size_t>(2 * a + 1)];
   }
   p.bond_radius.resize(0);
+  p.region = Region::from_box(p.box);
   validate(p, file);
   return p;
+}
+
+bool Region::contains(const Eigen::Vector3d& x) const {
+  for (const auto& h : planes)
+    if (h.distance(x) > 0) return false;
+  return true;
+}
+
+Region Region::from_box(const Box& b) {
+  Region r;
+  const char* names[] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      HalfSpace h;
+      h.normal = Eigen::Vector3d::Zero();
+      h.normal[a] = side == 0 ? -1.0 : 1.0;
+      h.offset = side == 0 ? -b.lo[a] : b.hi[a];
+      h.name = names[2 * a + side];
+      r.axis_plane[static_cast<std::size_t>(a)][static_cast<std::size_t>(side)] = static_cast<int>(r.planes.size());
+      r.planes.push_back(h);
+    }
+  r.volume = b.volume();
+  r.lo = b.lo;
+  r.hi = b.hi;
+  return r;
+}
+
+Region Region::cylinder(double cx, double cy, double rad, double z_lo, double z_hi, int sides) {
+  Region r;
+  HalfSpace lo, hi;
+  lo.normal = -Eigen::Vector3d::UnitZ();
+  lo.offset = -z_lo;
+  lo.name = "zlo";
+  hi.normal = Eigen::Vector3d::UnitZ();
+  hi.offset = z_hi;
+  hi.name = "zhi";
+  r.axis_plane[2] = {0, 1};
+  r.planes = {lo, hi};
+  const double pi = 3.141592653589793;
+  for (int k = 0; k < sides; ++k) {
+    const double th = 2 * pi * (k + 0.5) / sides;
+    HalfSpace h;
+    h.normal = Eigen::Vector3d(std::cos(th), std::sin(th), 0.0);
+    h.offset = h.normal.dot(Eigen::Vector3d(cx, cy, 0)) + rad;
+    h.name = fmt::format("lateral{}", k);
+    r.planes.push_back(h);
+  }
+  r.volume = sides * rad * rad * std::tan(pi / sides) * (z_hi - z_lo);
+  const double rc = rad / std::cos(pi / sides);
+  r.lo = Eigen::Vector3d(cx - rc, cy - rc, z_lo);
+  r.hi = Eigen::Vector3d(cx + rc, cy + rc, z_hi);
+  return r;
 }
 
 void validate(const Packing& p, const std::string& what) {
   const std::size_t n = p.grains();
   if (static_cast<std::size_t>(p.centre.cols()) != n || p.id.size() != n)
     throw InputError(fmt::format("{}: {} centres, {} radii, {} ids: the arrays must agree", what, p.centre.cols(), n, p.id.size()));
+  if (p.region.planes.size() < 4 || !(p.region.volume > 0))
+    throw InputError(fmt::format("{}: the walls enclose no volume", what));
   for (int a = 0; a < 3; ++a)
-    if (!(p.box.hi[a] > p.box.lo[a]))
+    if (!(p.region.hi[a] > p.region.lo[a]))
       throw InputError(fmt::format("{}: wall {} must exceed wall {} ({} <= {})", what, "xyz"[a] + std::string("hi"),
-                                   "xyz"[a] + std::string("lo"), p.box.hi[a], p.box.lo[a]));
+                                   "xyz"[a] + std::string("lo"), p.region.hi[a], p.region.lo[a]));
   for (std::size_t k = 0; k < n; ++k) {
     const auto e = static_cast<Eigen::Index>(k);
     if (!(p.radius[e] > 0) || !std::isfinite(p.radius[e]))
       throw InputError(fmt::format("{}: grain {} (id {}) has radius {}; radii must be positive", what, k, p.id[k], p.radius[e]));
-    if (!p.centre.col(e).allFinite() || !p.box.contains(p.centre.col(e)))
+    if (!p.centre.col(e).allFinite() || !p.region.contains(p.centre.col(e)))
       throw InputError(fmt::format("{}: grain {} (id {}) at ({:g}, {:g}, {:g}) m lies outside the walls", what, k, p.id[k],
                                    p.centre(0, e), p.centre(1, e), p.centre(2, e)));
   }

@@ -11,6 +11,7 @@
 #include "pore/builder.hpp"
 #include "pore/flow.hpp"
 #include "pore/geometry.hpp"
+#include "common/error.hpp"
 
 using namespace rd::pore;
 using Eigen::Vector3d;
@@ -32,6 +33,7 @@ Packing simple_cubic(int n, double a, double rb = 0) {
       }
   p.box.lo = Vector3d::Zero();
   p.box.hi = Vector3d::Constant(2 * a * n);
+  p.region = Region::from_box(p.box);
   if (rb > 0) {
     // Bond every lattice neighbour pair along x.
     for (int q = 0; q < k; ++q)
@@ -59,14 +61,16 @@ TEST(PoreGeometry, SolidAndDihedralAnglesOfACubeCorner) {
 }
 
 TEST(PoreGeometry, ClippedTetrahedronAgainstAnalyticVolumes) {
-  Box box;
-  box.lo = Vector3d::Zero();
-  box.hi = Vector3d::Ones();
+  Box b;
+  b.lo = Vector3d::Zero();
+  b.hi = Vector3d::Ones();
+  const Region box = Region::from_box(b);
   // Tetrahedron (0,0,0), (2,0,0), (0,2,0), (0,0,2): inside the unit cube is the cube minus the corner
   // tetrahedron x + y + z > 2 at (1,1,1): 1 - 1/6.
   ClippedCell c = clip_tet({Vector3d(0, 0, 0), Vector3d(2, 0, 0), Vector3d(0, 2, 0), Vector3d(0, 0, 2)}, box);
   EXPECT_NEAR(c.volume, 1.0 - 1.0 / 6.0, 1e-14);
-  EXPECT_NEAR(c.wall_area[1], 0.5, 1e-14);  // the cut on x = 1: triangle y + z <= 1
+  ASSERT_EQ(c.wall_area.size(), 3u);       // cuts on x = 1, y = 1, z = 1: triangles y + z <= 1 etc.
+  for (const auto& [w, area] : c.wall_area) EXPECT_NEAR(area, 0.5, 1e-14) << w;
   // A tetrahedron wholly inside.
   c = clip_tet({Vector3d(0.1, 0.1, 0.1), Vector3d(0.9, 0.1, 0.1), Vector3d(0.1, 0.9, 0.1), Vector3d(0.1, 0.1, 0.9)}, box);
   EXPECT_NEAR(c.volume, std::pow(0.8, 3) / 6.0, 1e-15);
@@ -188,4 +192,39 @@ TEST(PoreNetwork, RandomPackingPermeabilityLinearIsotropicAndNearKozenyCarman) {
   // statistical spread of an 8000-grain sample's pore network permeability is a few per cent.
   EXPECT_NEAR(x.permeability / z1.permeability, 1.0, 0.06);
   EXPECT_NEAR(y.permeability / z1.permeability, 1.0, 0.06);
+}
+
+TEST(PoreNetwork, CylindricalSampleTilesThePrismAndFlowsAlongItsAxis) {
+  // The grains of the dense packing that lie wholly inside a cylinder (a 48-sided prism) of radius
+  // 0.7 mm about the box axis, between its platens.
+  const Packing full = read_text_packing(kPacking);
+  const Vector3d c = 0.5 * (full.box.lo + full.box.hi);
+  const double rc = 7e-4;
+  const Region region = Region::cylinder(c[0], c[1], rc, full.box.lo[2], full.box.hi[2], 48);
+  Packing p;
+  std::vector<int> keep;
+  for (int g = 0; g < static_cast<int>(full.grains()); ++g) {
+    const Vector3d x = full.centre.col(g);
+    bool inside = true;
+    for (const auto& h : region.planes) inside = inside && h.distance(x) + full.radius[g] <= 0;
+    if (inside) keep.push_back(g);
+  }
+  p.centre.resize(3, static_cast<Eigen::Index>(keep.size()));
+  p.radius.resize(static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    p.centre.col(static_cast<Eigen::Index>(k)) = full.centre.col(keep[k]);
+    p.radius[static_cast<Eigen::Index>(k)] = full.radius[keep[k]];
+    p.id.push_back(static_cast<std::int64_t>(k));
+  }
+  p.box.lo = region.lo;
+  p.box.hi = region.hi;
+  p.region = region;
+  const PoreNetwork net = build_network(p);
+  EXPECT_LT(net.health.volume_closure, 1e-9);
+  EXPECT_LT(net.health.solid_closure, 1e-9);
+  EXPECT_EQ(net.health.hidden_grains, 0u);
+  const FlowResult f = solve_flow(net);
+  EXPECT_GT(f.permeability, 0);
+  EXPECT_NEAR(f.outflow_rate / f.flow_rate, 1.0, 1e-9);
+  EXPECT_THROW(solve_flow(net, FlowOptions{0, 1e3, "cg", 1e-12, nullptr}), rd::InputError);  // no walls across x
 }

@@ -12,6 +12,8 @@
 #include "common/units.hpp"
 #include <cmath>
 #include "app/studies.hpp"
+#include "app/pore_bridge.hpp"
+#include "pore/conductance.hpp"
 #include "common/error.hpp"
 #include "io/atomic_file.hpp"
 
@@ -81,6 +83,16 @@ int main(int argc, char** argv) {
   double brine_ph = -100.0;
   cmd_brine->add_option("--ph", brine_ph, "fix the pH instead of balancing the charge on H+");
   cmd_brine->add_flag("--json", brine_json, "print the whole state as JSON");
+
+  rd::app::PermeabilityCommand perm;
+  bool perm_json = false;
+  auto* cmd_perm = app.add_subcommand("permeability", "pore network of a packing and its permeability (Stokes flow)");
+  cmd_perm->add_option("packing", perm.packing, "sample.h5, or a text packing (x y z r per line, m) with box.txt beside it")
+      ->required()->check(CLI::ExistingFile);
+  cmd_perm->add_option("--axis", perm.axis, "flow axis: x, y or z")->check(CLI::IsMember({"x", "y", "z"}))->capture_default_str();
+  cmd_perm->add_option("--conductance", perm.conductance, "throat conductance model: chareyre2012 or series_conduit")
+      ->check(CLI::IsMember(rd::pore::conductance_models()))->capture_default_str();
+  cmd_perm->add_flag("--json", perm_json, "print one JSON object");
 
   std::string h5, hist, csv;
   auto* cmd_export = app.add_subcommand("export", "export a history table of a run file to CSV");
@@ -184,6 +196,19 @@ int main(int argc, char** argv) {
                      j["gas"]["co2_model"].get<std::string>());
         for (const auto& [el, m] : j["molalities"].items()) fmt::print("  {:8s} {:.6g} mol/kg\n", el, m.get<double>());
         for (const auto& [ph, si] : j["saturation_indices"].items()) fmt::print("  SI {:12s} {:8.4f}\n", ph, si.get<double>());
+      }
+    } else if (cmd_perm->parsed()) {
+      const nlohmann::json j = rd::app::permeability_report(perm);
+      if (perm_json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        fmt::print("permeability_m2 {:.6g}\npores {}\nthroats {}\npore_volume_m3 {:.6g}\nporosity {:.5f}\n",
+                   j["permeability_m2"].get<double>(), j["pores"].get<long>(), j["throats"].get<long>(),
+                   j["pore_volume_m3"].get<double>(), j["porosity"].get<double>());
+        fmt::print("  ({} grains, {} bonds; flow along {}; {}; extraction {:.3f} s, flow {:.3f} s)\n", j["grains"].get<long>(),
+                   j["bonds"].get<long>(), perm.axis, j["length_convention"].get<std::string>(),
+                   j["time_s"]["extraction"].get<double>(), j["time_s"]["flow"].get<double>());
+        for (const auto& pr : j["health"]["problems"]) fmt::print("  warning: {}\n", pr.get<std::string>());
       }
     } else if (cmd_default->parsed()) {
       std::cout << rd::app::kDefaultScenario;

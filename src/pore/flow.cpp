@@ -100,7 +100,7 @@ FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
       if (solver.info() != Eigen::Success) throw ModelError("flow: the pressure matrix could not be factorised");
       x = solver.solve(rhs);
     } else {
-      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg;
       cg.setTolerance(o.cg_tolerance);
       cg.setMaxIterations(10 * nu + 100);
       cg.compute(A);

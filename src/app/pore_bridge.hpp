@@ -1,0 +1,34 @@
+// reactdem: the DEM packing handed to the pore network as plain geometry (the app owns both, so
+// dem and pore never see each other), and the `reactdem permeability` command.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dem/engine.hpp"
+#include "pore/builder.hpp"
+#include "pore/flow.hpp"
+
+namespace rd::app {
+
+/// Grains, bonds and walls of an engine. A cylinder becomes a prism of max(48, 4 n_theta) sides
+/// circumscribing its mean segment radius between the platens; six planar walls become a box.
+pore::Packing packing_from_engine(const dem::DemEngine& engine);
+
+/// A packing from a reactdem sample file (`*.h5`) or a text packing (`x y z r` lines + box.txt).
+pore::Packing load_packing(const std::string& path);
+
+struct PermeabilityCommand {
+  std::string packing;
+  std::string axis = "z";
+  std::string conductance = "chareyre2012";
+  double pressure_drop = 1e3;  ///< Pa
+};
+
+/// `reactdem permeability`: permeability_m2, pores, throats, pore_volume_m3, porosity and the
+/// health of the network, timings.
+nlohmann::json permeability_report(const PermeabilityCommand& cmd);
+
+/// The network's numbers every report shares (pores, throats, volumes, health).
+nlohmann::json network_summary(const pore::PoreNetwork& net);
+
+}  // namespace rd::app

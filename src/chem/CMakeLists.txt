@@ -13,7 +13,8 @@ add_library(reactdem_chem
   brine.cpp
   duan_sun.cpp
   rates.cpp
-  batch.cpp)
+  batch.cpp
+  transport.cpp)
 target_include_directories(reactdem_chem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(reactdem_chem SYSTEM PRIVATE ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(reactdem_chem PUBLIC reactdem_common fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX

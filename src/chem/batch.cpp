@@ -31,6 +31,7 @@ struct Rhs {
   std::string last_error;
 
   explicit Rhs(const BatchProblem& pr) : p(pr), in(pr.initial) {
+    if (p.warm_start && p.warm_start->valid) ws = *p.warm_start;
     co2g = p.sys->phase_index("CO2(g)");
     if (p.open_co2) {
       if (co2g < 0) throw InputError("an open system needs the phase CO2(g) in the chemical system");
@@ -175,7 +176,145 @@ int cvode_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N
 void check(int flag, const char* what) {
   if (flag < 0) throw ModelError(fmt::format("CVODE: {} failed (flag {})", what, flag));
 }
+
+// CVODE (BDF, Newton, dense direct solver, fd_jacobian) on the n extents of an Rhs, held by RAII.
+struct Cvode {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  void* mem = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  Cvode(int n, Rhs* rhs, double rtol, double atol, long max_steps) {
+    check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+    y = N_VNew_Serial(n, ctx);
+    for (int k = 0; k < n; ++k) NV_Ith_S(y, k) = 0.0;
+    mem = CVodeCreate(CV_BDF, ctx);
+    A = SUNDenseMatrix(n, n, ctx);
+    LS = SUNLinSol_Dense(y, A, ctx);
+    try {
+      check(CVodeInit(mem, cvode_rhs, 0.0, y), "CVodeInit");
+      check(CVodeSStolerances(mem, rtol, atol), "CVodeSStolerances");
+      check(CVodeSetUserData(mem, rhs), "CVodeSetUserData");
+      check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
+      check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
+      check(CVodeSetMaxNumSteps(mem, max_steps), "CVodeSetMaxNumSteps");
+      check(CVodeSetMaxErrTestFails(mem, 20), "CVodeSetMaxErrTestFails");
+      check(CVodeSetMaxConvFails(mem, 50), "CVodeSetMaxConvFails");
+    } catch (...) {
+      release();
+      throw;
+    }
+  }
+  ~Cvode() { release(); }
+  Cvode(const Cvode&) = delete;
+  Cvode& operator=(const Cvode&) = delete;
+  void release() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+    mem = nullptr;
+    LS = nullptr;
+    A = nullptr;
+    y = nullptr;
+    ctx = nullptr;
+  }
+  void add_stats(BatchStats& s, int n) const {
+    long v = 0;
+    CVodeGetNumSteps(mem, &v);
+    s.steps += v;
+    CVodeGetNumRhsEvals(mem, &v);
+    s.rhs_evals += v;
+    CVodeGetNumJacEvals(mem, &v);
+    s.jacobian_evals += v;
+    s.rhs_evals_jacobian += v * n;
+    CVodeGetNumNonlinSolvIters(mem, &v);
+    s.newton_iters += v;
+  }
+};
 }  // namespace
+
+struct KineticCell::Impl {
+  BatchProblem p;
+  Rhs rhs;
+  std::unique_ptr<Cvode> cv;  // none for a cell without kinetic reactions (a tracer cell)
+  Eigen::VectorXd step;
+  BatchStats stats;
+  bool state_current = false;
+  explicit Impl(const BatchProblem& pr)
+      : p(pr), rhs(p), step(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.reactions.size()))) {
+    if (!p.reactions.empty()) cv = std::make_unique<Cvode>(static_cast<int>(p.reactions.size()), &rhs, p.rtol, p.atol, p.max_steps);
+  }
+};
+
+KineticCell::KineticCell(const BatchProblem& problem) {
+  if (!problem.sys) throw ModelError("kinetic cell: no chemical system");
+  impl_ = std::make_unique<Impl>(problem);
+}
+KineticCell::~KineticCell() = default;
+
+const Eigen::VectorXd& KineticCell::advance(double dt) {
+  Impl& m = *impl_;
+  const int n = static_cast<int>(m.p.reactions.size());
+  if (n == 0) return m.step;
+  m.rhs.in = m.p.initial;
+  if (m.p.open_co2) m.rhs.in.constraints = {{m.rhs.co2g, std::log10(m.p.co2_fugacity_atm)}};
+  for (int k = 0; k < n; ++k) NV_Ith_S(m.cv->y, k) = 0.0;
+  check(CVodeReInit(m.cv->mem, 0.0, m.cv->y), "CVodeReInit");
+  double t = 0.0;
+  const double c0 = cpu_seconds();
+  const long spec0 = m.rhs.speciations, it0 = m.rhs.iterations;
+  const int flag = CVode(m.cv->mem, dt, m.cv->y, &t, CV_NORMAL);
+  m.stats.cpu_integration_s += cpu_seconds() - c0;
+  m.cv->add_stats(m.stats, n);
+  m.stats.speciations += m.rhs.speciations - spec0;
+  m.stats.speciation_iterations += m.rhs.iterations - it0;
+  if (flag < 0)
+    throw ModelError(fmt::format("CVODE failed at t = {:g} s of a {:g} s step (flag {}){}", t, dt, flag,
+                                 m.rhs.last_error.empty() ? "" : ": " + m.rhs.last_error));
+  for (int k = 0; k < n; ++k) m.step[k] = NV_Ith_S(m.cv->y, k);
+  for (int k = 0; k < n; ++k) {
+    const auto& R = m.p.reactions[static_cast<std::size_t>(k)];
+    m.p.initial.totals += R.nu * m.step[k];
+    m.p.initial.water_moles += R.nu_w * m.step[k];
+    m.p.minerals[static_cast<std::size_t>(R.mineral)].moles0 -= m.step[k];
+  }
+  for (int j = 1; j < m.p.initial.totals.size(); ++j) m.p.initial.totals[j] = std::max(m.p.initial.totals[j], kTraceTotal);
+  m.state_current = false;
+  return m.step;
+}
+
+const SpeciationInput& KineticCell::solution() const { return impl_->p.initial; }
+
+void KineticCell::set_solution(const Eigen::VectorXd& totals, double water_moles, double charge) {
+  impl_->p.initial.totals = totals;
+  impl_->p.initial.water_moles = water_moles;
+  impl_->p.initial.charge = charge;
+  impl_->state_current = false;
+}
+
+void KineticCell::set_mineral(std::size_t m, double moles, double area) {
+  auto& M = impl_->p.minerals.at(m);
+  M.moles0 = moles;
+  M.area0 = area;
+}
+
+double KineticCell::moles(std::size_t m) const { return impl_->p.minerals.at(m).moles0; }
+
+const AqueousState& KineticCell::state() {
+  Impl& m = *impl_;
+  if (!m.state_current) {
+    m.rhs.in = m.p.initial;
+    if (m.p.open_co2) m.rhs.in.constraints = {{m.rhs.co2g, std::log10(m.p.co2_fugacity_atm)}};
+    speciate(*m.p.sys, m.rhs.in, m.rhs.ws);
+    m.state_current = true;
+  }
+  return m.rhs.ws;
+}
+
+const BatchProblem& KineticCell::problem() const { return impl_->p; }
+const BatchStats& KineticCell::stats() const { return impl_->stats; }
 
 BatchProblem single_mineral_problem(const ChemicalSystem& sys, const SpeciationInput& initial, double phi_co2,
                                     const std::string& phase, double moles, double area,
@@ -291,60 +430,26 @@ BatchResult run_batch(const BatchProblem& p) {
   std::vector<double> y0(n, 0.0);
   record(0.0, y0.data());
 
-  SUNContext ctx = nullptr;
-  check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-  N_Vector y = N_VNew_Serial(n, ctx);
-  for (int k = 0; k < n; ++k) NV_Ith_S(y, k) = 0.0;
-  void* mem = CVodeCreate(CV_BDF, ctx);
-  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
-  auto cleanup = [&]() {
-    CVodeFree(&mem);
-    SUNLinSolFree(LS);
-    SUNMatDestroy(A);
-    N_VDestroy(y);
-    SUNContext_Free(&ctx);
-  };
-  try {
-    check(CVodeInit(mem, cvode_rhs, 0.0, y), "CVodeInit");
-    check(CVodeSStolerances(mem, p.rtol, p.atol), "CVodeSStolerances");
-    check(CVodeSetUserData(mem, &rhs), "CVodeSetUserData");
-    check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
-    check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
-    check(CVodeSetMaxNumSteps(mem, p.max_steps), "CVodeSetMaxNumSteps");
-    check(CVodeSetMaxErrTestFails(mem, 20), "CVodeSetMaxErrTestFails");
-    check(CVodeSetMaxConvFails(mem, 50), "CVodeSetMaxConvFails");
+  Cvode cv(n, &rhs, p.rtol, p.atol, p.max_steps);
+  {
     double t = 0.0;
     for (double tout : p.times) {
       if (tout <= t) continue;
       const double c0 = cpu_seconds();
-      const int flag = CVode(mem, tout, y, &t, CV_NORMAL);
+      const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
       res.stats.cpu_integration_s += cpu_seconds() - c0;
       if (flag < 0)
         throw ModelError(fmt::format("CVODE failed at t = {:g} s (flag {}){}", t, flag,
                                      rhs.last_error.empty() ? "" : ": " + rhs.last_error));
       const long spec = rhs.speciations, its = rhs.iterations;
-      record(t, N_VGetArrayPointer(y));
+      record(t, N_VGetArrayPointer(cv.y));
       rhs.speciations = spec;  // output speciations are not part of the integration's cost
       rhs.iterations = its;
     }
-    long v = 0;
-    CVodeGetNumSteps(mem, &v);
-    res.stats.steps = v;
-    CVodeGetNumRhsEvals(mem, &v);
-    res.stats.rhs_evals = v;
-    CVodeGetNumJacEvals(mem, &v);
-    res.stats.jacobian_evals = v;
-    res.stats.rhs_evals_jacobian = v * n;
-    CVodeGetNumNonlinSolvIters(mem, &v);
-    res.stats.newton_iters = v;
+    cv.add_stats(res.stats, n);
     res.stats.speciations = rhs.speciations;
     res.stats.speciation_iterations = rhs.iterations;
-  } catch (...) {
-    cleanup();
-    throw;
   }
-  cleanup();
   return res;
 }
 

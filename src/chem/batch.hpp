@@ -53,6 +53,9 @@ struct BatchProblem {
   double atol = 1e-15;        ///< CVODE absolute tolerance (mol)
   long max_steps = 200000;
   std::vector<double> times;  ///< output times (s), increasing, > 0
+  /// A converged state near `initial` to start the speciation from (e.g. the brine's own state);
+  /// without it the first speciation starts cold. Not owned.
+  const AqueousState* warm_start = nullptr;
 };
 
 /// Reaction written as "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O": the first term
@@ -83,6 +86,38 @@ struct BatchResult {
 };
 
 BatchResult run_batch(const BatchProblem& problem);
+
+/// One kinetic cell (a batch reactor, a pore, a column cell): the solution, its kinetic minerals
+/// with amounts and areas that the owner may set between steps (the pore network's exposure maps),
+/// and CVODE (BDF, dense Newton, the batch reactor's Jacobian) held for the cell's lifetime.
+/// advance(dt) integrates the extents over dt and folds them into the solution's totals and the
+/// minerals' amounts, so that the next step (after the owner has changed the totals, e.g. by
+/// transport) starts from there. Not copyable; one per cell.
+class KineticCell {
+ public:
+  explicit KineticCell(const BatchProblem& problem);  ///< problem.times is not used
+  ~KineticCell();
+  KineticCell(const KineticCell&) = delete;
+  KineticCell& operator=(const KineticCell&) = delete;
+
+  /// Integrates over dt (s); returns the moles reacted per reaction in this step (dissolution > 0).
+  /// Throws ModelError naming the time when CVODE fails.
+  const Eigen::VectorXd& advance(double dt);
+  /// The solution the next step starts from (totals per component, water, charge).
+  const SpeciationInput& solution() const;
+  void set_solution(const Eigen::VectorXd& totals, double water_moles, double charge);
+  /// Amount (mol) and, for the constant-area model, area (m^2) of mineral m.
+  void set_mineral(std::size_t m, double moles, double area);
+  double moles(std::size_t m) const;
+  /// The speciated solution at the end of the last step (speciates on demand).
+  const AqueousState& state();
+  const BatchProblem& problem() const;
+  const BatchStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// The common case: one kinetic mineral dissolving by its phase's reaction at constant area `area`
 /// (m^2) from `moles` (mol), in the closed solution `initial`; the output times are left empty.

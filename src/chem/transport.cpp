@@ -1,0 +1,225 @@
+#include "chem/transport.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "chem/brine.hpp"
+#include "common/error.hpp"
+
+namespace rd::chem {
+
+namespace {
+constexpr double kWaterMolPerKg = 55.508;  // mol of H2O in 1 kg (as SpeciationInput::water_moles)
+}
+
+double TransportTotals::relative_error() const {
+  double worst = 0;
+  for (int j = 1; j < stored.size(); ++j) {
+    const double scale = std::max({std::abs(stored0[j]), std::abs(in[j]), std::abs(stored[j]), 1e-300});
+    worst = std::max(worst, std::abs(stored[j] - stored0[j] - in[j] + out[j] - reacted[j]) / scale);
+  }
+  return worst;
+}
+
+TransportGraph chain_graph(int n, double dx, double w, double dt, double alpha, double de, bool correct) {
+  if (n < 1 || !(dx > 0) || !(w > 0) || !(dt > 0) || alpha < 0 || de < 0)
+    throw InputError(fmt::format("a chain needs cells >= 1 and positive length, water and time per shift (got {}, {}, {}, {})", n, dx, w, dt));
+  TransportGraph g;
+  const double q = w / dt, v = dx / dt;
+  const double dl = alpha * (correct ? 1.0 + 1.0 / n : 1.0) * v + de;
+  const double e = dl * w / (dx * dx);
+  for (int i = 0; i + 1 < n; ++i) {
+    g.a.push_back(i);
+    g.b.push_back(i + 1);
+  }
+  g.flow = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(g.a.size()), q);
+  g.exchange = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(g.a.size()), e);
+  g.inflow = {{0, q}};
+  g.outflow = {{n - 1, q}};
+  g.inlet_exchange = {{0, e}};
+  return g;
+}
+
+ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(problem) {
+  if (!p_.sys) throw ModelError("reactive transport: no chemical system");
+  const auto& g = p_.graph;
+  const std::size_t nc = p_.cells.size();
+  if (nc == 0) throw InputError("reactive transport: no cells");
+  if (g.a.size() != g.b.size() || static_cast<std::size_t>(g.flow.size()) != g.a.size() ||
+      static_cast<std::size_t>(g.exchange.size()) != g.a.size())
+    throw ModelError("reactive transport: the connection arrays differ in length");
+  for (std::size_t c = 0; c < g.a.size(); ++c)
+    if (g.a[c] < 0 || g.b[c] < 0 || static_cast<std::size_t>(g.a[c]) >= nc || static_cast<std::size_t>(g.b[c]) >= nc)
+      throw ModelError(fmt::format("reactive transport: connection {} joins cells outside 0..{}", c, nc - 1));
+  for (const auto& cp : p_.cells) cells_.push_back(std::make_unique<KineticCell>(cp));
+  reacted_.assign(nc, Eigen::VectorXd());
+  for (std::size_t i = 0; i < nc; ++i) reacted_[i] = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.cells[i].reactions.size()));
+  const int nb = p_.sys->n_basis();
+  boundary_per_kg_.resize(nb + 3);
+  boundary_per_kg_.head(nb) = p_.boundary.totals;
+  boundary_per_kg_[nb] = p_.boundary.water_moles;
+  boundary_per_kg_[nb + 1] = p_.boundary.charge;
+  boundary_per_kg_[nb + 2] = p_.boundary_water_kg;
+  boundary_per_kg_ /= p_.boundary_water_kg;
+  effluent_ = Eigen::VectorXd::Zero(nb + 3);
+  water_.resize(nc);
+  for (std::size_t i = 0; i < nc; ++i)
+    water_[i] = p_.cells[i].reactions.empty() ? cells_[i]->solution().water_moles / kWaterMolPerKg : cells_[i]->state().water_kg;
+  bal_.in = bal_.out = bal_.reacted = Eigen::VectorXd::Zero(nb);
+  bal_.stored0 = Eigen::VectorXd::Zero(nb);
+  for (std::size_t i = 0; i < nc; ++i) bal_.stored0 += cells_[i]->solution().totals;
+  bal_.stored = bal_.stored0;
+}
+
+ReactiveTransport::~ReactiveTransport() = default;
+
+Eigen::VectorXd ReactiveTransport::amounts(std::size_t i) const {
+  const SpeciationInput& s = cells_[i]->solution();
+  const int nb = p_.sys->n_basis();
+  Eigen::VectorXd u(nb + 3);
+  u.head(nb) = s.totals;
+  u[nb] = s.water_moles;
+  u[nb + 1] = s.charge;
+  u[nb + 2] = water_[i];
+  return u;
+}
+
+double ReactiveTransport::outflow_water_rate() const {
+  double q = 0;
+  for (const auto& [c, r] : p_.graph.outflow) q += r;
+  return q;
+}
+
+double ReactiveTransport::water_stored_kg() const {
+  double w = 0;
+  for (double x : water_) w += x;
+  return w;
+}
+
+void ReactiveTransport::transport(double dt) {
+  const auto& g = p_.graph;
+  const std::size_t nc = cells_.size();
+  const int nb = p_.sys->n_basis();
+  std::vector<Eigen::VectorXd> u(nc);
+  for (std::size_t i = 0; i < nc; ++i) u[i] = amounts(i);
+  auto water_kg = [&](std::size_t i) { return u[i][nb + 2]; };
+
+  // Advection: Courant number <= 1 per sub-step (1e-3 slack: a cell whose water changed by the
+  // reactions by less than that still takes one exact shift).
+  std::vector<double> out(nc, 0.0);
+  for (std::size_t c = 0; c < g.a.size(); ++c) out[static_cast<std::size_t>(g.flow[static_cast<Eigen::Index>(c)] > 0 ? g.a[c] : g.b[c])] += std::abs(g.flow[static_cast<Eigen::Index>(c)]);
+  for (const auto& [c, r] : g.outflow) out[static_cast<std::size_t>(c)] += r;
+  double courant = 0;
+  for (std::size_t i = 0; i < nc; ++i) courant = std::max(courant, out[i] * dt / water_kg(i));
+  nadv_ = courant > 0 ? static_cast<int>(std::ceil(courant - 1e-3)) : 0;
+  nadv_ = std::max(nadv_, courant > 0 ? 1 : 0);
+  Eigen::VectorXd eff = Eigen::VectorXd::Zero(nb + 3);
+  std::vector<Eigen::VectorXd> du(nc, Eigen::VectorXd::Zero(nb + 3));
+  for (int s = 0; s < nadv_; ++s) {
+    const double h = dt / nadv_;
+    for (auto& d : du) d.setZero();
+    for (std::size_t c = 0; c < g.a.size(); ++c) {
+      const double f = g.flow[static_cast<Eigen::Index>(c)];
+      if (f == 0) continue;
+      const auto from = static_cast<std::size_t>(f > 0 ? g.a[c] : g.b[c]), to = static_cast<std::size_t>(f > 0 ? g.b[c] : g.a[c]);
+      const Eigen::VectorXd m = (std::abs(f) * h / water_kg(from)) * u[from];
+      du[from] -= m;
+      du[to] += m;
+    }
+    for (const auto& [c, r] : g.inflow) {
+      const Eigen::VectorXd m = r * h * boundary_per_kg_;
+      du[static_cast<std::size_t>(c)] += m;
+      bal_.in += m.head(nb);
+      water_in_ += r * h;
+    }
+    for (const auto& [c, r] : g.outflow) {
+      const Eigen::VectorXd m = (r * h / water_kg(static_cast<std::size_t>(c))) * u[static_cast<std::size_t>(c)];
+      du[static_cast<std::size_t>(c)] -= m;
+      bal_.out += m.head(nb);
+      eff += m;
+    }
+    for (std::size_t i = 0; i < nc; ++i) u[i] += du[i];
+  }
+  if (eff[nb + 2] > 0) effluent_ = eff / eff[nb + 2];
+
+  // Dispersion / diffusion: sum e h / W <= 1/3 per cell and sub-step.
+  std::vector<double> ex(nc, 0.0);
+  for (std::size_t c = 0; c < g.a.size(); ++c) {
+    ex[static_cast<std::size_t>(g.a[c])] += g.exchange[static_cast<Eigen::Index>(c)];
+    ex[static_cast<std::size_t>(g.b[c])] += g.exchange[static_cast<Eigen::Index>(c)];
+  }
+  for (const auto& [c, e] : g.inlet_exchange) ex[static_cast<std::size_t>(c)] += e;
+  double mix = 0;
+  for (std::size_t i = 0; i < nc; ++i) mix = std::max(mix, ex[i] * dt / water_kg(i));
+  ndisp_ = mix > 0 ? static_cast<int>(std::ceil(3.0 * mix)) : 0;
+  for (int s = 0; s < ndisp_; ++s) {
+    const double h = dt / ndisp_;
+    for (auto& d : du) d.setZero();
+    for (std::size_t c = 0; c < g.a.size(); ++c) {
+      const double e = g.exchange[static_cast<Eigen::Index>(c)];
+      if (e <= 0) continue;
+      const auto a = static_cast<std::size_t>(g.a[c]), b = static_cast<std::size_t>(g.b[c]);
+      // Exchange of water masses e h in both directions: the water stays, the solutes mix.
+      Eigen::VectorXd m = e * h * (u[b] / water_kg(b) - u[a] / water_kg(a));
+      m[nb + 2] = 0;
+      du[a] += m;
+      du[b] -= m;
+    }
+    for (const auto& [c, e] : g.inlet_exchange) {
+      const auto i = static_cast<std::size_t>(c);
+      Eigen::VectorXd m = e * h * (boundary_per_kg_ - u[i] / water_kg(i));
+      m[nb + 2] = 0;
+      du[i] += m;
+      bal_.in += m.head(nb);
+    }
+    for (std::size_t i = 0; i < nc; ++i) u[i] += du[i];
+  }
+  for (std::size_t i = 0; i < nc; ++i) {
+    Eigen::VectorXd tot = u[i].head(nb);
+    for (int j = 1; j < nb; ++j) tot[j] = std::max(tot[j], kTraceTotal);
+    cells_[i]->set_solution(tot, u[i][nb], u[i][nb + 1]);
+    water_[i] = u[i][nb + 2];
+  }
+}
+
+void ReactiveTransport::step(double dt, bool strang) {
+  if (!(dt > 0)) throw ModelError(fmt::format("reactive transport: step {} s is not positive", dt));
+  if (strang) {
+    react(0.5 * dt);
+    transport(dt);
+    react(0.5 * dt);
+  } else {
+    transport(dt);
+    react(dt);
+  }
+  t_ += dt;
+}
+
+void ReactiveTransport::react(double dt) {
+  const std::size_t nc = cells_.size();
+  const int nb = p_.sys->n_basis();
+  std::vector<std::string> errors(nc);
+  std::vector<Eigen::VectorXd> moved(nc, Eigen::VectorXd::Zero(nb));
+#pragma omp parallel for schedule(dynamic, 4)
+  for (std::size_t i = 0; i < nc; ++i) {
+    try {
+      if (p_.cells[i].reactions.empty()) continue;
+      const Eigen::VectorXd& s = cells_[i]->advance(dt);
+      water_[i] = cells_[i]->state().water_kg;
+      reacted_[i] += s;
+      for (std::size_t k = 0; k < p_.cells[i].reactions.size(); ++k) moved[i] += p_.cells[i].reactions[k].nu * s[static_cast<Eigen::Index>(k)];
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  }
+  for (std::size_t i = 0; i < nc; ++i)
+    if (!errors[i].empty()) throw ModelError(fmt::format("cell {} at t = {:g} s: {}", i, t_, errors[i]));
+  for (std::size_t i = 0; i < nc; ++i) bal_.reacted += moved[i];  // fixed order: thread-count independent
+  bal_.stored.setZero();
+  for (std::size_t i = 0; i < nc; ++i) bal_.stored += cells_[i]->solution().totals;
+}
+
+}  // namespace rd::chem

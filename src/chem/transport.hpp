@@ -1,0 +1,101 @@
+// reactdem chemistry: reactive transport of component totals between kinetic cells (the pores of
+// a network or the cells of a 1-D column), knowing nothing of how the graph was made.
+//
+// Transported per cell: the totals of every basis component (entry 0, H+, follows from the charge
+// balance), the H2O component and the net charge, i.e. extensive amounts u (mol), carried by the
+// cell's free water W (kg; from the speciation of reacting cells, transported with the rest; the
+// H2O component differs from it by the water bound in species, e.g. 1.8 % in a 1 m CO2 brine). Per coupling step dt (Lie operator split):
+//   1. advection, explicit upwind on the water fluxes q (kg/s): du_i/dt = sum_in q c_up - sum_out q c_i,
+//      c = u / W, in sub-steps with Courant number <= 1 (a uniform chain at Courant 1 is PHREEQC's
+//      exact shift);
+//   2. dispersion/diffusion, explicit on the exchange rates e (kg/s) between cells:
+//      du_a/dt = e (c_b - c_a), in sub-steps with sum e dt / W <= 1/3 per cell (PHREEQC's limit on
+//      the mixing factor);
+//   3. reactions: every cell's kinetic minerals over dt with CVODE (KineticCell), in parallel over
+//      cells (OpenMP; the cells are independent, so results do not depend on the thread count).
+// Inflow brings the boundary solution's composition per kg of water; outflow takes the outlet
+// cell's. Conservation is booked: inflow - outflow - reacted - accumulated, per element.
+// Units: kg, mol, s.
+#pragma once
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "chem/batch.hpp"
+
+namespace rd::chem {
+
+struct TransportGraph {
+  std::vector<int> a, b;          ///< connections between cells
+  Eigen::VectorXd flow;           ///< kg water / s from a to b (negative: from b to a)
+  Eigen::VectorXd exchange;       ///< kg water / s of dispersive-diffusive exchange (>= 0)
+  std::vector<std::pair<int, double>> inflow;   ///< (cell, kg/s) of boundary solution entering
+  std::vector<std::pair<int, double>> outflow;  ///< (cell, kg/s) leaving the network
+  /// (cell, kg/s) dispersive exchange with the boundary solution at the inlet (PHREEQC mixes its
+  /// first cell with solution 0 at flux boundaries; the solute that diffuses back leaves the column).
+  std::vector<std::pair<int, double>> inlet_exchange;
+};
+
+/// A 1-D column of `cells` equal cells posed as PHREEQC's TRANSPORT poses it (Parkhurst & Appelo
+/// 2013, USGS TM 6-A43, TRANSPORT keyword): cell length dx (m), water per cell W (kg), time per
+/// shift dt (s, one cell volume advected), dispersivity alpha (m), diffusion coefficient De (m2/s).
+/// Flow q = W / dt from cell to cell, boundary solution into cell 0, outflow from the last cell;
+/// dispersion coefficient D_L = alpha' v + De with v = dx / dt and alpha' = alpha (1 + 1/cells)
+/// when `correct_dispersion` (PHREEQC's -correct_disp for flux boundaries), exchanged between
+/// neighbours as e = D_L W / dx^2 (PHREEQC's mixing factor D_L dt / dx^2 per shift); flux
+/// (Danckwerts) boundaries: no dispersive exchange with the boundary solution.
+TransportGraph chain_graph(int cells, double dx, double water_kg, double time_per_shift, double dispersivity,
+                           double diffusion, bool correct_dispersion);
+
+struct TransportProblem {
+  const ChemicalSystem* sys = nullptr;
+  TransportGraph graph;
+  SpeciationInput boundary;       ///< the inflowing solution (its totals for its own water)
+  double boundary_water_kg = 1;   ///< kg of free water in `boundary` (AqueousState::water_kg)
+  std::vector<BatchProblem> cells;  ///< initial solution, kinetic minerals, tolerances per cell
+};
+
+struct TransportTotals {
+  Eigen::VectorXd in, out, reacted, stored;  ///< mol per element (ChemicalSystem::elements order)
+  double relative_error() const;             ///< |stored - stored0 - in + out - reacted| / scale
+  Eigen::VectorXd stored0;
+};
+
+class ReactiveTransport {
+ public:
+  explicit ReactiveTransport(const TransportProblem& problem);
+  ~ReactiveTransport();
+  /// One coupling step of dt seconds. Lie: transport (advection, dispersion) then reactions over
+  /// dt. Strang: reactions over dt/2, transport, reactions over dt/2 (second order in dt; as
+  /// PHREEQC's TRANSPORT, whose shift falls in the middle of each time step's reactions).
+  void step(double dt, bool strang = false);
+  double time() const { return t_; }
+  std::size_t cells() const { return cells_.size(); }
+  KineticCell& cell(std::size_t i) { return *cells_[i]; }
+  /// Moles reacted per cell and reaction since the start (dissolution > 0).
+  const std::vector<Eigen::VectorXd>& reacted() const { return reacted_; }
+  /// The outflow's mean composition over the last step (totals per kg water), and its water (kg/s).
+  const Eigen::VectorXd& effluent_per_kg() const { return effluent_; }
+  double outflow_water_rate() const;
+  double water_in_kg() const { return water_in_; }  ///< cumulative inflow (kg)
+  double water_stored_kg() const;
+  const TransportTotals& balance() const { return bal_; }
+  int last_advection_substeps() const { return nadv_; }
+  int last_dispersion_substeps() const { return ndisp_; }
+
+ private:
+  void transport(double dt);
+  void react(double dt);
+  Eigen::VectorXd amounts(std::size_t i) const;  // (totals[0..nb), H2O component, charge, free water kg)
+  Eigen::VectorXd elements_of(const Eigen::VectorXd& u) const;
+  TransportProblem p_;
+  std::vector<std::unique_ptr<KineticCell>> cells_;
+  std::vector<Eigen::VectorXd> reacted_;
+  std::vector<double> water_;  // kg of free water per cell
+  Eigen::VectorXd boundary_per_kg_, effluent_;
+  double t_ = 0, water_in_ = 0;
+  int nadv_ = 0, ndisp_ = 0;
+  TransportTotals bal_;
+};
+
+}  // namespace rd::chem

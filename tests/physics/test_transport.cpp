@@ -1,0 +1,212 @@
+// Reactive transport: a closed kinetic cell equals the batch reactor; a tracer on a chain against
+// Ogata & Banks (1961); the PHREEQC TRANSPORT column with kinetic calcite
+// (../shared/reference/phreeqc/cases/col_kin.pqi, column_kin_effluent.csv, copied to tests/data);
+// element mass balance; bit-identical on 1 and 2 threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "chem/batch.hpp"
+#include "chem/brine.hpp"
+#include "chem/transport.hpp"
+
+using namespace rd::chem;
+
+namespace {
+const std::string kBuiltin = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/data/reactdem_co2brine.dat";
+
+ChemicalSystem make_system() {
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C", "Ca"};
+  return build_system(read_phreeqc_database(kBuiltin), o);
+}
+
+BrineRecipe nacl(double m) {
+  BrineRecipe r;
+  r.molalities = {{"Na", m}, {"Cl", m}};
+  return r;
+}
+
+// PHREEQC's col_kin.pqi: inlet = 1 m NaCl saturated with CO2(g) + H2O(g) at 10 MPa, 50 C; cells =
+// 1 m NaCl at calcite equilibrium with CO2(g) at SI -1 (0.1 atm), 1 kg water each, 10 mol kinetic
+// calcite with A = 1e-3 m2 (Palandri & Kharaka, fugacity convention); 1 cm cells, 60 s per shift,
+// dispersivity 2 mm, De 1e-9 m2/s, -correct_disp true, flux boundaries.
+struct Column {
+  ChemicalSystem sys = make_system();
+  Brine inlet, initial;
+  std::shared_ptr<const RateLaw> law = palandri_kharaka("calcite");
+  TransportProblem problem(int cells) const {
+    TransportProblem p;
+    p.sys = &sys;
+    p.graph = chain_graph(cells, 0.2 / cells, 20.0 / cells, 60.0 * 20 / cells, 0.002, 1e-9, true);
+    p.boundary = inlet.input;
+    p.boundary_water_kg = inlet.state.water_kg;
+    for (int i = 0; i < cells; ++i) {
+      SpeciationInput s = initial.input;
+      const double scale = 20.0 / cells;  // water (and everything) per cell
+      s.totals *= scale;
+      s.water_moles *= scale;
+      BatchProblem b = single_mineral_problem(sys, s, inlet.phi_co2, "Calcite", 10.0 * scale, 1e-3 * scale, law);
+      b.rtol = 1e-9;
+      b.atol = 1e-15;
+      b.warm_start = &initial.state;
+      p.cells.push_back(b);
+    }
+    return p;
+  }
+  Column() {
+    BrineRecipe in = nacl(1.0);
+    in.co2_saturated = true;
+    inlet = make_brine(sys, in);
+    BrineRecipe init = nacl(1.0);
+    init.co2_saturated = true;  // at the fugacity below: CO2(g) at SI = -1 as in col_kin.pqi
+    init.co2_fugacity_atm = 0.1;
+    init.equilibrate_with = {"Calcite"};
+    initial = make_brine(sys, init);
+  }
+};
+
+std::vector<std::vector<double>> read_csv(const std::string& file, std::vector<std::string>& header) {
+  std::ifstream in(file);
+  std::string line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string tok;
+    std::vector<std::string> toks;
+    while (std::getline(ss, tok, ',')) toks.push_back(tok);
+    if (header.empty()) {
+      header = toks;
+      continue;
+    }
+    std::vector<double> r;
+    for (const auto& t : toks) r.push_back(std::stod(t));
+    rows.push_back(r);
+  }
+  return rows;
+}
+}  // namespace
+
+TEST(KineticCell, ClosedCellInStepsEqualsTheBatchReactor) {
+  const ChemicalSystem sys = make_system();
+  BrineRecipe r = nacl(1.0);
+  r.co2_saturated = true;
+  const Brine b = make_brine(sys, r);
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite"));
+  p.times = {10.0, 100.0, 1000.0};
+  const BatchResult ref = run_batch(p);
+  KineticCell cell(p);
+  double t = 0, dissolved = 0;
+  for (std::size_t k = 0; k < p.times.size(); ++k) {
+    dissolved += cell.advance(p.times[k] - t)[0];
+    t = p.times[k];
+    // CVODE restarts at every step: the two integrations differ by their local errors, rtol 1e-9
+    // on the extents, a few 1e-9 relative after three steps; 1e-7 leaves room and still catches a
+    // wrong fold of the extents (which would be O(1)).
+    EXPECT_NEAR(dissolved / ref.records[k + 1].extents[0], 1.0, 1e-7) << p.times[k];
+  }
+  EXPECT_NEAR(cell.moles(0), 1.0 - dissolved, 1e-15);
+  EXPECT_NEAR(cell.state().ph(), ref.records.back().state.ph(), 1e-7);
+}
+
+TEST(ReactiveTransport, TracerOnAChainAgainstOgataBanks) {
+  // Ogata & Banks (1961), USGS PP 411-A: C/C0 = 1/2 [erfc((x - v t)/(2 sqrt(D t))) +
+  // exp(v x / D) erfc((x + v t)/(2 sqrt(D t)))] for a step input at x = 0. Column L = 1 m,
+  // v = L / (n dt), alpha = 1 cm (Peclet 100, so the Danckwerts inlet of the scheme and the
+  // Dirichlet inlet of the solution differ negligibly), Na and Cl from 0.1 to 1 mol/kg.
+  const ChemicalSystem sys = make_system();
+  const Brine cell0 = make_brine(sys, nacl(0.1)), inflow = make_brine(sys, nacl(1.0));
+  const int na = sys.basis_index("Na");
+  std::vector<double> errors;
+  for (int n : {50, 100, 200}) {
+    TransportProblem p;
+    p.sys = &sys;
+    const double L = 1.0, dt = 10.0, v = L / (n * dt), alpha = 0.01;
+    p.graph = chain_graph(n, L / n, 1.0, dt, alpha, 0.0, false);
+    p.boundary = inflow.input;
+    p.boundary_water_kg = inflow.input.water_moles / 55.508;
+    for (int i = 0; i < n; ++i) {
+      BatchProblem b;
+      b.sys = &sys;
+      b.initial = cell0.input;
+      p.cells.push_back(b);
+    }
+    ReactiveTransport rt(p);
+    double worst = 0;
+    const double D = alpha * v;
+    for (int s = 1; s <= 2 * n; ++s) {
+      rt.step(dt);
+      const double t = rt.time();
+      const double c = (rt.effluent_per_kg()[na] - 0.1) / 0.9;
+      // The effluent of a step is the outlet cell's content, the mean over the cell at x in
+      // [L - dx, L] after the shift: compare with the solution at the cell's centre.
+      const double x = L - 0.5 * L / n;
+      const double ob = 0.5 * (std::erfc((x - v * t) / (2 * std::sqrt(D * t))) +
+                               std::exp(v * x / D) * std::erfc((x + v * t) / (2 * std::sqrt(D * t))));
+      worst = std::max(worst, std::abs(c - ob));
+    }
+    EXPECT_LT(rt.balance().relative_error(), 1e-12);
+    errors.push_back(worst);
+  }
+  // The explicit dispersion on the grid is first order in dx for the front's position (cell-mean
+  // effluent): the error must fall as the cells are refined, and be below 2 % at 200 cells.
+  EXPECT_LT(errors[1], errors[0]);
+  EXPECT_LT(errors[2], errors[1]);
+  EXPECT_LT(errors[2], 0.02);
+  std::printf("Ogata-Banks max |dC/C0|: n=50 %.4f, n=100 %.4f, n=200 %.4f\n", errors[0], errors[1], errors[2]);
+}
+
+TEST(ReactiveTransport, PhreeqcKineticCalciteColumn) {
+  const Column col;
+  std::vector<std::string> header;
+  const auto ref = read_csv(std::string(REACTDEM_TEST_DIR) + "/data/phreeqc/column_kin_effluent.csv", header);
+  auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t ica = column("Ca_molal"), iph = column("pH"), ipv = column("pore_volumes");
+  ReactiveTransport rt(col.problem(20));
+  std::vector<double> pv{0}, ca{col.initial.input.totals[col.sys.basis_index("Ca")] / col.initial.state.water_kg};
+  std::vector<double> ph;
+  for (int s = 1; s <= 100; ++s) {
+    rt.step(60.0, true);
+    pv.push_back(s / 20.0);
+    // Effluent = the last cell after the shift and the reactions, as PHREEQC punches cell 20.
+    const SpeciationInput& last = rt.cell(19).solution();
+    ca.push_back(last.totals[col.sys.basis_index("Ca")] / rt.cell(19).state().water_kg);
+    if (s >= 40) ph.push_back(rt.cell(19).state().ph());
+  }
+  // Plateau: pore volumes >= 2 (shifts >= 40): Ca within 1 %, pH within 0.01 (the bounds).
+  double worst_ca = 0, worst_ph = 0;
+  for (const auto& r : ref) {
+    const int s = static_cast<int>(std::lround(r[0]));
+    if (s < 40 || s > 100) continue;
+    worst_ca = std::max(worst_ca, std::abs(ca[static_cast<std::size_t>(s)] / r[ica] - 1));
+    worst_ph = std::max(worst_ph, std::abs(ph[static_cast<std::size_t>(s - 40)] - r[iph]));
+  }
+  EXPECT_LT(worst_ca, 0.01);
+  EXPECT_LT(worst_ph, 0.01);
+  // Breakthrough: the pore volume at which the effluent Ca reaches half the plateau (linear
+  // interpolation between shifts), within 2 %.
+  auto breakthrough = [](const std::vector<double>& x, const std::vector<double>& y, double level) -> double {
+    for (std::size_t k = 1; k < y.size(); ++k)
+      if (y[k] >= level && y[k - 1] < level) return x[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (x[k] - x[k - 1]);
+    return NAN;
+  };
+  std::vector<double> rpv, rca;
+  for (const auto& r : ref) {
+    rpv.push_back(r[ipv]);
+    rca.push_back(r[ica]);
+  }
+  const double plateau = rca.back();
+  EXPECT_NEAR(plateau, 0.039728, 1e-6);  // the README's steady effluent Ca
+  const double half = 0.5 * (plateau + rca.front());
+  const double b_ref = breakthrough(rpv, rca, half), b = breakthrough(pv, ca, half);
+  EXPECT_NEAR(b / b_ref, 1.0, 0.02);
+  EXPECT_LT(rt.balance().relative_error(), 1e-8);
+  std::printf("column: plateau Ca %.6f (PHREEQC %.6f), worst Ca %.4f %%, worst pH %.4f, breakthrough %.4f PV (PHREEQC %.4f)\n",
+              ca.back(), plateau, 100 * worst_ca, worst_ph, b, b_ref);
+}

@@ -134,6 +134,8 @@ nlohmann::json solution_json(const ChemicalSystem& sys, const AqueousState& st) 
   return j;
 }
 
+}  // namespace
+
 BrineRecipe read_brine(ConfigNode b) {
   BrineRecipe r;
   r.temperature = b.quantity("temperature", Dim::temperature, 323.15, Range::between(273.15, 573.15));
@@ -151,10 +153,9 @@ BrineRecipe read_brine(ConfigNode b) {
   b.finish();
   return r;
 }
-}  // namespace
 
 std::string scenario_kind(ConfigDocument& doc) {
-  return doc.root().choice("scenario", {"compression", "triaxial", "batch"}, "compression");
+  return doc.root().choice("scenario", kScenarioKinds, "compression");
 }
 
 std::string resolve_database(const std::string& name, const std::string& scenario_file) {
@@ -170,12 +171,8 @@ std::string resolve_database(const std::string& name, const std::string& scenari
   return (data / p).string();
 }
 
-BatchScenario parse_batch_scenario(ConfigDocument& doc) {
-  BatchScenario sc;
-  ConfigNode root = doc.root();
-  root.choice("scenario", {"compression", "triaxial", "batch"}, "compression");
-  root.string("title", "");
-  sc.chem = read_chemistry(root.section("chemistry"), doc.filename());
+void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, BatchScenario& sc) {
+  sc.chem = read_chemistry(root.section("chemistry"), scenario_file);
   const ChemicalSystem& sys = sc.chem->sys;
   sc.brine = read_brine(root.section("brine"));
   for (const auto& [c, m] : sc.brine.molalities)
@@ -184,10 +181,6 @@ BatchScenario parse_batch_scenario(ConfigDocument& doc) {
                                                                        c, join(std::vector<std::string>(sys.basis_element.begin() + 1, sys.basis_element.end()))));
   BatchProblem& p = sc.problem;
   p.sys = &sc.chem->sys;
-  const std::string system = root.choice("system", {"closed", "open"}, "closed");
-  p.open_co2 = system == "open";
-  if (p.open_co2 && !sc.brine.co2_saturated)
-    root.fail("system", "an open system keeps CO2(g) at the saturation fugacity: set brine.co2_saturated: true");
   {
     ConfigNode k = root.section("kinetics");
     auto minerals = k.list("minerals");
@@ -246,6 +239,19 @@ BatchScenario parse_batch_scenario(ConfigDocument& doc) {
     p.max_steps = s.integer("max_steps", 200000, 10);
     s.finish();
   }
+}
+
+BatchScenario parse_batch_scenario(ConfigDocument& doc) {
+  BatchScenario sc;
+  ConfigNode root = doc.root();
+  root.choice("scenario", kScenarioKinds, "compression");
+  root.string("title", "");
+  read_kinetic_setup(root, doc.filename(), sc);
+  BatchProblem& p = sc.problem;
+  const std::string system = root.choice("system", {"closed", "open"}, "closed");
+  p.open_co2 = system == "open";
+  if (p.open_co2 && !sc.brine.co2_saturated)
+    root.fail("system", "an open system keeps CO2(g) at the saturation fugacity: set brine.co2_saturated: true");
   {
     ConfigNode o = root.section("output");
     p.times = read_times(o);

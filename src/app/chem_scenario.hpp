@@ -46,6 +46,10 @@ struct BatchScenario {
   bool plot = true;
 };
 
+/// Reads `chemistry`, `brine`, `kinetics` and `solver` (shared by batch and transport scenarios).
+void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, BatchScenario& sc);
+/// Reads a brine recipe section.
+chem::BrineRecipe read_brine(ConfigNode b);
 /// Reads and validates every key of a batch scenario (builds the chemical system).
 BatchScenario parse_batch_scenario(ConfigDocument& doc);
 /// Runs a batch scenario; returns the summary (also in OUT/summary.json).

@@ -13,6 +13,7 @@
 #include <cmath>
 #include "app/studies.hpp"
 #include "app/pore_bridge.hpp"
+#include "app/transport_scenario.hpp"
 #include "pore/conductance.hpp"
 #include "common/error.hpp"
 #include "io/atomic_file.hpp"
@@ -111,11 +112,28 @@ int main(int argc, char** argv) {
       run.out = out_dir;
       auto peek = rd::app::load_scenario(run);
       const bool batch = rd::app::scenario_kind(*peek) == "batch";
+      const bool transport = rd::app::scenario_kind(*peek) == "transport";
       if (check_only) {
         auto doc = rd::app::load_scenario(run);
         if (batch) rd::app::parse_batch_scenario(*doc);
+        else if (transport) rd::app::check_transport_scenario(*doc);
         else rd::app::parse_compression_scenario(*doc);
         std::cout << doc->effective().dump(2) << "\n";
+        return 0;
+      }
+      if (transport) {
+        const nlohmann::json s = rd::app::run_transport_scenario(run);
+        if (!run.quiet) {
+          const auto& f = s["effluent_final"];
+          fmt::print("reactdem: reactive transport, {} cells, {:.2f} pore volumes, {:g} s ({} split)\n",
+                     s["network"]["cells"].get<long>(), s["pore_volumes"].get<double>(), s["time_s"].get<double>(),
+                     s["split"].get<std::string>());
+          fmt::print("  effluent: pH {:.4f}, Ca {:.6g} mol/kgw\n", f["pH"].get<double>(), f["Ca_molal"].get<double>());
+          for (const auto& [k, v] : s["dissolved"].items()) fmt::print("  {} {:.6g}\n", k, v.get<double>());
+          fmt::print("  mass balance {:.2e} (relative); {:.3f} ms of CPU per cell-step; results in {}/ (summary.json, run.h5, "
+                     "histories/effluent.csv, histories/profiles.csv, effluent.png)\n",
+                     s["mass_balance_relative_error"].get<double>(), s["cost"]["cpu_per_cell_step_ms"].get<double>(), out_dir);
+        }
         return 0;
       }
       if (batch) {

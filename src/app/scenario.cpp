@@ -36,9 +36,9 @@ std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt) {
 CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
   CompressionScenario sc;
   ConfigNode root = doc.root();
-  root.choice("scenario", {"compression", "triaxial", "batch"}, "compression");
-  if (root.string("scenario", "compression") == "batch")
-    root.fail("scenario", "a batch (chemistry) scenario is run by reactdem run, not by the DEM commands");
+  root.choice("scenario", kScenarioKinds, "compression");
+  if (root.string("scenario", "compression") == "batch" || root.string("scenario", "compression") == "transport")
+    root.fail("scenario", "a batch or transport (chemistry) scenario is run by reactdem run, not by the DEM commands");
   sc.title = root.string("title", "");
   sc.seed = static_cast<unsigned long>(root.integer("seed", 1, 0));
   sc.dem = dem::parse_dem_params(root.section("dem"));

@@ -13,6 +13,9 @@
 
 namespace rd::app {
 
+/// The values of the `scenario:` key (one list for every reader).
+inline const std::vector<std::string> kScenarioKinds = {"compression", "triaxial", "batch", "transport"};
+
 struct OutputSpec {
   long snapshots = 4;               ///< particle/bond snapshots over the loading (>= 2: first and last)
   double checkpoint_interval = 60;  ///< wall-clock seconds between rewrites of run.h5 (s)

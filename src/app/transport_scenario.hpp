@@ -1,0 +1,28 @@
+// reactdem: the transport scenario (the YAML boundary of chem/transport).
+//
+//   scenario: transport
+//   chemistry, brine (the inflowing solution), kinetics (per cell), solver: as a batch scenario
+//   initial: a brine recipe: the solution in every cell at t = 0
+//   network: {kind: chain, cells: 20, length: 1 cm (per cell), water_per_cell: 1 kg}
+//   transport: {time_per_shift: 60 s, shifts: 100, dispersivity: 2 mm,
+//               diffusion_coefficient: 1e-9 (m2/s), correct_dispersion: true,
+//               inlet_dispersion: true, split: strang | lie}
+//   output: {plot: true}
+// Outputs: summary.json (effluent plateau, breakthrough, dissolved moles per mineral, the
+// mass-balance error, cost per cell-step), run.h5 (config, provenance, histories), histories/
+// effluent.csv (t_s, pore_volumes, pH, <element>_molal, Ca_molal, Fe_molal, SI_<Mineral>),
+// histories/profiles.csv (the cells at the end: t_s, cell, x_m, pH, <element>_molal, SI_<Mineral>,
+// dissolved_<Mineral>_mol), effluent.png.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "app/scenario.hpp"
+
+namespace rd::app {
+
+/// Validates a transport scenario without running it (reactdem run --check).
+void check_transport_scenario(ConfigDocument& doc);
+/// Runs a transport scenario; returns the summary (also in OUT/summary.json).
+nlohmann::json run_transport_scenario(const RunOptions& opt);
+
+}  // namespace rd::app

@@ -50,3 +50,6 @@ set_tests_properties(cli.sample_sweep_calibrate PROPERTIES LABELS regression TIM
 add_test(NAME cli.chemistry
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_chem_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/chem_out)
 set_tests_properties(cli.chemistry PROPERTIES LABELS regression TIMEOUT 300)
+add_test(NAME cli.pore_transport
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pore_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/pore_out)
+set_tests_properties(cli.pore_transport PROPERTIES LABELS regression TIMEOUT 300)

@@ -154,6 +154,18 @@ BrineRecipe read_brine(ConfigNode b) {
   return r;
 }
 
+std::string molality_column(const std::string& element) {
+  std::string e = element;
+  if (e.find('(') != std::string::npos) {
+    // "Fe(+3)" -> "Fe3", "C(-4)" -> "C-4" in column names.
+    std::string v = e.substr(e.find('(') + 1);
+    v.pop_back();
+    if (!v.empty() && v[0] == '+') v.erase(v.begin());
+    e = e.substr(0, e.find('(')) + v;
+  }
+  return e + "_molal";
+}
+
 std::string scenario_kind(ConfigDocument& doc) {
   return doc.root().choice("scenario", kScenarioKinds, "compression");
 }
@@ -278,15 +290,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
   std::vector<std::string> cols{"t_s", "pH"};
   const int nb = sys.n_basis();
   for (int b = 1; b < nb; ++b) {
-    std::string e = sys.basis_element[b];
-    if (e.find('(') != std::string::npos) {
-      // "Fe(+3)" -> "Fe3", "C(-4)" -> "C-4" in column names.
-      std::string v = e.substr(e.find('(') + 1);
-      v.pop_back();
-      if (!v.empty() && v[0] == '+') v.erase(v.begin());
-      e = e.substr(0, e.find('(')) + v;
-    }
-    cols.push_back(e + "_molal");
+    cols.push_back(molality_column(sys.basis_element[b]));
   }
   const bool has_ca = sys.basis_index("Ca") > 0;
   if (!has_ca) cols.push_back("Ca_molal");

@@ -48,6 +48,8 @@ struct BatchScenario {
 
 /// Reads `chemistry`, `brine`, `kinetics` and `solver` (shared by batch and transport scenarios).
 void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, BatchScenario& sc);
+/// The history column of an element valence: "Ca" -> "Ca_molal", "Fe(+3)" -> "Fe3_molal".
+std::string molality_column(const std::string& element);
 /// Reads a brine recipe section.
 chem::BrineRecipe read_brine(ConfigNode b);
 /// Reads and validates every key of a batch scenario (builds the chemical system).

@@ -67,16 +67,6 @@ TransportScenario parse(ConfigDocument& doc) {
   return sc;
 }
 
-std::string column_name(const std::string& element) {
-  std::string e = element;
-  if (e.find('(') != std::string::npos) {
-    std::string v = e.substr(e.find('(') + 1);
-    v.pop_back();
-    if (!v.empty() && v[0] == '+') v.erase(v.begin());
-    e = e.substr(0, e.find('(')) + v;
-  }
-  return e + "_molal";
-}
 }  // namespace
 
 void check_transport_scenario(ConfigDocument& doc) { parse(doc); }
@@ -112,7 +102,7 @@ nlohmann::json run_transport_scenario(const RunOptions& opt) {
 
   const int nb = sys.n_basis();
   std::vector<std::string> cols{"t_s", "pore_volumes", "pH"};
-  for (int b = 1; b < nb; ++b) cols.push_back(column_name(sys.basis_element[b]));
+  for (int b = 1; b < nb; ++b) cols.push_back(molality_column(sys.basis_element[b]));
   const bool has_ca = sys.basis_index("Ca") > 0;
   if (!has_ca) cols.push_back("Ca_molal");
   cols.push_back("Fe_molal");

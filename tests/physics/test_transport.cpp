@@ -210,3 +210,21 @@ TEST(ReactiveTransport, PhreeqcKineticCalciteColumn) {
   std::printf("column: plateau Ca %.6f (PHREEQC %.6f), worst Ca %.4f %%, worst pH %.4f, breakthrough %.4f PV (PHREEQC %.4f)\n",
               ca.back(), plateau, 100 * worst_ca, worst_ph, b, b_ref);
 }
+
+TEST(ReactiveTransport, BitIdenticalOnOneAndTwoThreads) {
+  const Column col;
+  std::vector<std::vector<double>> runs;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    ReactiveTransport rt(col.problem(20));
+    std::vector<double> out;
+    for (int s = 0; s < 15; ++s) {
+      rt.step(60.0, true);
+      for (std::size_t i = 0; i < rt.cells(); ++i) out.push_back(rt.cell(i).solution().totals[col.sys.basis_index("Ca")]);
+    }
+    runs.push_back(out);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t k = 0; k < runs[0].size(); ++k) EXPECT_EQ(runs[0][k], runs[1][k]) << k;
+}

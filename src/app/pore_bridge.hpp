@@ -20,8 +20,8 @@ pore::Packing load_packing(const std::string& path);
 struct PermeabilityCommand {
   std::string packing;
   std::string axis = "z";
-  std::string conductance = "chareyre2012";
-  double pressure_drop = 1e3;  ///< Pa
+  std::string conductance = pore::BuildOptions{}.conductance;
+  double pressure_drop = pore::FlowOptions{}.pressure_drop;  ///< Pa
 };
 
 /// `reactdem permeability`: permeability_m2, pores, throats, pore_volume_m3, porosity and the

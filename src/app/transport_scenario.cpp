@@ -167,6 +167,8 @@ nlohmann::json run_transport_scenario(const RunOptions& opt) {
   nlohmann::json summary{
       {"scenario", "transport"},
       {"network", {{"kind", "chain"}, {"cells", sc.cells}, {"cell_length_m", sc.dx}, {"water_per_cell_kg", sc.water}}},
+      {"pores", sc.cells},
+      {"throats", sc.cells - 1},
       {"split", sc.strang ? "strang" : "lie"},
       {"time_s", rt.time()},
       {"pore_volumes", rt.water_in_kg() / total_water},

@@ -114,8 +114,7 @@ void ReactiveTransport::transport(double dt) {
   for (const auto& [c, r] : g.outflow) out[static_cast<std::size_t>(c)] += r;
   double courant = 0;
   for (std::size_t i = 0; i < nc; ++i) courant = std::max(courant, out[i] * dt / water_kg(i));
-  nadv_ = courant > 0 ? static_cast<int>(std::ceil(courant - 1e-3)) : 0;
-  nadv_ = std::max(nadv_, courant > 0 ? 1 : 0);
+  nadv_ = courant > 0 ? std::max(1, static_cast<int>(std::ceil(courant - 1e-3))) : 0;
   Eigen::VectorXd eff = Eigen::VectorXd::Zero(nb + 3);
   std::vector<Eigen::VectorXd> du(nc, Eigen::VectorXd::Zero(nb + 3));
   for (int s = 0; s < nadv_; ++s) {

@@ -14,7 +14,7 @@
 //   3. reactions: every cell's kinetic minerals over dt with CVODE (KineticCell), in parallel over
 //      cells (OpenMP; the cells are independent, so results do not depend on the thread count).
 // Inflow brings the boundary solution's composition per kg of water; outflow takes the outlet
-// cell's. Conservation is booked: inflow - outflow - reacted - accumulated, per element.
+// cell's. Conservation is booked: inflow - outflow - reacted - accumulated, per component.
 // Units: kg, mol, s.
 #pragma once
 #include <Eigen/Core>
@@ -56,9 +56,9 @@ struct TransportProblem {
 };
 
 struct TransportTotals {
-  Eigen::VectorXd in, out, reacted, stored;  ///< mol per element (ChemicalSystem::elements order)
-  double relative_error() const;             ///< |stored - stored0 - in + out - reacted| / scale
-  Eigen::VectorXd stored0;
+  Eigen::VectorXd in, out, reacted, stored;  ///< mol per basis component (entry 0, H+, is not booked)
+  Eigen::VectorXd stored0;                   ///< mol per basis component at t = 0
+  double relative_error() const;             ///< worst |stored - stored0 - in + out - reacted| / scale
 };
 
 class ReactiveTransport {
@@ -87,7 +87,6 @@ class ReactiveTransport {
   void transport(double dt);
   void react(double dt);
   Eigen::VectorXd amounts(std::size_t i) const;  // (totals[0..nb), H2O component, charge, free water kg)
-  Eigen::VectorXd elements_of(const Eigen::VectorXd& u) const;
   TransportProblem p_;
   std::vector<std::unique_ptr<KineticCell>> cells_;
   std::vector<Eigen::VectorXd> reacted_;

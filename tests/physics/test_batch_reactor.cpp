@@ -2,6 +2,8 @@
 // CO2), its finite-difference Jacobian against a central difference, and the per-cell speciation:
 // bit-identical on 1 and 2 threads. Fixed-pH speciation.
 #include <gtest/gtest.h>
+
+#include "../chem_test_util.hpp"
 #include <omp.h>
 
 #include <cmath>
@@ -13,13 +15,7 @@
 using namespace rd::chem;
 
 namespace {
-const std::string kBuiltin = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/data/reactdem_co2brine.dat";
-
-ChemicalSystem make_system() {
-  SystemOptions o;
-  o.components = {"Na", "Cl", "C", "Ca"};
-  return build_system(read_phreeqc_database(kBuiltin), o);
-}
+ChemicalSystem make_system() { return rd::test::builtin_system(); }
 
 BatchProblem calcite_problem(const ChemicalSystem& sys, const Brine& b, bool open) {
   BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite"));

@@ -76,7 +76,7 @@ TEST(PoreGeometry, ClippedTetrahedronAgainstAnalyticVolumes) {
   EXPECT_NEAR(c.volume, std::pow(0.8, 3) / 6.0, 1e-15);
   // A triangle crossing x = 1: (0,0,.5), (2,0,.5), (0,2,.5) -> the part with x <= 1 inside y <= 1.
   const ClippedTriangle t = clip_triangle(Vector3d(0, 0, .5), Vector3d(2, 0, .5), Vector3d(0, 2, .5), box);
-  EXPECT_NEAR(t.area, 1.0 - 0.0, 1e-14);  // unit square minus nothing (x + y <= 2 holds in it)
+  EXPECT_NEAR(t.area, 1.0, 1e-14);  // the unit square (x + y <= 2 holds everywhere in it)
   EXPECT_NEAR(t.wall_edge, 4.0, 1e-12);   // all four edges of the square lie on walls
 }
 

@@ -3,6 +3,8 @@
 // convention, the reductive hematite mechanism's stoichiometry, and the surface-area models.
 #include <gtest/gtest.h>
 
+#include "../chem_test_util.hpp"
+
 #include <cmath>
 
 #include "chem/batch.hpp"
@@ -13,13 +15,7 @@
 using namespace rd::chem;
 
 namespace {
-const std::string kBuiltin = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/data/reactdem_co2brine.dat";
-
-ChemicalSystem make_system(const std::vector<std::string>& comps) {
-  SystemOptions o;
-  o.components = comps;
-  return build_system(read_phreeqc_database(kBuiltin), o);
-}
+ChemicalSystem make_system(const std::vector<std::string>& comps) { return rd::test::builtin_system(comps); }
 }  // namespace
 
 // k(T) = k25 exp(-Ea/R (1/T - 1/298.15)); values computed by hand (python, R = 8.314462618 J/mol/K).

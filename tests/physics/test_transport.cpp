@@ -3,6 +3,8 @@
 // (../shared/reference/phreeqc/cases/col_kin.pqi, column_kin_effluent.csv, copied to tests/data);
 // element mass balance; bit-identical on 1 and 2 threads.
 #include <gtest/gtest.h>
+
+#include "../chem_test_util.hpp"
 #include <omp.h>
 
 #include <cmath>
@@ -16,13 +18,7 @@
 using namespace rd::chem;
 
 namespace {
-const std::string kBuiltin = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/data/reactdem_co2brine.dat";
-
-ChemicalSystem make_system() {
-  SystemOptions o;
-  o.components = {"Na", "Cl", "C", "Ca"};
-  return build_system(read_phreeqc_database(kBuiltin), o);
-}
+ChemicalSystem make_system() { return rd::test::builtin_system(); }
 
 BrineRecipe nacl(double m) {
   BrineRecipe r;

@@ -19,8 +19,9 @@ reactdem_test(test_unit unit
   unit/test_thermo_db.cpp
   unit/test_chem_core.cpp)
 target_link_libraries(test_unit PRIVATE reactdem_chem)
-# ../shared beside the checkout (reference databases and published numbers; CI has it there).
-set(REACTDEM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "the shared reference folder")
+# The reference databases and PHREEQC cases, copied into tests/data (tests/data/reference/README.md),
+# so that a clone tests on its own; point it at another folder of the same layout to test against it.
+set(REACTDEM_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "the reference folder (holds reference/phreeqc/...)")
 target_compile_definitions(test_unit PRIVATE REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}")
 reactdem_test(test_physics physics
   physics/test_contacts.cpp

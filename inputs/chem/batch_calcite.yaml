@@ -1,5 +1,5 @@
 # Batch dissolution of calcite in a CO2-saturated 1 mol/kg NaCl brine at 50 C and 10 MPa: the
-# PHREEQC 3 reference case ../shared/reference/phreeqc/cases/kin_calcite_A0.01_closed_phreeqc.pqi
+# PHREEQC 3 reference case tests/data/reference/phreeqc/cases/kin_calcite_A0.01_closed_phreeqc.pqi
 # (same database content, gas removed after saturation, A = 0.01 m2 constant, Palandri & Kharaka
 # 2004 acid + neutral + carbonate mechanisms times (1 - Omega), P_CO2 as fugacity in atm).
 # Run: reactdem run inputs/chem/batch_calcite.yaml --out out/batch_calcite

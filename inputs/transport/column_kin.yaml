@@ -1,5 +1,5 @@
 # The PHREEQC TRANSPORT column with kinetic calcite, posed as PHREEQC poses it
-# (tests/data/phreeqc/col_kin.pqi, from ../shared/reference/phreeqc/cases/): 20 cells x 1 cm, 1 kg
+# (tests/data/reference/phreeqc/cases/col_kin.pqi): 20 cells x 1 cm, 1 kg
 # of water each, 60 s per shift, 100 shifts (5 pore volumes), dispersivity 2 mm, De 1e-9 m2/s,
 # -correct_disp true, flux boundaries. CO2-saturated 1 mol/kg NaCl brine at 50 C and 10 MPa flows
 # into cells of calcite-equilibrated brine (CO2(g) at SI -1) holding 10 mol of kinetic calcite with

@@ -9,6 +9,7 @@ add_library(reactdem_app_lib
   plotting.cpp
   chem_scenario.cpp
   pore_bridge.cpp
+  network_transport.cpp
   transport_scenario.cpp)
 target_include_directories(reactdem_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(reactdem_app_lib PUBLIC reactdem_dem reactdem_pore reactdem_chem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json NLopt::nlopt)

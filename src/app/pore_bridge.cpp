@@ -24,6 +24,9 @@ pore::Packing packing_from_engine(const dem::DemEngine& e) {
     p.bond_j.push_back(B.j[b]);
   }
   p.bond_radius = B.radius.head(static_cast<Eigen::Index>(B.size()));
+  for (const char* name : dem::kMineralNames) p.mineral_names.emplace_back(name);
+  for (auto m : P.mineral) p.grain_mineral.push_back(static_cast<std::int32_t>(m));
+  for (auto m : B.cement) p.bond_mineral.push_back(static_cast<std::int32_t>(m));
   double zlo = NAN, zhi = NAN;
   pore::Box box;
   int found = 0;

@@ -139,6 +139,30 @@ void RunOutput::write(bool complete) {
     h.write(e + "/test", test);
     h.attribute(e, "cause_names", "0=tension,1=shear,2=dissolved,3=removed");
     h.attribute(e, "test", "index of the test in the series (summary.json triaxial[i])");
+    for (const auto& [name, pf] : points_) {
+      const std::string g = "/" + name;
+      h.group(g);
+      h.attribute(g, "time_s", pf.time);
+      const std::size_t n = pf.position.size() / 3;
+      h.write(g + "/position", pf.position, 3);
+      h.attribute(g + "/position", "units", "m");
+      std::vector<std::int64_t> conn(n);
+      for (std::size_t k = 0; k < n; ++k) conn[k] = static_cast<std::int64_t>(k);
+      h.write(g + "/connectivity", conn);
+      std::vector<io::XdmfAttribute> attrs;
+      for (const auto& f : pf.fields) {
+        h.write(g + "/" + f.name, f.values);
+        h.attribute(g + "/" + f.name, "units", f.unit);
+        attrs.push_back({f.name, g + "/" + f.name, 1, false});
+      }
+      io::write_text_atomic(dir_ / (name + ".xdmf"), io::xdmf_points_text("run.h5", name, g, n, pf.time, attrs));
+    }
+    for (const auto& [path, d] : datasets_) {
+      const auto slash = path.rfind('/');
+      if (slash != std::string::npos && slash > 0) h.group(path.substr(0, slash));
+      h.write(path, d.first);
+      h.attribute(path, "units", d.second);
+    }
     h.close();
     io::write_text_atomic(dir_ / "run.xdmf", io::xdmf_text("run.h5", xs));
   }

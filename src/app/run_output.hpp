@@ -28,6 +28,19 @@ struct Snapshot {
   std::vector<double> bond_radius, bond_normal_force, bond_force;  // bond_force M x 3 (on j)
 };
 
+/// Fields on points (pores of a network) at one time, written to run.h5 under /<name> with a
+/// ParaView sidecar <name>.xdmf (one vertex cell per point).
+struct PointFields {
+  std::string name;                    ///< "pores"
+  double time = 0.0;                   ///< s
+  std::vector<double> position;        ///< N x 3 row-major (m)
+  struct Field {
+    std::string name, unit;
+    std::vector<double> values;        ///< N
+  };
+  std::vector<Field> fields;
+};
+
 /// Captures a snapshot of the engine's particles and bonds.
 Snapshot capture(const dem::DemEngine& engine, const std::string& label);
 
@@ -38,6 +51,11 @@ class RunOutput {
   /// The table of a named history (created with `columns` on first use).
   io::Table& history(const std::string& name, const std::vector<std::string>& columns);
   void add_snapshot(Snapshot s) { snapshots_.push_back(std::move(s)); }
+  void set_points(PointFields p) { points_[p.name] = std::move(p); }
+  /// A numeric dataset at an absolute path of run.h5 (with its unit as attribute "units").
+  void set_dataset(const std::string& path, std::vector<double> values, const std::string& unit) {
+    datasets_[path] = {std::move(values), unit};
+  }
   /// The bond-break events of test `test` (a triaxial series runs several on one sample).
   void set_events(int test, const std::vector<dem::BondEvent>& ev) { events_[test] = ev; }
   /// Writes run.h5 (+ XDMF, CSVs) atomically; `complete` marks the final write.
@@ -52,6 +70,8 @@ class RunOutput {
   std::map<std::string, io::Table> histories_;
   std::vector<Snapshot> snapshots_;
   std::map<int, std::vector<dem::BondEvent>> events_;
+  std::map<std::string, PointFields> points_;
+  std::map<std::string, std::pair<std::vector<double>, std::string>> datasets_;
 };
 
 /// Reads a history table back from a run file (for `reactdem export`).

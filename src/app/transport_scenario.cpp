@@ -4,29 +4,51 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
+#include <filesystem>
 
 #include "app/chem_scenario.hpp"
+#include "app/network_transport.hpp"
 #include "app/plotting.hpp"
+#include "app/pore_bridge.hpp"
 #include "app/provenance.hpp"
 #include "app/run_output.hpp"
 #include "chem/transport.hpp"
 #include "common/error.hpp"
+#include "common/text.hpp"
 #include "common/units.hpp"
+#include "pore/conductance.hpp"
 
 namespace rd::app {
 
 using namespace rd::chem;
+namespace fs = std::filesystem;
 
 namespace {
+struct SurfaceKey {
+  std::string phase, on, dem_mineral;
+  double molar_volume = 0;
+};
+
 struct TransportScenario {
   BatchScenario kin;
   BrineRecipe initial;
+  std::string kind = "chain";
+  // chain
   int cells = 20;
-  double dx = 0.01, water = 1.0;
-  double time_per_shift = 60, dispersivity = 0, diffusion = 0;
+  double dx = 0.01, water = 1.0, time_per_shift = 60;
   int shifts = 100;
-  bool correct_dispersion = true, inlet_dispersion = true, strang = true;
-  bool plot = true;
+  bool correct_dispersion = true, inlet_dispersion = true;
+  // sample
+  std::string sample_file, build_scenario;
+  pore::BuildOptions build;
+  pore::FlowOptions flow;
+  double pore_volumes = 5;
+  int steps = 50;
+  std::vector<SurfaceKey> surfaces;
+  // both
+  double dispersivity = 0, diffusion = 0;
+  bool strang = true, plot = true;
 };
 
 TransportScenario parse(ConfigDocument& doc) {
@@ -36,25 +58,52 @@ TransportScenario parse(ConfigDocument& doc) {
   root.string("title", "");
   read_kinetic_setup(root, doc.filename(), sc.kin);
   sc.initial = read_brine(root.section("initial"));
+  const fs::path here = fs::path(doc.filename()).parent_path();
   {
     ConfigNode n = root.section("network");
-    const std::string kind = n.choice("kind", {"chain", "sample"}, "chain");
-    if (kind == "sample")
-      n.fail("kind", "reactive transport on a sample's pore network is not available in this release; "
-                     "'reactdem permeability SAMPLE' computes its network and flow. Use kind: chain");
-    sc.cells = static_cast<int>(n.integer("cells", 20, 1));
-    sc.dx = n.quantity("length", Dim::length, 0.01, Range::positive());
-    sc.water = n.quantity("water_per_cell", Dim::mass, 1.0, Range::positive());
+    sc.kind = n.choice("kind", {"chain", "sample"}, "chain");
+    if (sc.kind == "chain") {
+      sc.cells = static_cast<int>(n.integer("cells", 20, 1));
+      sc.dx = n.quantity("length", Dim::length, 0.01, Range::positive());
+      sc.water = n.quantity("water_per_cell", Dim::mass, 1.0, Range::positive());
+    } else {
+      if (n.has("file") == n.has("build"))
+        n.fail("kind", "a sample network needs either file: (a sample.h5 or a text packing) or build: (a DEM scenario whose sample is built)");
+      if (n.has("file")) sc.sample_file = (here / n.string("file", std::nullopt)).string();
+      else sc.build_scenario = (here / n.string("build", std::nullopt)).string();
+      if (!sc.sample_file.empty() && !fs::exists(sc.sample_file)) n.fail("file", fmt::format("no such file: {}", sc.sample_file));
+      if (!sc.build_scenario.empty() && !fs::exists(sc.build_scenario))
+        n.fail("build", fmt::format("no such file: {}", sc.build_scenario));
+      const std::string axis = n.choice("axis", {"x", "y", "z"}, "z");
+      sc.flow.axis = axis[0] - 'x';
+      sc.build.conductance = n.choice("conductance", pore::conductance_models(), sc.build.conductance);
+      for (auto& s : n.list("surfaces")) {
+        SurfaceKey k;
+        k.phase = s.string("phase", std::nullopt);
+        k.on = s.choice("on", {"bonds", "grains"}, "bonds");
+        k.dem_mineral = s.string("mineral", std::nullopt);
+        if (s.has("molar_volume")) k.molar_volume = s.number("molar_volume", std::nullopt, Range::positive());  // m3/mol
+        s.finish();
+        sc.surfaces.push_back(k);
+      }
+      if (sc.surfaces.empty()) n.fail("surfaces", "a sample network needs at least one surface: {phase, on: bonds | grains, mineral}");
+    }
     n.finish();
   }
   {
     ConfigNode t = root.section("transport");
-    sc.time_per_shift = t.quantity("time_per_shift", Dim::time, std::nullopt, Range::positive());
-    sc.shifts = static_cast<int>(t.integer("shifts", 100, 1));
+    if (sc.kind == "chain") {
+      sc.time_per_shift = t.quantity("time_per_shift", Dim::time, std::nullopt, Range::positive());
+      sc.shifts = static_cast<int>(t.integer("shifts", 100, 1));
+      sc.correct_dispersion = t.boolean("correct_dispersion", true);
+      sc.inlet_dispersion = t.boolean("inlet_dispersion", true);
+    } else {
+      sc.flow.pressure_drop = t.quantity("pressure_drop", Dim::pressure, sc.flow.pressure_drop, Range::positive());
+      sc.pore_volumes = t.number("pore_volumes", 5.0, Range::positive());
+      sc.steps = static_cast<int>(t.integer("steps", 50, 1));
+    }
     sc.dispersivity = t.quantity("dispersivity", Dim::length, 0.0, Range::non_negative());
     sc.diffusion = t.number("diffusion_coefficient", 0.0, Range::between(0.0, 1e-6));  // m2/s
-    sc.correct_dispersion = t.boolean("correct_dispersion", true);
-    sc.inlet_dispersion = t.boolean("inlet_dispersion", true);
     sc.strang = t.choice("split", {"strang", "lie"}, "strang") == "strang";
     t.finish();
   }
@@ -67,18 +116,49 @@ TransportScenario parse(ConfigDocument& doc) {
   return sc;
 }
 
-}  // namespace
+// The effluent table: columns and rows from a speciated solution.
+struct EffluentTable {
+  const ChemicalSystem& sys;
+  const std::vector<KineticMineral>& minerals;
+  std::vector<std::string> cols{"t_s", "pore_volumes", "pH"};
+  std::vector<int> fe_basis;
+  bool has_ca = false;
+  EffluentTable(const ChemicalSystem& s, const std::vector<KineticMineral>& m) : sys(s), minerals(m) {
+    for (int b = 1; b < sys.n_basis(); ++b) cols.push_back(molality_column(sys.basis_element[b]));
+    has_ca = sys.basis_index("Ca") > 0;
+    if (!has_ca) cols.push_back("Ca_molal");
+    cols.push_back("Fe_molal");
+    for (const auto& mn : minerals) cols.push_back("SI_" + mn.name);
+    for (int b = 1; b < sys.n_basis(); ++b)
+      if (sys.basis_element[b].rfind("Fe", 0) == 0) fe_basis.push_back(b);
+  }
+  std::vector<double> row(double t, double pv, const AqueousState& st) const {
+    const Eigen::VectorXd T = component_totals(sys, st);
+    std::vector<double> r{t, pv, st.ph()};
+    for (int b = 1; b < sys.n_basis(); ++b) r.push_back(T[b] / st.water_kg);
+    if (!has_ca) r.push_back(0.0);
+    double fe = 0;
+    for (int b : fe_basis) fe += T[b] / st.water_kg;
+    r.push_back(fe);
+    const Eigen::VectorXd si = saturation_indices(sys, st);
+    for (const auto& mn : minerals) r.push_back(si[mn.phase]);
+    return r;
+  }
+};
 
-void check_transport_scenario(ConfigDocument& doc) { parse(doc); }
+nlohmann::json final_row(const io::Table& t) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t k = 0; k < t.columns.size(); ++k) j[t.columns[k]] = t.data[k].back();
+  return j;
+}
 
-nlohmann::json run_transport_scenario(const RunOptions& opt) {
-  auto doc = load_scenario(opt);
-  TransportScenario sc = parse(*doc);
+void progress_line(bool quiet, int s, int n, double t, double pv) {
+  if (!quiet && (s % std::max(1, n / 10) == 0 || s == n))
+    fmt::print(stderr, "  transport: step {}/{} (t = {:g} s, {:.2f} pore volumes)\n", s, n, t, pv);
+}
+
+nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const Brine& init, RunOutput& out, bool quiet) {
   const ChemicalSystem& sys = sc.kin.chem->sys;
-  const auto wall0 = std::chrono::steady_clock::now();
-  const Brine inlet = make_brine(sys, sc.kin.brine);
-  const Brine init = make_brine(sys, sc.initial);
-
   TransportProblem tp;
   tp.sys = &sys;
   tp.graph = chain_graph(sc.cells, sc.dx, sc.water, sc.time_per_shift, sc.dispersivity, sc.diffusion, sc.correct_dispersion);
@@ -96,89 +176,216 @@ nlohmann::json run_transport_scenario(const RunOptions& opt) {
     b.initial.charge *= scale;
     b.phi_co2 = inlet.phi_co2;
     b.warm_start = &init.state;
+    b.warm_start_scale = scale;
     tp.cells.push_back(b);
   }
   ReactiveTransport rt(tp);
-
-  const int nb = sys.n_basis();
-  std::vector<std::string> cols{"t_s", "pore_volumes", "pH"};
-  for (int b = 1; b < nb; ++b) cols.push_back(molality_column(sys.basis_element[b]));
-  const bool has_ca = sys.basis_index("Ca") > 0;
-  if (!has_ca) cols.push_back("Ca_molal");
-  cols.push_back("Fe_molal");
-  const auto& minerals = sc.kin.problem.minerals;
-  for (const auto& m : minerals) cols.push_back("SI_" + m.name);
-  std::vector<int> fe_basis;
-  for (int b = 1; b < nb; ++b)
-    if (sys.basis_element[b].rfind("Fe", 0) == 0) fe_basis.push_back(b);
-  RunOutput out(opt.out, doc->effective(), provenance(1));
-  io::Table& eff = out.history("effluent", cols);
+  const EffluentTable et(sys, sc.kin.problem.minerals);
+  io::Table& eff = out.history("effluent", et.cols);
   const double total_water = sc.water * sc.cells;
-  auto row_of = [&](double t, double pv, KineticCell& c) {
-    const AqueousState& st = c.state();
-    const Eigen::VectorXd T = component_totals(sys, st);
-    std::vector<double> row{t, pv, st.ph()};
-    for (int b = 1; b < nb; ++b) row.push_back(T[b] / st.water_kg);
-    if (!has_ca) row.push_back(0.0);
-    double fe = 0;
-    for (int b : fe_basis) fe += T[b] / st.water_kg;
-    row.push_back(fe);
-    const Eigen::VectorXd si = saturation_indices(sys, st);
-    for (const auto& m : minerals) row.push_back(si[m.phase]);
-    return row;
-  };
   KineticCell& outlet = rt.cell(static_cast<std::size_t>(sc.cells - 1));
-  eff.append(row_of(0.0, 0.0, outlet));
+  eff.append(et.row(0.0, 0.0, outlet.state()));
   const auto cpu0 = std::clock();
   for (int s = 1; s <= sc.shifts; ++s) {
     rt.step(sc.time_per_shift, sc.strang);
     // The effluent: the outlet cell after the step (PHREEQC punches its last cell likewise).
-    eff.append(row_of(rt.time(), rt.water_in_kg() / total_water, outlet));
-    if (!opt.quiet && (s % std::max(1, sc.shifts / 10) == 0 || s == sc.shifts))
-      fmt::print(stderr, "  transport: shift {}/{} (t = {:g} s, {:.2f} pore volumes)\n", s, sc.shifts, rt.time(),
-                 rt.water_in_kg() / total_water);
+    eff.append(et.row(rt.time(), rt.water_in_kg() / total_water, outlet.state()));
+    progress_line(quiet, s, sc.shifts, rt.time(), rt.water_in_kg() / total_water);
   }
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   // Profiles at the end.
+  const auto& minerals = sc.kin.problem.minerals;
   std::vector<std::string> pcols{"t_s", "cell", "x_m"};
-  for (std::size_t k = 1; k < cols.size(); ++k)
-    if (cols[k] != "pore_volumes") pcols.push_back(cols[k]);
+  for (std::size_t k = 2; k < et.cols.size(); ++k) pcols.push_back(et.cols[k]);
   for (const auto& m : minerals) pcols.push_back("dissolved_" + m.name + "_mol");
   io::Table& prof = out.history("profiles", pcols);
   std::vector<double> dissolved(minerals.size(), 0.0);
+  const auto& rx = sc.kin.problem.reactions;
   for (int i = 0; i < sc.cells; ++i) {
-    auto r = row_of(rt.time(), 0.0, rt.cell(static_cast<std::size_t>(i)));
+    const auto r = et.row(rt.time(), 0.0, rt.cell(static_cast<std::size_t>(i)).state());
     std::vector<double> row{rt.time(), static_cast<double>(i), (i + 0.5) * sc.dx};
     row.insert(row.end(), r.begin() + 2, r.end());
     std::vector<double> d(minerals.size(), 0.0);
-    const auto& rx = sc.kin.problem.reactions;
-    for (std::size_t k = 0; k < rx.size(); ++k) d[static_cast<std::size_t>(rx[k].mineral)] += rt.reacted()[static_cast<std::size_t>(i)][static_cast<Eigen::Index>(k)];
+    for (std::size_t k = 0; k < rx.size(); ++k)
+      d[static_cast<std::size_t>(rx[k].mineral)] += rt.reacted()[static_cast<std::size_t>(i)][static_cast<Eigen::Index>(k)];
     for (std::size_t m = 0; m < d.size(); ++m) {
       row.push_back(d[m]);
       dissolved[m] += d[m];
     }
     prof.append(row);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   nlohmann::json mj = nlohmann::json::object();
   for (std::size_t m = 0; m < minerals.size(); ++m) mj["dissolved_" + minerals[m].name + "_mol"] = dissolved[m];
-  nlohmann::json final_eff = nlohmann::json::object();
-  for (std::size_t k = 0; k < cols.size(); ++k) final_eff[cols[k]] = eff.data[k].back();
-  nlohmann::json summary{
-      {"scenario", "transport"},
-      {"network", {{"kind", "chain"}, {"cells", sc.cells}, {"cell_length_m", sc.dx}, {"water_per_cell_kg", sc.water}}},
-      {"pores", sc.cells},
-      {"throats", sc.cells - 1},
-      {"split", sc.strang ? "strang" : "lie"},
-      {"time_s", rt.time()},
-      {"pore_volumes", rt.water_in_kg() / total_water},
-      {"effluent_final", final_eff},
-      {"dissolved", mj},
-      {"mass_balance_relative_error", rt.balance().relative_error()},
-      {"advection_substeps", rt.last_advection_substeps()},
-      {"dispersion_substeps", rt.last_dispersion_substeps()},
-      {"cost", {{"cpu_s", cpu}, {"cpu_per_cell_step_ms", 1e3 * cpu / (static_cast<double>(sc.shifts) * sc.cells)}}},
-      {"run", {{"wall_time_s", wall}}}};
+  return {{"network", {{"kind", "chain"}, {"cells", sc.cells}, {"cell_length_m", sc.dx}, {"water_per_cell_kg", sc.water}}},
+          {"pores", sc.cells},
+          {"throats", sc.cells - 1},
+          {"time_s", rt.time()},
+          {"pore_volumes", rt.water_in_kg() / total_water},
+          {"effluent_final", final_row(eff)},
+          {"dissolved", mj},
+          {"mass_balance_relative_error", rt.balance().relative_error()},
+          {"advection_substeps", rt.last_advection_substeps()},
+          {"dispersion_substeps", rt.last_dispersion_substeps()},
+          {"cost", {{"cpu_s", cpu}, {"cpu_per_cell_step_ms", 1e3 * cpu / (static_cast<double>(sc.shifts) * sc.cells)}}}};
+}
+
+nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const Brine& init, RunOutput& out, const RunOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const ChemicalSystem& sys = sc.kin.chem->sys;
+  std::string file = sc.sample_file;
+  const auto t0 = clock::now();
+  if (file.empty()) {
+    RunOptions so;
+    so.scenario_file = sc.build_scenario;
+    so.out = opt.out / "sample";
+    so.quiet = opt.quiet;
+    so.threads = opt.threads;
+    make_sample(so);
+    file = (so.out / "sample.h5").string();
+  }
+  const pore::Packing packing = load_packing(file);
+  const auto t1 = clock::now();
+  std::vector<SurfaceSpec> specs;
+  const auto& minerals = sc.kin.problem.minerals;
+  for (const auto& k : sc.surfaces) {
+    SurfaceSpec s;
+    std::size_t m = 0;
+    while (m < minerals.size() && minerals[m].name != k.phase) ++m;
+    if (m == minerals.size())
+      throw InputError(fmt::format("network.surfaces: phase '{}' is not one of kinetics.minerals", k.phase));
+    s.mineral = m;
+    s.on_bonds = k.on == "bonds";
+    const auto code = std::find(packing.mineral_names.begin(), packing.mineral_names.end(), k.dem_mineral);
+    if (packing.mineral_names.empty() ? k.dem_mineral != "quartz" && k.dem_mineral != "any" : code == packing.mineral_names.end())
+      throw InputError(fmt::format("network.surfaces: mineral '{}' is not a mineral of the sample ({})", k.dem_mineral,
+                                   packing.mineral_names.empty() ? "a text packing: any" : join(packing.mineral_names)));
+    s.code = packing.mineral_names.empty() ? 0 : static_cast<int>(code - packing.mineral_names.begin());
+    s.molar_volume = k.molar_volume;
+    if (s.molar_volume <= 0) {
+      const auto* ph = sc.kin.chem->db.phase(k.phase);
+      s.molar_volume = ph ? ph->molar_volume : 0.0;
+    }
+    if (s.molar_volume <= 0)
+      throw InputError(fmt::format("network.surfaces: the database gives phase '{}' no -Vm: set molar_volume (m3/mol)", k.phase));
+    specs.push_back(s);
+  }
+  BatchProblem kin = sc.kin.problem;
+  kin.phi_co2 = inlet.phi_co2;
+  NetworkTransport nt = assemble_network_transport(packing, sc.build, sc.flow, kin, specs, init, inlet, sc.dispersivity, sc.diffusion);
+  const auto t2 = clock::now();
+  ReactiveTransport rt(nt.problem);
+  const auto t3 = clock::now();
+  const double duration = sc.pore_volumes * nt.water_kg / nt.water_rate;
+  const double dt = duration / sc.steps;
+  const EffluentTable et(sys, minerals);
+  io::Table& eff = out.history("effluent", et.cols);
+  AqueousState eff_state = init.state;  // warm start for the effluent's speciation
+  eff.append(et.row(0.0, 0.0, eff_state));
+  std::size_t reacting = 0;
+  for (const auto& c : nt.problem.cells) reacting += c.reactions.empty() ? 0 : 1;
+  const auto cpu0 = std::clock();
+  for (int s = 1; s <= sc.steps; ++s) {
+    rt.step(dt, sc.strang);
+    const Eigen::VectorXd& e = rt.effluent_per_kg();
+    const int nb = sys.n_basis();
+    SpeciationInput in = inlet.input;
+    in.totals = e.head(nb);
+    for (int j = 1; j < nb; ++j) in.totals[j] = std::max(in.totals[j], kTraceTotal);
+    in.water_moles = e[nb];
+    in.charge = e[nb + 1];
+    scale_state(eff_state, 1.0 / eff_state.water_kg);
+    speciate(sys, in, eff_state);
+    eff.append(et.row(rt.time(), rt.water_in_kg() / nt.water_kg, eff_state));
+    progress_line(opt.quiet, s, sc.steps, rt.time(), rt.water_in_kg() / nt.water_kg);
+  }
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  const auto t4 = clock::now();
+
+  // Per bond and grain, and per pore.
+  const SurfaceBooking book = book_dissolution(nt, rt, packing.bonds(), packing.grains());
+  nlohmann::json mj = nlohmann::json::object(), initial_mol = nlohmann::json::object();
+  for (std::size_t m = 0; m < minerals.size(); ++m) {
+    double total = 0;
+    for (double v : book.bonds[m]) total += v;
+    for (double v : book.grains[m]) total += v;
+    mj["dissolved_" + minerals[m].name + "_mol"] = total;
+    initial_mol[minerals[m].name + "_mol"] = nt.mineral_moles0[m];
+    out.set_dataset("/bonds/dissolved_" + minerals[m].name + "_mol", book.bonds[m], "mol");
+    out.set_dataset("/grains/dissolved_" + minerals[m].name + "_mol", book.grains[m], "mol");
+  }
+  std::vector<double> bond_ids(packing.bond_id.begin(), packing.bond_id.end()), grain_ids(packing.id.begin(), packing.id.end());
+  out.set_dataset("/bonds/id", bond_ids, "1");
+  out.set_dataset("/grains/id", grain_ids, "1");
+  PointFields pf;
+  pf.name = "pores";
+  pf.time = rt.time();
+  const std::size_t np = nt.net.pores();
+  pf.position.resize(3 * np);
+  std::vector<double> vol(np), pres(np), ph(np);
+  std::vector<std::vector<double>> molal(static_cast<std::size_t>(sys.n_basis()), std::vector<double>(np));
+  std::vector<std::vector<double>> diss(minerals.size(), std::vector<double>(np, 0.0));
+  for (std::size_t q = 0; q < np; ++q) {
+    for (int a = 0; a < 3; ++a) pf.position[3 * q + static_cast<std::size_t>(a)] = nt.net.centroid(a, static_cast<Eigen::Index>(q));
+    vol[q] = nt.net.volume[static_cast<Eigen::Index>(q)];
+    pres[q] = nt.flow.pressure[static_cast<Eigen::Index>(q)];
+    KineticCell& c = rt.cell(q);
+    const SpeciationInput& s = c.solution();
+    const double wkg = c.state().water_kg;
+    ph[q] = c.state().ph();
+    for (int b = 1; b < sys.n_basis(); ++b) molal[static_cast<std::size_t>(b)][q] = s.totals[b] / wkg;
+    const auto& rx = nt.problem.cells[q].reactions;
+    for (std::size_t k = 0; k < rx.size(); ++k) diss[static_cast<std::size_t>(rx[k].mineral)][q] += rt.reacted()[q][static_cast<Eigen::Index>(k)];
+  }
+  pf.fields.push_back({"fluid_volume", "m3", vol});
+  pf.fields.push_back({"pressure", "Pa", pres});
+  pf.fields.push_back({"pH", "1", ph});
+  for (int b = 1; b < sys.n_basis(); ++b) pf.fields.push_back({molality_column(sys.basis_element[b]), "mol/kg", molal[static_cast<std::size_t>(b)]});
+  for (std::size_t m = 0; m < minerals.size(); ++m) pf.fields.push_back({"dissolved_" + minerals[m].name + "_mol", "mol", diss[m]});
+  out.set_points(std::move(pf));
+
+  auto secs = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
+  const auto& h = nt.net.health;
+  return {{"network", {{"kind", "sample"}, {"file", file}, {"grains", packing.grains()}, {"bonds", packing.bonds()},
+                       {"conductance_model", nt.net.conductance_model}, {"health_problems", h.problems()},
+                       {"reacting_pores", reacting}}},
+          {"permeability_m2", nt.flow.permeability},
+          {"pores", np},
+          {"throats", nt.net.throats()},
+          {"porosity", nt.net.porosity()},
+          {"pore_volume_m3", h.pore_volume},
+          {"pressure_drop_Pa", sc.flow.pressure_drop},
+          {"flow_rate_m3_s", nt.flow.flow_rate},
+          {"time_s", rt.time()},
+          {"time_step_s", dt},
+          {"pore_volumes", rt.water_in_kg() / nt.water_kg},
+          {"effluent_final", final_row(eff)},
+          {"minerals_initial", initial_mol},
+          {"dissolved", mj},
+          {"mass_balance_relative_error", rt.balance().relative_error()},
+          {"cost",
+           {{"cpu_s", cpu},
+            {"cpu_per_cell_step_ms", reacting ? 1e3 * cpu / (static_cast<double>(sc.steps) * reacting) : 0.0},
+            {"wall_sample_s", secs(t1 - t0)},
+            {"wall_network_and_flow_s", secs(t2 - t1)},
+            {"wall_cells_s", secs(t3 - t2)},
+            {"wall_transport_s", secs(t4 - t3)}}}};
+}
+}  // namespace
+
+void check_transport_scenario(ConfigDocument& doc) { parse(doc); }
+
+nlohmann::json run_transport_scenario(const RunOptions& opt) {
+  auto doc = load_scenario(opt);
+  const TransportScenario sc = parse(*doc);
+  const ChemicalSystem& sys = sc.kin.chem->sys;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Brine inlet = make_brine(sys, sc.kin.brine);
+  const Brine init = make_brine(sys, sc.initial);
+  RunOutput out(opt.out, doc->effective(), provenance(1));
+  nlohmann::json summary = sc.kind == "chain" ? run_chain(sc, inlet, init, out, opt.quiet) : run_sample(sc, inlet, init, out, opt);
+  summary["scenario"] = "transport";
+  summary["split"] = sc.strang ? "strang" : "lie";
+  summary["run"] = {{"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
   out.write(true);
   out.write_summary(summary);
   if (sc.plot) run_plot_script("plot_effluent.py", opt.out, opt.quiet);

@@ -22,3 +22,5 @@ target_link_libraries(reactdem_chem PUBLIC reactdem_common fmt::fmt Eigen3::Eige
 # Small dense products: no OpenMP inside Eigen (cells are the parallel unit; results stay bit-identical).
 target_compile_definitions(reactdem_chem PUBLIC EIGEN_DONT_PARALLELIZE)
 reactdem_warnings(reactdem_chem)
+# GCC 12 reports a false null dereference inside Eigen 3.4's sparse storage (as in src/pore).
+set_source_files_properties(transport.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -31,7 +31,10 @@ struct Rhs {
   std::string last_error;
 
   explicit Rhs(const BatchProblem& pr) : p(pr), in(pr.initial) {
-    if (p.warm_start && p.warm_start->valid) ws = *p.warm_start;
+    if (p.warm_start && p.warm_start->valid) {
+      ws = *p.warm_start;
+      if (p.warm_start_scale != 1.0) scale_state(ws, p.warm_start_scale);
+    }
     co2g = p.sys->phase_index("CO2(g)");
     if (p.open_co2) {
       if (co2g < 0) throw InputError("an open system needs the phase CO2(g) in the chemical system");

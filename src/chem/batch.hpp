@@ -56,6 +56,7 @@ struct BatchProblem {
   /// A converged state near `initial` to start the speciation from (e.g. the brine's own state);
   /// without it the first speciation starts cold. Not owned.
   const AqueousState* warm_start = nullptr;
+  double warm_start_scale = 1.0;  ///< `initial` holds this many times the warm start's water
 };
 
 /// Reaction written as "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O": the first term

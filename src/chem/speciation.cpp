@@ -585,6 +585,15 @@ void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const
   nw.to_state(x);
 }
 
+void scale_state(AqueousState& st, double f) {
+  st.water_kg *= f;
+  st.xi *= f;
+  st.solved_totals *= f;
+  st.solved_water *= f;
+  st.solved_charge *= f;
+  st.work.J.resize(0, 0);
+}
+
 void speciate_cells(const ChemicalSystem& sys, const std::vector<SpeciationInput>& in, std::vector<AqueousState>& st) {
   const long n = static_cast<long>(in.size());
   st.resize(in.size());

@@ -89,6 +89,11 @@ void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const
 /// (lowest index) is reported as a ModelError naming it.
 void speciate_cells(const ChemicalSystem& sys, const std::vector<SpeciationInput>& in, std::vector<AqueousState>& states);
 
+/// The same solution in `factor` times the amount of water: the extensive parts of a converged
+/// state (water, phase transfers, the totals it solves) scaled, the molalities kept; the stored
+/// Jacobian is dropped (its water column no longer fits), so the next warm start has no predictor.
+void scale_state(AqueousState& state, double factor);
+
 /// Saturation index log10(IAP/K) of every phase.
 Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState& st);
 /// Total moles of every basis component in solution (entry 0: total H+ component).

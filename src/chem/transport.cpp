@@ -1,5 +1,6 @@
 #include "chem/transport.hpp"
 
+#include <Eigen/SparseLU>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -74,7 +75,83 @@ ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(probl
   bal_.stored = bal_.stored0;
 }
 
+struct ReactiveTransport::Implicit {
+  double dt = 0;
+  std::vector<double> water;  // kg per cell, the carrier the matrix was built with
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+};
+
 ReactiveTransport::~ReactiveTransport() = default;
+
+void ReactiveTransport::transport_implicit(double dt) {
+  const auto& g = p_.graph;
+  const std::size_t nc = cells_.size();
+  const int nb = p_.sys->n_basis();
+  const auto n = static_cast<Eigen::Index>(nc);
+  if (!implicit_ || implicit_->dt != dt) {
+    implicit_ = std::make_unique<Implicit>();
+    implicit_->dt = dt;
+    implicit_->water = water_;
+    std::vector<Eigen::Triplet<double>> t;
+    for (std::size_t i = 0; i < nc; ++i) t.emplace_back(static_cast<int>(i), static_cast<int>(i), water_[i] / dt);
+    for (std::size_t c = 0; c < g.a.size(); ++c) {
+      const double f = g.flow[static_cast<Eigen::Index>(c)], e = g.exchange[static_cast<Eigen::Index>(c)];
+      const int from = f > 0 ? g.a[c] : g.b[c], to = f > 0 ? g.b[c] : g.a[c];
+      if (f != 0) {
+        t.emplace_back(from, from, std::abs(f));
+        t.emplace_back(to, from, -std::abs(f));
+      }
+      if (e > 0) {
+        t.emplace_back(g.a[c], g.a[c], e);
+        t.emplace_back(g.b[c], g.b[c], e);
+        t.emplace_back(g.a[c], g.b[c], -e);
+        t.emplace_back(g.b[c], g.a[c], -e);
+      }
+    }
+    for (const auto& [c, r] : g.outflow) t.emplace_back(c, c, r);
+    for (const auto& [c, e] : g.inlet_exchange) t.emplace_back(c, c, e);
+    Eigen::SparseMatrix<double> A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    implicit_->lu.compute(A);
+    if (implicit_->lu.info() != Eigen::Success) throw ModelError("reactive transport: the implicit transport matrix is singular");
+  }
+  const auto& W = implicit_->water;
+  const int nq = nb + 2;  // components, H2O component, charge (the carrier water stays)
+  Eigen::MatrixXd rhs(n, nq);
+  for (std::size_t i = 0; i < nc; ++i) rhs.row(static_cast<Eigen::Index>(i)) = amounts(i).head(nq).transpose() / dt;
+  const Eigen::VectorXd cb = boundary_per_kg_.head(nq);
+  double qin = 0;
+  for (const auto& [c, r] : g.inflow) {
+    rhs.row(c) += r * cb.transpose();
+    qin += r;
+  }
+  for (const auto& [c, e] : g.inlet_exchange) rhs.row(c) += e * cb.transpose();
+  const Eigen::MatrixXd conc = implicit_->lu.solve(rhs);
+  if (implicit_->lu.info() != Eigen::Success) throw ModelError("reactive transport: the implicit transport solve failed");
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(nq);
+  double qout = 0;
+  for (const auto& [c, r] : g.outflow) {
+    out += r * dt * conc.row(c).transpose();
+    qout += r;
+  }
+  Eigen::VectorXd in = qin * dt * cb;
+  for (const auto& [c, e] : g.inlet_exchange) in += e * dt * (cb - conc.row(c).transpose());
+  bal_.in += in.head(nb);
+  bal_.out += out.head(nb);
+  water_in_ += qin * dt;
+  if (qout > 0) {
+    effluent_.head(nq) = out / (qout * dt);
+    effluent_[nq] = 1.0;
+  }
+  nadv_ = ndisp_ = 1;
+  for (std::size_t i = 0; i < nc; ++i) {
+    const Eigen::VectorXd u = W[i] * conc.row(static_cast<Eigen::Index>(i)).transpose();
+    Eigen::VectorXd tot = u.head(nb);
+    for (int j = 1; j < nb; ++j) tot[j] = std::max(tot[j], kTraceTotal);
+    cells_[i]->set_solution(tot, u[nb], u[nb + 1]);
+    water_[i] = W[i];
+  }
+}
 
 Eigen::VectorXd ReactiveTransport::amounts(std::size_t i) const {
   const SpeciationInput& s = cells_[i]->solution();
@@ -100,6 +177,10 @@ double ReactiveTransport::water_stored_kg() const {
 }
 
 void ReactiveTransport::transport(double dt) {
+  if (p_.graph.implicit) {
+    transport_implicit(dt);
+    return;
+  }
   const auto& g = p_.graph;
   const std::size_t nc = cells_.size();
   const int nb = p_.sys->n_basis();

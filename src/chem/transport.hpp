@@ -11,6 +11,7 @@
 //   2. dispersion/diffusion, explicit on the exchange rates e (kg/s) between cells:
 //      du_a/dt = e (c_b - c_a), in sub-steps with sum e dt / W <= 1/3 per cell (PHREEQC's limit on
 //      the mixing factor);
+//   (or both at once by backward Euler, TransportGraph::implicit, for pore networks)
 //   3. reactions: every cell's kinetic minerals over dt with CVODE (KineticCell), in parallel over
 //      cells (OpenMP; the cells are independent, so results do not depend on the thread count).
 // Inflow brings the boundary solution's composition per kg of water; outflow takes the outlet
@@ -34,6 +35,11 @@ struct TransportGraph {
   /// (cell, kg/s) dispersive exchange with the boundary solution at the inlet (PHREEQC mixes its
   /// first cell with solution 0 at flux boundaries; the solute that diffuses back leaves the column).
   std::vector<std::pair<int, double>> inlet_exchange;
+  /// Backward-Euler advection and dispersion (for pore networks, whose smallest pores would
+  /// force an explicit scheme into millions of sub-steps): one sparse LU of
+  /// diag(W/dt + outflow + exchange) - upstream inflow - exchange, factorised once per dt and
+  /// reused for every component and step; exactly conservative (flux form), first order in dt.
+  bool implicit = false;
 };
 
 /// A 1-D column of `cells` equal cells posed as PHREEQC's TRANSPORT poses it (Parkhurst & Appelo
@@ -85,6 +91,7 @@ class ReactiveTransport {
 
  private:
   void transport(double dt);
+  void transport_implicit(double dt);
   void react(double dt);
   Eigen::VectorXd amounts(std::size_t i) const;  // (totals[0..nb), H2O component, charge, free water kg)
   TransportProblem p_;
@@ -95,6 +102,8 @@ class ReactiveTransport {
   double t_ = 0, water_in_ = 0;
   int nadv_ = 0, ndisp_ = 0;
   TransportTotals bal_;
+  struct Implicit;  // the factorised backward-Euler matrix (per dt)
+  std::unique_ptr<Implicit> implicit_;
 };
 
 }  // namespace rd::chem

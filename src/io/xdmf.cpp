@@ -54,4 +54,19 @@ std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& sn
   return out;
 }
 
+std::string xdmf_points_text(const std::string& h5, const std::string& name, const std::string& group, std::size_t n,
+                             double time, const std::vector<XdmfAttribute>& attributes) {
+  std::string out =
+      "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
+  out += fmt::format("      <Grid Name=\"{}\" GridType=\"Uniform\">\n", name);
+  out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", time);
+  out += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n", n);
+  out += item(h5, group + "/connectivity", n, 1, true);
+  out += "        </Topology>\n";
+  out += "        <Geometry GeometryType=\"XYZ\">\n" + item(h5, group + "/position", n, 3, false) + "        </Geometry>\n";
+  out += attrs(h5, attributes, n, "Node");
+  out += "      </Grid>\n  </Domain>\n</Xdmf>\n";
+  return out;
+}
+
 }  // namespace rd::io

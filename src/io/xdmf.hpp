@@ -26,4 +26,10 @@ struct XdmfSnapshot {
 /// 2 nodes per cell) grid per snapshot; `h5_name` is the run file's name relative to the XDMF.
 std::string xdmf_text(const std::string& h5_name, const std::vector<XdmfSnapshot>& snaps);
 
+/// XML text of one grid of points (Polyvertex with explicit vertex connectivity, so every XDMF
+/// reader gives one vertex cell per point) named `name`, at `time`; the datasets are
+/// `group`/position (n x 3), `group`/connectivity (n) and the attributes (node data).
+std::string xdmf_points_text(const std::string& h5_name, const std::string& name, const std::string& group, std::size_t n,
+                             double time, const std::vector<XdmfAttribute>& attributes);
+
 }  // namespace rd::io

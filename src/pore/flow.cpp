@@ -118,6 +118,7 @@ FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
     if (kind[static_cast<std::size_t>(q)]) r.pressure[q] = bc(q);
     else if (unk[static_cast<std::size_t>(q)] >= 0) r.pressure[q] = x[unk[static_cast<std::size_t>(q)]];
   }
+  r.boundary.assign(kind.begin(), kind.end());
   r.throat_flux = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nt));
   for (std::size_t t = 0; t < nt; ++t) {
     const int a = net.throat_a[t], b = net.throat_b[t];

@@ -31,6 +31,7 @@ struct FlowOptions {
 struct FlowResult {
   Eigen::VectorXd pressure;      ///< Pa per pore (unconnected pores: 0)
   Eigen::VectorXd throat_flux;   ///< m^3/s per throat, from throat_a to throat_b
+  std::vector<std::uint8_t> boundary;  ///< per pore: 0 interior, 1 inlet, 2 outlet
   double flow_rate = 0;          ///< m^3/s out of the inlet pores
   double outflow_rate = 0;       ///< m^3/s into the outlet pores (equals flow_rate)
   double length_layers = 0, length_walls = 0, area = 0;  ///< m, m, m^2

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -139,7 +140,18 @@ void validate(const Packing& p, const std::string& what) {
       throw InputError(fmt::format("{}: grain {} (id {}) at ({:g}, {:g}, {:g}) m lies outside the walls", what, k, p.id[k],
                                    p.centre(0, e), p.centre(1, e), p.centre(2, e)));
   }
+  const auto ncodes = static_cast<std::int32_t>(std::max<std::size_t>(p.mineral_names.size(), 1));
+  if (!p.grain_mineral.empty() && p.grain_mineral.size() != n)
+    throw InputError(fmt::format("{}: {} grain mineral codes for {} grains", what, p.grain_mineral.size(), n));
+  for (std::size_t k = 0; k < p.grain_mineral.size(); ++k)
+    if (p.grain_mineral[k] < 0 || p.grain_mineral[k] >= ncodes)
+      throw InputError(fmt::format("{}: grain {} has mineral code {}, not one of 0..{}", what, k, p.grain_mineral[k], ncodes - 1));
   const std::size_t nb = p.bonds();
+  if (!p.bond_mineral.empty() && p.bond_mineral.size() != nb)
+    throw InputError(fmt::format("{}: {} cement codes for {} bonds", what, p.bond_mineral.size(), nb));
+  for (std::size_t k = 0; k < p.bond_mineral.size(); ++k)
+    if (p.bond_mineral[k] < 0 || p.bond_mineral[k] >= ncodes)
+      throw InputError(fmt::format("{}: bond {} has cement code {}, not one of 0..{}", what, k, p.bond_mineral[k], ncodes - 1));
   if (p.bond_i.size() != nb || p.bond_j.size() != nb || static_cast<std::size_t>(p.bond_radius.size()) != nb)
     throw InputError(fmt::format("{}: the bond arrays must agree in length", what));
   for (std::size_t b = 0; b < nb; ++b) {

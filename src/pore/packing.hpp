@@ -48,6 +48,10 @@ struct Packing {
   std::vector<std::int64_t> bond_id;
   std::vector<std::int32_t> bond_i, bond_j;
   Eigen::VectorXd bond_radius;
+  /// Mineral codes of the grains and of the bond cements, indices into `mineral_names` (the
+  /// owner's table, e.g. the DEM's); empty: every grain and cement has code 0.
+  std::vector<std::int32_t> grain_mineral, bond_mineral;
+  std::vector<std::string> mineral_names;
   Box box;                           ///< the bounding box of the walls
   Region region;                     ///< the walls (a box: Region::from_box(box))
 

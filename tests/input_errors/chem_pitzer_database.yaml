@@ -2,7 +2,7 @@
 # expect: the Pitzer (or SIT) model, which reactdem does not implement yet
 scenario: batch
 chemistry:
-  database: ../../../shared/reference/phreeqc/databases/pitzer.dat
+  database: ../data/reference/phreeqc/databases/pitzer.dat
   components: [Na, Cl, C, Ca]
 kinetics:
   minerals:

@@ -1,4 +1,4 @@
-# expect: network.kind: reactive transport on a sample's pore network is not available in this release
+# expect: network.kind: a sample network needs either file: (a sample.h5 or a text packing) or build:
 scenario: transport
 chemistry: {database: builtin, components: [Na, Cl, C, Ca]}
 brine: {temperature: 50 degC, pressure: 10 MPa, molalities: {Na: 1, Cl: 1}, co2_saturated: true}

@@ -1,6 +1,6 @@
 // Reactive transport: a closed kinetic cell equals the batch reactor; a tracer on a chain against
 // Ogata & Banks (1961); the PHREEQC TRANSPORT column with kinetic calcite
-// (../shared/reference/phreeqc/cases/col_kin.pqi, column_kin_effluent.csv, copied to tests/data);
+// (tests/data/reference/phreeqc/cases/col_kin.pqi and column_kin_effluent.csv);
 // element mass balance; bit-identical on 1 and 2 threads.
 #include <gtest/gtest.h>
 
@@ -159,7 +159,7 @@ TEST(ReactiveTransport, TracerOnAChainAgainstOgataBanks) {
 TEST(ReactiveTransport, PhreeqcKineticCalciteColumn) {
   const Column col;
   std::vector<std::string> header;
-  const auto ref = read_csv(std::string(REACTDEM_TEST_DIR) + "/data/phreeqc/column_kin_effluent.csv", header);
+  const auto ref = read_csv(std::string(REACTDEM_TEST_DIR) + "/data/reference/phreeqc/cases/column_kin_effluent.csv", header);
   auto column = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };

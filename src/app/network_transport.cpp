@@ -1,0 +1,127 @@
+#include "app/network_transport.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "common/error.hpp"
+
+namespace rd::app {
+
+namespace {
+constexpr double kWaterDensity = 1000.0;  // kg of water per m3 of pore fluid (brine density not modelled)
+}
+
+NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::BuildOptions& build,
+                                            const pore::FlowOptions& fo, const chem::BatchProblem& kin,
+                                            const std::vector<SurfaceSpec>& specs, const chem::Brine& initial,
+                                            const chem::Brine& inlet, double alpha, double de) {
+  NetworkTransport nt;
+  nt.net = pore::build_network(p, build);
+  nt.flow = pore::solve_flow(nt.net, fo);
+  const auto& net = nt.net;
+  const std::size_t np = net.pores();
+  chem::TransportGraph& g = nt.problem.graph;
+  g.implicit = true;
+  g.a.assign(net.throat_a.begin(), net.throat_a.end());
+  g.b.assign(net.throat_b.begin(), net.throat_b.end());
+  const auto nt_ = static_cast<Eigen::Index>(net.throats());
+  g.flow = kWaterDensity * nt.flow.throat_flux;
+  g.exchange.resize(nt_);
+  for (Eigen::Index t = 0; t < nt_; ++t) {
+    const double A = net.throat_area[t], L = net.throat_length[t];
+    const double v = A > 0 ? std::abs(nt.flow.throat_flux[t]) / A : 0.0;
+    g.exchange[t] = (A > 0 && L > 0) ? kWaterDensity * (de + alpha * v) * A / L : 0.0;
+  }
+  std::vector<double> net_out(np, 0.0);
+  for (std::size_t t = 0; t < net.throats(); ++t) {
+    const double f = g.flow[static_cast<Eigen::Index>(t)];
+    net_out[static_cast<std::size_t>(net.throat_a[t])] += f;
+    net_out[static_cast<std::size_t>(net.throat_b[t])] -= f;
+  }
+  for (std::size_t q = 0; q < np; ++q) {
+    if (nt.flow.boundary[q] == 1 && net_out[q] > 0) {
+      g.inflow.emplace_back(static_cast<int>(q), net_out[q]);
+      nt.water_rate += net_out[q];
+    }
+    if (nt.flow.boundary[q] == 2 && net_out[q] < 0) g.outflow.emplace_back(static_cast<int>(q), -net_out[q]);
+  }
+  nt.problem.sys = kin.sys;
+  nt.problem.boundary = inlet.input;
+  nt.problem.boundary_water_kg = inlet.state.water_kg;
+
+  // Surfaces per pore, and the amounts behind them.
+  const std::size_t nm = kin.minerals.size();
+  nt.surfaces.assign(np, {});
+  nt.mineral_moles0.assign(nm, 0.0);
+  Eigen::VectorXd grain_volume(static_cast<Eigen::Index>(p.grains()));
+  for (Eigen::Index k = 0; k < grain_volume.size(); ++k) grain_volume[k] = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[k], 3);
+  auto code_of_bond = [&](std::int32_t b) { return p.bond_mineral.empty() ? 0 : p.bond_mineral[static_cast<std::size_t>(b)]; };
+  auto code_of_grain = [&](std::int32_t i) { return p.grain_mineral.empty() ? 0 : p.grain_mineral[static_cast<std::size_t>(i)]; };
+  std::vector<double> grain_area_total(p.grains(), 0.0);
+  for (std::size_t q = 0; q < np; ++q)
+    for (auto k = net.pore_grain.offset[q]; k < net.pore_grain.offset[q + 1]; ++k)
+      grain_area_total[static_cast<std::size_t>(net.pore_grain.index[static_cast<std::size_t>(k)])] += net.pore_grain.value[static_cast<std::size_t>(k)];
+  const double scale_ref = initial.state.water_kg;
+  for (std::size_t q = 0; q < np; ++q) {
+    chem::BatchProblem b = kin;
+    const double w = kWaterDensity * net.volume[static_cast<Eigen::Index>(q)];
+    nt.water_kg += w;
+    b.initial = initial.input;
+    b.initial.totals *= w / scale_ref;
+    b.initial.water_moles *= w / scale_ref;
+    b.initial.charge *= w / scale_ref;
+    b.warm_start = &initial.state;
+    b.warm_start_scale = w / scale_ref;
+    std::vector<double> area(nm, 0.0), moles(nm, 0.0);
+    for (const auto& s : specs) {
+      const auto& csr = s.on_bonds ? net.pore_bond : net.pore_grain;
+      for (auto k = csr.offset[q]; k < csr.offset[q + 1]; ++k) {
+        const std::int32_t idx = csr.index[static_cast<std::size_t>(k)];
+        const double a = csr.value[static_cast<std::size_t>(k)];
+        if (a <= 0 || (s.on_bonds ? code_of_bond(idx) : code_of_grain(idx)) != s.code) continue;
+        const double total = s.on_bonds ? net.bond_ring_area[idx] : grain_area_total[static_cast<std::size_t>(idx)];
+        const double volume = s.on_bonds ? net.bond_ring_volume[idx] : grain_volume[idx];
+        nt.surfaces[q].push_back({s.mineral, s.on_bonds, idx, a});
+        area[s.mineral] += a;
+        moles[s.mineral] += (a / total) * volume / s.molar_volume;
+      }
+    }
+    std::vector<chem::KineticReaction> kept;
+    for (const auto& r : b.reactions)
+      if (area[static_cast<std::size_t>(r.mineral)] > 0) kept.push_back(r);
+    b.reactions = kept;
+    for (std::size_t m = 0; m < nm; ++m) {
+      b.minerals[m].area_model = chem::AreaModel::kConstant;
+      b.minerals[m].area0 = area[m];
+      b.minerals[m].moles0 = moles[m];
+      nt.mineral_moles0[m] += moles[m];
+    }
+    nt.problem.cells.push_back(std::move(b));
+  }
+  if (nt.water_rate <= 0) throw ModelError("the pore network carries no flow from the inlet to the outlet");
+  return nt;
+}
+
+SurfaceBooking book_dissolution(const NetworkTransport& nt, const chem::ReactiveTransport& rt, std::size_t n_bonds,
+                                std::size_t n_grains) {
+  const std::size_t nm = nt.mineral_moles0.size();
+  SurfaceBooking out;
+  out.bonds.assign(nm, std::vector<double>(n_bonds, 0.0));
+  out.grains.assign(nm, std::vector<double>(n_grains, 0.0));
+  for (std::size_t q = 0; q < nt.surfaces.size(); ++q) {
+    const auto& cell = nt.problem.cells[q];
+    std::vector<double> dissolved(nm, 0.0), area(nm, 0.0);
+    for (std::size_t k = 0; k < cell.reactions.size(); ++k)
+      dissolved[static_cast<std::size_t>(cell.reactions[k].mineral)] += rt.reacted()[q][static_cast<Eigen::Index>(k)];
+    for (const auto& s : nt.surfaces[q]) area[s.mineral] += s.area;
+    for (const auto& s : nt.surfaces[q]) {
+      const double share = dissolved[s.mineral] * s.area / area[s.mineral];
+      (s.on_bonds ? out.bonds : out.grains)[s.mineral][static_cast<std::size_t>(s.index)] += share;
+    }
+  }
+  return out;
+}
+
+}  // namespace rd::app

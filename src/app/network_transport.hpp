@@ -1,0 +1,63 @@
+// reactdem: reactive transport on a sample's pore network. The app owns both the pore network
+// (src/pore) and the chemistry (src/chem), so it turns one into the other's plain graph:
+//   pores -> kinetic cells with their water (fluid volume x 1000 kg/m3) and the inflowing
+//   solution's neighbours; throats -> water fluxes (Stokes flow at the imposed pressure drop) and
+//   dispersive exchange e = rho (De + alpha |v|) A / L (v = Q / A of the throat); inlet pores
+//   receive the boundary brine at their net outflow, outlet pores discharge theirs.
+// Surfaces: each kinetic mineral can sit on the cement of bonds of one DEM cement mineral or on
+// grains of one DEM grain mineral; a pore's area of it is the sum of its exposure-map entries, its
+// amount the same share of each bond's ring volume (V(Rb)) or grain's volume, divided by the
+// molar volume. Moles dissolved in a pore are booked to its surfaces in proportion to their areas
+// (the rate is linear in the area and the pore's solution is one), so they add up per bond and
+// per grain exactly.
+#pragma once
+#include <vector>
+
+#include "chem/batch.hpp"
+#include "chem/brine.hpp"
+#include "chem/transport.hpp"
+#include "pore/builder.hpp"
+#include "pore/flow.hpp"
+
+namespace rd::app {
+
+struct SurfaceSpec {
+  std::size_t mineral = 0;   ///< index into the kinetic minerals
+  bool on_bonds = true;      ///< bond cement (true) or grains (false)
+  int code = 0;              ///< the packing's mineral code of that cement or grain
+  double molar_volume = 0;   ///< m^3/mol
+};
+
+struct PoreSurface {
+  std::size_t mineral;
+  bool on_bonds;
+  std::int32_t index;  ///< bond or grain index of the packing
+  double area;         ///< m^2 exposed in this pore
+};
+
+struct NetworkTransport {
+  pore::PoreNetwork net;
+  pore::FlowResult flow;
+  chem::TransportProblem problem;
+  std::vector<std::vector<PoreSurface>> surfaces;  ///< per pore
+  double water_kg = 0;        ///< in all pores
+  double water_rate = 0;      ///< kg/s through the sample
+  std::vector<double> mineral_moles0;  ///< per kinetic mineral, in the whole sample
+};
+
+/// Builds the network and its flow, and the transport problem: every pore a cell with the
+/// `initial` solution, the kinetic minerals of `kinetics` on their surfaces (pores with none of
+/// them carry no reactions), the `inlet` brine flowing in. Backward-Euler transport.
+NetworkTransport assemble_network_transport(const pore::Packing& packing, const pore::BuildOptions& build,
+                                            const pore::FlowOptions& flow, const chem::BatchProblem& kinetics,
+                                            const std::vector<SurfaceSpec>& surfaces, const chem::Brine& initial,
+                                            const chem::Brine& inlet, double dispersivity, double diffusion);
+
+/// Moles dissolved per bond and per grain (mol), by kinetic mineral: [mineral][bond or grain].
+struct SurfaceBooking {
+  std::vector<std::vector<double>> bonds, grains;
+};
+SurfaceBooking book_dissolution(const NetworkTransport& nt, const chem::ReactiveTransport& rt, std::size_t n_bonds,
+                                std::size_t n_grains);
+
+}  // namespace rd::app

@@ -35,7 +35,8 @@ reactdem_test(test_physics physics
   physics/test_chem_models.cpp
   physics/test_batch_reactor.cpp
   physics/test_pore_network.cpp
-  physics/test_transport.cpp)
+  physics/test_transport.cpp
+  physics/test_network_transport.cpp)
 target_link_libraries(test_physics PRIVATE reactdem_pore)
 target_compile_definitions(test_physics PRIVATE REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}" REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
 reactdem_test(test_input_errors unit

@@ -125,9 +125,11 @@ int main(int argc, char** argv) {
         const nlohmann::json s = rd::app::run_transport_scenario(run);
         if (!run.quiet) {
           const auto& f = s["effluent_final"];
-          fmt::print("reactdem: reactive transport, {} cells, {:.2f} pore volumes, {:g} s ({} split)\n",
-                     s["network"]["cells"].get<long>(), s["pore_volumes"].get<double>(), s["time_s"].get<double>(),
-                     s["split"].get<std::string>());
+          fmt::print("reactdem: reactive transport on a {} of {} pores, {:.2f} pore volumes, {:g} s ({} split)\n",
+                     s["network"]["kind"].get<std::string>(), s["pores"].get<long>(), s["pore_volumes"].get<double>(),
+                     s["time_s"].get<double>(), s["split"].get<std::string>());
+          if (s.contains("permeability_m2"))
+            fmt::print("  permeability {:.4g} m2, porosity {:.4f}\n", s["permeability_m2"].get<double>(), s["porosity"].get<double>());
           fmt::print("  effluent: pH {:.4f}, Ca {:.6g} mol/kgw\n", f["pH"].get<double>(), f["Ca_molal"].get<double>());
           for (const auto& [k, v] : s["dissolved"].items()) fmt::print("  {} {:.6g}\n", k, v.get<double>());
           fmt::print("  mass balance {:.2e} (relative); {:.3f} ms of CPU per cell-step; results in {}/ (summary.json, run.h5, "

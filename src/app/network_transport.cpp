@@ -74,6 +74,7 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
     b.initial.charge *= w / scale_ref;
     b.warm_start = &initial.state;
     b.warm_start_scale = w / scale_ref;
+    b.atol = kin.atol * w / scale_ref;  // solver.atol is stated for the 1 kg brine: the same relative accuracy per pore
     std::vector<double> area(nm, 0.0), moles(nm, 0.0);
     for (const auto& s : specs) {
       const auto& csr = s.on_bonds ? net.pore_bond : net.pore_grain;

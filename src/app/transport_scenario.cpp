@@ -177,6 +177,7 @@ nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const 
     b.phi_co2 = inlet.phi_co2;
     b.warm_start = &init.state;
     b.warm_start_scale = scale;
+    b.atol = sc.kin.problem.atol * scale;  // solver.atol is stated for the 1 kg brine
     tp.cells.push_back(b);
   }
   ReactiveTransport rt(tp);

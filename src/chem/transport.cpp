@@ -52,6 +52,8 @@ ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(probl
   if (g.a.size() != g.b.size() || static_cast<std::size_t>(g.flow.size()) != g.a.size() ||
       static_cast<std::size_t>(g.exchange.size()) != g.a.size())
     throw ModelError("reactive transport: the connection arrays differ in length");
+  if (!g.flow.allFinite() || !g.exchange.allFinite())
+    throw ModelError("reactive transport: a connection's flow or exchange rate is not finite");
   for (std::size_t c = 0; c < g.a.size(); ++c)
     if (g.a[c] < 0 || g.b[c] < 0 || static_cast<std::size_t>(g.a[c]) >= nc || static_cast<std::size_t>(g.b[c]) >= nc)
       throw ModelError(fmt::format("reactive transport: connection {} joins cells outside 0..{}", c, nc - 1));
@@ -112,8 +114,13 @@ void ReactiveTransport::transport_implicit(double dt) {
     for (const auto& [c, e] : g.inlet_exchange) t.emplace_back(c, c, e);
     Eigen::SparseMatrix<double> A(n, n);
     A.setFromTriplets(t.begin(), t.end());
+    A.makeCompressed();
+    for (std::size_t i = 0; i < nc; ++i)
+      if (!(water_[i] > 0)) throw ModelError(fmt::format("reactive transport: cell {} holds no water ({} kg)", i, water_[i]));
     implicit_->lu.compute(A);
-    if (implicit_->lu.info() != Eigen::Success) throw ModelError("reactive transport: the implicit transport matrix is singular");
+    if (implicit_->lu.info() != Eigen::Success)
+      throw ModelError(fmt::format("reactive transport: the implicit transport matrix could not be factorised ({})",
+                                   implicit_->lu.lastErrorMessage()));
   }
   const auto& W = implicit_->water;
   const int nq = nb + 2;  // components, H2O component, charge (the carrier water stays)

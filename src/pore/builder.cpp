@@ -231,6 +231,11 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
     d.clip = cl;
     const auto pc = rt.dual(c);
     d.power_centre = Vector3d(pc.x(), pc.y(), pc.z());
+    // A flat (sliver) cell's power centre is at infinity in floating point: use its centroid.
+    if (!d.power_centre.allFinite() || (d.power_centre - cl.centroid).norm() > 1e3 * rmax) {
+      d.power_centre = cl.centroid;
+      ++net.health.sliver_cells;
+    }
     for (int k = 0; k < 4; ++k) {
       const int g = G(c->vertex(k));
       if (g < 0) continue;
@@ -321,6 +326,8 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   std::vector<Facet> facets;
   const int nc = static_cast<int>(cells.size());
   UnionFind uf(nc);
+  // Per cell, the neighbour across its largest facet (where a cell too small to hold fluid goes).
+  std::vector<std::pair<double, int>> widest(static_cast<std::size_t>(nc), {-1.0, -1});
   for (int ci = 0; ci < nc; ++ci) {
     const Cell c = handles[static_cast<std::size_t>(ci)];
     for (int f = 0; f < 4; ++f) {
@@ -329,16 +336,18 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
       if (cj <= ci) continue;  // each facet once; facets to dropped cells are not throats
       const CellData& A = cells[static_cast<std::size_t>(ci)];
       const CellData& B = cells[static_cast<std::size_t>(cj)];
-      const double len = (A.power_centre - B.power_centre).norm();
-      if (len < opt.merge_tolerance * rmean) {
-        uf.unite(ci, cj);
-        continue;
-      }
       std::array<Rt::Vertex_handle, 3> fv;
       for (int k = 0, n = 0; k < 4; ++k)
         if (k != f) fv[static_cast<std::size_t>(n++)] = c->vertex(k);
       const Vector3d &x0 = P(fv[0]), &x1 = P(fv[1]), &x2 = P(fv[2]);
       const ClippedTriangle tri = clip_triangle(x0, x1, x2, box);
+      for (const auto& [me, other] : {std::pair{ci, cj}, std::pair{cj, ci}})
+        if (tri.area > widest[static_cast<std::size_t>(me)].first) widest[static_cast<std::size_t>(me)] = {tri.area, other};
+      const double len = (A.power_centre - B.power_centre).norm();
+      if (len < opt.merge_tolerance * rmean) {
+        uf.unite(ci, cj);
+        continue;
+      }
       if (!(tri.area > 0)) continue;
       double area = tri.area, perim = tri.wall_edge;
       const std::array<const Vector3d*, 3> xs = {&x0, &x1, &x2};
@@ -372,6 +381,18 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
       fc.geo.half_a = std::abs(nrm.dot(A.power_centre - x0));
       fc.geo.half_b = std::abs(nrm.dot(B.power_centre - x0));
       facets.push_back(fc);
+    }
+  }
+
+  // Cells whose fluid is below `small_cell_fraction` of their volume (a grain sector reaching past
+  // the cell's far face, or cement filling it) join the neighbour across their widest facet.
+  for (int ci = 0; ci < nc; ++ci) {
+    const CellData& d = cells[static_cast<std::size_t>(ci)];
+    const double fluid = d.clip.volume - d.solid - d.cement;
+    const int to = widest[static_cast<std::size_t>(ci)].second;
+    if (fluid <= opt.small_cell_fraction * d.clip.volume && to >= 0) {
+      uf.unite(ci, to);
+      ++net.health.small_cells_merged;
     }
   }
 

@@ -21,7 +21,9 @@
 //   the two cells' power centres (weighted circumcentres). Cells whose power centres coincide
 //   within `merge_tolerance` x mean grain radius are merged into one pore (a regular array, where
 //   four or more grains are co-spherical, would otherwise give zero-length throats); parallel
-//   facets between the same two pores add their conductances.
+//   facets between the same two pores add their conductances. A cell with less fluid than
+//   `small_cell_fraction` of its volume (a grain sector reaching past its far face, or cement
+//   filling it) joins the neighbour across its widest facet, so that no pore is empty.
 #pragma once
 #include <string>
 
@@ -32,6 +34,7 @@ namespace rd::pore {
 struct BuildOptions {
   double mirror_distance = 3.0;   ///< in units of the largest grain radius
   double merge_tolerance = 1e-3;  ///< in units of the mean grain radius (0: never merge)
+  double small_cell_fraction = 0.01;  ///< cells with less fluid than this fraction of their volume join a neighbour
   std::string conductance = "chareyre2012";  ///< registry name (conductance.hpp)
   double viscosity = 1e-3;        ///< Pa s (water at 20 C); permeability does not depend on it
 };

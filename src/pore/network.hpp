@@ -36,7 +36,9 @@ struct NetworkHealth {
   std::size_t nonpositive_pores = 0;   ///< pores whose fluid volume came out <= 0 (set to a floor, reported)
   std::size_t negative_wetted = 0;     ///< per-pore wetted areas that came out negative (set to 0)
   std::size_t isolated_pores = 0;      ///< pores without a throat
-  std::size_t merged_cells = 0;        ///< cells merged into a neighbour (shared power centre)
+  std::size_t merged_cells = 0;        ///< cells merged into a neighbour (shared power centre or too small)
+  std::size_t sliver_cells = 0;        ///< flat cells whose power centre is not finite (their centroid is used)
+  std::size_t small_cells_merged = 0;  ///< of which: cells with (almost) no fluid
   std::vector<std::string> problems() const;  ///< one line per failed check (empty: healthy)
 };
 

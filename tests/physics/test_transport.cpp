@@ -156,6 +156,50 @@ TEST(ReactiveTransport, TracerOnAChainAgainstOgataBanks) {
   std::printf("Ogata-Banks max |dC/C0|: n=50 %.4f, n=100 %.4f, n=200 %.4f\n", errors[0], errors[1], errors[2]);
 }
 
+TEST(ReactiveTransport, ImplicitTransportConservesAndConvergesToOgataBanks) {
+  // The backward-Euler scheme used on pore networks, on the same tracer problem at Courant 0.2:
+  // exactly conservative, and first-order accurate, so its error against Ogata & Banks must fall
+  // as the cells are refined (its numerical dispersion v dx (1 + C) / 2 shrinks with dx).
+  const ChemicalSystem sys = make_system();
+  const Brine cell0 = make_brine(sys, nacl(0.1)), inflow = make_brine(sys, nacl(1.0));
+  const int na = sys.basis_index("Na");
+  std::vector<double> errors;
+  for (int n : {50, 200}) {
+    TransportProblem p;
+    p.sys = &sys;
+    const double L = 1.0, shift = 10.0, v = L / (n * shift), alpha = 0.01, D = alpha * v;
+    p.graph = chain_graph(n, L / n, 1.0, shift, alpha, 0.0, false);
+    p.graph.implicit = true;
+    p.boundary = inflow.input;
+    p.boundary_water_kg = inflow.input.water_moles / 55.508;
+    for (int i = 0; i < n; ++i) {
+      BatchProblem b;
+      b.sys = &sys;
+      b.initial = cell0.input;
+      p.cells.push_back(b);
+    }
+    ReactiveTransport rt(p);
+    double worst = 0;
+    for (int s = 1; s <= 10 * n; ++s) {
+      rt.step(0.2 * shift);
+      const double t = rt.time(), x = L - 0.5 * L / n;
+      const double c = (rt.effluent_per_kg()[na] - 0.1) / 0.9;
+      const double ob = 0.5 * (std::erfc((x - v * t) / (2 * std::sqrt(D * t))) +
+                               std::exp(v * x / D) * std::erfc((x + v * t) / (2 * std::sqrt(D * t))));
+      worst = std::max(worst, std::abs(c - ob));
+    }
+    EXPECT_LT(rt.balance().relative_error(), 1e-12);
+    errors.push_back(worst);
+  }
+  // First order: a quarter of the cell size must at least nearly halve the error (measured 0.46).
+  EXPECT_LT(errors[1], 0.6 * errors[0]);
+  // At 200 cells the scheme's numerical dispersion v dx (1 + C) / 2 = 0.003 v adds 30 % to the
+  // physical alpha v = 0.01 v; a front 14 % wider in its width sqrt(2 D t) is off by ~5 % of C0 at
+  // most (measured 0.0475).
+  EXPECT_LT(errors[1], 0.05);
+  std::printf("implicit Ogata-Banks max |dC/C0|: n=50 %.4f, n=200 %.4f\n", errors[0], errors[1]);
+}
+
 TEST(ReactiveTransport, PhreeqcKineticCalciteColumn) {
   const Column col;
   std::vector<std::string> header;

@@ -1,0 +1,98 @@
+// Reactive transport on a pore network (app/network_transport): CO2-saturated brine through a
+// bonded simple-cubic array whose bonds carry calcite cement. The moles dissolved per bond add up
+// to what the pores reacted (the booking is exact), the component balance closes, every exposed
+// bond dissolves, and the bonds near the inlet (fresh acid brine) dissolve more than those near the
+// outlet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../chem_test_util.hpp"
+#include "app/network_transport.hpp"
+#include "chem/brine.hpp"
+
+using namespace rd;
+
+namespace {
+pore::Packing bonded_cubic(int n, double a, double rb) {
+  pore::Packing p;
+  p.centre.resize(3, n * n * n);
+  p.radius = Eigen::VectorXd::Constant(n * n * n, a);
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < n; ++l, ++k) {
+        p.centre.col(k) = Eigen::Vector3d(a + 2 * a * i, a + 2 * a * j, a + 2 * a * l);
+        p.id.push_back(k);
+      }
+  for (int q = 0; q < k; ++q)
+    for (int s = q + 1; s < k; ++s)
+      if (std::abs((p.centre.col(q) - p.centre.col(s)).norm() - 2 * a) < 1e-9 * a) {
+        p.bond_id.push_back(static_cast<std::int64_t>(p.bond_id.size()));
+        p.bond_i.push_back(q);
+        p.bond_j.push_back(s);
+      }
+  p.bond_radius = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(p.bond_id.size()), rb);
+  p.mineral_names = {"quartz", "calcite"};
+  p.grain_mineral.assign(static_cast<std::size_t>(k), 0);
+  p.bond_mineral.assign(p.bond_id.size(), 1);
+  p.box.lo = Eigen::Vector3d::Zero();
+  p.box.hi = Eigen::Vector3d::Constant(2 * a * n);
+  p.region = pore::Region::from_box(p.box);
+  return p;
+}
+}  // namespace
+
+TEST(NetworkTransport, CementDissolutionIsBookedPerBondAndConserved) {
+  const chem::ChemicalSystem sys = test::builtin_system();
+  chem::BrineRecipe in;
+  in.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
+  in.co2_saturated = true;
+  const chem::Brine inlet = chem::make_brine(sys, in);
+  chem::BrineRecipe ini = in;
+  ini.co2_fugacity_atm = 0.1;
+  ini.equilibrate_with = {"Calcite"};
+  const chem::Brine initial = chem::make_brine(sys, ini);
+  chem::BatchProblem kin =
+      chem::single_mineral_problem(sys, initial.input, inlet.phi_co2, "Calcite", 1.0, 1.0, chem::palandri_kharaka("calcite"));
+  kin.rtol = 1e-8;
+  kin.atol = 1e-20;
+  const double a = 5e-5;
+  const pore::Packing p = bonded_cubic(4, a, 0.3 * a);
+  pore::FlowOptions fo;
+  fo.pressure_drop = 10.0;
+  const app::SurfaceSpec cement{0, true, 1, 3.6934e-5};  // calcite -Vm of phreeqc.dat, m3/mol
+  app::NetworkTransport nt = app::assemble_network_transport(p, {}, fo, kin, {cement}, initial, inlet, 5e-6, 1e-9);
+  chem::ReactiveTransport rt(nt.problem);
+  const double dt = 0.2 * nt.water_kg / nt.water_rate;  // 0.2 pore volumes per step
+  for (int s = 0; s < 10; ++s) rt.step(dt, false);
+  // The component balance (in - out - reacted - stored) closes to round-off (the implicit
+  // transport is in flux form; the LU solve's residual is ~1e-15).
+  EXPECT_LT(rt.balance().relative_error(), 1e-10);
+  const app::SurfaceBooking book = app::book_dissolution(nt, rt, p.bonds(), p.grains());
+  double by_bonds = 0, by_pores = 0;
+  for (double v : book.bonds[0]) by_bonds += v;
+  for (std::size_t q = 0; q < rt.cells(); ++q)
+    for (Eigen::Index k = 0; k < rt.reacted()[q].size(); ++k) by_pores += rt.reacted()[q][k];
+  ASSERT_GT(by_pores, 0);
+  EXPECT_NEAR(by_bonds / by_pores, 1.0, 1e-12);
+  // Every bond is exposed to the brine and dissolves; the inlet layer more than the outlet layer.
+  double inlet_mean = 0, outlet_mean = 0;
+  int ni = 0, no = 0;
+  for (std::size_t b = 0; b < p.bonds(); ++b) {
+    EXPECT_GT(book.bonds[0][b], 0) << b;
+    const double z = 0.5 * (p.centre(2, p.bond_i[b]) + p.centre(2, p.bond_j[b]));
+    if (z < 2 * a) {
+      inlet_mean += book.bonds[0][b];
+      ++ni;
+    } else if (z > 6 * a) {
+      outlet_mean += book.bonds[0][b];
+      ++no;
+    }
+  }
+  ASSERT_GT(ni, 0);
+  ASSERT_GT(no, 0);
+  EXPECT_GT(inlet_mean / ni, outlet_mean / no);
+  // No bond loses more than it had.
+  for (std::size_t b = 0; b < p.bonds(); ++b) EXPECT_LT(book.bonds[0][b], nt.net.bond_ring_volume[static_cast<Eigen::Index>(b)] / 3.6934e-5);
+}

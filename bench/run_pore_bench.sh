@@ -1,20 +1,30 @@
 #!/usr/bin/env bash
-# Pore network and reactive transport benchmark: extraction and flow on the 8000-grain dense
-# packing (tests/data/packing8000, the DEM peers' packing), median of 5 runs of
-# `reactdem permeability --json`; the PHREEQC kinetic calcite column (inputs/transport/column_kin.yaml),
-# CPU per cell-step beside PHREEQC's 2.8 ms (../shared/reference/README.md; PHREEQC is not a Debian
-# package, so it is not run here). Peak memory from /usr/bin/time when present.
-# Writes bench/results/pore_<date>_<commit>.md. Usage: bench/run_pore_bench.sh [BUILD_DIR]
+# Pore network and reactive transport benchmark, side by side with YADE FlowEngine in one run:
+# - extraction + flow on the 8000-grain dense packing (tests/data/packing8000, the DEM peers'
+#   packing): `reactdem permeability --json` on one thread (median of 5) and YADE 2023.02a's
+#   FlowEngine on one core (bench/peers/yade_permeability.py; Debian package yade; skipped with a
+#   note when absent); pores, permeability, time;
+# - the PHREEQC kinetic calcite column (inputs/transport/column_kin.yaml): CPU per cell-step beside
+#   PHREEQC's 2.8 ms (../shared/reference/README.md; PHREEQC is not a Debian package);
+# - with --sample-flow: inputs/transport/sample_flow.yaml (builds the 7,900-grain sample, 5 pore
+#   volumes of reactive flow) on 2 threads, with its time breakdown (several minutes).
+# Peak memory from /usr/bin/time when present. Writes bench/results/pore_<date>_<commit>.md.
+# Usage: bench/run_pore_bench.sh [BUILD_DIR] [--sample-flow]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BUILD=${1:-build-ci}
+BUILD=build-ci; SAMPLE_FLOW=0
+for a in "$@"; do if [[ $a == --sample-flow ]]; then SAMPLE_FLOW=1; else BUILD=$a; fi; done
 EXE=$BUILD/src/app/reactdem
 commit=$(git rev-parse --short=12 HEAD)
 date=$(date +%F)
 out=bench/results/pore_${date}_${commit}.md
 tmp=$(mktemp -d)
-for k in 1 2 3 4 5; do "$EXE" permeability tests/data/packing8000/packing.txt --json > "$tmp/perm$k.json"; done
+for k in 1 2 3 4 5; do OMP_NUM_THREADS=1 "$EXE" permeability tests/data/packing8000/packing.txt --json > "$tmp/perm$k.json"; done
+if command -v yade > /dev/null; then
+  yade -n -x -j1 bench/peers/yade_permeability.py tests/data/packing8000 "$tmp/yade.json" > "$tmp/yade.log" 2>&1 || true
+fi
 "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col" --quiet
+if [[ $SAMPLE_FLOW == 1 ]]; then "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow" --quiet; fi
 mem="n/a"
 if [[ -x /usr/bin/time ]]; then
   mem=$( { /usr/bin/time -f "%M" "$EXE" permeability tests/data/packing8000/packing.txt > /dev/null; } 2>&1 | tail -1 )" KB"
@@ -25,19 +35,35 @@ tmp, out, commit, date, mem = sys.argv[1:]
 runs = [json.load(open(f"{tmp}/perm{k}.json")) for k in range(1, 6)]
 ext = statistics.median(r["time_s"]["extraction"] for r in runs)
 flow = statistics.median(r["time_s"]["flow"] for r in runs)
+both = statistics.median(r["time_s"]["extraction"] + r["time_s"]["flow"] for r in runs)
 col = json.load(open(f"{tmp}/col/summary.json"))
 cpu = col["cost"]["cpu_per_cell_step_ms"]
 cpuinfo = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
 r = runs[0]
+y = json.load(open(f"{tmp}/yade.json")) if os.path.exists(f"{tmp}/yade.json") else None
 with open(out, "w") as f:
     f.write(f"# Pore network and transport benchmark, {date}, commit {commit}\n\n")
-    f.write(f"Machine: {cpuinfo}, {os.cpu_count()} cores.\n\n")
-    f.write("| what | reactdem | target / peer |\n|---|---|---|\n")
-    f.write(f"| extraction, 8000 grains ({r['pores']} pores, {r['throats']} throats) | {ext:.3f} s | < 2 s |\n")
-    f.write(f"| flow solve (Jacobi CG, {r['cg_iterations']} iterations) | {flow:.3f} s | < 0.5 s |\n")
+    f.write(f"Machine: {cpuinfo}, {os.cpu_count()} cores. Command: bench/run_pore_bench.sh\n\n")
+    f.write("| what | reactdem | peer / target |\n|---|---|---|\n")
+    f.write(f"| extraction, 8000 grains, 1 thread | {ext:.3f} s | target < 2 s |\n")
+    f.write(f"| flow solve (Jacobi CG, {r['cg_iterations']} iterations), 1 thread | {flow:.3f} s | target < 0.5 s |\n")
+    if y:
+        f.write(f"| extraction + flow, 1 core | {both:.3f} s | YADE FlowEngine {y['time_triangulation_and_solve_s']:.3f} s "
+                f"({y['time_triangulation_and_solve_s'] / both:.2f}x reactdem's time; target >= 2x) |\n")
+        f.write(f"| pores (cells) | {r['pores']} ({r['pores'] + r['health']['merged_cells']} cells before merging) | YADE {y['cells']} cells |\n")
+        f.write(f"| permeability along z | {r['permeability_m2']:.4e} m2 | YADE {y['permeability_m2']:.4e} m2 ({r['permeability_m2'] / y['permeability_m2']:.3f}x) |\n")
+    else:
+        f.write("| YADE FlowEngine | not run (yade not installed) | |\n")
+    f.write(f"| throats, porosity | {r['throats']}, {r['porosity']:.4f} | |\n")
     f.write(f"| peak memory of `reactdem permeability` | {mem} | |\n")
-    f.write(f"| permeability, porosity | {r['permeability_m2']:.4e} m2, {r['porosity']:.4f} | YADE FlowEngine not run (not installed) |\n")
-    f.write(f"| column (20 cells, 100 shifts): CPU per cell-step | {cpu:.3f} ms | PHREEQC 2.8 ms; target 20x cheaper (0.14 ms) |\n")
+    f.write(f"| column (20 cells, 100 shifts): CPU per cell-step | {cpu:.3f} ms | PHREEQC 2.8 ms ({2.8 / cpu:.1f}x); target 20x |\n")
     f.write(f"| column effluent Ca at 5 PV | {col['effluent_final']['Ca_molal']:.6f} mol/kgw | PHREEQC 0.039728 |\n")
+    if os.path.exists(f"{tmp}/sflow/summary.json"):
+        s = json.load(open(f"{tmp}/sflow/summary.json"))
+        c = s["cost"]
+        f.write(f"| sample_flow: {s['pores']} pores, 5 PV, 2 threads | {s['run']['wall_time_s']:.1f} s wall (sample {c['wall_sample_s']:.1f}, "
+                f"network+flow {c['wall_network_and_flow_s']:.1f}, cells {c['wall_cells_s']:.1f}, transport+reactions {c['wall_transport_s']:.1f}) | target < 60 s |\n")
+        f.write(f"| sample_flow: permeability, dissolved calcite | {s['permeability_m2']:.4e} m2, {s['dissolved']['dissolved_Calcite_mol']:.4e} mol "
+                f"of {s['minerals_initial']['Calcite_mol']:.4e} | balance {s['mass_balance_relative_error']:.1e} |\n")
 print(open(out).read())
 PY

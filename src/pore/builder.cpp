@@ -28,7 +28,8 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K, Vb0>;
-using Cb0 = CGAL::Regular_triangulation_cell_base_3<K>;
+// Hidden points are not kept (a grain hidden by its neighbours is counted from the vertices).
+using Cb0 = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>, CGAL::Discard_hidden_points>;
 using Cb = CGAL::Triangulation_cell_base_with_info_3<int, K, Cb0>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Rt = CGAL::Regular_triangulation_3<K, Tds>;

@@ -42,6 +42,25 @@ assert abs(s["pore_volumes"] - 0.5) < 1e-9, s["pore_volumes"]
 assert s["dissolved"]["dissolved_Calcite_mol"] > 0
 PY
 "$exe" run "$root/inputs/transport/column_kin.yaml" --out "$out/col2" --quiet --set network.kind=sample 2> "$out/err3.txt"; rc=$?
-[ $rc -eq 2 ] || fail "network.kind sample: exit $rc"
+[ $rc -eq 2 ] || fail "network.kind sample without file or build: exit $rc"
 grep -q "network.kind" "$out/err3.txt" || fail "kind message: $(cat "$out/err3.txt")"
+
+# Reactive flow through a built sample's pore network (the embedded default scenario's ~500-grain
+# cylinder): the sample_flow example with file: instead of build:, 2 steps.
+"$exe" sample --out "$out/smp" --quiet || fail "sample"
+"$exe" permeability "$out/smp/sample.h5" --json > "$out/smp_perm.json" || fail "permeability of sample.h5"
+sed "s|  build: ../entrada/unaltered_triaxial.yaml.*|  file: $out/smp/sample.h5|" "$root/inputs/transport/sample_flow.yaml" > "$out/sflow.yaml"
+"$exe" run "$out/sflow.yaml" --out "$out/sflow" --quiet --set transport.steps=2 --set transport.pore_volumes=0.5 || fail "sample flow"
+for f in summary.json run.h5 pores.xdmf histories/effluent.csv; do [ -s "$out/sflow/$f" ] || fail "sample flow: missing $f"; done
+$py - "$out/sflow/summary.json" "$out/smp_perm.json" <<'PY' || fail "sample flow summary"
+import json, sys
+s, p = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+for k in ("permeability_m2", "pores", "throats", "porosity", "dissolved", "mass_balance_relative_error"):
+    assert k in s, k
+assert s["permeability_m2"] == p["permeability_m2"], (s["permeability_m2"], p["permeability_m2"])
+assert s["mass_balance_relative_error"] < 1e-8, s["mass_balance_relative_error"]
+assert s["dissolved"]["dissolved_Calcite_mol"] > 0
+assert abs(s["pore_volumes"] - 0.5) < 1e-9
+PY
+grep -q 'TopologyType="Polyvertex" NumberOfElements' "$out/sflow/pores.xdmf" || fail "pores.xdmf topology"
 echo "pore/transport CLI: all checks passed"

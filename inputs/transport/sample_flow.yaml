@@ -1,0 +1,50 @@
+# CO2-saturated brine through the seed paper's sample (the 1.27 x 2.54 mm Entrada cylinder of about
+# 7,900 grains built by ../entrada/unaltered_triaxial.yaml, calcite cement on every bond): its pore
+# network, permeability along the axis, and 5 pore volumes of reactive flow dissolving the bond
+# cement at the rate each pore's brine gives it (Palandri & Kharaka 2004 calcite, P_CO2 as
+# fugacity in atm). Inlet: 1 mol/kg NaCl brine saturated with CO2 at 50 C and 10 MPa; the pores
+# start with calcite-equilibrated brine (CO2(g) at 0.1 atm). Outputs: summary.json
+# (permeability_m2, pores, throats, porosity, dissolved_Calcite_mol, mass balance, costs),
+# histories/effluent.csv, run.h5 (/pores fields, /bonds/dissolved_Calcite_mol) with pores.xdmf.
+# Run: reactdem run inputs/transport/sample_flow.yaml --out out/sample_flow   (builds the sample first)
+scenario: transport
+title: CO2-saturated brine through the Entrada sample
+chemistry:
+  database: builtin
+  components: [Na, Cl, C, Ca]
+brine:
+  temperature: 50 degC
+  pressure: 10 MPa
+  molalities: {Na: 1, Cl: 1}
+  co2_saturated: true
+initial:
+  temperature: 50 degC
+  pressure: 10 MPa
+  molalities: {Na: 1, Cl: 1}
+  co2_saturated: true
+  co2_fugacity: 0.1 atm
+  equilibrate_with: [Calcite]
+kinetics:                    # the rate law; amounts and areas come from the network's surfaces
+  minerals:
+    - phase: Calcite
+      moles: 1 mol
+      area: 1 m2
+      rate: {model: transition_state, preset: palandri_kharaka_calcite, pco2: fugacity_atm}
+solver:
+  rtol: 1e-8
+  atol: 1e-20                # per 1 kg of brine; scaled to each pore's water
+network:
+  kind: sample
+  build: ../entrada/unaltered_triaxial.yaml   # or file: a sample.h5 or a text packing
+  axis: z
+  surfaces:
+    - {phase: Calcite, on: bonds, mineral: calcite}   # molar volume from the database's -Vm
+transport:
+  pressure_drop: 1 kPa
+  pore_volumes: 5
+  steps: 10
+  dispersivity: 50 um
+  diffusion_coefficient: 1e-9   # m2/s
+  split: lie                    # one reaction solve per step (Strang needs two)
+output:
+  plot: true

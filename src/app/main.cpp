@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
           fmt::print("  effluent: pH {:.4f}, Ca {:.6g} mol/kgw\n", f["pH"].get<double>(), f["Ca_molal"].get<double>());
           for (const auto& [k, v] : s["dissolved"].items()) fmt::print("  {} {:.6g}\n", k, v.get<double>());
           fmt::print("  mass balance {:.2e} (relative); {:.3f} ms of CPU per cell-step; results in {}/ (summary.json, run.h5, "
-                     "histories/effluent.csv, histories/profiles.csv, effluent.png)\n",
+                     "histories/effluent.csv, effluent.png; docs/pore_network.md lists them)\n",
                      s["mass_balance_relative_error"].get<double>(), s["cost"]["cpu_per_cell_step_ms"].get<double>(), out_dir);
         }
         return 0;

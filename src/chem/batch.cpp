@@ -36,10 +36,14 @@ struct Rhs {
       if (p.warm_start_scale != 1.0) scale_state(ws, p.warm_start_scale);
     }
     co2g = p.sys->phase_index("CO2(g)");
-    if (p.open_co2) {
-      if (co2g < 0) throw InputError("an open system needs the phase CO2(g) in the chemical system");
-      in.constraints = {{co2g, std::log10(p.co2_fugacity_atm)}};
-    }
+    if (p.open_co2 && co2g < 0) throw InputError("an open system needs the phase CO2(g) in the chemical system");
+    load(p.initial);
+  }
+
+  // The solution to work from, with CO2(g) held at its fugacity in an open system.
+  void load(const SpeciationInput& s) {
+    in = s;
+    if (p.open_co2) in.constraints = {{co2g, std::log10(p.co2_fugacity_atm)}};
   }
 
   // Totals at extents y; false if a total would be negative.
@@ -261,8 +265,7 @@ const Eigen::VectorXd& KineticCell::advance(double dt) {
   Impl& m = *impl_;
   const int n = static_cast<int>(m.p.reactions.size());
   if (n == 0) return m.step;
-  m.rhs.in = m.p.initial;
-  if (m.p.open_co2) m.rhs.in.constraints = {{m.rhs.co2g, std::log10(m.p.co2_fugacity_atm)}};
+  m.rhs.load(m.p.initial);
   for (int k = 0; k < n; ++k) NV_Ith_S(m.cv->y, k) = 0.0;
   check(CVodeReInit(m.cv->mem, 0.0, m.cv->y), "CVodeReInit");
   double t = 0.0;
@@ -308,8 +311,7 @@ double KineticCell::moles(std::size_t m) const { return impl_->p.minerals.at(m).
 const AqueousState& KineticCell::state() {
   Impl& m = *impl_;
   if (!m.state_current) {
-    m.rhs.in = m.p.initial;
-    if (m.p.open_co2) m.rhs.in.constraints = {{m.rhs.co2g, std::log10(m.p.co2_fugacity_atm)}};
+    m.rhs.load(m.p.initial);
     speciate(*m.p.sys, m.rhs.in, m.rhs.ws);
     m.state_current = true;
   }

@@ -48,4 +48,5 @@ transport:
   correct_dispersion: true
   split: strang
 output:
+  profiles_at: [10 min, 30 min, 100 min]   # profiles along the column (and at the end)
   plot: true

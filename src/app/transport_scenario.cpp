@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -49,6 +50,7 @@ struct TransportScenario {
   // both
   double dispersivity = 0, diffusion = 0;
   bool strang = true, plot = true;
+  std::vector<double> profiles_at;  ///< s (chain): profiles are also written at the end
 };
 
 TransportScenario parse(ConfigDocument& doc) {
@@ -109,6 +111,7 @@ TransportScenario parse(ConfigDocument& doc) {
   }
   {
     ConfigNode o = root.section("output");
+    if (sc.kind == "chain") sc.profiles_at = o.quantities("profiles_at", Dim::time, std::vector<double>{}, Range::positive());
     sc.plot = o.boolean("plot", true);
     o.finish();
   }
@@ -186,15 +189,8 @@ nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const 
   const double total_water = sc.water * sc.cells;
   KineticCell& outlet = rt.cell(static_cast<std::size_t>(sc.cells - 1));
   eff.append(et.row(0.0, 0.0, outlet.state()));
-  const auto cpu0 = std::clock();
-  for (int s = 1; s <= sc.shifts; ++s) {
-    rt.step(sc.time_per_shift, sc.strang);
-    // The effluent: the outlet cell after the step (PHREEQC punches its last cell likewise).
-    eff.append(et.row(rt.time(), rt.water_in_kg() / total_water, outlet.state()));
-    progress_line(quiet, s, sc.shifts, rt.time(), rt.water_in_kg() / total_water);
-  }
-  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-  // Profiles at the end.
+  // Profiles along the column: every cell at the first step reaching each output.profiles_at time,
+  // and at the end.
   const auto& minerals = sc.kin.problem.minerals;
   std::vector<std::string> pcols{"t_s", "cell", "x_m"};
   for (std::size_t k = 2; k < et.cols.size(); ++k) pcols.push_back(et.cols[k]);
@@ -202,19 +198,39 @@ nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const 
   io::Table& prof = out.history("profiles", pcols);
   std::vector<double> dissolved(minerals.size(), 0.0);
   const auto& rx = sc.kin.problem.reactions;
-  for (int i = 0; i < sc.cells; ++i) {
-    const auto r = et.row(rt.time(), 0.0, rt.cell(static_cast<std::size_t>(i)).state());
-    std::vector<double> row{rt.time(), static_cast<double>(i), (i + 0.5) * sc.dx};
-    row.insert(row.end(), r.begin() + 2, r.end());
-    std::vector<double> d(minerals.size(), 0.0);
-    for (std::size_t k = 0; k < rx.size(); ++k)
-      d[static_cast<std::size_t>(rx[k].mineral)] += rt.reacted()[static_cast<std::size_t>(i)][static_cast<Eigen::Index>(k)];
-    for (std::size_t m = 0; m < d.size(); ++m) {
-      row.push_back(d[m]);
-      dissolved[m] += d[m];
+  double last_profile = -1;
+  auto add_profiles = [&]() {
+    last_profile = rt.time();
+    std::fill(dissolved.begin(), dissolved.end(), 0.0);
+    for (int i = 0; i < sc.cells; ++i) {
+      const auto r = et.row(rt.time(), 0.0, rt.cell(static_cast<std::size_t>(i)).state());
+      std::vector<double> row{rt.time(), static_cast<double>(i), (i + 0.5) * sc.dx};
+      row.insert(row.end(), r.begin() + 2, r.end());
+      std::vector<double> d(minerals.size(), 0.0);
+      for (std::size_t k = 0; k < rx.size(); ++k)
+        d[static_cast<std::size_t>(rx[k].mineral)] += rt.reacted()[static_cast<std::size_t>(i)][static_cast<Eigen::Index>(k)];
+      for (std::size_t m = 0; m < d.size(); ++m) {
+        row.push_back(d[m]);
+        dissolved[m] += d[m];
+      }
+      prof.append(row);
     }
-    prof.append(row);
+  };
+  std::vector<double> pending = sc.profiles_at;
+  std::sort(pending.begin(), pending.end());
+  const auto cpu0 = std::clock();
+  for (int s = 1; s <= sc.shifts; ++s) {
+    rt.step(sc.time_per_shift, sc.strang);
+    if (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) {
+      add_profiles();
+      while (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) pending.erase(pending.begin());
+    }
+    // The effluent: the outlet cell after the step (PHREEQC punches its last cell likewise).
+    eff.append(et.row(rt.time(), rt.water_in_kg() / total_water, outlet.state()));
+    progress_line(quiet, s, sc.shifts, rt.time(), rt.water_in_kg() / total_water);
   }
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  if (last_profile != rt.time()) add_profiles();
   nlohmann::json mj = nlohmann::json::object();
   for (std::size_t m = 0; m < minerals.size(); ++m) mj["dissolved_" + minerals[m].name + "_mol"] = dissolved[m];
   return {{"network", {{"kind", "chain"}, {"cells", sc.cells}, {"cell_length_m", sc.dx}, {"water_per_cell_kg", sc.water}}},

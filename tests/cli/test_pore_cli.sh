@@ -34,6 +34,9 @@ grep -q "p.txt:2: 'x' is not a finite number" "$out/err2.txt" || fail "bad packi
 for f in summary.json run.h5 histories/effluent.csv histories/profiles.csv; do [ -s "$out/col/$f" ] || fail "column: missing $f"; done
 head -1 "$out/col/histories/effluent.csv" | grep -q '^t_s,pore_volumes,pH,' || fail "effluent header"
 for c in Ca_molal Fe_molal SI_Calcite; do head -1 "$out/col/histories/effluent.csv" | grep -q "$c" || fail "effluent: no $c"; done
+# profiles_at [10 min, ...]: the 10-min profile is the end of this 10-shift run, written once (20 cells).
+[ "$(($(wc -l < "$out/col/histories/profiles.csv") - 1))" -eq 20 ] || fail "profiles.csv rows"
+head -1 "$out/col/histories/profiles.csv" | grep -q '^t_s,cell,x_m,pH,' || fail "profiles header"
 $py - "$out/col/summary.json" <<'PY' || fail "column summary"
 import json, sys
 s = json.load(open(sys.argv[1]))

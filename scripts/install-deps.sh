@@ -2,14 +2,15 @@
 # Installs every Debian 12 package reactdem needs to build, test and plot. Idempotent: packages
 # already present are skipped, so a second run does nothing. Run as root (or with sudo).
 #   scripts/install-deps.sh            build + test + plotting dependencies
-#   scripts/install-deps.sh --peers    also the peer DEM codes used by bench/ (lammps)
+#   scripts/install-deps.sh --peers    also the peer codes used by bench/ (lammps, yade) and ParaView
+#                                      (paraview, python3-paraview, xvfb) for the XDMF checks
 set -euo pipefail
 pkgs=(build-essential cmake g++ pkg-config git
       libeigen3-dev libyaml-cpp-dev libhdf5-dev libcli11-dev libfmt-dev libspdlog-dev
       nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
       libsundials-dev libnlopt-cxx-dev libcgal-dev
       python3 python3-numpy python3-matplotlib python3-h5py)
-if [[ "${1:-}" == "--peers" ]]; then pkgs+=(lammps openmpi-bin valgrind); fi
+if [[ "${1:-}" == "--peers" ]]; then pkgs+=(lammps openmpi-bin valgrind yade paraview python3-paraview xvfb xauth); fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

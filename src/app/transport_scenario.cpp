@@ -311,7 +311,11 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
     in.water_moles = e[nb];
     in.charge = e[nb + 1];
     scale_state(eff_state, 1.0 / eff_state.water_kg);
-    speciate(sys, in, eff_state);
+    try {
+      speciate(sys, in, eff_state);
+    } catch (const ModelError& err) {
+      throw ModelError(fmt::format("the effluent at t = {:g} s: {}", rt.time(), err.what()));
+    }
     eff.append(et.row(rt.time(), rt.water_in_kg() / nt.water_kg, eff_state));
     progress_line(opt.quiet, s, sc.steps, rt.time(), rt.water_in_kg() / nt.water_kg);
   }
@@ -347,8 +351,14 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
     pres[q] = nt.flow.pressure[static_cast<Eigen::Index>(q)];
     KineticCell& c = rt.cell(q);
     const SpeciationInput& s = c.solution();
-    const double wkg = c.state().water_kg;
-    ph[q] = c.state().ph();
+    const AqueousState* st = nullptr;
+    try {
+      st = &c.state();
+    } catch (const ModelError& e) {
+      throw ModelError(fmt::format("pore {} at the end: {}", q, e.what()));
+    }
+    const double wkg = st->water_kg;
+    ph[q] = st->ph();
     for (int b = 1; b < sys.n_basis(); ++b) molal[static_cast<std::size_t>(b)][q] = s.totals[b] / wkg;
     const auto& rx = nt.problem.cells[q].reactions;
     for (std::size_t k = 0; k < rx.size(); ++k) diss[static_cast<std::size_t>(rx[k].mineral)][q] += rt.reacted()[q][static_cast<Eigen::Index>(k)];

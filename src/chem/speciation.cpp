@@ -531,6 +531,12 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
   if (st.cond.temperature != in.temperature || st.cond.pressure != in.pressure ||
       st.cond.log_k0.size() != static_cast<Eigen::Index>(sys.species.size()))
     evaluate_conditions(sys, in.temperature, in.pressure, st.cond);
+  // The stored Jacobian belongs to the previous solve only if it has this problem's size; Newton's
+  // constructor resizes the workspace (uninitialised) otherwise, so decide before it runs. (A
+  // predictor on a freshly resized matrix read uninitialised memory: results then depended on
+  // the heap, e.g. on which thread speciated a cell.)
+  const Eigen::Index n_unknowns = sys.n_basis() + 3 + static_cast<Eigen::Index>(in.constraints.size());
+  const bool have_jacobian = warm && st.work.J.rows() == n_unknowns && st.work.J.cols() == n_unknowns;
   Newton nw(sys, in, st);
   Eigen::VectorXd& x = st.work.x;
   bool dissolved_start = false;
@@ -538,7 +544,7 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
     nw.from_state(x);
     // Predictor: the first-order response of the previous state to the change of the totals, with
     // that state's Jacobian (what a right-hand side of the kinetics needs: 1-2 iterations fewer).
-    if (st.work.J.rows() == nw.n && st.solved_totals.size() == in.totals.size()) {
+    if (have_jacobian && st.solved_totals.size() == in.totals.size()) {
       const Eigen::VectorXd dT = in.totals - st.solved_totals;
       const double dTw = in.water_moles - st.solved_water, dQ = in.charge - st.solved_charge;
       if (dT.lpNorm<Eigen::Infinity>() > 0.0 || dTw != 0.0 || dQ != 0.0) {

@@ -66,4 +66,13 @@ assert s["dissolved"]["dissolved_Calcite_mol"] > 0
 assert abs(s["pore_volumes"] - 0.5) < 1e-9
 PY
 grep -q 'TopologyType="Polyvertex" NumberOfElements' "$out/sflow/pores.xdmf" || fail "pores.xdmf topology"
+# ParaView (Debian's paraview + python3-paraview; scripts/install-deps.sh --peers) opens pores.xdmf.
+pv=$(command -v pvpython || command -v pvbatch || true)
+if [ -n "$pv" ] && command -v xvfb-run > /dev/null; then
+  n=$($py -c "import json,sys; print(json.load(open(sys.argv[1]))['pores'])" "$out/sflow/summary.json")
+  timeout 300 xvfb-run -a "$pv" "$root/tests/cli/check_pores_xdmf.py" "$out/sflow" "$n" > "$out/pv.txt" 2>&1 || fail "ParaView: $(tail -3 "$out/pv.txt")"
+  grep -q "Xdmf3ReaderS ok" "$out/pv.txt" || fail "ParaView check printed no result"
+else
+  echo "skipped: the ParaView check of pores.xdmf (no pvpython/pvbatch or xvfb-run; scripts/install-deps.sh --peers installs them)"
+fi
 echo "pore/transport CLI: all checks passed"

@@ -5,6 +5,8 @@
 // outlet.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "../chem_test_util.hpp"
@@ -95,4 +97,40 @@ TEST(NetworkTransport, CementDissolutionIsBookedPerBondAndConserved) {
   EXPECT_GT(inlet_mean / ni, outlet_mean / no);
   // No bond loses more than it had.
   for (std::size_t b = 0; b < p.bonds(); ++b) EXPECT_LT(book.bonds[0][b], nt.net.bond_ring_volume[static_cast<Eigen::Index>(b)] / 3.6934e-5);
+}
+
+TEST(NetworkTransport, BitIdenticalOnOneAndTwoThreads) {
+  // Every pore's Ca after 4 steps, on 1 and on 2 threads. (A warm-start predictor that read an
+  // uninitialised Jacobian once made such runs depend on which thread speciated a pore.)
+  const chem::ChemicalSystem sys = test::builtin_system();
+  chem::BrineRecipe in;
+  in.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
+  in.co2_saturated = true;
+  const chem::Brine inlet = chem::make_brine(sys, in);
+  chem::BrineRecipe ini = in;
+  ini.co2_fugacity_atm = 0.1;
+  ini.equilibrate_with = {"Calcite"};
+  const chem::Brine initial = chem::make_brine(sys, ini);
+  chem::BatchProblem kin =
+      chem::single_mineral_problem(sys, initial.input, inlet.phi_co2, "Calcite", 1.0, 1.0, chem::palandri_kharaka("calcite"));
+  kin.atol = 1e-20;
+  const pore::Packing p = bonded_cubic(4, 5e-5, 1.5e-5);
+  pore::FlowOptions fo;
+  fo.pressure_drop = 10.0;
+  std::vector<std::vector<double>> runs;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    app::NetworkTransport nt = app::assemble_network_transport(p, {}, fo, kin, {{0, true, 1, 3.6934e-5}}, initial, inlet, 5e-6, 1e-9);
+    chem::ReactiveTransport rt(nt.problem);
+    const double dt = 0.25 * nt.water_kg / nt.water_rate;
+    std::vector<double> ca;
+    for (int s = 0; s < 4; ++s) {
+      rt.step(dt, true);
+      for (std::size_t q = 0; q < rt.cells(); ++q) ca.push_back(rt.cell(q).solution().totals[sys.basis_index("Ca")]);
+    }
+    runs.push_back(ca);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t k = 0; k < runs[0].size(); ++k) ASSERT_EQ(runs[0][k], runs[1][k]) << k;
 }

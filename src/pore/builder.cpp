@@ -86,6 +86,7 @@ struct CellData {
   double cement = 0;   // m^3
   std::vector<std::pair<int, double>> grain_area;  // (grain, m^2)
   std::vector<std::pair<int, double>> bond_area;   // (bond, m^2)
+  std::vector<std::pair<int, double>> bond_share;  // (bond, share of its ring in this cell)
 };
 }  // namespace
 
@@ -295,6 +296,7 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
         if (bond >= 0) {
           d.cement += frac * rings[static_cast<std::size_t>(bond)].volume;
           d.bond_area.emplace_back(bond, frac * rings[static_cast<std::size_t>(bond)].wetted_area);
+          d.bond_share.emplace_back(bond, frac);
         }
       }
       ++circ;
@@ -315,6 +317,7 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
     d.solid -= ov.lens;
     d.cement += rings[b].volume;
     d.bond_area.emplace_back(static_cast<int>(b), rings[b].wetted_area);
+    d.bond_share.emplace_back(static_cast<int>(b), 1.0);
     d.grain_area.emplace_back(i, -rings[b].cap_i);
     d.grain_area.emplace_back(j, -rings[b].cap_j);
   }
@@ -415,18 +418,21 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   net.cement_volume = Eigen::VectorXd::Zero(np);
   Eigen::VectorXd solid = Eigen::VectorXd::Zero(np);
   std::vector<std::map<int, double>> garea(static_cast<std::size_t>(np)), barea(static_cast<std::size_t>(np)),
-      warea(static_cast<std::size_t>(np));
+      bshare(static_cast<std::size_t>(np)), warea(static_cast<std::size_t>(np));
+  net.grain_solid_volume = Eigen::VectorXd::Zero(np);
   for (int ci = 0; ci < nc; ++ci) {
     const int q = pore_of[static_cast<std::size_t>(ci)];
     const CellData& d = cells[static_cast<std::size_t>(ci)];
     net.cell_volume[q] += d.clip.volume;
     net.centroid.col(q) += d.clip.volume * d.clip.centroid;
     solid[q] += d.solid + d.cement;
+    net.grain_solid_volume[q] += d.solid;
     net.cement_volume[q] += d.cement;
     for (const auto& [w, a] : d.clip.wall_area)
       if (a > 0) warea[static_cast<std::size_t>(q)][w] += a;
     for (const auto& [g, a] : d.grain_area) garea[static_cast<std::size_t>(q)][g] += a;
     for (const auto& [b, a] : d.bond_area) barea[static_cast<std::size_t>(q)][b] += a;
+    for (const auto& [b, f] : d.bond_share) bshare[static_cast<std::size_t>(q)][b] += f;
   }
   double sum_cell = 0, sum_solid = 0, sum_pore = 0;
   const double vol_floor = 1e-12 * net.health.sample_volume / std::max(np, 1);
@@ -457,8 +463,11 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
       out.offset.push_back(static_cast<std::int64_t>(out.index.size()));
     }
   };
+  to_csr(garea, net.pore_grain_raw, false);
   to_csr(garea, net.pore_grain, true);
   to_csr(barea, net.pore_bond, false);
+  to_csr(bshare, net.pore_bond_share, false);
+  net.bond_radius = p.bond_radius;
   to_csr(warea, net.pore_wall, false);
   net.health.cell_volume = sum_cell;
   net.health.solid_volume = sum_solid;
@@ -511,6 +520,67 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   }
   net.health.isolated_pores = static_cast<std::size_t>(std::count(degree.begin(), degree.end(), 0));
   return net;
+}
+
+void update_bond_radii(PoreNetwork& net, const Packing& p) {
+  validate(p, "packing");
+  const std::size_t nb = p.bonds();
+  if (nb != static_cast<std::size_t>(net.bond_radius.size()) || p.grains() != static_cast<std::size_t>(net.grain_free_area.size()))
+    throw ModelError(fmt::format("the network was built for {} grains and {} bonds, the packing has {} and {}: rebuild it",
+                                 net.grain_free_area.size(), net.bond_radius.size(), p.grains(), nb));
+  std::vector<CementRing> before(nb), after(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int i = p.bond_i[b], j = p.bond_j[b];
+    const double d = (p.centre.col(i) - p.centre.col(j)).norm();
+    before[b] = cement_ring(p.radius[i], p.radius[j], d, net.bond_radius[static_cast<Eigen::Index>(b)]);
+    after[b] = cement_ring(p.radius[i], p.radius[j], d, p.bond_radius[static_cast<Eigen::Index>(b)]);
+  }
+  auto add_to_grain = [&](std::size_t q, int g, double delta) {
+    for (auto k = net.pore_grain_raw.offset[q]; k < net.pore_grain_raw.offset[q + 1]; ++k)
+      if (net.pore_grain_raw.index[static_cast<std::size_t>(k)] == g) {
+        net.pore_grain_raw.value[static_cast<std::size_t>(k)] += delta;
+        return;
+      }
+    throw ModelError(fmt::format("pore {} has no entry for grain {} of one of its bonds: rebuild the network", q, g));
+  };
+  const std::size_t np = net.pores();
+  const double vol_floor = 1e-12 * net.health.sample_volume / static_cast<double>(std::max<std::size_t>(np, 1));
+  net.health.nonpositive_pores = 0;
+  double sum_solid = 0, sum_pore = 0;
+  for (std::size_t q = 0; q < np; ++q) {
+    const auto e = static_cast<Eigen::Index>(q);
+    for (auto k = net.pore_bond_share.offset[q]; k < net.pore_bond_share.offset[q + 1]; ++k) {
+      const auto b = static_cast<std::size_t>(net.pore_bond_share.index[static_cast<std::size_t>(k)]);
+      const double share = net.pore_bond_share.value[static_cast<std::size_t>(k)];
+      net.cement_volume[e] += share * (after[b].volume - before[b].volume);
+      net.pore_bond.value[static_cast<std::size_t>(k)] = share * after[b].wetted_area;
+      add_to_grain(q, p.bond_i[b], share * (before[b].cap_i - after[b].cap_i));
+      add_to_grain(q, p.bond_j[b], share * (before[b].cap_j - after[b].cap_j));
+    }
+    const double solid = net.grain_solid_volume[e] + net.cement_volume[e];
+    double v = net.cell_volume[e] - solid;
+    sum_solid += solid;
+    sum_pore += v;
+    if (v <= 0) {
+      ++net.health.nonpositive_pores;
+      v = vol_floor;
+    }
+    net.volume[e] = v;
+  }
+  net.health.negative_wetted = 0;
+  for (std::size_t k = 0; k < net.pore_grain.value.size(); ++k) {
+    const double a = net.pore_grain_raw.value[k];
+    if (a < 0) ++net.health.negative_wetted;
+    net.pore_grain.value[k] = std::max(a, 0.0);
+  }
+  double solid_exact = 0;
+  closed_form_exposure(p, net.grain_free_area, net.bond_ring_area, net.bond_ring_volume, solid_exact);
+  net.bond_radius = p.bond_radius;
+  net.health.solid_volume = sum_solid;
+  net.health.pore_volume = sum_pore;
+  net.health.solid_volume_exact = solid_exact;
+  net.health.volume_closure = std::abs(sum_pore + sum_solid - net.health.sample_volume) / net.health.sample_volume;
+  net.health.solid_closure = std::abs(sum_solid - solid_exact) / net.health.sample_volume;
 }
 
 }  // namespace rd::pore

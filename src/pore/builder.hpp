@@ -43,6 +43,16 @@ struct BuildOptions {
 /// triangulation cannot cover the sample.
 PoreNetwork build_network(const Packing& packing, const BuildOptions& options = {});
 
+/// Updates a network after the bonds' cement radii changed (dissolution), the grains unchanged:
+/// cement volume and fluid volume per pore, the pore -> bond ring areas, the grains' wetted areas
+/// (their caps under the cement) and the closed forms, from each bond's stored share of every pore
+/// (dihedral angle / 2 pi) - no triangulation, O(exposure entries). The pore partition and the throat
+/// conductances are kept (the cement is not part of the throat geometry). Rebuild instead when
+/// grains moved, shrank or left (the triangulation's weights change), or when a pore's cement
+/// filled it (`nonpositive_pores` > 0 after the update). Throws ModelError asking for a rebuild
+/// when the packing's grains or bonds are not the ones the network was built for.
+void update_bond_radii(PoreNetwork& net, const Packing& packing);
+
 /// The closed-form free surface of every grain (m^2): 4 pi r^2 minus the caps under cement rings
 /// (out to max(Rb, overlap radius)) and under overlaps; the closed-form ring area and volume of
 /// every bond. Independent of the triangulation (overlaps found by a sweep over x).

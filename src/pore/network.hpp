@@ -59,6 +59,10 @@ struct PoreNetwork {
   // Exposure.
   Csr pore_grain;                     ///< wetted grain area per (pore, grain index), m^2
   Csr pore_bond;                      ///< exposed cement area per (pore, bond index), m^2
+  Csr pore_bond_share;                ///< the bond's share of the pore (dihedral angle / 2 pi; same layout as pore_bond)
+  Csr pore_grain_raw;                 ///< pore_grain before negative entries are set to 0 (for updates)
+  Eigen::VectorXd grain_solid_volume; ///< m^3 per pore: grain sectors - lenses (no cement)
+  Eigen::VectorXd bond_radius;        ///< m, the cement radii the network holds
   Eigen::VectorXd grain_free_area;    ///< m^2 closed form per grain (sphere - caps under cement/overlaps)
   Eigen::VectorXd bond_ring_area;     ///< m^2 closed form per bond (A(Rb))
   Eigen::VectorXd bond_ring_volume;   ///< m^3 per bond (V(Rb))

@@ -228,3 +228,33 @@ TEST(PoreNetwork, CylindricalSampleTilesThePrismAndFlowsAlongItsAxis) {
   EXPECT_NEAR(f.outflow_rate / f.flow_rate, 1.0, 1e-9);
   EXPECT_THROW(solve_flow(net, FlowOptions{0, 1e3, "cg", 1e-12, nullptr}), rd::InputError);  // no walls across x
 }
+
+TEST(PoreNetwork, BondRadiusUpdateEqualsARebuild) {
+  // Cement dissolves: every bond's radius drops by 20 %. The update (no triangulation) must give
+  // what a rebuild gives: fluid and cement volumes per pore, ring areas per (pore, bond), grain
+  // wetted areas per (pore, grain), the closed forms and the closures, to round-off (1e-12).
+  const double a = 5e-5;
+  Packing p = simple_cubic(5, a, 0.3 * a);
+  PoreNetwork net = build_network(p);
+  ASSERT_EQ(net.health.small_cells_merged, 0u);  // the pore partition does not depend on the cement here
+  p.bond_radius *= 0.8;
+  update_bond_radii(net, p);
+  const PoreNetwork ref = build_network(p);
+  ASSERT_EQ(net.pores(), ref.pores());
+  const double vscale = ref.volume.maxCoeff(), ascale = ref.grain_free_area.maxCoeff();
+  EXPECT_LT((net.volume - ref.volume).cwiseAbs().maxCoeff() / vscale, 1e-12);
+  EXPECT_LT((net.cement_volume - ref.cement_volume).cwiseAbs().maxCoeff() / vscale, 1e-12);
+  ASSERT_EQ(net.pore_bond.value.size(), ref.pore_bond.value.size());
+  for (std::size_t k = 0; k < ref.pore_bond.value.size(); ++k) EXPECT_NEAR(net.pore_bond.value[k], ref.pore_bond.value[k], 1e-12 * ascale);
+  ASSERT_EQ(net.pore_grain.value.size(), ref.pore_grain.value.size());
+  for (std::size_t k = 0; k < ref.pore_grain.value.size(); ++k) EXPECT_NEAR(net.pore_grain.value[k], ref.pore_grain.value[k], 1e-12 * ascale);
+  EXPECT_LT(net.health.solid_closure, 1e-9);
+  EXPECT_LT(net.health.volume_closure, 1e-9);
+  // A packing with another bond count is refused with the advice to rebuild.
+  Packing fewer = p;
+  fewer.bond_id.pop_back();
+  fewer.bond_i.pop_back();
+  fewer.bond_j.pop_back();
+  fewer.bond_radius.conservativeResize(fewer.bond_radius.size() - 1);
+  EXPECT_THROW(update_bond_radii(net, fewer), rd::ModelError);
+}

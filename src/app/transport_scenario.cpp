@@ -50,7 +50,8 @@ struct TransportScenario {
   // both
   double dispersivity = 0, diffusion = 0;
   bool strang = true, plot = true;
-  std::vector<double> profiles_at;  ///< s (chain): profiles are also written at the end
+  std::vector<double> profiles_at;  ///< s: profiles are also written at the end
+  int profile_slabs = 20;           ///< sample: slabs along the flow axis
 };
 
 TransportScenario parse(ConfigDocument& doc) {
@@ -111,7 +112,8 @@ TransportScenario parse(ConfigDocument& doc) {
   }
   {
     ConfigNode o = root.section("output");
-    if (sc.kind == "chain") sc.profiles_at = o.quantities("profiles_at", Dim::time, std::vector<double>{}, Range::positive());
+    sc.profiles_at = o.quantities("profiles_at", Dim::time, std::vector<double>{}, Range::positive());
+    if (sc.kind == "sample") sc.profile_slabs = static_cast<int>(o.integer("profile_slabs", 20, 1, 10000));
     sc.plot = o.boolean("plot", true);
     o.finish();
   }
@@ -300,9 +302,51 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
   eff.append(et.row(0.0, 0.0, eff_state));
   std::size_t reacting = 0;
   for (const auto& c : nt.problem.cells) reacting += c.reactions.empty() ? 0 : 1;
+  // Profiles along the flow axis: slabs between the inlet and outlet walls; per slab the water-
+  // weighted pH, the molalities (moles over water) and the moles dissolved so far.
+  const int axis = sc.flow.axis;
+  const double x0 = -nt.net.region.planes[static_cast<std::size_t>(nt.net.region.axis_plane[static_cast<std::size_t>(axis)][0])].offset;
+  const double len = nt.flow.length_walls;
+  const int nslab = sc.profile_slabs, nb0 = sys.n_basis();
+  std::vector<std::string> pcols{"t_s", "slab", "x_m", "pH"};
+  for (int b = 1; b < nb0; ++b) pcols.push_back(molality_column(sys.basis_element[b]));
+  for (const auto& m : minerals) pcols.push_back("dissolved_" + m.name + "_mol");
+  io::Table& prof = out.history("profiles", pcols);
+  double last_profile = -1;
+  auto add_profiles = [&]() {
+    last_profile = rt.time();
+    const auto ns = static_cast<std::size_t>(nslab);
+    std::vector<double> w(ns, 0.0), ph(ns, 0.0);
+    std::vector<std::vector<double>> mol(ns, std::vector<double>(static_cast<std::size_t>(nb0), 0.0)),
+        dis(ns, std::vector<double>(minerals.size(), 0.0));
+    for (std::size_t q = 0; q < rt.cells(); ++q) {
+      const double xq = (nt.net.centroid(axis, static_cast<Eigen::Index>(q)) - x0) / len;
+      const auto k = static_cast<std::size_t>(std::clamp(static_cast<int>(xq * nslab), 0, nslab - 1));
+      KineticCell& c = rt.cell(q);
+      const AqueousState& st = c.state();
+      w[k] += st.water_kg;
+      ph[k] += st.water_kg * st.ph();
+      for (int b = 1; b < nb0; ++b) mol[k][static_cast<std::size_t>(b)] += c.solution().totals[b];
+      const auto& rx = nt.problem.cells[q].reactions;
+      for (std::size_t r = 0; r < rx.size(); ++r) dis[k][static_cast<std::size_t>(rx[r].mineral)] += rt.reacted()[q][static_cast<Eigen::Index>(r)];
+    }
+    for (std::size_t k = 0; k < ns; ++k) {
+      if (w[k] <= 0) continue;
+      std::vector<double> row{rt.time(), static_cast<double>(k), x0 + (static_cast<double>(k) + 0.5) * len / nslab, ph[k] / w[k]};
+      for (int b = 1; b < nb0; ++b) row.push_back(mol[k][static_cast<std::size_t>(b)] / w[k]);
+      for (double d : dis[k]) row.push_back(d);
+      prof.append(row);
+    }
+  };
+  std::vector<double> pending = sc.profiles_at;
+  std::sort(pending.begin(), pending.end());
   const auto cpu0 = std::clock();
   for (int s = 1; s <= sc.steps; ++s) {
     rt.step(dt, sc.strang);
+    if (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) {
+      add_profiles();
+      while (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) pending.erase(pending.begin());
+    }
     const Eigen::VectorXd& e = rt.effluent_per_kg();
     const int nb = sys.n_basis();
     SpeciationInput in = inlet.input;
@@ -321,6 +365,7 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
   }
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const auto t4 = clock::now();
+  if (last_profile != rt.time()) add_profiles();
 
   // Per bond and grain, and per pore.
   const SurfaceBooking book = book_dissolution(nt, rt, packing.bonds(), packing.grains());

@@ -54,7 +54,8 @@ grep -q "network.kind" "$out/err3.txt" || fail "kind message: $(cat "$out/err3.t
 "$exe" permeability "$out/smp/sample.h5" --json > "$out/smp_perm.json" || fail "permeability of sample.h5"
 sed "s|  build: ../entrada/unaltered_triaxial.yaml.*|  file: $out/smp/sample.h5|" "$root/inputs/transport/sample_flow.yaml" > "$out/sflow.yaml"
 "$exe" run "$out/sflow.yaml" --out "$out/sflow" --quiet --set transport.steps=2 --set transport.pore_volumes=0.5 || fail "sample flow"
-for f in summary.json run.h5 pores.xdmf histories/effluent.csv; do [ -s "$out/sflow/$f" ] || fail "sample flow: missing $f"; done
+for f in summary.json run.h5 pores.xdmf histories/effluent.csv histories/profiles.csv; do [ -s "$out/sflow/$f" ] || fail "sample flow: missing $f"; done
+head -1 "$out/sflow/histories/profiles.csv" | grep -q '^t_s,slab,x_m,pH,' || fail "sample profiles header"
 $py - "$out/sflow/summary.json" "$out/smp_perm.json" <<'PY' || fail "sample flow summary"
 import json, sys
 s, p = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))

@@ -14,6 +14,7 @@
 #include "app/studies.hpp"
 #include "app/pore_bridge.hpp"
 #include "app/transport_scenario.hpp"
+#include "app/alteration_scenario.hpp"
 #include "pore/conductance.hpp"
 #include "common/error.hpp"
 #include "io/atomic_file.hpp"
@@ -113,12 +114,34 @@ int main(int argc, char** argv) {
       auto peek = rd::app::load_scenario(run);
       const bool batch = rd::app::scenario_kind(*peek) == "batch";
       const bool transport = rd::app::scenario_kind(*peek) == "transport";
+      const bool alteration = rd::app::scenario_kind(*peek) == "alteration";
       if (check_only) {
         auto doc = rd::app::load_scenario(run);
         if (batch) rd::app::parse_batch_scenario(*doc);
         else if (transport) rd::app::check_transport_scenario(*doc);
+        else if (alteration) rd::app::check_alteration_scenario(*doc);
         else rd::app::parse_compression_scenario(*doc);
         std::cout << doc->effective().dump(2) << "\n";
+        return 0;
+      }
+      if (alteration) {
+        const nlohmann::json s = rd::app::run_alteration_scenario(run);
+        if (!run.quiet) {
+          const auto& a = s["alteration"];
+          const auto& i = a["initial"];
+          const auto& f = a["final"];
+          fmt::print("reactdem: {} alteration ({} chemistry), {:g} s in {} coupled steps ({})\n", a["path"].get<std::string>(),
+                     a["chemistry"].get<std::string>(), f["t_s"].get<double>(), a["coupled_steps"].get<long>(),
+                     a["stop_reason"].get<std::string>());
+          fmt::print("  axial strain {:.4e}, lateral strain {:.4e}, k0 {:.4f} -> {:.4f}\n", f["axial_strain"].get<double>(),
+                     f["lateral_strain"].get<double>(), i["k0"].get<double>(), f["k0"].get<double>());
+          fmt::print("  bonds intact {} -> {} (dissolved {}, tension {}, shear {}), grains removed {}\n", i["bonds_intact"].get<double>(),
+                     f["bonds_intact"].get<double>(), f["bonds_dissolved"].get<double>(), f["bonds_broken_tension"].get<double>(),
+                     f["bonds_broken_shear"].get<double>(), f["grains_removed"].get<double>());
+          fmt::print("  conservation error {:.2e} (max relative per step), {:.0f} DEM steps per relax on average; results in "
+                     "{}/ (summary.json, run.h5, histories/alteration.csv, alteration.png; docs/alteration.md lists them)\n",
+                     a["max_conservation_error"].get<double>(), a["relax"]["steps_mean"].get<double>(), out_dir);
+        }
         return 0;
       }
       if (transport) {

@@ -1,5 +1,5 @@
-// reactdem: the DEM packing handed to the pore network as plain geometry (the app owns both, so
-// dem and pore never see each other), and the `reactdem permeability` command.
+// reactdem: packings read from files for the pore network, and the `reactdem permeability`
+// command (the engine -> packing conversion is the coupler's, coupler/packing_sync.hpp).
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -9,10 +9,6 @@
 #include "pore/flow.hpp"
 
 namespace rd::app {
-
-/// Grains, bonds and walls of an engine. A cylinder becomes a prism of max(48, 4 n_theta) sides
-/// circumscribing its mean segment radius between the platens; six planar walls become a box.
-pore::Packing packing_from_engine(const dem::DemEngine& engine);
 
 /// A packing from a reactdem sample file (`*.h5`) or a text packing (`x y z r` lines + box.txt).
 pore::Packing load_packing(const std::string& path);

@@ -33,69 +33,74 @@ std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt) {
   return doc;
 }
 
+void parse_sample_section(ConfigDocument& doc, ConfigNode smp, CompressionScenario& sc) {
+  if (smp.has("file")) {
+    sc.sample_file = smp.string("file", std::nullopt);
+    // Relative to the scenario file's folder.
+    const fs::path f(sc.sample_file);
+    if (f.is_relative() && fs::path(doc.filename()).has_parent_path() && fs::exists(doc.filename()))
+      sc.sample_file = (fs::path(doc.filename()).parent_path() / f).string();
+    if (!fs::exists(sc.sample_file))
+      smp.fail("file", fmt::format("sample file '{}' not found; build one with 'reactdem sample SCENARIO.yaml --out DIR'",
+                                   sc.sample_file));
+    sc.sample_file_bonds = smp.choice("bonds", {"file", "install"}, "file") == "file";
+    smp.finish();
+  } else {
+    sc.sample = dem::parse_sample_spec(smp);
+  }
+}
+
+void parse_test_section(ConfigNode t, CompressionScenario& sc) {
+  dem::CompressionSpec& c = sc.test;
+  const std::string lat = t.choice("lateral", {"servo", "rigid", "free"}, "servo");
+  c.lateral = lat == "servo" ? dem::LateralBoundary::servo
+              : lat == "rigid" ? dem::LateralBoundary::rigid
+                               : dem::LateralBoundary::free;
+  if (t.has("confining_stresses")) {
+    if (t.has("confining_stress"))
+      t.fail("confining_stress", "give either confining_stress (one test) or confining_stresses (a list), not both");
+    sc.confining = t.quantities("confining_stresses", Dim::pressure, std::nullopt, Range::non_negative());
+    if (sc.confining.empty()) t.fail("confining_stresses", "the list is empty; give one or more stresses");
+  } else {
+    sc.confining = {t.quantity("confining_stress", Dim::pressure, 1e6, Range::non_negative())};
+  }
+  for (double s3 : sc.confining)
+    if (c.lateral == dem::LateralBoundary::free && s3 > 0.0)
+      t.fail(t.has("confining_stress") ? "confining_stress" : "confining_stresses",
+             "must be 0 with lateral: free (uniaxial test); use lateral: servo for a triaxial test");
+  c.confining_stress = sc.confining.front();
+  sc.stop_after_peak = t.number("stop_after_peak", 0.0, Range::non_negative());
+  c.strain_rate = t.quantity("strain_rate", Dim::rate, 1.0, Range::positive());
+  c.strain_limit = t.number("strain_limit", 0.02, {0.0, 0.5, true});
+  c.post_peak_drop = t.number("post_peak_drop", 0.0, Range::between(0.0, 1.0));
+  c.history_interval = t.integer("history_interval", 200, 1, 100'000'000);
+  c.min_strain = t.number("min_strain", 0.005, Range::between(0.0, 0.5));
+  c.consolidation_tolerance = t.number("consolidation_tolerance", 0.01, Range::positive());
+  c.max_consolidation_steps = t.integer("max_consolidation_steps", 200000, 0);
+  t.finish();
+}
+
+OutputSpec parse_output_section(ConfigNode o) {
+  OutputSpec out;
+  out.snapshots = o.integer("snapshots", 4, 2, 100000);
+  out.checkpoint_interval = o.quantity("checkpoint_interval", Dim::time, 60.0, Range::positive());
+  out.plot = o.boolean("plot", true);
+  o.finish();
+  return out;
+}
+
 CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
   CompressionScenario sc;
   ConfigNode root = doc.root();
   root.choice("scenario", kScenarioKinds, "compression");
-  if (root.string("scenario", "compression") == "batch" || root.string("scenario", "compression") == "transport")
-    root.fail("scenario", "a batch or transport (chemistry) scenario is run by reactdem run, not by the DEM commands");
+  if (const std::string k = root.string("scenario", "compression"); k == "batch" || k == "transport" || k == "alteration")
+    root.fail("scenario", fmt::format("a {} scenario is run by reactdem run, not by the DEM commands", k));
   sc.title = root.string("title", "");
   sc.seed = static_cast<unsigned long>(root.integer("seed", 1, 0));
   sc.dem = dem::parse_dem_params(root.section("dem"));
-  {
-    ConfigNode smp = root.section("sample");
-    if (smp.has("file")) {
-      sc.sample_file = smp.string("file", std::nullopt);
-      // Relative to the scenario file's folder.
-      const fs::path f(sc.sample_file);
-      if (f.is_relative() && fs::path(doc.filename()).has_parent_path() && fs::exists(doc.filename()))
-        sc.sample_file = (fs::path(doc.filename()).parent_path() / f).string();
-      if (!fs::exists(sc.sample_file))
-        smp.fail("file", fmt::format("sample file '{}' not found; build one with 'reactdem sample SCENARIO.yaml --out DIR'",
-                                     sc.sample_file));
-      sc.sample_file_bonds = smp.choice("bonds", {"file", "install"}, "file") == "file";
-      smp.finish();
-    } else {
-      sc.sample = dem::parse_sample_spec(smp);
-    }
-  }
-  {
-    ConfigNode t = root.section("test");
-    dem::CompressionSpec& c = sc.test;
-    const std::string lat = t.choice("lateral", {"servo", "rigid", "free"}, "servo");
-    c.lateral = lat == "servo" ? dem::LateralBoundary::servo
-                : lat == "rigid" ? dem::LateralBoundary::rigid
-                                 : dem::LateralBoundary::free;
-    if (t.has("confining_stresses")) {
-      if (t.has("confining_stress"))
-        t.fail("confining_stress", "give either confining_stress (one test) or confining_stresses (a list), not both");
-      sc.confining = t.quantities("confining_stresses", Dim::pressure, std::nullopt, Range::non_negative());
-      if (sc.confining.empty()) t.fail("confining_stresses", "the list is empty; give one or more stresses");
-    } else {
-      sc.confining = {t.quantity("confining_stress", Dim::pressure, 1e6, Range::non_negative())};
-    }
-    for (double s3 : sc.confining)
-      if (c.lateral == dem::LateralBoundary::free && s3 > 0.0)
-        t.fail(t.has("confining_stress") ? "confining_stress" : "confining_stresses",
-               "must be 0 with lateral: free (uniaxial test); use lateral: servo for a triaxial test");
-    c.confining_stress = sc.confining.front();
-    sc.stop_after_peak = t.number("stop_after_peak", 0.0, Range::non_negative());
-    c.strain_rate = t.quantity("strain_rate", Dim::rate, 1.0, Range::positive());
-    c.strain_limit = t.number("strain_limit", 0.02, {0.0, 0.5, true});
-    c.post_peak_drop = t.number("post_peak_drop", 0.0, Range::between(0.0, 1.0));
-    c.history_interval = t.integer("history_interval", 200, 1, 100'000'000);
-    c.min_strain = t.number("min_strain", 0.005, Range::between(0.0, 0.5));
-    c.consolidation_tolerance = t.number("consolidation_tolerance", 0.01, Range::positive());
-    c.max_consolidation_steps = t.integer("max_consolidation_steps", 200000, 0);
-    t.finish();
-  }
-  {
-    ConfigNode o = root.section("output");
-    sc.output.snapshots = o.integer("snapshots", 4, 2, 100000);
-    sc.output.checkpoint_interval = o.quantity("checkpoint_interval", Dim::time, 60.0, Range::positive());
-    sc.output.plot = o.boolean("plot", true);
-    o.finish();
-  }
+  parse_sample_section(doc, root.section("sample"), sc);
+  parse_test_section(root.section("test"), sc);
+  sc.output = parse_output_section(root.section("output"));
   root.finish();
   return sc;
 }
@@ -111,15 +116,6 @@ std::unique_ptr<ConfigDocument> validated_scenario(const std::string& file, cons
   return doc;
 }
 
-namespace {
-
-struct SampleResult {
-  dem::BuildReport build;
-  std::size_t bonds = 0;
-  double diameter = 0.0, height = 0.0;
-};
-
-/// Builds the sample (or reads it from sample.file) and installs the bonds.
 SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& sc, std::mt19937_64& rng,
                             Progress& progress) {
   SampleResult r;
@@ -143,7 +139,90 @@ SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& s
   return r;
 }
 
-}  // namespace
+
+SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionScenario& sc, RunOutput& out,
+                                 Progress& progress, const std::string& prefix, double progress_from, double progress_span,
+                                 int event_offset, std::chrono::steady_clock::time_point& last_ckpt) {
+  SeriesResult series;
+  // One test per confining stress, each on a copy of the same built sample.
+  const bool single = sc.confining.size() == 1 && prefix.empty();
+  const std::size_t ntests = sc.confining.size();
+  nlohmann::json& tests = series.tests;
+  tests = nlohmann::json::array();
+  std::vector<double>& peaks = series.peaks;
+  for (std::size_t k = 0; k < ntests; ++k) {
+    const auto test_wall0 = std::chrono::steady_clock::now();
+    dem::DemEngine run = base;
+    dem::CompressionSpec spec = sc.test;
+    spec.confining_stress = sc.confining[k];
+    const std::string name = single ? "compression" : fmt::format("{}triaxial_{:.2f}MPa", prefix, spec.confining_stress / 1e6);
+    io::Table& hist = out.history(name, dem::compression_columns());
+    const double strain_step = spec.strain_limit / static_cast<double>(sc.output.snapshots - 1);
+    double next_snap = 0.0;
+    const double share = progress_span / static_cast<double>(ntests);
+    const dem::CompressionResult res = dem::run_compression(
+        run, spec,
+        [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
+          hist.append(dem::to_vector(r));
+          if (r.axial_strain >= next_snap - 1e-12) {
+            out.add_snapshot(capture(e, fmt::format("{} axial_strain={:.4f}", name, r.axial_strain)));
+            next_snap += strain_step;
+          }
+          progress.update(name, e.steps(), e.time(),
+                          progress_from + share * (static_cast<double>(k) + std::fmin(1.0, r.axial_strain / spec.strain_limit)));
+          const auto now = std::chrono::steady_clock::now();
+          if (std::chrono::duration<double>(now - last_ckpt).count() > sc.output.checkpoint_interval) {
+            out.set_events(event_offset + static_cast<int>(k), e.events());
+            out.write(false);
+            last_ckpt = now;
+          }
+        },
+        sc.stop_after_peak);
+    out.add_snapshot(capture(run, name + " final"));
+    out.set_events(event_offset + static_cast<int>(k), run.events());
+    series.consolidation_steps += res.consolidation_steps;
+    series.loading_steps += res.loading_steps;
+    std::vector<double> ea, q, el;
+    for (const auto& r : res.rows) {
+      ea.push_back(r.axial_strain);
+      q.push_back(r.deviatoric_stress);
+      el.push_back(r.lateral_strain);
+    }
+    const dem::CurveMetrics m = dem::curve_metrics(ea, q, el);
+    peaks.push_back(m.peak_q);
+    const dem::CompressionRow& last = res.rows.back();
+    tests.push_back({{"history", name},
+                     {"confining_stress_Pa", spec.confining_stress},
+                     {"peak_deviatoric_stress_Pa", m.peak_q},
+                     {"axial_strain_at_peak", m.strain_at_peak},
+                     {"young_modulus_Pa", m.young_modulus},
+                     {"poisson_ratio", m.poisson_ratio},
+                     {"residual_deviatoric_stress_Pa", m.has_residual ? m.residual_q : last.deviatoric_stress},
+                     {"has_residual_stage", m.has_residual},
+                     {"k_ac_Pa", m.k_ac},
+                     {"brittleness_index", m.bi_p},
+                     {"brittleness_bip1", m.bi_p1},
+                     {"brittleness_bip2", m.bi_p2},
+                     {"bonds_broken_tension", last.broken_tension},
+                     {"bonds_broken_shear", last.broken_shear},
+                     {"final_axial_strain", last.axial_strain},
+                     {"final_volumetric_strain", last.volumetric_strain},
+                     {"max_confining_stress_error", res.max_confining_error},
+                     {"max_confining_stress_error_to_peak", res.max_confining_error_to_peak},
+                     {"max_inertia_number", res.max_inertia_number},
+                     {"final_unbalanced_ratio", last.unbalanced_ratio},
+                     {"steps", res.consolidation_steps + res.loading_steps},
+                     {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - test_wall0).count()}});
+  }
+  if (ntests >= 2) {
+    const dem::MohrCoulomb mc = dem::mohr_coulomb_fit(sc.confining, peaks);
+    series.mohr_coulomb = {{"cohesion_Pa", mc.cohesion},
+                           {"friction_angle_deg", mc.friction_angle * 180.0 / 3.14159265358979323846},
+                           {"ucs_intercept_Pa", mc.ucs},
+                           {"slope", mc.slope}};
+  }
+  return series;
+}
 
 nlohmann::json make_sample(const RunOptions& opt) {
   auto doc = load_scenario(opt);
@@ -199,78 +278,10 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   const std::size_t nbonds = smp.bonds;
   const long build_steps = engine.steps();
 
-  // One test per confining stress, each on a copy of the same built sample.
-  const bool single = sc.confining.size() == 1;
-  const std::size_t ntests = sc.confining.size();
-  nlohmann::json tests = nlohmann::json::array();
-  std::vector<double> peaks;
-  long consolidation_steps = 0, loading_steps = 0;
   auto last_ckpt = std::chrono::steady_clock::now();
-  const dem::DemEngine base = engine;
-  for (std::size_t k = 0; k < ntests; ++k) {
-    const auto test_wall0 = std::chrono::steady_clock::now();
-    dem::DemEngine run = base;
-    dem::CompressionSpec spec = sc.test;
-    spec.confining_stress = sc.confining[k];
-    const std::string name = single ? "compression" : fmt::format("triaxial_{:.2f}MPa", spec.confining_stress / 1e6);
-    io::Table& hist = out.history(name, dem::compression_columns());
-    const double strain_step = spec.strain_limit / static_cast<double>(sc.output.snapshots - 1);
-    double next_snap = 0.0;
-    const double share = 0.7 / static_cast<double>(ntests);
-    const dem::CompressionResult res = dem::run_compression(
-        run, spec,
-        [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
-          hist.append(dem::to_vector(r));
-          if (r.axial_strain >= next_snap - 1e-12) {
-            out.add_snapshot(capture(e, fmt::format("{} axial_strain={:.4f}", name, r.axial_strain)));
-            next_snap += strain_step;
-          }
-          progress.update(name, e.steps(), e.time(),
-                          0.3 + share * (static_cast<double>(k) + std::fmin(1.0, r.axial_strain / spec.strain_limit)));
-          const auto now = std::chrono::steady_clock::now();
-          if (std::chrono::duration<double>(now - last_ckpt).count() > sc.output.checkpoint_interval) {
-            out.set_events(static_cast<int>(k), e.events());
-            out.write(false);
-            last_ckpt = now;
-          }
-        },
-        sc.stop_after_peak);
-    out.add_snapshot(capture(run, name + " final"));
-    out.set_events(static_cast<int>(k), run.events());
-    consolidation_steps += res.consolidation_steps;
-    loading_steps += res.loading_steps;
-    std::vector<double> ea, q, el;
-    for (const auto& r : res.rows) {
-      ea.push_back(r.axial_strain);
-      q.push_back(r.deviatoric_stress);
-      el.push_back(r.lateral_strain);
-    }
-    const dem::CurveMetrics m = dem::curve_metrics(ea, q, el);
-    peaks.push_back(m.peak_q);
-    const dem::CompressionRow& last = res.rows.back();
-    tests.push_back({{"history", name},
-                     {"confining_stress_Pa", spec.confining_stress},
-                     {"peak_deviatoric_stress_Pa", m.peak_q},
-                     {"axial_strain_at_peak", m.strain_at_peak},
-                     {"young_modulus_Pa", m.young_modulus},
-                     {"poisson_ratio", m.poisson_ratio},
-                     {"residual_deviatoric_stress_Pa", m.has_residual ? m.residual_q : last.deviatoric_stress},
-                     {"has_residual_stage", m.has_residual},
-                     {"k_ac_Pa", m.k_ac},
-                     {"brittleness_index", m.bi_p},
-                     {"brittleness_bip1", m.bi_p1},
-                     {"brittleness_bip2", m.bi_p2},
-                     {"bonds_broken_tension", last.broken_tension},
-                     {"bonds_broken_shear", last.broken_shear},
-                     {"final_axial_strain", last.axial_strain},
-                     {"final_volumetric_strain", last.volumetric_strain},
-                     {"max_confining_stress_error", res.max_confining_error},
-                     {"max_confining_stress_error_to_peak", res.max_confining_error_to_peak},
-                     {"max_inertia_number", res.max_inertia_number},
-                     {"final_unbalanced_ratio", last.unbalanced_ratio},
-                     {"steps", res.consolidation_steps + res.loading_steps},
-                     {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - test_wall0).count()}});
-  }
+  const SeriesResult series = run_triaxial_series(engine, sc, out, progress, "", 0.3, 0.7, 0, last_ckpt);
+  const nlohmann::json& tests = series.tests;
+  const bool single = sc.confining.size() == 1;
   progress.done();
   out.write(true);
 
@@ -292,19 +303,13 @@ nlohmann::json run_scenario(const RunOptions& opt) {
        {{"time_step_s", engine.time_step()},
         {"density_scaling", sc.dem.density_scaling},
         {"build_steps", build_steps},
-        {"consolidation_steps", consolidation_steps},
-        {"loading_steps", loading_steps},
+        {"consolidation_steps", series.consolidation_steps},
+        {"loading_steps", series.loading_steps},
         {"neighbor_rebuilds", engine.neighbor_rebuilds()},
         {"threads", threads},
         {"wall_time_s", wall}}},
   };
-  if (ntests >= 2) {
-    const dem::MohrCoulomb mc = dem::mohr_coulomb_fit(sc.confining, peaks);
-    summary["mohr_coulomb"] = {{"cohesion_Pa", mc.cohesion},
-                               {"friction_angle_deg", mc.friction_angle * 180.0 / 3.14159265358979323846},
-                               {"ucs_intercept_Pa", mc.ucs},
-                               {"slope", mc.slope}};
-  }
+  if (!series.mohr_coulomb.is_null()) summary["mohr_coulomb"] = series.mohr_coulomb;
   out.write_summary(summary);
   if (sc.output.plot) run_plot_script("plot_history.py", opt.out, opt.quiet);
   return summary;

@@ -1,8 +1,10 @@
 // reactdem: scenarios. One YAML file describes a run; parse_* validates all of it before any
 // work starts, so a bad key fails in milliseconds, not after an hour of simulation.
 #pragma once
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -14,7 +16,7 @@
 namespace rd::app {
 
 /// The values of the `scenario:` key (one list for every reader).
-inline const std::vector<std::string> kScenarioKinds = {"compression", "triaxial", "batch", "transport"};
+inline const std::vector<std::string> kScenarioKinds = {"compression", "triaxial", "batch", "transport", "alteration"};
 
 struct OutputSpec {
   long snapshots = 4;               ///< particle/bond snapshots over the loading (>= 2: first and last)
@@ -50,6 +52,35 @@ CompressionScenario parse_compression_scenario(ConfigDocument& doc);
 /// Loads `file` with `overrides` and validates it; returns the document (its effective config).
 std::unique_ptr<ConfigDocument> validated_scenario(const std::string& file, const std::vector<std::string>& overrides,
                                                    CompressionScenario* out = nullptr);
+/// The `sample:` section (built from a spec, or read from `file`) into sc.sample / sc.sample_file.
+void parse_sample_section(ConfigDocument& doc, ConfigNode smp, CompressionScenario& sc);
+/// The `test:` section (the triaxial or compression test) into sc.test / sc.confining.
+void parse_test_section(ConfigNode t, CompressionScenario& sc);
+OutputSpec parse_output_section(ConfigNode o);
+
+class RunOutput;
+class Progress;
+
+struct SampleResult {
+  dem::BuildReport build;
+  std::size_t bonds = 0;
+  double diameter = 0.0, height = 0.0;  ///< m
+};
+/// Builds the sample (or reads it from sample.file), installs the bonds and sets the time step.
+SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& sc, std::mt19937_64& rng, Progress& progress);
+
+struct SeriesResult {
+  nlohmann::json tests;         ///< one object per confining stress (the summary's "triaxial" list)
+  std::vector<double> peaks;    ///< peak deviatoric stress per test (Pa)
+  long consolidation_steps = 0, loading_steps = 0;
+  nlohmann::json mohr_coulomb;  ///< null with fewer than two tests
+};
+/// One test per sc.confining on a copy of `base`; histories `<prefix>triaxial_<s3>MPa` (or
+/// `compression` for a single test without prefix), snapshots and events from `event_offset`.
+SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionScenario& sc, RunOutput& out,
+                                 Progress& progress, const std::string& prefix, double progress_from, double progress_span,
+                                 int event_offset, std::chrono::steady_clock::time_point& last_ckpt);
+
 /// Runs a scenario; returns the summary written to summary.json.
 nlohmann::json run_scenario(const RunOptions& opt);
 /// Builds (or reads) the scenario's sample, bonds it and saves it to OUT/sample.h5 (`reactdem

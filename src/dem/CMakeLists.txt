@@ -1,4 +1,5 @@
 add_library(reactdem_dem
+  boundary.cpp
   compression.cpp
   curve_metrics.cpp
   dem_config.cpp

@@ -7,58 +7,9 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "dem/boundary.hpp"
 
 namespace rd::dem {
-namespace {
-
-struct Geometry {
-  double height, width_x, width_y, radius, volume;
-};
-
-Geometry geometry(const DemEngine& e) {
-  const auto z = e.extent(2), x = e.extent(0), y = e.extent(1);
-  Geometry g{z.second - z.first, x.second - x.first, y.second - y.first, 0.0, e.sample_volume()};
-  if (const CylinderWall* c = e.cylinder()) g.radius = c->mean_radius();
-  return g;
-}
-
-double lateral_stress(const DemEngine& e) {
-  if (const CylinderWall* c = e.cylinder()) return c->mean_stress();
-  double s = 0.0;
-  int n = 0;
-  for (const auto& w : e.walls())
-    if (std::fabs(w.normal.z()) < 0.5) {
-      s += w.stress;
-      ++n;
-    }
-  return n ? s / n : 0.0;
-}
-
-double axial_stress(const DemEngine& e) {
-  double s = 0.0;
-  int n = 0;
-  for (const auto& w : e.walls())
-    if (std::fabs(w.normal.z()) > 0.5) {
-      s += w.stress;
-      ++n;
-    }
-  return n ? s / n : 0.0;
-}
-
-void set_lateral(DemEngine& e, WallMode mode, double stress) {
-  for (auto& w : e.walls_mut())
-    if (std::fabs(w.normal.z()) < 0.5) {
-      w.mode = mode;
-      w.target_stress = stress;
-    }
-  if (CylinderWall* c = e.cylinder_mut()) {
-    c->rigid = mode != WallMode::servo;
-    c->target_stress = stress;
-    if (c->rigid) std::fill(c->velocity.begin(), c->velocity.end(), 0.0);
-  }
-}
-
-}  // namespace
 
 const std::vector<std::string>& compression_columns() {
   static const std::vector<std::string> cols{
@@ -112,7 +63,7 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
     }
   }
   // 2. Axial loading at constant strain rate: each platen moves at eps_dot H / 2.
-  const Geometry g0 = geometry(engine);
+  const SampleGeometry g0 = sample_geometry(engine);
   const double vplaten = 0.5 * spec.strain_rate * g0.height;
   bottom->mode = top->mode = WallMode::velocity;
   bottom->velocity = top->velocity = vplaten;
@@ -129,14 +80,14 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
   long n_mean = 0;  // 0: the first row reads the walls once
   auto record = [&]() {
     const Measurements m = engine.measure();
-    const Geometry g = geometry(engine);
+    const SampleGeometry g = sample_geometry(engine);
     CompressionRow r{};
     r.time = engine.time();
     r.step = engine.steps();
-    r.axial_strain = 1.0 - g.height / g0.height;
-    if (engine.cylinder()) r.lateral_strain = 1.0 - g.radius / g0.radius;
-    else r.lateral_strain = 1.0 - 0.5 * (g.width_x / g0.width_x + g.width_y / g0.width_y);
-    r.volumetric_strain = 1.0 - g.volume / g0.volume;
+    const Strains eps = strains(g0, g);
+    r.axial_strain = eps.axial;
+    r.lateral_strain = eps.lateral;
+    r.volumetric_strain = eps.volumetric;
     r.axial_stress = n_mean ? sum_axial / static_cast<double>(n_mean) : axial_stress(engine);
     r.lateral_stress = spec.lateral == LateralBoundary::free ? 0.0
                        : n_mean                            ? sum_lateral / static_cast<double>(n_mean)

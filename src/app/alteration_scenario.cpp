@@ -1,0 +1,268 @@
+#include "app/alteration_scenario.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "app/chem_scenario.hpp"
+#include "app/plotting.hpp"
+#include "app/progress.hpp"
+#include "app/provenance.hpp"
+#include "app/run_output.hpp"
+#include "chem/thermo_db.hpp"
+#include "common/error.hpp"
+#include "coupler/alteration.hpp"
+#include "coupler/packing_sync.hpp"
+#include "coupler/prescribed.hpp"
+#include "dem/dem_config.hpp"
+#include "pore/builder.hpp"
+#include "pore/flow.hpp"
+
+namespace rd::app {
+
+namespace {
+
+struct AlterationScenario {
+  CompressionScenario base;  ///< title, seed, dem, sample, output; test = the `then.triaxial` series
+  bool then_triaxial = false;
+  coupler::AlterationSpec spec;
+  coupler::PrescribedSpec prescribed;
+  std::string database;
+  std::array<std::string, 5> phase_names;  ///< database phase of each dem::Mineral that dissolves ("" = none)
+};
+
+int mineral_code(ConfigNode& node, const std::string& key, const std::string& name) {
+  for (std::size_t m = 0; m < std::size(dem::kMineralNames); ++m)
+    if (name == dem::kMineralNames[m]) return static_cast<int>(m);
+  node.fail(key, fmt::format("unknown mineral '{}'; expected one of quartz, calcite, dolomite, hematite, inert", name));
+}
+
+/// The database phase of a DEM mineral: its name capitalised (calcite -> Calcite).
+std::string phase_of(std::size_t m) {
+  std::string s = dem::kMineralNames[m];
+  s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
+  return s;
+}
+
+AlterationScenario parse(ConfigDocument& doc) {
+  AlterationScenario sc;
+  ConfigNode root = doc.root();
+  root.choice("scenario", kScenarioKinds, std::nullopt);
+  sc.base.title = root.string("title", "");
+  sc.base.seed = static_cast<unsigned long>(root.integer("seed", 1, 0));
+  sc.base.dem = dem::parse_dem_params(root.section("dem"));
+  parse_sample_section(doc, root.section("sample"), sc.base);
+  sc.base.output = parse_output_section(root.section("output"));
+  coupler::AlterationSpec& a = sc.spec;
+  {
+    ConfigNode b = root.section("boundary");
+    const std::string path = b.choice("path", {"oedometric", "isotropic", "triaxial"}, "oedometric");
+    a.path.kind = path == "oedometric" ? coupler::PathKind::oedometric
+                  : path == "isotropic" ? coupler::PathKind::isotropic
+                                        : coupler::PathKind::triaxial;
+    a.path.sigma_v = b.quantity("axial_stress", Dim::pressure, 10e6, Range::positive());
+    if (a.path.kind == coupler::PathKind::triaxial) a.path.sigma_h = b.quantity("lateral_stress", Dim::pressure, std::nullopt, Range::positive());
+    a.path.initial_k0 = b.number("initial_k0", 0.0, Range::between(0.0, 1.0));
+    if (a.path.initial_k0 > 0.0 && a.path.kind != coupler::PathKind::oedometric)
+      b.fail("initial_k0", "applies to the oedometric path only (the lateral walls are servoed to k0 sigma_v, then fixed)");
+    b.finish();
+  }
+  {
+    ConfigNode r = root.section("relax");
+    a.relax.force_tolerance = r.number("force_tolerance", 1e-3, Range::positive());
+    a.relax.stress_tolerance = r.number("stress_tolerance", 5e-3, Range::positive());
+    a.relax.check_interval = r.integer("check_interval", 50, 1, 1'000'000);
+    a.relax.max_steps = r.integer("max_steps", 200000, 1);
+    r.finish();
+  }
+  {
+    ConfigNode c = root.section("chemistry");
+    const std::string mode = c.choice("mode", {"prescribed", "computed"}, "prescribed");
+    if (mode == "computed")
+      c.fail("mode", "computed chemistry (pore-network reactive transport inside the coupler) is not built yet; use "
+                     "mode: prescribed, or run the chemistry alone with scenario: transport");
+    sc.database = resolve_database(c.string("database", "builtin"), doc.filename());
+    coupler::PrescribedSpec& p = sc.prescribed;
+    p.bond_area_rate = c.quantity("bond_area_rate", Dim::rate, 0.0, Range::non_negative());
+    p.bond_radius_rate = c.quantity("bond_radius_rate", Dim::rate, 0.0, Range::non_negative());
+    if (p.bond_area_rate > 0.0 && p.bond_radius_rate > 0.0)
+      c.fail("bond_radius_rate", "give bond_area_rate or bond_radius_rate, not both");
+    p.cement_dissolves.fill(false);
+    for (const auto& name : c.strings("cements", std::vector<std::string>{"calcite", "dolomite", "hematite"}))
+      p.cement_dissolves[static_cast<std::size_t>(mineral_code(c, "cements", name))] = true;
+    if (c.has("grain_mineral")) p.grain_mineral = mineral_code(c, "grain_mineral", c.string("grain_mineral", std::nullopt));
+    p.grain_radius_rate = c.quantity("grain_radius_rate", Dim::rate, 0.0, Range::non_negative());
+    p.remove_grains = c.boolean("remove_grains", false);
+    if ((p.grain_radius_rate > 0.0 || p.remove_grains) && p.grain_mineral < 0)
+      c.fail(p.remove_grains ? "remove_grains" : "grain_radius_rate", "needs grain_mineral (the pore-filling grains' mineral)");
+    {
+      ConfigNode z = c.section("zone");
+      const std::string axis = z.choice("axis", {"x", "y", "z"}, "z");
+      p.zone.axis = axis[0] - 'x';
+      p.zone.from = z.number("from", 0.0, Range::unit_interval());
+      p.zone.to = z.number("to", 1.0, Range::unit_interval());
+      if (p.zone.to <= p.zone.from) z.fail("to", "the zone must end above where it starts (from < to, fractions of the sample)");
+      z.finish();
+    }
+    c.finish();
+  }
+  {
+    ConfigNode t = root.section("alteration");
+    a.duration = t.quantity("duration", Dim::time, std::nullopt, Range::positive());
+    a.stop_when_cement_gone = t.choice("stop_when", {"duration", "cement_gone"}, "duration") == "cement_gone";
+    a.dt_initial = t.quantity("dt", Dim::time, a.duration / 20.0, Range::positive());
+    a.dt_max = t.quantity("dt_max", Dim::time, a.duration, Range::positive());
+    a.max_radius_change = t.number("max_radius_change", 0.02, {0.0, 1.0, true});
+    a.grain_min_radius_fraction = t.number("grain_min_radius_fraction", 0.3, Range::between(0.0, 1.0));
+    a.max_steps = t.integer("max_steps", 100000, 1);
+    a.permeability_every = t.integer("permeability_every", 0, 0);
+    t.finish();
+  }
+  a.cement_dissolves = sc.prescribed.cement_dissolves;
+  if (root.has("then")) {
+    ConfigNode then = root.section("then");
+    parse_test_section(then.section("triaxial"), sc.base);
+    sc.then_triaxial = true;
+    then.finish();
+  }
+  root.finish();
+  // Molar volumes of the dissolving minerals: the database's -Vm (one source with the chemistry).
+  const chem::ThermoDatabase db = chem::read_phreeqc_database(sc.database);
+  for (std::size_t m = 0; m < 5; ++m) {
+    const bool used = sc.prescribed.cement_dissolves[m] || sc.prescribed.grain_mineral == static_cast<int>(m);
+    if (!used) continue;
+    const chem::Phase* ph = db.phase(phase_of(m));
+    if (!ph || !(ph->molar_volume > 0.0))
+      throw InputError(fmt::format("{}: chemistry: the database {} has no phase '{}' with a molar volume (-Vm), which the {} "
+                                   "dissolution needs", doc.filename(), sc.database, phase_of(m), dem::kMineralNames[m]));
+    a.molar_volume[m] = ph->molar_volume;
+    sc.phase_names[m] = phase_of(m);
+  }
+  return sc;
+}
+
+nlohmann::json row_json(const coupler::AlterationRow& r, const std::array<std::string, 5>& minerals) {
+  const auto cols = coupler::alteration_columns(minerals);
+  const auto vals = coupler::to_vector(r, minerals);
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t k = 0; k < cols.size(); ++k) j[cols[k]] = std::isfinite(vals[k]) ? nlohmann::json(vals[k]) : nlohmann::json();
+  return j;
+}
+
+}  // namespace
+
+void check_alteration_scenario(ConfigDocument& doc) { parse(doc); }
+
+nlohmann::json run_alteration_scenario(const RunOptions& opt) {
+  auto doc = load_scenario(opt);
+  const AlterationScenario sc = parse(*doc);
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const int threads = omp_get_max_threads();
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunOutput out(opt.out, doc->effective(), provenance(threads));
+  Progress progress(opt.quiet);
+  dem::DemEngine engine(sc.base.dem);
+  std::mt19937_64 rng(sc.base.seed);
+  const SampleResult smp = prepare_sample(engine, sc.base, rng, progress);
+  const dem::DemEngine unaltered = engine;
+
+  coupler::PrescribedChemistry chem(sc.prescribed, sc.spec.molar_volume, engine);
+  io::Table& hist = out.history("alteration", coupler::alteration_columns(sc.phase_names));
+  const double snap_every = sc.spec.duration / static_cast<double>(sc.base.output.snapshots - 1);
+  double next_snap = 0.0, last_snap_t = -1.0;
+  auto last_ckpt = std::chrono::steady_clock::now();
+  const double share = sc.then_triaxial ? 0.4 : 0.7;
+  const coupler::PermeabilityProbe probe = [](const dem::DemEngine& e) {
+    const pore::PoreNetwork net = pore::build_network(coupler::packing_from_engine(e));
+    return pore::solve_flow(net).permeability;
+  };
+  const coupler::AlterationResult res = coupler::run_alteration(
+      engine, chem, sc.spec,
+      [&](const dem::DemEngine& e, const coupler::AlterationRow& r) {
+        hist.append(coupler::to_vector(r, sc.phase_names));
+        if (r.t >= next_snap * (1.0 - 1e-12)) {
+          out.add_snapshot(capture(e, fmt::format("alteration t={:.6g} s", r.t)));
+          last_snap_t = r.t;
+          while (next_snap <= r.t * (1.0 + 1e-12)) next_snap += snap_every;
+        }
+        progress.update("alteration", e.steps(), r.t, 0.3 + share * std::fmin(1.0, r.t / sc.spec.duration));
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_ckpt).count() > sc.base.output.checkpoint_interval) {
+          out.set_events(0, e.events());
+          out.write(false);
+          last_ckpt = now;
+        }
+      },
+      probe);
+  if (last_snap_t < res.rows.back().t) out.add_snapshot(capture(engine, "alteration final"));
+  out.set_events(0, engine.events());
+
+  nlohmann::json summary = {{"scenario", "alteration"}, {"title", sc.base.title}};
+  summary["sample"] = {{"particles", unaltered.particles().size()},
+                       {"bonds", smp.bonds},
+                       {"porosity", smp.build.porosity_consolidated},
+                       {"diameter_m", smp.diameter},
+                       {"height_m", smp.height},
+                       {"file", sc.base.sample_file}};
+  nlohmann::json vm = nlohmann::json::object(), detached = nlohmann::json::object();
+  for (std::size_t m = 0; m < 5; ++m)
+    if (!sc.phase_names[m].empty()) {
+      vm[sc.phase_names[m]] = sc.spec.molar_volume[m];
+      detached[sc.phase_names[m]] = res.detached_m3[m];
+    }
+  long relax_rows = 0;
+  for (const auto& r : res.rows) relax_rows += r.step > 0 ? 1 : 0;
+  summary["alteration"] = {
+      {"chemistry", chem.name()},
+      {"path", coupler::kPathNames[static_cast<std::size_t>(sc.spec.path.kind)]},
+      {"initial", row_json(res.rows.front(), sc.phase_names)},
+      {"final", row_json(res.rows.back(), sc.phase_names)},
+      {"stop_reason", res.stop_reason},
+      {"coupled_steps", res.coupled_steps},
+      {"rejected_steps", res.rejected_steps},
+      {"max_conservation_error", res.max_conservation_error},
+      {"detached_volume_m3", detached},
+      {"molar_volume_m3_mol", vm},
+      {"max_stress_error", res.max_stress_error},
+      {"relax",
+       {{"consolidation_steps", res.consolidation.steps},
+        {"steps_total", res.relax_steps_total},
+        {"steps_max", res.relax_steps_max},
+        {"steps_mean", relax_rows ? static_cast<double>(res.relax_steps_total) / static_cast<double>(relax_rows) : 0.0},
+        {"unconverged", res.relax_unconverged},
+        {"force_tolerance", sc.spec.relax.force_tolerance},
+        {"stress_tolerance", sc.spec.relax.stress_tolerance}}}};
+  if (sc.then_triaxial) {
+    const SeriesResult before = run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, last_ckpt);
+    const SeriesResult after = run_triaxial_series(engine, sc.base, out, progress, "altered_", 0.85, 0.15,
+                                                   1 + static_cast<int>(sc.base.confining.size()), last_ckpt);
+    nlohmann::json cmp = nlohmann::json::array();
+    for (std::size_t k = 0; k < sc.base.confining.size(); ++k) {
+      const auto& u = before.tests[k];
+      const auto& v = after.tests[k];
+      cmp.push_back({{"confining_stress_Pa", sc.base.confining[k]},
+                     {"peak_deviatoric_stress_Pa", {{"unaltered", u["peak_deviatoric_stress_Pa"]}, {"altered", v["peak_deviatoric_stress_Pa"]}}},
+                     {"young_modulus_Pa", {{"unaltered", u["young_modulus_Pa"]}, {"altered", v["young_modulus_Pa"]}}},
+                     {"brittleness_index", {{"unaltered", u["brittleness_index"]}, {"altered", v["brittleness_index"]}}}});
+    }
+    summary["triaxial"] = {{"unaltered", before.tests}, {"altered", after.tests}, {"comparison", cmp}};
+    if (!before.mohr_coulomb.is_null())
+      summary["mohr_coulomb"] = {{"unaltered", before.mohr_coulomb}, {"altered", after.mohr_coulomb}};
+  }
+  progress.done();
+  out.write(true);
+  summary["run"] = {{"time_step_s", engine.time_step()},
+                    {"density_scaling", sc.base.dem.density_scaling},
+                    {"dem_steps", engine.steps()},
+                    {"threads", threads},
+                    {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
+  out.write_summary(summary);
+  if (sc.base.output.plot) run_plot_script("plot_alteration.py", opt.out, opt.quiet);
+  return summary;
+}
+
+}  // namespace rd::app

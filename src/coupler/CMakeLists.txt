@@ -1,0 +1,10 @@
+# Coupler: above dem, pore and chem (which never include each other); below app.
+add_library(reactdem_coupler
+  cement.cpp
+  packing_sync.cpp
+  prescribed.cpp
+  boundary_path.cpp
+  alteration.cpp)
+target_include_directories(reactdem_coupler PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(reactdem_coupler PUBLIC reactdem_dem reactdem_pore reactdem_chem reactdem_common fmt::fmt)
+reactdem_warnings(reactdem_coupler)

@@ -1,0 +1,321 @@
+#include "coupler/alteration.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "common/error.hpp"
+#include "coupler/cement.hpp"
+#include "dem/boundary.hpp"
+
+namespace rd::coupler {
+
+namespace {
+
+using dem::DemEngine;
+
+/// One item (bond or grain) of a step: what it holds at the step's start and what the step books.
+struct Item {
+  std::int64_t id = 0;
+  std::size_t mineral = 0;
+  double ri = 0, rj = 0, d = 0;  ///< bond geometry at the step start (m); grains: ri = radius
+  double v_before = 0;           ///< m^3
+  double r_new = 0;              ///< new cement or grain radius (m); 0 = leaves
+  double dissolved = 0;          ///< moles x molar volume (m^3)
+  double detached = 0;           ///< volume that leaves undissolved with the item (m^3)
+  bool leaves = false;
+};
+
+struct Plan {
+  std::vector<Item> bonds, grains;  ///< by slot at the step start
+  double max_change = 0;            ///< largest |dR| / R0 of the items that stay (-)
+  std::array<double, 5> dissolved_mol{};
+};
+
+Plan make_plan(const DemEngine& e, const Dissolution& dis, const AlterationSpec& spec,
+               const std::unordered_map<std::int64_t, double>& grain_r0) {
+  const auto& P = e.particles();
+  const auto& B = e.bonds();
+  const double removal = e.params().bond.removal_fraction;
+  Plan plan;
+  plan.bonds.resize(B.size());
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    Item& it = plan.bonds[b];
+    const auto i = static_cast<Eigen::Index>(B.i[b]), j = static_cast<Eigen::Index>(B.j[b]);
+    const auto bb = static_cast<Eigen::Index>(b);
+    it.id = B.id[b];
+    it.mineral = static_cast<std::size_t>(B.cement[b]);
+    it.ri = P.radius[i];
+    it.rj = P.radius[j];
+    it.d = (P.x.col(j) - P.x.col(i)).norm();
+    const double rb = B.radius[bb];
+    it.r_new = rb;
+    const double n = b < dis.bond_mol.size() ? dis.bond_mol[b] : 0.0;
+    if (!(n > 0.0)) continue;
+    const double vm = spec.molar_volume[it.mineral];
+    if (!(vm > 0.0))
+      throw ModelError(fmt::format("the chemistry dissolved {:g} mol of the cement of bond {} ({}), which has no molar volume", n,
+                                   it.id, dem::kMineralNames[it.mineral]));
+    it.v_before = cement_volume(it.ri, it.rj, it.d, rb);
+    it.dissolved = n * vm;
+    plan.dissolved_mol[it.mineral] += n;
+    const double target = it.v_before - it.dissolved;
+    it.r_new = target > 0.0 ? cement_radius_for_volume(it.ri, it.rj, it.d, target, rb) : 0.0;
+    if (target <= 0.0 || it.r_new < removal * B.radius0[bb]) {
+      it.leaves = true;
+      it.detached = std::fmax(target, 0.0);
+      it.r_new = 0.0;
+    } else {
+      plan.max_change = std::fmax(plan.max_change, (rb - it.r_new) / B.radius0[bb]);
+    }
+  }
+  plan.grains.resize(P.size());
+  for (std::size_t g = 0; g < P.size(); ++g) {
+    Item& it = plan.grains[g];
+    const auto gg = static_cast<Eigen::Index>(g);
+    it.id = P.id[g];
+    it.mineral = static_cast<std::size_t>(P.mineral[g]);
+    it.ri = P.radius[gg];
+    it.r_new = it.ri;
+    const double n = g < dis.grain_mol.size() ? dis.grain_mol[g] : 0.0;
+    if (!(n > 0.0)) continue;
+    const double vm = spec.molar_volume[it.mineral];
+    if (!(vm > 0.0))
+      throw ModelError(fmt::format("the chemistry dissolved {:g} mol of grain {} ({}), which has no molar volume", n, it.id,
+                                   dem::kMineralNames[it.mineral]));
+    it.v_before = sphere_volume(it.ri);
+    it.dissolved = n * vm;
+    plan.dissolved_mol[it.mineral] += n;
+    const double target = it.v_before - it.dissolved;
+    const auto r0 = grain_r0.find(it.id);
+    const double ref = r0 != grain_r0.end() ? r0->second : it.ri;
+    it.r_new = sphere_radius(target);
+    if (target <= 0.0 || it.r_new < spec.grain_min_radius_fraction * ref) {
+      it.leaves = true;
+      it.detached = std::fmax(target, 0.0);
+      it.r_new = 0.0;
+    } else {
+      plan.max_change = std::fmax(plan.max_change, (it.ri - it.r_new) / ref);
+    }
+  }
+  return plan;
+}
+
+/// Applies the plan; returns the largest relative conservation error over the minerals.
+double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::array<double, 5>& detached_total) {
+  // Bonds in descending slot order: a removal moves the last slot (already done) into its place.
+  for (std::size_t b = plan.bonds.size(); b-- > 0;) {
+    const Item& it = plan.bonds[b];
+    if (it.dissolved > 0.0) e.set_bond_radius(b, it.r_new);
+  }
+  // The bonds of grains that leave go with them: their cement is detached.
+  {
+    std::unordered_map<std::int64_t, std::size_t> slot;
+    for (std::size_t b = 0; b < plan.bonds.size(); ++b) slot[plan.bonds[b].id] = b;
+    const auto& B = e.bonds();
+    for (std::size_t b = 0; b < B.size(); ++b) {
+      const bool gone = plan.grains[static_cast<std::size_t>(B.i[b])].leaves || plan.grains[static_cast<std::size_t>(B.j[b])].leaves;
+      if (!gone) continue;
+      Item& it = plan.bonds[slot.at(B.id[b])];
+      const double v = cement_volume(it.ri, it.rj, it.d, B.radius[static_cast<Eigen::Index>(b)]);
+      if (it.dissolved == 0.0) it.v_before = cement_volume(it.ri, it.rj, it.d, B.radius[static_cast<Eigen::Index>(b)]);
+      it.detached += v;
+      it.leaves = true;
+    }
+  }
+  // Grains: new radii first (slots unchanged), then removals by id (a removal rebuilds the
+  // neighbour list, which re-sorts the slots).
+  for (std::size_t g = 0; g < plan.grains.size(); ++g)
+    if (!plan.grains[g].leaves && plan.grains[g].dissolved > 0.0) e.set_particle_radius(g, plan.grains[g].r_new);
+  for (const Item& it : plan.grains)
+    if (it.leaves) e.remove_particle(static_cast<std::size_t>(e.slot_of(it.id)));
+  // Conservation: what the engine now holds against what was booked, per mineral.
+  std::unordered_map<std::int64_t, double> bond_rb, grain_r;
+  {
+    const auto& B = e.bonds();
+    for (std::size_t b = 0; b < B.size(); ++b) bond_rb[B.id[b]] = B.radius[static_cast<Eigen::Index>(b)];
+    const auto& P = e.particles();
+    for (std::size_t g = 0; g < P.size(); ++g) grain_r[P.id[g]] = P.radius[static_cast<Eigen::Index>(g)];
+  }
+  std::array<double, 5> lost{}, booked{}, held{};
+  double worst = -1.0;
+  const Item* worst_item = nullptr;
+  bool worst_is_bond = true;
+  auto account = [&](const Item& it, double v_after, bool is_bond) {
+    if (it.dissolved == 0.0 && !it.leaves) return;
+    const double l = it.v_before - v_after, k = it.dissolved + it.detached;
+    lost[it.mineral] += l;
+    booked[it.mineral] += k;
+    held[it.mineral] += it.v_before;
+    detached_total[it.mineral] += it.detached;
+    if (std::fabs(l - k) > worst) {
+      worst = std::fabs(l - k);
+      worst_item = &it;
+      worst_is_bond = is_bond;
+    }
+  };
+  for (const Item& it : plan.bonds) {
+    const auto f = bond_rb.find(it.id);
+    account(it, f == bond_rb.end() ? 0.0 : cement_volume(it.ri, it.rj, it.d, f->second), true);
+  }
+  for (const Item& it : plan.grains) {
+    const auto f = grain_r.find(it.id);
+    account(it, f == grain_r.end() ? 0.0 : sphere_volume(f->second), false);
+  }
+  double err = 0.0;
+  for (std::size_t m = 0; m < lost.size(); ++m) {
+    const double scale = std::fmax(std::fabs(lost[m]), std::fabs(booked[m]));
+    if (scale == 0.0) continue;
+    // Rounding floor: each volume is a difference of two O(V) numbers, good to a few ulps of V;
+    // 64 eps of the volume the items held is that floor when a step removes very little of it.
+    const double floor = 64.0 * std::numeric_limits<double>::epsilon() * held[m];
+    const double e_m = std::fabs(lost[m] - booked[m]) / scale;
+    err = std::fmax(err, e_m);
+    if (e_m > spec.conservation_tolerance && std::fabs(lost[m] - booked[m]) > floor)
+      throw ModelError(fmt::format(
+          "conservation violated for {}: the solids lost {:.12g} m3 but {:.12g} m3 were dissolved or detached (relative error "
+          "{:.3g} > {:g}); worst: {} {} (lost {:.6g} m3, booked {:.6g} m3)",
+          dem::kMineralNames[m], lost[m], booked[m], e_m, spec.conservation_tolerance, worst_is_bond ? "bond" : "grain",
+          worst_item ? worst_item->id : -1, worst_item ? worst_item->v_before : 0.0,
+          worst_item ? worst_item->dissolved + worst_item->detached : 0.0));
+  }
+  return err;
+}
+
+}  // namespace
+
+std::array<double, 5> cement_volumes(const DemEngine& e) {
+  std::array<double, 5> v{};
+  const auto& P = e.particles();
+  const auto& B = e.bonds();
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    const auto i = static_cast<Eigen::Index>(B.i[b]), j = static_cast<Eigen::Index>(B.j[b]);
+    v[static_cast<std::size_t>(B.cement[b])] +=
+        cement_volume(P.radius[i], P.radius[j], (P.x.col(j) - P.x.col(i)).norm(), B.radius[static_cast<Eigen::Index>(b)]);
+  }
+  return v;
+}
+
+std::vector<std::string> alteration_columns(const std::array<std::string, 5>& minerals) {
+  std::vector<std::string> c{"t_s", "axial_strain", "lateral_strain", "volumetric_strain", "sigma_axial_Pa",
+                             "sigma_lateral_Pa", "k0", "porosity", "permeability_m2", "bonds_intact",
+                             "bonds_broken_tension", "bonds_broken_shear", "bonds_dissolved", "grains_removed"};
+  for (const auto& m : minerals)
+    if (!m.empty()) c.push_back(fmt::format("dissolved_{}_mol", m));
+  for (const char* s : {"effluent_pH", "effluent_Ca_molal", "effluent_Fe_molal", "dt_s", "cement_volume_m3",
+                        "relax_steps", "unbalanced_ratio", "stress_error", "conservation_error", "step"})
+    c.emplace_back(s);
+  return c;
+}
+
+std::vector<double> to_vector(const AlterationRow& r, const std::array<std::string, 5>& minerals) {
+  auto L = [](long v) { return static_cast<double>(v); };
+  std::vector<double> v{r.t, r.axial_strain, r.lateral_strain, r.volumetric_strain, r.sigma_axial, r.sigma_lateral, r.k0,
+                        r.porosity, r.permeability, L(r.bonds_intact), L(r.broken_tension), L(r.broken_shear),
+                        L(r.bonds_dissolved), L(r.grains_removed)};
+  for (std::size_t m = 0; m < minerals.size(); ++m)
+    if (!minerals[m].empty()) v.push_back(r.dissolved_mol[m]);
+  for (double x : {r.effluent.pH, r.effluent.Ca_molal, r.effluent.Fe_molal, r.dt, r.cement_volume, L(r.relax_steps),
+                   r.unbalanced_ratio, r.stress_error, r.conservation_error, L(r.step)})
+    v.push_back(x);
+  return v;
+}
+
+AlterationResult run_alteration(DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec,
+                                const AlterationObserver& obs, const PermeabilityProbe& probe) {
+  if (!(spec.duration > 0.0)) throw InputError("the alteration needs a duration > 0 s");
+  if (!(spec.dt_initial > 0.0)) throw InputError("the alteration needs an initial time step > 0 s");
+  AlterationResult res;
+  res.consolidation = apply_path(engine, spec.path, spec.relax);
+  const dem::SampleGeometry g0 = dem::sample_geometry(engine);
+  std::unordered_map<std::int64_t, double> grain_r0;
+  {
+    const auto& P = engine.particles();
+    for (std::size_t g = 0; g < P.size(); ++g) grain_r0[P.id[g]] = P.radius[static_cast<Eigen::Index>(g)];
+  }
+  const std::size_t n_grains0 = engine.particles().size();
+  std::array<double, 5> dissolved{};
+  long step = 0;
+  double t = 0.0;
+  auto record = [&](double dt, const RelaxStats& rs, double cons_err) {
+    AlterationRow r;
+    r.t = t;
+    r.dt = dt;
+    r.step = step;
+    const dem::Strains eps = dem::strains(g0, dem::sample_geometry(engine));
+    r.axial_strain = eps.axial;
+    r.lateral_strain = eps.lateral;
+    r.volumetric_strain = eps.volumetric;
+    r.sigma_axial = dem::axial_stress(engine);
+    r.sigma_lateral = dem::lateral_stress(engine);
+    r.k0 = r.sigma_axial != 0.0 ? r.sigma_lateral / r.sigma_axial : 0.0;
+    const dem::Measurements m = engine.measure();
+    double cement = 0.0;
+    for (double v : cement_volumes(engine)) cement += v;
+    r.cement_volume = cement;
+    r.porosity = m.volume > 0.0 ? m.porosity - cement / m.volume : 0.0;
+    r.bonds_intact = m.bonds_intact;
+    r.broken_tension = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::tension)];
+    r.broken_shear = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::shear)];
+    r.bonds_dissolved = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::dissolved)];
+    r.grains_removed = static_cast<long>(n_grains0 - engine.particles().size());
+    r.dissolved_mol = dissolved;
+    r.effluent = chem.effluent();
+    const bool probe_now = probe && spec.permeability_every > 0 &&
+                           (res.rows.empty() || static_cast<long>(res.rows.size()) % spec.permeability_every == 0);
+    r.permeability = probe_now ? probe(engine) : chem.permeability();
+    r.relax_steps = rs.steps;
+    r.unbalanced_ratio = rs.unbalanced_ratio;
+    r.stress_error = rs.stress_error;
+    r.conservation_error = cons_err;
+    res.rows.push_back(r);
+    if (obs) obs(engine, r);
+  };
+  record(0.0, res.consolidation, 0.0);
+  const double dt_min = spec.dt_min > 0.0 ? spec.dt_min : spec.duration * 1e-9;
+  double dt = spec.dt_initial;
+  res.stop_reason = "duration";
+  while (t < spec.duration * (1.0 - 1e-12)) {
+    if (step >= spec.max_steps) {
+      res.stop_reason = "max_steps";
+      break;
+    }
+    dt = std::min({dt, spec.duration - t, spec.dt_max, chem.max_step()});
+    Plan plan;
+    while (true) {
+      plan = make_plan(engine, chem.dissolve(engine, dt), spec, grain_r0);
+      if (plan.max_change <= spec.max_radius_change * (1.0 + 1e-9) || dt <= dt_min) break;
+      dt = std::fmax(dt_min, dt * 0.9 * spec.max_radius_change / plan.max_change);
+      ++res.rejected_steps;
+    }
+    chem.accept();
+    const double cons = apply_plan(engine, plan, spec, res.detached_m3);
+    res.max_conservation_error = std::fmax(res.max_conservation_error, cons);
+    for (std::size_t m = 0; m < dissolved.size(); ++m) dissolved[m] += plan.dissolved_mol[m];
+    t += dt;
+    ++step;
+    const RelaxStats rs = relax_quasi_static(engine, spec.relax);
+    res.relax_steps_total += rs.steps;
+    res.relax_steps_max = std::max(res.relax_steps_max, rs.steps);
+    if (!rs.converged) ++res.relax_unconverged;
+    res.max_stress_error = std::fmax(res.max_stress_error, rs.stress_error);
+    chem.sync(engine);
+    record(dt, rs, cons);
+    if (spec.stop_when_cement_gone) {
+      bool left = false;
+      for (auto c : engine.bonds().cement) left = left || spec.cement_dissolves[static_cast<std::size_t>(c)];
+      if (!left) {
+        res.stop_reason = "cement_gone";
+        break;
+      }
+    }
+    const double grow = plan.max_change > 0.0 ? 0.9 * spec.max_radius_change / plan.max_change : 1.5;
+    dt *= std::clamp(grow, 0.1, 1.5);
+  }
+  res.coupled_steps = step;
+  return res;
+}
+
+}  // namespace rd::coupler

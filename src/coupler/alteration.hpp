@@ -1,0 +1,90 @@
+// reactdem coupler: coupled alteration under constant boundary stress (DESIGN.md section 3,
+// "Coupling"). One coupled step (Lie operator split):
+//   1. the chemistry gives the moles dissolved per bond and grain over dt from the current geometry;
+//   2. moles x molar volume -> new cement ring volume -> new Rb (coupler/cement.hpp), new grain
+//      radii; a bond whose Rb falls below removal_fraction Rb0 leaves ("dissolved"), a grain below
+//      grain_min_radius_fraction of its initial radius leaves ("removed");
+//   3. conservation, at run time: for every mineral, the solid volume the engine lost equals the
+//      moles dissolved x molar volume (plus the cement or grain left when an item leaves, booked
+//      as "detached") to `conservation_tolerance` relative, or ModelError names the bond or grain;
+//   4. the DEM relaxes under the path's boundary stresses (boundary_path.hpp);
+//   5. the chemistry follows the geometry; a row is recorded.
+// dt adapts: no radius may change by more than `max_radius_change` of its initial value in one
+// step (items that leave are exempt); a step that would is rejected and retried with a smaller
+// dt; after an accepted step dt grows by at most 1.5x, up to dt_max and the chemistry's own step.
+// Volumes of a step are evaluated at the geometry of its start (what the chemistry saw).
+#pragma once
+#include <array>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "coupler/boundary_path.hpp"
+#include "coupler/chemistry.hpp"
+
+namespace rd::coupler {
+
+struct AlterationSpec {
+  BoundaryPath path;
+  RelaxCriterion relax;
+  double duration = 1.0;             ///< simulated time (s)
+  bool stop_when_cement_gone = false;  ///< also stop when no bond of a dissolving cement is left
+  double dt_initial = 0.01;          ///< (s)
+  double dt_max = std::numeric_limits<double>::infinity();  ///< (s)
+  double dt_min = 0.0;               ///< below this a rejected step is taken anyway (s); 0 = duration * 1e-9
+  double max_radius_change = 0.02;   ///< largest |dR| / R0 of any bond or grain per step (-)
+  double grain_min_radius_fraction = 0.3;  ///< grains below this fraction of their initial radius leave (-)
+  double conservation_tolerance = 1e-9;    ///< relative, per mineral and step (-)
+  long max_steps = 100000;           ///< coupled steps
+  std::array<double, 5> molar_volume{};    ///< m^3/mol by dem::Mineral (0: that mineral does not dissolve)
+  std::array<bool, 5> cement_dissolves{false, true, true, true, false};  ///< for stop_when_cement_gone
+  long permeability_every = 0;       ///< rows between permeability readings (0: never)
+};
+
+/// One row of histories/alteration (SI, compression positive; strains from the start of the
+/// alteration). Column names in alteration_columns().
+struct AlterationRow {
+  double t = 0, dt = 0;
+  double axial_strain = 0, lateral_strain = 0, volumetric_strain = 0;
+  double sigma_axial = 0, sigma_lateral = 0, k0 = 0;
+  double porosity = 0;
+  double permeability = std::numeric_limits<double>::quiet_NaN();
+  long bonds_intact = 0, broken_tension = 0, broken_shear = 0, bonds_dissolved = 0, grains_removed = 0;
+  std::array<double, 5> dissolved_mol{};  ///< cumulative, by dem::Mineral (mol)
+  Effluent effluent;
+  double cement_volume = 0;     ///< intact bonds' cement (m^3)
+  long relax_steps = 0;
+  double unbalanced_ratio = 0, stress_error = 0;
+  double conservation_error = 0;  ///< largest relative error of the step (-)
+  long step = 0;                  ///< coupled step
+};
+
+/// Column names of an alteration row, with `minerals` (by dem::Mineral; empty name = no column)
+/// giving the dissolved_<Mineral>_mol columns. Same order as to_vector().
+std::vector<std::string> alteration_columns(const std::array<std::string, 5>& minerals);
+std::vector<double> to_vector(const AlterationRow& r, const std::array<std::string, 5>& minerals);
+
+struct AlterationResult {
+  std::vector<AlterationRow> rows;
+  RelaxStats consolidation;
+  long coupled_steps = 0, rejected_steps = 0;
+  long relax_steps_total = 0, relax_steps_max = 0, relax_unconverged = 0;
+  double max_conservation_error = 0;
+  double max_stress_error = 0;     ///< largest servo error at the end of a relax (-)
+  std::array<double, 5> detached_m3{};  ///< volume that left with removed bonds and grains, by mineral
+  std::string stop_reason;
+};
+
+using AlterationObserver = std::function<void(const dem::DemEngine&, const AlterationRow&)>;
+using PermeabilityProbe = std::function<double(const dem::DemEngine&)>;
+
+/// Runs the alteration on the sample in `engine` (built, bonded): apply the path, then coupled
+/// steps until the duration (or the cement is gone). `probe` measures permeability when given.
+AlterationResult run_alteration(dem::DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec,
+                                const AlterationObserver& obs = {}, const PermeabilityProbe& probe = {});
+
+/// Total cement volume of the intact bonds (m^3) by dem::Mineral, at the current geometry.
+std::array<double, 5> cement_volumes(const dem::DemEngine& engine);
+
+}  // namespace rd::coupler

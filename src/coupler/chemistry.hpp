@@ -1,0 +1,46 @@
+// reactdem coupler: what a chemistry model gives the coupler each coupled step. The coupler asks
+// for the moles dissolved over [t, t + dt] from the DEM's current geometry; a step it rejects (a
+// radius would change too much) is asked again with a smaller dt, so a model changes its state
+// only in accept(). Moles are per bond slot (of that bond's cement mineral) and per particle slot
+// (of that grain's mineral), in the engine's slot order at the time of the call.
+#pragma once
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "dem/engine.hpp"
+
+namespace rd::coupler {
+
+struct Dissolution {
+  std::vector<double> bond_mol;   ///< per bond slot (mol), >= 0
+  std::vector<double> grain_mol;  ///< per particle slot (mol), >= 0
+};
+
+/// Outlet readings of the brine (NaN where the model has no flowing brine).
+struct Effluent {
+  double pH = std::numeric_limits<double>::quiet_NaN();
+  double Ca_molal = std::numeric_limits<double>::quiet_NaN();  ///< mol/kgw
+  double Fe_molal = std::numeric_limits<double>::quiet_NaN();  ///< mol/kgw
+};
+
+class ChemistryModel {
+ public:
+  virtual ~ChemistryModel() = default;
+  /// The model's name for outputs ("prescribed", "computed").
+  virtual std::string name() const = 0;
+  /// Moles dissolved over the next `dt` (s) from `engine`'s current state; no state change.
+  virtual Dissolution dissolve(const dem::DemEngine& engine, double dt) = 0;
+  /// The last dissolve() is taken: advance the model's own state by its dt.
+  virtual void accept() {}
+  /// The DEM has applied the new radii and relaxed: follow its geometry (e.g. the pore network).
+  virtual void sync(const dem::DemEngine& /*engine*/) {}
+  /// The largest step the model's own dynamics allow (s).
+  virtual double max_step() const { return std::numeric_limits<double>::infinity(); }
+  virtual Effluent effluent() const { return {}; }
+  /// Permeability of the current sample (m^2) along the flow axis, NaN when the model has none.
+  virtual double permeability() const { return std::numeric_limits<double>::quiet_NaN(); }
+};
+
+}  // namespace rd::coupler

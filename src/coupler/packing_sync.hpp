@@ -1,0 +1,14 @@
+// reactdem coupler: the DEM packing handed to the pore network as plain geometry (the coupler sits
+// above both, so dem and pore never see each other).
+#pragma once
+#include "dem/engine.hpp"
+#include "pore/packing.hpp"
+
+namespace rd::coupler {
+
+/// Grains, bonds and walls of an engine. A cylinder becomes a prism of max(48, 4 n_theta) sides
+/// circumscribing its mean segment radius between the platens; six planar walls become a box.
+/// Mineral codes are dem::Mineral values with dem::kMineralNames as the name table.
+pore::Packing packing_from_engine(const dem::DemEngine& engine);
+
+}  // namespace rd::coupler

@@ -1,0 +1,57 @@
+#include "coupler/prescribed.hpp"
+
+#include <cmath>
+
+#include "common/error.hpp"
+#include "coupler/cement.hpp"
+
+namespace rd::coupler {
+
+PrescribedChemistry::PrescribedChemistry(const PrescribedSpec& spec, const std::array<double, 5>& molar_volume,
+                                         const dem::DemEngine& engine)
+    : spec_(spec), vm_(molar_volume) {
+  if (spec.bond_area_rate > 0.0 && spec.bond_radius_rate > 0.0)
+    throw InputError("prescribed dissolution: give bond_area_rate or bond_radius_rate, not both");
+  const auto ext = engine.extent(spec.zone.axis);
+  lo_ = ext.first + spec.zone.from * (ext.second - ext.first);
+  hi_ = ext.first + spec.zone.to * (ext.second - ext.first);
+  const auto& P = engine.particles();
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (static_cast<int>(P.mineral[i]) == spec.grain_mineral) r0_[P.id[i]] = P.radius[static_cast<Eigen::Index>(i)];
+}
+
+Dissolution PrescribedChemistry::dissolve(const dem::DemEngine& engine, double dt) {
+  const auto& P = engine.particles();
+  const auto& B = engine.bonds();
+  Dissolution d;
+  d.bond_mol.assign(B.size(), 0.0);
+  d.grain_mol.assign(P.size(), 0.0);
+  const double removal = engine.params().bond.removal_fraction;
+  const bool bonds = spec_.bond_area_rate > 0.0 || spec_.bond_radius_rate > 0.0;
+  for (std::size_t b = 0; bonds && b < B.size(); ++b) {
+    const auto m = static_cast<std::size_t>(B.cement[b]);
+    if (!spec_.cement_dissolves[m]) continue;
+    const auto i = static_cast<Eigen::Index>(B.i[b]), j = static_cast<Eigen::Index>(B.j[b]);
+    if (!in_zone(0.5 * (P.x(spec_.zone.axis, i) + P.x(spec_.zone.axis, j)))) continue;
+    const double rb = B.radius[static_cast<Eigen::Index>(b)], rb0 = B.radius0[static_cast<Eigen::Index>(b)];
+    double rb_new;
+    if (spec_.bond_area_rate > 0.0) rb_new = std::sqrt(std::fmax(rb * rb - spec_.bond_area_rate * rb0 * rb0 * dt, 0.0));
+    else rb_new = std::fmax(rb - spec_.bond_radius_rate * rb0 * dt, 0.0);
+    if (rb_new < removal * rb0) rb_new = 0.0;  // the bond leaves: all its cement dissolves
+    const double ri = P.radius[i], rj = P.radius[j], dist = (P.x.col(j) - P.x.col(i)).norm();
+    d.bond_mol[b] = (cement_volume(ri, rj, dist, rb) - cement_volume(ri, rj, dist, rb_new)) / vm_[m];
+  }
+  for (std::size_t i = 0; spec_.grain_mineral >= 0 && i < P.size(); ++i) {
+    if (static_cast<int>(P.mineral[i]) != spec_.grain_mineral) continue;
+    const auto ii = static_cast<Eigen::Index>(i);
+    if (!in_zone(P.x(spec_.zone.axis, ii))) continue;
+    const double r = P.radius[ii];
+    double r_new = r;
+    if (spec_.remove_grains) r_new = first_ ? 0.0 : r;
+    else if (spec_.grain_radius_rate > 0.0) r_new = std::fmax(r - spec_.grain_radius_rate * r0_.at(P.id[i]) * dt, 0.0);
+    d.grain_mol[i] = (sphere_volume(r) - sphere_volume(r_new)) / vm_[static_cast<std::size_t>(P.mineral[i])];
+  }
+  return d;
+}
+
+}  // namespace rd::coupler

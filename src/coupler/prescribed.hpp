@@ -1,0 +1,51 @@
+// reactdem coupler: prescribed dissolution, no chemistry (validation, and the seed paper's own
+// workflow of altering bonds and pore-filling grains by hand; Sun, Espinoza & Balhoff, section 3).
+//   Bonds: every intact bond of a dissolving cement mineral inside the zone loses the same
+//   fraction of its initial section area pi Rb0^2 per second (`bond_area_rate`, 1/s), or of its
+//   initial radius (`bond_radius_rate`, 1/s).
+//   Grains: grains of `grain_mineral` inside the zone shrink by `grain_radius_rate` (1/s) of their
+//   radius at the start, or are removed whole at the first step (`remove_grains`).
+// The moles handed back are the volume each change removes over the molar volume, at the current
+// geometry, so the coupler's conservation check compares them with what it applied.
+#pragma once
+#include <array>
+#include <unordered_map>
+
+#include "coupler/chemistry.hpp"
+
+namespace rd::coupler {
+
+/// A slab along an axis, in fractions of the sample's extent at the start ([0, 1] = everywhere).
+struct Zone {
+  int axis = 2;
+  double from = 0.0, to = 1.0;
+};
+
+struct PrescribedSpec {
+  double bond_area_rate = 0.0;    ///< fraction of pi Rb0^2 lost per second (1/s)
+  double bond_radius_rate = 0.0;  ///< fraction of Rb0 lost per second (1/s); exclusive with area
+  std::array<bool, 5> cement_dissolves{false, true, true, true, false};  ///< by dem::Mineral
+  int grain_mineral = -1;         ///< dem::Mineral of the shrinking grains; -1 none
+  double grain_radius_rate = 0.0; ///< fraction of the initial radius lost per second (1/s)
+  bool remove_grains = false;     ///< remove the grains whole at the first step
+  Zone zone;
+};
+
+class PrescribedChemistry final : public ChemistryModel {
+ public:
+  /// `molar_volume` (m^3/mol) by dem::Mineral; the zone is fixed from `engine`'s extent now.
+  PrescribedChemistry(const PrescribedSpec& spec, const std::array<double, 5>& molar_volume, const dem::DemEngine& engine);
+  std::string name() const override { return "prescribed"; }
+  Dissolution dissolve(const dem::DemEngine& engine, double dt) override;
+  void accept() override { first_ = false; }
+
+ private:
+  bool in_zone(double coordinate) const { return coordinate >= lo_ && coordinate <= hi_; }
+  PrescribedSpec spec_;
+  std::array<double, 5> vm_;
+  double lo_ = 0, hi_ = 0;
+  std::unordered_map<std::int64_t, double> r0_;  ///< initial radius of each shrinking grain, by id (m)
+  bool first_ = true;
+};
+
+}  // namespace rd::coupler

@@ -1,0 +1,39 @@
+// reactdem DEM: boundary measurements and roles over a const view of the engine, shared by the
+// compression tests and the coupler's alteration paths. Platens are the walls with an axial (z)
+// normal; the lateral boundary is the cylinder (segments) or the planar walls with a horizontal
+// normal. Stresses are wall forces over wall areas, compression positive (Pa).
+#pragma once
+#include <string>
+
+#include "dem/engine.hpp"
+
+namespace rd::dem {
+
+/// Current sample dimensions from the walls (m) and its volume (m^3).
+struct SampleGeometry {
+  double height = 0, width_x = 0, width_y = 0;
+  double radius = 0;  ///< mean cylinder radius (m), 0 for a box
+  double volume = 0;
+};
+SampleGeometry sample_geometry(const DemEngine& e);
+
+/// Mean stress of the platens (Pa).
+double axial_stress(const DemEngine& e);
+/// Mean radial stress of the cylinder, or mean stress of the lateral planar walls (Pa).
+double lateral_stress(const DemEngine& e);
+/// Sets every lateral wall (and the cylinder) to `mode` with `stress` as servo target; a fixed
+/// lateral boundary is a rigid cylinder (zero lateral strain).
+void set_lateral(DemEngine& e, WallMode mode, double stress);
+/// Sets both platens to `mode` with `stress` as servo target.
+void set_platens(DemEngine& e, WallMode mode, double stress);
+/// The planar wall called `name`, or nullptr.
+PlanarWall* find_wall(DemEngine& e, const std::string& name);
+
+/// Strains of `now` against `ref` (compression positive, -): axial from the height, lateral from
+/// the cylinder radius or the mean of the two widths, volumetric from the volume.
+struct Strains {
+  double axial = 0, lateral = 0, volumetric = 0;
+};
+Strains strains(const SampleGeometry& ref, const SampleGeometry& now);
+
+}  // namespace rd::dem

@@ -55,3 +55,6 @@ set_tests_properties(cli.chemistry PROPERTIES LABELS regression TIMEOUT 300)
 add_test(NAME cli.pore_transport
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pore_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/pore_out)
 set_tests_properties(cli.pore_transport PROPERTIES LABELS regression TIMEOUT 300)
+# The coupler (above dem, pore and chem): alteration under constant boundary stress.
+reactdem_test(test_coupler physics
+  physics/test_alteration.cpp)

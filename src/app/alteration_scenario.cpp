@@ -64,7 +64,7 @@ AlterationScenario parse(ConfigDocument& doc) {
     a.path.kind = path == "oedometric" ? coupler::PathKind::oedometric
                   : path == "isotropic" ? coupler::PathKind::isotropic
                                         : coupler::PathKind::triaxial;
-    a.path.sigma_v = b.quantity("axial_stress", Dim::pressure, 10e6, Range::positive());
+    a.path.sigma_v = b.quantity("axial_stress", Dim::pressure, coupler::BoundaryPath{}.sigma_v, Range::positive());
     if (a.path.kind == coupler::PathKind::triaxial) a.path.sigma_h = b.quantity("lateral_stress", Dim::pressure, std::nullopt, Range::positive());
     a.path.initial_k0 = b.number("initial_k0", 0.0, Range::between(0.0, 1.0));
     if (a.path.initial_k0 > 0.0 && a.path.kind != coupler::PathKind::oedometric)
@@ -73,10 +73,12 @@ AlterationScenario parse(ConfigDocument& doc) {
   }
   {
     ConfigNode r = root.section("relax");
-    a.relax.force_tolerance = r.number("force_tolerance", 1e-3, Range::positive());
-    a.relax.stress_tolerance = r.number("stress_tolerance", 5e-3, Range::positive());
-    a.relax.check_interval = r.integer("check_interval", 50, 1, 1'000'000);
-    a.relax.max_steps = r.integer("max_steps", 200000, 1);
+    const coupler::RelaxCriterion d;  // the defaults live in the struct (one source)
+    a.relax.force_tolerance = r.number("force_tolerance", d.force_tolerance, Range::positive());
+    a.relax.force_tolerance_segmented = r.number("force_tolerance_segmented", d.force_tolerance_segmented, Range::positive());
+    a.relax.stress_tolerance = r.number("stress_tolerance", d.stress_tolerance, Range::positive());
+    a.relax.check_interval = r.integer("check_interval", d.check_interval, 1, 1'000'000);
+    a.relax.max_steps = r.integer("max_steps", d.max_steps, 1);
     r.finish();
   }
   {
@@ -116,9 +118,10 @@ AlterationScenario parse(ConfigDocument& doc) {
     a.stop_when_cement_gone = t.choice("stop_when", {"duration", "cement_gone"}, "duration") == "cement_gone";
     a.dt_initial = t.quantity("dt", Dim::time, a.duration / 20.0, Range::positive());
     a.dt_max = t.quantity("dt_max", Dim::time, a.duration, Range::positive());
-    a.max_radius_change = t.number("max_radius_change", 0.02, {0.0, 1.0, true});
-    a.grain_min_radius_fraction = t.number("grain_min_radius_fraction", 0.3, Range::between(0.0, 1.0));
-    a.max_steps = t.integer("max_steps", 100000, 1);
+    const coupler::AlterationSpec d;
+    a.max_radius_change = t.number("max_radius_change", d.max_radius_change, {0.0, 1.0, true});
+    a.grain_min_radius_fraction = t.number("grain_min_radius_fraction", d.grain_min_radius_fraction, Range::between(0.0, 1.0));
+    a.max_steps = t.integer("max_steps", d.max_steps, 1);
     a.permeability_every = t.integer("permeability_every", 0, 0);
     t.finish();
   }
@@ -235,6 +238,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
         {"steps_mean", relax_rows ? static_cast<double>(res.relax_steps_total) / static_cast<double>(relax_rows) : 0.0},
         {"unconverged", res.relax_unconverged},
         {"force_tolerance", sc.spec.relax.force_tolerance},
+        {"force_tolerance_segmented", sc.spec.relax.force_tolerance_segmented},
         {"stress_tolerance", sc.spec.relax.stress_tolerance}}}};
   if (sc.then_triaxial) {
     const SeriesResult before = run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, last_ckpt);

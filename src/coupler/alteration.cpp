@@ -52,13 +52,20 @@ Plan make_plan(const DemEngine& e, const Dissolution& dis, const AlterationSpec&
     it.d = (P.x.col(j) - P.x.col(i)).norm();
     const double rb = B.radius[bb];
     it.r_new = rb;
+    it.v_before = cement_volume(it.ri, it.rj, it.d, rb);
+    if (it.v_before == 0.0) {
+      // Rb inside the overlap circle (compaction pressed the grains together past the cement that
+      // is left): no cement, no bond. It leaves as "dissolved" with nothing to book.
+      it.leaves = true;
+      it.r_new = 0.0;
+      continue;
+    }
     const double n = b < dis.bond_mol.size() ? dis.bond_mol[b] : 0.0;
     if (!(n > 0.0)) continue;
     const double vm = spec.molar_volume[it.mineral];
     if (!(vm > 0.0))
       throw ModelError(fmt::format("the chemistry dissolved {:g} mol of the cement of bond {} ({}), which has no molar volume", n,
                                    it.id, dem::kMineralNames[it.mineral]));
-    it.v_before = cement_volume(it.ri, it.rj, it.d, rb);
     it.dissolved = n * vm;
     plan.dissolved_mol[it.mineral] += n;
     const double target = it.v_before - it.dissolved;
@@ -108,7 +115,7 @@ double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::arr
   // Bonds in descending slot order: a removal moves the last slot (already done) into its place.
   for (std::size_t b = plan.bonds.size(); b-- > 0;) {
     const Item& it = plan.bonds[b];
-    if (it.dissolved > 0.0) e.set_bond_radius(b, it.r_new);
+    if (it.dissolved > 0.0 || it.leaves) e.set_bond_radius(b, it.r_new);
   }
   // The bonds of grains that leave go with them: their cement is detached.
   {
@@ -120,7 +127,6 @@ double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::arr
       if (!gone) continue;
       Item& it = plan.bonds[slot.at(B.id[b])];
       const double v = cement_volume(it.ri, it.rj, it.d, B.radius[static_cast<Eigen::Index>(b)]);
-      if (it.dissolved == 0.0) it.v_before = cement_volume(it.ri, it.rj, it.d, B.radius[static_cast<Eigen::Index>(b)]);
       it.detached += v;
       it.leaves = true;
     }

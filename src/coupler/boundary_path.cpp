@@ -21,6 +21,8 @@ RelaxStats relax_quasi_static(dem::DemEngine& e, const RelaxCriterion& crit) {
   RelaxStats r;
   int passes = 0;
   double ke_prev = e.kinetic_energy();
+  const auto* cyl = e.cylinder();
+  const double tol = cyl && !cyl->rigid ? crit.force_tolerance_segmented : crit.force_tolerance;
   while (r.steps < crit.max_steps) {
     const long n = std::min(crit.check_interval, crit.max_steps - r.steps);
     e.run(n);
@@ -30,7 +32,7 @@ RelaxStats relax_quasi_static(dem::DemEngine& e, const RelaxCriterion& crit) {
     const double ke = e.kinetic_energy();
     const bool calm = ke >= 0.9 * ke_prev || ke == 0.0;
     ke_prev = ke;
-    passes = (r.unbalanced_ratio < crit.force_tolerance && r.stress_error < crit.stress_tolerance) ? passes + 1 : 0;
+    passes = (r.unbalanced_ratio < tol && r.stress_error < crit.stress_tolerance) ? passes + 1 : 0;
     if (passes >= 2 && calm) {
       r.converged = true;
       break;

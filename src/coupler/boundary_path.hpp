@@ -6,7 +6,7 @@
 //     ../shared/reference/published.md); k0 = sigma_h / sigma_v from the wall forces.
 //   isotropic: every wall a servo at sigma_v.
 //   triaxial: the platens servos at sigma_v, the lateral boundary a servo at sigma_h.
-// Relaxed (quasi-static) means: the unbalanced-force ratio below `force_tolerance` at two
+// Relaxed (quasi-static) means: the unbalanced-force ratio below its tolerance at two
 // consecutive checks, every servo within `stress_tolerance` of its target, and the kinetic energy
 // no longer falling by more than a tenth between the two checks - so a state just disturbed,
 // whose ratio may dip while the servos still move, does not pass.
@@ -29,9 +29,12 @@ struct BoundaryPath {
 
 struct RelaxCriterion {
   double force_tolerance = 1e-3;   ///< unbalanced-force ratio (-)
+  /// The ratio while a segmented servo cylinder is active (-): its segments keep nudging the
+  /// grains, a floor measured at 2.5e-3 - 1.2e-2 on 4 x 8 segments at 1 MPa (about 500 grains).
+  double force_tolerance_segmented = 1e-2;
   double stress_tolerance = 5e-3;  ///< relative servo error (-)
   long check_interval = 50;        ///< steps between checks
-  long max_steps = 200000;
+  long max_steps = 50000;          ///< per relax; an unconverged relax is counted and reported
 };
 
 struct RelaxStats {

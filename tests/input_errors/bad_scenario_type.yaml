@@ -1,2 +1,2 @@
-# expect: scenario: expected one of compression, triaxial, batch, transport, found 'triaxal' (did you mean 'triaxial'?)
+# expect: scenario: expected one of compression, triaxial, batch, transport, alteration, found 'triaxal' (did you mean 'triaxial'?)
 scenario: triaxal

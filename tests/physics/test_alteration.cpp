@@ -1,0 +1,263 @@
+// Coupled alteration under constant boundary stress (src/coupler), with prescribed dissolution:
+// the cement-ring inverse, the run-time conservation check, the boundary stress held, the
+// Sac-Morane et al. (2024) k0 evolution and the Cha & Santamarina (2022) bound on shortening
+// (../shared/reference/published.md, "DEM dissolution results"). Small boxes of about 350 grains.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "coupler/alteration.hpp"
+#include "coupler/cement.hpp"
+#include "coupler/prescribed.hpp"
+#include "common/error.hpp"
+#include "dem/sample_builder.hpp"
+
+using namespace rd;
+using dem::DemEngine;
+
+namespace {
+
+// Molar volumes of the builtin database (data/reactdem_co2brine.dat, -Vm): calcite 36.9, hematite
+// 30.39 cm3/mol; the tests only need them consistent between chemistry and coupler.
+std::array<double, 5> molar_volumes() {
+  std::array<double, 5> vm{};
+  vm[static_cast<std::size_t>(dem::Mineral::calcite)] = 36.9e-6;
+  vm[static_cast<std::size_t>(dem::Mineral::hematite)] = 30.39e-6;
+  return vm;
+}
+
+dem::DemParams params() {
+  dem::DemParams p;
+  p.density_scaling = 100;
+  p.bond.lambda = 0.5;
+  p.bond.sigma_c = p.bond.tau_c = 10e6;
+  p.bond.gap_tolerance = 0.05;
+  return p;
+}
+
+/// A bonded box (0.5 mm cube, grains 50-100 um), `calcite_grains` of them pore-filling calcite.
+DemEngine box_sample(unsigned seed, double calcite_grains = 0.0) {
+  DemEngine e(params());
+  std::mt19937_64 rng(seed);
+  dem::SampleSpec s;
+  s.shape = dem::SampleShape::box;
+  s.box = Eigen::Vector3d(0.5e-3, 0.5e-3, 0.5e-3);
+  s.calcite_grain_fraction = calcite_grains;
+  s.calcite_in_largest_pores = calcite_grains > 0.0;
+  dem::build_sample(e, s, rng);
+  e.install_bonds(rng);
+  e.set_time_step(e.critical_time_step());
+  return e;
+}
+
+const DemEngine& sample(unsigned seed) {
+  static std::map<unsigned, DemEngine> cache;  // built once per seed, copied by each test
+  auto it = cache.find(seed);
+  if (it == cache.end()) it = cache.emplace(seed, box_sample(seed)).first;
+  return it->second;
+}
+
+coupler::AlterationSpec oedometric(double duration, double k0 = 0.2) {
+  coupler::AlterationSpec a;
+  a.path.kind = coupler::PathKind::oedometric;
+  a.path.sigma_v = 2e6;
+  a.path.initial_k0 = k0;
+  a.duration = duration;
+  a.dt_initial = 1.0;
+  a.max_radius_change = 0.05;
+  a.molar_volume = molar_volumes();
+  return a;
+}
+
+coupler::AlterationResult dissolve_bonds(DemEngine& e, coupler::AlterationSpec a, double area_rate) {
+  coupler::PrescribedSpec p;
+  p.bond_area_rate = area_rate;
+  coupler::PrescribedChemistry chem(p, a.molar_volume, e);
+  return coupler::run_alteration(e, chem, a);
+}
+
+}  // namespace
+
+TEST(CementRing, InverseRecoversTheRadiusApartTouchingAndOverlapping) {
+  const double ri = 40e-6, rj = 30e-6;
+  for (double gap : {2e-6, 0.0, -0.5e-6})
+    for (double rb : {6e-6, 10e-6, 25e-6}) {  // beyond the 4.1 um overlap circle of the -0.5 um gap
+      const double d = ri + rj + gap;
+      const double v = coupler::cement_volume(ri, rj, d, rb);
+      ASSERT_GT(v, 0.0);
+      // Newton to 1e-15 relative in volume; V ~ Rb^4 near the axis, so Rb to ~1e-15 too.
+      EXPECT_NEAR(coupler::cement_radius_for_volume(ri, rj, d, v, 1.2 * rb), rb, 1e-12 * rb) << gap << " " << rb;
+      const double half = coupler::cement_radius_for_volume(ri, rj, d, 0.5 * v, rb);
+      EXPECT_NEAR(coupler::cement_volume(ri, rj, d, half), 0.5 * v, 1e-13 * v);
+    }
+}
+
+TEST(CementRing, ThinBondsTouchingFollowTheClosedForm) {
+  // DESIGN.md section 3: V = pi Rb^4 / (4 R*), 1/R* = 1/Ri + 1/Rj, for Rb << R; the next term is
+  // O((Rb/R)^2) relative, so 1e-3 relative at Rb/R = 0.01 is the closed form's own accuracy.
+  const double ri = 50e-6, rj = 35e-6, rb = 0.01 * rj;
+  const double rstar = 1.0 / (1.0 / ri + 1.0 / rj);
+  EXPECT_NEAR(coupler::cement_volume(ri, rj, ri + rj, rb), std::numbers::pi * std::pow(rb, 4) / (4 * rstar),
+              1e-3 * std::numbers::pi * std::pow(rb, 4) / (4 * rstar));
+}
+
+TEST(Alteration, ZeroRatesMoveNothingBeyondTheRelaxTolerance) {
+  DemEngine e = sample(11);
+  const auto res = dissolve_bonds(e, oedometric(5.0), 0.0);
+  ASSERT_GE(res.rows.size(), 2u);
+  const auto& last = res.rows.back();
+  // A relaxed packing under held boundary stresses creeps only by what the relax tolerance lets
+  // through; 1e-5 is a quarter of the strain of a first 2 %-of-area dissolution step (3.9e-5 in
+  // inputs/examples/prescribed_k0.yaml). Measured: 1.5e-7.
+  EXPECT_LT(std::fabs(last.axial_strain), 1e-5);
+  EXPECT_EQ(last.bonds_intact, res.rows.front().bonds_intact);
+  EXPECT_EQ(last.dissolved_mol[1], 0.0);
+  std::cout << "zero-rate strain " << last.axial_strain << " rows " << res.rows.size() << "\n";
+}
+
+namespace {
+
+/// A chemistry that books more moles than bond 0 holds: the run-time check must stop the run.
+class OverDissolving final : public coupler::ChemistryModel {
+ public:
+  explicit OverDissolving(double vm) : vm_(vm) {}
+  std::string name() const override { return "over-dissolving"; }
+  coupler::Dissolution dissolve(const DemEngine& e, double) override {
+    coupler::Dissolution d;
+    d.bond_mol.assign(e.bonds().size(), 0.0);
+    d.grain_mol.assign(e.particles().size(), 0.0);
+    const auto& P = e.particles();
+    const auto& B = e.bonds();
+    const auto i = static_cast<Eigen::Index>(B.i[0]), j = static_cast<Eigen::Index>(B.j[0]);
+    const double v = coupler::cement_volume(P.radius[i], P.radius[j], (P.x.col(j) - P.x.col(i)).norm(), B.radius[0]);
+    d.bond_mol[0] = 1.5 * v / vm_;  // half as much again as the ring holds
+    return d;
+  }
+
+ private:
+  double vm_;
+};
+
+}  // namespace
+
+TEST(Alteration, ConservationIsCheckedAtRunTimeAndNamesTheBond) {
+  DemEngine e = sample(11);
+  auto a = oedometric(1.0);
+  OverDissolving chem(a.molar_volume[1]);
+  const std::int64_t id = e.bonds().id[0];
+  try {
+    coupler::run_alteration(e, chem, a);
+    FAIL() << "the run should have stopped";
+  } catch (const ModelError& err) {
+    const std::string m = err.what();
+    EXPECT_NE(m.find("conservation violated for calcite"), std::string::npos) << m;
+    EXPECT_NE(m.find("bond " + std::to_string(id)), std::string::npos) << m;
+  }
+}
+
+TEST(Alteration, BondsAndPoreFillingGrainsDissolveWithVolumeConserved) {
+  DemEngine e = box_sample(5, 0.1);
+  auto a = oedometric(30.0, 0.0);
+  coupler::PrescribedSpec p;
+  p.bond_area_rate = 0.04;  // all cement gone after 25 s
+  p.grain_mineral = static_cast<int>(dem::Mineral::calcite);
+  p.grain_radius_rate = 0.03;  // below 0.3 R0 after 23 s: they leave with their bonds
+  coupler::PrescribedChemistry chem(p, a.molar_volume, e);
+  const double grains0 = static_cast<double>(e.particles().size());
+  const auto res = coupler::run_alteration(e, chem, a);
+  // Every step's solid loss matched moles x Vm (plus detached) to 1e-9 (the run would have thrown);
+  // the rounding of the ring inverse is ~1e-15, so the recorded worst step is far below.
+  EXPECT_LT(res.max_conservation_error, 1e-9);
+  EXPECT_GT(res.rows.back().dissolved_mol[1], 0.0);
+  EXPECT_GT(res.rows.back().bonds_dissolved, 0);
+  EXPECT_GT(res.rows.back().grains_removed, 0);
+  EXPECT_LE(res.rows.back().grains_removed, static_cast<long>(0.1 * grains0) + 1);
+  std::cout << "conservation " << res.max_conservation_error << " removed " << res.rows.back().grains_removed
+            << " dissolved bonds " << res.rows.back().bonds_dissolved << " strain " << res.rows.back().axial_strain << "\n";
+}
+
+TEST(Alteration, OedometricK0RisesFromPointTwoIntoThePublishedBand) {
+  // Sac-Morane et al. (2024): from k0 = 0.2, dissolving the bonds under oedometric load raises k0
+  // towards an attractor of 0.3-0.4. Three seeds; each must cross into the band from below and
+  // hold the vertical stress within 1 % at every recorded state.
+  for (unsigned seed : {11u, 12u, 13u}) {
+    DemEngine e = sample(seed);
+    auto a = oedometric(60.0);
+    a.stop_when_cement_gone = true;
+    const auto res = dissolve_bonds(e, a, 0.02);
+    EXPECT_NEAR(res.rows.front().k0, 0.2, 0.01) << seed;
+    bool in_band = false;
+    double max_err = 0.0;
+    for (const auto& r : res.rows) {
+      in_band = in_band || (r.k0 >= 0.3 && r.k0 <= 0.4);
+      max_err = std::fmax(max_err, std::fabs(r.sigma_axial / a.path.sigma_v - 1.0));
+    }
+    EXPECT_TRUE(in_band) << seed;
+    EXPECT_GT(res.rows.back().k0, 0.3) << seed;
+    EXPECT_LT(max_err, 0.01) << seed;
+    EXPECT_EQ(res.stop_reason, "cement_gone");
+    std::cout << "seed " << seed << " k0 final " << res.rows.back().k0 << " strain " << res.rows.back().axial_strain
+              << " steps " << res.coupled_steps << " relax mean " << res.relax_steps_total / std::max<long>(1, res.coupled_steps)
+              << " err " << max_err << "\n";
+  }
+}
+
+TEST(Alteration, ShorteningStaysBelowTheSolubleVolumeFraction) {
+  // Cha & Santamarina (2022): under constant vertical stress and zero lateral strain the vertical
+  // shortening dH/H0 stays below the soluble (dissolved) volume fraction of the sample.
+  DemEngine e = box_sample(7, 0.15);
+  auto a = oedometric(30.0, 0.0);
+  coupler::PrescribedSpec p;
+  p.bond_area_rate = 0.03;
+  p.grain_mineral = static_cast<int>(dem::Mineral::calcite);
+  p.grain_radius_rate = 0.03;
+  coupler::PrescribedChemistry chem(p, a.molar_volume, e);
+  double v0 = 0.0;
+  const auto res = coupler::run_alteration(e, chem, a, [&](const DemEngine& eng, const coupler::AlterationRow& r) {
+    if (r.step == 0) v0 = eng.sample_volume();
+  });
+  double soluble = 0.0;
+  for (std::size_t m = 0; m < 5; ++m) soluble += res.rows.back().dissolved_mol[m] * a.molar_volume[m] + res.detached_m3[m];
+  const double fraction = soluble / v0;
+  EXPECT_GT(res.rows.back().axial_strain, 0.0);
+  EXPECT_LT(res.rows.back().axial_strain, fraction);
+  std::cout << "shortening " << res.rows.back().axial_strain << " soluble fraction " << fraction << "\n";
+}
+
+TEST(Alteration, HalvingTheStepGivesTheSameEndState) {
+  // dt is bounded by the radius change per step; halving that bound halves dt. The end state must
+  // agree: k0 to 0.01 and the axial strain to 2 % (measured: 0.0014 and 0.4 %; bond breaks are
+  // discrete events and the relax tolerance leaves a path-dependent residue, so not to rounding).
+  auto run = [](double change) {
+    DemEngine e = sample(11);
+    auto a = oedometric(30.0);
+    a.max_radius_change = change;
+    a.dt_initial = 0.5;
+    return dissolve_bonds(e, a, 0.02);
+  };
+  const auto coarse = run(0.04), fine = run(0.02);
+  EXPECT_GT(fine.coupled_steps, coarse.coupled_steps);
+  EXPECT_NEAR(fine.rows.back().k0, coarse.rows.back().k0, 0.01);
+  EXPECT_NEAR(fine.rows.back().axial_strain, coarse.rows.back().axial_strain, 0.02 * coarse.rows.back().axial_strain);
+  std::cout << "k0 " << coarse.rows.back().k0 << " vs " << fine.rows.back().k0 << "; strain " << coarse.rows.back().axial_strain
+            << " vs " << fine.rows.back().axial_strain << "; steps " << coarse.coupled_steps << " vs " << fine.coupled_steps << "\n";
+}
+
+TEST(Alteration, TriaxialPathHoldsBothStresses) {
+  DemEngine e = sample(12);
+  coupler::AlterationSpec a = oedometric(20.0, 0.0);
+  a.path.kind = coupler::PathKind::triaxial;
+  a.path.sigma_v = 3e6;
+  a.path.sigma_h = 1e6;
+  const auto res = dissolve_bonds(e, a, 0.02);
+  for (const auto& r : res.rows) {
+    // The relax criterion holds every servo to 0.5 %; 1 % is the bound on the path.
+    EXPECT_NEAR(r.sigma_axial / 3e6, 1.0, 0.01) << r.t;
+    EXPECT_NEAR(r.sigma_lateral / 1e6, 1.0, 0.01) << r.t;
+  }
+  EXPECT_GT(res.rows.back().axial_strain, 0.0);
+}

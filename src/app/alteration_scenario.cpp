@@ -188,7 +188,9 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
       [&](const dem::DemEngine& e, const coupler::AlterationRow& r) {
         hist.append(coupler::to_vector(r, sc.phase_names));
         if (r.t >= next_snap * (1.0 - 1e-12)) {
-          out.add_snapshot(capture(e, fmt::format("alteration t={:.6g} s", r.t)));
+          Snapshot snap = capture(e, fmt::format("alteration t={:.6g} s", r.t));
+          snap.time = r.t;  // ParaView's time axis is the alteration's time, not the DEM's
+          out.add_snapshot(std::move(snap));
           last_snap_t = r.t;
           while (next_snap <= r.t * (1.0 + 1e-12)) next_snap += snap_every;
         }
@@ -201,7 +203,11 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
         }
       },
       probe);
-  if (last_snap_t < res.rows.back().t) out.add_snapshot(capture(engine, "alteration final"));
+  if (last_snap_t < res.rows.back().t) {
+    Snapshot snap = capture(engine, "alteration final");
+    snap.time = res.rows.back().t;
+    out.add_snapshot(std::move(snap));
+  }
   out.set_events(0, engine.events());
 
   nlohmann::json summary = {{"scenario", "alteration"}, {"title", sc.base.title}};

@@ -14,6 +14,7 @@
 #include "coupler/cement.hpp"
 #include "coupler/prescribed.hpp"
 #include "common/error.hpp"
+#include "dem/compression.hpp"
 #include "dem/sample_builder.hpp"
 
 using namespace rd;
@@ -260,4 +261,69 @@ TEST(Alteration, TriaxialPathHoldsBothStresses) {
     EXPECT_NEAR(r.sigma_lateral / 1e6, 1.0, 0.01) << r.t;
   }
   EXPECT_GT(res.rows.back().axial_strain, 0.0);
+}
+
+namespace {
+
+/// Peak deviatoric stress (Pa) of a triaxial test at 2 MPa on `e`.
+double peak_at_2mpa(const DemEngine& e) {
+  DemEngine run = e;
+  dem::CompressionSpec spec;
+  spec.confining_stress = 2e6;
+  spec.strain_rate = 20;
+  spec.strain_limit = 0.04;
+  spec.history_interval = 100;
+  return dem::run_compression(run, spec, {}, 2.0).peak_deviatoric_stress;
+}
+
+/// The seed's alterations on a copy of `base` under 1 MPa isotropic stress: pore-filling calcite
+/// grains removed and/or every bond thinned to half its section.
+DemEngine altered(const DemEngine& base, bool remove_grains, bool thin_bonds) {
+  DemEngine e = base;
+  coupler::AlterationSpec a;
+  a.path.kind = coupler::PathKind::isotropic;
+  a.path.sigma_v = 1e6;
+  a.duration = 10.0;
+  a.dt_initial = 1.0;
+  a.max_radius_change = 0.05;
+  a.molar_volume = molar_volumes();
+  coupler::PrescribedSpec p;
+  p.bond_area_rate = thin_bonds ? 0.05 : 0.0;
+  if (remove_grains) {
+    p.grain_mineral = static_cast<int>(dem::Mineral::calcite);
+    p.remove_grains = true;
+  }
+  coupler::PrescribedChemistry chem(p, a.molar_volume, e);
+  coupler::run_alteration(e, chem, a);
+  return e;
+}
+
+}  // namespace
+
+TEST(Alteration, RemovingGrainsAndThinningBondsEachWeakenTheSample) {
+  // The seed paper's finding (section 3.3): both alterations lower the peak strength on their own,
+  // and together more than either. Same sample (about 260 grains, 10 % calcite in the largest
+  // pores) and the same 1 MPa isotropic path for all four.
+  DemEngine base(params());
+  std::mt19937_64 rng(3);
+  dem::SampleSpec s;
+  s.shape = dem::SampleShape::cylinder;
+  s.diameter = 0.4e-3;
+  s.height = 0.8e-3;
+  s.n_z = 3;
+  s.n_theta = 6;
+  s.calcite_grain_fraction = 0.1;
+  s.calcite_in_largest_pores = true;
+  dem::build_sample(base, s, rng);
+  base.install_bonds(rng);
+  base.set_time_step(base.critical_time_step());
+  const double q0 = peak_at_2mpa(altered(base, false, false));
+  const double q_grains = peak_at_2mpa(altered(base, true, false));
+  const double q_bonds = peak_at_2mpa(altered(base, false, true));
+  const double q_both = peak_at_2mpa(altered(base, true, true));
+  std::cout << "peaks (MPa): unaltered " << q0 / 1e6 << ", grains removed " << q_grains / 1e6 << ", bonds thinned "
+            << q_bonds / 1e6 << ", both " << q_both / 1e6 << "\n";
+  EXPECT_LT(q_grains, q0);
+  EXPECT_LT(q_bonds, q0);
+  EXPECT_LT(q_both, std::fmin(q_grains, q_bonds));
 }

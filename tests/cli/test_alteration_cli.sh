@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Coupled alteration from the command line: the prescribed k0 example (shortened) writes
+# histories/alteration.csv with the issue's columns, summary.json with alteration.initial/final
+# under the same keys, alteration.png and a run.xdmf whose time axis is the alteration's (checked
+# in ParaView when pvpython is installed); `reactdem export --history alteration` gives the same
+# table; --check validates; a computed-chemistry request is refused with the fix.
+set -u
+exe=$1; out=$2; root=$(cd "$(dirname "$0")/../.." && pwd)
+rm -rf "$out"; mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+py=/usr/bin/python3; [ -x $py ] || py=python3
+ex=$root/inputs/examples/prescribed_k0.yaml
+
+"$exe" run "$ex" --check > "$out/check.json" || fail "--check"
+grep -q '"bond_area_rate"' "$out/check.json" || fail "--check: effective config"
+"$exe" run "$ex" --out "$out/k0" --quiet --set alteration.duration=12s || fail "alteration run"
+for f in summary.json run.h5 run.xdmf histories/alteration.csv; do [ -s "$out/k0/$f" ] || fail "missing $f"; done
+if $py -c "import matplotlib" 2> /dev/null; then [ -s "$out/k0/alteration.png" ] || fail "missing alteration.png"; fi
+want="t_s,axial_strain,lateral_strain,volumetric_strain,sigma_axial_Pa,sigma_lateral_Pa,k0,porosity,permeability_m2,bonds_intact,bonds_broken_tension,bonds_broken_shear,bonds_dissolved,grains_removed,dissolved_Calcite_mol,effluent_pH,effluent_Ca_molal,effluent_Fe_molal"
+head -1 "$out/k0/histories/alteration.csv" | grep -q "^$want," || fail "alteration.csv header: $(head -1 "$out/k0/histories/alteration.csv")"
+"$exe" export "$out/k0/run.h5" --history alteration --csv "$out/exported.csv" || fail "export"
+$py - "$out/k0" "$out/exported.csv" <<'PY' || fail "summary / export"
+import csv, json, sys
+out, exported = sys.argv[1], sys.argv[2]
+s = json.load(open(out + "/summary.json"))
+a = s["alteration"]
+rows = list(csv.DictReader(open(out + "/histories/alteration.csv")))
+assert set(a["initial"]) == set(rows[0]), (set(a["initial"]) ^ set(rows[0]))
+assert abs(a["final"]["t_s"] - 12.0) < 1e-9, a["final"]["t_s"]
+assert abs(float(rows[-1]["k0"]) - a["final"]["k0"]) < 1e-12
+assert abs(a["initial"]["k0"] - 0.2) < 0.01, a["initial"]["k0"]
+assert a["final"]["k0"] > a["initial"]["k0"], (a["initial"]["k0"], a["final"]["k0"])
+assert a["max_conservation_error"] < 1e-9, a["max_conservation_error"]
+for k in ("steps_total", "steps_max", "steps_mean", "unconverged"):
+    assert k in a["relax"], k
+ex = list(csv.DictReader(open(exported)))
+assert len(ex) == len(rows) and abs(float(ex[-1]["k0"]) - float(rows[-1]["k0"])) < 1e-12
+PY
+n=$(grep -c '<Grid Name="particles_' "$out/k0/run.xdmf")
+grep -q '<Time Value="12"/>' "$out/k0/run.xdmf" || fail "run.xdmf: no snapshot at the alteration's end (t = 12 s)"
+pv=$(command -v pvpython || command -v pvbatch || true)
+if [ -n "$pv" ] && command -v xvfb-run > /dev/null; then
+  timeout 300 xvfb-run -a "$pv" "$root/tests/cli/check_run_xdmf.py" "$out/k0" "$n" 300 > "$out/pv.txt" 2>&1 || fail "ParaView: $(tail -3 "$out/pv.txt")"
+  grep -q "run.xdmf ok" "$out/pv.txt" || fail "ParaView check"
+else
+  echo "skipped: the ParaView check of run.xdmf (no pvpython/pvbatch or xvfb-run; scripts/install-deps.sh --peers installs them)"
+fi
+"$exe" run "$ex" --out "$out/computed" --set chemistry.mode=computed 2> "$out/err.txt"; rc=$?
+[ $rc -eq 2 ] || fail "computed mode: exit $rc"
+grep -q "chemistry.mode" "$out/err.txt" || fail "computed mode message: $(cat "$out/err.txt")"
+echo "alteration CLI ok"

@@ -65,6 +65,8 @@ DemParams parse_dem_params(ConfigNode dem) {
     bp.strength_cv = b.number("strength_cv", 0.0, Range::between(0.0, 1.0));
     bp.gap_tolerance = b.number("gap_tolerance", 0.05, Range::between(0.0, 1.0));
     bp.removal_fraction = b.number("removal_fraction", 0.01, Range::between(0.0, 1.0));
+    bp.bonded_fraction = b.number("bonded_fraction", BondParams{}.bonded_fraction, {0.0, 1.0, true});
+    bp.area_cv = b.number("area_cv", BondParams{}.area_cv, Range::between(0.0, 10.0));
     bp.cement = parse_mineral(b, "cement", "calcite");
     if (b.has("cement_fractions")) {
       ConfigNode cf = b.section("cement_fractions");

@@ -180,6 +180,8 @@ std::size_t DemEngine::install_bonds(std::mt19937_64& rng) {
       const double gap = (p_.x.col(jj) - p_.x.col(ii)).norm() - p_.radius[ii] - p_.radius[jj];
       if (gap >= bp.gap_tolerance * std::fmin(p_.radius[ii], p_.radius[jj]) && gap > 0.0) continue;
       if (std::binary_search(have.begin(), have.end(), pair_key(p_.id[i], p_.id[j]))) continue;
+      // Draws only for the options that are on, so the default streams stay as they were.
+      if (bp.bonded_fraction < 1.0 && u01(rng) >= bp.bonded_fraction) continue;
       // Strengths: normal distribution truncated at 10 % of the mean (P&C 2004 use mean +- std).
       const double s = std::fmax(0.1, 1.0 + bp.strength_cv * unit(rng));
       const double t = std::fmax(0.1, 1.0 + bp.strength_cv * unit(rng));
@@ -194,7 +196,14 @@ std::size_t DemEngine::install_bonds(std::mt19937_64& rng) {
           u -= bp.cement_fraction[m];
         }
       }
-      add_bond(i, j, cement, bp.sigma_c * s, bp.tau_c * t);
+      double rb = 0.0;
+      if (bp.area_cv > 0.0) {
+        // Lognormal factor of mean 1: sigma^2 = ln(1 + cv^2), mu = -sigma^2 / 2.
+        const double s2 = std::log1p(bp.area_cv * bp.area_cv);
+        const double factor = std::exp(-0.5 * s2 + std::sqrt(s2) * unit(rng));
+        rb = std::fmin(bond_radius_for(p_.radius[ii], p_.radius[jj]) * std::sqrt(factor), std::fmin(p_.radius[ii], p_.radius[jj]));
+      }
+      add_bond(i, j, cement, bp.sigma_c * s, bp.tau_c * t, rb, rb);
       ++count;
     }
   }

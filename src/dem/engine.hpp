@@ -43,6 +43,11 @@ struct BondParams {
   double strength_cv = 0.0;                   ///< coefficient of variation of both strengths (-), normal
   double gap_tolerance = 0.0;                 ///< bond pairs with gap < tol * min(Ri, Rj) (-)
   double removal_fraction = 0.01;             ///< a bond thinner than this * radius0 is removed ("dissolved")
+  /// Fraction of the candidate contacts that are bonded (-), drawn per pair; 1 = all (the seed's).
+  double bonded_fraction = 1.0;
+  /// Coefficient of variation of a lognormal bond section area about the rule's pi Rb^2 (-), mean
+  /// kept (Sac-Morane et al. 2024 draw lognormal areas); Rb capped at min(Ri, Rj). 0 = constant.
+  double area_cv = 0.0;
   Mineral cement = Mineral::calcite;          ///< default cement mineral
   /// Fractions of bonds by cement mineral (index = Mineral), drawn per bond at installation;
   /// all zero = every bond gets `cement`.

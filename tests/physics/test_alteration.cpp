@@ -327,3 +327,40 @@ TEST(Alteration, RemovingGrainsAndThinningBondsEachWeakenTheSample) {
   EXPECT_LT(q_bonds, q0);
   EXPECT_LT(q_both, std::fmin(q_grains, q_bonds));
 }
+
+TEST(BondHeterogeneity, BondedFractionAndLognormalAreasHaveTheirStatistics) {
+  // Same packing (same seed) bonded on every candidate contact, and on a fraction 0.5 of them with
+  // lognormal section areas of CV 0.5 about the rule's pi Rb^2 (mean kept).
+  auto bonded = [](double fraction, double cv) {
+    dem::DemParams p = params();
+    p.bond.bonded_fraction = fraction;
+    p.bond.area_cv = cv;
+    DemEngine e(p);
+    std::mt19937_64 rng(21);
+    dem::SampleSpec s;
+    s.shape = dem::SampleShape::box;
+    s.box = Eigen::Vector3d(0.5e-3, 0.5e-3, 0.5e-3);
+    dem::build_sample(e, s, rng);
+    e.install_bonds(rng);
+    return e;
+  };
+  const DemEngine all = bonded(1.0, 0.0), half = bonded(0.5, 0.5);
+  const double n = static_cast<double>(all.bonds().size()), k = static_cast<double>(half.bonds().size());
+  // Binomial(n, 0.5): 4 standard deviations, sqrt(n / 4) each.
+  EXPECT_NEAR(k / n, 0.5, 4.0 * std::sqrt(0.25 / n)) << k << " of " << n;
+  double ratio = 0.0, ratio2 = 0.0;
+  const auto& P = half.particles();
+  const auto& B = half.bonds();
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    const double rule = 0.5 * 0.5 * (P.radius[B.i[b]] + P.radius[B.j[b]]);  // lambda (Ri + Rj) / 2
+    const double f = std::pow(B.radius[static_cast<Eigen::Index>(b)] / rule, 2);
+    ratio += f;
+    ratio2 += f * f;
+    EXPECT_EQ(B.radius[static_cast<Eigen::Index>(b)], B.radius0[static_cast<Eigen::Index>(b)]);
+  }
+  const double mean = ratio / k, var = ratio2 / k - mean * mean;
+  // Mean 1 to 4 standard errors (0.5 / sqrt(k)); the cap at min(Ri, Rj) only trims the far tail
+  // (factor > (2 min / (lambda (Ri + Rj)))^2 >= 1.77 for 50-100 um grains), lowering the mean a little.
+  EXPECT_NEAR(mean, 1.0, 4.0 * 0.5 / std::sqrt(k));
+  EXPECT_NEAR(std::sqrt(var), 0.5, 0.1);
+}

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <unordered_map>
 
 #include "app/chem_scenario.hpp"
 #include "app/plotting.hpp"
@@ -125,7 +126,6 @@ AlterationScenario parse(ConfigDocument& doc) {
     a.permeability_every = t.integer("permeability_every", 0, 0);
     t.finish();
   }
-  a.cement_dissolves = sc.prescribed.cement_dissolves;
   if (root.has("then")) {
     ConfigNode then = root.section("then");
     parse_test_section(then.section("triaxial"), sc.base);
@@ -154,6 +154,37 @@ nlohmann::json row_json(const coupler::AlterationRow& r, const std::array<std::s
   nlohmann::json j = nlohmann::json::object();
   for (std::size_t k = 0; k < cols.size(); ++k) j[cols[k]] = std::isfinite(vals[k]) ? nlohmann::json(vals[k]) : nlohmann::json();
   return j;
+}
+
+/// A reactive zone between inert layers: per layer (below, reactive, above along the zone's axis,
+/// each bond in the layer of its centre at the start), the bonds it held and those that left, by
+/// cause. Null when the zone is the whole sample.
+nlohmann::json layer_report(const dem::DemEngine& before, const dem::DemEngine& after, const coupler::Zone& zone) {
+  if (zone.from <= 0.0 && zone.to >= 1.0) return nullptr;
+  const auto ext = before.extent(zone.axis);
+  const double lo = ext.first + zone.from * (ext.second - ext.first), hi = ext.first + zone.to * (ext.second - ext.first);
+  const std::array<std::pair<double, double>, 3> bounds{{{ext.first, lo}, {lo, hi}, {hi, ext.second}}};
+  auto layer_of = [&](double c) { return c < lo ? 0 : (c <= hi ? 1 : 2); };
+  std::array<long, 3> initial{};
+  std::array<std::array<long, 4>, 3> left{};
+  std::unordered_map<std::int64_t, std::size_t> layer;  // bond id -> its layer at the start
+  const auto& P = before.particles();
+  const auto& B = before.bonds();
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    const auto l = static_cast<std::size_t>(layer_of(0.5 * (P.x(zone.axis, B.i[b]) + P.x(zone.axis, B.j[b]))));
+    layer[B.id[b]] = l;
+    ++initial[l];
+  }
+  for (const auto& ev : after.events())
+    if (const auto f = layer.find(ev.bond_id); f != layer.end()) ++left[f->second][static_cast<std::size_t>(ev.cause)];
+  nlohmann::json out = nlohmann::json::array();
+  const char* names[] = {"below", "reactive", "above"};
+  for (std::size_t l = 0; l < 3; ++l) {
+    nlohmann::json j = {{"layer", names[l]}, {"from_m", bounds[l].first}, {"to_m", bounds[l].second}, {"bonds_initial", initial[l]}};
+    for (std::size_t c = 0; c < 4; ++c) j[fmt::format("bonds_{}", c < 2 ? std::string("broken_") + dem::kBreakCauseNames[c] : dem::kBreakCauseNames[c])] = left[l][c];
+    out.push_back(j);
+  }
+  return out;
 }
 
 }  // namespace
@@ -225,6 +256,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     }
   long relax_rows = 0;
   for (const auto& r : res.rows) relax_rows += r.step > 0 ? 1 : 0;
+  nlohmann::json layers = layer_report(unaltered, engine, sc.prescribed.zone);
   summary["alteration"] = {
       {"chemistry", chem.name()},
       {"path", coupler::kPathNames[static_cast<std::size_t>(sc.spec.path.kind)]},
@@ -246,6 +278,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
         {"force_tolerance", sc.spec.relax.force_tolerance},
         {"force_tolerance_segmented", sc.spec.relax.force_tolerance_segmented},
         {"stress_tolerance", sc.spec.relax.stress_tolerance}}}};
+  if (!layers.is_null()) summary["alteration"]["layers"] = layers;
   if (sc.then_triaxial) {
     const SeriesResult before = run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, last_ckpt);
     const SeriesResult after = run_triaxial_series(engine, sc.base, out, progress, "altered_", 0.85, 0.15,

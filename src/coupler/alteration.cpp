@@ -309,13 +309,9 @@ AlterationResult run_alteration(DemEngine& engine, ChemistryModel& chem, const A
     res.max_stress_error = std::fmax(res.max_stress_error, rs.stress_error);
     chem.sync(engine);
     record(dt, rs, cons);
-    if (spec.stop_when_cement_gone) {
-      bool left = false;
-      for (auto c : engine.bonds().cement) left = left || spec.cement_dissolves[static_cast<std::size_t>(c)];
-      if (!left) {
-        res.stop_reason = "cement_gone";
-        break;
-      }
+    if (spec.stop_when_cement_gone && chem.exhausted(engine)) {
+      res.stop_reason = "cement_gone";
+      break;
     }
     const double grow = plan.max_change > 0.0 ? 0.9 * spec.max_radius_change / plan.max_change : 1.5;
     dt *= std::clamp(grow, 0.1, 1.5);

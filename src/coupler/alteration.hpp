@@ -29,7 +29,7 @@ struct AlterationSpec {
   BoundaryPath path;
   RelaxCriterion relax;
   double duration = 1.0;             ///< simulated time (s)
-  bool stop_when_cement_gone = false;  ///< also stop when no bond of a dissolving cement is left
+  bool stop_when_cement_gone = false;  ///< also stop when the chemistry is exhausted (no dissolving cement left where it acts)
   double dt_initial = 0.01;          ///< (s)
   double dt_max = std::numeric_limits<double>::infinity();  ///< (s)
   double dt_min = 0.0;               ///< below this a rejected step is taken anyway (s); 0 = duration * 1e-9
@@ -38,7 +38,6 @@ struct AlterationSpec {
   double conservation_tolerance = 1e-9;    ///< relative, per mineral and step (-)
   long max_steps = 100000;           ///< coupled steps
   std::array<double, 5> molar_volume{};    ///< m^3/mol by dem::Mineral (0: that mineral does not dissolve)
-  std::array<bool, 5> cement_dissolves{false, true, true, true, false};  ///< for stop_when_cement_gone
   long permeability_every = 0;       ///< rows between permeability readings (0: never)
 };
 

@@ -39,6 +39,8 @@ class ChemistryModel {
   /// The largest step the model's own dynamics allow (s).
   virtual double max_step() const { return std::numeric_limits<double>::infinity(); }
   virtual Effluent effluent() const { return {}; }
+  /// Nothing the model dissolves is left in `engine` (no bond of a dissolving cement where it acts).
+  virtual bool exhausted(const dem::DemEngine& /*engine*/) const { return false; }
   /// Permeability of the current sample (m^2) along the flow axis, NaN when the model has none.
   virtual double permeability() const { return std::numeric_limits<double>::quiet_NaN(); }
 };

@@ -13,11 +13,25 @@ PrescribedChemistry::PrescribedChemistry(const PrescribedSpec& spec, const std::
   if (spec.bond_area_rate > 0.0 && spec.bond_radius_rate > 0.0)
     throw InputError("prescribed dissolution: give bond_area_rate or bond_radius_rate, not both");
   const auto ext = engine.extent(spec.zone.axis);
-  lo_ = ext.first + spec.zone.from * (ext.second - ext.first);
-  hi_ = ext.first + spec.zone.to * (ext.second - ext.first);
+  const double lo = ext.first + spec.zone.from * (ext.second - ext.first);
+  const double hi = ext.first + spec.zone.to * (ext.second - ext.first);
+  auto inside = [&](double c) { return c >= lo && c <= hi; };
   const auto& P = engine.particles();
-  for (std::size_t i = 0; i < P.size(); ++i)
+  const auto& B = engine.bonds();
+  const int ax = spec.zone.axis;
+  for (std::size_t i = 0; i < P.size(); ++i) {
     if (static_cast<int>(P.mineral[i]) == spec.grain_mineral) r0_[P.id[i]] = P.radius[static_cast<Eigen::Index>(i)];
+    if (inside(P.x(ax, static_cast<Eigen::Index>(i)))) grains_in_zone_.insert(P.id[i]);
+  }
+  for (std::size_t b = 0; b < B.size(); ++b)
+    if (inside(0.5 * (P.x(ax, B.i[b]) + P.x(ax, B.j[b])))) bonds_in_zone_.insert(B.id[b]);
+}
+
+bool PrescribedChemistry::exhausted(const dem::DemEngine& engine) const {
+  const auto& B = engine.bonds();
+  for (std::size_t b = 0; b < B.size(); ++b)
+    if (spec_.cement_dissolves[static_cast<std::size_t>(B.cement[b])] && bonds_in_zone_.count(B.id[b])) return false;
+  return true;
 }
 
 Dissolution PrescribedChemistry::dissolve(const dem::DemEngine& engine, double dt) {
@@ -31,8 +45,8 @@ Dissolution PrescribedChemistry::dissolve(const dem::DemEngine& engine, double d
   for (std::size_t b = 0; bonds && b < B.size(); ++b) {
     const auto m = static_cast<std::size_t>(B.cement[b]);
     if (!spec_.cement_dissolves[m]) continue;
+    if (!bonds_in_zone_.count(B.id[b])) continue;
     const auto i = static_cast<Eigen::Index>(B.i[b]), j = static_cast<Eigen::Index>(B.j[b]);
-    if (!in_zone(0.5 * (P.x(spec_.zone.axis, i) + P.x(spec_.zone.axis, j)))) continue;
     const double rb = B.radius[static_cast<Eigen::Index>(b)], rb0 = B.radius0[static_cast<Eigen::Index>(b)];
     double rb_new;
     if (spec_.bond_area_rate > 0.0) rb_new = std::sqrt(std::fmax(rb * rb - spec_.bond_area_rate * rb0 * rb0 * dt, 0.0));
@@ -44,7 +58,7 @@ Dissolution PrescribedChemistry::dissolve(const dem::DemEngine& engine, double d
   for (std::size_t i = 0; spec_.grain_mineral >= 0 && i < P.size(); ++i) {
     if (static_cast<int>(P.mineral[i]) != spec_.grain_mineral) continue;
     const auto ii = static_cast<Eigen::Index>(i);
-    if (!in_zone(P.x(spec_.zone.axis, ii))) continue;
+    if (!grains_in_zone_.count(P.id[i])) continue;
     const double r = P.radius[ii];
     double r_new = r;
     if (spec_.remove_grains) r_new = first_ ? 0.0 : r;

@@ -10,12 +10,15 @@
 #pragma once
 #include <array>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "coupler/chemistry.hpp"
 
 namespace rd::coupler {
 
 /// A slab along an axis, in fractions of the sample's extent at the start ([0, 1] = everywhere).
+/// Membership is material: the bonds (by centre) and grains inside it at the start are the
+/// reactive ones for the whole run, wherever compaction moves them.
 struct Zone {
   int axis = 2;
   double from = 0.0, to = 1.0;
@@ -38,12 +41,13 @@ class PrescribedChemistry final : public ChemistryModel {
   std::string name() const override { return "prescribed"; }
   Dissolution dissolve(const dem::DemEngine& engine, double dt) override;
   void accept() override { first_ = false; }
+  /// No bond of a dissolving cement with its centre in the zone is left.
+  bool exhausted(const dem::DemEngine& engine) const override;
 
  private:
-  bool in_zone(double coordinate) const { return coordinate >= lo_ && coordinate <= hi_; }
   PrescribedSpec spec_;
   std::array<double, 5> vm_;
-  double lo_ = 0, hi_ = 0;
+  std::unordered_set<std::int64_t> bonds_in_zone_, grains_in_zone_;  ///< ids
   std::unordered_map<std::int64_t, double> r0_;  ///< initial radius of each shrinking grain, by id (m)
   bool first_ = true;
 };

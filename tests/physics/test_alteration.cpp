@@ -41,8 +41,8 @@ dem::DemParams params() {
 }
 
 /// A bonded box (0.5 mm cube, grains 50-100 um), `calcite_grains` of them pore-filling calcite.
-DemEngine box_sample(unsigned seed, double calcite_grains = 0.0) {
-  DemEngine e(params());
+DemEngine box_sample(unsigned seed, double calcite_grains = 0.0, const dem::DemParams& p = params()) {
+  DemEngine e(p);
   std::mt19937_64 rng(seed);
   dem::SampleSpec s;
   s.shape = dem::SampleShape::box;
@@ -335,14 +335,7 @@ TEST(BondHeterogeneity, BondedFractionAndLognormalAreasHaveTheirStatistics) {
     dem::DemParams p = params();
     p.bond.bonded_fraction = fraction;
     p.bond.area_cv = cv;
-    DemEngine e(p);
-    std::mt19937_64 rng(21);
-    dem::SampleSpec s;
-    s.shape = dem::SampleShape::box;
-    s.box = Eigen::Vector3d(0.5e-3, 0.5e-3, 0.5e-3);
-    dem::build_sample(e, s, rng);
-    e.install_bonds(rng);
-    return e;
+    return box_sample(21, 0.0, p);
   };
   const DemEngine all = bonded(1.0, 0.0), half = bonded(0.5, 0.5);
   const double n = static_cast<double>(all.bonds().size()), k = static_cast<double>(half.bonds().size());

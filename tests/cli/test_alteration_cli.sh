@@ -3,7 +3,7 @@
 # histories/alteration.csv with the issue's columns, summary.json with alteration.initial/final
 # under the same keys, alteration.png and a run.xdmf whose time axis is the alteration's (checked
 # in ParaView when pvpython is installed); `reactdem export --history alteration` gives the same
-# table; --check validates; a computed-chemistry request is refused with the fix.
+# table; the permeability column holds the pore network's reading every 2nd row; --check validates; a computed-chemistry request is refused with the fix.
 set -u
 exe=$1; out=$2; root=$(cd "$(dirname "$0")/../.." && pwd)
 rm -rf "$out"; mkdir -p "$out"
@@ -13,7 +13,7 @@ ex=$root/inputs/examples/prescribed_k0.yaml
 
 "$exe" run "$ex" --check > "$out/check.json" || fail "--check"
 grep -q '"bond_area_rate"' "$out/check.json" || fail "--check: effective config"
-"$exe" run "$ex" --out "$out/k0" --quiet --set alteration.duration=12s || fail "alteration run"
+"$exe" run "$ex" --out "$out/k0" --quiet --set alteration.duration=12s --set alteration.permeability_every=2 || fail "alteration run"
 for f in summary.json run.h5 run.xdmf histories/alteration.csv; do [ -s "$out/k0/$f" ] || fail "missing $f"; done
 if $py -c "import matplotlib" 2> /dev/null; then [ -s "$out/k0/alteration.png" ] || fail "missing alteration.png"; fi
 want="t_s,axial_strain,lateral_strain,volumetric_strain,sigma_axial_Pa,sigma_lateral_Pa,k0,porosity,permeability_m2,bonds_intact,bonds_broken_tension,bonds_broken_shear,bonds_dissolved,grains_removed,dissolved_Calcite_mol,effluent_pH,effluent_Ca_molal,effluent_Fe_molal"
@@ -33,6 +33,9 @@ assert a["final"]["k0"] > a["initial"]["k0"], (a["initial"]["k0"], a["final"]["k
 assert a["max_conservation_error"] < 1e-9, a["max_conservation_error"]
 for k in ("steps_total", "steps_max", "steps_mean", "unconverged"):
     assert k in a["relax"], k
+k = [float(r["permeability_m2"]) for r in rows]
+assert 1e-13 < k[0] < 1e-9 and 1e-13 < k[2] < 1e-9, k  # rows 0, 2, 4...: the pore network's Stokes flow
+assert k[1] != k[1], k  # rows between readings are empty (nan)
 ex = list(csv.DictReader(open(exported)))
 assert len(ex) == len(rows) and abs(float(ex[-1]["k0"]) - float(rows[-1]["k0"])) < 1e-12
 PY

@@ -94,7 +94,7 @@ CompressionScenario parse_compression_scenario(ConfigDocument& doc) {
   ConfigNode root = doc.root();
   root.choice("scenario", kScenarioKinds, "compression");
   if (const std::string k = root.string("scenario", "compression"); k == "batch" || k == "transport" || k == "alteration")
-    root.fail("scenario", fmt::format("a {} scenario is run by reactdem run, not by the DEM commands", k));
+    root.fail("scenario", fmt::format("{} is run by reactdem run, not by the DEM commands (sample, sweep, calibrate)", k));
   sc.title = root.string("title", "");
   sc.seed = static_cast<unsigned long>(root.integer("seed", 1, 0));
   sc.dem = dem::parse_dem_params(root.section("dem"));

@@ -254,8 +254,6 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
       vm[sc.phase_names[m]] = sc.spec.molar_volume[m];
       detached[sc.phase_names[m]] = res.detached_m3[m];
     }
-  long relax_rows = 0;
-  for (const auto& r : res.rows) relax_rows += r.step > 0 ? 1 : 0;
   nlohmann::json layers = layer_report(unaltered, engine, sc.prescribed.zone);
   summary["alteration"] = {
       {"chemistry", chem.name()},
@@ -273,7 +271,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
        {{"consolidation_steps", res.consolidation.steps},
         {"steps_total", res.relax_steps_total},
         {"steps_max", res.relax_steps_max},
-        {"steps_mean", relax_rows ? static_cast<double>(res.relax_steps_total) / static_cast<double>(relax_rows) : 0.0},
+        {"steps_mean", res.coupled_steps ? static_cast<double>(res.relax_steps_total) / static_cast<double>(res.coupled_steps) : 0.0},
         {"unconverged", res.relax_unconverged},
         {"force_tolerance", sc.spec.relax.force_tolerance},
         {"force_tolerance_segmented", sc.spec.relax.force_tolerance_segmented},

@@ -10,43 +10,21 @@
 #include <cmath>
 
 #include "../chem_test_util.hpp"
+#include "../pore_test_util.hpp"
 #include "app/network_transport.hpp"
 #include "chem/brine.hpp"
 
 using namespace rd;
 
-namespace {
-pore::Packing bonded_cubic(int n, double a, double rb) {
-  pore::Packing p;
-  p.centre.resize(3, n * n * n);
-  p.radius = Eigen::VectorXd::Constant(n * n * n, a);
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int l = 0; l < n; ++l, ++k) {
-        p.centre.col(k) = Eigen::Vector3d(a + 2 * a * i, a + 2 * a * j, a + 2 * a * l);
-        p.id.push_back(k);
-      }
-  for (int q = 0; q < k; ++q)
-    for (int s = q + 1; s < k; ++s)
-      if (std::abs((p.centre.col(q) - p.centre.col(s)).norm() - 2 * a) < 1e-9 * a) {
-        p.bond_id.push_back(static_cast<std::int64_t>(p.bond_id.size()));
-        p.bond_i.push_back(q);
-        p.bond_j.push_back(s);
-      }
-  p.bond_radius = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(p.bond_id.size()), rb);
-  p.mineral_names = {"quartz", "calcite"};
-  p.grain_mineral.assign(static_cast<std::size_t>(k), 0);
-  p.bond_mineral.assign(p.bond_id.size(), 1);
-  p.box.lo = Eigen::Vector3d::Zero();
-  p.box.hi = Eigen::Vector3d::Constant(2 * a * n);
-  p.region = pore::Region::from_box(p.box);
-  return p;
-}
-}  // namespace
 
-TEST(NetworkTransport, CementDissolutionIsBookedPerBondAndConserved) {
-  const chem::ChemicalSystem sys = test::builtin_system();
+namespace {
+/// CO2-saturated 1 molal NaCl flowing into a brine at calcite equilibrium under 0.1 atm CO2, and
+/// Palandri & Kharaka calcite kinetics (1 mol, 1 m2 per cell before the network sets them).
+struct CalciteBrines {
+  chem::Brine inlet, initial;
+  chem::BatchProblem kinetics;
+};
+CalciteBrines calcite_brines(const chem::ChemicalSystem& sys) {
   chem::BrineRecipe in;
   in.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
   in.co2_saturated = true;
@@ -57,10 +35,20 @@ TEST(NetworkTransport, CementDissolutionIsBookedPerBondAndConserved) {
   const chem::Brine initial = chem::make_brine(sys, ini);
   chem::BatchProblem kin =
       chem::single_mineral_problem(sys, initial.input, inlet.phi_co2, "Calcite", 1.0, 1.0, chem::palandri_kharaka("calcite"));
+  return {inlet, initial, kin};
+}
+}  // namespace
+
+TEST(NetworkTransport, CementDissolutionIsBookedPerBondAndConserved) {
+  const chem::ChemicalSystem sys = test::builtin_system();
+  const CalciteBrines cb = calcite_brines(sys);
+  const chem::Brine& inlet = cb.inlet;
+  const chem::Brine& initial = cb.initial;
+  chem::BatchProblem kin = cb.kinetics;
   kin.rtol = 1e-8;
   kin.atol = 1e-20;
   const double a = 5e-5;
-  const pore::Packing p = bonded_cubic(4, a, 0.3 * a);
+  const pore::Packing p = test::cubic_packing(4, a, test::LatticeBonds::all, 0.3 * a);
   pore::FlowOptions fo;
   fo.pressure_drop = 10.0;
   const app::SurfaceSpec cement{0, true, 1, 3.6934e-5};  // calcite -Vm of phreeqc.dat, m3/mol
@@ -103,18 +91,12 @@ TEST(NetworkTransport, BitIdenticalOnOneAndTwoThreads) {
   // Every pore's Ca after 4 steps, on 1 and on 2 threads. (A warm-start predictor that read an
   // uninitialised Jacobian once made such runs depend on which thread speciated a pore.)
   const chem::ChemicalSystem sys = test::builtin_system();
-  chem::BrineRecipe in;
-  in.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
-  in.co2_saturated = true;
-  const chem::Brine inlet = chem::make_brine(sys, in);
-  chem::BrineRecipe ini = in;
-  ini.co2_fugacity_atm = 0.1;
-  ini.equilibrate_with = {"Calcite"};
-  const chem::Brine initial = chem::make_brine(sys, ini);
-  chem::BatchProblem kin =
-      chem::single_mineral_problem(sys, initial.input, inlet.phi_co2, "Calcite", 1.0, 1.0, chem::palandri_kharaka("calcite"));
+  const CalciteBrines cb = calcite_brines(sys);
+  const chem::Brine& inlet = cb.inlet;
+  const chem::Brine& initial = cb.initial;
+  chem::BatchProblem kin = cb.kinetics;
   kin.atol = 1e-20;
-  const pore::Packing p = bonded_cubic(4, 5e-5, 1.5e-5);
+  const pore::Packing p = test::cubic_packing(4, 5e-5, test::LatticeBonds::all, 1.5e-5);
   pore::FlowOptions fo;
   fo.pressure_drop = 10.0;
   std::vector<std::vector<double>> runs;

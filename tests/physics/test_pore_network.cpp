@@ -12,6 +12,7 @@
 #include "pore/flow.hpp"
 #include "pore/geometry.hpp"
 #include "common/error.hpp"
+#include "../pore_test_util.hpp"
 
 using namespace rd::pore;
 using Eigen::Vector3d;
@@ -19,34 +20,6 @@ using Eigen::Vector3d;
 namespace {
 const std::string kPacking = std::string(REACTDEM_TEST_DIR) + "/data/packing8000/packing.txt";
 
-// n^3 spheres of radius a on a cubic lattice of spacing 2a (touching), walls at the tangent planes.
-Packing simple_cubic(int n, double a, double rb = 0) {
-  Packing p;
-  p.centre.resize(3, n * n * n);
-  p.radius = Eigen::VectorXd::Constant(n * n * n, a);
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int l = 0; l < n; ++l, ++k) {
-        p.centre.col(k) = Vector3d(a + 2 * a * i, a + 2 * a * j, a + 2 * a * l);
-        p.id.push_back(k);
-      }
-  p.box.lo = Vector3d::Zero();
-  p.box.hi = Vector3d::Constant(2 * a * n);
-  p.region = Region::from_box(p.box);
-  if (rb > 0) {
-    // Bond every lattice neighbour pair along x.
-    for (int q = 0; q < k; ++q)
-      for (int s = q + 1; s < k; ++s)
-        if (std::abs((p.centre.col(q) - p.centre.col(s)).norm() - 2 * a) < 1e-12 * a && std::abs(p.centre(0, q) - p.centre(0, s)) > a) {
-          p.bond_id.push_back(static_cast<std::int64_t>(p.bond_id.size()));
-          p.bond_i.push_back(q);
-          p.bond_j.push_back(s);
-        }
-    p.bond_radius = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(p.bond_id.size()), rb);
-  }
-  return p;
-}
 }  // namespace
 
 TEST(PoreGeometry, SolidAndDihedralAnglesOfACubeCorner) {
@@ -131,7 +104,7 @@ TEST(PoreNetwork, RandomPackingTilesTheSampleAndExposureSumsAreExact) {
 
 TEST(PoreNetwork, BondExposureSumsToTheRingSurface) {
   const double a = 5e-5;
-  const Packing p = simple_cubic(4, a, 0.3 * a);
+  const Packing p = rd::test::cubic_packing(4, a, rd::test::LatticeBonds::along_x, 0.3 * a);
   const PoreNetwork net = build_network(p);
   std::vector<double> sum(p.bonds(), 0.0);
   for (std::size_t q = 0; q < net.pores(); ++q)
@@ -149,7 +122,7 @@ TEST(PoreNetwork, SimpleCubicPermeabilityAgainstZickHomsy) {
   // coefficient K = 42.1 at solid fraction pi/6, so k = 2 a^2 / (9 c K) = 0.0101 a^2.
   const double k_zh = 2 * a * a / (9 * (std::numbers::pi / 6) * 42.1);
   for (int n : {4, 6}) {
-    const Packing p = simple_cubic(n, a);
+    const Packing p = rd::test::cubic_packing(n, a);
     const PoreNetwork net = build_network(p);
     const FlowResult f = solve_flow(net);
     // Measured: 0.979 k_ZH for every n (the walls are mirror planes of the array, so there is no
@@ -234,7 +207,7 @@ TEST(PoreNetwork, BondRadiusUpdateEqualsARebuild) {
   // what a rebuild gives: fluid and cement volumes per pore, ring areas per (pore, bond), grain
   // wetted areas per (pore, grain), the closed forms and the closures, to round-off (1e-12).
   const double a = 5e-5;
-  Packing p = simple_cubic(5, a, 0.3 * a);
+  Packing p = rd::test::cubic_packing(5, a, rd::test::LatticeBonds::along_x, 0.3 * a);
   PoreNetwork net = build_network(p);
   ASSERT_EQ(net.health.small_cells_merged, 0u);  // the pore partition does not depend on the cement here
   p.bond_radius *= 0.8;
@@ -256,5 +229,6 @@ TEST(PoreNetwork, BondRadiusUpdateEqualsARebuild) {
   fewer.bond_i.pop_back();
   fewer.bond_j.pop_back();
   fewer.bond_radius.conservativeResize(fewer.bond_radius.size() - 1);
+  fewer.bond_mineral.pop_back();
   EXPECT_THROW(update_bond_radii(net, fewer), rd::ModelError);
 }

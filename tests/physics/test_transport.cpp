@@ -26,6 +26,25 @@ BrineRecipe nacl(double m) {
   return r;
 }
 
+/// A chain of n cells without minerals over length L (m), one shift per dt (s), dispersivity
+/// alpha (m), explicit or implicit transport, cells at `cell0`, `inflow` entering.
+TransportProblem tracer_chain(const ChemicalSystem& sys, int n, double L, double dt, double alpha, bool implicit,
+                              const Brine& cell0, const Brine& inflow) {
+  TransportProblem p;
+  p.sys = &sys;
+  p.graph = chain_graph(n, L / n, 1.0, dt, alpha, 0.0, false);
+  p.graph.implicit = implicit;
+  p.boundary = inflow.input;
+  p.boundary_water_kg = inflow.input.water_moles / 55.508;
+  for (int i = 0; i < n; ++i) {
+    BatchProblem b;
+    b.sys = &sys;
+    b.initial = cell0.input;
+    p.cells.push_back(b);
+  }
+  return p;
+}
+
 // PHREEQC's col_kin.pqi: inlet = 1 m NaCl saturated with CO2(g) + H2O(g) at 10 MPa, 50 C; cells =
 // 1 m NaCl at calcite equilibrium with CO2(g) at SI -1 (0.1 atm), 1 kg water each, 10 mol kinetic
 // calcite with A = 1e-3 m2 (Palandri & Kharaka, fugacity convention); 1 cm cells, 60 s per shift,
@@ -119,19 +138,8 @@ TEST(ReactiveTransport, TracerOnAChainAgainstOgataBanks) {
   const int na = sys.basis_index("Na");
   std::vector<double> errors;
   for (int n : {50, 100, 200}) {
-    TransportProblem p;
-    p.sys = &sys;
     const double L = 1.0, dt = 10.0, v = L / (n * dt), alpha = 0.01;
-    p.graph = chain_graph(n, L / n, 1.0, dt, alpha, 0.0, false);
-    p.boundary = inflow.input;
-    p.boundary_water_kg = inflow.input.water_moles / 55.508;
-    for (int i = 0; i < n; ++i) {
-      BatchProblem b;
-      b.sys = &sys;
-      b.initial = cell0.input;
-      p.cells.push_back(b);
-    }
-    ReactiveTransport rt(p);
+    ReactiveTransport rt(tracer_chain(sys, n, L, dt, alpha, false, cell0, inflow));
     double worst = 0;
     const double D = alpha * v;
     for (int s = 1; s <= 2 * n; ++s) {
@@ -165,20 +173,8 @@ TEST(ReactiveTransport, ImplicitTransportConservesAndConvergesToOgataBanks) {
   const int na = sys.basis_index("Na");
   std::vector<double> errors;
   for (int n : {50, 200}) {
-    TransportProblem p;
-    p.sys = &sys;
     const double L = 1.0, shift = 10.0, v = L / (n * shift), alpha = 0.01, D = alpha * v;
-    p.graph = chain_graph(n, L / n, 1.0, shift, alpha, 0.0, false);
-    p.graph.implicit = true;
-    p.boundary = inflow.input;
-    p.boundary_water_kg = inflow.input.water_moles / 55.508;
-    for (int i = 0; i < n; ++i) {
-      BatchProblem b;
-      b.sys = &sys;
-      b.initial = cell0.input;
-      p.cells.push_back(b);
-    }
-    ReactiveTransport rt(p);
+    ReactiveTransport rt(tracer_chain(sys, n, L, shift, alpha, true, cell0, inflow));
     double worst = 0;
     for (int s = 1; s <= 10 * n; ++s) {
       rt.step(0.2 * shift);

@@ -28,8 +28,8 @@ sample:
 boundary:
   path: isotropic
   axial_stress: 1 MPa
-chemistry:
-  mode: prescribed
+chemistry: {mode: prescribed}
+prescribed:
   bond_area_rate: 0.05 /s     # half of every bond's section after 10 s
   cements: [calcite]
   grain_mineral: calcite

@@ -24,8 +24,8 @@ boundary:
   path: oedometric
   axial_stress: 5 MPa
   initial_k0: 0.5
-chemistry:
-  mode: prescribed
+chemistry: {mode: prescribed}
+prescribed:
   bond_area_rate: 0.02 /s
   cements: [calcite]
   zone: {axis: z, from: 0.333, to: 0.667}

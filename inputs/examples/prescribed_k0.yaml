@@ -24,8 +24,8 @@ boundary:
   path: oedometric
   axial_stress: 2 MPa
   initial_k0: 0.2            # lateral walls servoed to 0.4 MPa after bonding, then fixed
-chemistry:
-  mode: prescribed
+chemistry: {mode: prescribed}
+prescribed:
   bond_area_rate: 0.02 /s    # of each bond's initial section pi Rb0^2
   cements: [calcite]
 alteration:

@@ -9,7 +9,6 @@ add_library(reactdem_app_lib
   plotting.cpp
   chem_scenario.cpp
   pore_bridge.cpp
-  network_transport.cpp
   transport_scenario.cpp
   alteration_scenario.cpp)
 target_include_directories(reactdem_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -10,7 +10,11 @@
 #include <unordered_map>
 
 #include "app/chem_scenario.hpp"
+#include "app/transport_scenario.hpp"
+#include "chem/brine.hpp"
+#include "coupler/computed.hpp"
 #include "app/plotting.hpp"
+#include "app/pore_bridge.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
 #include "app/run_output.hpp"
@@ -21,6 +25,7 @@
 #include "coupler/prescribed.hpp"
 #include "dem/dem_config.hpp"
 #include "pore/builder.hpp"
+#include "pore/conductance.hpp"
 #include "pore/flow.hpp"
 
 namespace rd::app {
@@ -32,8 +37,13 @@ struct AlterationScenario {
   bool then_triaxial = false;
   coupler::AlterationSpec spec;
   coupler::PrescribedSpec prescribed;
-  std::string database;
+  std::string database;  ///< prescribed: where the molar volumes come from
   std::array<std::string, 5> phase_names;  ///< database phase of each dem::Mineral that dissolves ("" = none)
+  bool computed = false;
+  BatchScenario kin;          ///< computed: chemistry, inlet brine, kinetics, solver
+  chem::BrineRecipe initial;  ///< computed: the brine in every pore at the start
+  std::vector<SurfaceKey> surface_keys;
+  coupler::NetworkChemistrySpec network;  ///< computed: network, transport and surfaces
 };
 
 int mineral_code(ConfigNode& node, const std::string& key, const std::string& name) {
@@ -84,34 +94,63 @@ AlterationScenario parse(ConfigDocument& doc) {
   }
   {
     ConfigNode c = root.section("chemistry");
-    const std::string mode = c.choice("mode", {"prescribed", "computed"}, "prescribed");
-    if (mode == "computed")
-      c.fail("mode", "computed chemistry (pore-network reactive transport inside the coupler) is not built yet; use "
-                     "mode: prescribed, or run the chemistry alone with scenario: transport");
-    sc.database = resolve_database(c.string("database", "builtin"), doc.filename());
-    coupler::PrescribedSpec& p = sc.prescribed;
-    p.bond_area_rate = c.quantity("bond_area_rate", Dim::rate, 0.0, Range::non_negative());
-    p.bond_radius_rate = c.quantity("bond_radius_rate", Dim::rate, 0.0, Range::non_negative());
-    if (p.bond_area_rate > 0.0 && p.bond_radius_rate > 0.0)
-      c.fail("bond_radius_rate", "give bond_area_rate or bond_radius_rate, not both");
-    p.cement_dissolves.fill(false);
-    for (const auto& name : c.strings("cements", std::vector<std::string>{"calcite", "dolomite", "hematite"}))
-      p.cement_dissolves[static_cast<std::size_t>(mineral_code(c, "cements", name))] = true;
-    if (c.has("grain_mineral")) p.grain_mineral = mineral_code(c, "grain_mineral", c.string("grain_mineral", std::nullopt));
-    p.grain_radius_rate = c.quantity("grain_radius_rate", Dim::rate, 0.0, Range::non_negative());
-    p.remove_grains = c.boolean("remove_grains", false);
-    if ((p.grain_radius_rate > 0.0 || p.remove_grains) && p.grain_mineral < 0)
-      c.fail(p.remove_grains ? "remove_grains" : "grain_radius_rate", "needs grain_mineral (the pore-filling grains' mineral)");
-    {
-      ConfigNode z = c.section("zone");
-      const std::string axis = z.choice("axis", {"x", "y", "z"}, "z");
-      p.zone.axis = axis[0] - 'x';
-      p.zone.from = z.number("from", 0.0, Range::unit_interval());
-      p.zone.to = z.number("to", 1.0, Range::unit_interval());
-      if (p.zone.to <= p.zone.from) z.fail("to", "the zone must end above where it starts (from < to, fractions of the sample)");
-      z.finish();
+    sc.computed = c.choice("mode", {"prescribed", "computed"}, "prescribed") == "computed";
+    if (sc.computed) {
+      read_kinetic_setup(root, doc.filename(), sc.kin, &c);
+      sc.initial = read_brine(root.section("initial"));
+      coupler::NetworkChemistrySpec& n = sc.network;
+      {
+        ConfigNode net = root.section("network");
+        n.flow.axis = net.choice("axis", {"x", "y", "z"}, "z")[0] - 'x';
+        n.build.conductance = net.choice("conductance", pore::conductance_models(), n.build.conductance);
+        sc.surface_keys = read_surface_keys(net);
+        net.finish();
+      }
+      {
+        ConfigNode t = root.section("transport");
+        n.flow.pressure_drop = t.quantity("pressure_drop", Dim::pressure, n.flow.pressure_drop, Range::positive());
+        n.dispersivity = t.quantity("dispersivity", Dim::length, 0.0, Range::non_negative());
+        n.diffusion = t.number("diffusion_coefficient", 0.0, Range::between(0.0, 1e-6));  // m2/s
+        n.strang = t.choice("split", {"strang", "lie"}, "lie") == "strang";
+        n.max_step_pore_volumes = t.number("max_step_pore_volumes", coupler::NetworkChemistrySpec{}.max_step_pore_volumes,
+                                           Range::positive());
+        t.finish();
+      }
+      const std::vector<std::string> names(std::begin(dem::kMineralNames), std::end(dem::kMineralNames));
+      n.surfaces = resolve_surfaces(sc.surface_keys, names, sc.kin);
+      for (const auto& sp : n.surfaces) {
+        const auto m = static_cast<std::size_t>(sp.code);
+        sc.spec.molar_volume[m] = sp.molar_volume;
+        sc.phase_names[m] = sc.kin.problem.minerals[sp.mineral].name;
+      }
+    } else {
+      sc.database = resolve_database(c.string("database", "builtin"), doc.filename());
+      c.finish();
+      ConfigNode pr = root.section("prescribed");
+      coupler::PrescribedSpec& p = sc.prescribed;
+      p.bond_area_rate = pr.quantity("bond_area_rate", Dim::rate, 0.0, Range::non_negative());
+      p.bond_radius_rate = pr.quantity("bond_radius_rate", Dim::rate, 0.0, Range::non_negative());
+      if (p.bond_area_rate > 0.0 && p.bond_radius_rate > 0.0)
+        pr.fail("bond_radius_rate", "give bond_area_rate or bond_radius_rate, not both");
+      p.cement_dissolves.fill(false);
+      for (const auto& name : pr.strings("cements", std::vector<std::string>{"calcite", "dolomite", "hematite"}))
+        p.cement_dissolves[static_cast<std::size_t>(mineral_code(pr, "cements", name))] = true;
+      if (pr.has("grain_mineral")) p.grain_mineral = mineral_code(pr, "grain_mineral", pr.string("grain_mineral", std::nullopt));
+      p.grain_radius_rate = pr.quantity("grain_radius_rate", Dim::rate, 0.0, Range::non_negative());
+      p.remove_grains = pr.boolean("remove_grains", false);
+      if ((p.grain_radius_rate > 0.0 || p.remove_grains) && p.grain_mineral < 0)
+        pr.fail(p.remove_grains ? "remove_grains" : "grain_radius_rate", "needs grain_mineral (the pore-filling grains' mineral)");
+      {
+        ConfigNode z = pr.section("zone");
+        const std::string axis = z.choice("axis", {"x", "y", "z"}, "z");
+        p.zone.axis = axis[0] - 'x';
+        p.zone.from = z.number("from", 0.0, Range::unit_interval());
+        p.zone.to = z.number("to", 1.0, Range::unit_interval());
+        if (p.zone.to <= p.zone.from) z.fail("to", "the zone must end above where it starts (from < to, fractions of the sample)");
+        z.finish();
+      }
+      pr.finish();
     }
-    c.finish();
   }
   {
     ConfigNode t = root.section("alteration");
@@ -133,17 +172,19 @@ AlterationScenario parse(ConfigDocument& doc) {
     then.finish();
   }
   root.finish();
-  // Molar volumes of the dissolving minerals: the database's -Vm (one source with the chemistry).
-  const chem::ThermoDatabase db = chem::read_phreeqc_database(sc.database);
-  for (std::size_t m = 0; m < 5; ++m) {
-    const bool used = sc.prescribed.cement_dissolves[m] || sc.prescribed.grain_mineral == static_cast<int>(m);
-    if (!used) continue;
-    const chem::Phase* ph = db.phase(phase_of(m));
-    if (!ph || !(ph->molar_volume > 0.0))
-      throw InputError(fmt::format("{}: chemistry: the database {} has no phase '{}' with a molar volume (-Vm), which the {} "
-                                   "dissolution needs", doc.filename(), sc.database, phase_of(m), dem::kMineralNames[m]));
-    a.molar_volume[m] = ph->molar_volume;
-    sc.phase_names[m] = phase_of(m);
+  if (!sc.computed) {
+    // Molar volumes of the dissolving minerals: the database's -Vm (one source with the chemistry).
+    const chem::ThermoDatabase db = chem::read_phreeqc_database(sc.database);
+    for (std::size_t m = 0; m < 5; ++m) {
+      const bool used = sc.prescribed.cement_dissolves[m] || sc.prescribed.grain_mineral == static_cast<int>(m);
+      if (!used) continue;
+      const chem::Phase* ph = db.phase(phase_of(m));
+      if (!ph || !(ph->molar_volume > 0.0))
+        throw InputError(fmt::format("{}: chemistry: the database {} has no phase '{}' with a molar volume (-Vm), which the {} "
+                                     "dissolution needs", doc.filename(), sc.database, phase_of(m), dem::kMineralNames[m]));
+      sc.spec.molar_volume[m] = ph->molar_volume;
+      sc.phase_names[m] = phase_of(m);
+    }
   }
   return sc;
 }
@@ -204,7 +245,19 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   const SampleResult smp = prepare_sample(engine, sc.base, rng, progress);
   const dem::DemEngine unaltered = engine;
 
-  coupler::PrescribedChemistry chem(sc.prescribed, sc.spec.molar_volume, engine);
+  // The chemistry is made once the sample is on the path (the pore network of the consolidated sample).
+  const coupler::ChemistryFactory make_chemistry = [&](const dem::DemEngine& e) -> std::unique_ptr<coupler::ChemistryModel> {
+    if (!sc.computed) return std::make_unique<coupler::PrescribedChemistry>(sc.prescribed, sc.spec.molar_volume, e);
+    coupler::NetworkChemistrySpec ns = sc.network;
+    const chem::ChemicalSystem& sys = sc.kin.chem->sys;
+    ns.inlet = chem::make_brine(sys, sc.kin.brine);
+    ns.initial = chem::make_brine(sys, sc.initial);
+    ns.kinetics = sc.kin.problem;
+    ns.kinetics.phi_co2 = ns.inlet.phi_co2;
+    progress.update("pore network and chemistry", e.steps(), 0.0, 0.3);
+    return std::make_unique<coupler::NetworkChemistry>(ns, e);
+  };
+  std::unique_ptr<coupler::ChemistryModel> model;
   io::Table& hist = out.history("alteration", coupler::alteration_columns(sc.phase_names));
   const double snap_every = sc.spec.duration / static_cast<double>(sc.base.output.snapshots - 1);
   double next_snap = 0.0, last_snap_t = -1.0;
@@ -215,7 +268,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     return pore::solve_flow(net).permeability;
   };
   const coupler::AlterationResult res = coupler::run_alteration(
-      engine, chem, sc.spec,
+      engine, make_chemistry, sc.spec,
       [&](const dem::DemEngine& e, const coupler::AlterationRow& r) {
         hist.append(coupler::to_vector(r, sc.phase_names));
         if (r.t >= next_snap * (1.0 - 1e-12)) {
@@ -233,7 +286,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
           last_ckpt = now;
         }
       },
-      probe);
+      probe, &model);
   if (last_snap_t < res.rows.back().t) {
     Snapshot snap = capture(engine, "alteration final");
     snap.time = res.rows.back().t;
@@ -256,7 +309,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     }
   nlohmann::json layers = layer_report(unaltered, engine, sc.prescribed.zone);
   summary["alteration"] = {
-      {"chemistry", chem.name()},
+      {"chemistry", model->name()},
       {"path", coupler::kPathNames[static_cast<std::size_t>(sc.spec.path.kind)]},
       {"initial", row_json(res.rows.front(), sc.phase_names)},
       {"final", row_json(res.rows.back(), sc.phase_names)},
@@ -277,6 +330,18 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
         {"force_tolerance_segmented", sc.spec.relax.force_tolerance_segmented},
         {"stress_tolerance", sc.spec.relax.stress_tolerance}}}};
   if (!layers.is_null()) summary["alteration"]["layers"] = layers;
+  summary["alteration"]["time_s"] = {{"chemistry", res.chemistry_s}, {"relax", res.relax_s}, {"network_update", res.sync_s}};
+  if (const auto* net = dynamic_cast<const coupler::NetworkChemistry*>(model.get())) {
+    nlohmann::json unbooked = nlohmann::json::object();
+    for (std::size_t m = 0; m < 5; ++m)
+      if (!sc.phase_names[m].empty()) unbooked[sc.phase_names[m]] = net->unbooked_mol()[m];
+    summary["alteration"]["network"] = network_summary(net->network().net);
+    summary["alteration"]["network"]["permeability_m2"] = net->permeability();
+    summary["alteration"]["network"]["pore_volume_time_s"] = net->pore_volume_time();
+    summary["alteration"]["network"]["pore_volumes"] = res.rows.back().t / net->pore_volume_time();
+    summary["alteration"]["network"]["mass_balance_relative_error"] = net->transport().balance().relative_error();
+    summary["alteration"]["unbooked_mol"] = unbooked;
+  }
   if (sc.then_triaxial) {
     const SeriesResult before = run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, last_ckpt);
     const SeriesResult after = run_triaxial_series(engine, sc.base, out, progress, "altered_", 0.85, 0.15,

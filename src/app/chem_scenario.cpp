@@ -183,8 +183,8 @@ std::string resolve_database(const std::string& name, const std::string& scenari
   return (data / p).string();
 }
 
-void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, BatchScenario& sc) {
-  sc.chem = read_chemistry(root.section("chemistry"), scenario_file);
+void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, BatchScenario& sc, const ConfigNode* chemistry) {
+  sc.chem = read_chemistry(chemistry ? *chemistry : root.section("chemistry"), scenario_file);
   const ChemicalSystem& sys = sc.chem->sys;
   sc.brine = read_brine(root.section("brine"));
   for (const auto& [c, m] : sc.brine.molalities)

@@ -47,7 +47,10 @@ struct BatchScenario {
 };
 
 /// Reads `chemistry`, `brine`, `kinetics` and `solver` (shared by batch and transport scenarios).
-void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, BatchScenario& sc);
+/// `chemistry`: the chemistry section already opened by the caller (which read keys of its own
+/// there, e.g. an alteration's `mode`); null = root.section("chemistry").
+void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, BatchScenario& sc,
+                        const ConfigNode* chemistry = nullptr);
 /// The history column of an element valence: "Ca" -> "Ca_molal", "Fe(+3)" -> "Fe3_molal".
 std::string molality_column(const std::string& element);
 /// Reads a brine recipe section.

@@ -9,7 +9,7 @@
 #include <filesystem>
 
 #include "app/chem_scenario.hpp"
-#include "app/network_transport.hpp"
+#include "coupler/network_transport.hpp"
 #include "app/plotting.hpp"
 #include "app/pore_bridge.hpp"
 #include "app/provenance.hpp"
@@ -23,14 +23,54 @@
 namespace rd::app {
 
 using namespace rd::chem;
+using namespace rd::coupler;
 namespace fs = std::filesystem;
 
-namespace {
-struct SurfaceKey {
-  std::string phase, on, dem_mineral;
-  double molar_volume = 0;
-};
+std::vector<SurfaceKey> read_surface_keys(ConfigNode& n) {
+  std::vector<SurfaceKey> out;
+  for (auto& s : n.list("surfaces")) {
+    SurfaceKey k;
+    k.phase = s.string("phase", std::nullopt);
+    k.on = s.choice("on", {"bonds", "grains"}, "bonds");
+    k.dem_mineral = s.string("mineral", std::nullopt);
+    if (s.has("molar_volume")) k.molar_volume = s.number("molar_volume", std::nullopt, Range::positive());  // m3/mol
+    s.finish();
+    out.push_back(k);
+  }
+  if (out.empty()) n.fail("surfaces", "a sample network needs at least one surface: {phase, on: bonds | grains, mineral}");
+  return out;
+}
 
+std::vector<SurfaceSpec> resolve_surfaces(const std::vector<SurfaceKey>& keys, const std::vector<std::string>& mineral_names,
+                                          const BatchScenario& kin) {
+  std::vector<SurfaceSpec> specs;
+  const auto& minerals = kin.problem.minerals;
+  for (const auto& k : keys) {
+    SurfaceSpec s;
+    std::size_t m = 0;
+    while (m < minerals.size() && minerals[m].name != k.phase) ++m;
+    if (m == minerals.size())
+      throw InputError(fmt::format("network.surfaces: phase '{}' is not one of kinetics.minerals", k.phase));
+    s.mineral = m;
+    s.on_bonds = k.on == "bonds";
+    const auto code = std::find(mineral_names.begin(), mineral_names.end(), k.dem_mineral);
+    if (mineral_names.empty() ? k.dem_mineral != "quartz" && k.dem_mineral != "any" : code == mineral_names.end())
+      throw InputError(fmt::format("network.surfaces: mineral '{}' is not a mineral of the sample ({})", k.dem_mineral,
+                                   mineral_names.empty() ? "a text packing: any" : join(mineral_names)));
+    s.code = mineral_names.empty() ? 0 : static_cast<int>(code - mineral_names.begin());
+    s.molar_volume = k.molar_volume;
+    if (s.molar_volume <= 0) {
+      const auto* ph = kin.chem->db.phase(k.phase);
+      s.molar_volume = ph ? ph->molar_volume : 0.0;
+    }
+    if (s.molar_volume <= 0)
+      throw InputError(fmt::format("network.surfaces: the database gives phase '{}' no -Vm: set molar_volume (m3/mol)", k.phase));
+    specs.push_back(s);
+  }
+  return specs;
+}
+
+namespace {
 struct TransportScenario {
   BatchScenario kin;
   BrineRecipe initial;
@@ -80,16 +120,7 @@ TransportScenario parse(ConfigDocument& doc) {
       const std::string axis = n.choice("axis", {"x", "y", "z"}, "z");
       sc.flow.axis = axis[0] - 'x';
       sc.build.conductance = n.choice("conductance", pore::conductance_models(), sc.build.conductance);
-      for (auto& s : n.list("surfaces")) {
-        SurfaceKey k;
-        k.phase = s.string("phase", std::nullopt);
-        k.on = s.choice("on", {"bonds", "grains"}, "bonds");
-        k.dem_mineral = s.string("mineral", std::nullopt);
-        if (s.has("molar_volume")) k.molar_volume = s.number("molar_volume", std::nullopt, Range::positive());  // m3/mol
-        s.finish();
-        sc.surfaces.push_back(k);
-      }
-      if (sc.surfaces.empty()) n.fail("surfaces", "a sample network needs at least one surface: {phase, on: bonds | grains, mineral}");
+      sc.surfaces = read_surface_keys(n);
     }
     n.finish();
   }
@@ -264,30 +295,8 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
   }
   const pore::Packing packing = load_packing(file);
   const auto t1 = clock::now();
-  std::vector<SurfaceSpec> specs;
   const auto& minerals = sc.kin.problem.minerals;
-  for (const auto& k : sc.surfaces) {
-    SurfaceSpec s;
-    std::size_t m = 0;
-    while (m < minerals.size() && minerals[m].name != k.phase) ++m;
-    if (m == minerals.size())
-      throw InputError(fmt::format("network.surfaces: phase '{}' is not one of kinetics.minerals", k.phase));
-    s.mineral = m;
-    s.on_bonds = k.on == "bonds";
-    const auto code = std::find(packing.mineral_names.begin(), packing.mineral_names.end(), k.dem_mineral);
-    if (packing.mineral_names.empty() ? k.dem_mineral != "quartz" && k.dem_mineral != "any" : code == packing.mineral_names.end())
-      throw InputError(fmt::format("network.surfaces: mineral '{}' is not a mineral of the sample ({})", k.dem_mineral,
-                                   packing.mineral_names.empty() ? "a text packing: any" : join(packing.mineral_names)));
-    s.code = packing.mineral_names.empty() ? 0 : static_cast<int>(code - packing.mineral_names.begin());
-    s.molar_volume = k.molar_volume;
-    if (s.molar_volume <= 0) {
-      const auto* ph = sc.kin.chem->db.phase(k.phase);
-      s.molar_volume = ph ? ph->molar_volume : 0.0;
-    }
-    if (s.molar_volume <= 0)
-      throw InputError(fmt::format("network.surfaces: the database gives phase '{}' no -Vm: set molar_volume (m3/mol)", k.phase));
-    specs.push_back(s);
-  }
+  const std::vector<SurfaceSpec> specs = resolve_surfaces(sc.surfaces, packing.mineral_names, sc.kin);
   BatchProblem kin = sc.kin.problem;
   kin.phi_co2 = inlet.phi_co2;
   NetworkTransport nt = assemble_network_transport(packing, sc.build, sc.flow, kin, specs, init, inlet, sc.dispersivity, sc.diffusion);

@@ -16,9 +16,23 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "app/chem_scenario.hpp"
 #include "app/scenario.hpp"
+#include "coupler/network_transport.hpp"
 
 namespace rd::app {
+
+/// One entry of `network.surfaces`: a kinetic phase on the bonds or grains of a DEM mineral.
+struct SurfaceKey {
+  std::string phase, on, dem_mineral;
+  double molar_volume = 0;  ///< m^3/mol; 0 = the database's -Vm
+};
+/// Reads `surfaces` of a network section (at least one).
+std::vector<SurfaceKey> read_surface_keys(ConfigNode& network);
+/// The surfaces against a sample's mineral names and the kinetic minerals (molar volumes from the
+/// database where not given); InputError naming network.surfaces otherwise.
+std::vector<coupler::SurfaceSpec> resolve_surfaces(const std::vector<SurfaceKey>& keys,
+                                                   const std::vector<std::string>& mineral_names, const BatchScenario& kin);
 
 /// Validates a transport scenario without running it (reactdem run --check).
 void check_transport_scenario(ConfigDocument& doc);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <unordered_map>
 
@@ -229,12 +230,12 @@ std::vector<double> to_vector(const AlterationRow& r, const std::array<std::stri
   return v;
 }
 
-AlterationResult run_alteration(DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec,
-                                const AlterationObserver& obs, const PermeabilityProbe& probe) {
-  if (!(spec.duration > 0.0)) throw InputError("the alteration needs a duration > 0 s");
-  if (!(spec.dt_initial > 0.0)) throw InputError("the alteration needs an initial time step > 0 s");
-  AlterationResult res;
-  res.consolidation = apply_path(engine, spec.path, spec.relax);
+namespace {
+
+void run_steps(DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec, const AlterationObserver& obs,
+               const PermeabilityProbe& probe, AlterationResult& res) {
+  using clock = std::chrono::steady_clock;
+  auto secs = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
   const dem::SampleGeometry g0 = dem::sample_geometry(engine);
   std::unordered_map<std::int64_t, double> grain_r0;
   {
@@ -291,8 +292,11 @@ AlterationResult run_alteration(DemEngine& engine, ChemistryModel& chem, const A
     dt = std::min({dt, spec.duration - t, spec.dt_max, chem.max_step()});
     Plan plan;
     while (true) {
-      plan = make_plan(engine, chem.dissolve(engine, dt), spec, grain_r0);
-      if (plan.max_change <= spec.max_radius_change * (1.0 + 1e-9) || dt <= dt_min) break;
+      const auto c0 = clock::now();
+      const Dissolution dis = chem.dissolve(engine, dt);
+      res.chemistry_s += secs(c0);
+      plan = make_plan(engine, dis, spec, grain_r0);
+      if (plan.max_change <= spec.max_radius_change * (1.0 + 1e-9) || dt <= dt_min || !chem.can_redo()) break;
       dt = std::fmax(dt_min, dt * 0.9 * spec.max_radius_change / plan.max_change);
       ++res.rejected_steps;
     }
@@ -302,12 +306,16 @@ AlterationResult run_alteration(DemEngine& engine, ChemistryModel& chem, const A
     for (std::size_t m = 0; m < dissolved.size(); ++m) dissolved[m] += plan.dissolved_mol[m];
     t += dt;
     ++step;
+    const auto r0 = clock::now();
     const RelaxStats rs = relax_quasi_static(engine, spec.relax);
+    res.relax_s += secs(r0);
     res.relax_steps_total += rs.steps;
     res.relax_steps_max = std::max(res.relax_steps_max, rs.steps);
     if (!rs.converged) ++res.relax_unconverged;
     res.max_stress_error = std::fmax(res.max_stress_error, rs.stress_error);
+    const auto s0 = clock::now();
     chem.sync(engine);
+    res.sync_s += secs(s0);
     record(dt, rs, cons);
     if (spec.stop_when_cement_gone && chem.exhausted(engine)) {
       res.stop_reason = "cement_gone";
@@ -317,6 +325,33 @@ AlterationResult run_alteration(DemEngine& engine, ChemistryModel& chem, const A
     dt *= std::clamp(grow, 0.1, 1.5);
   }
   res.coupled_steps = step;
+}
+
+void check(const AlterationSpec& spec) {
+  if (!(spec.duration > 0.0)) throw InputError("the alteration needs a duration > 0 s");
+  if (!(spec.dt_initial > 0.0)) throw InputError("the alteration needs an initial time step > 0 s");
+}
+
+}  // namespace
+
+AlterationResult run_alteration(DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec,
+                                const AlterationObserver& obs, const PermeabilityProbe& probe) {
+  check(spec);
+  AlterationResult res;
+  res.consolidation = apply_path(engine, spec.path, spec.relax);
+  run_steps(engine, chem, spec, obs, probe, res);
+  return res;
+}
+
+AlterationResult run_alteration(DemEngine& engine, const ChemistryFactory& make, const AlterationSpec& spec,
+                                const AlterationObserver& obs, const PermeabilityProbe& probe,
+                                std::unique_ptr<ChemistryModel>* keep) {
+  check(spec);
+  AlterationResult res;
+  res.consolidation = apply_path(engine, spec.path, spec.relax);
+  std::unique_ptr<ChemistryModel> chem = make(engine);
+  run_steps(engine, *chem, spec, obs, probe, res);
+  if (keep) *keep = std::move(chem);
   return res;
 }
 

@@ -17,6 +17,7 @@
 #include <array>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,7 @@ struct AlterationResult {
   double max_stress_error = 0;     ///< largest servo error at the end of a relax (-)
   std::array<double, 5> detached_m3{};  ///< volume that left with removed bonds and grains, by mineral
   std::string stop_reason;
+  double chemistry_s = 0, relax_s = 0, sync_s = 0;  ///< wall time in dissolve(), relax and sync() (s)
 };
 
 using AlterationObserver = std::function<void(const dem::DemEngine&, const AlterationRow&)>;
@@ -82,6 +84,13 @@ using PermeabilityProbe = std::function<double(const dem::DemEngine&)>;
 /// steps until the duration (or the cement is gone). `probe` measures permeability when given.
 AlterationResult run_alteration(dem::DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec,
                                 const AlterationObserver& obs = {}, const PermeabilityProbe& probe = {});
+
+/// The same, with the chemistry made by `make` once the sample is on the path (a model that
+/// builds on the geometry, e.g. the pore network, sees the consolidated sample).
+using ChemistryFactory = std::function<std::unique_ptr<ChemistryModel>(const dem::DemEngine&)>;
+AlterationResult run_alteration(dem::DemEngine& engine, const ChemistryFactory& make, const AlterationSpec& spec,
+                                const AlterationObserver& obs = {}, const PermeabilityProbe& probe = {},
+                                std::unique_ptr<ChemistryModel>* keep = nullptr);
 
 /// Total cement volume of the intact bonds (m^3) by dem::Mineral, at the current geometry.
 std::array<double, 5> cement_volumes(const dem::DemEngine& engine);

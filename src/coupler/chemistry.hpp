@@ -1,7 +1,7 @@
 // reactdem coupler: what a chemistry model gives the coupler each coupled step. The coupler asks
 // for the moles dissolved over [t, t + dt] from the DEM's current geometry; a step it rejects (a
 // radius would change too much) is asked again with a smaller dt, so a model changes its state
-// only in accept(). Moles are per bond slot (of that bond's cement mineral) and per particle slot
+// only in accept() (a model that cannot redo says so, can_redo()). Moles are per bond slot (of that bond's cement mineral) and per particle slot
 // (of that grain's mineral), in the engine's slot order at the time of the call.
 #pragma once
 #include <cmath>
@@ -34,6 +34,9 @@ class ChemistryModel {
   virtual Dissolution dissolve(const dem::DemEngine& engine, double dt) = 0;
   /// The last dissolve() is taken: advance the model's own state by its dt.
   virtual void accept() {}
+  /// false: dissolve() advances the model's state itself and cannot be asked again for the same
+  /// interval; the coupler then takes every step and shortens the next one instead.
+  virtual bool can_redo() const { return true; }
   /// The DEM has applied the new radii and relaxed: follow its geometry (e.g. the pore network).
   virtual void sync(const dem::DemEngine& /*engine*/) {}
   /// The largest step the model's own dynamics allow (s).

@@ -2,4 +2,5 @@
 scenario: alteration
 sample: {shape: box, size: [0.5 mm, 0.5 mm, 0.5 mm]}
 boundary: {path: oedometric, axial_stress: 2 MPa}
-chemistry: {mode: prescribed, bond_area_rate: 0.01 /s}
+chemistry: {mode: prescribed}
+prescribed: {bond_area_rate: 0.01 /s}

@@ -11,7 +11,7 @@
 
 #include "../chem_test_util.hpp"
 #include "../pore_test_util.hpp"
-#include "app/network_transport.hpp"
+#include "coupler/network_transport.hpp"
 #include "chem/brine.hpp"
 
 using namespace rd;
@@ -51,15 +51,15 @@ TEST(NetworkTransport, CementDissolutionIsBookedPerBondAndConserved) {
   const pore::Packing p = test::cubic_packing(4, a, test::LatticeBonds::all, 0.3 * a);
   pore::FlowOptions fo;
   fo.pressure_drop = 10.0;
-  const app::SurfaceSpec cement{0, true, 1, 3.6934e-5};  // calcite -Vm of phreeqc.dat, m3/mol
-  app::NetworkTransport nt = app::assemble_network_transport(p, {}, fo, kin, {cement}, initial, inlet, 5e-6, 1e-9);
+  const coupler::SurfaceSpec cement{0, true, 1, 3.6934e-5};  // calcite -Vm of phreeqc.dat, m3/mol
+  coupler::NetworkTransport nt = coupler::assemble_network_transport(p, {}, fo, kin, {cement}, initial, inlet, 5e-6, 1e-9);
   chem::ReactiveTransport rt(nt.problem);
   const double dt = 0.2 * nt.water_kg / nt.water_rate;  // 0.2 pore volumes per step
   for (int s = 0; s < 10; ++s) rt.step(dt, false);
   // The component balance (in - out - reacted - stored) closes to round-off (the implicit
   // transport is in flux form; the LU solve's residual is ~1e-15).
   EXPECT_LT(rt.balance().relative_error(), 1e-10);
-  const app::SurfaceBooking book = app::book_dissolution(nt, rt, p.bonds(), p.grains());
+  const coupler::SurfaceBooking book = coupler::book_dissolution(nt, rt, p.bonds(), p.grains());
   double by_bonds = 0, by_pores = 0;
   for (double v : book.bonds[0]) by_bonds += v;
   for (std::size_t q = 0; q < rt.cells(); ++q)
@@ -102,7 +102,7 @@ TEST(NetworkTransport, BitIdenticalOnOneAndTwoThreads) {
   std::vector<std::vector<double>> runs;
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    app::NetworkTransport nt = app::assemble_network_transport(p, {}, fo, kin, {{0, true, 1, 3.6934e-5}}, initial, inlet, 5e-6, 1e-9);
+    coupler::NetworkTransport nt = coupler::assemble_network_transport(p, {}, fo, kin, {{0, true, 1, 3.6934e-5}}, initial, inlet, 5e-6, 1e-9);
     chem::ReactiveTransport rt(nt.problem);
     const double dt = 0.25 * nt.water_kg / nt.water_rate;
     std::vector<double> ca;

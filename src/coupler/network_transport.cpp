@@ -1,4 +1,4 @@
-#include "app/network_transport.hpp"
+#include "coupler/network_transport.hpp"
 
 #include <fmt/format.h>
 
@@ -7,10 +7,54 @@
 
 #include "common/error.hpp"
 
-namespace rd::app {
+namespace rd::coupler {
 
 namespace {
 constexpr double kWaterDensity = 1000.0;  // kg of water per m3 of pore fluid (brine density not modelled)
+}
+
+PoreMinerals pore_minerals(const pore::PoreNetwork& net, const pore::Packing& p, const std::vector<SurfaceSpec>& specs,
+                           std::size_t n_minerals) {
+  const std::size_t np = net.pores();
+  PoreMinerals pm;
+  pm.surfaces.assign(np, {});
+  pm.area.assign(np, std::vector<double>(n_minerals, 0.0));
+  pm.moles.assign(np, std::vector<double>(n_minerals, 0.0));
+  Eigen::VectorXd grain_volume(static_cast<Eigen::Index>(p.grains()));
+  for (Eigen::Index k = 0; k < grain_volume.size(); ++k) grain_volume[k] = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[k], 3);
+  auto code_of_bond = [&](std::int32_t b) { return p.bond_mineral.empty() ? 0 : p.bond_mineral[static_cast<std::size_t>(b)]; };
+  auto code_of_grain = [&](std::int32_t i) { return p.grain_mineral.empty() ? 0 : p.grain_mineral[static_cast<std::size_t>(i)]; };
+  std::vector<double> grain_area_total(p.grains(), 0.0);
+  for (std::size_t q = 0; q < np; ++q)
+    for (auto k = net.pore_grain.offset[q]; k < net.pore_grain.offset[q + 1]; ++k)
+      grain_area_total[static_cast<std::size_t>(net.pore_grain.index[static_cast<std::size_t>(k)])] += net.pore_grain.value[static_cast<std::size_t>(k)];
+  for (std::size_t q = 0; q < np; ++q) {
+    std::vector<double>& area = pm.area[q];
+    std::vector<double>& moles = pm.moles[q];
+    for (const auto& s : specs) {
+      const auto& csr = s.on_bonds ? net.pore_bond : net.pore_grain;
+      for (auto k = csr.offset[q]; k < csr.offset[q + 1]; ++k) {
+        const std::int32_t idx = csr.index[static_cast<std::size_t>(k)];
+        const double a = csr.value[static_cast<std::size_t>(k)];
+        if (a <= 0 || (s.on_bonds ? code_of_bond(idx) : code_of_grain(idx)) != s.code) continue;
+        const double total = s.on_bonds ? net.bond_ring_area[idx] : grain_area_total[static_cast<std::size_t>(idx)];
+        const double volume = s.on_bonds ? net.bond_ring_volume[idx] : grain_volume[idx];
+        if (volume <= 0 || total <= 0) continue;  // a dissolved bond or a removed grain (radius 0)
+        pm.surfaces[q].push_back({s.mineral, s.on_bonds, idx, a});
+        area[s.mineral] += a;
+        moles[s.mineral] += (a / total) * volume / s.molar_volume;
+      }
+    }
+  }
+  return pm;
+}
+
+void refresh_minerals(NetworkTransport& nt, const pore::Packing& p, chem::ReactiveTransport& rt) {
+  const std::size_t nm = nt.mineral_moles0.size();
+  const PoreMinerals pm = pore_minerals(nt.net, p, nt.specs, nm);
+  nt.surfaces = pm.surfaces;
+  for (std::size_t q = 0; q < nt.net.pores(); ++q)
+    for (std::size_t m = 0; m < nm; ++m) rt.cell(q).set_mineral(m, pm.moles[q][m], pm.area[q][m]);
 }
 
 NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::BuildOptions& build,
@@ -53,16 +97,10 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
 
   // Surfaces per pore, and the amounts behind them.
   const std::size_t nm = kin.minerals.size();
-  nt.surfaces.assign(np, {});
+  nt.specs = specs;
+  const PoreMinerals pm = pore_minerals(net, p, specs, nm);
+  nt.surfaces = pm.surfaces;
   nt.mineral_moles0.assign(nm, 0.0);
-  Eigen::VectorXd grain_volume(static_cast<Eigen::Index>(p.grains()));
-  for (Eigen::Index k = 0; k < grain_volume.size(); ++k) grain_volume[k] = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[k], 3);
-  auto code_of_bond = [&](std::int32_t b) { return p.bond_mineral.empty() ? 0 : p.bond_mineral[static_cast<std::size_t>(b)]; };
-  auto code_of_grain = [&](std::int32_t i) { return p.grain_mineral.empty() ? 0 : p.grain_mineral[static_cast<std::size_t>(i)]; };
-  std::vector<double> grain_area_total(p.grains(), 0.0);
-  for (std::size_t q = 0; q < np; ++q)
-    for (auto k = net.pore_grain.offset[q]; k < net.pore_grain.offset[q + 1]; ++k)
-      grain_area_total[static_cast<std::size_t>(net.pore_grain.index[static_cast<std::size_t>(k)])] += net.pore_grain.value[static_cast<std::size_t>(k)];
   const double scale_ref = initial.state.water_kg;
   for (std::size_t q = 0; q < np; ++q) {
     chem::BatchProblem b = kin;
@@ -75,20 +113,8 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
     b.warm_start = &initial.state;
     b.warm_start_scale = w / scale_ref;
     b.atol = kin.atol * w / scale_ref;  // solver.atol is stated for the 1 kg brine: the same relative accuracy per pore
-    std::vector<double> area(nm, 0.0), moles(nm, 0.0);
-    for (const auto& s : specs) {
-      const auto& csr = s.on_bonds ? net.pore_bond : net.pore_grain;
-      for (auto k = csr.offset[q]; k < csr.offset[q + 1]; ++k) {
-        const std::int32_t idx = csr.index[static_cast<std::size_t>(k)];
-        const double a = csr.value[static_cast<std::size_t>(k)];
-        if (a <= 0 || (s.on_bonds ? code_of_bond(idx) : code_of_grain(idx)) != s.code) continue;
-        const double total = s.on_bonds ? net.bond_ring_area[idx] : grain_area_total[static_cast<std::size_t>(idx)];
-        const double volume = s.on_bonds ? net.bond_ring_volume[idx] : grain_volume[idx];
-        nt.surfaces[q].push_back({s.mineral, s.on_bonds, idx, a});
-        area[s.mineral] += a;
-        moles[s.mineral] += (a / total) * volume / s.molar_volume;
-      }
-    }
+    const std::vector<double>& area = pm.area[q];
+    const std::vector<double>& moles = pm.moles[q];
     std::vector<chem::KineticReaction> kept;
     for (const auto& r : b.reactions)
       if (area[static_cast<std::size_t>(r.mineral)] > 0) kept.push_back(r);
@@ -106,7 +132,7 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
 }
 
 SurfaceBooking book_dissolution(const NetworkTransport& nt, const chem::ReactiveTransport& rt, std::size_t n_bonds,
-                                std::size_t n_grains) {
+                                std::size_t n_grains, const std::vector<Eigen::VectorXd>* since) {
   const std::size_t nm = nt.mineral_moles0.size();
   SurfaceBooking out;
   out.bonds.assign(nm, std::vector<double>(n_bonds, 0.0));
@@ -115,9 +141,11 @@ SurfaceBooking book_dissolution(const NetworkTransport& nt, const chem::Reactive
     const auto& cell = nt.problem.cells[q];
     std::vector<double> dissolved(nm, 0.0), area(nm, 0.0);
     for (std::size_t k = 0; k < cell.reactions.size(); ++k)
-      dissolved[static_cast<std::size_t>(cell.reactions[k].mineral)] += rt.reacted()[q][static_cast<Eigen::Index>(k)];
+      dissolved[static_cast<std::size_t>(cell.reactions[k].mineral)] +=
+          rt.reacted()[q][static_cast<Eigen::Index>(k)] - (since ? (*since)[q][static_cast<Eigen::Index>(k)] : 0.0);
     for (const auto& s : nt.surfaces[q]) area[s.mineral] += s.area;
     for (const auto& s : nt.surfaces[q]) {
+      if (area[s.mineral] <= 0) continue;
       const double share = dissolved[s.mineral] * s.area / area[s.mineral];
       (s.on_bonds ? out.bonds : out.grains)[s.mineral][static_cast<std::size_t>(s.index)] += share;
     }
@@ -125,4 +153,4 @@ SurfaceBooking book_dissolution(const NetworkTransport& nt, const chem::Reactive
   return out;
 }
 
-}  // namespace rd::app
+}  // namespace rd::coupler

@@ -1,5 +1,5 @@
-// reactdem: reactive transport on a sample's pore network. The app owns both the pore network
-// (src/pore) and the chemistry (src/chem), so it turns one into the other's plain graph:
+// reactdem coupler: reactive transport on a sample's pore network. The coupler sits above both the
+// pore network (src/pore) and the chemistry (src/chem), so it turns one into the other's plain graph:
 //   pores -> kinetic cells with their water (fluid volume x 1000 kg/m3) and the inflowing
 //   solution's neighbours; throats -> water fluxes (Stokes flow at the imposed pressure drop) and
 //   dispersive exchange e = rho (De + alpha |v|) A / L (v = Q / A of the throat); inlet pores
@@ -19,7 +19,7 @@
 #include "pore/builder.hpp"
 #include "pore/flow.hpp"
 
-namespace rd::app {
+namespace rd::coupler {
 
 struct SurfaceSpec {
   std::size_t mineral = 0;   ///< index into the kinetic minerals
@@ -43,7 +43,21 @@ struct NetworkTransport {
   double water_kg = 0;        ///< in all pores
   double water_rate = 0;      ///< kg/s through the sample
   std::vector<double> mineral_moles0;  ///< per kinetic mineral, in the whole sample
+  std::vector<SurfaceSpec> specs;      ///< the surfaces it was built with
 };
+
+/// Per pore: its surfaces, and per kinetic mineral the area (m^2) and the amount (mol) behind them
+/// (each bond's ring volume V(Rb) or grain's volume shared by area among its pores, over Vm).
+struct PoreMinerals {
+  std::vector<std::vector<PoreSurface>> surfaces;
+  std::vector<std::vector<double>> area, moles;
+};
+PoreMinerals pore_minerals(const pore::PoreNetwork& net, const pore::Packing& packing, const std::vector<SurfaceSpec>& specs,
+                           std::size_t n_minerals);
+
+/// After the network followed new cement radii (pore::update_bond_radii): every kinetic cell's
+/// mineral amounts and areas, and the surfaces used for booking, follow it.
+void refresh_minerals(NetworkTransport& nt, const pore::Packing& packing, chem::ReactiveTransport& rt);
 
 /// Builds the network and its flow, and the transport problem: every pore a cell with the
 /// `initial` solution, the kinetic minerals of `kinetics` on their surfaces (pores with none of
@@ -57,7 +71,8 @@ NetworkTransport assemble_network_transport(const pore::Packing& packing, const 
 struct SurfaceBooking {
   std::vector<std::vector<double>> bonds, grains;
 };
+/// Since the start, or since the reacted amounts `since` (per cell and reaction, as rt.reacted()).
 SurfaceBooking book_dissolution(const NetworkTransport& nt, const chem::ReactiveTransport& rt, std::size_t n_bonds,
-                                std::size_t n_grains);
+                                std::size_t n_grains, const std::vector<Eigen::VectorXd>* since = nullptr);
 
-}  // namespace rd::app
+}  // namespace rd::coupler

@@ -1,0 +1,105 @@
+#include "coupler/computed.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "chem/speciation.hpp"
+#include "common/error.hpp"
+#include "coupler/cement.hpp"
+#include "coupler/packing_sync.hpp"
+
+namespace rd::coupler {
+
+NetworkChemistry::NetworkChemistry(const NetworkChemistrySpec& spec, const dem::DemEngine& engine)
+    : spec_(spec), packing_(packing_from_engine(engine)) {
+  nt_ = assemble_network_transport(packing_, spec.build, spec.flow, spec.kinetics, spec.surfaces, spec.initial, spec.inlet,
+                                   spec.dispersivity, spec.diffusion);
+  rt_ = std::make_unique<chem::ReactiveTransport>(nt_.problem);
+  reacted_before_ = rt_->reacted();
+  for (std::size_t b = 0; b < packing_.bond_id.size(); ++b) bond_index_[packing_.bond_id[b]] = static_cast<std::int32_t>(b);
+  for (std::size_t g = 0; g < packing_.id.size(); ++g) grain_index_[packing_.id[g]] = static_cast<std::int32_t>(g);
+  for (const auto& s : spec.surfaces) molar_volume_[static_cast<std::size_t>(s.code)] = s.molar_volume;
+  effluent_state_ = spec.initial.state;
+}
+
+NetworkChemistry::~NetworkChemistry() = default;
+
+Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) {
+  rt_->step(dt, spec_.strang);
+  const SurfaceBooking book = book_dissolution(nt_, *rt_, packing_.bonds(), packing_.grains(), &reacted_before_);
+  reacted_before_ = rt_->reacted();
+  const auto& P = engine.particles();
+  const auto& B = engine.bonds();
+  Dissolution d;
+  d.bond_mol.assign(B.size(), 0.0);
+  d.grain_mol.assign(P.size(), 0.0);
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    const auto f = bond_index_.find(B.id[b]);
+    if (f == bond_index_.end()) continue;
+    double n = 0.0;
+    for (const auto& m : book.bonds) n += m[static_cast<std::size_t>(f->second)];
+    if (!(n > 0.0)) continue;
+    const auto c = static_cast<std::size_t>(B.cement[b]);
+    const auto i = static_cast<Eigen::Index>(B.i[b]), j = static_cast<Eigen::Index>(B.j[b]);
+    const double held = cement_volume(P.radius[i], P.radius[j], (P.x.col(j) - P.x.col(i)).norm(),
+                                      B.radius[static_cast<Eigen::Index>(b)]) / molar_volume_[c];
+    if (n > held) unbooked_[c] += n - held;
+    d.bond_mol[b] = std::min(n, held);
+  }
+  for (std::size_t g = 0; g < P.size(); ++g) {
+    const auto f = grain_index_.find(P.id[g]);
+    if (f == grain_index_.end()) continue;
+    double n = 0.0;
+    for (const auto& m : book.grains) n += m[static_cast<std::size_t>(f->second)];
+    if (!(n > 0.0)) continue;
+    const auto c = static_cast<std::size_t>(P.mineral[g]);
+    const double held = sphere_volume(P.radius[static_cast<Eigen::Index>(g)]) / molar_volume_[c];
+    if (n > held) unbooked_[c] += n - held;
+    d.grain_mol[g] = std::min(n, held);
+  }
+  // The effluent: the outflow's mean composition over the step, speciated.
+  const chem::ChemicalSystem& sys = *spec_.kinetics.sys;
+  const Eigen::VectorXd& e = rt_->effluent_per_kg();
+  const int nb = sys.n_basis();
+  chem::SpeciationInput in = spec_.inlet.input;
+  in.totals = e.head(nb);
+  for (int k = 1; k < nb; ++k) in.totals[k] = std::max(in.totals[k], chem::kTraceTotal);
+  in.water_moles = e[nb];
+  in.charge = e[nb + 1];
+  chem::scale_state(effluent_state_, 1.0 / effluent_state_.water_kg);
+  chem::speciate(sys, in, effluent_state_);
+  effluent_.pH = effluent_state_.ph();
+  const int ca = sys.basis_index("Ca"), fe = std::max(sys.basis_index("Fe"), sys.basis_index("Fe(+2)"));
+  effluent_.Ca_molal = ca > 0 ? e[ca] : 0.0;
+  effluent_.Fe_molal = fe > 0 ? e[fe] : 0.0;
+  return d;
+}
+
+void NetworkChemistry::sync(const dem::DemEngine& engine) {
+  // Bond radii by id (a bond that left has none: radius 0, no ring); the grains' positions and
+  // radii stay those of the network's triangulation, their volumes follow the engine.
+  packing_.bond_radius.setZero();
+  const auto& B = engine.bonds();
+  for (std::size_t b = 0; b < B.size(); ++b)
+    if (const auto f = bond_index_.find(B.id[b]); f != bond_index_.end())
+      packing_.bond_radius[f->second] = B.radius[static_cast<Eigen::Index>(b)];
+  pore::update_bond_radii(nt_.net, packing_);
+  pore::Packing current = packing_;
+  current.radius.setZero();
+  const auto& P = engine.particles();
+  for (std::size_t g = 0; g < P.size(); ++g)
+    if (const auto f = grain_index_.find(P.id[g]); f != grain_index_.end())
+      current.radius[f->second] = P.radius[static_cast<Eigen::Index>(g)];
+  refresh_minerals(nt_, current, *rt_);
+}
+
+bool NetworkChemistry::exhausted(const dem::DemEngine& engine) const {
+  for (auto c : engine.bonds().cement)
+    for (const auto& s : spec_.surfaces)
+      if (s.on_bonds && s.code == static_cast<int>(c)) return false;
+  return true;
+}
+
+}  // namespace rd::coupler

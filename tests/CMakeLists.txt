@@ -58,6 +58,7 @@ set_tests_properties(cli.pore_transport PROPERTIES LABELS regression TIMEOUT 300
 # The coupler (above dem, pore and chem): alteration under constant boundary stress.
 reactdem_test(test_coupler physics
   physics/test_alteration.cpp)
+target_compile_definitions(test_coupler PRIVATE REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.alteration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_alteration_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/alteration_out)
 set_tests_properties(cli.alteration PROPERTIES LABELS regression TIMEOUT 300)

@@ -3,7 +3,7 @@
 # oedometric load (initial k0 0.3), dissolving the calcite cement of each bond at the rate its own
 # pores' brine gives it (Palandri & Kharaka 2004, P_CO2 as fugacity). The pores start with
 # calcite-equilibrated brine under 0.1 atm CO2. Each coupled step is one reactive-transport step on
-# the network, the new cement radii, and a quasi-static relax.
+# the network, the new cement radii, and a quasi-static relax. Chemistry is ~95 % of the cost.
 #   reactdem run inputs/examples/computed_oedometric.yaml --out out/computed_oedometric
 scenario: alteration
 title: CO2 brine dissolving calcite bonds under oedometric load (computed chemistry)
@@ -57,11 +57,11 @@ network:
     - {phase: Calcite, on: bonds, mineral: calcite}
 transport:
   pressure_drop: 0.5 Pa       # about 1 m/day Darcy velocity across 0.5 mm at k = 1.3e-11 m2
-  max_step_pore_volumes: 0.5  # coupled steps of at most half a residence time (about 8 s here)
+  max_step_pore_volumes: 0.1  # coupled steps of at most a tenth of a residence time (about 1.6 s here)
   dispersivity: 50 um
   diffusion_coefficient: 1e-9
 alteration:
-  duration: 10 min
+  duration: 2 min             # about 75 steps, 1.5 min on 2 cores; 10 min dissolves half the cement (6 min)
   dt: 2 s
   max_radius_change: 0.05
 output:

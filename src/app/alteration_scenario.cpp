@@ -111,7 +111,6 @@ AlterationScenario parse(ConfigDocument& doc) {
         n.flow.pressure_drop = t.quantity("pressure_drop", Dim::pressure, n.flow.pressure_drop, Range::positive());
         n.dispersivity = t.quantity("dispersivity", Dim::length, 0.0, Range::non_negative());
         n.diffusion = t.number("diffusion_coefficient", 0.0, Range::between(0.0, 1e-6));  // m2/s
-        n.strang = t.choice("split", {"strang", "lie"}, "lie") == "strang";
         n.max_step_pore_volumes = t.number("max_step_pore_volumes", coupler::NetworkChemistrySpec{}.max_step_pore_volumes,
                                            Range::positive());
         t.finish();

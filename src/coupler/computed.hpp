@@ -11,7 +11,8 @@
 //     areas and the pores of the network built at the start, and grain positions are those of the
 //     start: the network is not rebuilt during the run (a rebuild would need the transport state
 //     mapped onto new pores). Permeability is that of the start's network.
-// The step is bounded by max_step_pore_volumes pore volumes of flow (see there).
+// The step is bounded by max_step_pore_volumes pore volumes of flow (see there); Lie splitting
+// only (Strang, which the transport scenario offers, failed in CVODE on a pore here: later work).
 // A bond can be booked more than its ring still holds within one step (its pores' dissolution is
 // shared by area, its amount by volume); the excess is capped at what it holds and reported as
 // unbooked moles, per mineral.
@@ -33,11 +34,10 @@ struct NetworkChemistrySpec {
   chem::Brine initial, inlet;
   double dispersivity = 0;            ///< m
   double diffusion = 0;               ///< m^2/s
-  bool strang = false;
   /// Largest coupled step, in pore volumes of brine flowed (-). The split leaves each pore's
   /// reactions closed for the step: with steps much longer than the residence time every pore
   /// saturates once per step and the dissolution follows the step count, not the time.
-  double max_step_pore_volumes = 0.5;
+  double max_step_pore_volumes = 0.1;
 };
 
 class NetworkChemistry final : public ChemistryModel {

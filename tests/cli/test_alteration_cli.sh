@@ -3,7 +3,9 @@
 # histories/alteration.csv with the issue's columns, summary.json with alteration.initial/final
 # under the same keys, alteration.png and a run.xdmf whose time axis is the alteration's (checked
 # in ParaView when pvpython is installed); `reactdem export --history alteration` gives the same
-# table; the permeability column holds the pore network's reading every 2nd row; --check validates; a computed-chemistry request is refused with the fix.
+# table; the permeability column holds the pore network's reading every 2nd row; --check validates;
+# the computed-chemistry example (shortened) fills the effluent columns and the network summary,
+# and refuses a prescribed: section.
 set -u
 exe=$1; out=$2; root=$(cd "$(dirname "$0")/../.." && pwd)
 rm -rf "$out"; mkdir -p "$out"
@@ -48,7 +50,26 @@ if [ -n "$pv" ] && command -v xvfb-run > /dev/null; then
 else
   echo "skipped: the ParaView check of run.xdmf (no pvpython/pvbatch or xvfb-run; scripts/install-deps.sh --peers installs them)"
 fi
-"$exe" run "$ex" --out "$out/computed" --set chemistry.mode=computed 2> "$out/err.txt"; rc=$?
-[ $rc -eq 2 ] || fail "computed mode: exit $rc"
-grep -q "chemistry.mode" "$out/err.txt" || fail "computed mode message: $(cat "$out/err.txt")"
+# Computed chemistry (pore-network reactive transport), shortened: effluent columns filled.
+"$exe" run "$root/inputs/examples/computed_oedometric.yaml" --out "$out/computed" --quiet --set alteration.duration=6s \
+  || fail "computed alteration run"
+$py - "$out/computed" <<'PY' || fail "computed alteration outputs"
+import csv, json, sys
+out = sys.argv[1]
+rows = list(csv.DictReader(open(out + "/histories/alteration.csv")))
+last = rows[-1]
+assert 3.0 < float(last["effluent_pH"]) < 7.0, last["effluent_pH"]
+assert float(last["effluent_Ca_molal"]) > 0 and float(last["dissolved_Calcite_mol"]) > 0, last
+assert float(last["permeability_m2"]) > 0, last["permeability_m2"]
+a = json.load(open(out + "/summary.json"))["alteration"]
+assert a["chemistry"] == "computed" and a["max_conservation_error"] < 1e-9, a["max_conservation_error"]
+for k in ("pores", "permeability_m2", "pore_volumes", "mass_balance_relative_error"):
+    assert k in a["network"], k
+assert a["network"]["mass_balance_relative_error"] < 1e-9
+assert "Calcite" in a["unbooked_mol"] and set(a["time_s"]) == {"chemistry", "relax", "network_update"}
+PY
+# A prescribed-only key under computed chemistry is refused, located.
+"$exe" run "$root/inputs/examples/computed_oedometric.yaml" --check --set prescribed.bond_area_rate=0.1/s > /dev/null 2> "$out/err.txt"; rc=$?
+[ $rc -eq 2 ] || fail "prescribed key under computed: exit $rc"
+grep -q "prescribed" "$out/err.txt" || fail "prescribed key message: $(cat "$out/err.txt")"
 echo "alteration CLI ok"

@@ -12,6 +12,10 @@
 
 #include "coupler/alteration.hpp"
 #include "coupler/cement.hpp"
+#include "coupler/computed.hpp"
+#include "chem/brine.hpp"
+#include "chem/rates.hpp"
+#include "../chem_test_util.hpp"
 #include "coupler/prescribed.hpp"
 #include "common/error.hpp"
 #include "dem/compression.hpp"
@@ -356,4 +360,89 @@ TEST(BondHeterogeneity, BondedFractionAndLognormalAreasHaveTheirStatistics) {
   // (factor > (2 min / (lambda (Ri + Rj)))^2 >= 1.77 for 50-100 um grains), lowering the mean a little.
   EXPECT_NEAR(mean, 1.0, 4.0 * 0.5 / std::sqrt(k));
   EXPECT_NEAR(std::sqrt(var), 0.5, 0.1);
+}
+
+namespace {
+
+/// CO2-saturated 1 molal NaCl flowing into calcite-equilibrated brine (0.1 atm CO2), Palandri &
+/// Kharaka calcite on the calcite bonds; 1 kPa across a 0.5 mm box.
+coupler::NetworkChemistrySpec calcite_network(const chem::ChemicalSystem& sys, double max_step_pv) {
+  coupler::NetworkChemistrySpec n;
+  chem::BrineRecipe in;
+  in.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
+  in.co2_saturated = true;
+  n.inlet = chem::make_brine(sys, in);
+  chem::BrineRecipe ini = in;
+  ini.co2_fugacity_atm = 0.1;
+  ini.equilibrate_with = {"Calcite"};
+  n.initial = chem::make_brine(sys, ini);
+  n.kinetics = chem::single_mineral_problem(sys, n.initial.input, n.inlet.phi_co2, "Calcite", 1.0, 1.0,
+                                            chem::palandri_kharaka("calcite"));
+  n.kinetics.rtol = 1e-8;
+  n.kinetics.atol = 1e-20;
+  n.surfaces = {{0, true, static_cast<int>(dem::Mineral::calcite), 36.9e-6}};
+  n.flow.pressure_drop = 1.0;
+  n.dispersivity = 5e-5;
+  n.diffusion = 1e-9;
+  n.max_step_pore_volumes = max_step_pv;
+  return n;
+}
+
+struct ComputedRun {
+  coupler::AlterationResult res;
+  double reacted = 0, unbooked = 0, balance = 0, pv_time = 0;
+};
+
+ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, double max_step_pv) {
+  DemEngine e = sample(11);
+  auto a = oedometric(duration, 0.3);
+  a.dt_initial = duration;  // every step at the chemistry's bound, max_step_pv pore volumes
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, max_step_pv);
+  std::unique_ptr<coupler::ChemistryModel> kept;
+  ComputedRun out;
+  out.res = coupler::run_alteration(
+      e, [&](const DemEngine& eng) { return std::make_unique<coupler::NetworkChemistry>(ns, eng); }, a, {}, {}, &kept);
+  const auto& net = dynamic_cast<const coupler::NetworkChemistry&>(*kept);
+  for (const auto& r : net.transport().reacted()) out.reacted += r.sum();
+  out.unbooked = net.unbooked_mol()[1];
+  out.balance = net.transport().balance().relative_error();
+  out.pv_time = net.pore_volume_time();
+  return out;
+}
+
+}  // namespace
+
+TEST(ComputedAlteration, MolesTheBrineDissolvedAreTheMolesTheBondsLost) {
+  // Every mole the pores' kinetic cells dissolved is booked to a bond (or reported as unbooked when
+  // a bond held less), the bonds lost exactly that solid volume (run-time check, 1e-9), and the
+  // transport conserves every component (inflow - outflow - reacted - stored, PHREEQC-style book).
+  const chem::ChemicalSystem sys = test::builtin_system();
+  const ComputedRun r = computed_run(sys, 30.0, 0.5);
+  const auto& last = r.res.rows.back();
+  ASSERT_GT(last.dissolved_mol[1], 0.0);
+  // Summing ~1e3 pores' extents in another order: 1e-12 relative.
+  EXPECT_NEAR(last.dissolved_mol[1] + r.unbooked, r.reacted, 1e-12 * r.reacted);
+  EXPECT_LT(r.res.max_conservation_error, 1e-9);
+  EXPECT_LT(r.balance, 1e-9);
+  // CO2 brine at 25 C against calcite: acidic at the outlet and carrying Ca out.
+  EXPECT_LT(last.effluent.pH, 6.5);
+  EXPECT_GT(last.effluent.Ca_molal, 1e-4);
+  // Steps bounded by half a residence time.
+  for (const auto& row : r.res.rows) EXPECT_LE(row.dt, 0.5 * r.pv_time * (1 + 1e-12));
+  std::cout << "dissolved " << last.dissolved_mol[1] << " mol, unbooked " << r.unbooked << ", pH " << last.effluent.pH
+            << ", Ca " << last.effluent.Ca_molal << ", steps " << r.res.coupled_steps << ", balance " << r.balance << "\n";
+}
+
+TEST(ComputedAlteration, TheLieSplitConvergesAsTheStepShrinks) {
+  // The split closes each pore for a step: its error is first order in the step. Steps of 0.4,
+  // 0.2 and 0.1 pore volumes over the same 10 s: the dissolved moles must converge (each halving
+  // changes them less than the one before, by at least 1.5x; first order gives 2x, measured 2.3x),
+  // and the last halving by under 10 % (measured 5.9 %: the default 0.1 carries an error of that
+  // order, stated in docs/alteration.md).
+  const chem::ChemicalSystem sys = test::builtin_system();
+  std::vector<double> n;
+  for (double pv : {0.4, 0.2, 0.1}) n.push_back(computed_run(sys, 10.0, pv).res.rows.back().dissolved_mol[1]);
+  std::cout << "dissolved " << n[0] << ", " << n[1] << ", " << n[2] << "\n";
+  EXPECT_GT(std::fabs(n[1] - n[0]), 1.5 * std::fabs(n[2] - n[1]));
+  EXPECT_LT(std::fabs(n[2] / n[1] - 1.0), 0.10);
 }

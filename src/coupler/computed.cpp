@@ -71,9 +71,13 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
   chem::scale_state(effluent_state_, 1.0 / effluent_state_.water_kg);
   chem::speciate(sys, in, effluent_state_);
   effluent_.pH = effluent_state_.ph();
-  const int ca = sys.basis_index("Ca"), fe = std::max(sys.basis_index("Fe"), sys.basis_index("Fe(+2)"));
-  effluent_.Ca_molal = ca > 0 ? e[ca] : 0.0;
-  effluent_.Fe_molal = fe > 0 ? e[fe] : 0.0;
+  // Element totals per kg water: Ca, and Fe summed over its valence states (Fe, Fe(2), Fe(3)).
+  effluent_.Ca_molal = effluent_.Fe_molal = 0.0;
+  for (int k = 1; k < nb; ++k) {
+    const std::string& el = sys.basis_element[static_cast<std::size_t>(k)];
+    if (el == "Ca") effluent_.Ca_molal += e[k];
+    if (el == "Fe" || el.rfind("Fe(", 0) == 0) effluent_.Fe_molal += e[k];
+  }
   return d;
 }
 

@@ -72,4 +72,8 @@ PY
 "$exe" run "$root/inputs/examples/computed_oedometric.yaml" --check --set prescribed.bond_area_rate=0.1/s > /dev/null 2> "$out/err.txt"; rc=$?
 [ $rc -eq 2 ] || fail "prescribed key under computed: exit $rc"
 grep -q "prescribed" "$out/err.txt" || fail "prescribed key message: $(cat "$out/err.txt")"
+# The paper-size inputs validate (too long to run here).
+for f in alteration_oedometric altered_triaxial; do
+  "$exe" run "$root/inputs/entrada/$f.yaml" --check > /dev/null || fail "inputs/entrada/$f.yaml does not validate"
+done
 echo "alteration CLI ok"

@@ -35,29 +35,26 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
   Dissolution d;
   d.bond_mol.assign(B.size(), 0.0);
   d.grain_mol.assign(P.size(), 0.0);
+  // Moles booked to packing item k over all kinetic minerals, capped at what it holds (mol).
+  auto take = [&](const std::vector<std::vector<double>>& booked, std::int32_t k, std::size_t mineral, double held_m3) {
+    double n = 0.0;
+    for (const auto& m : booked) n += m[static_cast<std::size_t>(k)];
+    const double held = held_m3 / molar_volume_[mineral];
+    if (n > held) unbooked_[mineral] += n - held;
+    return std::fmax(std::fmin(n, held), 0.0);
+  };
   for (std::size_t b = 0; b < B.size(); ++b) {
     const auto f = bond_index_.find(B.id[b]);
     if (f == bond_index_.end()) continue;
-    double n = 0.0;
-    for (const auto& m : book.bonds) n += m[static_cast<std::size_t>(f->second)];
-    if (!(n > 0.0)) continue;
-    const auto c = static_cast<std::size_t>(B.cement[b]);
     const auto i = static_cast<Eigen::Index>(B.i[b]), j = static_cast<Eigen::Index>(B.j[b]);
-    const double held = cement_volume(P.radius[i], P.radius[j], (P.x.col(j) - P.x.col(i)).norm(),
-                                      B.radius[static_cast<Eigen::Index>(b)]) / molar_volume_[c];
-    if (n > held) unbooked_[c] += n - held;
-    d.bond_mol[b] = std::min(n, held);
+    const double v = cement_volume(P.radius[i], P.radius[j], (P.x.col(j) - P.x.col(i)).norm(), B.radius[static_cast<Eigen::Index>(b)]);
+    d.bond_mol[b] = take(book.bonds, f->second, static_cast<std::size_t>(B.cement[b]), v);
   }
   for (std::size_t g = 0; g < P.size(); ++g) {
     const auto f = grain_index_.find(P.id[g]);
     if (f == grain_index_.end()) continue;
-    double n = 0.0;
-    for (const auto& m : book.grains) n += m[static_cast<std::size_t>(f->second)];
-    if (!(n > 0.0)) continue;
-    const auto c = static_cast<std::size_t>(P.mineral[g]);
-    const double held = sphere_volume(P.radius[static_cast<Eigen::Index>(g)]) / molar_volume_[c];
-    if (n > held) unbooked_[c] += n - held;
-    d.grain_mol[g] = std::min(n, held);
+    d.grain_mol[g] = take(book.grains, f->second, static_cast<std::size_t>(P.mineral[g]),
+                          sphere_volume(P.radius[static_cast<Eigen::Index>(g)]));
   }
   // The effluent: the outflow's mean composition over the step, speciated.
   const chem::ChemicalSystem& sys = *spec_.kinetics.sys;

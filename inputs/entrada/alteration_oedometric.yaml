@@ -1,17 +1,15 @@
 # The seed paper's sample (the 1.27 x 2.54 mm Entrada cylinder of about 7,900 grains, as
 # unaltered_triaxial.yaml builds it) altered under oedometric load at reservoir conditions by
-# computed chemistry: CO2-saturated 1 mol/kg NaCl brine (50 C, 10 MPa) flows along the axis through
-# the sample's pore network, dissolving the calcite cement of every bond and the pore-filling
-# calcite grains (5 % of the grains, in the largest pores; Palandri & Kharaka 2004, P_CO2 as
-# fugacity). Vertical stress 20 MPa, rigid lateral wall (zero lateral strain).
-# Hematite cement is NOT in this file yet: with a hematite surface (acid mechanism alone, or with
-# the reductive CH4 mechanism of inputs/chem/batch_mixed.yaml) CVODE fails in the first step on a
-# pore of the network (flag -1, too much work at t ~ 2e-8 s); to be mended in the kinetic cell.
+# computed chemistry: CO2-saturated 1 mol/kg NaCl brine with 0.01 mol/kg CH4 (50 C, 10 MPa) flows
+# along the axis through the sample's pore network, dissolving the calcite cement (90 % of the
+# bonds), the hematite cement (10 %; acid mechanism of Palandri & Kharaka 2004 and the reductive
+# CH4 mechanism of inputs/chem/batch_mixed.yaml) and the pore-filling calcite grains (5 % of the
+# grains, in the largest pores). Vertical stress 20 MPa, rigid lateral wall (zero lateral strain).
 # Cost: about 48,000 pores, roughly 20 s of chemistry per coupled step on 2 cores (0.42 ms per
 # pore-step measured on the small example): hours for the cement to go. Not yet benchmarked.
 #   reactdem run inputs/entrada/alteration_oedometric.yaml --out out/entrada_alteration
 scenario: alteration
-title: Entrada sample, CO2 brine dissolving calcite cement and pore-filling calcite, oedometric
+title: Entrada sample, CO2 brine dissolving calcite and hematite cement and pore-filling calcite, oedometric
 seed: 1
 dem:
   density: 2650 kg/m3
@@ -26,7 +24,7 @@ dem:
     tensile_strength: 25 MPa
     shear_strength: 25 MPa
     gap_tolerance: 0.05
-    cement: calcite
+    cement_fractions: {calcite: 0.9, hematite: 0.1}
 sample:
   shape: cylinder
   diameter: 1.27 mm
@@ -46,16 +44,16 @@ boundary:
 chemistry:
   mode: computed
   database: builtin
-  components: [Na, Cl, C, Ca]
+  components: [Na, Cl, C, Ca, Fe(3), Fe(2), C(-4)]
 brine:
   temperature: 50 degC
   pressure: 10 MPa
-  molalities: {Na: 1, Cl: 1}
+  molalities: {Na: 1, Cl: 1, C(-4): 0.01}
   co2_saturated: true
 initial:
   temperature: 50 degC
   pressure: 10 MPa
-  molalities: {Na: 1, Cl: 1}
+  molalities: {Na: 1, Cl: 1, C(-4): 0.01}
   co2_saturated: true
   co2_fugacity: 0.1 atm
   equilibrate_with: [Calcite]
@@ -65,6 +63,19 @@ kinetics:
       moles: 1 mol
       area: 1 m2
       rate: {model: transition_state, preset: palandri_kharaka_calcite, pco2: fugacity_atm}
+    - phase: Hematite
+      moles: 1 mol
+      area: 1 m2
+      reactions:
+        - name: acid_neutral
+          rate: {preset: palandri_kharaka_hematite}
+        - name: reductive
+          reaction: "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O"
+          rate:
+            model: transition_state
+            affinity: {none: true}
+            mechanisms:
+              - {name: reductive_CH4, log10_k25: -9.0, activation_energy: 66.2 kJ/mol, activities: {CH4: 1}}
 solver:
   rtol: 1e-8
   atol: 1e-20
@@ -72,6 +83,7 @@ network:
   axis: z
   surfaces:
     - {phase: Calcite, on: bonds, mineral: calcite}
+    - {phase: Hematite, on: bonds, mineral: hematite}
     - {phase: Calcite, on: grains, mineral: calcite}
 transport:
   pressure_drop: 2.5 Pa        # about 1 kPa/m along the 2.54 mm axis

@@ -339,6 +339,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["network"]["pore_volume_time_s"] = net->pore_volume_time();
     summary["alteration"]["network"]["pore_volumes"] = res.rows.back().t / net->pore_volume_time();
     summary["alteration"]["network"]["mass_balance_relative_error"] = net->transport().balance().relative_error();
+    summary["alteration"]["network"]["pores_without_reactions"] = net->network().tiny_pores;
     summary["alteration"]["unbooked_mol"] = unbooked;
   }
   if (sc.then_triaxial) {

@@ -276,9 +276,13 @@ const Eigen::VectorXd& KineticCell::advance(double dt) {
   m.cv->add_stats(m.stats, n);
   m.stats.speciations += m.rhs.speciations - spec0;
   m.stats.speciation_iterations += m.rhs.iterations - it0;
-  if (flag < 0)
-    throw ModelError(fmt::format("CVODE failed at t = {:g} s of a {:g} s step (flag {}){}", t, dt, flag,
-                                 m.rhs.last_error.empty() ? "" : ": " + m.rhs.last_error));
+  if (flag < 0) {
+    // What the cell held, so that a failing pore of a network can be told apart.
+    std::string held = fmt::format("; the cell: {:.4g} mol water, atol {:.3g}", m.p.initial.water_moles, m.p.atol);
+    for (const auto& mn : m.p.minerals) held += fmt::format(", {} {:.4g} mol on {:.4g} m2", mn.name, mn.moles0, mn.area0);
+    throw ModelError(fmt::format("CVODE failed at t = {:g} s of a {:g} s step (flag {}){}{}", t, dt, flag,
+                                 m.rhs.last_error.empty() ? "" : ": " + m.rhs.last_error, held));
+  }
   for (int k = 0; k < n; ++k) m.step[k] = NV_Ith_S(m.cv->y, k);
   for (int k = 0; k < n; ++k) {
     const auto& R = m.p.reactions[static_cast<std::size_t>(k)];

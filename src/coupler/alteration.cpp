@@ -178,12 +178,14 @@ double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::arr
     // Rounding floor: each volume is a difference of two O(V) numbers, good to a few ulps of V;
     // 64 eps of the volume the items held is that floor when a step removes very little of it.
     const double floor = 64.0 * std::numeric_limits<double>::epsilon() * held[m];
-    const double e_m = std::fabs(lost[m] - booked[m]) / scale;
+    // Reported: the relative error, with the rounding floor as the smallest denominator (so a step
+    // that removes 1e-8 of a bond's cement is not reported at 1e-8 for its rounding alone).
+    const double e_m = std::fabs(lost[m] - booked[m]) / std::fmax(scale, floor / spec.conservation_tolerance);
     err = std::fmax(err, e_m);
-    if (e_m > spec.conservation_tolerance && std::fabs(lost[m] - booked[m]) > floor)
+    if (e_m > spec.conservation_tolerance)
       throw ModelError(fmt::format(
           "conservation violated for {}: the solids lost {:.12g} m3 but {:.12g} m3 were dissolved or detached (relative error "
-          "{:.3g} > {:g}); worst: {} {} (lost {:.6g} m3, booked {:.6g} m3)",
+          "{:.3g} > {:g}, rounding floor included); worst: {} {} (lost {:.6g} m3, booked {:.6g} m3)",
           dem::kMineralNames[m], lost[m], booked[m], e_m, spec.conservation_tolerance, worst_is_bond ? "bond" : "grain",
           worst_item ? worst_item->id : -1, worst_item ? worst_item->v_before : 0.0,
           worst_item ? worst_item->dissolved + worst_item->detached : 0.0));

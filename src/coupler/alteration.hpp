@@ -56,7 +56,7 @@ struct AlterationRow {
   double cement_volume = 0;     ///< intact bonds' cement (m^3)
   long relax_steps = 0;
   double unbalanced_ratio = 0, stress_error = 0;
-  double conservation_error = 0;  ///< largest relative error of the step (-)
+  double conservation_error = 0;  ///< largest relative error of the step over the minerals, denominator at least the rounding floor / tolerance (-)
   long step = 0;                  ///< coupled step
 };
 

@@ -28,9 +28,19 @@ PoreMinerals pore_minerals(const pore::PoreNetwork& net, const pore::Packing& p,
   for (std::size_t q = 0; q < np; ++q)
     for (auto k = net.pore_grain.offset[q]; k < net.pore_grain.offset[q + 1]; ++k)
       grain_area_total[static_cast<std::size_t>(net.pore_grain.index[static_cast<std::size_t>(k)])] += net.pore_grain.value[static_cast<std::size_t>(k)];
+  // Pores with (almost) no fluid - slivers the merging left, a 1e-30 m3 pore met on a cylinder's
+  // prism - would make a kinetic cell of 1e-25 mol of water that CVODE cannot integrate; they carry
+  // no reactions (their share of a surface, ~1e-12 of it, is not dissolved) and are counted.
+  double mean_volume = 0.0;
+  for (std::size_t q = 0; q < np; ++q) mean_volume += net.volume[static_cast<Eigen::Index>(q)];
+  mean_volume /= static_cast<double>(std::max<std::size_t>(np, 1));
   for (std::size_t q = 0; q < np; ++q) {
     std::vector<double>& area = pm.area[q];
     std::vector<double>& moles = pm.moles[q];
+    if (net.volume[static_cast<Eigen::Index>(q)] < kTinyPoreFraction * mean_volume) {
+      ++pm.tiny_pores;
+      continue;
+    }
     for (const auto& s : specs) {
       const auto& csr = s.on_bonds ? net.pore_bond : net.pore_grain;
       for (auto k = csr.offset[q]; k < csr.offset[q + 1]; ++k) {
@@ -100,6 +110,7 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
   nt.specs = specs;
   const PoreMinerals pm = pore_minerals(net, p, specs, nm);
   nt.surfaces = pm.surfaces;
+  nt.tiny_pores = pm.tiny_pores;
   nt.mineral_moles0.assign(nm, 0.0);
   const double scale_ref = initial.state.water_kg;
   for (std::size_t q = 0; q < np; ++q) {

@@ -44,6 +44,7 @@ struct NetworkTransport {
   double water_rate = 0;      ///< kg/s through the sample
   std::vector<double> mineral_moles0;  ///< per kinetic mineral, in the whole sample
   std::vector<SurfaceSpec> specs;      ///< the surfaces it was built with
+  long tiny_pores = 0;                 ///< pores without reactions (PoreMinerals::tiny_pores)
 };
 
 /// Per pore: its surfaces, and per kinetic mineral the area (m^2) and the amount (mol) behind them
@@ -51,7 +52,10 @@ struct NetworkTransport {
 struct PoreMinerals {
   std::vector<std::vector<PoreSurface>> surfaces;
   std::vector<std::vector<double>> area, moles;
+  long tiny_pores = 0;  ///< pores below kTinyPoreFraction of the mean fluid volume: no reactions
 };
+/// Fluid volume, as a fraction of the mean pore's, below which a pore carries no reactions (-).
+inline constexpr double kTinyPoreFraction = 1e-9;
 PoreMinerals pore_minerals(const pore::PoreNetwork& net, const pore::Packing& packing, const std::vector<SurfaceSpec>& specs,
                            std::size_t n_minerals);
 

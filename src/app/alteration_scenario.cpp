@@ -10,6 +10,8 @@
 #include <unordered_map>
 
 #include "app/chem_scenario.hpp"
+#include "app/ensemble.hpp"
+#include "io/atomic_file.hpp"
 #include "app/transport_scenario.hpp"
 #include "chem/brine.hpp"
 #include "coupler/computed.hpp"
@@ -369,6 +371,62 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   out.write_summary(summary);
   if (sc.base.output.plot) run_plot_script("plot_alteration.py", opt.out, opt.quiet);
   return summary;
+}
+
+}  // namespace rd::app
+
+namespace rd::app {
+
+nlohmann::json run_compare(const CompareOptions& opt) {
+  if (opt.scenarios.size() < 2) throw InputError("reactdem compare: give two or more alteration scenario files");
+  std::vector<EnsemblePoint> pts;
+  for (std::size_t k = 0; k < opt.scenarios.size(); ++k) {
+    // Every file is validated first (and must be an alteration), so a bad one fails in milliseconds.
+    RunOptions ro;
+    ro.scenario_file = opt.scenarios[k];
+    ro.overrides = opt.overrides;
+    auto doc = load_scenario(ro);
+    if (scenario_kind(*doc) != "alteration")
+      throw InputError(fmt::format("{}: reactdem compare runs alteration scenarios, this is scenario: {}", opt.scenarios[k],
+                                   scenario_kind(*doc)));
+    check_alteration_scenario(*doc);
+    EnsemblePoint p;
+    p.scenario = opt.scenarios[k];
+    p.out = opt.out / fmt::format("{}_{}", k + 1, std::filesystem::path(opt.scenarios[k]).stem().string());
+    pts.push_back(p);
+  }
+  io::ensure_dir(opt.out);
+  const auto res = run_ensemble("", opt.overrides, pts, opt.jobs);
+  // Columns in the order of histories/alteration (the union over the runs: minerals may differ).
+  std::vector<std::string> keys;
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    if (!res[k].ok) throw ModelError(fmt::format("{} failed: {}", opt.scenarios[k], res[k].error));
+    const nlohmann::json& fin = res[k].summary["alteration"]["final"];
+    for (const auto& key : read_history((pts[k].out / "run.h5").string(), "alteration").columns)
+      if (fin.contains(key) && std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+    list.push_back({{"scenario", opt.scenarios[k]}, {"out", pts[k].out.string()}, {"title", res[k].summary["title"]},
+                    {"final", fin}, {"max_conservation_error", res[k].summary["alteration"]["max_conservation_error"]}});
+  }
+  // One table: scenario, title, then the union of the final rows' keys (empty where a run has none).
+  std::string csv = "scenario,title";
+  for (const auto& key : keys) csv += "," + key;
+  csv += "\n";
+  for (const auto& e : list) {
+    std::string title = e["title"].get<std::string>();
+    std::replace(title.begin(), title.end(), ',', ';');
+    csv += e["scenario"].get<std::string>() + "," + title;
+    for (const auto& key : keys) {
+      csv += ",";
+      if (e["final"].contains(key) && e["final"][key].is_number()) csv += fmt::format("{:.10g}", e["final"][key].get<double>());
+    }
+    csv += "\n";
+  }
+  io::write_text_atomic(opt.out / "compare.csv", csv);
+  const nlohmann::json j = {{"scenarios", list}};
+  io::write_text_atomic(opt.out / "compare.json", j.dump(2) + "\n");
+  run_plot_script("plot_compare.py", opt.out, true);
+  return j;
 }
 
 }  // namespace rd::app

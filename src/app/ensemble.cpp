@@ -79,7 +79,8 @@ std::vector<EnsembleResult> run_ensemble(const std::string& scenario_file, const
       const EnsemblePoint& p = points[next];
       fs::create_directories(p.out);
       std::vector<std::string> args{"run"};
-      if (!scenario_file.empty()) args.push_back(scenario_file);
+      if (!p.scenario.empty()) args.push_back(p.scenario);
+      else if (!scenario_file.empty()) args.push_back(scenario_file);
       for (const std::string& s : {std::string("--out"), p.out.string(), std::string("--quiet")}) args.push_back(s);
       if (threads > 0) {
         args.push_back("--threads");

@@ -13,6 +13,7 @@ namespace rd::app {
 struct EnsemblePoint {
   std::vector<std::string> overrides;  ///< KEY=VALUE, applied after the base overrides
   std::filesystem::path out;           ///< the run's output folder
+  std::string scenario;                ///< this point's scenario file; empty = the ensemble's
 };
 
 struct EnsembleResult {

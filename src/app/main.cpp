@@ -97,6 +97,13 @@ int main(int argc, char** argv) {
   cmd_perm->add_flag("--json", perm_json, "print one JSON object");
 
   std::string h5, hist, csv;
+  rd::app::CompareOptions cmp;
+  std::string cmp_out = "compare";
+  auto* cmd_compare = app.add_subcommand("compare", "run alteration scenarios side by side: one table, overlaid plots");
+  cmd_compare->add_option("scenarios", cmp.scenarios, "alteration scenario files (two or more)")->required()->check(CLI::ExistingFile);
+  cmd_compare->add_option("--out,-o", cmp_out, "output folder (created)")->capture_default_str();
+  cmd_compare->add_option("--jobs,-j", cmp.jobs, "runs at a time (one thread each)")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd_compare->add_option("--set", cmp.overrides, "override a value in every scenario: KEY.PATH=VALUE (repeatable)");
   auto* cmd_export = app.add_subcommand("export", "export a history table of a run file to CSV");
   cmd_export->add_option("run_file", h5, "run HDF5 file (out/run.h5)")->required();
   cmd_export->add_option("--history", hist, "history name (e.g. compression)")->required();
@@ -253,6 +260,14 @@ int main(int argc, char** argv) {
                    j["time_s"]["extraction"].get<double>(), j["time_s"]["flow"].get<double>());
         for (const auto& pr : j["health"]["problems"]) fmt::print("  warning: {}\n", pr.get<std::string>());
       }
+    } else if (cmd_compare->parsed()) {
+      cmp.out = cmp_out;
+      const nlohmann::json j = rd::app::run_compare(cmp);
+      fmt::print("reactdem: {} alteration scenarios compared in {}/ (compare.csv, compare.json, compare.png)\n",
+                 j["scenarios"].size(), cmp_out);
+      for (const auto& e : j["scenarios"])
+        fmt::print("  {}: axial strain {:.4e}, k0 {:.4f}, bonds intact {}\n", e["scenario"].get<std::string>(),
+                   e["final"]["axial_strain"].get<double>(), e["final"]["k0"].get<double>(), e["final"]["bonds_intact"].get<double>());
     } else if (cmd_default->parsed()) {
       std::cout << rd::app::kDefaultScenario;
     } else if (cmd_export->parsed()) {

@@ -144,7 +144,7 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
     base.insert(base.end(), s.begin(), s.end());
   }
   std::vector<EnsemblePoint> pts;
-  for (std::size_t k = 0; k < sets.size(); ++k) pts.push_back({sets[k], opt.out / fmt::format("run_{:03d}", k)});
+  for (std::size_t k = 0; k < sets.size(); ++k) pts.push_back({sets[k], opt.out / fmt::format("run_{:03d}", k), {}});
   if (!opt.quiet) fmt::print("reactdem: sweep of {} runs, {} at a time\n", pts.size(), opt.jobs);
   const auto res = run_ensemble(opt.scenario_file, base, pts, opt.jobs);
 
@@ -290,7 +290,7 @@ nlohmann::json run_calibration(const CalibrateOptions& opt) {
   nlohmann::json history = nlohmann::json::array();
   long evals = 0;
   auto objective = [&](const std::vector<double>& x) {
-    const std::vector<EnsemblePoint> pts{{overrides_for(x), opt.out / fmt::format("eval_{:03d}", evals)}};
+    const std::vector<EnsemblePoint> pts{{overrides_for(x), opt.out / fmt::format("eval_{:03d}", evals), {}}};
     const auto r = run_ensemble(scenario, shared, pts, 1, opt.jobs > 1 ? opt.jobs : 0);
     double f = 0.0;
     nlohmann::json h = {{"evaluation", evals}, {"overrides", pts[0].overrides}};

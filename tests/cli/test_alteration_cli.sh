@@ -5,7 +5,7 @@
 # in ParaView when pvpython is installed); `reactdem export --history alteration` gives the same
 # table; the permeability column holds the pore network's reading every 2nd row; --check validates;
 # the computed-chemistry example (shortened) fills the effluent columns and the network summary,
-# and refuses a prescribed: section.
+# and refuses a prescribed: section; `reactdem compare` writes one table and an overlaid plot.
 set -u
 exe=$1; out=$2; root=$(cd "$(dirname "$0")/../.." && pwd)
 rm -rf "$out"; mkdir -p "$out"
@@ -72,6 +72,15 @@ PY
 "$exe" run "$root/inputs/examples/computed_oedometric.yaml" --check --set prescribed.bond_area_rate=0.1/s > /dev/null 2> "$out/err.txt"; rc=$?
 [ $rc -eq 2 ] || fail "prescribed key under computed: exit $rc"
 grep -q "prescribed" "$out/err.txt" || fail "prescribed key message: $(cat "$out/err.txt")"
+# reactdem compare: two scenarios side by side, one table in the history's column order, a plot.
+"$exe" compare "$ex" "$root/inputs/examples/layered_oedometric.yaml" --out "$out/cmp" --set alteration.duration=6s > "$out/cmp.txt" \
+  || fail "compare"
+head -1 "$out/cmp/compare.csv" | grep -q '^scenario,title,t_s,axial_strain,lateral_strain,' || fail "compare.csv header: $(head -1 "$out/cmp/compare.csv")"
+[ "$(wc -l < "$out/cmp/compare.csv")" -eq 3 ] || fail "compare.csv rows"
+if $py -c "import matplotlib" 2> /dev/null; then [ -s "$out/cmp/compare.png" ] || fail "missing compare.png"; fi
+"$exe" compare "$ex" "$root/inputs/transport/column_kin.yaml" --out "$out/cmp2" 2> "$out/cmp_err.txt"; rc=$?
+[ $rc -eq 2 ] || fail "compare of a transport scenario: exit $rc"
+grep -q "runs alteration scenarios" "$out/cmp_err.txt" || fail "compare message: $(cat "$out/cmp_err.txt")"
 # The paper-size inputs validate (too long to run here).
 for f in alteration_oedometric altered_triaxial; do
   "$exe" run "$root/inputs/entrada/$f.yaml" --check > /dev/null || fail "inputs/entrada/$f.yaml does not validate"

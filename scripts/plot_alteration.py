@@ -4,8 +4,6 @@
 usage: plot_alteration.py OUT_DIR    writes OUT_DIR/alteration.png from histories/alteration.csv:
 strains, k0 and boundary stresses, bonds (intact, dissolved, broken) and dissolved moles vs time.
 """
-import csv
-import math
 import os
 import sys
 
@@ -14,22 +12,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-
-    def num(v):
-        try:
-            return float(v)
-        except ValueError:
-            return math.nan
-
-    return {k: [num(r[k]) for r in rows] for k in rows[0]} if rows else {}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_util import read_history, save_png  # noqa: E402
 
 
 def main(out):
-    h = read(os.path.join(out, "histories", "alteration.csv"))
+    h = read_history(os.path.join(out, "histories", "alteration.csv"))
     if not h:
         return
     t = h["t_s"]
@@ -65,9 +53,7 @@ def main(out):
     a.legend()
     fig.suptitle("coupled alteration under constant boundary stress")
     fig.tight_layout()
-    tmp = os.path.join(out, ".alteration.png.tmp")
-    fig.savefig(tmp, dpi=110, format="png")
-    os.replace(tmp, os.path.join(out, "alteration.png"))
+    save_png(fig, os.path.join(out, "alteration.png"))
 
 
 if __name__ == "__main__":

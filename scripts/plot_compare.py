@@ -4,9 +4,7 @@
 usage: plot_compare.py DIR    reads DIR/compare.json and each run's histories/alteration.csv;
 writes DIR/compare.png: axial strain, k0, bonds intact and dissolved moles against time.
 """
-import csv
 import json
-import math
 import os
 import sys
 
@@ -15,23 +13,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def num(v):
-    try:
-        return float(v)
-    except ValueError:
-        return math.nan
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_util import read_history, save_png  # noqa: E402
 
 
 def main(out):
     runs = json.load(open(os.path.join(out, "compare.json")))["scenarios"]
     fig, ax = plt.subplots(2, 2, figsize=(12, 8))
     for r in runs:
-        with open(os.path.join(r["out"], "histories", "alteration.csv")) as f:
-            rows = list(csv.DictReader(f))
-        if not rows:
+        h = read_history(os.path.join(r["out"], "histories", "alteration.csv"))
+        if not h:
             continue
-        h = {k: [num(x[k]) for x in rows] for k in rows[0]}
         label = os.path.basename(r["scenario"])
         t = h["t_s"]
         ax[0][0].plot(t, [100 * v for v in h["axial_strain"]], label=label)
@@ -47,9 +39,7 @@ def main(out):
         a.legend(fontsize=8)
     fig.suptitle("alteration scenarios compared")
     fig.tight_layout()
-    tmp = os.path.join(out, ".compare.png.tmp")
-    fig.savefig(tmp, dpi=110, format="png")
-    os.replace(tmp, os.path.join(out, "compare.png"))
+    save_png(fig, os.path.join(out, "compare.png"))
 
 
 if __name__ == "__main__":

@@ -446,3 +446,27 @@ TEST(ComputedAlteration, TheLieSplitConvergesAsTheStepShrinks) {
   EXPECT_GT(std::fabs(n[1] - n[0]), 1.5 * std::fabs(n[2] - n[1]));
   EXPECT_LT(std::fabs(n[2] / n[1] - 1.0), 0.10);
 }
+
+TEST(Alteration, OedometricCylinderHasNoLateralStrainAndHoldsTheVerticalStress) {
+  // The rigid lateral wall of a cylinder (zero lateral strain) with the top platen a servo: the
+  // lateral strain stays exactly zero (rigid segments do not move), sigma_v within 1 %, and the
+  // sample shortens as its bonds thin.
+  DemEngine e(params());
+  std::mt19937_64 rng(3);
+  dem::SampleSpec s;
+  s.shape = dem::SampleShape::cylinder;
+  s.diameter = 0.4e-3;
+  s.height = 0.8e-3;
+  s.n_z = 3;
+  s.n_theta = 6;
+  dem::build_sample(e, s, rng);
+  e.install_bonds(rng);
+  e.set_time_step(e.critical_time_step());
+  const auto res = dissolve_bonds(e, oedometric(20.0, 0.0), 0.04);
+  for (const auto& r : res.rows) {
+    EXPECT_EQ(r.lateral_strain, 0.0) << r.t;
+    EXPECT_NEAR(r.sigma_axial / 2e6, 1.0, 0.01) << r.t;
+  }
+  EXPECT_GT(res.rows.back().axial_strain, 0.0);
+  EXPECT_GT(res.rows.back().k0, 0.0);
+}

@@ -34,6 +34,24 @@ std::unique_ptr<ChemistrySetup> load_database(const std::string& database, const
   return c;
 }
 
+/// chemistry.extra_salting_out: {SPECIES: {b: kg/mol, b_T: kg/(mol K)}} -> ChemicalSystem::extra_b(_t).
+void read_extra_salting_out(ConfigNode node, ChemicalSystem& sys) {
+  const auto names = node.keys();
+  if (names.empty()) return;
+  const auto ns = sys.species.size();
+  sys.extra_b.assign(ns, 0.0);
+  sys.extra_b_t.assign(ns, 0.0);
+  for (const auto& sp : names) {
+    const int i = sys.species_index(sp);
+    if (i < 0) node.fail(sp, fmt::format("species '{}' is not in the chemical system{}", sp, did_you_mean(sp, sys.species)));
+    ConfigNode e = node.section(sp);
+    // |b| <= 1 kg/mol: measured Setschenow coefficients of gases in salt solutions are 0.05-0.2.
+    sys.extra_b[i] = e.number("b", 0.0, Range::between(-1.0, 1.0));
+    sys.extra_b_t[i] = e.number("b_T", 0.0, Range::between(-0.01, 0.01));
+    e.finish();
+  }
+}
+
 std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::string& scenario_file) {
   const std::string dbname = node.string("database", "builtin");
   const std::string db = resolve_database(dbname, scenario_file);
@@ -52,7 +70,6 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
   const std::string act = node.choice("activity_model", {"database", "wateq", "davies", "bdot", "ideal"}, "database");
   opts.activity_from_database = act == "database";
   if (act != "database") opts.activity = parse_activity_model(act);
-  node.finish();
   // Errors of the database files name their own file:line; those of the system's make-up are put
   // on the scenario key that chose it.
   auto chem = load_database(db, extra);
@@ -64,6 +81,8 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
     if (what.find("Pitzer") != std::string::npos) node.fail("database", what);
     node.fail("components", what);
   }
+  read_extra_salting_out(node.section("extra_salting_out"), chem->sys);
+  node.finish();
   return chem;
 }
 
@@ -209,6 +228,7 @@ void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, Batc
       m.area_model = am == "constant" ? AreaModel::kConstant : am == "grain" ? AreaModel::kGrain : AreaModel::kSpecific;
       if (m.area_model == AreaModel::kSpecific) m.specific_area = mn.quantity("specific_area", Dim::specific_area, std::nullopt, Range::positive());
       else m.area0 = mn.quantity("area", Dim::area, std::nullopt, Range::positive());
+      if (m.area_model == AreaModel::kGrain) m.area_exponent = mn.number("area_exponent", m.area_exponent, Range::between(0.0, 5.0));
       const int mi = static_cast<int>(p.minerals.size());
       p.minerals.push_back(m);
       auto add_reaction = [&](ConfigNode& r, const std::string& name, bool custom_allowed) {
@@ -274,19 +294,18 @@ BatchScenario parse_batch_scenario(ConfigDocument& doc) {
   return sc;
 }
 
-nlohmann::json run_batch_scenario(const RunOptions& opt) {
-  auto doc = load_scenario(opt);
-  BatchScenario sc = parse_batch_scenario(*doc);
-  const ChemicalSystem& sys = sc.chem->sys;
-  const auto wall0 = std::chrono::steady_clock::now();
-  const Brine brine = make_brine(sys, sc.brine);
+BatchResult solve_batch(BatchScenario& sc, Brine& brine) {
+  brine = make_brine(sc.chem->sys, sc.brine);
   BatchProblem& p = sc.problem;
   p.initial = brine.input;
   p.phi_co2 = brine.phi_co2;
   p.co2_fugacity_atm = brine.fugacity_co2_atm;
-  const BatchResult res = run_batch(p);
+  return run_batch(p);
+}
 
-  // Table.
+io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {
+  const ChemicalSystem& sys = sc.chem->sys;
+  const BatchProblem& p = sc.problem;
   std::vector<std::string> cols{"t_s", "pH"};
   const int nb = sys.n_basis();
   for (int b = 1; b < nb; ++b) {
@@ -303,8 +322,6 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
   std::vector<int> fe_basis;
   for (int b = 1; b < nb; ++b)
     if (sys.basis_element[b].rfind("Fe", 0) == 0) fe_basis.push_back(b);
-  std::vector<std::vector<double>> dissolved(p.minerals.size());
-  std::vector<double> times;
   for (const auto& rec : res.records) {
     std::vector<double> row{rec.t, rec.state.ph()};
     const Eigen::VectorXd T = component_totals(sys, rec.state);
@@ -316,18 +333,32 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
     for (const auto& m : p.minerals) row.push_back(rec.si[m.phase]);
     std::vector<double> d(p.minerals.size(), 0.0);
     for (std::size_t k = 0; k < p.reactions.size(); ++k) d[p.reactions[k].mineral] += rec.extents[static_cast<Eigen::Index>(k)];
-    for (std::size_t m = 0; m < d.size(); ++m) {
-      row.push_back(d[m]);
-      dissolved[m].push_back(d[m]);
-    }
+    for (double x : d) row.push_back(x);
     for (std::size_t k = 0; k < p.reactions.size(); ++k) row.push_back(rec.rates[static_cast<Eigen::Index>(k)]);
     row.push_back(rec.state.ionic_strength);
     row.push_back(rec.state.water_kg);
     row.push_back(rec.f_co2_atm);
     row.push_back(std::exp(rec.state.ln_aw));
     table.append(row);
-    times.push_back(rec.t);
   }
+  return table;
+}
+
+nlohmann::json run_batch_scenario(const RunOptions& opt) {
+  auto doc = load_scenario(opt);
+  BatchScenario sc = parse_batch_scenario(*doc);
+  const ChemicalSystem& sys = sc.chem->sys;
+  const auto wall0 = std::chrono::steady_clock::now();
+  Brine brine;
+  const BatchResult res = solve_batch(sc, brine);
+  const BatchProblem& p = sc.problem;
+  const int nb = sys.n_basis();
+  const io::Table table = kinetics_table(sc, res);
+  const std::vector<std::string> cols = table.columns;
+  std::vector<double> times;
+  for (const auto& rec : res.records) times.push_back(rec.t);
+  std::vector<std::vector<double>> dissolved;
+  for (const auto& m : p.minerals) dissolved.push_back(table.column("dissolved_" + m.name + "_mol"));
 
   // Conservation: element totals of solution + reacted minerals against t = 0.
   const Eigen::VectorXd e0 = element_totals(sys, res.records.front().state);

@@ -22,6 +22,7 @@
 #include "app/scenario.hpp"
 #include "chem/batch.hpp"
 #include "chem/brine.hpp"
+#include "io/table.hpp"
 
 namespace rd::app {
 
@@ -57,6 +58,10 @@ std::string molality_column(const std::string& element);
 chem::BrineRecipe read_brine(ConfigNode b);
 /// Reads and validates every key of a batch scenario (builds the chemical system).
 BatchScenario parse_batch_scenario(ConfigDocument& doc);
+/// Makes the brine of a parsed batch scenario, puts it in the problem and integrates the batch.
+chem::BatchResult solve_batch(BatchScenario& sc, chem::Brine& brine);
+/// The `kinetics` history of a batch result (t_s, pH, <element>_molal, SI_, dissolved_, rate_, ...).
+io::Table kinetics_table(const BatchScenario& sc, const chem::BatchResult& res);
 /// Runs a batch scenario; returns the summary (also in OUT/summary.json).
 nlohmann::json run_batch_scenario(const RunOptions& opt);
 

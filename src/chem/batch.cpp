@@ -370,7 +370,7 @@ Eigen::MatrixXd batch_jacobian(const BatchProblem& p, const Eigen::VectorXd& y) 
 double KineticMineral::area(double n) const {
   switch (area_model) {
     case AreaModel::kConstant: return area0;
-    case AreaModel::kGrain: return moles0 > 0 ? area0 * std::pow(std::max(n, 0.0) / moles0, 2.0 / 3.0) : 0.0;
+    case AreaModel::kGrain: return moles0 > 0 ? area0 * std::pow(std::max(n, 0.0) / moles0, area_exponent) : 0.0;
     case AreaModel::kSpecific: return specific_area * molar_mass * std::max(n, 0.0);
   }
   return area0;

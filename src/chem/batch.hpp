@@ -8,8 +8,8 @@
 // right-hand side,  dy_k/dt = A_m(n_m) r_k(speciate(T(y))),  n_m = n_m0 - sum_{k of m} y_k.
 // Open systems keep CO2(g) at a fixed fugacity as an equilibrium constraint of the speciation (the
 // gas is then a source of C, H and O; its transfer is reported).
-// Reactive surface area (m^2): constant A0; "grain": A0 (n/n0)^(2/3) (shrinking grains,
-// Lasaga 1998); "specific": s M n (m^2/kg x kg/mol x mol). The coupler sets areas per cell.
+// Reactive surface area (m^2): constant A0; "grain": A0 (n/n0)^p, p = 2/3 for shrinking spheres
+// (Lasaga 1998), any p >= 0 by the scenario key area_exponent; "specific": s M n (m^2/kg x kg/mol x mol). The coupler sets areas per cell.
 #pragma once
 #include <Eigen/Dense>
 #include <memory>
@@ -30,6 +30,7 @@ struct KineticMineral {
   AreaModel area_model = AreaModel::kConstant;
   double area0 = 1.0;         ///< m^2 at t = 0 (constant, grain)
   double specific_area = 0;   ///< m^2/kg (specific)
+  double area_exponent = 2.0 / 3.0;  ///< p of the grain model A = A0 (n/n0)^p (2/3: shrinking spheres)
   double area(double moles) const;  ///< m^2 at the current amount
 };
 

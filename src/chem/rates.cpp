@@ -36,21 +36,29 @@ double Mechanism::k(double T) const {
 
 double TransitionStateRate::mechanism_rate(const Mechanism& m, const RateInput& in) const {
   double r = m.k(in.temperature);
+  if (mod.activation_energy_offset != 0.0)
+    r *= std::exp(-mod.activation_energy_offset / kR * (1.0 / in.temperature - 1.0 / 298.15));
   for (const auto& [i, n] : m.activities) r *= std::pow(10.0, n * in.state->activity_log10(i));
   if (m.water_activity) r *= std::exp(in.state->ln_aw);
   if (m.pco2_exponent != 0.0) {
     const double pc = pco2 == PCO2Convention::kFugacityAtm ? in.f_co2_atm : in.f_co2_atm / in.phi_co2 * 1.01325;
-    r *= std::pow(std::max(pc, 0.0), m.pco2_exponent);
+    const double n = std::isnan(mod.pco2_exponent) ? m.pco2_exponent : mod.pco2_exponent;
+    r *= std::pow(std::max(pc, 0.0), n);
   }
   return r;
 }
 
 double TransitionStateRate::specific_rate(const RateInput& in) const {
-  double sum = 0.0;
-  for (const auto& m : mechanisms) sum += mechanism_rate(m, in);
-  if (!affinity) return sum;
-  const double x = 1.0 - std::pow(10.0, p * in.log10_omega);
-  return sum * (q == 1.0 ? x : std::copysign(std::pow(std::abs(x), q), x));
+  double r = 0.0;
+  for (const auto& m : mechanisms) r += mechanism_rate(m, in);
+  if (affinity) {
+    const double x = 1.0 - std::pow(10.0, p * in.log10_omega);
+    r *= q == 1.0 ? x : std::copysign(std::pow(std::abs(x), q), x);
+  }
+  if (mod.inhibitor >= 0)
+    r /= 1.0 + std::pow(10.0, mod.inhibition_order * (in.state->activity_log10(mod.inhibitor) - mod.log10_inhibition_k));
+  if (mod.max_rate > 0.0) r /= 1.0 + std::abs(r) / mod.max_rate;
+  return r;
 }
 
 double PwpRate::k1(double T) { return std::pow(10.0, 0.198 - 444.0 / T); }
@@ -91,6 +99,36 @@ std::unique_ptr<TransitionStateRate> palandri_kharaka(const std::string& mineral
   throw InputError(fmt::format("no Palandri & Kharaka (2004) preset for '{}' (have: {})", mineral,
                                join(palandri_kharaka_minerals(), ", ")));
 }
+
+namespace {
+/// The optional factors of RateModifiers, each its own key of `rate:`.
+void read_modifiers(ConfigNode& node, const ChemicalSystem& sys, TransitionStateRate& law) {
+  RateModifiers& m = law.mod;
+  m.activation_energy_offset =
+      node.quantity("activation_energy_offset", Dim::molar_energy, m.activation_energy_offset, Range::between(-2e5, 2e5));
+  if (node.has("pco2_exponent")) {
+    bool any = false;
+    for (const auto& mech : law.mechanisms) any = any || mech.pco2_exponent != 0.0;
+    if (!any) node.fail("pco2_exponent", "no mechanism of this rate has a P_CO2 term to change");
+    m.pco2_exponent = node.number("pco2_exponent", std::nullopt, Range::between(-5, 5));
+  }
+  if (node.has("inhibition")) {
+    ConfigNode inh = node.section("inhibition");
+    const std::string sp = inh.string("species", std::nullopt);
+    m.inhibitor = sys.species_index(sp);
+    if (m.inhibitor < 0)
+      inh.fail("species", fmt::format("species '{}' is not in the chemical system{}", sp, did_you_mean(sp, sys.species)));
+    m.log10_inhibition_k = inh.number("log10_k", std::nullopt, Range::between(-15, 5));
+    m.inhibition_order = inh.number("order", 1.0, Range::between(0.1, 5));
+    inh.finish();
+  }
+  if (node.has("transport_limit")) {
+    ConfigNode tl = node.section("transport_limit");
+    m.max_rate = std::pow(10.0, tl.number("log10_max_rate", std::nullopt, Range::between(-15, 2)));
+    tl.finish();
+  }
+}
+}  // namespace
 
 std::unique_ptr<RateLaw> make_rate_law(ConfigNode node, const ChemicalSystem& sys) {
   const std::string model = node.choice("model", rate_models(), "transition_state");
@@ -142,6 +180,7 @@ std::unique_ptr<RateLaw> make_rate_law(ConfigNode node, const ChemicalSystem& sy
   }
   if (law->mechanisms.empty())
     node.fail("mechanisms", "a transition_state rate needs a preset or at least one mechanism");
+  read_modifiers(node, sys, *law);
   node.finish();
   return law;
 }

@@ -15,6 +15,7 @@
 //   log k1 = 0.198 - 444/T, log k2 = 2.84 - 2177/T,
 //   log k3 = -5.86 - 317/T (T <= 298.15 K) or -1.10 - 1737/T (T > 298.15 K).
 #pragma once
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,12 +55,30 @@ struct Mechanism {
   double k(double T) const;      ///< mol m-2 s-1 at T (K)
 };
 
+/// Optional factors on a transition-state rate, each the scenario key of one model extension of the
+/// diagnosis (src/analysis/mechanisms):
+///   activation_energy_offset dEa: every k_mech(T) uses Ea + dEa (J/mol);
+///   pco2_exponent: replaces n_c of every mechanism with a P_CO2 term (NaN: keep the preset's);
+///   inhibition (Langmuir adsorption inhibition, Lasaga 1998 "Kinetic theory in the Earth
+///     sciences" sec. 7.8): r / (1 + (a_s / K_I)^n) with a_s the activity of `species`;
+///   transport_limit (mixed kinetics, surface reaction in series with a boundary-layer flux
+///     capacity r_max; Rickard & Sjoeberg 1983, Am. J. Sci. 283:815): r / (1 + |r| / r_max).
+struct RateModifiers {
+  double activation_energy_offset = 0.0;                      ///< J/mol
+  double pco2_exponent = std::numeric_limits<double>::quiet_NaN();  ///< dimensionless
+  int inhibitor = -1;                                         ///< species index (-1: no inhibition)
+  double log10_inhibition_k = 0.0;                            ///< log10 K_I (activity)
+  double inhibition_order = 1.0;                              ///< n
+  double max_rate = 0.0;                                      ///< r_max, mol m-2 s-1 (0: no limit)
+};
+
 class TransitionStateRate final : public RateLaw {
  public:
   std::vector<Mechanism> mechanisms;
   double p = 1.0, q = 1.0;
   bool affinity = true;
   PCO2Convention pco2 = PCO2Convention::kFugacityAtm;
+  RateModifiers mod;
   std::string model() const override { return "transition_state"; }
   double specific_rate(const RateInput& in) const override;
   double mechanism_rate(const Mechanism& m, const RateInput& in) const;  ///< without the affinity factor

@@ -19,7 +19,8 @@ constexpr int kMaxIter = 200;
 constexpr double kLnMin = -600.0, kLnMax = 7.0;  // the cold start keeps ln m within 1e-260..1100 mol/kg
 }  // namespace
 
-void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
+namespace {
+void model_activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
   const double z = sys.z[i];
   const double s = std::sqrt(std::max(I, 1e-30));
   const double z2a = z * z * c.dh_a;
@@ -57,6 +58,17 @@ void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i,
       lg = 0.0;
       dlg = 0.0;
   }
+}
+}  // namespace
+
+void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
+  model_activity_coefficient(sys, c, i, I, lg, dlg);
+  if (sys.extra_b.empty()) return;
+  // Extra Setschenow (1889) salting-out term, log10 gamma += (b + b_T (T - 298.15 K)) I: the
+  // diagnosis' activity_model extension (ChemicalSystem::extra_b).
+  const double b = sys.extra_b[i] + sys.extra_b_t[i] * (c.temperature - 298.15);
+  lg += b * I;
+  dlg += b;
 }
 
 double AqueousState::ph() const { return -(ln_m[0] / kLn10 + log_gamma[0]); }

@@ -77,6 +77,10 @@ struct ChemicalSystem {
   Eigen::VectorXd nu_w;                  ///< H2O coefficient of the formation reaction
   std::vector<int> gamma_kind;           ///< 0 extended DH (a, b), 1 Davies, 2 neutral b I, 3 ideal, 4 CO2 Drummond
   std::vector<double> gamma_a, gamma_b;  ///< Angstrom, kg/mol
+  /// Extra salting-out per species on top of the activity model (Setschenow 1889 form):
+  /// log10 gamma += (extra_b + extra_b_t (T - 298.15 K)) I, in kg/mol and kg/(mol K). Empty: none
+  /// (the scenario key chemistry.extra_salting_out fills them; the diagnosis' activity_model).
+  std::vector<double> extra_b, extra_b_t;
   std::vector<std::array<double, 10>> vm;  ///< -Vm parameters (raw database values)
   std::vector<int> vm_n;                 ///< how many -Vm parameters were given (0 = no volume)
   std::vector<std::vector<ReactionRef>> formation;  ///< log K of formation = sum coef log K(reaction)

@@ -182,3 +182,88 @@ TEST(RateLaws, RegistryReadsConfigAndRejectsBadInput) {
   auto pwp = rd::ConfigDocument::from_string("rate: {model: pwp}\n", "p.yaml");
   EXPECT_EQ(make_rate_law(pwp->root().section("rate"), sys)->model(), "pwp");
 }
+
+// The rate modifiers (RateModifiers, the diagnosis' model extensions) against their closed forms
+// at one speciated state: each changes the specific rate by exactly its factor.
+TEST(RateLaws, ModifiersMatchTheirClosedForms) {
+  const ChemicalSystem sys = make_system({"Na", "Cl", "C", "Ca"});
+  BrineRecipe r;
+  r.molalities = {{"Na", 1.0}, {"Ca", 0.01}, {"Cl", 1.02}};
+  r.co2_saturated = true;
+  const Brine b = make_brine(sys, r);
+  RateInput in;
+  in.sys = &sys;
+  in.state = &b.state;
+  in.temperature = 323.15;
+  in.f_co2_atm = b.fugacity_co2_atm;
+  in.phi_co2 = b.phi_co2;
+  in.log10_omega = -1.0;
+  auto read = [&](const std::string& yaml) {
+    auto doc = rd::ConfigDocument::from_string(yaml, "m.yaml");
+    return make_rate_law(doc->root().section("rate"), sys);
+  };
+  const auto base = read("rate: {preset: palandri_kharaka_calcite}\n");
+  const double r0 = base->specific_rate(in);
+  ASSERT_GT(r0, 0.0);
+  // Relative 1e-12: closed-form factors of the same expression, only round-off differs.
+  const double tol = 1e-12;
+  // Inhibition: r0 / (1 + a_Ca / K_I) with K_I = 10^-2.
+  const int ca = sys.species_index("Ca+2");
+  const double a_ca = std::pow(10.0, b.state.activity_log10(ca));
+  const auto inh = read("rate: {preset: palandri_kharaka_calcite, inhibition: {species: Ca+2, log10_k: -2}}\n");
+  EXPECT_NEAR(inh->specific_rate(in), r0 / (1.0 + a_ca / 1e-2), tol * r0);
+  // Transport limit: r0 / (1 + r0 / r_max).
+  const auto tl = read("rate: {preset: palandri_kharaka_calcite, transport_limit: {log10_max_rate: -5}}\n");
+  EXPECT_NEAR(tl->specific_rate(in), r0 / (1.0 + r0 / 1e-5), tol * r0);
+  // Activation-energy offset: every mechanism's k(T) times exp(-dEa/R (1/T - 1/298.15)).
+  const auto ea = read("rate: {preset: palandri_kharaka_calcite, activation_energy_offset: 10 kJ/mol}\n");
+  const double f = std::exp(-1e4 / 8.314462618 * (1.0 / 323.15 - 1.0 / 298.15));
+  EXPECT_NEAR(ea->specific_rate(in), r0 * f, tol * r0 * f);
+  // P_CO2 exponent 0.5 in the carbonate term: the carbonate mechanism's part changes by f_CO2^(0.5-1).
+  const auto* pk = dynamic_cast<const TransitionStateRate*>(base.get());
+  ASSERT_NE(pk, nullptr);
+  const double aff = 1.0 - std::pow(10.0, -1.0);
+  const double carb = pk->mechanism_rate(pk->mechanisms[2], in) * aff;
+  const auto pc = read("rate: {preset: palandri_kharaka_calcite, pco2_exponent: 0.5}\n");
+  EXPECT_NEAR(pc->specific_rate(in), r0 - carb + carb * std::pow(b.fugacity_co2_atm, -0.5), tol * r0);
+  // A rate without a P_CO2 term refuses a P_CO2 exponent, naming the key.
+  try {
+    read("rate: {preset: palandri_kharaka_hematite, pco2_exponent: 0.5}\n");
+    FAIL() << "expected an InputError";
+  } catch (const rd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rate.pco2_exponent"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no mechanism"), std::string::npos) << e.what();
+  }
+}
+
+// The grain area model with any exponent: A = A0 (n/n0)^p.
+TEST(RateLaws, GrainAreaExponent) {
+  KineticMineral m;
+  m.area_model = AreaModel::kGrain;
+  m.moles0 = 2.0;
+  m.area0 = 0.5;
+  m.area_exponent = 1.5;
+  EXPECT_NEAR(m.area(0.5), 0.5 * std::pow(0.25, 1.5), 1e-15);
+  m.area_exponent = 0.0;
+  EXPECT_DOUBLE_EQ(m.area(0.5), 0.5);
+}
+
+// The extra Setschenow salting-out of CO2(aq): at a fixed CO2 fugacity, log10 m(CO2) falls by b I
+// exactly (a_CO2 = f K is fixed, gamma grows by 10^(b I)), the rest of the solution barely moves.
+TEST(ChemModels, ExtraSaltingOutLowersCO2ByBI) {
+  ChemicalSystem sys = make_system({"Na", "Cl", "C", "Ca"});
+  BrineRecipe r;
+  r.molalities = {{"Na", 2.0}, {"Cl", 2.0}};
+  r.co2_fugacity_atm = 50.0;
+  r.co2_saturated = true;
+  const Brine b0 = make_brine(sys, r);
+  const int co2 = sys.species_index("CO2");
+  sys.extra_b.assign(sys.species.size(), 0.0);
+  sys.extra_b_t.assign(sys.species.size(), 0.0);
+  sys.extra_b[co2] = 0.05;
+  sys.extra_b_t[co2] = 1e-4;
+  const Brine b1 = make_brine(sys, r);
+  const double bI = (0.05 + 1e-4 * (r.temperature - 298.15)) * b1.state.ionic_strength;
+  // 1e-9 in log10 m: the speciation converges to 1e-12 scaled residual; I itself moves by < 1e-6.
+  EXPECT_NEAR(b0.state.ln_m[co2] / std::log(10.0) - b1.state.ln_m[co2] / std::log(10.0), bI, 1e-6 * bI + 1e-9);
+}

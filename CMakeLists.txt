@@ -34,6 +34,7 @@ add_subdirectory(src/dem)
 add_subdirectory(src/chem)
 add_subdirectory(src/pore)
 add_subdirectory(src/coupler)
+add_subdirectory(src/analysis)
 add_subdirectory(src/app)
 
 if(REACTDEM_TESTS)

@@ -17,7 +17,8 @@ reactdem_test(test_unit unit
   unit/test_engine_api.cpp
   unit/test_curve_metrics.cpp
   unit/test_thermo_db.cpp
-  unit/test_chem_core.cpp)
+  unit/test_chem_core.cpp
+  unit/test_analysis.cpp)
 target_link_libraries(test_unit PRIVATE reactdem_chem)
 # The reference databases and PHREEQC cases, copied into tests/data (tests/data/reference/README.md),
 # so that a clone tests on its own; point it at another folder of the same layout to test against it.
@@ -62,3 +63,7 @@ target_compile_definitions(test_coupler PRIVATE REACTDEM_SOURCE_DIR_FOR_TESTS="$
 add_test(NAME cli.alteration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_alteration_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/alteration_out)
 set_tests_properties(cli.alteration PROPERTIES LABELS regression TIMEOUT 300)
+# The diagnosis of measured data (src/analysis through the app's forward models).
+reactdem_test(test_diagnosis physics
+  physics/test_diagnosis.cpp)
+target_compile_definitions(test_diagnosis PRIVATE REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")

@@ -10,9 +10,11 @@ add_library(reactdem_app_lib
   chem_scenario.cpp
   pore_bridge.cpp
   transport_scenario.cpp
-  alteration_scenario.cpp)
+  alteration_scenario.cpp
+  diagnose_models.cpp
+  diagnose_study.cpp)
 target_include_directories(reactdem_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(reactdem_app_lib PUBLIC reactdem_coupler reactdem_dem reactdem_pore reactdem_chem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json NLopt::nlopt)
+target_link_libraries(reactdem_app_lib PUBLIC reactdem_analysis reactdem_coupler reactdem_dem reactdem_pore reactdem_chem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json NLopt::nlopt)
 target_compile_definitions(reactdem_app_lib PRIVATE
   REACTDEM_GIT_COMMIT="${REACTDEM_GIT_COMMIT}"
   REACTDEM_VERSION="${PROJECT_VERSION}"

@@ -273,6 +273,10 @@ void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, Batc
   }
 }
 
+std::unique_ptr<ChemistrySetup> read_chemistry_section(ConfigNode node, const std::string& scenario_file) {
+  return read_chemistry(node, scenario_file);
+}
+
 BatchScenario parse_batch_scenario(ConfigDocument& doc) {
   BatchScenario sc;
   ConfigNode root = doc.root();
@@ -294,13 +298,17 @@ BatchScenario parse_batch_scenario(ConfigDocument& doc) {
   return sc;
 }
 
-BatchResult solve_batch(BatchScenario& sc, Brine& brine) {
-  brine = make_brine(sc.chem->sys, sc.brine);
+BatchResult solve_batch(BatchScenario& sc, const Brine& brine) {
   BatchProblem& p = sc.problem;
   p.initial = brine.input;
   p.phi_co2 = brine.phi_co2;
   p.co2_fugacity_atm = brine.fugacity_co2_atm;
   return run_batch(p);
+}
+
+BatchResult solve_batch(BatchScenario& sc, Brine& brine) {
+  brine = make_brine(sc.chem->sys, sc.brine);
+  return solve_batch(sc, static_cast<const Brine&>(brine));
 }
 
 io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {

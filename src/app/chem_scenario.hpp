@@ -35,6 +35,10 @@ struct ChemistrySetup {
   std::string database_file;
 };
 
+/// Reads a `chemistry:` section (database, components, phases, activity model, extra salting-out)
+/// and builds the chemical system; errors name the key.
+std::unique_ptr<ChemistrySetup> read_chemistry_section(ConfigNode node, const std::string& scenario_file);
+
 /// Resolves a database name: "builtin" is data/reactdem_co2brine.dat; a relative path is taken
 /// from the scenario's folder, then from data/.
 std::string resolve_database(const std::string& name, const std::string& scenario_file);
@@ -60,6 +64,8 @@ chem::BrineRecipe read_brine(ConfigNode b);
 BatchScenario parse_batch_scenario(ConfigDocument& doc);
 /// Makes the brine of a parsed batch scenario, puts it in the problem and integrates the batch.
 chem::BatchResult solve_batch(BatchScenario& sc, chem::Brine& brine);
+/// The same from a brine made before (by make_brine on the same chemistry and recipe).
+chem::BatchResult solve_batch(BatchScenario& sc, const chem::Brine& brine);
 /// The `kinetics` history of a batch result (t_s, pH, <element>_molal, SI_, dissolved_, rate_, ...).
 io::Table kinetics_table(const BatchScenario& sc, const chem::BatchResult& res);
 /// Runs a batch scenario; returns the summary (also in OUT/summary.json).

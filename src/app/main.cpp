@@ -15,6 +15,7 @@
 #include "app/pore_bridge.hpp"
 #include "app/transport_scenario.hpp"
 #include "app/alteration_scenario.hpp"
+#include "app/diagnose_study.hpp"
 #include "pore/conductance.hpp"
 #include "common/error.hpp"
 #include "io/atomic_file.hpp"
@@ -64,6 +65,26 @@ int main(int argc, char** argv) {
   cmd_cal->add_option("--out,-o", cal_out, "output folder")->capture_default_str();
   cmd_cal->add_option("--threads,-j", cal.jobs, "OpenMP threads per evaluation")->check(CLI::Range(1, 4096));
   cmd_cal->add_flag("--quiet,-q", cal.quiet, "no progress output");
+
+  rd::app::DiagnoseOptions diag;
+  std::string diag_out = "diagnosis";
+  auto* cmd_diag = app.add_subcommand("diagnose", "confront a scenario with measured data: residuals, mechanisms, named cause");
+  cmd_diag->add_option("study", diag.study_file, "study YAML file (study: diagnose)")->required()->check(CLI::ExistingFile);
+  cmd_diag->add_option("--out,-o", diag_out, "output folder")->capture_default_str();
+  cmd_diag->add_flag("--quiet,-q", diag.quiet, "no progress output");
+  bool diag_no_plot = false;
+  cmd_diag->add_flag("--no-plot", diag_no_plot, "write no PNG");
+
+  rd::app::SynthesizeOptions syn;
+  std::string syn_out = "synthetic";
+  auto* cmd_syn = app.add_subcommand("synthesize", "make measured data from reactdem itself with one mechanism hidden in it");
+  cmd_syn->add_option("study", syn.study_file, "study YAML file whose conditions and times are used")->required()->check(CLI::ExistingFile);
+  cmd_syn->add_option("--mechanism,-m", syn.mechanism, "mechanism id to switch on, or none")->capture_default_str();
+  cmd_syn->add_option("--seed", syn.seed, "seed of the parameter draw and the noise")->capture_default_str();
+  cmd_syn->add_option("--noise", syn.noise, "noise standard deviation: relative (molalities) or pH units")->capture_default_str();
+  cmd_syn->add_option("--min-effect", syn.min_effect, "redraw the parameters until the effect is this many sigma RMS")
+      ->check(CLI::Range(0.0, 1e3))->capture_default_str();
+  cmd_syn->add_option("--out,-o", syn_out, "output folder")->capture_default_str();
 
   auto* cmd_default = app.add_subcommand("default-scenario", "print the embedded default scenario YAML");
 
@@ -268,6 +289,19 @@ int main(int argc, char** argv) {
       for (const auto& e : j["scenarios"])
         fmt::print("  {}: axial strain {:.4e}, k0 {:.4f}, bonds intact {}\n", e["scenario"].get<std::string>(),
                    e["final"]["axial_strain"].get<double>(), e["final"]["k0"].get<double>(), e["final"]["bonds_intact"].get<double>());
+    } else if (cmd_diag->parsed()) {
+      diag.out = diag_out;
+      diag.plot = !diag_no_plot;
+      const nlohmann::json j = rd::app::run_diagnosis(diag);
+      if (!diag.quiet) {
+        for (const auto& f : j["baseline"]["findings"]) fmt::print("  {}\n", f.get<std::string>());
+        fmt::print("reactdem: {}; {}/diagnosis.json, report.md\n", j["verdict"].get<std::string>(), diag_out);
+      }
+    } else if (cmd_syn->parsed()) {
+      syn.out = syn_out;
+      const nlohmann::json j = rd::app::synthesize(syn);
+      fmt::print("reactdem: synthetic data in {}/ (study.yaml, measured_*.csv, truth.json); hidden {} {}\n", syn_out,
+                 j["mechanism"].is_null() ? "nothing" : j["mechanism"].get<std::string>(), j["parameters"].dump());
     } else if (cmd_default->parsed()) {
       std::cout << rd::app::kDefaultScenario;
     } else if (cmd_export->parsed()) {

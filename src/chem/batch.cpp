@@ -191,6 +191,12 @@ struct Cvode {
   void* mem = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
+  std::string message;  ///< CVODE's last error message (kept here instead of printed to stderr)
+  /// CVODE's error handler: the message goes into the ModelError the caller throws, not to stderr
+  /// (a diagnosis that tries thousands of parameter sets must not flood the terminal).
+  static void keep_message(int, const char* module, const char* function, char* msg, void* self) {
+    static_cast<Cvode*>(self)->message = fmt::format("{} {}: {}", module, function, msg);
+  }
   Cvode(int n, Rhs* rhs, double rtol, double atol, long max_steps) {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(n, ctx);
@@ -199,6 +205,7 @@ struct Cvode {
     A = SUNDenseMatrix(n, n, ctx);
     LS = SUNLinSol_Dense(y, A, ctx);
     try {
+      check(CVodeSetErrHandlerFn(mem, &Cvode::keep_message, this), "CVodeSetErrHandlerFn");
       check(CVodeInit(mem, cvode_rhs, 0.0, y), "CVodeInit");
       check(CVodeSStolerances(mem, rtol, atol), "CVodeSStolerances");
       check(CVodeSetUserData(mem, rhs), "CVodeSetUserData");
@@ -280,7 +287,8 @@ const Eigen::VectorXd& KineticCell::advance(double dt) {
     // What the cell held, so that a failing pore of a network can be told apart.
     std::string held = fmt::format("; the cell: {:.4g} mol water, atol {:.3g}", m.p.initial.water_moles, m.p.atol);
     for (const auto& mn : m.p.minerals) held += fmt::format(", {} {:.4g} mol on {:.4g} m2", mn.name, mn.moles0, mn.area0);
-    throw ModelError(fmt::format("CVODE failed at t = {:g} s of a {:g} s step (flag {}){}{}", t, dt, flag,
+    throw ModelError(fmt::format("CVODE failed at t = {:g} s of a {:g} s step (flag {}{}){}{}", t, dt, flag,
+                                 m.cv->message.empty() ? "" : ", " + m.cv->message,
                                  m.rhs.last_error.empty() ? "" : ": " + m.rhs.last_error, held));
   }
   for (int k = 0; k < n; ++k) m.step[k] = NV_Ith_S(m.cv->y, k);
@@ -448,7 +456,8 @@ BatchResult run_batch(const BatchProblem& p) {
       const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
       res.stats.cpu_integration_s += cpu_seconds() - c0;
       if (flag < 0)
-        throw ModelError(fmt::format("CVODE failed at t = {:g} s (flag {}){}", t, flag,
+        throw ModelError(fmt::format("CVODE failed at t = {:g} s (flag {}{}){}", t, flag,
+                                     cv.message.empty() ? "" : ", " + cv.message,
                                      rhs.last_error.empty() ? "" : ": " + rhs.last_error));
       const long spec = rhs.speciations, its = rhs.iterations;
       record(t, N_VGetArrayPointer(cv.y));

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/text.hpp"
 
 namespace rd::chem {
 namespace {
@@ -18,13 +19,6 @@ namespace {
 constexpr double kR = 8.31446261815324;   // J/(mol K), CODATA 2018
 constexpr double kT25 = 298.15;           // K
 constexpr double kAtm = 101325.0;         // Pa
-
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
-}
 
 std::vector<std::string> tokens(const std::string& s) {
   std::vector<std::string> out;

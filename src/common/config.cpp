@@ -129,6 +129,12 @@ void ConfigDocument::apply_override(const std::string& assignment) {
   overrides_[path] = "--set " + assignment;
 }
 
+std::string ConfigDocument::to_yaml() const {
+  YAML::Emitter e;
+  e << root_;
+  return std::string(e.c_str()) + "\n";
+}
+
 void ConfigDocument::record(const std::string& path, nlohmann::json value) {
   nlohmann::json* cur = &effective_;
   for (const auto& p : split_path(path)) cur = &(*cur)[p];

@@ -101,6 +101,8 @@ class ConfigDocument {
   void apply_override(const std::string& assignment);
 
   ConfigNode root() { return ConfigNode(this, root_, ""); }
+  /// The document (overrides applied) as YAML text; comments of the file are not kept.
+  std::string to_yaml() const;
   const std::string& filename() const { return filename_; }
 
   /// Every value read, defaults included, in SI numbers (JSON, also valid YAML).

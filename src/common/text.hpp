@@ -19,6 +19,9 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
 /// Splits text at every `sep` ("a.b" -> {"a", "b"}; "" -> {""}).
 std::vector<std::string> split(std::string_view text, char sep);
 
+/// `text` without leading and trailing white space (space, tab, CR, LF, FF, VT).
+std::string trim(std::string_view text);
+
 /// Joins items with ", ".
 std::string join(const std::vector<std::string>& items, std::string_view sep = ", ");
 

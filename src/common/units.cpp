@@ -48,12 +48,6 @@ constexpr UnitDef kUnits[] = {
     {"cm2/g", Dim::specific_area, 0.1, 0.0},
 };
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 }  // namespace
 
 std::string_view si_unit(Dim d) {
@@ -77,7 +71,8 @@ std::string_view si_unit(Dim d) {
 }
 
 std::optional<double> parse_quantity(std::string_view text, Dim d, std::string* why) {
-  std::string_view s = trim(text);
+  const std::string trimmed = trim(text);
+  const std::string_view s = trimmed;
   double value = 0.0;
   const auto res = std::from_chars(s.data(), s.data() + s.size(), value);
   std::vector<std::string> accepted;
@@ -87,7 +82,7 @@ std::optional<double> parse_quantity(std::string_view text, Dim d, std::string* 
     if (why) *why = "a number, optionally followed by a unit (" + join(accepted) + ")";
     return std::nullopt;
   }
-  std::string_view unit = trim(std::string_view(res.ptr, static_cast<std::size_t>(s.data() + s.size() - res.ptr)));
+  const std::string unit = trim(std::string_view(res.ptr, static_cast<std::size_t>(s.data() + s.size() - res.ptr)));
   if (unit.empty()) return value;
   for (const auto& u : kUnits) {
     if (u.name == unit) {

@@ -1,0 +1,441 @@
+#include "analysis/diagnosis.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+
+#include "analysis/measured.hpp"
+#include "analysis/statistics.hpp"
+#include "common/error.hpp"
+
+namespace rd::analysis {
+
+namespace {
+constexpr double kFailed = 1e30;  // objective of a parameter set the model cannot evaluate
+
+/// Evaluates the model at the points of the runs in `use` (others stay NaN).
+class Evaluator {
+ public:
+  Evaluator(const std::vector<DataPoint>& pts, ForwardModel& m) : pts_(pts), model_(m), of_run_(m.runs()) {
+    for (std::size_t i = 0; i < pts.size(); ++i) of_run_[static_cast<std::size_t>(pts[i].run)].push_back(i);
+  }
+  /// Values per point; false if the model failed on any run used.
+  /// Runs are independent: with a thread-safe model they run on OpenMP threads, each writing only
+  /// its own points, so the values do not depend on the thread count. An exception other than a
+  /// ModelError (bad input) is rethrown, the one of the lowest run first.
+  bool values(const std::vector<std::string>& overrides, const std::vector<char>& use_run, std::vector<double>& out) {
+    out.assign(pts_.size(), std::numeric_limits<double>::quiet_NaN());
+    const long nr = static_cast<long>(of_run_.size());
+    std::vector<char> ok(of_run_.size(), 1);
+    std::vector<std::exception_ptr> error(of_run_.size());
+#pragma omp parallel for schedule(dynamic) if (model_.thread_safe())
+    for (long r = 0; r < nr; ++r) {
+      const auto ur = static_cast<std::size_t>(r);
+      if (!use_run[ur] || of_run_[ur].empty()) continue;
+      try {
+        const std::vector<double> v = model_.predict(static_cast<int>(r), overrides);
+        if (v.size() != of_run_[ur].size())
+          throw ModelError(fmt::format("forward model: run {} gave {} values for {} points", r, v.size(), of_run_[ur].size()));
+        for (std::size_t k = 0; k < v.size(); ++k) {
+          if (!std::isfinite(v[k])) ok[ur] = 0;
+          out[of_run_[ur][k]] = v[k];
+        }
+      } catch (const ModelError&) {
+        ok[ur] = 0;
+      } catch (...) {
+        error[ur] = std::current_exception();
+      }
+    }
+    for (const auto& e : error)
+      if (e) std::rethrow_exception(e);
+    for (char c : ok)
+      if (!c) return false;
+    return true;
+  }
+  std::size_t runs() const { return of_run_.size(); }
+
+ private:
+  const std::vector<DataPoint>& pts_;
+  ForwardModel& model_;
+  std::vector<std::vector<std::size_t>> of_run_;
+};
+
+double normalised(const DataPoint& p, double v) { return (v - p.measured) / p.sigma; }
+
+/// chi2 over the points in `use` (by fold), and how many.
+double chi2_of(const std::vector<DataPoint>& pts, const std::vector<double>& v, const std::vector<char>& in_fold,
+               int& n) {
+  double c = 0.0;
+  n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!in_fold[static_cast<std::size_t>(pts[i].fold)]) continue;
+    const double r = normalised(pts[i], v[i]);
+    c += r * r;
+    ++n;
+  }
+  return c;
+}
+
+/// The sigma of points without one: von Neumann's successive-difference estimate per data set and
+/// observable (relative for relative observables), floored at 1e-6 of the values' scale so that an
+/// exact match cannot divide by zero.
+void estimate_sigmas(std::vector<DataPoint>& pts, const std::vector<double>& base) {
+  std::map<std::pair<int, std::string>, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!pts[i].sigma_given) groups[{pts[i].dataset, pts[i].observable}].push_back(i);
+  for (const auto& [key, idx] : groups) {
+    std::vector<double> r;
+    double scale = 0.0;
+    for (std::size_t i : idx) {
+      const double d = base[i] - pts[i].measured;
+      r.push_back(pts[i].relative ? d / std::max(std::abs(pts[i].measured), 1e-300) : d);
+      scale = std::max(scale, pts[i].relative ? 1.0 : std::abs(pts[i].measured));
+    }
+    double s2 = 0.0;
+    for (std::size_t k = 1; k < r.size(); ++k) s2 += (r[k] - r[k - 1]) * (r[k] - r[k - 1]);
+    double s = r.size() > 1 ? std::sqrt(s2 / (2.0 * static_cast<double>(r.size() - 1))) : 0.0;
+    s = std::max(s, 1e-6 * std::max(scale, 1e-12));
+    for (std::size_t i : idx) pts[i].sigma = pts[i].relative ? s * std::abs(pts[i].measured) : s;
+  }
+}
+
+/// Uniform numbers in [0, 1) from a 64-bit Mersenne twister, the same on every platform.
+double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+struct FitResult {
+  std::vector<double> x;
+  double chi2 = kFailed;
+  int evaluations = 0, failed = 0;
+};
+
+/// The objective of a fit: chi2 on the training folds of the mechanism at parameters x (in the
+/// unit cube of the bounds); it keeps the best point seen.
+struct Objective {
+  const MechanismInfo& m;
+  const DiagnosisOptions& opt;
+  const std::vector<DataPoint>& pts;
+  Evaluator& ev;
+  const std::vector<char>& train_fold;
+  std::vector<char> use;
+  FitResult best;
+
+  std::vector<double> physical(const double* u) const {
+    std::vector<double> x(m.parameters.size());
+    for (std::size_t j = 0; j < x.size(); ++j) x[j] = m.parameters[j].lo + u[j] * (m.parameters[j].hi - m.parameters[j].lo);
+    return x;
+  }
+  double operator()(const double* u) {
+    const std::vector<double> x = physical(u);
+    std::vector<double> v;
+    ++best.evaluations;
+    if (!ev.values(mechanism_overrides(m, opt.shape, x), use, v)) {
+      ++best.failed;
+      return kFailed;
+    }
+    int n = 0;
+    const double c = chi2_of(pts, v, train_fold, n);
+    if (c < best.chi2) {
+      best.chi2 = c;
+      best.x = x;
+    }
+    return c;
+  }
+  static double thunk(unsigned, const double* u, double*, void* self) { return (*static_cast<Objective*>(self))(u); }
+};
+
+/// Fits a mechanism's parameters on the training folds: BOBYQA in the unit cube of the bounds,
+/// from the start values and from opt.starts - 1 seeded random points; the best point seen wins.
+FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::vector<DataPoint>& pts, Evaluator& ev,
+              const std::vector<char>& train_fold, unsigned long seed) {
+  Objective obj{m, opt, pts, ev, train_fold, std::vector<char>(ev.runs(), 0), {}};
+  for (const auto& p : pts)
+    if (train_fold[static_cast<std::size_t>(p.fold)]) obj.use[static_cast<std::size_t>(p.run)] = 1;
+  const std::size_t k = m.parameters.size();
+  if (k == 0) {
+    obj(nullptr);
+    return obj.best;
+  }
+  std::mt19937_64 gen(seed);
+  for (int s = 0; s < std::max(opt.starts, 1); ++s) {
+    std::vector<double> u(k);
+    for (std::size_t j = 0; j < k; ++j) {
+      const auto& p = m.parameters[j];
+      u[j] = s == 0 ? (p.start - p.lo) / (p.hi - p.lo) : uniform(gen);
+    }
+    nlopt::opt solver(nlopt::LN_BOBYQA, static_cast<unsigned>(k));
+    solver.set_lower_bounds(std::vector<double>(k, 0.0));
+    solver.set_upper_bounds(std::vector<double>(k, 1.0));
+    solver.set_min_objective(&Objective::thunk, &obj);
+    solver.set_maxeval(opt.max_evaluations * static_cast<int>(k));
+    solver.set_xtol_abs(1e-5);   // of the unit cube: 1e-5 of every parameter's range
+    solver.set_ftol_abs(1e-4);   // of chi2: far below the 1-unit change that matters to a fit
+    solver.set_initial_step(std::vector<double>(k, 0.15));
+    double f = 0.0;
+    try {
+      solver.optimize(u, f);
+    } catch (const nlopt::roundoff_limited&) {
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  return obj.best;
+}
+
+/// 1-sigma parameter uncertainties from the Gauss-Newton covariance (J^T J)^-1 of the normalised
+/// residuals at the optimum, J by central differences of 1e-3 of each parameter's range.
+std::vector<double> parameter_sigma(const MechanismInfo& m, const DiagnosisOptions& opt,
+                                    const std::vector<DataPoint>& pts, Evaluator& ev, const std::vector<double>& x) {
+  const std::size_t k = m.parameters.size();
+  std::vector<double> out(k, std::numeric_limits<double>::quiet_NaN());
+  if (k == 0) return out;
+  const std::vector<char> all(ev.runs(), 1);
+  Eigen::MatrixXd J(static_cast<Eigen::Index>(pts.size()), static_cast<Eigen::Index>(k));
+  for (std::size_t j = 0; j < k; ++j) {
+    const auto& p = m.parameters[j];
+    const double h = 1e-3 * (p.hi - p.lo);
+    std::vector<double> xp = x, xm = x;
+    xp[j] = std::min(x[j] + h, p.hi);
+    xm[j] = std::max(x[j] - h, p.lo);
+    std::vector<double> vp, vm;
+    if (!ev.values(mechanism_overrides(m, opt.shape, xp), all, vp) ||
+        !ev.values(mechanism_overrides(m, opt.shape, xm), all, vm))
+      return out;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = (vp[i] - vm[i]) / pts[i].sigma / (xp[j] - xm[j]);
+  }
+  const Eigen::MatrixXd H = J.transpose() * J;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(H);
+  if (!lu.isInvertible()) return out;
+  const Eigen::MatrixXd C = lu.inverse();
+  for (std::size_t j = 0; j < k; ++j) out[j] = std::sqrt(std::max(C(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)), 0.0));
+  return out;
+}
+
+std::string unit_of(const std::string& name) {
+  if (const ColumnSpec* c = find_column(name)) return c->unit;
+  return "-";
+}
+
+/// "over-predicts"/"under-predicts" with the size in the observable's natural terms.
+std::string size_words(double bias, bool relative, const std::string& unit) {
+  const std::string dir = bias > 0 ? "over-predicts" : "under-predicts";
+  return relative ? fmt::format("{} it by {:.1f} %", dir, 100.0 * std::abs(bias))
+                  : fmt::format("{} it by {:.3g} {}", dir, std::abs(bias), unit);
+}
+}  // namespace
+
+nlohmann::json characterise(const std::vector<DataPoint>& pts, const std::vector<double>& v, double p_crit) {
+  std::map<std::string, std::vector<std::size_t>> by_obs;
+  for (std::size_t i = 0; i < pts.size(); ++i) by_obs[pts[i].observable].push_back(i);
+  nlohmann::json per = nlohmann::json::object();
+  nlohmann::json all_trends = nlohmann::json::array();
+  std::vector<double> z_all;
+  std::vector<std::string> findings;
+  for (const auto& [obs, idx] : by_obs) {
+    const bool rel = pts[idx[0]].relative;
+    const std::string unit = unit_of(obs);
+    std::vector<double> r, rr, z;
+    bool estimated = false;
+    for (std::size_t i : idx) {
+      r.push_back(v[i] - pts[i].measured);
+      rr.push_back((v[i] - pts[i].measured) / std::max(std::abs(pts[i].measured), 1e-300));
+      z.push_back(normalised(pts[i], v[i]));
+      estimated = estimated || !pts[i].sigma_given;
+    }
+    z_all.insert(z_all.end(), z.begin(), z.end());
+    const std::vector<double>& d = rel ? rr : r;  // the residual the trends and words speak of
+    nlohmann::json o{{"n", idx.size()},
+                     {"bias", mean(r)},
+                     {"rmse", rms(r)},
+                     {"relative_bias", mean(rr)},
+                     {"relative_rmse", rms(rr)},
+                     {"chi2_per_dof", rms(z) * rms(z)},
+                     {"unit", unit},
+                     {"residual", rel ? "relative (model - measured)/measured" : "model - measured"},
+                     {"sigma", estimated ? "estimated from the residual scatter (successive differences)" : "given"}};
+    std::string finding = fmt::format("the baseline {} (RMSE {}, chi2/dof {:.3g})", size_words(mean(d), rel, unit),
+                                      rel ? fmt::format("{:.1f} %", 100.0 * rms(rr)) : fmt::format("{:.3g} {}", rms(r), unit),
+                                      rms(z) * rms(z));
+    // Trends with every condition that varies among this observable's points.
+    std::set<std::string> names;
+    for (std::size_t i : idx)
+      for (const auto& [c, x] : pts[i].conditions) names.insert(c);
+    nlohmann::json trends = nlohmann::json::array();
+    for (const auto& c : names) {
+      std::vector<double> x, y;
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        const auto it = pts[idx[k]].conditions.find(c);
+        if (it == pts[idx[k]].conditions.end()) continue;
+        // Time series span decades: the trend in time is taken against log10 t.
+        if (c == "t_s") {
+          if (it->second <= 0.0) continue;
+          x.push_back(std::log10(it->second));
+        } else {
+          x.push_back(it->second);
+        }
+        y.push_back(d[k]);
+      }
+      const LineFit f = fit_line(x, y);
+      if (f.slope_se == 0.0 && f.p_value == 1.0) continue;  // the condition does not vary
+      const std::string against = c == "t_s" ? "log10_t_s" : c;
+      const bool sig = f.p_value < p_crit;
+      nlohmann::json t{{"observable", obs},        {"against", against}, {"slope", f.slope},
+                       {"slope_se", f.slope_se},   {"p_value", f.p_value}, {"significant", sig},
+                       {"slope_unit", fmt::format("{} per {}", rel ? "1" : unit, c == "t_s" ? "decade of t" : unit_of(c))}};
+      trends.push_back(t);
+      all_trends.push_back(t);
+      if (sig)
+        finding += fmt::format(", {} with {} at {} per {} (p = {:.2g})", f.slope > 0 ? "growing" : "falling", against,
+                               rel ? fmt::format("{:.2g} %", 100.0 * f.slope) : fmt::format("{:.3g} {}", f.slope, unit),
+                               c == "t_s" ? "decade" : unit_of(c), f.p_value);
+    }
+    o["trends"] = trends;
+    // Runs test in data order (time order within a data set).
+    const RunsTest rt = runs_test(d);
+    o["runs_test"] = {{"runs", rt.runs}, {"expected", rt.expected}, {"z", rt.z}, {"p_value", rt.p_value},
+                      {"significant", rt.p_value < p_crit}};
+    if (rt.p_value < p_crit)
+      finding += fmt::format("; its residuals are systematic ({} runs of sign where noise gives {:.1f}, p = {:.2g})",
+                             rt.runs, rt.expected, rt.p_value);
+    o["finding"] = fmt::format("{}: {}", obs, finding);
+    findings.push_back(o["finding"].get<std::string>());
+    per[obs] = o;
+  }
+  return {{"rmse", rms(z_all)},
+          {"bias", mean(z_all)},
+          {"chi2_per_dof", rms(z_all) * rms(z_all)},
+          {"normalisation", "rmse and bias of (model - measured)/sigma over every point"},
+          {"trends", all_trends},
+          {"observables", per},
+          {"findings", findings}};
+}
+
+DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const DiagnosisOptions& opt) {
+  if (pts.empty()) throw InputError("diagnose: the measured data hold no points to compare with");
+  auto say = [&](const std::string& s) {
+    if (opt.progress) opt.progress(s);
+  };
+  Evaluator ev(pts, model);
+  DiagnosisResult res;
+  int folds = 0;
+  for (const auto& p : pts) folds = std::max(folds, p.fold + 1);
+  res.folds = folds;
+  const std::vector<char> all_runs(ev.runs(), 1), all_folds(static_cast<std::size_t>(folds), 1);
+  say("baseline");
+  if (!ev.values({}, all_runs, res.baseline_values))
+    throw ModelError("diagnose: the baseline scenario fails at the measured conditions");
+  estimate_sigmas(pts, res.baseline_values);
+  res.baseline = characterise(pts, res.baseline_values, opt.trend_p_value);
+  int n_all = 0;
+  const double chi2_base = chi2_of(pts, res.baseline_values, all_folds, n_all);
+  // The baseline's held-out residuals are its residuals (it has nothing fitted).
+  {
+    double s = 0.0;
+    for (std::size_t i = 0; i < pts.size(); ++i) s += std::pow(normalised(pts[i], res.baseline_values[i]), 2);
+    res.rmse_test_baseline = std::sqrt(s / static_cast<double>(pts.size()));
+  }
+
+  const std::vector<std::string> ids = opt.mechanisms.empty() ? mechanism_ids() : opt.mechanisms;
+  for (std::size_t c = 0; c < ids.size(); ++c) {
+    Candidate cand;
+    cand.mechanism = ids[c];
+    const MechanismInfo* m = find_mechanism(ids[c]);
+    if (!m) throw InputError(fmt::format("diagnose: no mechanism '{}'", ids[c]));
+    cand.skipped = not_applicable(*m, opt.shape, opt.kind);
+    if (!cand.skipped.empty()) {
+      res.candidates.push_back(cand);
+      continue;
+    }
+    say("fit " + m->id);
+    const auto c0 = std::chrono::steady_clock::now();
+    const unsigned long seed = opt.seed * 1000003ul + c;
+    FitResult full = fit(*m, opt, pts, ev, all_folds, seed);
+    cand.evaluations += full.evaluations;
+    cand.failed_evaluations += full.failed;
+    if (full.chi2 >= kFailed) {
+      cand.skipped = "the model could not be evaluated anywhere in the mechanism's bounds";
+      res.candidates.push_back(cand);
+      continue;
+    }
+    cand.parameters = full.x;
+    cand.chi2_train = full.chi2;
+    cand.rmse_train = std::sqrt(full.chi2 / n_all);
+    cand.delta_bic = bic(full.chi2, static_cast<int>(m->parameters.size()), n_all) - bic(chi2_base, 0, n_all);
+    cand.overrides = mechanism_overrides(*m, opt.shape, full.x);
+    cand.parameter_sigma = parameter_sigma(*m, opt, pts, ev, full.x);
+    // Held-out score: each fold predicted by the fit on the others (one fold: no held-out data).
+    double s = 0.0;
+    int n_test = 0;
+    bool failed = false;
+    if (folds > 1) {
+      for (int f = 0; f < folds && !failed; ++f) {
+        say(fmt::format("fit {} without fold {}", m->id, f));
+        std::vector<char> train(static_cast<std::size_t>(folds), 1), test(static_cast<std::size_t>(folds), 0);
+        train[static_cast<std::size_t>(f)] = 0;
+        test[static_cast<std::size_t>(f)] = 1;
+        FitResult part = fit(*m, opt, pts, ev, train, seed + 7919ul * static_cast<unsigned long>(f + 1));
+        cand.evaluations += part.evaluations;
+        cand.failed_evaluations += part.failed;
+        std::vector<char> use(ev.runs(), 0);
+        for (const auto& p : pts)
+          if (p.fold == f) use[static_cast<std::size_t>(p.run)] = 1;
+        std::vector<double> v;
+        if (part.chi2 >= kFailed || !ev.values(mechanism_overrides(*m, opt.shape, part.x), use, v)) {
+          failed = true;
+          break;
+        }
+        int n = 0;
+        s += chi2_of(pts, v, test, n);
+        n_test += n;
+      }
+    }
+    cand.rmse_test = folds > 1 && !failed ? std::sqrt(s / std::max(n_test, 1)) : std::numeric_limits<double>::quiet_NaN();
+    // Significant: very strong evidence on the training data AND a gain on data the fit did not see.
+    const bool test_gain = folds > 1 ? (!failed && cand.rmse_test < res.rmse_test_baseline) : true;
+    cand.significant = cand.delta_bic <= opt.significance_delta_bic && test_gain;
+    cand.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    res.candidates.push_back(cand);
+  }
+
+  // The named cause: the significant candidate of lowest BIC, unless another explains the data
+  // equally well (confounded).
+  const Candidate* best = nullptr;
+  for (const auto& c : res.candidates)
+    if (c.skipped.empty() && c.significant && (!best || c.delta_bic < best->delta_bic)) best = &c;
+  if (best) {
+    for (const auto& c : res.candidates)
+      if (c.skipped.empty() && c.significant && &c != best && c.delta_bic - best->delta_bic < opt.confounded_delta_bic)
+        res.confounded.push_back(c.mechanism);
+    if (!res.confounded.empty()) res.confounded.insert(res.confounded.begin(), best->mechanism);
+    else res.named_cause = best->mechanism;
+  }
+  const Candidate* shown = best;
+  if (!shown)
+    for (const auto& c : res.candidates)
+      if (c.skipped.empty() && (!shown || c.delta_bic < shown->delta_bic)) shown = &c;
+  if (shown) {
+    std::vector<double> v;
+    if (ev.values(shown->overrides, all_runs, v)) res.extended_values = v;
+  }
+  if (!res.named_cause.empty()) {
+    res.verdict = fmt::format("named cause: {} (delta BIC {:.1f} on training data, held-out RMSE {:.3g} against the "
+                              "baseline's {:.3g}, in units of sigma)",
+                              best->mechanism, best->delta_bic, best->rmse_test, res.rmse_test_baseline);
+  } else if (!res.confounded.empty()) {
+    res.verdict = fmt::format("confounded: {} explain the data equally well (within {} of BIC); the data cannot tell "
+                              "them apart",
+                              fmt::join(res.confounded, ", "), opt.confounded_delta_bic);
+  } else {
+    res.verdict = "no mechanism explains the residuals (none reaches the significance criterion)";
+  }
+  return res;
+}
+
+}  // namespace rd::analysis

@@ -1,0 +1,138 @@
+#include "analysis/mechanisms.hpp"
+
+#include <fmt/format.h>
+
+#include <set>
+
+#include "common/error.hpp"
+
+namespace rd::analysis {
+
+namespace {
+const std::vector<std::string> kChemKinds = {"batch", "column"};
+const std::vector<MechanismInfo> kLibrary = {
+    {"surface_area_evolution", "chemistry",
+     "the reactive surface shrinks (or not) with the amount dissolved other than the baseline's area model says",
+     "A = A0 (n/n0)^p; p = 2/3 for shrinking spheres (Lasaga 1998, Kinetic Theory in the Earth Sciences, ch. 7)",
+     {{"p", "-", 0.0, 3.0, 2.0 / 3.0, "exponent of the remaining-amount fraction"}},
+     kChemKinds},
+    {"affinity_order", "chemistry",
+     "the rate slows towards equilibrium other than linearly in (1 - Omega)",
+     "r ~ sign(1 - Omega^p) |1 - Omega^p|^q (Lasaga 1984; Palandri & Kharaka 2004, USGS OFR 2004-1068, eq. 8)",
+     {{"p", "-", 0.05, 3.0, 1.0, "exponent on Omega"}, {"q", "-", 1.0, 5.0, 1.0, "exponent on the affinity term (>= 1: below 1 the rate is not Lipschitz at equilibrium and stiff beyond what a fit can afford)"}},
+     kChemKinds},
+    {"carbonate_mechanism", "chemistry",
+     "the P_CO2-dependent (carbonate) term of the rate has another order in P_CO2",
+     "k_c P_CO2^n_c (Palandri & Kharaka 2004, eq. 9, their Table 33 gives n_c = 1 for calcite)",
+     {{"pco2_exponent", "-", 0.0, 2.0, 1.0, "order n_c of the carbonate mechanism in P_CO2 (fugacity, atm)"}},
+     kChemKinds},
+    {"co2_supply", "chemistry",
+     "the experiment was open to (or closed from) a CO2 gas phase, unlike the baseline",
+     "closed system (dissolved CO2 only) vs. open (CO2(g) at the saturation fugacity; PHREEQC GAS_PHASE)",
+     {},
+     kChemKinds},
+    {"inhibition", "chemistry",
+     "a dissolved product ion inhibits the dissolution (adsorption on the reacting sites)",
+     "r / (1 + a_I / K_I), Langmuir adsorption inhibition (Lasaga 1998, Kinetic Theory in the Earth Sciences, "
+     "sec. 7.8)",
+     {{"log10_k", "-", -6.0, 0.0, -2.0, "log10 of the inhibition constant K_I (activity of the inhibitor)"}},
+     kChemKinds},
+    {"transport_limitation", "chemistry",
+     "the flux away from the surface (a boundary layer) caps the dissolution rate",
+     "r / (1 + |r| / r_max), surface reaction in series with transport (Rickard & Sjoeberg 1983, Am. J. Sci. "
+     "283:815)",
+     {{"log10_max_rate", "-", -12.0, 1.0, 1.0, "log10 of the transport flux capacity r_max (mol m-2 s-1)"}},
+     kChemKinds},
+    {"activity_model", "chemistry",
+     "the activity of CO2(aq) at high ionic strength (salting-out) is mis-stated by the baseline's activity model",
+     "extra Setschenow term log10 gamma = (b + b_T (T - 298.15 K)) I (Setschenow 1889; the T-dependent salting-out "
+     "of Duan & Sun 2003, Chem. Geol. 193:257, in its simplest form)",
+     {{"b", "kg/mol", -0.1, 0.3, 0.0, "salting-out coefficient at 25 C"},
+      {"b_T", "kg/(mol K)", -2e-3, 2e-3, 0.0, "its temperature slope"}},
+     {"batch", "column", "solubility"}},
+    {"temperature_dependence", "chemistry",
+     "the rate constants' activation energies are mis-stated",
+     "k(T) = k25 exp(-(Ea + dEa)/R (1/T - 1/298.15)) (Arrhenius; Palandri & Kharaka 2004, eq. 7)",
+     {{"dEa", "J/mol", -4e4, 4e4, 0.0, "offset of every mechanism's activation energy"}},
+     kChemKinds},
+};
+const std::vector<std::string> kMechanics = {"rolling_resistance", "friction", "cement_weakening",
+                                             "grain_dissolution", "size_selective_dissolution",
+                                             "subcritical_bond_failure"};
+
+/// A YAML flow value written at full precision.
+std::string num(double v) { return fmt::format("{:.17g}", v); }
+}  // namespace
+
+const std::vector<MechanismInfo>& mechanism_library() { return kLibrary; }
+const std::vector<std::string>& unregistered_mechanics() { return kMechanics; }
+
+const MechanismInfo* find_mechanism(const std::string& id) {
+  for (const auto& m : kLibrary)
+    if (m.id == id) return &m;
+  return nullptr;
+}
+
+std::vector<std::string> mechanism_ids() {
+  std::vector<std::string> v;
+  for (const auto& m : kLibrary) v.push_back(m.id);
+  return v;
+}
+
+bool ScenarioShape::has_pco2_rates() const {
+  for (bool b : rate_has_pco2)
+    if (b) return true;
+  return false;
+}
+
+std::string not_applicable(const MechanismInfo& m, const ScenarioShape& s, const std::string& kind) {
+  bool kind_ok = false;
+  for (const auto& k : m.kinds) kind_ok = kind_ok || k == kind;
+  if (!kind_ok) return fmt::format("acts on {} data, not {}", fmt::join(m.kinds, "/"), kind);
+  const std::string& id = m.id;
+  if (kind != "solubility" && id != "co2_supply" && id != "activity_model" && s.rate_paths.empty())
+    return "the baseline has no transition_state rate to change";
+  if (id == "surface_area_evolution" && s.area_paths.empty())
+    return "no kinetic mineral has a constant or grain area model";
+  if (id == "carbonate_mechanism" && !s.has_pco2_rates()) return "no rate of the baseline has a P_CO2 term";
+  if (id == "co2_supply" && !s.co2_saturated) return "the baseline brine is not CO2-saturated (no gas to open to)";
+  if (id == "temperature_dependence" && s.temperatures < 2)
+    return "the data hold one temperature: an activation energy cannot be told from a rate constant";
+  return "";
+}
+
+std::vector<std::string> mechanism_overrides(const MechanismInfo& m, const ScenarioShape& s,
+                                             const std::vector<double>& x) {
+  if (x.size() != m.parameters.size())
+    throw ModelError(fmt::format("mechanism {}: {} parameters given, {} expected", m.id, x.size(), m.parameters.size()));
+  std::vector<std::string> o;
+  const std::string& id = m.id;
+  if (id == "surface_area_evolution") {
+    for (const auto& p : s.area_paths) {
+      o.push_back(p + ".area_model=grain");
+      o.push_back(p + ".area_exponent=" + num(x[0]));
+    }
+  } else if (id == "affinity_order") {
+    for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.affinity={{p: {}, q: {}}}", p, num(x[0]), num(x[1])));
+  } else if (id == "carbonate_mechanism") {
+    for (std::size_t i = 0; i < s.rate_paths.size(); ++i)
+      if (s.rate_has_pco2[i]) o.push_back(s.rate_paths[i] + ".pco2_exponent=" + num(x[0]));
+  } else if (id == "co2_supply") {
+    o.push_back(std::string("system=") + (s.open_system ? "closed" : "open"));
+  } else if (id == "inhibition") {
+    for (const auto& p : s.rate_paths)
+      o.push_back(fmt::format("{}.inhibition={{species: {}, log10_k: {}}}", p, s.inhibitor, num(x[0])));
+  } else if (id == "transport_limitation") {
+    for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.transport_limit={{log10_max_rate: {}}}", p, num(x[0])));
+  } else if (id == "activity_model") {
+    o.push_back(fmt::format("chemistry.extra_salting_out={{{}: {{b: {}, b_T: {}}}}}", s.salting_species, num(x[0]),
+                            num(x[1])));
+  } else if (id == "temperature_dependence") {
+    for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.activation_energy_offset={} J/mol", p, num(x[0])));
+  } else {
+    throw ModelError("mechanism " + id + ": no scenario keys registered");
+  }
+  return o;
+}
+
+}  // namespace rd::analysis

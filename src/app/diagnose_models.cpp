@@ -1,0 +1,177 @@
+#include "app/diagnose_models.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "chem/brine.hpp"
+#include "common/error.hpp"
+#include "common/text.hpp"
+
+namespace rd::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string read_text(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("{}: cannot open the baseline scenario", file));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string num(double v) { return fmt::format("{:.17g}", v); }
+
+/// The baseline document with the conditions and the mechanism applied.
+std::unique_ptr<ConfigDocument> document(const std::string& text, const std::string& file,
+                                         const std::map<std::string, double>& conditions,
+                                         const std::vector<std::string>& overrides) {
+  auto doc = ConfigDocument::from_string(text, file);
+  for (const auto& o : condition_overrides(conditions)) doc->apply_override(o);
+  for (const auto& o : overrides) doc->apply_override(o);
+  return doc;
+}
+}  // namespace
+
+std::vector<std::string> condition_overrides(const std::map<std::string, double>& c) {
+  std::vector<std::string> o;
+  for (const auto& [k, v] : c) {
+    if (k == "temperature_K") o.push_back("brine.temperature=" + num(v) + " K");
+    else if (k == "pressure_Pa") o.push_back("brine.pressure=" + num(v) + " Pa");
+    else if (k == "nacl_molal") {
+      o.push_back("brine.molalities.Na=" + num(v));
+      o.push_back("brine.molalities.Cl=" + num(v));
+    }
+  }
+  return o;
+}
+
+BatchForwardModel::BatchForwardModel(std::string file, std::vector<DiagnosisRun> runs)
+    : file_(std::move(file)), text_(read_text(file_)), runs_(std::move(runs)), brines_(runs_.size()) {}
+
+std::vector<double> BatchForwardModel::predict(int run, const std::vector<std::string>& overrides) {
+  const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
+  auto doc = document(text_, file_, r.conditions, overrides);
+  // Only the measured times are integrated to (the batch records t = 0 as well).
+  std::vector<double> t;
+  for (double x : r.times)
+    if (x > 0) t.push_back(x);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  if (t.empty()) t.push_back(1.0);  // all points at t = 0: one step to have a grid at all
+  std::string list = "output={times: [";
+  for (std::size_t i = 0; i < t.size(); ++i) list += (i ? ", " : "") + num(t[i]) + " s";
+  doc->apply_override(list + "], plot: false}");
+  doc->apply_override(fmt::format("solver.max_steps={}", kDiagnosisMaxSteps));
+  BatchScenario sc = parse_batch_scenario(*doc);
+  // The brine depends on the chemistry and brine keys only.
+  std::string key;
+  for (const auto& o : overrides)
+    if (o.rfind("chemistry.", 0) == 0 || o.rfind("brine.", 0) == 0) key += o + "\n";
+  BrineCache& cache = brines_[static_cast<std::size_t>(run)];
+  if (!cache.valid || cache.key != key) {
+    cache.valid = false;
+    cache.brine = chem::make_brine(sc.chem->sys, sc.brine);
+    cache.key = key;
+    cache.valid = true;
+  }
+  const chem::BatchResult res = solve_batch(sc, static_cast<const chem::Brine&>(cache.brine));
+  const io::Table table = kinetics_table(sc, res);
+  const std::vector<double>& times = table.column("t_s");
+  std::vector<double> out;
+  for (std::size_t k = 0; k < r.times.size(); ++k) {
+    const auto it = std::find(times.begin(), times.end(), r.times[k] > 0 ? r.times[k] : 0.0);
+    if (it == times.end()) throw ModelError(fmt::format("batch run: no record at t = {:g} s", r.times[k]));
+    bool known = false;
+    for (const auto& c : table.columns) known = known || c == r.observables[k];
+    if (!known)
+      throw InputError(fmt::format("observable '{}' is not a column of the batch history of {} (it has {})",
+                                   r.observables[k], file_, join(table.columns, ", ")));
+    out.push_back(table.column(r.observables[k])[static_cast<std::size_t>(it - times.begin())]);
+  }
+  return out;
+}
+
+SolubilityForwardModel::SolubilityForwardModel(std::string file, std::vector<DiagnosisRun> runs)
+    : file_(std::move(file)), text_(read_text(file_)), runs_(std::move(runs)) {}
+
+std::vector<double> SolubilityForwardModel::predict(int run, const std::vector<std::string>& overrides) {
+  const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
+  auto doc = document(text_, file_, r.conditions, overrides);
+  ConfigNode root = doc->root();
+  if (!cached_ || cached_overrides_ != overrides) {
+    cached_ = read_chemistry_section(root.section("chemistry"), file_);
+    cached_overrides_ = overrides;
+  }
+  chem::BrineRecipe recipe = read_brine(root.section("brine"));
+  if (!recipe.co2_saturated)
+    throw InputError(fmt::format("{}: brine.co2_saturated: a solubility diagnosis needs a CO2-saturated brine", file_));
+  const chem::ChemicalSystem& sys = cached_->sys;
+  const chem::Brine b = chem::make_brine(sys, recipe);
+  const int c = sys.basis_index("C(4)") > 0 ? sys.basis_index("C(4)") : sys.basis_index("C");
+  std::vector<double> out;
+  for (const auto& obs : r.observables) {
+    if (obs == "co2_molality") {
+      if (c <= 0) throw InputError(fmt::format("{}: chemistry.components: co2_molality needs C in the components", file_));
+      out.push_back(chem::component_totals(sys, b.state)[c] / b.state.water_kg);
+    } else if (obs == "pH") {
+      out.push_back(b.state.ph());
+    } else {
+      throw InputError(fmt::format("observable '{}': a solubility diagnosis predicts co2_molality and pH", obs));
+    }
+  }
+  return out;
+}
+
+analysis::ScenarioShape batch_shape(const std::string& file) {
+  auto doc = ConfigDocument::from_file(file);
+  BatchScenario sc = parse_batch_scenario(*doc);
+  analysis::ScenarioShape s;
+  s.open_system = sc.problem.open_co2;
+  s.co2_saturated = sc.brine.co2_saturated;
+  // Rate key paths in the order the scenario lists minerals and reactions (chem_scenario.cpp).
+  std::size_t k = 0;
+  ConfigNode root = doc->root();
+  auto minerals = root.section("kinetics").list("minerals");
+  for (std::size_t i = 0; i < minerals.size(); ++i) {
+    const std::string mp = fmt::format("kinetics.minerals[{}]", i);
+    const auto& m = sc.problem.minerals[i];
+    if (m.area_model != chem::AreaModel::kSpecific) s.area_paths.push_back(mp);
+    std::vector<std::string> paths;
+    if (minerals[i].has("reactions")) {
+      const auto n = minerals[i].list("reactions").size();
+      for (std::size_t j = 0; j < n; ++j) paths.push_back(fmt::format("{}.reactions[{}].rate", mp, j));
+    } else {
+      paths.push_back(mp + ".rate");
+    }
+    for (const auto& p : paths) {
+      const auto* law = dynamic_cast<const chem::TransitionStateRate*>(sc.problem.reactions[k++].law.get());
+      if (!law) continue;
+      bool pco2 = false;
+      for (const auto& mech : law->mechanisms) pco2 = pco2 || mech.pco2_exponent != 0.0;
+      s.rate_paths.push_back(p);
+      s.rate_has_pco2.push_back(pco2);
+    }
+  }
+  return s;
+}
+
+std::string extended_scenario_text(const std::string& file, const std::vector<std::string>& overrides) {
+  auto doc = ConfigDocument::from_file(file);
+  for (const auto& o : overrides) doc->apply_override(o);
+  ConfigNode chem = doc->root().section("chemistry");
+  const fs::path dir = fs::absolute(fs::path(file)).parent_path();
+  if (chem.has("database")) {
+    const std::string db = chem.string("database", std::nullopt);
+    if (db != "builtin" && fs::path(db).is_relative() && fs::exists(dir / db))
+      doc->apply_override("chemistry.database=" + (dir / db).lexically_normal().string());
+  }
+  return doc->to_yaml();
+}
+
+}  // namespace rd::app

@@ -1,0 +1,77 @@
+// reactdem: the forward models of the diagnosis (analysis::ForwardModel) for the chemistry data
+// kinds. Each evaluation re-reads the baseline scenario text with the run's conditions and the
+// mechanism's keys as overrides, so a mechanism acts exactly as its extended scenario will.
+//   batch:       one batch run (app/chem_scenario) per data set and condition tuple; the values
+//                are the `kinetics` history columns at the measured times t_s.
+//   solubility:  one CO2-saturated brine (chem/brine) per row; co2_molality is the total C(4) per
+//                kg water, pH the brine's pH.
+// Conditions become scenario keys: temperature_K -> brine.temperature, pressure_Pa ->
+// brine.pressure, nacl_molal -> brine.molalities {Na, Cl}.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "analysis/diagnosis.hpp"
+#include "app/chem_scenario.hpp"
+
+namespace rd::app {
+
+/// One run of a forward model: its conditions and, for a time series, the times of its points.
+struct DiagnosisRun {
+  std::map<std::string, double> conditions;  ///< temperature_K, pressure_Pa, nacl_molal (those given)
+  std::vector<double> times;                 ///< s, per point (batch); empty for a brine state
+  std::vector<std::string> observables;      ///< per point
+};
+
+/// The scenario overrides that set a run's conditions.
+std::vector<std::string> condition_overrides(const std::map<std::string, double>& conditions);
+
+/// Batch runs. Thread-safe across runs (each run has its own cache slot): the brine of a run is
+/// made once per distinct chemistry/brine keys and reused while a mechanism changes only rates.
+/// Every evaluation caps CVODE at kDiagnosisMaxSteps steps (10 times what the test baselines take,
+/// 250-350 steps): a parameter set that needs more is a
+/// pathological corner of a mechanism's bounds (a rate with q < 1 chattering at equilibrium) and
+/// counts as a failed evaluation instead of costing minutes.
+class BatchForwardModel final : public analysis::ForwardModel {
+ public:
+  static constexpr long kDiagnosisMaxSteps = 3000;
+  BatchForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
+  int runs() const override { return static_cast<int>(runs_.size()); }
+  bool thread_safe() const override { return true; }
+  std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
+
+ private:
+  struct BrineCache {
+    bool valid = false;
+    std::string key;
+    chem::Brine brine;
+  };
+  std::string file_, text_;
+  std::vector<DiagnosisRun> runs_;
+  std::vector<BrineCache> brines_;
+};
+
+class SolubilityForwardModel final : public analysis::ForwardModel {
+ public:
+  SolubilityForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
+  int runs() const override { return static_cast<int>(runs_.size()); }
+  std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
+
+ private:
+  std::string file_, text_;
+  std::vector<DiagnosisRun> runs_;
+  // The chemical system of the last mechanism overrides (the same for every row of one evaluation).
+  std::vector<std::string> cached_overrides_;
+  std::unique_ptr<ChemistrySetup> cached_;
+};
+
+/// What the mechanisms need to know of a batch baseline (rates, areas, system, gas).
+analysis::ScenarioShape batch_shape(const std::string& baseline_file);
+
+/// The baseline text with overrides applied (for the extended scenario): relative database paths
+/// made absolute so the file runs from any folder.
+std::string extended_scenario_text(const std::string& baseline_file, const std::vector<std::string>& overrides);
+
+}  // namespace rd::app

@@ -1,0 +1,525 @@
+#include "app/diagnose_study.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+
+#include "analysis/measured.hpp"
+#include "app/diagnose_models.hpp"
+#include "app/plotting.hpp"
+#include "app/provenance.hpp"
+#include "common/config.hpp"
+#include "common/error.hpp"
+#include "common/text.hpp"
+#include "io/atomic_file.hpp"
+
+namespace rd::app {
+
+namespace fs = std::filesystem;
+using analysis::DataPoint;
+
+namespace {
+const std::vector<std::string> kDriven = {"batch", "solubility"};  // kinds the diagnosis drives today
+const std::vector<std::string> kConditions = {"temperature_K", "pressure_Pa", "nacl_molal"};
+const std::vector<std::string> kSplits = {"auto", "leave_one_condition_out", "alternate", "none"};
+
+struct StudyData {
+  analysis::MeasuredData data;
+  std::vector<std::string> observables;
+};
+
+struct Study {
+  std::string file, baseline, kind;
+  std::unique_ptr<ConfigDocument> doc;
+  std::vector<StudyData> sets;
+  std::string split = "auto";
+  std::vector<std::string> split_by;
+  bool plot = true;
+  analysis::DiagnosisOptions opt;
+};
+
+std::string relative_to(const std::string& base_file, const std::string& name) {
+  fs::path p(name);
+  if (p.is_relative()) p = fs::path(base_file).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+Study read_study(const std::string& file) {
+  Study s;
+  s.file = file;
+  s.doc = ConfigDocument::from_file(file);
+  ConfigNode root = s.doc->root();
+  root.choice("study", {"diagnose"}, std::nullopt);
+  s.baseline = relative_to(file, root.string("baseline", std::nullopt));
+  if (!fs::exists(s.baseline)) root.fail("baseline", fmt::format("scenario file '{}' not found", s.baseline));
+  auto list = root.list("measured");
+  if (list.empty()) root.fail("measured", "give at least one measured data file: - {file: measured.csv, kind: batch, observables: [Ca_molal]}");
+  for (auto& m : list) {
+    StudyData d;
+    const std::string f = relative_to(file, m.string("file", std::nullopt));
+    if (!fs::exists(f)) m.fail("file", fmt::format("measured data file '{}' not found", f));
+    const std::string kind = m.has("kind") ? m.choice("kind", analysis::measured_kinds(), std::nullopt) : "";
+    d.data = analysis::read_measured(f, kind);
+    bool driven = false;
+    for (const auto& k : kDriven) driven = driven || k == d.data.kind;
+    if (!driven)
+      m.fail(m.has("kind") ? "kind" : "file",
+             fmt::format("kind '{}': the diagnosis drives {} data so far (triaxial, column and alteration data are "
+                         "not diagnosed yet)",
+                         d.data.kind, join(kDriven, " and ")));
+    if (!s.kind.empty() && s.kind != d.data.kind)
+      m.fail("file", fmt::format("kind '{}' after '{}': one study diagnoses one data kind", d.data.kind, s.kind));
+    s.kind = d.data.kind;
+    d.observables = m.strings("observables", std::nullopt);
+    if (d.observables.empty()) m.fail("observables", "name at least one observable column of the file");
+    for (const auto& o : d.observables) {
+      const analysis::ColumnSpec* c = analysis::find_column(o);
+      if (!c || c->role != analysis::ColumnRole::kObservable)
+        m.fail("observables", fmt::format("'{}' is not an observable column reactdem knows", o));
+      if (d.data.column(o) < 0)
+        m.fail("observables", fmt::format("'{}' is not a column of {} (it has {})", o, f, join(d.data.columns, ", ")));
+    }
+    if (s.kind == "batch" && d.data.column("t_s") < 0)
+      m.fail("file", fmt::format("{}: a batch data set needs a t_s column (the time of every row)", f));
+    m.finish();
+    s.sets.push_back(std::move(d));
+  }
+  const auto ids = analysis::mechanism_ids();
+  for (const auto& id : root.strings("mechanisms", std::vector<std::string>{})) {
+    if (analysis::find_mechanism(id)) {
+      s.opt.mechanisms.push_back(id);
+      continue;
+    }
+    for (const auto& mech : analysis::unregistered_mechanics())
+      if (mech == id)
+        root.fail("mechanisms", fmt::format("'{}' is a mechanics mechanism; it acts on triaxial and alteration data, "
+                                            "which the diagnosis does not drive yet (registered: {})",
+                                            id, join(ids, ", ")));
+    root.fail("mechanisms", fmt::format("no mechanism '{}'{} (registered: {})", id, did_you_mean(id, ids), join(ids, ", ")));
+  }
+  {
+    ConfigNode sp = root.section("split");
+    s.split = sp.choice("method", kSplits, "auto");
+    s.split_by = sp.strings("by", std::vector<std::string>{});
+    for (const auto& b : s.split_by)
+      if (b != "file" && std::find(kConditions.begin(), kConditions.end(), b) == kConditions.end())
+        sp.fail("by", fmt::format("'{}' is not a condition (one of file, {})", b, join(kConditions, ", ")));
+    if (!s.split_by.empty() && s.split != "leave_one_condition_out" && s.split != "auto")
+      sp.fail("by", "`by` goes with method leave_one_condition_out");
+    sp.finish();
+  }
+  {
+    ConfigNode f = root.section("fit");
+    s.opt.starts = static_cast<int>(f.integer("starts", s.opt.starts, 1, 50));
+    s.opt.max_evaluations = static_cast<int>(f.integer("max_evaluations", s.opt.max_evaluations, 5, 10000));
+    s.opt.seed = static_cast<unsigned long>(f.integer("seed", static_cast<long>(s.opt.seed), 0));
+    f.finish();
+  }
+  {
+    ConfigNode g = root.section("significance");
+    s.opt.significance_delta_bic = g.number("delta_bic", s.opt.significance_delta_bic, Range::between(-1e6, 0));
+    s.opt.confounded_delta_bic = g.number("confounded_delta_bic", s.opt.confounded_delta_bic, Range::non_negative());
+    s.opt.trend_p_value = g.number("trend_p_value", s.opt.trend_p_value, Range::between(1e-12, 0.5));
+    g.finish();
+  }
+  s.opt.shape.inhibitor = root.string("inhibitor", s.opt.shape.inhibitor);
+  s.plot = root.boolean("plot", true);
+  root.finish();
+  s.opt.kind = s.kind;
+  return s;
+}
+
+struct Assembled {
+  std::vector<DataPoint> points;
+  std::vector<DiagnosisRun> runs;
+  std::string split;  ///< in words
+};
+
+Assembled assemble(const Study& s) {
+  Assembled a;
+  std::map<std::pair<int, std::vector<double>>, int> run_of;  // (data set, condition values) -> run
+  for (std::size_t d = 0; d < s.sets.size(); ++d) {
+    const auto& md = s.sets[d].data;
+    for (std::size_t row = 0; row < md.rows(); ++row) {
+      std::map<std::string, double> cond;
+      std::vector<double> key;
+      for (const auto& c : kConditions)
+        if (auto v = md.condition(c, row)) {
+          cond[c] = *v;
+          key.push_back(*v);
+        } else {
+          key.push_back(std::nan(""));
+        }
+      if (s.kind == "solubility" && (!cond.count("temperature_K") || !cond.count("pressure_Pa")))
+        throw InputError(fmt::format("{}:{}: a solubility point needs temperature_K and pressure_Pa (a column or a "
+                                     "'# name: value' line)",
+                                     md.file, md.lines[row]));
+      int run = 0;
+      if (s.kind == "batch") {
+        const auto k = std::make_pair(static_cast<int>(d), key);
+        auto it = run_of.find(k);
+        if (it == run_of.end()) {
+          it = run_of.emplace(k, static_cast<int>(a.runs.size())).first;
+          a.runs.push_back({cond, {}, {}});
+        }
+        run = it->second;
+      } else {
+        run = static_cast<int>(a.runs.size());
+        a.runs.push_back({cond, {}, {}});
+      }
+      for (const auto& obs : s.sets[d].observables) {
+        DataPoint p;
+        p.dataset = static_cast<int>(d);
+        p.row = static_cast<int>(row);
+        p.line = md.lines[row];
+        p.observable = obs;
+        p.measured = md.values[static_cast<std::size_t>(md.column(obs))][row];
+        const int sc = md.column("sigma_" + obs);
+        p.sigma_given = sc >= 0;
+        if (p.sigma_given) p.sigma = md.values[static_cast<std::size_t>(sc)][row];
+        p.relative = analysis::find_column(obs)->relative;
+        p.run = run;
+        p.conditions = cond;
+        if (s.kind == "batch") {
+          const double t = md.values[static_cast<std::size_t>(md.column("t_s"))][row];
+          p.conditions["t_s"] = t;
+          a.runs[static_cast<std::size_t>(run)].times.push_back(t);
+        }
+        a.runs[static_cast<std::size_t>(run)].observables.push_back(obs);
+        a.points.push_back(p);
+      }
+    }
+  }
+  // The split into held-out folds.
+  std::string method = s.split;
+  std::vector<std::string> by = s.split_by;
+  if (method == "auto" || (method == "leave_one_condition_out" && by.empty())) {
+    if (s.sets.size() > 1) {
+      by = {"file"};
+    } else {
+      std::string pick;
+      std::size_t fewest = 0;
+      for (const auto& c : kConditions) {
+        std::set<double> vals;
+        for (const auto& p : a.points)
+          if (p.conditions.count(c)) vals.insert(p.conditions.at(c));
+        if (vals.size() >= 2 && (pick.empty() || vals.size() < fewest)) {
+          pick = c;
+          fewest = vals.size();
+        }
+      }
+      if (!pick.empty()) by = {pick};
+    }
+    method = by.empty() ? "alternate" : "leave_one_condition_out";
+  }
+  if (method == "leave_one_condition_out") {
+    std::map<std::vector<double>, int> fold_of;
+    for (auto& p : a.points) {
+      std::vector<double> key;
+      for (const auto& b : by) key.push_back(b == "file" ? p.dataset : p.conditions.count(b) ? p.conditions.at(b) : std::nan(""));
+      auto it = fold_of.emplace(key, static_cast<int>(fold_of.size())).first;
+      p.fold = it->second;
+    }
+    if (fold_of.size() < 2)
+      throw InputError(fmt::format("{}: split.by: {} takes one value in the data; nothing can be held out (use method "
+                                   "alternate or none)",
+                                   s.file, join(by, ", ")));
+    a.split = fmt::format("leave one {} out ({} folds)", join(by, "+"), fold_of.size());
+  } else if (method == "alternate") {
+    for (auto& p : a.points) p.fold = p.row % 2;
+    a.split = "alternate rows (even rows train the fit that predicts the odd ones, and back; 2 folds)";
+  } else {
+    for (auto& p : a.points) p.fold = 0;
+    a.split = "none (no held-out data: significance by delta BIC alone)";
+  }
+  return a;
+}
+
+std::unique_ptr<analysis::ForwardModel> make_model(const Study& s, const Assembled& a) {
+  if (s.kind == "batch") return std::make_unique<BatchForwardModel>(s.baseline, a.runs);
+  return std::make_unique<SolubilityForwardModel>(s.baseline, a.runs);
+}
+
+analysis::ScenarioShape shape_of(const Study& s, const Assembled& a) {
+  analysis::ScenarioShape sh = s.kind == "batch" ? batch_shape(s.baseline) : analysis::ScenarioShape{};
+  sh.inhibitor = s.opt.shape.inhibitor;
+  std::set<double> temps;
+  for (const auto& r : a.runs)
+    if (r.conditions.count("temperature_K")) temps.insert(r.conditions.at("temperature_K"));
+  sh.temperatures = std::max<int>(1, static_cast<int>(temps.size()));
+  return sh;
+}
+
+/// Checks that an extended scenario file validates (the chemistry and brine for solubility studies).
+void validate_extended(const std::string& kind, const std::string& file) {
+  auto doc = ConfigDocument::from_file(file);
+  if (kind == "batch") {
+    parse_batch_scenario(*doc);
+  } else {
+    ConfigNode root = doc->root();
+    read_chemistry_section(root.section("chemistry"), file);
+    read_brine(root.section("brine"));
+  }
+}
+
+std::string fmt_num(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "-"; }
+
+std::string report_md(const Study& s, const Assembled& a, const analysis::DiagnosisResult& r, const nlohmann::json& j) {
+  std::string md = fmt::format("# Diagnosis: {}\n\nBaseline scenario `{}`; {} points of {} data ({}); split: {}.\n\n",
+                               s.file, s.baseline, a.points.size(), s.kind, s.sets.size() == 1 ? "1 file" : fmt::format("{} files", s.sets.size()), a.split);
+  md += "## Data\n\n";
+  for (const auto& d : s.sets)
+    md += fmt::format("- `{}` ({} rows; observables {}): {}\n", d.data.file, d.data.rows(), join(d.observables, ", "),
+                      d.data.source().empty() ? "no source given" : d.data.source());
+  md += "\n## What the baseline gets wrong\n\n";
+  for (const auto& f : r.baseline["findings"]) md += "- " + f.get<std::string>() + "\n";
+  md += fmt::format("\nNormalised over every point: RMSE {:.3g} sigma, bias {:.3g} sigma, chi2/dof {:.3g}.\n\n",
+                    r.baseline["rmse"].get<double>(), r.baseline["bias"].get<double>(), r.baseline["chi2_per_dof"].get<double>());
+  md += "## Candidates\n\nRMSE in units of sigma; delta BIC on all points (negative favours the mechanism); held-out "
+        "RMSE from fits that did not see the points.\n\n";
+  md += fmt::format("| mechanism | parameters | RMSE train | RMSE held-out (baseline {:.3g}) | delta BIC | significant |\n|---|---|---|---|---|---|\n",
+                    r.rmse_test_baseline);
+  for (const auto& c : r.candidates) {
+    const analysis::MechanismInfo* m = analysis::find_mechanism(c.mechanism);
+    if (!c.skipped.empty()) {
+      md += fmt::format("| {} | not tried: {} | | | | |\n", c.mechanism, c.skipped);
+      continue;
+    }
+    std::vector<std::string> ps;
+    for (std::size_t k = 0; k < c.parameters.size(); ++k)
+      ps.push_back(fmt::format("{} = {} ± {} {}", m->parameters[k].name, fmt_num(c.parameters[k]),
+                               fmt_num(c.parameter_sigma[k]), m->parameters[k].unit == "-" ? "" : m->parameters[k].unit));
+    md += fmt::format("| {} | {} | {} | {} | {:.1f} | {} |\n", c.mechanism, ps.empty() ? "(none)" : join(ps, "; "),
+                      fmt_num(c.rmse_train), fmt_num(c.rmse_test), c.delta_bic, c.significant ? "yes" : "no");
+  }
+  md += fmt::format("\nCriterion: delta BIC <= {} (very strong evidence, Kass & Raftery 1995) and a lower held-out RMSE "
+                    "than the baseline's; candidates within {} of the best BIC are confounded.\n\n",
+                    s.opt.significance_delta_bic, s.opt.confounded_delta_bic);
+  md += "## Verdict\n\n" + r.verdict + "\n";
+  if (!r.named_cause.empty()) {
+    const analysis::MechanismInfo* m = analysis::find_mechanism(r.named_cause);
+    md += fmt::format("\n{}: {} ({}).\n\nRecovered: {}. Extended scenario: `extended_scenario.yaml`.\n", m->id, m->doc,
+                      m->source, j["recovered"].dump());
+  }
+  return md;
+}
+}  // namespace
+
+nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Study s = read_study(o.study_file);
+  Assembled a = assemble(s);
+  auto model = make_model(s, a);
+  s.opt.shape = shape_of(s, a);
+  if (!o.quiet) s.opt.progress = [](const std::string& line) { fmt::print(stderr, "diagnose: {}\n", line); };
+  fs::create_directories(o.out);
+  analysis::DiagnosisResult r = analysis::diagnose(a.points, *model, s.opt);
+
+  nlohmann::json cands = nlohmann::json::array();
+  for (const auto& c : r.candidates) {
+    nlohmann::json cj{{"mechanism", c.mechanism}};
+    if (!c.skipped.empty()) {
+      cj["skipped"] = c.skipped;
+      cands.push_back(cj);
+      continue;
+    }
+    const analysis::MechanismInfo* m = analysis::find_mechanism(c.mechanism);
+    nlohmann::json pj = nlohmann::json::object(), sj = nlohmann::json::object();
+    for (std::size_t k = 0; k < c.parameters.size(); ++k) {
+      pj[m->parameters[k].name] = c.parameters[k];
+      sj[m->parameters[k].name] = c.parameter_sigma[k];
+    }
+    cj.update({{"parameters", pj}, {"parameter_sigma", sj}, {"rmse_train", c.rmse_train},
+               {"rmse_test", std::isfinite(c.rmse_test) ? nlohmann::json(c.rmse_test) : nlohmann::json(nullptr)},
+               {"delta_bic", c.delta_bic}, {"significant", c.significant}, {"chi2_train", c.chi2_train},
+               {"evaluations", c.evaluations}, {"failed_evaluations", c.failed_evaluations}, {"wall_time_s", c.wall_time_s},
+               {"scenario_keys", c.overrides}});
+    cands.push_back(cj);
+  }
+  nlohmann::json recovered = nlohmann::json::object(), recovered_sigma = nlohmann::json::object();
+  nlohmann::json extended = nullptr;
+  if (!r.named_cause.empty()) {
+    const analysis::MechanismInfo* m = analysis::find_mechanism(r.named_cause);
+    for (const auto& c : r.candidates)
+      if (c.mechanism == r.named_cause) {
+        for (std::size_t k = 0; k < c.parameters.size(); ++k) {
+          recovered[m->parameters[k].name] = c.parameters[k];
+          recovered_sigma[m->parameters[k].name] = c.parameter_sigma[k];
+        }
+        const fs::path ext = o.out / "extended_scenario.yaml";
+        io::write_text_atomic(ext, fmt::format("# reactdem diagnose {}: the baseline {} extended by {} ({})\n", s.file,
+                                               s.baseline, m->id, m->source) +
+                                       extended_scenario_text(s.baseline, c.overrides));
+        validate_extended(s.kind, ext.string());
+        extended = "extended_scenario.yaml";
+      }
+  }
+  nlohmann::json data = nlohmann::json::array();
+  for (const auto& d : s.sets)
+    data.push_back({{"file", d.data.file}, {"kind", d.data.kind}, {"rows", d.data.rows()}, {"observables", d.observables},
+                    {"source", d.data.source()}});
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json j{{"study", s.file},
+                   {"baseline_scenario", s.baseline},
+                   {"kind", s.kind},
+                   {"data", data},
+                   {"points", a.points.size()},
+                   {"split", {{"description", a.split}, {"folds", r.folds}}},
+                   {"baseline", r.baseline},
+                   {"rmse_test_baseline", r.rmse_test_baseline},
+                   {"candidates", cands},
+                   {"named_cause", r.named_cause.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.named_cause)},
+                   {"confounded", r.confounded},
+                   {"recovered", recovered},
+                   {"recovered_sigma", recovered_sigma},
+                   {"extended_scenario", extended},
+                   {"verdict", r.verdict},
+                   {"criterion",
+                    {{"delta_bic", s.opt.significance_delta_bic},
+                     {"confounded_delta_bic", s.opt.confounded_delta_bic},
+                     {"trend_p_value", s.opt.trend_p_value},
+                     {"held_out", "held-out RMSE below the baseline's"}}},
+                   {"effective_study", s.doc->effective()},
+                   {"provenance", provenance(1)},
+                   {"wall_time_s", wall}};
+
+  // residuals.csv: one row per point.
+  std::string csv = "dataset,line,observable,fold,temperature_K,pressure_Pa,nacl_molal,t_s,measured,sigma,sigma_given,baseline,extended\n";
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    const DataPoint& p = a.points[i];
+    auto c = [&](const char* n) { return p.conditions.count(n) ? fmt::format("{:.10g}", p.conditions.at(n)) : std::string(); };
+    csv += fmt::format("{},{},{},{},{},{},{},{},{:.10g},{:.6g},{},{:.10g},{}\n", p.dataset, p.line, p.observable, p.fold,
+                       c("temperature_K"), c("pressure_Pa"), c("nacl_molal"), c("t_s"), p.measured, p.sigma,
+                       p.sigma_given ? 1 : 0, r.baseline_values[i],
+                       r.extended_values.empty() ? std::string() : fmt::format("{:.10g}", r.extended_values[i]));
+  }
+  io::write_text_atomic(o.out / "residuals.csv", csv);
+  io::write_text_atomic(o.out / "report.md", report_md(s, a, r, j));
+  io::write_text_atomic(o.out / "diagnosis.json", j.dump(2) + "\n");
+  if (s.plot && o.plot) run_plot_script("plot_diagnosis.py", o.out, o.quiet);
+  return j;
+}
+
+nlohmann::json synthesize(const SynthesizeOptions& o) {
+  Study s = read_study(o.study_file);
+  Assembled a = assemble(s);
+  auto model = make_model(s, a);
+  const analysis::ScenarioShape shape = shape_of(s, a);
+  const analysis::MechanismInfo* m = nullptr;
+  if (o.mechanism != "none") {
+    m = analysis::find_mechanism(o.mechanism);
+    const auto ids = analysis::mechanism_ids();
+    if (!m) throw InputError(fmt::format("--mechanism {}: no such mechanism{} (registered: {}, or none)", o.mechanism,
+                                         did_you_mean(o.mechanism, ids), join(ids, ", ")));
+    const std::string why = analysis::not_applicable(*m, shape, s.kind);
+    if (!why.empty()) throw InputError(fmt::format("--mechanism {}: cannot act on this study: {}", o.mechanism, why));
+  }
+  if (!(o.noise > 0.0) || o.noise > 0.5) throw InputError(fmt::format("--noise {:g}: give a noise level in (0, 0.5]", o.noise));
+  auto values = [&](const std::vector<std::string>& ov) {
+    std::vector<double> v(a.points.size());
+    std::vector<std::vector<std::size_t>> of_run(a.runs.size());
+    for (std::size_t i = 0; i < a.points.size(); ++i) of_run[static_cast<std::size_t>(a.points[i].run)].push_back(i);
+    for (std::size_t r = 0; r < a.runs.size(); ++r) {
+      const auto x = model->predict(static_cast<int>(r), ov);
+      for (std::size_t k = 0; k < x.size(); ++k) v[of_run[r][k]] = x[k];
+    }
+    return v;
+  };
+  const std::vector<double> base = values({});
+  // The noise of a point: relative to the true value for relative observables, absolute otherwise.
+  std::vector<double> sigma(a.points.size());
+  auto set_sigma = [&](const std::vector<double>& truth) {
+    for (std::size_t i = 0; i < a.points.size(); ++i)
+      sigma[i] = a.points[i].relative ? o.noise * std::abs(truth[i]) : o.noise;
+  };
+  set_sigma(base);
+  std::mt19937_64 gen(o.seed);
+  auto u01 = [&] { return static_cast<double>(gen() >> 11) * 0x1.0p-53; };
+  std::vector<double> truth = base, params;
+  double effect = 0.0;
+  int draws = 0, max_draws = 0;
+  if (m) {
+    // At least one draw; a mechanism without parameters has only the one.
+    max_draws = m->parameters.empty() ? 1 : 200;
+    for (; draws < max_draws && (draws == 0 || effect < o.min_effect); ++draws) {
+      params.clear();
+      for (const auto& p : m->parameters) params.push_back(p.lo + u01() * (p.hi - p.lo));
+      try {
+        truth = values(analysis::mechanism_overrides(*m, shape, params));
+      } catch (const ModelError&) {
+        continue;
+      }
+      set_sigma(truth);
+      double s2 = 0.0;
+      for (std::size_t i = 0; i < truth.size(); ++i) s2 += std::pow((truth[i] - base[i]) / sigma[i], 2);
+      effect = std::sqrt(s2 / static_cast<double>(truth.size()));
+    }
+    if (effect < o.min_effect)
+      throw ModelError(fmt::format("synthesize: no draw of {} in {} reached an effect of {:g} sigma RMS at noise {:g} "
+                                   "(largest {:.3g}); lower --noise or --min-effect",
+                                   m->id, max_draws, o.min_effect, o.noise, effect));
+  }
+  // Gaussian noise by Box-Muller on the same generator (portable, seeded).
+  std::vector<double> meas(truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const double u1 = std::max(u01(), 1e-300), u2 = u01();
+    meas[i] = truth[i] + sigma[i] * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+  fs::create_directories(o.out);
+  nlohmann::json measured = nlohmann::json::array();
+  const std::string tag = fmt::format("synthetic: reactdem synthesize --mechanism {} --seed {} --noise {:g} on {}",
+                                      o.mechanism, o.seed, o.noise, s.file);
+  for (std::size_t d = 0; d < s.sets.size(); ++d) {
+    const auto& md = s.sets[d].data;
+    std::string text = fmt::format("# kind: {}\n# source: {}\n", md.kind, tag);
+    for (const auto& [k, v] : md.constants) text += fmt::format("# {}: {:.17g}\n", k, v);
+    std::vector<std::string> cols;
+    for (const auto& c : md.columns)
+      if (c.rfind("sigma_", 0) != 0 && (analysis::find_column(c)->role != analysis::ColumnRole::kObservable ||
+                                        std::find(s.sets[d].observables.begin(), s.sets[d].observables.end(), c) !=
+                                            s.sets[d].observables.end()))
+        cols.push_back(c);
+    for (const auto& ob : s.sets[d].observables) cols.push_back("sigma_" + ob);
+    text += join(cols, ",") + "\n";
+    for (std::size_t row = 0; row < md.rows(); ++row) {
+      std::vector<std::string> cells;
+      for (const auto& c : cols) {
+        const bool sig = c.rfind("sigma_", 0) == 0;
+        const std::string obs = sig ? c.substr(6) : c;
+        std::size_t idx = a.points.size();
+        for (std::size_t i = 0; i < a.points.size(); ++i)
+          if (a.points[i].dataset == static_cast<int>(d) && a.points[i].row == static_cast<int>(row) &&
+              a.points[i].observable == obs)
+            idx = i;
+        if (idx < a.points.size()) cells.push_back(fmt::format("{:.10g}", sig ? sigma[idx] : meas[idx]));
+        else cells.push_back(fmt::format("{:.17g}", md.values[static_cast<std::size_t>(md.column(c))][row]));
+      }
+      text += join(cells, ",") + "\n";
+    }
+    const std::string name = fmt::format("measured_{}.csv", d);
+    io::write_text_atomic(o.out / name, text);
+    measured.push_back(fmt::format("{{file: {}, kind: {}, observables: [{}]}}", name, md.kind, join(s.sets[d].observables, ", ")));
+  }
+  auto doc = ConfigDocument::from_file(s.file);
+  doc->apply_override("baseline=" + fs::absolute(s.baseline).string());
+  doc->apply_override("measured=[" + join(measured.get<std::vector<std::string>>(), ", ") + "]");
+  io::write_text_atomic(o.out / "study.yaml", fmt::format("# {}\n", tag) + doc->to_yaml());
+  nlohmann::json pj = nlohmann::json::object();
+  if (m)
+    for (std::size_t k = 0; k < params.size(); ++k) pj[m->parameters[k].name] = params[k];
+  nlohmann::json truth_j{{"mechanism", m ? nlohmann::json(m->id) : nlohmann::json(nullptr)},
+                         {"parameters", pj},
+                         {"effect_sigma_rms", effect},
+                         {"draws", draws},
+                         {"noise", o.noise},
+                         {"seed", o.seed},
+                         {"study", (o.out / "study.yaml").string()}};
+  io::write_text_atomic(o.out / "truth.json", truth_j.dump(2) + "\n");
+  return truth_j;
+}
+
+}  // namespace rd::app

@@ -1,0 +1,111 @@
+// The diagnosis finds what was hidden: "measured" data made by reactdem itself (reactdem
+// synthesize) with one mechanism switched on at a parameter drawn by the seed, plus Gaussian noise,
+// must be diagnosed as that mechanism, its parameters recovered within the uncertainty the fit
+// derives from the noise; data with nothing hidden must name nothing. And the real data: the CO2
+// solubilities of Hou, Maitland & Trusler (2013) point at the activity model.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "app/diagnose_study.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_study.yaml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("reactdem_diagnosis_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+struct Outcome {
+  nlohmann::json truth, diagnosis;
+};
+
+// Noise 1 % (relative, molalities) / 0.01 pH units: a careful batch experiment.
+Outcome hide_and_diagnose(const std::string& mechanism, unsigned long seed, double noise = 0.01) {
+  const fs::path dir = scratch(mechanism + "_" + std::to_string(seed));
+  rd::app::SynthesizeOptions s;
+  s.study_file = kStudy;
+  s.mechanism = mechanism;
+  s.seed = seed;
+  s.noise = noise;
+  s.out = dir / "synthetic";
+  Outcome o;
+  o.truth = rd::app::synthesize(s);
+  rd::app::DiagnoseOptions d;
+  d.study_file = (dir / "synthetic" / "study.yaml").string();
+  d.out = dir / "diagnosis";
+  d.quiet = true;
+  d.plot = false;
+  o.diagnosis = rd::app::run_diagnosis(d);
+  return o;
+}
+
+// Recovered within 4 sigma of the fit's own uncertainty (Gauss-Newton covariance from the noise):
+// a Gaussian deviation beyond 4 sigma has probability 6e-5; the mechanisms are mildly nonlinear in
+// their parameters at the noise level used, so the linearised sigma holds.
+void expect_found(const Outcome& o, const std::string& mechanism) {
+  const auto& d = o.diagnosis;
+  ASSERT_FALSE(d["named_cause"].is_null()) << d["verdict"];
+  EXPECT_EQ(d["named_cause"].get<std::string>(), mechanism) << d["verdict"];
+  for (const auto& [name, truth] : o.truth["parameters"].items()) {
+    const double x = d["recovered"][name].get<double>(), s = d["recovered_sigma"][name].get<double>();
+    EXPECT_LE(std::abs(x - truth.get<double>()), 4.0 * s)
+        << mechanism << "." << name << ": recovered " << x << " +- " << s << ", hidden " << truth;
+  }
+  EXPECT_EQ(d["extended_scenario"], "extended_scenario.yaml");
+}
+
+class HiddenMechanism : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HiddenMechanism, IsNamedAndItsParametersRecovered) {
+  expect_found(hide_and_diagnose(GetParam(), 1), GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Batch, HiddenMechanism,
+                         ::testing::Values("surface_area_evolution", "affinity_order", "carbonate_mechanism",
+                                           "inhibition", "transport_limitation", "activity_model",
+                                           "temperature_dependence"));
+}  // namespace
+
+// Opening the closed batch to the CO2 gas moves dissolved carbon by a few per cent only (2 MPa,
+// 0.03 mol calcite): a 1 % noise hides it below the generator's 3-sigma effect; at 0.5 % it shows.
+TEST(Diagnosis, HiddenCO2SupplyIsNamed) { expect_found(hide_and_diagnose("co2_supply", 1, 0.005), "co2_supply"); }
+
+// Baseline plus noise: no mechanism may be named.
+TEST(Diagnosis, NullDataNamesNothing) {
+  for (unsigned long seed : {1ul, 2ul}) {
+    const Outcome o = hide_and_diagnose("none", seed);
+    EXPECT_TRUE(o.diagnosis["named_cause"].is_null()) << "seed " << seed << ": " << o.diagnosis["verdict"];
+  }
+}
+
+// The real solubilities (inputs/data/measured, Hou et al. 2013): the baseline over-predicts CO2 in
+// NaCl brines by about 12 % (the issue measured +8 % on average over several data sets); the
+// diagnosis names the activity model and the salting-out term fitted on one salinity lowers the
+// held-out error on the other.
+TEST(Diagnosis, HouSolubilitiesPointAtTheActivityModel) {
+  rd::app::DiagnoseOptions d;
+  d.study_file = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/diagnose/co2_solubility_hou2013.yaml";
+  d.out = scratch("hou2013");
+  d.quiet = true;
+  d.plot = false;
+  const nlohmann::json j = rd::app::run_diagnosis(d);
+  const double bias = j["baseline"]["observables"]["co2_molality"]["relative_bias"].get<double>();
+  EXPECT_GT(bias, 0.05) << "the baseline was measured 12 % high";
+  ASSERT_FALSE(j["named_cause"].is_null()) << j["verdict"];
+  EXPECT_EQ(j["named_cause"], "activity_model");
+  double test = 0;
+  for (const auto& c : j["candidates"])
+    if (c["mechanism"] == "activity_model") test = c["rmse_test"].get<double>();
+  EXPECT_LT(test, 0.5 * j["rmse_test_baseline"].get<double>());
+  EXPECT_GT(j["recovered"]["b"].get<double>(), 0.0) << "more salting-out than the database's";
+}

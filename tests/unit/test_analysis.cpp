@@ -1,0 +1,166 @@
+// The analysis module's statistics against closed forms, and the located errors of measured data
+// files and diagnosis studies.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/mechanisms.hpp"
+#include "analysis/measured.hpp"
+#include "analysis/statistics.hpp"
+#include "app/diagnose_study.hpp"
+#include "common/error.hpp"
+
+namespace fs = std::filesystem;
+using namespace rd::analysis;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("reactdem_analysis_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path p = scratch(name);
+  std::ofstream(p) << text;
+  return p;
+}
+/// The message of the InputError that `f` throws (fails the test if none).
+template <class F>
+std::string input_error(F f) {
+  try {
+    f();
+  } catch (const rd::InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return "";
+}
+}  // namespace
+
+// y = 2 + 3x exactly: slope 3, intercept 2, no scatter; a noisy flat line has a large p-value.
+TEST(Statistics, LineFitSlopeAndSignificance) {
+  const std::vector<double> x{0, 1, 2, 3, 4, 5};
+  std::vector<double> y;
+  for (double v : x) y.push_back(2.0 + 3.0 * v);
+  const LineFit f = fit_line(x, y);
+  EXPECT_NEAR(f.slope, 3.0, 1e-12);
+  EXPECT_NEAR(f.intercept, 2.0, 1e-12);
+  EXPECT_LT(f.p_value, 1e-10);
+  // Residuals +-1 alternating about a flat line: slope (-1+1-1+1-1+1 weighted) small, not significant.
+  const LineFit g = fit_line(x, {1, -1, 1, -1, 1, -1});
+  EXPECT_GT(g.p_value, 0.3);
+  // Hand value: x = 0..5, y alternating: slope = sum (x - 2.5) y / sum (x - 2.5)^2 = -3/17.5.
+  EXPECT_NEAR(g.slope, -3.0 / 17.5, 1e-12);
+}
+
+// Runs test against the formula by hand: 10 positives then 10 negatives = 2 runs, E[R] = 11,
+// Var = 2*10*10*(200-20)/(400*19) = 4.7368, z = -4.135.
+TEST(Statistics, RunsTestByHand) {
+  std::vector<double> r(20, 1.0);
+  for (int i = 10; i < 20; ++i) r[static_cast<std::size_t>(i)] = -1.0;
+  const RunsTest t = runs_test(r);
+  EXPECT_EQ(t.runs, 2);
+  EXPECT_NEAR(t.expected, 11.0, 1e-12);
+  EXPECT_NEAR(t.z, (2.0 - 11.0) / std::sqrt(36000.0 / 7600.0), 1e-12);
+  EXPECT_LT(t.p_value, 1e-4);
+  // Alternating signs: 20 runs, far above E[R]: also non-random, z > 0.
+  std::vector<double> alt;
+  for (int i = 0; i < 20; ++i) alt.push_back(i % 2 ? 1.0 : -1.0);
+  EXPECT_GT(runs_test(alt).z, 3.0);
+  EXPECT_DOUBLE_EQ(bic(10.0, 2, 100), 10.0 + 2.0 * std::log(100.0));
+}
+
+TEST(MeasuredData, ReadsMetadataColumnsAndSigma) {
+  const auto f = write("ok.csv", "# kind: batch\n# source: a test\n# temperature_K: 323.15\nt_s,Ca_molal,sigma_Ca_molal\n"
+                                 "1,0.001,1e-5\n10,0.002,2e-5\n");
+  const MeasuredData d = read_measured(f.string());
+  EXPECT_EQ(d.kind, "batch");
+  EXPECT_EQ(d.rows(), 2u);
+  EXPECT_DOUBLE_EQ(*d.condition("temperature_K", 1), 323.15);
+  EXPECT_EQ(d.source(), "a test");
+  EXPECT_EQ(d.lines[1], 6);
+}
+
+// Every bad file gets an error with the file, the line and the column.
+TEST(MeasuredData, LocatedErrors) {
+  auto msg = [](const std::string& name, const std::string& text) {
+    const auto f = write(name, text);
+    return input_error([&] { read_measured(f.string()); });
+  };
+  std::string m = msg("unknown.csv", "# kind: batch\nt_s,Ca_mola\n1,0.1\n");
+  EXPECT_NE(m.find("unknown.csv:2: column 'Ca_mola'"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'Ca_molal'"), std::string::npos) << m;
+  m = msg("nounit.csv", "# kind: solubility\ntemperature,co2_molality\n300,0.1\n");
+  EXPECT_NE(m.find("nounit.csv:2: column 'temperature'"), std::string::npos) << m;
+  EXPECT_NE(m.find("temperature_K"), std::string::npos) << m;
+  m = msg("nan.csv", "# kind: batch\nt_s,Ca_molal\n1,0.1\n2,nan\n");
+  EXPECT_NE(m.find("nan.csv:4: column 'Ca_molal': 'nan' is not a finite number"), std::string::npos) << m;
+  m = msg("range.csv", "# kind: solubility\ntemperature_K,pressure_Pa,co2_molality\n900,1e6,0.1\n");
+  EXPECT_NE(m.find("range.csv:3: column 'temperature_K': 900 K is outside"), std::string::npos) << m;
+  m = msg("sigma.csv", "# kind: batch\nt_s,Ca_molal,sigma_pH\n1,0.1,0.01\n");
+  EXPECT_NE(m.find("column 'sigma_pH': its observable 'pH' is not in the file"), std::string::npos) << m;
+  m = msg("short.csv", "# kind: batch\nt_s,Ca_molal\n1\n");
+  EXPECT_NE(m.find("short.csv:3: 1 values for 2 columns"), std::string::npos) << m;
+  m = msg("empty.csv", "# kind: batch\nt_s,Ca_molal\n1,\n");
+  EXPECT_NE(m.find("empty.csv:3: column 'Ca_molal': empty value"), std::string::npos) << m;
+  m = msg("kind.csv", "# kind: batchh\nt_s,Ca_molal\n1,0.1\n");
+  EXPECT_NE(m.find("did you mean 'batch'"), std::string::npos) << m;
+  m = msg("neg_sigma.csv", "# kind: batch\nt_s,Ca_molal,sigma_Ca_molal\n1,0.1,0\n");
+  EXPECT_NE(m.find("neg_sigma.csv:3: column 'sigma_Ca_molal': 0 is not a positive uncertainty"), std::string::npos) << m;
+}
+
+// Study errors name the study file's key and say what to do.
+TEST(DiagnosisStudy, LocatedErrors) {
+  const std::string base = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_base.yaml";
+  const auto data = write("d.csv", "# kind: batch\n# temperature_K: 323.15\nt_s,Ca_molal\n1,0.001\n10,0.002\n");
+  auto msg = [&](const std::string& name, const std::string& extra, const std::string& measured) {
+    const auto f = write(name, "study: diagnose\nbaseline: " + base + "\nmeasured:\n  - " + measured + "\n" + extra);
+    rd::app::DiagnoseOptions o;
+    o.study_file = f.string();
+    o.out = scratch(name + ".out");
+    o.quiet = true;
+    o.plot = false;
+    return input_error([&] { rd::app::run_diagnosis(o); });
+  };
+  const std::string ok = "{file: " + data.string() + ", observables: [Ca_molal]}";
+  std::string m = msg("s1.yaml", "mechanisms: [afinity_order]\n", ok);
+  EXPECT_NE(m.find("mechanisms"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'affinity_order'"), std::string::npos) << m;
+  m = msg("s2.yaml", "mechanisms: [friction]\n", ok);
+  EXPECT_NE(m.find("'friction' is a mechanics mechanism"), std::string::npos) << m;
+  m = msg("s3.yaml", "", "{file: " + data.string() + ", observables: [pH]}");
+  EXPECT_NE(m.find("'pH' is not a column of"), std::string::npos) << m;
+  m = msg("s4.yaml", "", "{file: " + data.string() + ", kind: triaxial, observables: [Ca_molal]}");
+  EXPECT_NE(m.find("the study says kind 'triaxial' but the file says '# kind: batch'"), std::string::npos) << m;
+  m = msg("s5.yaml", "split: {method: leave_one_condition_out, by: [temperature_K]}\n", ok);
+  EXPECT_NE(m.find("takes one value in the data"), std::string::npos) << m;
+  m = msg("s6.yaml", "", "{file: " + data.string() + ", observables: [Ca_molal], colour: red}");
+  EXPECT_NE(m.find("colour"), std::string::npos) << m;
+}
+
+// Every registered mechanism has parameters inside sane bounds with the start within them, a doc
+// line and a source; its scenario keys are produced for every parameter vector.
+TEST(Mechanisms, RegistryIsComplete) {
+  ScenarioShape s;
+  s.rate_paths = {"kinetics.minerals[0].rate"};
+  s.rate_has_pco2 = {true};
+  s.area_paths = {"kinetics.minerals[0]"};
+  s.co2_saturated = true;
+  s.temperatures = 3;
+  for (const auto& m : mechanism_library()) {
+    EXPECT_FALSE(m.doc.empty()) << m.id;
+    EXPECT_FALSE(m.source.empty()) << m.id;
+    std::vector<double> x;
+    for (const auto& p : m.parameters) {
+      EXPECT_LT(p.lo, p.hi) << m.id << "." << p.name;
+      EXPECT_GE(p.start, p.lo) << m.id << "." << p.name;
+      EXPECT_LE(p.start, p.hi) << m.id << "." << p.name;
+      x.push_back(p.start);
+    }
+    EXPECT_EQ(not_applicable(m, s, m.kinds[0]), "") << m.id;
+    EXPECT_FALSE(mechanism_overrides(m, s, x).empty()) << m.id;
+  }
+}

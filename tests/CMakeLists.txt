@@ -67,3 +67,5 @@ set_tests_properties(cli.alteration PROPERTIES LABELS regression TIMEOUT 300)
 reactdem_test(test_diagnosis physics
   physics/test_diagnosis.cpp)
 target_compile_definitions(test_diagnosis PRIVATE REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
+reactdem_test(test_diagnosis_matrix slow
+  physics/test_diagnosis_matrix.cpp)

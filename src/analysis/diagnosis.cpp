@@ -374,6 +374,7 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
     double s = 0.0;
     int n_test = 0;
     bool failed = false;
+    cand.held_out_values.assign(pts.size(), std::numeric_limits<double>::quiet_NaN());
     if (folds > 1) {
       for (int f = 0; f < folds && !failed; ++f) {
         say(fmt::format("fit {} without fold {}", m->id, f));
@@ -392,8 +393,12 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
           break;
         }
         int n = 0;
-        s += chi2_of(pts, v, test, n);
+        const double chi2_fold = chi2_of(pts, v, test, n);
+        s += chi2_fold;
         n_test += n;
+        cand.rmse_test_by_fold.push_back(std::sqrt(chi2_fold / std::max(n, 1)));
+        for (std::size_t i = 0; i < pts.size(); ++i)
+          if (pts[i].fold == f) cand.held_out_values[i] = v[i];
       }
     }
     cand.rmse_test = folds > 1 && !failed ? std::sqrt(s / std::max(n_test, 1)) : std::numeric_limits<double>::quiet_NaN();
@@ -421,6 +426,7 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
     for (const auto& c : res.candidates)
       if (c.skipped.empty() && (!shown || c.delta_bic < shown->delta_bic)) shown = &c;
   if (shown) {
+    res.shown = static_cast<int>(shown - res.candidates.data());
     std::vector<double> v;
     if (ev.values(shown->overrides, all_runs, v)) res.extended_values = v;
   }

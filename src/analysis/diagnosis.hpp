@@ -70,6 +70,8 @@ struct Candidate {
   bool significant = false;
   int evaluations = 0, failed_evaluations = 0;
   double wall_time_s = 0;
+  std::vector<double> rmse_test_by_fold;  ///< normalised RMS on each held-out fold
+  std::vector<double> held_out_values;    ///< per point: the prediction of the fit that did not see it (NaN: none)
   std::vector<std::string> overrides;   ///< the scenario keys of the fitted mechanism
 };
 
@@ -81,6 +83,7 @@ struct DiagnosisResult {
   std::string verdict;                    ///< one sentence
   std::vector<double> baseline_values;    ///< per point
   std::vector<double> extended_values;    ///< per point, with the named cause (or the best candidate)
+  int shown = -1;                         ///< index of that candidate in `candidates` (-1: none)
   double rmse_test_baseline = 0;          ///< normalised RMS (r/sigma) of the baseline on the held-out points
   int folds = 1;
 };

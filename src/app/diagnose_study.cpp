@@ -333,7 +333,28 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
       pj[m->parameters[k].name] = c.parameters[k];
       sj[m->parameters[k].name] = c.parameter_sigma[k];
     }
-    cj.update({{"parameters", pj}, {"parameter_sigma", sj}, {"rmse_train", c.rmse_train},
+    // Per observable, on the held-out points: RMS of the relative (or absolute) residual of the
+    // baseline and of the fit that did not see the point.
+    nlohmann::json ho = nlohmann::json::object();
+    {
+      std::map<std::string, std::pair<double, double>> sum;
+      std::map<std::string, int> n;
+      for (std::size_t i = 0; i < a.points.size(); ++i) {
+        const double v = c.held_out_values.empty() ? std::nan("") : c.held_out_values[i];
+        if (!std::isfinite(v)) continue;
+        const DataPoint& p = a.points[i];
+        const double scale = p.relative ? std::abs(p.measured) : 1.0;
+        sum[p.observable].first += std::pow((r.baseline_values[i] - p.measured) / scale, 2);
+        sum[p.observable].second += std::pow((v - p.measured) / scale, 2);
+        ++n[p.observable];
+      }
+      for (const auto& [ob, pr] : sum)
+        ho[ob] = {{"baseline", std::sqrt(pr.first / n[ob])},
+                  {"candidate", std::sqrt(pr.second / n[ob])},
+                  {"measure", analysis::find_column(ob)->relative ? "relative RMS (model - measured)/measured"
+                                                                  : "RMS model - measured"}};
+    }
+    cj.update({{"held_out_by_observable", ho}, {"rmse_test_by_fold", c.rmse_test_by_fold}, {"parameters", pj}, {"parameter_sigma", sj}, {"rmse_train", c.rmse_train},
                {"rmse_test", std::isfinite(c.rmse_test) ? nlohmann::json(c.rmse_test) : nlohmann::json(nullptr)},
                {"delta_bic", c.delta_bic}, {"significant", c.significant}, {"chi2_train", c.chi2_train},
                {"evaluations", c.evaluations}, {"failed_evaluations", c.failed_evaluations}, {"wall_time_s", c.wall_time_s},
@@ -388,14 +409,22 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
                    {"wall_time_s", wall}};
 
   // residuals.csv: one row per point.
-  std::string csv = "dataset,line,observable,fold,temperature_K,pressure_Pa,nacl_molal,t_s,measured,sigma,sigma_given,baseline,extended\n";
+  // `extended`: the model with the named cause (or the best candidate) fitted on all points;
+  // `held_out`: the same mechanism fitted without the point's fold.
+  const analysis::Candidate* shown = r.shown >= 0 ? &r.candidates[static_cast<std::size_t>(r.shown)] : nullptr;
+  auto opt_num = [](const std::vector<double>& v, std::size_t i) {
+    return i < v.size() && std::isfinite(v[i]) ? fmt::format("{:.10g}", v[i]) : std::string();
+  };
+  std::string csv =
+      "dataset,line,observable,fold,temperature_K,pressure_Pa,nacl_molal,t_s,measured,sigma,sigma_given,baseline,extended,"
+      "held_out\n";
   for (std::size_t i = 0; i < a.points.size(); ++i) {
     const DataPoint& p = a.points[i];
     auto c = [&](const char* n) { return p.conditions.count(n) ? fmt::format("{:.10g}", p.conditions.at(n)) : std::string(); };
-    csv += fmt::format("{},{},{},{},{},{},{},{},{:.10g},{:.6g},{},{:.10g},{}\n", p.dataset, p.line, p.observable, p.fold,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{:.10g},{:.6g},{},{:.10g},{},{}\n", p.dataset, p.line, p.observable, p.fold,
                        c("temperature_K"), c("pressure_Pa"), c("nacl_molal"), c("t_s"), p.measured, p.sigma,
-                       p.sigma_given ? 1 : 0, r.baseline_values[i],
-                       r.extended_values.empty() ? std::string() : fmt::format("{:.10g}", r.extended_values[i]));
+                       p.sigma_given ? 1 : 0, r.baseline_values[i], opt_num(r.extended_values, i),
+                       shown ? opt_num(shown->held_out_values, i) : std::string());
   }
   io::write_text_atomic(o.out / "residuals.csv", csv);
   io::write_text_atomic(o.out / "report.md", report_md(s, a, r, j));

@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""diagnosis.png of `reactdem diagnose`: every observable against its x axis (time for batch
+data, pressure for solubility data), measured points with their sigma, the baseline and the model
+extended by the named cause (or the best candidate); below each, the residuals in units of sigma
+before and after. Usage: plot_diagnosis.py OUT_DIR"""
+import json
+import math
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+from plot_util import read_history, save_png
+
+
+def main(out):
+    h = read_history(os.path.join(out, "residuals.csv"))
+    with open(os.path.join(out, "diagnosis.json")) as f:
+        d = json.load(f)
+    if not h:
+        return
+    with open(os.path.join(out, "residuals.csv")) as f:
+        obs_col = [line.split(",")[2] for line in f.read().splitlines()[1:]]
+    batch = d["kind"] == "batch"
+    xname = "t_s" if batch else "pressure_Pa"
+    observables = sorted(set(obs_col))
+    cause = d["named_cause"] or "best candidate (not significant)"
+    fig, axes = plt.subplots(2, len(observables), figsize=(5.2 * len(observables), 7.2), squeeze=False,
+                             gridspec_kw={"height_ratios": [3, 1.4]})
+    # One colour per data set (batch) or per NaCl molality (solubility).
+    groups = sorted(set(h["dataset"] if batch else h["nacl_molal"]))
+    colours = plt.cm.viridis([i / max(len(groups) - 1, 1) for i in range(len(groups))])
+    for j, ob in enumerate(observables):
+        top, bottom = axes[0][j], axes[1][j]
+        for g, col in zip(groups, colours):
+          members = [i for i in range(len(obs_col)) if obs_col[i] == ob and (h["dataset"][i] if batch else h["nacl_molal"][i]) == g]
+          # One curve per temperature (a solubility data set holds isotherms).
+          for k, temp in enumerate(sorted(set(h["temperature_K"][i] for i in members))):
+            idx = sorted((i for i in members if h["temperature_K"][i] == temp), key=lambda i: h[xname][i])
+            x = [h[xname][i] if batch else h[xname][i] / 1e6 for i in idx]
+            if batch:
+                label = "measured, T = {:.0f} C".format(temp - 273.15)
+            else:
+                label = "measured, {:g} mol/kg NaCl".format(g) if k == 0 else None
+                top.annotate("{:.0f} C".format(temp - 273.15), (x[-1], h["measured"][idx[-1]]), fontsize=6,
+                             color=col, xytext=(3, 0), textcoords="offset points")
+            top.errorbar(x, [h["measured"][i] for i in idx], yerr=[h["sigma"][i] for i in idx], fmt="o", ms=3.5,
+                         color=col, label=label, alpha=0.8)
+            top.plot(x, [h["baseline"][i] for i in idx], "--", color=col, lw=1.2)
+            ext = [h["extended"][i] for i in idx]
+            if not all(math.isnan(v) for v in ext):
+                top.plot(x, ext, "-", color=col, lw=1.6)
+            bottom.plot(x, [(h["baseline"][i] - h["measured"][i]) / h["sigma"][i] for i in idx], "x", color=col, ms=4)
+            if not all(math.isnan(v) for v in ext):
+                bottom.plot(x, [(h["extended"][i] - h["measured"][i]) / h["sigma"][i] for i in idx], "o", color=col,
+                            ms=3, mfc="none")
+        xl = "time (s)" if batch else "pressure (MPa)"
+        for ax in (top, bottom):
+            if batch:
+                ax.set_xscale("log")
+            ax.grid(alpha=0.3)
+        top.set_ylabel({"co2_molality": "CO2 (mol/kg)", "pH": "pH"}.get(ob, ob.replace("_molal", " (mol/kg)")))
+        top.set_title(ob)
+        bottom.axhline(0, color="k", lw=0.8)
+        bottom.set_xlabel(xl)
+        bottom.set_ylabel("(model - measured) / sigma")
+        if j == 0:
+            top.plot([], [], "k--", label="baseline")
+            top.plot([], [], "k-", label="extended: " + cause)
+            top.legend(fontsize=7, loc="best")
+            bottom.plot([], [], "kx", label="baseline")
+            bottom.plot([], [], "ko", mfc="none", label="extended")
+            bottom.legend(fontsize=7, loc="best")
+    fig.suptitle("{}: {}".format(os.path.basename(d["study"]), d["verdict"]), fontsize=9, wrap=True)
+    fig.tight_layout()
+    save_png(fig, os.path.join(out, "diagnosis.png"))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

@@ -1,0 +1,63 @@
+// The confusion matrix of the diagnosis (slow): every chemistry mechanism that acts on the batch
+// test study hidden at 5 seeds each (parameters drawn in the mechanism's bounds, noise 1 %; 0.5 %
+// for co2_supply, whose effect is small, see test_diagnosis.cpp), and 20 null data sets. The
+// matrix must be diagonal and the false-positive rate on null data at most 5 % (1 in 20).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "app/diagnose_study.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string diagnose_hidden(const std::string& mechanism, unsigned long seed, double noise) {
+  const fs::path dir = fs::temp_directory_path() / ("reactdem_matrix_" + std::to_string(::getpid())) /
+                       (mechanism + "_" + std::to_string(seed));
+  fs::remove_all(dir);
+  rd::app::SynthesizeOptions s;
+  s.study_file = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_study.yaml";
+  s.mechanism = mechanism;
+  s.seed = seed;
+  s.noise = noise;
+  s.out = dir / "synthetic";
+  rd::app::synthesize(s);
+  rd::app::DiagnoseOptions d;
+  d.study_file = (dir / "synthetic" / "study.yaml").string();
+  d.out = dir / "diagnosis";
+  d.quiet = true;
+  d.plot = false;
+  const nlohmann::json j = rd::app::run_diagnosis(d);
+  fs::remove_all(dir);
+  return j["named_cause"].is_null() ? (j["confounded"].empty() ? "none" : "confounded") : j["named_cause"].get<std::string>();
+}
+}  // namespace
+
+TEST(DiagnosisMatrix, DiagonalAndFewFalsePositives) {
+  const std::vector<std::string> mechs = {"surface_area_evolution", "affinity_order", "carbonate_mechanism", "co2_supply",
+                                          "inhibition", "transport_limitation", "activity_model", "temperature_dependence"};
+  std::map<std::string, std::map<std::string, int>> matrix;
+  for (const auto& m : mechs)
+    for (unsigned long seed = 1; seed <= 5; ++seed) {
+      const std::string got = diagnose_hidden(m, seed, m == "co2_supply" ? 0.005 : 0.01);
+      ++matrix[m][got];
+      EXPECT_EQ(got, m) << "hidden " << m << ", seed " << seed;
+    }
+  int false_positives = 0;
+  for (unsigned long seed = 1; seed <= 20; ++seed) {
+    const std::string got = diagnose_hidden("none", seed, 0.01);
+    ++matrix["none"][got];
+    if (got != "none") ++false_positives;
+  }
+  EXPECT_LE(false_positives, 1) << "false-positive rate above 5 % on 20 null data sets";
+  std::cout << "confusion matrix (hidden -> named: count)\n";
+  for (const auto& [hidden, row] : matrix) {
+    std::cout << "  " << hidden << ":";
+    for (const auto& [named, n] : row) std::cout << " " << named << "=" << n;
+    std::cout << "\n";
+  }
+}

@@ -69,3 +69,6 @@ reactdem_test(test_diagnosis physics
 target_compile_definitions(test_diagnosis PRIVATE REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
 reactdem_test(test_diagnosis_matrix slow
   physics/test_diagnosis_matrix.cpp)
+add_test(NAME cli.diagnose
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_diagnose_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/diagnose_out)
+set_tests_properties(cli.diagnose PROPERTIES LABELS regression TIMEOUT 300)

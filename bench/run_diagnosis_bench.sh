@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Diagnosis benchmark (issue 10): wall time of `reactdem diagnose` on 2 threads for
+# - a chemistry diagnosis of batch data with every chemistry mechanism (tests/data/diagnosis:
+#   3 temperatures x 21 times x 3 observables = 189 points, affinity_order hidden, 1 % noise; and
+#   the same conditions with nothing hidden), target < 30 s on 2 cores;
+# - the CO2 solubilities of Hou et al. 2013 (36 points) and of Hou + Chabab (57 points).
+# No peer code runs a diagnosis. Writes bench/results/diagnosis_<date>_<commit>.md.
+# Usage: bench/run_diagnosis_bench.sh [BUILD_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build-ci}
+EXE=$BUILD/src/app/reactdem
+commit=$(git rev-parse --short=12 HEAD)
+date=$(date +%F)
+out=bench/results/diagnosis_${date}_${commit}.md
+tmp=$(mktemp -d)
+export OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive
+"$EXE" synthesize tests/data/diagnosis/batch_study.yaml --mechanism affinity_order --seed 1 --noise 0.01 --out "$tmp/syn_aff" > /dev/null
+"$EXE" synthesize tests/data/diagnosis/batch_study.yaml --mechanism none --seed 1 --noise 0.01 --out "$tmp/syn_null" > /dev/null
+"$EXE" diagnose "$tmp/syn_aff/study.yaml" --out "$tmp/batch_affinity" --quiet --no-plot
+"$EXE" diagnose "$tmp/syn_null/study.yaml" --out "$tmp/batch_null" --quiet --no-plot
+"$EXE" diagnose inputs/diagnose/co2_solubility_hou2013.yaml --out "$tmp/solubility_hou2013" --quiet --no-plot
+"$EXE" diagnose inputs/diagnose/co2_solubility_two_sets.yaml --out "$tmp/solubility_two_sets" --quiet --no-plot
+python3 - "$tmp" "$out" "$commit" "$date" <<'PY'
+import json, os, platform, sys
+tmp, out, commit, date = sys.argv[1:]
+cpu = "unknown"
+try:
+    cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
+except (OSError, StopIteration):
+    pass
+with open(out, "w") as f:
+    f.write(f"# Diagnosis benchmark, {date}, commit {commit}\n\n")
+    f.write(f"Machine: {cpu}, {os.cpu_count()} logical CPUs, {platform.platform()}; OMP_NUM_THREADS=2.\n")
+    f.write("Command: `bench/run_diagnosis_bench.sh`. No peer code runs a diagnosis.\n\n")
+    f.write("| study | points | folds | candidates fitted | model evaluations | wall s | named cause |\n|---|---|---|---|---|---|---|\n")
+    for name in ("batch_affinity", "batch_null", "solubility_hou2013", "solubility_two_sets"):
+        d = json.load(open(f"{tmp}/{name}/diagnosis.json"))
+        fitted = [c for c in d["candidates"] if "skipped" not in c]
+        ev = sum(c["evaluations"] for c in fitted)
+        f.write(f"| {name} | {d['points']} | {d['split']['folds']} | {len(fitted)} | {ev} | {d['wall_time_s']:.1f} | {d['named_cause']} |\n")
+    f.write("\nPer candidate (batch_affinity): mechanism, evaluations, failed, wall s\n\n")
+    d = json.load(open(f"{tmp}/batch_affinity/diagnosis.json"))
+    for c in d["candidates"]:
+        if "skipped" not in c:
+            f.write(f"- {c['mechanism']}: {c['evaluations']} evaluations, {c['failed_evaluations']} failed, {c['wall_time_s']:.2f} s\n")
+    f.write("\nTarget (issue 10): a chemistry diagnosis of batch data with all chemistry mechanisms in < 30 s on 2 cores.\n")
+print(open(out).read())
+PY

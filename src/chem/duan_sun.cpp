@@ -48,7 +48,15 @@ double duan_2006_phi_co2(double T, double P) {
                           5.0527457e-4, -17.763460, 985.92232, 0, 0, -5.4965256e-7};
   static constexpr C15 r6{-1.5693490e-1, 4.4621407e-4, -9.1080591e-7, 0, 0, 1.0647399e-7, 2.4273357e-10, 0, 3.5874255e-1,
                           6.3319710e-5, -249.89661, 0, 0, 888.76800, -6.6348003e-7};
-  const double P1 = T < 305.0 ? p_sat_co2_bar(T) : T < 405.0 ? 75.0 + (T - 305.0) * 1.25 : 200.0;
+  // Region boundary P1 (Duan et al. 2006, below their Table 2): the CO2 saturation pressure below
+  // 305 K. Between the critical temperature (304.1282 K) and 305 K there is no saturation pressure
+  // (the power (1 - T/Tc)^1.5 is NaN there, which sent these states into the liquid-like region:
+  // phi 1.68 instead of 0.88 at 25 atm); the boundary is taken linearly from Pc to P1(305 K) = 75 bar.
+  constexpr double kTc = 304.1282, kPc = 73.773;
+  const double P1 = T < kTc     ? p_sat_co2_bar(T)
+                    : T < 305.0 ? kPc + (T - kTc) / (305.0 - kTc) * (75.0 - kPc)
+                    : T < 405.0 ? 75.0 + (T - 305.0) * 1.25
+                                : 200.0;
   const C15* c = nullptr;
   if (P < P1) c = &r1;
   else if (T > 435.0) c = &r6;

@@ -90,3 +90,25 @@ TEST(BDot, LlnlTablesAndDrummondCo2) {
   EXPECT_NEAR(lg, -c.dh_a * s / (1 + c.dh_b * sys.gamma_a[na] * s) + c.bdot * 0.5, 1e-14);
   EXPECT_DOUBLE_EQ(sys.gamma_a[na], 4.0);
 }
+
+// Duan et al. (2006) phi(CO2) is continuous over the model's whole range: between the critical
+// temperature (304.13 K) and 305 K the region boundary had no value (NaN), which put 25 atm at
+// 31.0-31.2 C into the liquid-like region (phi 1.68 against 0.88 at 30.9 and 32 C). Scanned at 0.05 K
+// steps from 273 to 533 K at 1-2000 bar, the largest step between neighbours is 1.8 % (measured:
+// the steep near-critical isobars at 73-74 bar) and at most 1.4 % elsewhere, at Duan et al.'s own
+// region boundaries (340 and 435 K), which their piecewise fit does not join exactly; the bound
+// 2.5 % sits above both and 36 times below the defect.
+TEST(ChemModels, DuanPhiIsContinuousAcrossTheWholeRange) {
+  const double p25 = 25.0 * 1.01325;
+  EXPECT_NEAR(duan_2006_phi_co2(304.25, p25) / duan_2006_phi_co2(304.05, p25), 1.0, 0.01);
+  EXPECT_NEAR(duan_2006_phi_co2(304.35, p25) / duan_2006_phi_co2(305.15, p25), 1.0, 0.01);
+  for (double P : {1.0, 10.0, 25.3, 50.0, 73.0, 74.0, 80.0, 100.0, 200.0, 500.0, 1000.0, 2000.0}) {
+    double prev = duan_2006_phi_co2(273.15, P);
+    for (double T = 273.2; T <= 533.15; T += 0.05) {
+      const double f = duan_2006_phi_co2(T, P);
+      ASSERT_TRUE(std::isfinite(f)) << "T " << T << " P " << P;
+      ASSERT_NEAR(f / prev, 1.0, 0.025) << "T " << T << " K, P " << P << " bar";
+      prev = f;
+    }
+  }
+}

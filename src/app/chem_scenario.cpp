@@ -161,7 +161,9 @@ BrineRecipe read_brine(ConfigNode b) {
   r.pressure = b.quantity("pressure", Dim::pressure, 1e7, Range::between(1e3, 1e8));
   r.water_kg = b.quantity("water", Dim::mass, 1.0, Range::positive());
   ConfigNode m = b.section("molalities");
-  for (const auto& k : m.keys()) r.molalities.emplace_back(k, m.number(k, std::nullopt, Range::non_negative()));
+  // At most 10 mol/kg: above the solubility of every common salt (NaCl 6.1, CaCl2 7.3 mol/kg at 25 C);
+  // a larger number is a typing error, not a brine.
+  for (const auto& k : m.keys()) r.molalities.emplace_back(k, m.number(k, std::nullopt, Range::between(0.0, 10.0)));
   m.finish();
   r.co2_saturated = b.boolean("co2_saturated", false);
   r.water_vapour = b.boolean("water_vapour", true);
@@ -444,7 +446,8 @@ nlohmann::json brine_report(const BrineCommand& c) {
   if (c.pressure < 1e3 || c.pressure > 1e8)
     throw InputError(fmt::format("--pressure: {:g} Pa is outside 1 kPa - 100 MPa (a bare number is pascal; write e.g. "
                                  "10MPa)", c.pressure));
-  if (c.nacl < 0 || c.nacl > 6) throw InputError(fmt::format("--nacl: {:g} mol/kg is outside 0-6", c.nacl));
+  if (!(c.nacl >= 0 && c.nacl <= 6)) throw InputError(fmt::format("--nacl: {:g} mol/kg is outside 0-6", c.nacl));
+  if (c.ph && !(*c.ph >= -2 && *c.ph <= 16)) throw InputError(fmt::format("--ph: {:g} is outside -2 to 16", *c.ph));
   SystemOptions opts;
   opts.components = c.components;
   opts.activity_from_database = c.activity == "database";

@@ -25,11 +25,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("reactdem ") + REACTDEM_VERSION);
 
+  // An output folder must be named: "" would write into the current directory.
+  const CLI::Validator named_folder(
+      [](std::string& dir) { return dir.empty() ? std::string("the output folder name is empty") : std::string(); },
+      "DIR");
   rd::app::RunOptions run;
   std::string out_dir = "out";
   auto* cmd_run = app.add_subcommand("run", "run a scenario (the embedded default without a file)");
   cmd_run->add_option("scenario", run.scenario_file, "scenario YAML file")->check(CLI::ExistingFile);
-  cmd_run->add_option("--out,-o", out_dir, "output folder (created)")->capture_default_str();
+  cmd_run->add_option("--out,-o", out_dir, "output folder (created)")->check(named_folder)->capture_default_str();
   cmd_run->add_option("--threads,-j", run.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 4096));
   cmd_run->add_flag("--quiet,-q", run.quiet, "no progress output");
   cmd_run->add_option("--set", run.overrides, "override a scenario value: KEY.PATH=VALUE (repeatable)");
@@ -40,7 +44,7 @@ int main(int argc, char** argv) {
   std::string smp_out = "sample";
   auto* cmd_sample = app.add_subcommand("sample", "build a scenario's sample, bond it and save it (OUT/sample.h5)");
   cmd_sample->add_option("scenario", smp.scenario_file, "scenario YAML file")->check(CLI::ExistingFile);
-  cmd_sample->add_option("--out,-o", smp_out, "output folder (created)")->capture_default_str();
+  cmd_sample->add_option("--out,-o", smp_out, "output folder (created)")->check(named_folder)->capture_default_str();
   cmd_sample->add_option("--threads,-j", smp.threads, "OpenMP threads")->check(CLI::Range(0, 4096));
   cmd_sample->add_flag("--quiet,-q", smp.quiet, "no progress output");
   cmd_sample->add_option("--set", smp.overrides, "override a scenario value: KEY.PATH=VALUE (repeatable)");
@@ -53,7 +57,7 @@ int main(int argc, char** argv) {
   cmd_sweep->add_option("--param,-p", sw.params, "KEY=LO:HI:N, e.g. dem.bond.lambda=0.3:1.0:5 (repeatable)")->required();
   cmd_sweep->add_option("--mode", sw_mode, "oat (one at a time around the scenario) or grid")
       ->check(CLI::IsMember({"oat", "grid"}))->capture_default_str();
-  cmd_sweep->add_option("--out,-o", sw_out, "output folder")->capture_default_str();
+  cmd_sweep->add_option("--out,-o", sw_out, "output folder")->check(named_folder)->capture_default_str();
   cmd_sweep->add_option("--jobs,-j", sw.jobs, "runs at a time (one thread each)")->check(CLI::Range(1, 256))->capture_default_str();
   cmd_sweep->add_option("--set", sw.overrides, "override a scenario value for every run: KEY.PATH=VALUE");
   cmd_sweep->add_flag("--quiet,-q", sw.quiet, "no progress output");
@@ -62,7 +66,7 @@ int main(int argc, char** argv) {
   std::string cal_out = "calibration";
   auto* cmd_cal = app.add_subcommand("calibrate", "fit micro-parameters to target macro-properties (NLopt)");
   cmd_cal->add_option("calibration", cal.calibration_file, "calibration YAML file")->required()->check(CLI::ExistingFile);
-  cmd_cal->add_option("--out,-o", cal_out, "output folder")->capture_default_str();
+  cmd_cal->add_option("--out,-o", cal_out, "output folder")->check(named_folder)->capture_default_str();
   cmd_cal->add_option("--threads,-j", cal.jobs, "OpenMP threads per evaluation")->check(CLI::Range(1, 4096));
   cmd_cal->add_flag("--quiet,-q", cal.quiet, "no progress output");
 
@@ -70,7 +74,7 @@ int main(int argc, char** argv) {
   std::string diag_out = "diagnosis";
   auto* cmd_diag = app.add_subcommand("diagnose", "confront a scenario with measured data: residuals, mechanisms, named cause");
   cmd_diag->add_option("study", diag.study_file, "study YAML file (study: diagnose)")->required()->check(CLI::ExistingFile);
-  cmd_diag->add_option("--out,-o", diag_out, "output folder")->capture_default_str();
+  cmd_diag->add_option("--out,-o", diag_out, "output folder")->check(named_folder)->capture_default_str();
   cmd_diag->add_flag("--quiet,-q", diag.quiet, "no progress output");
   bool diag_no_plot = false;
   cmd_diag->add_flag("--no-plot", diag_no_plot, "write no PNG");
@@ -84,7 +88,7 @@ int main(int argc, char** argv) {
   cmd_syn->add_option("--noise", syn.noise, "noise standard deviation: relative (molalities) or pH units")->capture_default_str();
   cmd_syn->add_option("--min-effect", syn.min_effect, "redraw the parameters until the effect is this many sigma RMS")
       ->check(CLI::Range(0.0, 1e3))->capture_default_str();
-  cmd_syn->add_option("--out,-o", syn_out, "output folder")->capture_default_str();
+  cmd_syn->add_option("--out,-o", syn_out, "output folder")->check(named_folder)->capture_default_str();
 
   auto* cmd_default = app.add_subcommand("default-scenario", "print the embedded default scenario YAML");
 
@@ -122,7 +126,7 @@ int main(int argc, char** argv) {
   std::string cmp_out = "compare";
   auto* cmd_compare = app.add_subcommand("compare", "run alteration scenarios side by side: one table, overlaid plots");
   cmd_compare->add_option("scenarios", cmp.scenarios, "alteration scenario files (two or more)")->required()->check(CLI::ExistingFile);
-  cmd_compare->add_option("--out,-o", cmp_out, "output folder (created)")->capture_default_str();
+  cmd_compare->add_option("--out,-o", cmp_out, "output folder (created)")->check(named_folder)->capture_default_str();
   cmd_compare->add_option("--jobs,-j", cmp.jobs, "runs at a time (one thread each)")->check(CLI::Range(1, 256))->capture_default_str();
   cmd_compare->add_option("--set", cmp.overrides, "override a value in every scenario: KEY.PATH=VALUE (repeatable)");
   auto* cmd_export = app.add_subcommand("export", "export a history table of a run file to CSV");
@@ -133,7 +137,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end here with status 0; every other command-line error is bad input:
+    // 4 when a named file does not exist (README: file error), else 2 (CLI11's own codes, 100+,
+    // are not the documented ones).
+    const int rc = app.exit(e);
+    if (rc == 0) return 0;
+    return std::string(e.what()).find("does not exist") != std::string::npos ? 4 : 2;
   }
 
   try {
@@ -253,7 +262,7 @@ int main(int argc, char** argv) {
       if (!P) throw rd::InputError(fmt::format("--pressure '{}': {}", brine_p, why));
       brine.temperature = *T;
       brine.pressure = *P;
-      if (brine_ph > -99.0) brine.ph = brine_ph;
+      if (std::isnan(brine_ph) || brine_ph > -99.0) brine.ph = brine_ph;
       const nlohmann::json j = rd::app::brine_report(brine);
       if (brine_json) {
         std::cout << j.dump(2) << "\n";

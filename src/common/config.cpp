@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -90,18 +91,58 @@ std::unique_ptr<ConfigDocument> ConfigDocument::from_file(const std::string& fil
   if (!in) throw InputError(fmt::format("{}: cannot open the scenario file (check the path)", filename));
   std::stringstream ss;
   ss << in.rdbuf();
-  return from_string(ss.str(), filename);
+  auto doc = from_string(ss.str(), filename);
+  // An empty or comment-only file would otherwise run the built-in defaults as if they were asked for.
+  if (doc->root_.size() == 0)
+    throw InputError(fmt::format("{}:1:1: the scenario file holds no keys (empty, comments only, or cut short); "
+                                 "`reactdem default-scenario` prints a complete one to start from",
+                                 filename));
+  return doc;
 }
+
+namespace {
+/// Rejects what yaml-cpp accepts silently: a key given twice in one map (yaml-cpp keeps the first)
+/// and a key with an empty value (`density:` would quietly take the default).
+void check_maps(const YAML::Node& n, const std::string& name, const std::string& path) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) check_maps(n[i], name, fmt::format("{}[{}]", path, i));
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::vector<std::string> seen;
+  for (const auto& kv : n) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+    const std::string p = path.empty() ? key : path + "." + key;
+    const YAML::Mark m = kv.first.Mark();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw InputError(fmt::format("{}:{}:{}: {}: the key appears twice in this map; keep one", name, m.line + 1,
+                                   m.column + 1, p));
+    seen.push_back(key);
+    if (kv.second.IsNull() && kv.second.Tag() != "tag:yaml.org,2002:null" && kv.second.Tag() != "!!null")
+      throw InputError(fmt::format("{}:{}:{}: {}: the value is empty; give a value, or remove the key to take the "
+                                   "default",
+                                   name, m.line + 1, m.column + 1, p));
+    check_maps(kv.second, name, p);
+  }
+}
+}  // namespace
 
 std::unique_ptr<ConfigDocument> ConfigDocument::from_string(const std::string& text, const std::string& name) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      const YAML::Mark m = docs[1].Mark();
+      throw InputError(fmt::format("{}:{}:1: a second YAML document ('---'); a scenario file holds one document",
+                                   name, m.line + 1));
+    }
+    if (!docs.empty()) root = docs[0];
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}:{}:{}: YAML syntax error: {} (fix the indentation or quoting there)", name,
                                  e.mark.line + 1, e.mark.column + 1, e.msg));
   }
-  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  check_maps(root, name, "");
   if (!root.IsMap())
     throw InputError(fmt::format("{}:1:1: the scenario must be a YAML map of sections (e.g. 'dem:'), found a {}",
                                  name, root.IsSequence() ? "list" : "scalar"));

@@ -1,5 +1,7 @@
 #include "common/units.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -87,7 +89,13 @@ std::optional<double> parse_quantity(std::string_view text, Dim d, std::string* 
   for (const auto& u : kUnits) {
     if (u.name == unit) {
       if (u.dim != d) break;
-      return value * u.scale + u.offset;
+      // The finite check again after scaling: 1e308 GPa is finite as written and inf in Pa.
+      const double si = value * u.scale + u.offset;
+      if (!std::isfinite(si)) {
+        if (why) *why = fmt::format("a value that is finite in SI units ({} overflows)", trimmed);
+        return std::nullopt;
+      }
+      return si;
     }
   }
   if (why) {

@@ -37,4 +37,15 @@ echo "$msg" | grep -q -- "--set dem.bond.lambda=abc" || fail "override message: 
 msg=$("$exe" export /nonexistent.h5 --history compression --csv - 2>&1); rc=$?
 [ $rc -eq 4 ] || fail "missing run file: rc $rc ($msg)"
 "$exe" run --check --set dem.bond.lambda=0.7 | grep -q '"lambda": 0.7' || fail "--check"
+# Exit codes as documented (README): a missing scenario file 4, a command-line error 2 (not CLI11's
+# 105/109), an empty --out 2, NaN chemistry options 2, an empty scenario file 2.
+"$exe" run /nonexistent.yaml > /dev/null 2>&1; rc=$?; [ $rc -eq 4 ] || fail "missing scenario: rc $rc"
+"$exe" run --frobnicate > /dev/null 2>&1; rc=$?; [ $rc -eq 2 ] || fail "unknown option: rc $rc"
+"$exe" run --out "" > /dev/null 2>&1; rc=$?; [ $rc -eq 2 ] || fail "empty --out: rc $rc"
+"$exe" brine --nacl nan > /dev/null 2>&1; rc=$?; [ $rc -eq 2 ] || fail "--nacl nan: rc $rc"
+"$exe" brine --ph nan > /dev/null 2>&1; rc=$?; [ $rc -eq 2 ] || fail "--ph nan: rc $rc"
+printf '# a comment only\n' > "$out/empty.yaml"
+msg=$("$exe" run "$out/empty.yaml" --out "$out/empty" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "empty scenario: rc $rc"; echo "$msg" | grep -q "holds no keys" || fail "empty scenario message: $msg"
+"$exe" --version > /dev/null || fail "--version"
 echo "cli tests passed"

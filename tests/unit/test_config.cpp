@@ -1,4 +1,8 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "common/config.hpp"
 #include "common/error.hpp"
@@ -95,4 +99,35 @@ TEST(Config, ChoiceListsOptions) {
   const std::string m = message_of([&] { r.choice("law", {"linear", "hertz_mindlin"}, "linear"); });
   EXPECT_NE(m.find("linear, hertz_mindlin"), std::string::npos) << m;
   EXPECT_NE(m.find("c.yaml:1:6"), std::string::npos) << m;
+}
+
+// What yaml-cpp accepts silently is refused with the place: a key twice, an empty value, a second
+// document, an empty file; and a quantity that overflows once scaled to SI.
+TEST(Config, RefusesDuplicateKeysEmptyValuesAndSecondDocuments) {
+  auto msg = [](const std::string& text) {
+    try {
+      rd::ConfigDocument::from_string(text, "s.yaml");
+    } catch (const rd::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(msg("dem:\n  density: 2650\n  density: 2700\n"),
+            "s.yaml:3:3: dem.density: the key appears twice in this map; keep one");
+  EXPECT_EQ(msg("dem:\n  density:\n"),
+            "s.yaml:2:3: dem.density: the value is empty; give a value, or remove the key to take the default");
+  EXPECT_EQ(msg("scenario: batch\n---\nfoo: 1\n"),
+            "s.yaml:3:1: a second YAML document ('---'); a scenario file holds one document");
+  EXPECT_EQ(msg("list:\n  - {a: 1, a: 2}\n"), "s.yaml:2:12: list[0].a: the key appears twice in this map; keep one");
+  const auto f = std::filesystem::temp_directory_path() / ("reactdem_empty_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(f) << "# only a comment\n";
+  try {
+    rd::ConfigDocument::from_file(f.string());
+    ADD_FAILURE() << "an empty scenario file was accepted";
+  } catch (const rd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no keys"), std::string::npos) << e.what();
+  }
+  std::string why;
+  EXPECT_FALSE(rd::parse_quantity("1e308 GPa", rd::Dim::pressure, &why).has_value());
+  EXPECT_NE(why.find("overflows"), std::string::npos) << why;
 }

@@ -15,6 +15,7 @@
 #include "app/sample_file.hpp"
 #include "io/atomic_file.hpp"
 #include "common/error.hpp"
+#include "common/text.hpp"
 #include "dem/curve_metrics.hpp"
 #include "dem/dem_config.hpp"
 
@@ -134,8 +135,19 @@ SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& s
   const auto z = engine.extent(2), x = engine.extent(0);
   r.height = z.second - z.first;
   r.diameter = engine.cylinder() ? 2.0 * engine.cylinder()->mean_radius() : x.second - x.first;
-  if (sc.dem.time_step > 0.0) engine.set_time_step(sc.dem.time_step);
-  else engine.set_time_step(engine.critical_time_step());
+  if (sc.dem.time_step > 0.0) {
+    // A given time step above the stability estimate sqrt(m/k) (critical_time_step() without its
+    // safety factor) blows the sample apart: every bond breaks, or the neighbour search fails.
+    const double limit = engine.critical_time_step() / sc.dem.time_step_safety;
+    if (sc.dem.time_step > limit)
+      throw InputError(fmt::format("dem.time_step: {:.3g} s is {:.3g} times the critical time step of this sample "
+                                   "({:.3g} s, sqrt(m/k) over its particles and bonds); give at most {:.3g} s, or remove "
+                                   "the key for the automatic {:.3g} x critical",
+                                   sc.dem.time_step, sc.dem.time_step / limit, limit, limit, sc.dem.time_step_safety));
+    engine.set_time_step(sc.dem.time_step);
+  } else {
+    engine.set_time_step(engine.critical_time_step());
+  }
   return r;
 }
 
@@ -191,6 +203,14 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
     const dem::CurveMetrics m = dem::curve_metrics(ea, q, el);
     peaks.push_back(m.peak_q);
     const dem::CompressionRow& last = res.rows.back();
+    if (!res.consolidated)
+      series.failures.push_back(fmt::format("{}: consolidation did not reach test.consolidation_tolerance ({:g}) within "
+                                            "test.max_consolidation_steps ({}); raise the cap or the tolerance",
+                                            name, spec.consolidation_tolerance, spec.max_consolidation_steps));
+    if (res.max_confining_error >= 1.0)
+      series.failures.push_back(fmt::format("{}: the confining servo error reached {:.0f} % (the lateral stress was not "
+                                            "held); lower test.strain_rate or raise dem.servo settings",
+                                            name, 100.0 * res.max_confining_error));
     tests.push_back({{"history", name},
                      {"confining_stress_Pa", spec.confining_stress},
                      {"peak_deviatoric_stress_Pa", m.peak_q},
@@ -207,6 +227,7 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
                      {"bonds_broken_shear", last.broken_shear},
                      {"final_axial_strain", last.axial_strain},
                      {"final_volumetric_strain", last.volumetric_strain},
+                     {"consolidated", res.consolidated},
                      {"max_confining_stress_error", res.max_confining_error},
                      {"max_confining_stress_error_to_peak", res.max_confining_error_to_peak},
                      {"max_inertia_number", res.max_inertia_number},
@@ -310,8 +331,12 @@ nlohmann::json run_scenario(const RunOptions& opt) {
         {"wall_time_s", wall}}},
   };
   if (!series.mohr_coulomb.is_null()) summary["mohr_coulomb"] = series.mohr_coulomb;
+  if (!series.failures.empty()) summary["failures"] = series.failures;
   out.write_summary(summary);
   if (sc.output.plot) run_plot_script("plot_history.py", opt.out, opt.quiet);
+  if (!series.failures.empty())
+    throw ModelError(fmt::format("the run did not go as asked (outputs written to {}): {}", opt.out.string(),
+                                 join(series.failures, "; ")));
   return summary;
 }
 

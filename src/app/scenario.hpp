@@ -74,6 +74,9 @@ struct SeriesResult {
   std::vector<double> peaks;    ///< peak deviatoric stress per test (Pa)
   long consolidation_steps = 0, loading_steps = 0;
   nlohmann::json mohr_coulomb;  ///< null with fewer than two tests
+  /// Tests that did not run as asked (consolidation cut by its step cap, servo error >= 100 %):
+  /// the run writes its outputs and then fails (exit 3) instead of reporting success.
+  std::vector<std::string> failures;
 };
 /// One test per sc.confining on a copy of `base`; histories `<prefix>triaxial_<s3>MPa` (or
 /// `compression` for a single test without prefix), snapshots and events from `event_offset`.

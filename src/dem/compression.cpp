@@ -52,14 +52,17 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
     bottom->target_stress = top->target_stress = s3;
     set_lateral(engine, spec.lateral == LateralBoundary::servo ? WallMode::servo : WallMode::fixed, s3);
     const long chunk = 200;
+    res.consolidated = spec.max_consolidation_steps == 0;  // a cap of 0 asks for no consolidation
     while (res.consolidation_steps < spec.max_consolidation_steps) {
       engine.run(chunk);
       res.consolidation_steps += chunk;
       const double ea = std::fabs(axial_stress(engine) / s3 - 1.0);
       const double el = spec.lateral == LateralBoundary::servo ? std::fabs(lateral_stress(engine) / s3 - 1.0) : 0.0;
       if (ea < spec.consolidation_tolerance && el < spec.consolidation_tolerance &&
-          engine.unbalanced_ratio() < 1e-2)
+          engine.unbalanced_ratio() < 1e-2) {
+        res.consolidated = true;
         break;
+      }
     }
   }
   // 2. Axial loading at constant strain rate: each platen moves at eps_dot H / 2.

@@ -46,6 +46,7 @@ struct CompressionResult {
   std::vector<CompressionRow> rows;
   long consolidation_steps = 0;
   long loading_steps = 0;
+  bool consolidated = true;           ///< false: the step cap ended consolidation before the tolerance
   double peak_deviatoric_stress = 0.0;
   double axial_strain_at_peak = 0.0;
   double max_inertia_number = 0.0;

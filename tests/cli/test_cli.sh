@@ -48,4 +48,11 @@ printf '# a comment only\n' > "$out/empty.yaml"
 msg=$("$exe" run "$out/empty.yaml" --out "$out/empty" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "empty scenario: rc $rc"; echo "$msg" | grep -q "holds no keys" || fail "empty scenario message: $msg"
 "$exe" --version > /dev/null || fail "--version"
+# A time step above the critical one is refused (it blew the sample apart); a run whose consolidation
+# was cut by its step cap writes its outputs and exits 3, not 0.
+msg=$("$exe" run --set dem.time_step=1e-5s --out "$out/dt" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "time step above critical: rc $rc"; echo "$msg" | grep -q "critical time step" || fail "dt message: $msg"
+msg=$("$exe" run --set test.max_consolidation_steps=200 --out "$out/cap" --quiet 2>&1); rc=$?
+[ $rc -eq 3 ] || fail "consolidation cap: rc $rc"; echo "$msg" | grep -q "test.max_consolidation_steps" || fail "cap message: $msg"
+[ -s "$out/cap/summary.json" ] && grep -q '"failures"' "$out/cap/summary.json" || fail "cap: summary.json without failures"
 echo "cli tests passed"

@@ -240,7 +240,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   const int threads = omp_get_max_threads();
   const auto wall0 = std::chrono::steady_clock::now();
   RunOutput out(opt.out, doc->effective(), provenance(threads));
-  Progress progress(opt.quiet);
+  Progress progress(opt.quiet, opt.out / "run.log");
   dem::DemEngine engine(sc.base.dem);
   std::mt19937_64 rng(sc.base.seed);
   const SampleResult smp = prepare_sample(engine, sc.base, rng, progress);

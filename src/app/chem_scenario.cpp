@@ -8,6 +8,7 @@
 #include <map>
 
 #include "app/plotting.hpp"
+#include "app/progress.hpp"
 #include "app/provenance.hpp"
 #include "app/run_output.hpp"
 #include "common/error.hpp"
@@ -357,6 +358,7 @@ io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {
 nlohmann::json run_batch_scenario(const RunOptions& opt) {
   auto doc = load_scenario(opt);
   BatchScenario sc = parse_batch_scenario(*doc);
+  Progress progress(true, opt.out / "run.log");  // a log line at the start and the end; too short for more
   const ChemicalSystem& sys = sc.chem->sys;
   const auto wall0 = std::chrono::steady_clock::now();
   Brine brine;
@@ -434,6 +436,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
   h = table;
   out.write(true);
   out.write_summary(summary);
+  progress.done();
   if (sc.plot) run_plot_script("plot_kinetics.py", opt.out, opt.quiet);
   return summary;
 }

@@ -11,6 +11,7 @@
 #include "analysis/measured.hpp"
 #include "app/diagnose_models.hpp"
 #include "app/plotting.hpp"
+#include "app/progress.hpp"
 #include "app/provenance.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
@@ -315,8 +316,8 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
   Assembled a = assemble(s);
   auto model = make_model(s, a);
   s.opt.shape = shape_of(s, a);
-  if (!o.quiet) s.opt.progress = [](const std::string& line) { fmt::print(stderr, "diagnose: {}\n", line); };
-  fs::create_directories(o.out);
+  Progress progress(o.quiet, o.out / "run.log");
+  s.opt.progress = [&progress](const std::string& line) { progress.note("diagnose: " + line); };
   analysis::DiagnosisResult r = analysis::diagnose(a.points, *model, s.opt);
 
   nlohmann::json cands = nlohmann::json::array();
@@ -430,6 +431,7 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
   io::write_text_atomic(o.out / "report.md", report_md(s, a, r, j));
   io::write_text_atomic(o.out / "diagnosis.json", j.dump(2) + "\n");
   if (s.plot && o.plot) run_plot_script("plot_diagnosis.py", o.out, o.quiet);
+  progress.done();
   return j;
 }
 

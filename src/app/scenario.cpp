@@ -250,7 +250,7 @@ nlohmann::json make_sample(const RunOptions& opt) {
   const CompressionScenario sc = parse_compression_scenario(*doc);
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   io::ensure_dir(opt.out);
-  Progress progress(opt.quiet);
+  Progress progress(opt.quiet, opt.out / "run.log");
   dem::DemEngine engine(sc.dem);
   std::mt19937_64 rng(sc.seed);
   const SampleResult smp = prepare_sample(engine, sc, rng, progress);
@@ -291,7 +291,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
 
   RunOutput out(opt.out, doc->effective(), provenance(threads));
-  Progress progress(opt.quiet);
+  Progress progress(opt.quiet, opt.out / "run.log");
   dem::DemEngine engine(sc.dem);
   std::mt19937_64 rng(sc.seed);
   const SampleResult smp = prepare_sample(engine, sc, rng, progress);

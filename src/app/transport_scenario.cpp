@@ -11,6 +11,7 @@
 #include "app/chem_scenario.hpp"
 #include "coupler/network_transport.hpp"
 #include "app/plotting.hpp"
+#include "app/progress.hpp"
 #include "app/pore_bridge.hpp"
 #include "app/provenance.hpp"
 #include "app/run_output.hpp"
@@ -458,6 +459,7 @@ void check_transport_scenario(ConfigDocument& doc) { parse(doc); }
 nlohmann::json run_transport_scenario(const RunOptions& opt) {
   auto doc = load_scenario(opt);
   const TransportScenario sc = parse(*doc);
+  Progress progress(true, opt.out / "run.log");  // a log line at the start and the end; too short for more
   const ChemicalSystem& sys = sc.kin.chem->sys;
   const auto wall0 = std::chrono::steady_clock::now();
   const Brine inlet = make_brine(sys, sc.kin.brine);
@@ -469,6 +471,7 @@ nlohmann::json run_transport_scenario(const RunOptions& opt) {
   summary["run"] = {{"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
   out.write(true);
   out.write_summary(summary);
+  progress.done();
   if (sc.plot) run_plot_script("plot_effluent.py", opt.out, opt.quiet);
   return summary;
 }

@@ -415,7 +415,8 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
        {{"CO2_fugacity_atm", brine.fugacity_co2_atm},
         {"CO2_fugacity_coefficient", brine.phi_co2},
         {"y_H2O_gas", brine.y_h2o},
-        {"CO2_dissolved_mol", brine.co2_dissolved}}},
+        {"CO2_dissolved_mol", brine.co2_dissolved},
+        {"warnings", brine.warnings}}},
       {"final_solution", solution_json(sys, res.records.back().state)},
       {"minerals", minerals},
       {"conservation", {{"max_relative_element_error", cons}, {"max_relative_charge_imbalance", charge}}},
@@ -475,6 +476,7 @@ nlohmann::json brine_report(const BrineCommand& c) {
   j["charge_eq_per_kgw"] = b.input.charge / b.state.water_kg;
   j["database_warnings"] = chem->db.warnings;
   j["activity_model"] = to_string(chem->sys.activity);
+  j["warnings"] = b.warnings;
   if (c.co2_saturated)
     j["gas"] = {{"CO2_fugacity_atm", b.fugacity_co2_atm}, {"CO2_fugacity_coefficient", b.phi_co2},
                 {"y_H2O", b.y_h2o}, {"CO2_partial_pressure_atm", b.p_co2_atm}, {"co2_model", c.co2_model},

@@ -275,6 +275,7 @@ int main(int argc, char** argv) {
                      j["gas"]["y_H2O"].get<double>(), j["gas"]["equation_of_state"].get<std::string>(),
                      j["gas"]["co2_model"].get<std::string>());
         for (const auto& [el, m] : j["molalities"].items()) fmt::print("  {:8s} {:.6g} mol/kg\n", el, m.get<double>());
+        for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
         for (const auto& [ph, si] : j["saturation_indices"].items()) fmt::print("  SI {:12s} {:8.4f}\n", ph, si.get<double>());
       }
     } else if (cmd_perm->parsed()) {

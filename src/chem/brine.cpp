@@ -7,6 +7,7 @@
 #include "chem/duan_sun.hpp"
 #include "chem/peng_robinson.hpp"
 #include "common/error.hpp"
+#include "common/text.hpp"
 
 namespace rd::chem {
 
@@ -18,8 +19,8 @@ constexpr double kLn10 = 2.302585092994046;
 int need_phase(const ChemicalSystem& sys, const std::string& name, const char* why) {
   const int p = sys.phase_index(name);
   if (p < 0)
-    throw InputError(fmt::format("phase {} ({}) is not in the chemical system: add it to chemistry.phases or its "
-                                 "elements to chemistry.components", name, why));
+    throw InputError(fmt::format("phase {} ({}) is not in the chemical system{}: add it to chemistry.phases or its "
+                                 "elements to chemistry.components", name, why, did_you_mean(name, sys.phase)));
   return p;
 }
 }  // namespace
@@ -99,8 +100,17 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
         if (name == c) return v;
       return 0.0;
     };
+    // Every ion Duan & Sun (2003) have parameters for (sulfate as S(6) or S in the recipe).
     const DuanSunResult ds = duan_sun_solubility(r.temperature, r.pressure, molal("Na"), molal("Cl"), molal("K"),
-                                                 molal("Ca"), molal("Mg"), 0.0);
+                                                 molal("Ca"), molal("Mg"), molal("S(6)") + molal("S"));
+    // Their stated range (Duan & Sun 2003, abstract): 273-533 K, 0-2000 bar, ionic strength 0-4.3 mol/kg.
+    const double ionic = b.state.ionic_strength;
+    if (ionic > 4.3)
+      b.warnings.push_back(fmt::format("co2_model duan_sun used at ionic strength {:.2f} mol/kg, above its validated "
+                                       "4.3 mol/kg (Duan & Sun 2003)", ionic));
+    if (r.temperature < 273.0 || r.temperature > 533.0 || r.pressure > 2e8)
+      b.warnings.push_back(fmt::format("co2_model duan_sun used at {:.1f} K and {:.3g} Pa, outside its 273-533 K, "
+                                       "0-2000 bar (Duan & Sun 2003)", r.temperature, r.pressure));
     b.duan_sun_m_co2 = ds.m_co2;
     auto co2_of = [&]() { return b.state.molality(sys, "CO2") + 2.0 * b.state.molality(sys, "(CO2)2"); };
     // Secant on log10 f for ln(m_CO2) = ln(m_DS); m is nearly proportional to f.

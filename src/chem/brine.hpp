@@ -43,6 +43,7 @@ struct Brine {
   double co2_dissolved = 0;  ///< mol CO2 taken up from the gas
   double duan_sun_m_co2 = 0; ///< Duan & Sun's molality (co2_model duan_sun)
   bool ideal_gas = false;    ///< the database has no critical constants for the gases: phi = 1
+  std::vector<std::string> warnings;  ///< a model used outside its stated validity (said in every output)
 };
 
 /// Every component total is at least this (mol): a component absent from the recipe is numerically

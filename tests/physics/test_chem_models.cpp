@@ -112,3 +112,20 @@ TEST(ChemModels, DuanPhiIsContinuousAcrossTheWholeRange) {
     }
   }
 }
+
+// Duan & Sun outside its stated range (ionic strength above 4.3 mol/kg) is said, never silent;
+// inside it nothing is said.
+TEST(DuanSun, WarnsOutsideItsValidity) {
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C", "Ca"};
+  const ChemicalSystem sys = build_system(read_phreeqc_database(kDb + "phreeqc.dat"), o);
+  BrineRecipe rec;
+  rec.co2_saturated = true;
+  rec.co2_model = "duan_sun";
+  rec.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
+  EXPECT_TRUE(make_brine(sys, rec).warnings.empty());
+  rec.molalities = {{"Na", 5.0}, {"Cl", 5.0}};
+  const Brine b = make_brine(sys, rec);
+  ASSERT_EQ(b.warnings.size(), 1u);
+  EXPECT_NE(b.warnings[0].find("above its validated 4.3 mol/kg"), std::string::npos) << b.warnings[0];
+}

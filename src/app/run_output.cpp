@@ -98,6 +98,18 @@ void RunOutput::write(bool complete) {
       h.write(g + "/bonds/radius", s.bond_radius);
       h.write(g + "/bonds/normal_force", s.bond_normal_force);
       h.write(g + "/bonds/force", s.bond_force, 3);
+      // One vertex cell per particle (XDMF Polyvertex with explicit connectivity): without it the
+      // Xdmf3 readers of ParaView give 0 cells and draw nothing as Points.
+      std::vector<std::int64_t> vertices(s.radius.size());
+      for (std::size_t v = 0; v < vertices.size(); ++v) vertices[v] = static_cast<std::int64_t>(v);
+      h.write(g + "/particles/connectivity", vertices);
+      // Units of every dataset (SI; "-" for counts, codes and ids).
+      for (const auto& [name, unit] : std::vector<std::pair<std::string, std::string>>{
+               {"particles/position", "m"}, {"particles/velocity", "m/s"}, {"particles/force", "N"},
+               {"particles/radius", "m"}, {"particles/id", "-"}, {"particles/mineral", "-"},
+               {"particles/connectivity", "-"}, {"bonds/connectivity", "-"}, {"bonds/id", "-"},
+               {"bonds/cement", "-"}, {"bonds/radius", "m"}, {"bonds/normal_force", "N"}, {"bonds/force", "N"}})
+        h.attribute(g + "/" + name, "units", unit);
       io::XdmfSnapshot x;
       x.time = s.time;
       x.group = g;

@@ -29,8 +29,10 @@ std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& sn
   for (const auto& s : snaps) {
     out += fmt::format("      <Grid Name=\"particles_{}\" GridType=\"Uniform\">\n", s.group);
     out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", s.time);
-    out += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\"/>\n",
+    out += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n",
                        s.particles);
+    out += item(h5, s.group + "/particles/connectivity", s.particles, 1, true);
+    out += "        </Topology>\n";
     out += "        <Geometry GeometryType=\"XYZ\">\n" + item(h5, s.group + "/particles/position", s.particles, 3, false) +
            "        </Geometry>\n";
     out += attrs(h5, s.particle_attributes, s.particles, "Node");

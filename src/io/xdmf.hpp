@@ -22,8 +22,9 @@ struct XdmfSnapshot {
   std::vector<XdmfAttribute> bond_attributes;      ///< cell data on line cells
 };
 
-/// XML text of a temporal collection with a "particles" (Polyvertex) and "bonds" (Polyline,
-/// 2 nodes per cell) grid per snapshot; `h5_name` is the run file's name relative to the XDMF.
+/// XML text of a temporal collection with a "particles" (Polyvertex with explicit vertex
+/// connectivity, `group`/particles/connectivity) and "bonds" (Polyline, 2 nodes per cell) grid per
+/// snapshot; `h5_name` is the run file's name relative to the XDMF.
 std::string xdmf_text(const std::string& h5_name, const std::vector<XdmfSnapshot>& snaps);
 
 /// XML text of one grid of points (Polyvertex with explicit vertex connectivity, so every XDMF

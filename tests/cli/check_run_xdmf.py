@@ -1,5 +1,6 @@
 # Opens OUT/run.xdmf (particle snapshots through time) with ParaView's XDMF 3 temporal reader and
-# checks the number of time steps and that each has the particles as points with radius.
+# checks the number of time steps and that each has the particles as points (one vertex cell each)
+# with radius.
 # Usage: pvbatch check_run_xdmf.py OUT NSTEPS NPARTICLES_MIN
 import sys
 from paraview import simple
@@ -15,6 +16,8 @@ for t in (times[0], times[-1]):
     while data.IsA("vtkMultiBlockDataSet"):
         data = data.GetBlock(0)
     assert data.GetNumberOfPoints() >= nmin, (t, data.GetNumberOfPoints(), nmin)
+    # One vertex cell per particle: without the connectivity the Xdmf3 readers give 0 cells.
+    assert data.GetNumberOfCells() == data.GetNumberOfPoints(), (t, data.GetNumberOfCells(), data.GetNumberOfPoints())
     pd = data.GetPointData()
     names = [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())]
     assert "radius" in names, names

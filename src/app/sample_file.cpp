@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <iterator>
 #include <unordered_map>
 
 #include "common/error.hpp"
@@ -82,17 +84,51 @@ std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool wit
     throw InputError(fmt::format("{}: not a reactdem sample file (no /particles or /walls); make one with "
                                  "'reactdem sample SCENARIO.yaml'",
                                  filename));
+  // Every dataset is checked for shape, finiteness and range before it reaches the engine: a file
+  // that disagrees with itself gets a located error, never a crash or an endless loop.
+  auto need = [&](bool ok, const std::string& path, const std::string& what) {
+    if (!ok) throw InputError(fmt::format("{}: {}: {} (a corrupt or foreign sample file)", filename, path, what));
+  };
+  auto finite = [](const std::vector<double>& v) {
+    for (double d : v)
+      if (!std::isfinite(d)) return false;
+    return true;
+  };
+  constexpr double kMineralCodes = std::size(dem::kMineralNames);
+  auto codes_ok = [&](const std::vector<double>& v) {
+    for (double d : v)
+      if (!(d >= 0 && d < kMineralCodes && d == std::floor(d))) return false;
+    return true;
+  };
   const auto x = r.read_doubles("/particles/position");
   const auto rad = r.read_doubles("/particles/radius");
   const auto ids = r.read_doubles("/particles/id");
   const auto min = r.read_doubles("/particles/mineral");
+  const std::size_t np = rad.size();
+  need(np > 0, "/particles/radius", "no particles");
+  need(x.size() == 3 * np, "/particles/position", fmt::format("{} values for {} particles (3 each)", x.size(), np));
+  need(ids.size() == np, "/particles/id", fmt::format("{} ids for {} particles", ids.size(), np));
+  need(min.size() == np, "/particles/mineral", fmt::format("{} codes for {} particles", min.size(), np));
+  need(finite(x), "/particles/position", "a value is not finite");
+  for (double v : rad) need(std::isfinite(v) && v > 0, "/particles/radius", fmt::format("radius {:g} m", v));
+  need(codes_ok(min), "/particles/mineral", fmt::format("a code outside 0-{} ({})", kMineralCodes - 1, join({std::begin(dem::kMineralNames), std::end(dem::kMineralNames)}, ", ")));
   std::unordered_map<std::int64_t, std::size_t> slot;
+  for (std::size_t i = 0; i < np; ++i)
+    need(slot.emplace(static_cast<std::int64_t>(ids[i]), i).second, "/particles/id", fmt::format("id {:g} appears twice", ids[i]));
+  slot.clear();
   for (std::size_t i = 0; i < rad.size(); ++i) {
     e.add_particle(Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]), rad[i], static_cast<dem::Mineral>(min[i]));
     slot[static_cast<std::int64_t>(ids[i])] = i;
   }
   const auto pts = r.read_doubles("/walls/point"), nrm = r.read_doubles("/walls/normal");
   const auto names = split(r.attribute("/walls", "names"), ',');
+  need(pts.size() % 3 == 0 && nrm.size() == pts.size(), "/walls/normal",
+       fmt::format("{} point and {} normal values (3 per wall each)", pts.size(), nrm.size()));
+  need(names.size() == pts.size() / 3, "/walls@names", fmt::format("{} names for {} walls", names.size(), pts.size() / 3));
+  need(finite(pts) && finite(nrm), "/walls", "a value is not finite");
+  for (std::size_t w = 0; w * 3 < nrm.size(); ++w)
+    need(std::abs(std::hypot(nrm[3 * w], nrm[3 * w + 1], nrm[3 * w + 2]) - 1.0) < 1e-6, "/walls/normal",
+         fmt::format("wall {} has a normal of length {:g}, not 1", w, std::hypot(nrm[3 * w], nrm[3 * w + 1], nrm[3 * w + 2])));
   for (std::size_t w = 0; w * 3 < pts.size(); ++w) {
     dem::PlanarWall pw;
     pw.name = w < names.size() ? names[w] : "";
@@ -102,9 +138,17 @@ std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool wit
   }
   if (r.exists("/cylinder/radius")) {
     const auto g = r.read_doubles("/cylinder/geometry");
+    need(g.size() == 6 && finite(g), "/cylinder/geometry", fmt::format("{} values (cx, cy, n_z, n_theta, z_lo, z_hi)", g.size()));
+    // At most 10,000 segments each way: far beyond any servo cylinder, small enough to allocate.
+    need(g[2] >= 1 && g[2] <= 1e4 && g[3] >= 1 && g[3] <= 1e4 && g[2] == std::floor(g[2]) && g[3] == std::floor(g[3]),
+         "/cylinder/geometry", fmt::format("segment counts {:g} x {:g} (whole numbers 1-10000)", g[2], g[3]));
+    need(g[5] > g[4], "/cylinder/geometry", fmt::format("z_hi {:g} m is not above z_lo {:g} m", g[5], g[4]));
     dem::CylinderWall c;
     c.init(0.0, static_cast<int>(g[2]), static_cast<int>(g[3]));
-    c.radius = r.read_doubles("/cylinder/radius");
+    const auto cr = r.read_doubles("/cylinder/radius");
+    need(cr.size() == c.radius.size(), "/cylinder/radius", fmt::format("{} radii for {} segments", cr.size(), c.radius.size()));
+    for (double v : cr) need(std::isfinite(v) && v > 0, "/cylinder/radius", fmt::format("radius {:g} m", v));
+    c.radius = cr;
     c.cx = g[0];
     c.cy = g[1];
     c.z_lo = g[4];
@@ -116,6 +160,18 @@ std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool wit
   const auto pair = r.read_doubles("/bonds/particle_ids"), cem = r.read_doubles("/bonds/cement");
   const auto rb = r.read_doubles("/bonds/radius"), rb0 = r.read_doubles("/bonds/radius0");
   const auto sc = r.read_doubles("/bonds/tensile_strength"), tc = r.read_doubles("/bonds/shear_strength");
+  const std::size_t nb = rb.size();
+  need(pair.size() == 2 * nb, "/bonds/particle_ids", fmt::format("{} ids for {} bonds (2 each)", pair.size(), nb));
+  need(cem.size() == nb && rb0.size() == nb && sc.size() == nb && tc.size() == nb, "/bonds",
+       "cement, radius, radius0, tensile_strength and shear_strength differ in length");
+  need(codes_ok(cem), "/bonds/cement", "a cement code outside the mineral codes");
+  for (std::size_t k = 0; k < nb; ++k) {
+    need(std::isfinite(rb[k]) && rb[k] >= 0 && std::isfinite(rb0[k]) && rb0[k] > 0, "/bonds/radius",
+         fmt::format("bond {}: radius {:g} m, initial {:g} m", k, rb[k], rb0[k]));
+    need(std::isfinite(sc[k]) && sc[k] >= 0 && std::isfinite(tc[k]) && tc[k] >= 0, "/bonds",
+         fmt::format("bond {}: strengths {:g} / {:g} Pa", k, sc[k], tc[k]));
+    need(pair[2 * k] != pair[2 * k + 1], "/bonds/particle_ids", fmt::format("bond {} joins particle {:g} to itself", k, pair[2 * k]));
+  }
   for (std::size_t k = 0; k < rb.size(); ++k) {
     const auto a = slot.find(static_cast<std::int64_t>(pair[2 * k])), b = slot.find(static_cast<std::int64_t>(pair[2 * k + 1]));
     if (a == slot.end() || b == slot.end())

@@ -183,10 +183,25 @@ std::vector<double> H5Reader::read_doubles(const std::string& path, std::vector<
   return out;
 }
 
+namespace {
+/// A fixed-length string of one element, or an IoError naming what the file holds instead (a
+/// variable-length string, an array of strings, a number): such files are not reactdem's.
+void check_text_type(hid_t type, hid_t space, const std::string& what, const std::string& file) {
+  const bool text = H5Tget_class(type) == H5T_STRING;
+  const bool variable = text && H5Tis_variable_str(type) > 0;
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (!text || variable || n != 1)
+    throw IoError(fmt::format("{}: {} is {}, not one fixed-length string (not a file reactdem wrote)", file, what,
+                              !text ? "not text" : variable ? "a variable-length string" : fmt::format("{} strings", n)));
+}
+}  // namespace
+
 std::string H5Reader::read_text(const std::string& path) const {
   Handle ds{check_id(H5Dopen2(static_cast<hid_t>(file_), path.c_str(), H5P_DEFAULT), "open dataset " + path, filename_),
             H5Dclose};
   Handle type{H5Dget_type(ds.id), H5Tclose};
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  check_text_type(type.id, space.id, "dataset " + path, filename_);
   std::string buf(H5Tget_size(type.id), '\0');
   check_st(H5Dread(ds.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "read text", filename_);
   while (!buf.empty() && buf.back() == '\0') buf.pop_back();
@@ -198,6 +213,8 @@ std::string H5Reader::attribute(const std::string& obj_path, const std::string& 
                  "open attribute " + obj_path + "@" + name, filename_),
            H5Aclose};
   Handle type{H5Aget_type(a.id), H5Tclose};
+  Handle space{H5Aget_space(a.id), H5Sclose};
+  check_text_type(type.id, space.id, "attribute " + obj_path + "@" + name, filename_);
   std::string buf(H5Tget_size(type.id), '\0');
   check_st(H5Aread(a.id, type.id, buf.data()), "read an attribute", filename_);
   while (!buf.empty() && buf.back() == '\0') buf.pop_back();

@@ -23,7 +23,7 @@ Progress::Progress(bool quiet, const std::filesystem::path& log_file)
   const std::time_t now = std::time(nullptr);
   char date[64];
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", std::localtime(&now));
-  log_ << fmt::format("# reactdem {} run log, started {}\n# wall_s stage step sim_time_s percent eta_s\n",
+  log_ << fmt::format("# reactdem {} run log, started {}\n# wall_s stage step t_s percent eta_s\n",
                       REACTDEM_VERSION, date);
   log_.flush();
 }

@@ -1,7 +1,7 @@
 // reactdem: progress of a long run. On a terminal: one line rewritten in place (step, simulated
 // time, wall time, ETA) every 0.25 s; on a redirected stderr: a full line every 10 s; and always,
 // when a log file is given, a thermo-style line in it (OUT/run.log) at every stage change and at
-// most every 2 s: wall_s, stage, step, sim_time_s, percent, eta_s. `quiet` silences stderr only.
+// most every 2 s: wall_s, stage, step, t_s, percent, eta_s. `quiet` silences stderr only.
 #pragma once
 #include <chrono>
 #include <filesystem>

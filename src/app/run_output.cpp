@@ -84,7 +84,7 @@ void RunOutput::write(bool complete) {
       const Snapshot& s = snapshots_[k];
       const std::string g = fmt::format("/snapshots/{:04d}", k);
       h.group(g);
-      h.attribute(g, "time_s", s.time);
+      h.attribute(g, "t_s", s.time);
       h.attribute(g, "label", s.label);
       h.write(g + "/particles/position", s.position, 3);
       h.write(g + "/particles/velocity", s.velocity, 3);
@@ -145,7 +145,7 @@ void RunOutput::write(bool complete) {
     h.write(e + "/bond_id", bid);
     h.write(e + "/particle_i", pi);
     h.write(e + "/particle_j", pj);
-    h.write(e + "/time_s", t);
+    h.write(e + "/t_s", t);
     h.write(e + "/position_m", pos, 3);
     h.write(e + "/cause", cause);
     h.write(e + "/test", test);
@@ -154,7 +154,7 @@ void RunOutput::write(bool complete) {
     for (const auto& [name, pf] : points_) {
       const std::string g = "/" + name;
       h.group(g);
-      h.attribute(g, "time_s", pf.time);
+      h.attribute(g, "t_s", pf.time);
       const std::size_t n = pf.position.size() / 3;
       h.write(g + "/position", pf.position, 3);
       h.attribute(g + "/position", "units", "m");

@@ -13,7 +13,7 @@ namespace rd::dem {
 
 const std::vector<std::string>& compression_columns() {
   static const std::vector<std::string> cols{
-      "time_s", "step", "axial_strain", "lateral_strain", "volumetric_strain", "axial_stress_Pa",
+      "t_s", "step", "axial_strain", "lateral_strain", "volumetric_strain", "axial_stress_Pa",
       "lateral_stress_Pa", "deviatoric_stress_Pa", "love_zz_Pa", "love_mean_Pa", "porosity", "coordination",
       "kinetic_energy_J", "unbalanced_ratio", "inertia_number", "bonds_intact", "bonds_broken_tension",
       "bonds_broken_shear", "bonds_dissolved"};

@@ -24,7 +24,7 @@ grep -q "^reactdem: .* step " "$out/progress.txt" || fail "no progress line on a
 
 # Export a history table.
 "$exe" export "$out/run/run.h5" --history compression --csv "$out/exp.csv" || fail "export"
-head -1 "$out/exp.csv" | grep -q '^time_s,step,axial_strain' || fail "export header"
+head -1 "$out/exp.csv" | grep -q '^t_s,step,axial_strain' || fail "export header"
 cmp -s "$out/exp.csv" "$out/run/histories/compression.csv" || fail "export differs from the CSV copy"
 msg=$("$exe" export "$out/run/run.h5" --history compresion --csv - 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "export of unknown history: rc $rc"

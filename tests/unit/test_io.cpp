@@ -48,10 +48,10 @@ TEST(Hdf5, NonHdf5FileGivesClearError) {
 }
 
 TEST(Table, CsvKeepsFullPrecision) {
-  io::Table t({"time_s", "x"});
+  io::Table t({"t_s", "x"});
   t.append({0.1, 1.0 / 3.0});
   const std::string csv = io::to_csv(t);
-  EXPECT_EQ(csv, "time_s,x\n0.10000000000000001,0.33333333333333331\n");
+  EXPECT_EQ(csv, "t_s,x\n0.10000000000000001,0.33333333333333331\n");
   EXPECT_THROW(t.append({1.0}), IoError);
   EXPECT_THROW(t.column("y"), IoError);
 }
@@ -79,10 +79,10 @@ TEST(Xdmf, DescribesParticlesAndBondLines) {
 TEST(RunOutput, HistoryMissingNamesTheAvailableOnes) {
   const fs::path dir = fs::temp_directory_path() / "reactdem_runout";
   app::RunOutput out(dir, {{"a", 1}}, {{"git_commit", "x"}});
-  out.history("compression", {"time_s"}).append({1.0});
+  out.history("compression", {"t_s"}).append({1.0});
   out.set_events(0, {});
   out.write(true);
-  EXPECT_EQ(app::read_history((dir / "run.h5").string(), "compression").column("time_s")[0], 1.0);
+  EXPECT_EQ(app::read_history((dir / "run.h5").string(), "compression").column("t_s")[0], 1.0);
   try {
     app::read_history((dir / "run.h5").string(), "compresion");
     FAIL();

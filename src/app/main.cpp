@@ -247,7 +247,11 @@ int main(int argc, char** argv) {
       sw.out = sw_out;
       sw.grid = sw_mode == "grid";
       const nlohmann::json r = rd::app::run_sweep(sw);
-      if (!sw.quiet) fmt::print("reactdem: {} runs; table {}/sweep.csv, report {}/sweep.json\n", r["rows"].size(), sw_out, sw_out);
+      if (!sw.quiet)
+        fmt::print("reactdem: {} runs{}; table {}/sweep.csv, report {}/sweep.json\n", r["rows"].size(),
+                   sw.grid ? "" : fmt::format(" (run 0 is the scenario itself, the baseline; then {} one-at-a-time points)",
+                                              r["rows"].size() - 1),
+                   sw_out, sw_out);
     } else if (cmd_cal->parsed()) {
       cal.out = cal_out;
       const nlohmann::json r = rd::app::run_calibration(cal);

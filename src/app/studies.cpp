@@ -156,7 +156,8 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < pts.size(); ++k) {
     std::vector<double> row{static_cast<double>(k)};
-    nlohmann::json jr = {{"run", k}, {"ok", res[k].ok}, {"overrides", sets[k]}};
+    // One-at-a-time sweeps run the scenario itself first (run 0, the baseline every point is read against).
+    nlohmann::json jr = {{"run", k}, {"ok", res[k].ok}, {"overrides", sets[k]}, {"baseline", !opt.grid && k == 0}};
     for (const auto& p : params) {
       // The value this point used (the scenario's own value for the baseline / other params).
       const double v = res[k].ok ? summary_value(res[k].summary["effective_config"], p.key) : std::nan("");
@@ -177,6 +178,7 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
   }
   io::write_text_atomic(opt.out / "sweep.csv", io::to_csv(table));
   nlohmann::json report = {{"scenario", opt.scenario_file}, {"mode", opt.grid ? "grid" : "one_at_a_time"},
+                           {"baseline_run", opt.grid ? nlohmann::json(nullptr) : nlohmann::json(0)},
                            {"params", nlohmann::json::array()}, {"rows", rows}};
   for (const auto& p : params) report["params"].push_back({{"key", p.key}, {"values", p.values}});
   // Sensitivity: the range of each macro-property over each parameter's values (one at a time).

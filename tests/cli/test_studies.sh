@@ -45,6 +45,12 @@ PY
 # Sweep, one at a time, two jobs.
 "$exe" sweep "$out/tiny.yaml" --param dem.bond.lambda=0.3:0.7:2 --out "$out/sweep" -j 2 -q || fail "sweep"
 [ "$(wc -l < "$out/sweep/sweep.csv")" -eq 4 ] || fail "sweep.csv should have a header and 3 rows"
+# Run 0 of a one-at-a-time sweep is the scenario itself, and the report says so.
+$py - "$out/sweep/sweep.json" <<'PY' || fail "sweep.json baseline"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["baseline_run"] == 0 and r["rows"][0]["baseline"] and not any(x["baseline"] for x in r["rows"][1:]), r["rows"]
+PY
 msg=$("$exe" sweep "$out/tiny.yaml" --param dem.bond.lambda=0.3:0.7 --out "$out/bad" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "bad --param rc $rc"
 echo "$msg" | grep -q "expected LO:HI:N" || fail "bad --param message: $msg"

@@ -535,7 +535,10 @@ bool start_from_dissolved_minerals(const ChemicalSystem& sys, const SpeciationIn
 }
 }  // namespace
 
-void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& st) {
+namespace {
+/// One speciation attempt (warm, dissolved-mineral or crude start, then the crude start again);
+/// false when Newton does not converge (st.valid is then false).
+bool speciate_once(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& st) {
   if (in.totals.size() != sys.n_basis())
     throw ModelError(fmt::format("speciation: {} totals given for {} components", in.totals.size(), sys.n_basis()));
   const bool warm = st.valid && st.ln_m.size() == static_cast<Eigen::Index>(sys.species.size()) &&
@@ -576,10 +579,7 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
   }
   if (it < 0) {
     st.valid = false;
-    std::vector<std::string> comps(sys.basis.begin() + 1, sys.basis.end());
-    throw ModelError(fmt::format("speciation did not converge (T = {:.2f} K, P = {:.4g} Pa, components {}); "
-                                 "check that the totals are positive and the constraints compatible",
-                                 in.temperature, in.pressure, join(comps, ", ")));
+    return false;
   }
   nw.to_state(x);
   st.iterations = it;
@@ -587,6 +587,38 @@ void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState
   st.solved_totals = in.totals;
   st.solved_water = in.water_moles;
   st.solved_charge = in.charge;
+  return true;
+}
+
+}  // namespace
+
+void speciate(const ChemicalSystem& sys, const SpeciationInput& in, AqueousState& st) {
+  if (speciate_once(sys, in, st)) return;
+  // Continuation in temperature: a state that no start reaches at T (llnl.dat, CO2-saturated
+  // brine with Fe(3) among the components at 70-90 C: the crude start puts the hydrolysed Fe far
+  // from its solution and Newton wanders) is reached from 25 C in steps of at most 5 K, each
+  // warm-started from the last. Only on failure, so converging solves cost nothing extra.
+  constexpr double kFrom = 298.15, kStep = 5.0;
+  if (in.temperature > kFrom + kStep) {
+    SpeciationInput path_in = in;
+    AqueousState path;
+    path_in.temperature = kFrom;
+    bool ok = speciate_once(sys, path_in, path);
+    const int n = static_cast<int>(std::ceil((in.temperature - kFrom) / kStep));
+    for (int k = 1; ok && k <= n; ++k) {
+      path_in.temperature = k == n ? in.temperature : kFrom + k * (in.temperature - kFrom) / n;
+      evaluate_conditions(sys, path_in.temperature, path_in.pressure, path.cond);
+      ok = speciate_once(sys, path_in, path);
+    }
+    if (ok) {
+      st = std::move(path);
+      return;
+    }
+  }
+  std::vector<std::string> comps(sys.basis.begin() + 1, sys.basis.end());
+  throw ModelError(fmt::format("speciation did not converge (T = {:.2f} K, P = {:.4g} Pa, components {}); "
+                               "check that the totals are positive and the constraints compatible",
+                               in.temperature, in.pressure, join(comps, ", ")));
 }
 
 void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const AqueousState& st,

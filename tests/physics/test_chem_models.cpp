@@ -129,3 +129,27 @@ TEST(DuanSun, WarnsOutsideItsValidity) {
   ASSERT_EQ(b.warnings.size(), 1u);
   EXPECT_NE(b.warnings[0].find("above its validated 4.3 mol/kg"), std::string::npos) << b.warnings[0];
 }
+
+// A trace component never makes a solve fail: on llnl.dat, CO2-saturated 1.5-3 mol/kg NaCl at
+// 70-90 C with Fe(3), Ca and Mg among the components (at trace totals) did not converge (exit 3);
+// the temperature continuation reaches it, and the traces change nothing: pH and CO2 equal the
+// solve without them (Na, Cl, C, Ca) to the speciation's convergence (1e-9 relative, from the
+// 1e-12 scaled residual).
+TEST(Speciation, TraceFe3DoesNotMakeLlnlFail) {
+  const auto db = read_phreeqc_database(kDb + "llnl.dat");
+  SystemOptions with, without;
+  with.components = {"Na", "Cl", "C", "Ca", "Mg", "Fe(3)"};
+  without.components = {"Na", "Cl", "C", "Ca"};
+  const ChemicalSystem a = build_system(db, with), b = build_system(db, without);
+  for (double T : {343.15, 353.15, 363.15})
+    for (double m : {1.5, 3.0}) {
+      BrineRecipe r;
+      r.temperature = T;
+      r.pressure = 1e6;
+      r.molalities = {{"Na", m}, {"Cl", m}};
+      r.co2_saturated = true;
+      const Brine x = make_brine(a, r), y = make_brine(b, r);
+      EXPECT_NEAR(x.state.ph(), y.state.ph(), 1e-9) << T << " K, " << m << " m";
+      EXPECT_NEAR(x.state.molality(a, "CO2") / y.state.molality(b, "CO2"), 1.0, 1e-9) << T << " K, " << m << " m";
+    }
+}

@@ -39,14 +39,11 @@ for name in ("prescribed", "computed", "paper"):
     pores = a.get("network", {}).get("pores", "")
     rows.append((name, s["sample"]["particles"], pores, steps, a["final"]["t_s"], s["run"]["wall_time_s"], t["chemistry"],
                  t["relax"], t["network_update"], a["relax"]["steps_mean"], (t["chemistry"] / steps) if steps else 0.0))
-cpu = "unknown"
-try:
-    cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
-except (OSError, StopIteration):
-    pass
+sys.path.insert(0, "bench")
+from bench_util import machine
 with open(out, "w") as f:
     f.write(f"# Coupled alteration benchmark, {date}, commit {commit}\n\n")
-    f.write(f"Machine: {cpu}, {os.cpu_count()} logical CPUs, {platform.platform()}; OMP_NUM_THREADS=2.\n")
+    f.write(f"Machine: {machine()}; OMP_NUM_THREADS=2.\n")
     f.write("Command: `bench/run_alteration_bench.sh [--paper]`. No peer code runs a coupled alteration.\n\n")
     f.write("| run | grains | pores | coupled steps | simulated s | wall s | chemistry s | relax s | network update s | DEM steps per relax | chemistry s per step |\n")
     f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")

@@ -24,14 +24,11 @@ export OMP_NUM_THREADS=2 OMP_WAIT_POLICY=passive
 python3 - "$tmp" "$out" "$commit" "$date" <<'PY'
 import json, os, platform, sys
 tmp, out, commit, date = sys.argv[1:]
-cpu = "unknown"
-try:
-    cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
-except (OSError, StopIteration):
-    pass
+sys.path.insert(0, "bench")
+from bench_util import machine
 with open(out, "w") as f:
     f.write(f"# Diagnosis benchmark, {date}, commit {commit}\n\n")
-    f.write(f"Machine: {cpu}, {os.cpu_count()} logical CPUs, {platform.platform()}; OMP_NUM_THREADS=2.\n")
+    f.write(f"Machine: {machine()}; OMP_NUM_THREADS=2.\n")
     f.write("Command: `bench/run_diagnosis_bench.sh`. No peer code runs a diagnosis.\n\n")
     f.write("| study | points | folds | candidates fitted | model evaluations | wall s | named cause |\n|---|---|---|---|---|---|---|\n")
     for name in ("batch_affinity", "batch_null", "solubility_hou2013", "solubility_two_sets"):

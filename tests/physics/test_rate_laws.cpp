@@ -16,6 +16,17 @@ using namespace rd::chem;
 
 namespace {
 ChemicalSystem make_system(const std::vector<std::string>& comps) { return rd::test::builtin_system(comps); }
+/// What a rate law reads of a brine at 50 C (the brines of these tests), at saturation index `si`.
+RateInput rate_input(const ChemicalSystem& sys, const Brine& b, double si) {
+  RateInput in;
+  in.sys = &sys;
+  in.state = &b.state;
+  in.temperature = 323.15;
+  in.f_co2_atm = b.fugacity_co2_atm;
+  in.phi_co2 = b.phi_co2;
+  in.log10_omega = si;
+  return in;
+}
 }  // namespace
 
 // k(T) = k25 exp(-Ea/R (1/T - 1/298.15)); values computed by hand (python, R = 8.314462618 J/mol/K).
@@ -48,12 +59,7 @@ TEST(RateLaws, TransitionStateRateAndAffinity) {
   r.co2_saturated = true;
   const Brine b = make_brine(sys, r);
   const auto law = palandri_kharaka("calcite");
-  RateInput in;
-  in.sys = &sys;
-  in.state = &b.state;
-  in.temperature = 323.15;
-  in.f_co2_atm = b.fugacity_co2_atm;
-  in.phi_co2 = b.phi_co2;
+  RateInput in = rate_input(sys, b, 0.0);
   const double aH = std::pow(10.0, -b.state.ph());
   const double far = 0.7855435473519806 * aH + 3.224831524387804e-06 + 0.0009995247892172004 * b.fugacity_co2_atm;
   in.log10_omega = -30.0;
@@ -191,13 +197,7 @@ TEST(RateLaws, ModifiersMatchTheirClosedForms) {
   r.molalities = {{"Na", 1.0}, {"Ca", 0.01}, {"Cl", 1.02}};
   r.co2_saturated = true;
   const Brine b = make_brine(sys, r);
-  RateInput in;
-  in.sys = &sys;
-  in.state = &b.state;
-  in.temperature = 323.15;
-  in.f_co2_atm = b.fugacity_co2_atm;
-  in.phi_co2 = b.phi_co2;
-  in.log10_omega = -1.0;
+  const RateInput in = rate_input(sys, b, -1.0);
   auto read = [&](const std::string& yaml) {
     auto doc = rd::ConfigDocument::from_string(yaml, "m.yaml");
     return make_rate_law(doc->root().section("rate"), sys);

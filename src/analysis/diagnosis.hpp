@@ -92,7 +92,7 @@ struct DiagnosisResult {
 DiagnosisResult diagnose(std::vector<DataPoint>& points, ForwardModel& model, const DiagnosisOptions& opt);
 
 /// The residual characterisation of `values` against the points (normalised and per observable),
-/// with the finding in words. `units` maps observable and condition names to their units.
+/// with the finding in words (units from the measured-column table, measured.hpp).
 nlohmann::json characterise(const std::vector<DataPoint>& points, const std::vector<double>& values,
                             double trend_p_value);
 

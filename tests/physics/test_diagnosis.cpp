@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 
 #include "app/diagnose_study.hpp"
 
@@ -79,6 +80,33 @@ INSTANTIATE_TEST_SUITE_P(Batch, HiddenMechanism,
 // Opening the closed batch to the CO2 gas moves dissolved carbon by a few per cent only (2 MPa,
 // 0.03 mol calcite): a 1 % noise hides it below the generator's 3-sigma effect; at 0.5 % it shows.
 TEST(Diagnosis, HiddenCO2SupplyIsNamed) { expect_found(hide_and_diagnose("co2_supply", 1, 0.005), "co2_supply"); }
+
+// The diagnosis is the same on 1 and 2 threads, bit for bit (the batch runs of an evaluation run on
+// OpenMP threads, each writing its own points).
+TEST(Diagnosis, BitIdenticalOnOneAndTwoThreads) {
+  const fs::path dir = scratch("threads");
+  rd::app::SynthesizeOptions s;
+  s.study_file = kStudy;
+  s.mechanism = "inhibition";
+  s.seed = 2;
+  s.out = dir / "synthetic";
+  rd::app::synthesize(s);
+  std::ofstream(dir / "synthetic" / "study.yaml", std::ios::app) << "mechanisms: [inhibition, affinity_order]\n";
+  std::vector<nlohmann::json> runs;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    rd::app::DiagnoseOptions d;
+    d.study_file = (dir / "synthetic" / "study.yaml").string();
+    d.out = dir / ("diagnosis_" + std::to_string(threads));
+    d.quiet = true;
+    d.plot = false;
+    nlohmann::json j = rd::app::run_diagnosis(d);
+    runs.push_back(j["candidates"]);
+  }
+  for (auto* r : {&runs[0], &runs[1]})
+    for (auto& c : *r) c.erase("wall_time_s");
+  EXPECT_EQ(runs[0].dump(), runs[1].dump());
+}
 
 // Baseline plus noise: no mechanism may be named.
 TEST(Diagnosis, NullDataNamesNothing) {

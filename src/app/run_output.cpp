@@ -177,6 +177,8 @@ void RunOutput::write(bool complete) {
     }
     h.close();
     io::write_text_atomic(dir_ / "run.xdmf", io::xdmf_text("run.h5", xs));
+    io::write_text_atomic(dir_ / "particles.xdmf", io::xdmf_text("run.h5", xs, io::XdmfGrids::kParticles));
+    io::write_text_atomic(dir_ / "bonds.xdmf", io::xdmf_text("run.h5", xs, io::XdmfGrids::kBonds));
   }
   io::commit(tmp, target);
   for (const auto& [name, t] : histories_) io::write_text_atomic(dir_ / "histories" / (name + ".csv"), io::to_csv(t));

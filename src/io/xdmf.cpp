@@ -22,9 +22,16 @@ std::string attrs(const std::string& h5, const std::vector<XdmfAttribute>& list,
 }
 }  // namespace
 
-std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& snaps) {
+std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& all, XdmfGrids grids) {
+  // A snapshot at the same time as the next one (a test's last periodic snapshot and its "final"
+  // one) is left out: two grids at one time are drawn on top of each other, and ParaView's Xdmf3
+  // readers give an empty grid at that time. The later one (the final state) is kept.
+  std::vector<XdmfSnapshot> snaps;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (k + 1 == all.size() || all[k + 1].time != all[k].time) snaps.push_back(all[k]);
   std::string out =
       "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
+  if (grids != XdmfGrids::kBonds) {
   out += "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto& s : snaps) {
     out += fmt::format("      <Grid Name=\"particles_{}\" GridType=\"Uniform\">\n", s.group);
@@ -39,6 +46,8 @@ std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& sn
     out += "      </Grid>\n";
   }
   out += "    </Grid>\n";
+  }
+  if (grids != XdmfGrids::kParticles) {
   out += "    <Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto& s : snaps) {
     out += fmt::format("      <Grid Name=\"bonds_{}\" GridType=\"Uniform\">\n", s.group);
@@ -52,7 +61,9 @@ std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& sn
     out += attrs(h5, s.bond_attributes, s.bonds, "Cell");
     out += "      </Grid>\n";
   }
-  out += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  out += "    </Grid>\n";
+  }
+  out += "  </Domain>\n</Xdmf>\n";
   return out;
 }
 

@@ -24,8 +24,14 @@ struct XdmfSnapshot {
 
 /// XML text of a temporal collection with a "particles" (Polyvertex with explicit vertex
 /// connectivity, `group`/particles/connectivity) and "bonds" (Polyline, 2 nodes per cell) grid per
-/// snapshot; `h5_name` is the run file's name relative to the XDMF.
-std::string xdmf_text(const std::string& h5_name, const std::vector<XdmfSnapshot>& snaps);
+/// snapshot; `h5_name` is the run file's name relative to the XDMF. Of snapshots at the same time as
+/// the next one only the later is written (no grid drawn twice).
+/// `grids` picks both collections (run.xdmf) or one (particles.xdmf, bonds.xdmf: ParaView's
+/// Xdmf3ReaderS merges the two collections of one file into unnamed pieces; one per file keeps them
+/// apart in every reader).
+enum class XdmfGrids { kBoth, kParticles, kBonds };
+std::string xdmf_text(const std::string& h5_name, const std::vector<XdmfSnapshot>& snaps,
+                      XdmfGrids grids = XdmfGrids::kBoth);
 
 /// XML text of one grid of points (Polyvertex with explicit vertex connectivity, so every XDMF
 /// reader gives one vertex cell per point) named `name`, at `time`; the datasets are

@@ -46,6 +46,8 @@ grep -q '<Time Value="12"/>' "$out/k0/run.xdmf" || fail "run.xdmf: no snapshot a
 pv=$(command -v pvpython || command -v pvbatch || true)
 if [ -n "$pv" ] && command -v xvfb-run > /dev/null; then
   timeout 300 xvfb-run -a "$pv" "$root/tests/cli/check_run_xdmf.py" "$out/k0" "$n" 300 > "$out/pv.txt" 2>&1 || fail "ParaView: $(tail -3 "$out/pv.txt")"
+  timeout 300 xvfb-run -a "$pv" "$root/tests/cli/check_split_xdmf.py" "$out/k0" "$n" 300 > "$out/pv2.txt" 2>&1 \
+    || fail "ParaView, particles.xdmf/bonds.xdmf: $(tail -3 "$out/pv2.txt")"
   grep -q "run.xdmf ok" "$out/pv.txt" || fail "ParaView check"
 else
   echo "skipped: the ParaView check of run.xdmf (no pvpython/pvbatch or xvfb-run; scripts/install-deps.sh --peers installs them)"

@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 
+#include "../test_util.hpp"
 #include "coupler/alteration.hpp"
 #include "coupler/cement.hpp"
 #include "coupler/computed.hpp"
@@ -310,12 +311,7 @@ TEST(Alteration, RemovingGrainsAndThinningBondsEachWeakenTheSample) {
   // pores) and the same 1 MPa isotropic path for all four.
   DemEngine base(params());
   std::mt19937_64 rng(3);
-  dem::SampleSpec s;
-  s.shape = dem::SampleShape::cylinder;
-  s.diameter = 0.4e-3;
-  s.height = 0.8e-3;
-  s.n_z = 3;
-  s.n_theta = 6;
+  dem::SampleSpec s = test::small_cylinder(0.4e-3, 0.8e-3, 3, 6);
   s.calcite_grain_fraction = 0.1;
   s.calcite_in_largest_pores = true;
   dem::build_sample(base, s, rng);
@@ -453,12 +449,7 @@ TEST(Alteration, OedometricCylinderHasNoLateralStrainAndHoldsTheVerticalStress) 
   // sample shortens as its bonds thin.
   DemEngine e(params());
   std::mt19937_64 rng(3);
-  dem::SampleSpec s;
-  s.shape = dem::SampleShape::cylinder;
-  s.diameter = 0.4e-3;
-  s.height = 0.8e-3;
-  s.n_z = 3;
-  s.n_theta = 6;
+  dem::SampleSpec s = test::small_cylinder(0.4e-3, 0.8e-3, 3, 6);
   dem::build_sample(e, s, rng);
   e.install_bonds(rng);
   e.set_time_step(e.critical_time_step());

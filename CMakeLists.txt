@@ -16,6 +16,7 @@ option(REACTDEM_BENCH "Build the benchmark programs in bench/" ON)
 
 include(cmake/Warnings.cmake)
 include(cmake/Dependencies.cmake)
+include(cmake/Modules.cmake)
 
 # Provenance baked into the binary (git commit, compiler); the run writes it into every output.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -1,47 +1,62 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The reference databases and PHREEQC cases, copied into tests/data (tests/data/reference/README.md),
+# so that a clone tests on its own; point it at another folder of the same layout to test against it.
+set(REACTDEM_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "the reference folder (holds reference/phreeqc/...)")
+
+# reactdem_test(<target> <label> LINK <module targets> SOURCES <files>)
+# One test program per module and label: a module's tests link that module (and what it links)
+# only, so each module builds and passes its tests without the modules above it (DESIGN.md).
 function(reactdem_test name label)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE reactdem_app_lib GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE REACTDEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  cmake_parse_arguments(T "" "" "LINK;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE REACTDEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}" REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
   reactdem_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${label} ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
 
-reactdem_test(test_unit unit
-  unit/test_config.cpp
-  unit/test_io.cpp
+reactdem_test(test_common unit LINK reactdem_common SOURCES
+  unit/test_config.cpp)
+reactdem_test(test_dem_unit unit LINK reactdem_dem SOURCES
   unit/test_neighbor.cpp
   unit/test_engine_api.cpp
-  unit/test_curve_metrics.cpp
-  unit/test_thermo_db.cpp
-  unit/test_chem_core.cpp
-  unit/test_analysis.cpp)
-target_link_libraries(test_unit PRIVATE reactdem_chem)
-# The reference databases and PHREEQC cases, copied into tests/data (tests/data/reference/README.md),
-# so that a clone tests on its own; point it at another folder of the same layout to test against it.
-set(REACTDEM_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "the reference folder (holds reference/phreeqc/...)")
-target_compile_definitions(test_unit PRIVATE REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}")
-reactdem_test(test_physics physics
+  unit/test_curve_metrics.cpp)
+reactdem_test(test_dem physics LINK reactdem_dem SOURCES
   physics/test_contacts.cpp
   physics/test_bonds.cpp
   physics/test_conservation.cpp
   physics/test_damping_rolling.cpp
   physics/test_triaxial.cpp
-  physics/test_servo_determinism.cpp
+  physics/test_servo_determinism.cpp)
+reactdem_test(test_chem_unit unit LINK reactdem_chem SOURCES
+  unit/test_thermo_db.cpp
+  unit/test_chem_core.cpp)
+reactdem_test(test_chem physics LINK reactdem_chem SOURCES
   physics/test_chem_phreeqc.cpp
   physics/test_rate_laws.cpp
   physics/test_chem_models.cpp
   physics/test_batch_reactor.cpp
-  physics/test_pore_network.cpp
-  physics/test_transport.cpp
-  physics/test_network_transport.cpp)
-target_link_libraries(test_physics PRIVATE reactdem_pore)
-target_compile_definitions(test_physics PRIVATE REACTDEM_SHARED_DIR="${REACTDEM_SHARED_DIR}" REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
-reactdem_test(test_input_errors unit
+  physics/test_transport.cpp)
+reactdem_test(test_pore physics LINK reactdem_pore SOURCES
+  physics/test_pore_network.cpp)
+# The coupler (above dem, pore and chem): network transport and alteration under constant boundary stress.
+reactdem_test(test_coupler physics LINK reactdem_coupler SOURCES
+  physics/test_network_transport.cpp
+  physics/test_alteration.cpp)
+# The application layer: outputs, scenario input errors, the diagnosis study front end.
+reactdem_test(test_app unit LINK reactdem_app_lib SOURCES
+  unit/test_io.cpp
+  unit/test_analysis.cpp
   input_errors/test_input_errors.cpp)
+# The diagnosis of measured data (src/analysis through the app's forward models).
+reactdem_test(test_diagnosis physics LINK reactdem_app_lib SOURCES
+  physics/test_diagnosis.cpp)
+reactdem_test(test_diagnosis_matrix slow LINK reactdem_app_lib SOURCES
+  physics/test_diagnosis_matrix.cpp)
 
 # Command-line behaviour: exit codes, messages, outputs of a short default run, export.
 add_test(NAME cli.default_run_and_export
@@ -56,19 +71,9 @@ set_tests_properties(cli.chemistry PROPERTIES LABELS regression TIMEOUT 300)
 add_test(NAME cli.pore_transport
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pore_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/pore_out)
 set_tests_properties(cli.pore_transport PROPERTIES LABELS regression TIMEOUT 300)
-# The coupler (above dem, pore and chem): alteration under constant boundary stress.
-reactdem_test(test_coupler physics
-  physics/test_alteration.cpp)
-target_compile_definitions(test_coupler PRIVATE REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.alteration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_alteration_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/alteration_out)
 set_tests_properties(cli.alteration PROPERTIES LABELS regression TIMEOUT 300)
-# The diagnosis of measured data (src/analysis through the app's forward models).
-reactdem_test(test_diagnosis physics
-  physics/test_diagnosis.cpp)
-target_compile_definitions(test_diagnosis PRIVATE REACTDEM_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
-reactdem_test(test_diagnosis_matrix slow
-  physics/test_diagnosis_matrix.cpp)
 add_test(NAME cli.diagnose
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_diagnose_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/diagnose_out)
 set_tests_properties(cli.diagnose PROPERTIES LABELS regression TIMEOUT 300)

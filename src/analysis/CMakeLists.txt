@@ -5,7 +5,7 @@ add_library(reactdem_analysis
   statistics.cpp
   mechanisms.cpp
   diagnosis.cpp)
-target_include_directories(reactdem_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
+reactdem_module_includes(reactdem_analysis analysis)
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math (Student t, normal) for the p-values
 target_link_libraries(reactdem_analysis PUBLIC reactdem_common fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE NLopt::nlopt Boost::headers OpenMP::OpenMP_CXX)

@@ -13,7 +13,7 @@ add_library(reactdem_app_lib
   alteration_scenario.cpp
   diagnose_models.cpp
   diagnose_study.cpp)
-target_include_directories(reactdem_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+reactdem_module_includes(reactdem_app_lib app)
 target_link_libraries(reactdem_app_lib PUBLIC reactdem_analysis reactdem_coupler reactdem_dem reactdem_pore reactdem_chem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json NLopt::nlopt)
 target_compile_definitions(reactdem_app_lib PRIVATE
   REACTDEM_GIT_COMMIT="${REACTDEM_GIT_COMMIT}"

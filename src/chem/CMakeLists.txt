@@ -15,7 +15,7 @@ add_library(reactdem_chem
   rates.cpp
   batch.cpp
   transport.cpp)
-target_include_directories(reactdem_chem PUBLIC ${PROJECT_SOURCE_DIR}/src)
+reactdem_module_includes(reactdem_chem chem)
 target_include_directories(reactdem_chem SYSTEM PRIVATE ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(reactdem_chem PUBLIC reactdem_common fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_SUNLINSOLDENSE_LIB} ${SUNDIALS_SUNMATRIXDENSE_LIB})

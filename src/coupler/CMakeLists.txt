@@ -7,7 +7,7 @@ add_library(reactdem_coupler
   alteration.cpp
   network_transport.cpp
   computed.cpp)
-target_include_directories(reactdem_coupler PUBLIC ${PROJECT_SOURCE_DIR}/src)
+reactdem_module_includes(reactdem_coupler coupler)
 target_link_libraries(reactdem_coupler PUBLIC reactdem_dem reactdem_pore reactdem_chem reactdem_common fmt::fmt)
 reactdem_warnings(reactdem_coupler)
 # GCC 12 reports false null dereferences inside std::vector of vectors after inlining (as in pore).

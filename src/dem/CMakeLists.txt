@@ -7,6 +7,6 @@ add_library(reactdem_dem
   neighbor.cpp
   sample_builder.cpp
   storage.cpp)
-target_include_directories(reactdem_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
+reactdem_module_includes(reactdem_dem dem)
 target_link_libraries(reactdem_dem PUBLIC reactdem_common Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
 reactdem_warnings(reactdem_dem)

@@ -3,7 +3,7 @@ add_library(reactdem_io
   hdf5_file.cpp
   table.cpp
   xdmf.cpp)
-target_include_directories(reactdem_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
+reactdem_module_includes(reactdem_io io)
 target_include_directories(reactdem_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(reactdem_io PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(reactdem_io PUBLIC reactdem_common PRIVATE ${HDF5_C_LIBRARIES})

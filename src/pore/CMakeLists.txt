@@ -6,7 +6,7 @@ add_library(reactdem_pore
   builder.cpp
   conductance.cpp
   flow.cpp)
-target_include_directories(reactdem_pore PUBLIC ${PROJECT_SOURCE_DIR}/src)
+reactdem_module_includes(reactdem_pore pore)
 target_link_libraries(reactdem_pore PUBLIC reactdem_common Eigen3::Eigen fmt::fmt PRIVATE CGAL::CGAL)
 reactdem_warnings(reactdem_pore)
 # GCC 12 reports false null dereferences inside Eigen 3.4 sparse storage and CGAL 5.5 cell bases.

@@ -1,4 +1,5 @@
 #include "app/chem_scenario.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -24,7 +25,6 @@ namespace fs = std::filesystem;
 using namespace rd::chem;
 
 namespace {
-constexpr double kAtm = 101325.0;
 
 // The database with the extra definitions merged in; the system is built by the caller.
 std::unique_ptr<ChemistrySetup> load_database(const std::string& database, const std::vector<std::string>& extra) {
@@ -170,7 +170,7 @@ BrineRecipe read_brine(ConfigNode b) {
   r.water_vapour = b.boolean("water_vapour", true);
   r.co2_model = b.choice("co2_model", {"phreeqc", "duan_sun"}, "phreeqc");
   if (b.has("ph")) r.ph = b.number("ph", std::nullopt, Range::between(-2, 16));
-  if (b.has("co2_fugacity")) r.co2_fugacity_atm = b.quantity("co2_fugacity", Dim::pressure, std::nullopt, Range::positive()) / kAtm;
+  if (b.has("co2_fugacity")) r.co2_fugacity_atm = b.quantity("co2_fugacity", Dim::pressure, std::nullopt, Range::positive()) / kAtmosphere;
   r.equilibrate_with = b.strings("equilibrate_with", std::vector<std::string>{});
   b.finish();
   return r;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "app/default_scenario.hpp"
+#include "common/constants.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
 #include "app/run_output.hpp"
@@ -238,7 +239,7 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
   if (ntests >= 2) {
     const dem::MohrCoulomb mc = dem::mohr_coulomb_fit(sc.confining, peaks);
     series.mohr_coulomb = {{"cohesion_Pa", mc.cohesion},
-                           {"friction_angle_deg", mc.friction_angle * 180.0 / 3.14159265358979323846},
+                           {"friction_angle_deg", mc.friction_angle * 180.0 / kPi},
                            {"ucs_intercept_Pa", mc.ucs},
                            {"slope", mc.slope}};
   }

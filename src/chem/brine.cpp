@@ -1,4 +1,5 @@
 #include "chem/brine.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -12,9 +13,6 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kAtm = 101325.0;
-constexpr double kMw = 0.01801528;  // kg/mol
-constexpr double kLn10 = 2.302585092994046;
 
 int need_phase(const ChemicalSystem& sys, const std::string& name, const char* why) {
   const int p = sys.phase_index(name);
@@ -33,7 +31,7 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   in.temperature = r.temperature;
   in.pressure = r.pressure;
   in.totals = Eigen::VectorXd::Constant(sys.n_basis(), kTraceTotal);
-  in.water_moles = r.water_kg / kMw;
+  in.water_moles = r.water_kg / kWaterMolarMass;
   for (const auto& [comp, molal] : r.molalities) {
     const int j = sys.basis_index(comp);
     if (j <= 0) throw InputError(fmt::format("brine component '{}' is not in chemistry.components", comp));
@@ -50,7 +48,7 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   SpeciationInput work = in;
   work.constraints = cons;
   work.fixed_ph = r.ph;
-  const double P_atm = r.pressure / kAtm;
+  const double P_atm = r.pressure / kAtmosphere;
   double y_h2o = 0.0;
   std::vector<PrComponent> pr;
   std::vector<double> k;

@@ -1,4 +1,5 @@
 #include "chem/peng_robinson.hpp"
+#include "common/constants.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,6 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kR = 0.08205746;  // L atm/(mol K)
 
 // Largest real root of Z^3 + c2 Z^2 + c1 Z + c0 = 0 (Cardano / trigonometric form), polished by Newton.
 double largest_root(double c2, double c1, double c0) {
@@ -37,8 +37,8 @@ std::vector<double> peng_robinson_ln_phi(const std::vector<PrComponent>& comp, c
   std::vector<double> aa(n), b(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = comp[i];
-    const double a = 0.457235 * kR * kR * c.t_c * c.t_c / c.p_c;
-    b[i] = 0.077796 * kR * c.t_c / c.p_c;
+    const double a = 0.457235 * kGasConstantLiterAtm * kGasConstantLiterAtm * c.t_c * c.t_c / c.p_c;
+    b[i] = 0.077796 * kGasConstantLiterAtm * c.t_c / c.p_c;
     const double kap = 0.37464 + c.omega * (1.54226 - 0.26992 * c.omega);
     const double al = std::pow(1.0 + kap * (1.0 - std::sqrt(T / c.t_c)), 2);
     aa[i] = a * al;
@@ -53,7 +53,7 @@ std::vector<double> peng_robinson_ln_phi(const std::vector<PrComponent>& comp, c
       sum_j[i] += y[j] * aij;
     }
   }
-  const double RT = kR * T;
+  const double RT = kGasConstantLiterAtm * T;
   const double A = am * P / (RT * RT), B = bm * P / RT;
   const double Z = largest_root(-(1.0 - B), A - 3.0 * B * B - 2.0 * B, -(A * B - B * B - B * B * B));
   if (vm) *vm = Z * RT / P;

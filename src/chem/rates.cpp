@@ -1,4 +1,5 @@
 #include "chem/rates.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -11,8 +12,6 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kR = 8.314462618;  // J/(mol K)
-constexpr double kLn10 = 2.302585092994046;
 
 struct PkRow {
   const char* mineral;
@@ -31,13 +30,13 @@ const PkRow kPk[] = {
 }  // namespace
 
 double Mechanism::k(double T) const {
-  return std::pow(10.0, log10_k25) * std::exp(-activation_energy / kR * (1.0 / T - 1.0 / 298.15));
+  return std::pow(10.0, log10_k25) * std::exp(-activation_energy / kGasConstant * (1.0 / T - 1.0 / 298.15));
 }
 
 double TransitionStateRate::mechanism_rate(const Mechanism& m, const RateInput& in) const {
   double r = m.k(in.temperature);
   if (mod.activation_energy_offset != 0.0)
-    r *= std::exp(-mod.activation_energy_offset / kR * (1.0 / in.temperature - 1.0 / 298.15));
+    r *= std::exp(-mod.activation_energy_offset / kGasConstant * (1.0 / in.temperature - 1.0 / 298.15));
   for (const auto& [i, n] : m.activities) r *= std::pow(10.0, n * in.state->activity_log10(i));
   if (m.water_activity) r *= std::exp(in.state->ln_aw);
   if (m.pco2_exponent != 0.0) {

@@ -1,4 +1,5 @@
 #include "chem/speciation.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -11,8 +12,6 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kLn10 = 2.302585092994046;
-constexpr double kMw = 0.01801528;  // kg/mol of H2O
 constexpr double kMaxStep = 4.0;    // largest change of ln m per Newton step
 constexpr double kTol = 1e-12;      // scaled residual at convergence
 constexpr int kMaxIter = 200;
@@ -91,7 +90,7 @@ Eigen::VectorXd component_totals(const ChemicalSystem& sys, const AqueousState& 
 }
 double water_component(const ChemicalSystem& sys, const AqueousState& st) {
   const Eigen::VectorXd m = st.ln_m.array().exp();
-  return st.water_kg * (1.0 / kMw + sys.nu_w.dot(m));
+  return st.water_kg * (1.0 / kWaterMolarMass + sys.nu_w.dot(m));
 }
 double solution_charge(const ChemicalSystem& sys, const AqueousState& st) {
   double q = 0.0;
@@ -254,10 +253,10 @@ struct Newton {
       double target = in.water_moles;
       for (int k = 0; k < nc; ++k) target += sys.phase_nu_w[in.constraints[k].phase] * x[iXi + k];
       const double sc = std::max(in.water_moles, 1e-30);
-      F[iW] = (W * (1.0 / kMw + w.sums[nb]) - target) / sc;
+      F[iW] = (W * (1.0 / kWaterMolarMass + w.sums[nb]) - target) / sc;
       if (jac) {
         w.J.row(iW).head(nb + 2) = (W / sc) * w.AMD.row(nb);
-        w.J(iW, iW) = (1.0 / kMw + w.sums[nb]) / sc;
+        w.J(iW, iW) = (1.0 / kWaterMolarMass + w.sums[nb]) / sc;
         for (int k = 0; k < nc; ++k) w.J(iW, iXi + k) = -sys.phase_nu_w[in.constraints[k].phase] / sc;
       }
     }
@@ -287,7 +286,7 @@ struct Newton {
     x = Eigen::VectorXd::Zero(n);
     if (x.size() == 0) return;
     x[0] = std::log(1e-7);
-    x[iW] = in.water_moles * kMw;
+    x[iW] = in.water_moles * kWaterMolarMass;
     std::vector<int> fixed_by(nb, -1);
     std::vector<int> corder(nc);
     for (int k = 0; k < nc; ++k) corder[k] = k;
@@ -489,7 +488,7 @@ bool start_from_dissolved_minerals(const ChemicalSystem& sys, const SpeciationIn
       pre.constraints.push_back(in.constraints[k]);
       kept.push_back(k);
     }
-  const double kg = in.water_moles * kMw;
+  const double kg = in.water_moles * kWaterMolarMass;
   AqueousState ps;
   auto solve_with = [&](void) {
     pre.totals = in.totals;

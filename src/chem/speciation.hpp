@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "chem/system.hpp"
+#include "common/constants.hpp"
 
 namespace rd::chem {
 
@@ -34,9 +35,9 @@ struct PhaseConstraint {
 
 struct SpeciationInput {
   double temperature = 298.15;  ///< K
-  double pressure = 101325.0;   ///< Pa
+  double pressure = kAtmosphere;  ///< Pa
   Eigen::VectorXd totals;       ///< mol of every basis component (entry 0, H+, is not used: charge balance)
-  double water_moles = 55.508;  ///< mol of the H2O component (1 kg of water = 55.508 mol)
+  double water_moles = kWaterMolesPerKg;  ///< mol of the H2O component (1 kg of water = 55.508 mol)
   double charge = 0.0;          ///< net charge of the solution (mol of elementary charge)
   /// Charge-balance option: by default H+ follows from the charge balance (Q = `charge`); with a
   /// fixed pH the H+ activity is given instead and the solution's charge is whatever results.

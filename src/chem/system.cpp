@@ -1,4 +1,5 @@
 #include "chem/system.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -15,8 +16,6 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kR = 8.31446261815324;  // J/(mol K)
-constexpr double kAtm = 101325.0;        // Pa
 
 struct Formation {
   Eigen::VectorXd nu;
@@ -346,7 +345,7 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
     sys.phase_formation.push_back(refs);
     sys.phase_vm.push_back(p.molar_volume * 1e6);
     sys.t_c.push_back(p.t_c);
-    sys.p_c_atm.push_back(p.p_c / kAtm);
+    sys.p_c_atm.push_back(p.p_c / kAtmosphere);
     sys.omega.push_back(p.omega);
     double k12 = 0.0;
     for (const auto& g : db.gas_binary)
@@ -455,8 +454,8 @@ void evaluate_conditions(const ChemicalSystem& sys, double T, double P, Conditio
     }
   }
   const double v_h2o = 18.016 / (w.density / 1e3);
-  const double dp = P - kAtm;
-  c.kappa = dp > 0 ? 1e-6 * dp / (std::log(10.0) * kR * T) : 0.0;
+  const double dp = P - kAtmosphere;
+  c.kappa = dp > 0 ? 1e-6 * dp / (std::log(10.0) * kGasConstant * T) : 0.0;
   std::vector<double> lk(sys.reactions.size());
   for (std::size_t r = 0; r < sys.reactions.size(); ++r) {
     const DbReaction& R = sys.reactions[r];

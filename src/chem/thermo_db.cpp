@@ -1,4 +1,5 @@
 #include "chem/thermo_db.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -15,10 +16,6 @@
 
 namespace rd::chem {
 namespace {
-
-constexpr double kR = 8.31446261815324;   // J/(mol K), CODATA 2018
-constexpr double kT25 = 298.15;           // K
-constexpr double kAtm = 101325.0;         // Pa
 
 std::vector<std::string> tokens(const std::string& s) {
   std::vector<std::string> out;
@@ -275,7 +272,7 @@ class Parser {
       if (t.size() < 2) fail(fmt::format("-{} needs a value", opt));
       const double v = number(t[1], opt.c_str());
       if (opt == "t_c") p->t_c = v;
-      else if (opt == "p_c") p->p_c = v * kAtm;  // atm in the database
+      else if (opt == "p_c") p->p_c = v * kAtmosphere;  // atm in the database
       else p->omega = v;
       return;
     }
@@ -297,7 +294,7 @@ double LogK::at(double T) const {
     const auto& a = analytic;
     return a[0] + a[1] * T + a[2] / T + a[3] * std::log10(T) + a[4] / (T * T) + a[5] * T * T;
   }
-  return log_k25 - delta_h / (kR * std::log(10.0)) * (1.0 / T - 1.0 / kT25);
+  return log_k25 - delta_h / (kGasConstant * std::log(10.0)) * (1.0 / T - 1.0 / kT25);
 }
 
 double charge_of(const std::string& sp) {

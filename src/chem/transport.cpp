@@ -1,4 +1,5 @@
 #include "chem/transport.hpp"
+#include "common/constants.hpp"
 
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
@@ -13,7 +14,6 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kWaterMolPerKg = 55.508;  // mol of H2O in 1 kg (as SpeciationInput::water_moles)
 }
 
 double TransportTotals::relative_error() const {
@@ -70,7 +70,7 @@ ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(probl
   effluent_ = Eigen::VectorXd::Zero(nb + 3);
   water_.resize(nc);
   for (std::size_t i = 0; i < nc; ++i)
-    water_[i] = p_.cells[i].reactions.empty() ? cells_[i]->solution().water_moles / kWaterMolPerKg : cells_[i]->state().water_kg;
+    water_[i] = p_.cells[i].reactions.empty() ? cells_[i]->solution().water_moles / kWaterMolesPerKg : cells_[i]->state().water_kg;
   bal_.in = bal_.out = bal_.reacted = Eigen::VectorXd::Zero(nb);
   bal_.stored0 = Eigen::VectorXd::Zero(nb);
   for (std::size_t i = 0; i < nc; ++i) bal_.stored0 += cells_[i]->solution().totals;

@@ -1,4 +1,5 @@
 #include "chem/water.hpp"
+#include "common/constants.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +7,6 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kAtm = 101325.0;         // Pa
-constexpr double kRLiterAtm = 0.08205746; // L atm/(mol K)
-constexpr double kAvogadro = 6.02214076e23;
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 WaterProperties water_properties(double T, double P, double a_w) {
@@ -31,8 +28,8 @@ WaterProperties water_properties(double T, double P, double a_w) {
   const double p2 = -2.2983596E-09 + tc * (-4.0133819E-10 + tc * (1.2619821E-11 + tc * (-9.8952363E-14 + tc * 2.3363281E-16)));
   const double p3 = 7.0517647E-11 + tc * (6.8566831E-12 + tc * (-2.2829750E-13 + tc * (1.8113313E-15 + tc * -4.2475324E-18)));
   const double psat_atm = std::exp(11.6702 - 3816.44 / (Tk - 46.13)) * std::min(a_w, 1.0);
-  w.p_sat = psat_atm * kAtm;
-  double pa = std::max(P / kAtm, psat_atm);
+  w.p_sat = psat_atm * kAtmosphere;
+  double pa = std::max(P / kAtmosphere, psat_atm);
   const double pa_total = pa;
   pa -= psat_atm - 1e-6;
   const double rho = std::max(rho_sat + pa * (p0 + pa * (p1 + pa * (p2 + std::sqrt(pa) * p3))), 0.01);
@@ -53,7 +50,7 @@ WaterProperties water_properties(double T, double P, double a_w) {
   const double e2_dkt = 1.671008e-3 / (eps * Tk);
   const double B_cm = std::sqrt(8.0 * kPi * kAvogadro * e2_dkt * (rho / 1e3) / 1e3);  // 1/cm per sqrt(mol/kg)
   w.dh_a = B_cm * e2_dkt / (2.0 * std::log(10.0));
-  w.dh_av = B_cm * e2_dkt * kRLiterAtm * 1e3 * Tk * (c / (b + pb) * 1.01325 / eps - w.compressibility / 3.0);
+  w.dh_av = B_cm * e2_dkt * kGasConstantLiterAtm * 1e3 * Tk * (c / (b + pb) * 1.01325 / eps - w.compressibility / 3.0);
   w.dh_b = B_cm / 1e8;
   w.q_born = c / (b + pb) / eps / eps * 41.84004;
   return w;

@@ -17,12 +17,13 @@
 // Saturation pressure: Antoine-type fit ln p_sat(atm) = 11.6702 - 3816.44 / (T - 46.13) (as PHREEQC).
 // Valid 0-300 C, p_sat to 1000 atm (the range of the fits).
 #pragma once
+#include "common/constants.hpp"
 
 namespace rd::chem {
 
 struct WaterProperties {
   double temperature = 298.15;  ///< K
-  double pressure = 101325.0;   ///< Pa
+  double pressure = kAtmosphere;  ///< Pa
   double density = 997.0;       ///< kg/m^3
   double compressibility = 0.0; ///< d ln rho / dP (1/atm, as used in Av)
   double eps_r = 78.4;          ///< relative permittivity (-)

@@ -1,4 +1,5 @@
 #include "common/units.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -21,7 +22,6 @@ struct UnitDef {
 
 // Conversion factors: exact SI definitions (BIPM SI brochure, 9th ed.); psi = 6894.757293168 Pa,
 // atm = 101325 Pa, bar = 1e5 Pa (exact by definition).
-constexpr double kPi = 3.14159265358979323846;
 constexpr UnitDef kUnits[] = {
     {"m", Dim::length, 1.0, 0.0},          {"cm", Dim::length, 1e-2, 0.0},
     {"mm", Dim::length, 1e-3, 0.0},        {"um", Dim::length, 1e-6, 0.0},

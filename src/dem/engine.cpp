@@ -1,4 +1,5 @@
 #include "dem/engine.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -13,7 +14,6 @@ namespace rd::dem {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-constexpr double kPi = std::numbers::pi;
 // Below this many items a loop runs on one thread: a parallel region costs more than the work.
 // (Results do not depend on it: every loop writes its own slots.)
 constexpr std::int64_t kParallelMin = 512;

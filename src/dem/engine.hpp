@@ -41,7 +41,7 @@ struct BondParams {
   double sigma_c = 20e6;                      ///< mean tensile strength (Pa)
   double tau_c = 20e6;                        ///< mean shear strength (Pa)
   double strength_cv = 0.0;                   ///< coefficient of variation of both strengths (-), normal
-  double gap_tolerance = 0.0;                 ///< bond pairs with gap < tol * min(Ri, Rj) (-)
+  double gap_tolerance = 0.05;                ///< bond pairs with gap < tol * min(Ri, Rj) (-)
   double removal_fraction = 0.01;             ///< a bond thinner than this * radius0 is removed ("dissolved")
   /// Fraction of the candidate contacts that are bonded (-), drawn per pair; 1 = all (the seed's).
   double bonded_fraction = 1.0;

@@ -1,4 +1,5 @@
 #include "dem/sample_builder.hpp"
+#include "common/constants.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +11,6 @@
 
 namespace rd::dem {
 namespace {
-constexpr double kPi = std::numbers::pi;
 
 void set_wall_modes(DemEngine& e, WallMode mode, double stress) {
   for (auto& w : e.walls_mut()) {

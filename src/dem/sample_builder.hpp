@@ -20,7 +20,7 @@ enum class SampleShape : std::uint8_t { box, cylinder };
 enum class SizeDistribution : std::uint8_t { uniform_diameter, lognormal };
 
 struct SampleSpec {
-  SampleShape shape = SampleShape::box;
+  SampleShape shape = SampleShape::cylinder;  ///< the seed paper's specimen
   Eigen::Vector3d box = Eigen::Vector3d(0.6e-3, 0.6e-3, 1.2e-3);  ///< box edges (m)
   double diameter = 1.27e-3;          ///< cylinder diameter (m)
   double height = 2.54e-3;            ///< cylinder height (m)

@@ -20,7 +20,7 @@ enum class WallMode : std::uint8_t { fixed, velocity, servo };
 /// Servo settings shared by every servo-controlled wall.
 struct ServoSettings {
   double alpha = 0.5;     ///< fraction of the stress error removed per step (-), 0 < alpha < 1
-  double v_max = 0.1;     ///< velocity cap (m/s)
+  double v_max = 0.5;     ///< velocity cap (m/s)
 };
 
 /// Infinite plane through `point` with unit `normal` pointing into the sample.

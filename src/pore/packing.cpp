@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/constants.hpp"
 #include "common/error.hpp"
 
 namespace rd::pore {
@@ -106,7 +107,7 @@ Region Region::cylinder(double cx, double cy, double rad, double z_lo, double z_
   hi.name = "zhi";
   r.axis_plane[2] = {0, 1};
   r.planes = {lo, hi};
-  const double pi = 3.141592653589793;
+  const double pi = kPi;
   for (int k = 0; k < sides; ++k) {
     const double th = 2 * pi * (k + 0.5) / sides;
     HalfSpace h;

@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
           }
           e.add_particle(x, g[3]);
         }
-  auto wall = [&](Eigen::Vector3d pt, Eigen::Vector3d n, double v) {
+  auto wall = [&](WallRole role, Eigen::Vector3d pt, Eigen::Vector3d n, double v) {
     PlanarWall w;
+    w.role = role;
     w.point = pt;
     w.normal = n;
     w.mode = v != 0.0 ? WallMode::velocity : WallMode::fixed;
@@ -95,12 +96,12 @@ int main(int argc, char** argv) {
     e.add_wall(w);
   };
   const Eigen::Vector3d o(lo[0], lo[1], lo[2]);
-  wall(o, {1, 0, 0}, 0);
-  wall(o + Eigen::Vector3d(span[0], 0, 0), {-1, 0, 0}, 0);
-  wall(o, {0, 1, 0}, 0);
-  wall(o + Eigen::Vector3d(0, span[1], 0), {0, -1, 0}, 0);
-  wall(o, {0, 0, 1}, 0);
-  wall(o + Eigen::Vector3d(0, 0, span[2]), {0, 0, -1}, 0.146);
+  wall(WallRole::x_low, o, {1, 0, 0}, 0);
+  wall(WallRole::x_high, o + Eigen::Vector3d(span[0], 0, 0), {-1, 0, 0}, 0);
+  wall(WallRole::y_low, o, {0, 1, 0}, 0);
+  wall(WallRole::y_high, o + Eigen::Vector3d(0, span[1], 0), {0, -1, 0}, 0);
+  wall(WallRole::bottom, o, {0, 0, 1}, 0);
+  wall(WallRole::top, o + Eigen::Vector3d(0, 0, span[2]), {0, 0, -1}, 0.146);
   e.set_time_step(2e-8);
   std::size_t nb = 0;
   if (mode == "bonded") {

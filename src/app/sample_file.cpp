@@ -132,6 +132,7 @@ std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool wit
   for (std::size_t w = 0; w * 3 < pts.size(); ++w) {
     dem::PlanarWall pw;
     pw.name = w < names.size() ? names[w] : "";
+    pw.role = dem::role_named(pw.name);  // the builder names each wall after its role
     pw.point = Eigen::Vector3d(pts[3 * w], pts[3 * w + 1], pts[3 * w + 2]);
     pw.normal = Eigen::Vector3d(nrm[3 * w], nrm[3 * w + 1], nrm[3 * w + 2]);
     e.add_wall(pw);

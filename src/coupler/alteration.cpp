@@ -136,8 +136,10 @@ double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::arr
   // neighbour list, which re-sorts the slots).
   for (std::size_t g = 0; g < plan.grains.size(); ++g)
     if (!plan.grains[g].leaves && plan.grains[g].dissolved > 0.0) e.set_particle_radius(g, plan.grains[g].r_new);
+  std::vector<std::int64_t> leaving;
   for (const Item& it : plan.grains)
-    if (it.leaves) e.remove_particle(static_cast<std::size_t>(e.slot_of(it.id)));
+    if (it.leaves) leaving.push_back(it.id);
+  e.remove_particles(leaving);  // one neighbour rebuild for all of them
   // Conservation: what the engine now holds against what was booked, per mineral.
   std::unordered_map<std::int64_t, double> bond_rb, grain_r;
   {
@@ -309,7 +311,7 @@ void run_steps(DemEngine& engine, ChemistryModel& chem, const AlterationSpec& sp
     t += dt;
     ++step;
     const auto r0 = clock::now();
-    const RelaxStats rs = relax_quasi_static(engine, spec.relax);
+    const RelaxStats rs = engine.relax(spec.relax);
     res.relax_s += secs(r0);
     res.relax_steps_total += rs.steps;
     res.relax_steps_max = std::max(res.relax_steps_max, rs.steps);

@@ -6,10 +6,8 @@
 //     ../shared/reference/published.md); k0 = sigma_h / sigma_v from the wall forces.
 //   isotropic: every wall a servo at sigma_v.
 //   triaxial: the platens servos at sigma_v, the lateral boundary a servo at sigma_h.
-// Relaxed (quasi-static) means: the unbalanced-force ratio below its tolerance at two
-// consecutive checks, every servo within `stress_tolerance` of its target, and the kinetic energy
-// no longer falling by more than a tenth between the two checks - so a state just disturbed,
-// whose ratio may dip while the servos still move, does not pass.
+// Relaxed (quasi-static) is DemEngine::relax's criterion (dem/relax.hpp): the force ratio and every
+// servo error below their tolerances on two consecutive checks, the kinetic energy no longer falling.
 #pragma once
 #include <cstdint>
 
@@ -27,31 +25,11 @@ struct BoundaryPath {
   double initial_k0 = 0.0;    ///< oedometric box: lateral servo to k0 sigma_v before fixing (-); 0 = off
 };
 
-struct RelaxCriterion {
-  double force_tolerance = 1e-3;   ///< unbalanced-force ratio (-)
-  /// The ratio while a segmented servo cylinder is active (-): its segments keep nudging the
-  /// grains, a floor measured at 2.5e-3 - 1.2e-2 on 4 x 8 segments at 1 MPa (about 500 grains).
-  double force_tolerance_segmented = 1e-2;
-  double stress_tolerance = 5e-3;  ///< relative servo error (-)
-  long check_interval = 50;        ///< steps between checks
-  long max_steps = 50000;          ///< per relax; an unconverged relax is counted and reported
-};
-
-struct RelaxStats {
-  long steps = 0;
-  bool converged = false;
-  double unbalanced_ratio = 0.0;
-  double stress_error = 0.0;  ///< largest relative servo error at the end (-)
-};
-
-/// Largest relative error |sigma / target - 1| of the servo-controlled boundaries (-).
-double servo_error(const dem::DemEngine& e);
+using dem::RelaxCriterion;  // the relaxation is the DEM's (dem/relax.hpp)
+using dem::RelaxStats;
 
 /// Puts the engine on the path (wall modes and targets) and relaxes it there. Returns the relax
 /// of the consolidation (and of the k0 stage).
 RelaxStats apply_path(dem::DemEngine& e, const BoundaryPath& path, const RelaxCriterion& crit);
-
-/// Steps until the criterion holds (or max_steps).
-RelaxStats relax_quasi_static(dem::DemEngine& e, const RelaxCriterion& crit);
 
 }  // namespace rd::coupler

@@ -32,8 +32,17 @@ struct BondStore {
   std::vector<Mineral> cement;         ///< cement mineral
 
   std::size_t size() const { return id.size(); }
+  /// Grows or shrinks every array to n entries (new entries zero, cement calcite, slots -1).
   void resize(std::size_t n);
   void move_slot(std::size_t from, std::size_t to);
+
+  /// The field table (as ParticleStore::for_each_field): every per-bond array with its name.
+  template <class F> void for_each_field(F&& visit) {
+    visit("id", id); visit("i", i); visit("j", j); visit("radius", radius); visit("radius0", radius0); visit("length0", length0);
+    visit("fn", fn); visit("fs", fs); visit("mt", mt); visit("mb", mb); visit("n_prev", n_prev); visit("sigma_c", sigma_c);
+    visit("tau_c", tau_c); visit("cement", cement);
+  }
+  template <class F> void for_each_field(F&& visit) const { const_cast<BondStore*>(this)->for_each_field(visit); }
 };
 
 /// A bond that left the model (bond-break event).

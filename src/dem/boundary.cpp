@@ -17,7 +17,7 @@ double lateral_stress(const DemEngine& e) {
   double s = 0.0;
   int n = 0;
   for (const auto& w : e.walls())
-    if (std::fabs(w.normal.z()) < 0.5) {
+    if (is_lateral(w.role)) {
       s += w.stress;
       ++n;
     }
@@ -28,7 +28,7 @@ double axial_stress(const DemEngine& e) {
   double s = 0.0;
   int n = 0;
   for (const auto& w : e.walls())
-    if (std::fabs(w.normal.z()) > 0.5) {
+    if (is_platen(w.role)) {
       s += w.stress;
       ++n;
     }
@@ -36,30 +36,14 @@ double axial_stress(const DemEngine& e) {
 }
 
 void set_lateral(DemEngine& e, WallMode mode, double stress) {
-  for (auto& w : e.walls_mut())
-    if (std::fabs(w.normal.z()) < 0.5) {
-      w.mode = mode;
-      w.target_stress = stress;
-    }
-  if (CylinderWall* c = e.cylinder_mut()) {
-    c->rigid = mode != WallMode::servo;
-    c->target_stress = stress;
-    if (c->rigid) std::fill(c->velocity.begin(), c->velocity.end(), 0.0);
-  }
+  for (std::size_t w = 0; w < e.walls().size(); ++w)
+    if (is_lateral(e.walls()[w].role)) e.set_wall_control(w, {mode, stress, 0.0});
+  e.set_cylinder_control(mode != WallMode::servo, stress);
 }
 
 void set_platens(DemEngine& e, WallMode mode, double stress) {
-  for (auto& w : e.walls_mut())
-    if (std::fabs(w.normal.z()) > 0.5) {
-      w.mode = mode;
-      w.target_stress = stress;
-    }
-}
-
-PlanarWall* find_wall(DemEngine& e, const std::string& name) {
-  for (auto& w : e.walls_mut())
-    if (w.name == name) return &w;
-  return nullptr;
+  for (std::size_t w = 0; w < e.walls().size(); ++w)
+    if (is_platen(e.walls()[w].role)) e.set_wall_control(w, {mode, stress, 0.0});
 }
 
 Strains strains(const SampleGeometry& ref, const SampleGeometry& now) {

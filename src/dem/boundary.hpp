@@ -1,7 +1,6 @@
 // reactdem DEM: boundary measurements and roles over a const view of the engine, shared by the
-// compression tests and the coupler's alteration paths. Platens are the walls with an axial (z)
-// normal; the lateral boundary is the cylinder (segments) or the planar walls with a horizontal
-// normal. Stresses are wall forces over wall areas, compression positive (Pa).
+// compression tests and the coupler's alteration paths. Platens are the walls with the bottom
+// and top roles; the lateral boundary is the cylinder (segments) or the walls with x and y roles. Stresses are wall forces over wall areas, compression positive (Pa).
 #pragma once
 #include <string>
 
@@ -26,8 +25,8 @@ double lateral_stress(const DemEngine& e);
 void set_lateral(DemEngine& e, WallMode mode, double stress);
 /// Sets both platens to `mode` with `stress` as servo target.
 void set_platens(DemEngine& e, WallMode mode, double stress);
-/// The planar wall called `name`, or nullptr.
-PlanarWall* find_wall(DemEngine& e, const std::string& name);
+inline bool is_platen(WallRole r) { return r == WallRole::bottom || r == WallRole::top; }
+inline bool is_lateral(WallRole r) { return axis_of(r) == 0 || axis_of(r) == 1; }
 
 /// Strains of `now` against `ref` (compression positive, -): axial from the height, lateral from
 /// the cylinder radius or the mean of the two widths, volumetric from the volume.

@@ -34,22 +34,12 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
 
   // 1. Uniaxial: the lateral walls leave. Then consolidation to sigma_3 (isotropic).
   if (spec.lateral == LateralBoundary::free) {
-    auto& ws = engine.walls_mut();
-    ws.erase(std::remove_if(ws.begin(), ws.end(), [](const PlanarWall& w) { return std::fabs(w.normal.z()) < 0.5; }),
-             ws.end());
-    engine.clear_cylinder();
-    engine.invalidate_neighbors();
+    engine.remove_lateral_boundary();
   }
-  PlanarWall* bottom = nullptr;
-  PlanarWall* top = nullptr;
-  for (auto& w : engine.walls_mut()) {
-    if (w.name == "bottom") bottom = &w;
-    if (w.name == "top") top = &w;
-  }
-  if (!bottom || !top) throw ModelError("compression test needs platens named 'bottom' and 'top' (build the sample first)");
+  const std::int64_t bottom = engine.wall_with_role(WallRole::bottom), top = engine.wall_with_role(WallRole::top);
+  if (bottom < 0 || top < 0) throw ModelError("compression test needs the bottom and top platens (build the sample first)");
   if (s3 > 0.0) {
-    bottom->mode = top->mode = WallMode::servo;
-    bottom->target_stress = top->target_stress = s3;
+    set_platens(engine, WallMode::servo, s3);
     set_lateral(engine, spec.lateral == LateralBoundary::servo ? WallMode::servo : WallMode::fixed, s3);
     const long chunk = 200;
     res.consolidated = spec.max_consolidation_steps == 0;  // a cap of 0 asks for no consolidation
@@ -68,8 +58,10 @@ CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec
   // 2. Axial loading at constant strain rate: each platen moves at eps_dot H / 2.
   const SampleGeometry g0 = sample_geometry(engine);
   const double vplaten = 0.5 * spec.strain_rate * g0.height;
-  bottom->mode = top->mode = WallMode::velocity;
-  bottom->velocity = top->velocity = vplaten;
+  for (const std::int64_t w : {bottom, top}) {
+    const PlanarWall& pw = engine.walls()[static_cast<std::size_t>(w)];
+    engine.set_wall_control(static_cast<std::size_t>(w), {WallMode::velocity, pw.target_stress, vplaten});
+  }
   if (spec.lateral == LateralBoundary::servo) set_lateral(engine, WallMode::servo, s3);
   else set_lateral(engine, WallMode::fixed, 0.0);
 

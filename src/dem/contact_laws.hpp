@@ -1,13 +1,27 @@
 // reactdem DEM: contact laws, a closed set (std::variant) dispatched once per step; the force
 // loop is a template on the law, so no virtual call is made per contact.
 //
+// The law table. Each law is one struct that carries every trait the engine reads, so a new law
+// cannot be registered with one of them missing (it would not compile):
+//   - `Prepared::coeffs(ri, rj, R*, m*, delta)`: elastic normal force, tangent normal stiffness kn
+//     (also the time-step stiffness), tangential spring stiffness kt (also the rotational
+//     time-step stiffness, kt R^2), dashpot coefficients;
+//   - `Prepared::normal_energy(fn_elastic, delta)`: the energy stored in the normal spring;
+//   - `mu`, `mu_roll`: the shared tangential (Coulomb spring) and rolling (Ai et al. 2011 type A)
+//     sub-models of contact_kernel.hpp;
+//   - `kName`: the name of the law in scenarios (`dem.contact.law`), listed in kContactLawNames.
+// Adding a law: a struct with these members, one more alternative in ContactLaw, its name in
+// kContactLawNames, and the law-matrix test (tests/physics/test_law_matrix.cpp) checks it.
+//
 // Both laws share the tangential and rolling parts: an incremental tangential spring with
 // Coulomb limit |Ft| <= mu Fn (Cundall & Strack 1979), and optional elastic-plastic rolling
 // resistance (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206:269, "type A", their eqs. 9-12)
 // with kr = 2.25 kn mu_r^2 R*^2 (Iwashita & Oda 1998, as used by Ai et al.) and |Mr| <= mu_r R* Fn.
 #pragma once
 #include <cmath>
+#include <iterator>
 #include <numbers>
+#include <type_traits>
 #include <variant>
 
 namespace rd::dem {
@@ -36,6 +50,7 @@ inline double damping_ratio_from_restitution(double e) {
 /// deformability) or rc = (Ri + Rj)/2 ("mean"); kt = kn / kn_kt. Wall contacts use the mirror
 /// image of the particle (Rj = Ri). Viscous dashpots with ratio beta: g = 2 beta sqrt(m* k).
 struct LinearLaw {
+  static constexpr const char* kName = "linear";
   double E = 1e9;          ///< particle modulus (Pa)
   double kn_kt = 2.5;      ///< stiffness ratio kN/kT (-)
   double mu = 0.5;         ///< Coulomb friction coefficient (-)
@@ -53,6 +68,8 @@ struct LinearLaw {
       const double gn = two_beta * std::sqrt(meff * kn);
       return {kn * delta, kn, kn * inv_ratio, gn, gn * sqrt_inv_ratio};
     }
+    /// Fn = kn delta: E = kn delta^2 / 2 = Fn delta / 2 (J).
+    static double normal_energy(double fn_elastic, double delta) { return 0.5 * fn_elastic * delta; }
   };
   Prepared prepare() const {
     return {E * std::numbers::pi, 1.0 / kn_kt, 2.0 * beta, std::sqrt(1.0 / kn_kt), mu, mu_roll, rc_mean};
@@ -68,6 +85,7 @@ struct LinearLaw {
 /// for identical materials. Damping as in the Tsuji et al. (1992) form used by LIGGGHTS and LAMMPS
 /// hertz/material: g = 2 sqrt(5/6) beta' sqrt(S m*), S = 2 E* sqrt(R* delta) (normal) or kt.
 struct HertzMindlinLaw {
+  static constexpr const char* kName = "hertz_mindlin";
   double E = 1e9;          ///< Young's modulus (Pa)
   double nu = 0.3;         ///< Poisson ratio (-)
   double mu = 0.5;         ///< Coulomb friction coefficient (-)
@@ -87,6 +105,8 @@ struct HertzMindlinLaw {
       const double gn = c_beta * std::sqrt(sn * meff);
       return {4.0 / 3.0 * es * a * delta, sn, gs8 * a, gn, gn * gt_over_gn};
     }
+    /// Fn = c delta^1.5: E = integral Fn = c delta^2.5 / 2.5 = 2/5 Fn delta (J).
+    static double normal_energy(double fn_elastic, double delta) { return 0.4 * fn_elastic * delta; }
   };
   Prepared prepare() const {
     constexpr double c = 1.8257418583505538;  // 2 sqrt(5/6)
@@ -98,6 +118,13 @@ struct HertzMindlinLaw {
 };
 
 using ContactLaw = std::variant<LinearLaw, HertzMindlinLaw>;
+/// Scenario names of the laws, in the order of the ContactLaw alternatives.
+inline constexpr const char* kContactLawNames[] = {LinearLaw::kName, HertzMindlinLaw::kName};
+static_assert(std::size(kContactLawNames) == std::variant_size_v<ContactLaw>, "every law has its name");
+
+inline const char* name_of(const ContactLaw& law) {
+  return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::kName; }, law);
+}
 
 inline double friction_of(const ContactLaw& law) {
   return std::visit([](const auto& l) { return l.mu; }, law);

@@ -33,12 +33,13 @@ DemParams parse_dem_params(ConfigNode dem) {
   p.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
   {
     ConfigNode c = dem.section("contact");
-    const std::string law = c.choice("law", {"linear", "hertz_mindlin"}, "linear");
+    const std::string law = c.choice("law", std::vector<std::string>(std::begin(kContactLawNames), std::end(kContactLawNames)),
+                                     name_of(d.contact));
     const double E = c.quantity("E", Dim::pressure, dl.E, Range::positive());
     const double mu = c.number("friction", dl.mu, Range::non_negative());
     const double e = c.number("restitution", 1.0, {0.0, 1.0, true});
     const double mur = c.number("rolling_friction", dl.mu_roll, Range::non_negative());
-    if (law == "linear") {
+    if (law == LinearLaw::kName) {
       LinearLaw l;
       l.E = E;
       l.mu = mu;

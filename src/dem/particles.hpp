@@ -35,6 +35,18 @@ struct ParticleStore {
   void resize(std::size_t n);
   /// Moves slot `from` into slot `to` (used by swap-and-pop removal).
   void move_slot(std::size_t from, std::size_t to);
+  /// Reorders the slots: new slot k holds old slot order[k].
+  void permute(const std::vector<std::size_t>& order);
+
+  /// The field table: every per-particle array with its name, in one place. Storage (resize,
+  /// move_slot, permute), checkpoints and the snapshot go through it, so a field added to the
+  /// struct and to this list is carried everywhere, and one left out of the list is caught by the
+  /// checkpoint round-trip test.
+  template <class F> void for_each_field(F&& visit) {
+    visit("id", id); visit("x", x); visit("v", v); visit("omega", omega); visit("f", f); visit("torque", torque); visit("q", q);
+    visit("radius", radius); visit("mass", mass); visit("inertia", inertia); visit("mineral", mineral); visit("flags", flags);
+  }
+  template <class F> void for_each_field(F&& visit) const { const_cast<ParticleStore*>(this)->for_each_field(visit); }
 };
 
 }  // namespace rd::dem

@@ -13,16 +13,8 @@ namespace rd::dem {
 namespace {
 
 void set_wall_modes(DemEngine& e, WallMode mode, double stress) {
-  for (auto& w : e.walls_mut()) {
-    w.mode = mode;
-    w.target_stress = stress;
-    w.current_velocity = 0.0;
-  }
-  if (CylinderWall* c = e.cylinder_mut()) {
-    c->rigid = mode != WallMode::servo;
-    c->target_stress = stress;
-    std::fill(c->velocity.begin(), c->velocity.end(), 0.0);
-  }
+  for (std::size_t w = 0; w < e.walls().size(); ++w) e.set_wall_control(w, {mode, stress, 0.0, true});
+  e.set_cylinder_control(mode != WallMode::servo, stress, true);
 }
 /// Mean normal stress on the container: planar walls and the lateral cylinder, area-weighted by
 /// wall count (each planar wall and the cylinder count once).
@@ -92,6 +84,7 @@ BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937
   auto wall = [&](const char* name, Eigen::Vector3d p, Eigen::Vector3d n) {
     PlanarWall w;
     w.name = name;
+    w.role = role_named(name);
     w.point = p;
     w.normal = n;
     engine.add_wall(w);
@@ -122,7 +115,7 @@ BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937
   for (std::size_t s = 0; s < stages.size(); ++s) {
     for (std::size_t i = 0; i < radii.size(); ++i) engine.set_particle_radius(i, stages[s] * radii[i]);
     engine.set_time_step(engine.critical_time_step());
-    const RelaxResult r = engine.relax(spec.relax_tolerance, spec.max_steps_per_stage);
+    const RelaxStats r = engine.relax(spec.relax_tolerance, spec.max_steps_per_stage);
     rep.steps += r.steps;
     if (progress) progress("radius expansion", static_cast<double>(s + 1) / static_cast<double>(stages.size() + 1));
   }
@@ -178,7 +171,7 @@ BuildReport build_sample(DemEngine& engine, const SampleSpec& spec, std::mt19937
       return coord[a] != coord[b] ? coord[a] < coord[b] : ids[a] < ids[b];
     });
     const auto count = static_cast<std::size_t>(std::llround(spec.calcite_grain_fraction * static_cast<double>(order.size())));
-    for (std::size_t k = 0; k < count; ++k) engine.particles_mut().mineral[order[k]] = Mineral::calcite;
+    for (std::size_t k = 0; k < count; ++k) engine.set_mineral(order[k], Mineral::calcite);
   }
   rep.particles = engine.particles().size();
   return rep;

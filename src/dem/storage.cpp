@@ -1,88 +1,78 @@
+// reactdem DEM: storage operations over the field tables of ParticleStore and BondStore, written
+// once for every field kind (3 x n and 4 x n matrices, n-vectors, std::vector columns).
+#include <string_view>
+#include <type_traits>
+
 #include "dem/bonds.hpp"
 #include "dem/particles.hpp"
 
 namespace rd::dem {
 namespace {
+
+template <class T> struct is_std_vector : std::false_type {};
+template <class T, class A> struct is_std_vector<std::vector<T, A>> : std::true_type {};
+
+/// Grows or shrinks a field to n entries; new entries are zero (std::vector: `fill`).
+template <class M, class V>
+void resize_field(M& m, std::size_t n, [[maybe_unused]] V fill) {
+  const auto nn = static_cast<Eigen::Index>(n);
+  if constexpr (is_std_vector<M>::value) {
+    m.resize(n, static_cast<typename M::value_type>(fill));
+  } else if constexpr (M::ColsAtCompileTime == 1) {
+    const Eigen::Index old = m.size();
+    m.conservativeResize(nn);
+    if (nn > old) m.tail(nn - old).setZero();
+  } else {
+    const Eigen::Index old = m.cols();
+    m.conservativeResize(Eigen::NoChange, nn);
+    if (nn > old) m.rightCols(nn - old).setZero();
+  }
+}
+
+/// dst[to] = src[from] (a column of a matrix field).
 template <class M>
-void grow_cols(M& m, std::size_t n) {
-  const Eigen::Index old = m.cols();
-  m.conservativeResize(Eigen::NoChange, static_cast<Eigen::Index>(n));
-  if (static_cast<Eigen::Index>(n) > old) m.rightCols(static_cast<Eigen::Index>(n) - old).setZero();
+void copy_entry(M& dst, const M& src, std::size_t from, std::size_t to) {
+  if constexpr (is_std_vector<M>::value) dst[to] = src[from];
+  else if constexpr (M::ColsAtCompileTime == 1) dst[static_cast<Eigen::Index>(to)] = src[static_cast<Eigen::Index>(from)];
+  else dst.col(static_cast<Eigen::Index>(to)) = src.col(static_cast<Eigen::Index>(from));
 }
-template <class V>
-void grow_vec(V& m, std::size_t n) {
-  const Eigen::Index old = m.size();
-  m.conservativeResize(static_cast<Eigen::Index>(n));
-  if (static_cast<Eigen::Index>(n) > old) m.tail(static_cast<Eigen::Index>(n) - old).setZero();
+
+template <class M>
+void move_entry(M& m, std::size_t from, std::size_t to) { copy_entry(m, m, from, to); }
+
+template <class M>
+void permute_field(M& m, const std::vector<std::size_t>& order) {
+  M out = m;
+  for (std::size_t k = 0; k < order.size(); ++k) copy_entry(out, m, order[k], k);
+  m = std::move(out);
 }
+
 }  // namespace
 
 void ParticleStore::resize(std::size_t n) {
   const std::size_t old = id.size();
-  id.resize(n, -1);
-  grow_cols(x, n);
-  grow_cols(v, n);
-  grow_cols(omega, n);
-  grow_cols(f, n);
-  grow_cols(torque, n);
-  grow_cols(q, n);
-  for (std::size_t k = old; k < n; ++k) q(0, static_cast<Eigen::Index>(k)) = 1.0;
-  grow_vec(radius, n);
-  grow_vec(mass, n);
-  grow_vec(inertia, n);
-  mineral.resize(n, Mineral::quartz);
-  flags.resize(n, 0);
+  for_each_field([n](const char* name, auto& m) { resize_field(m, n, std::string_view(name) == "id" ? -1 : 0); });
+  for (std::size_t k = old; k < n; ++k) q(0, static_cast<Eigen::Index>(k)) = 1.0;  // identity orientation
 }
 
 void ParticleStore::move_slot(std::size_t from, std::size_t to) {
-  const auto a = static_cast<Eigen::Index>(from), b = static_cast<Eigen::Index>(to);
-  id[to] = id[from];
-  x.col(b) = x.col(a);
-  v.col(b) = v.col(a);
-  omega.col(b) = omega.col(a);
-  f.col(b) = f.col(a);
-  torque.col(b) = torque.col(a);
-  q.col(b) = q.col(a);
-  radius[b] = radius[a];
-  mass[b] = mass[a];
-  inertia[b] = inertia[a];
-  mineral[to] = mineral[from];
-  flags[to] = flags[from];
+  for_each_field([=](const char*, auto& m) { move_entry(m, from, to); });
+}
+
+void ParticleStore::permute(const std::vector<std::size_t>& order) {
+  for_each_field([&](const char*, auto& m) { permute_field(m, order); });
 }
 
 void BondStore::resize(std::size_t n) {
-  id.resize(n, -1);
-  i.resize(n, -1);
-  j.resize(n, -1);
-  grow_vec(radius, n);
-  grow_vec(radius0, n);
-  grow_vec(length0, n);
-  grow_vec(fn, n);
-  grow_cols(fs, n);
-  grow_vec(mt, n);
-  grow_cols(mb, n);
-  grow_cols(n_prev, n);
-  grow_vec(sigma_c, n);
-  grow_vec(tau_c, n);
-  cement.resize(n, Mineral::calcite);
+  for_each_field([n](const char* name, auto& m) {
+    const std::string_view s(name);
+    const int fill = s == "id" || s == "i" || s == "j" ? -1 : s == "cement" ? static_cast<int>(Mineral::calcite) : 0;
+    resize_field(m, n, fill);
+  });
 }
 
 void BondStore::move_slot(std::size_t from, std::size_t to) {
-  const auto a = static_cast<Eigen::Index>(from), b = static_cast<Eigen::Index>(to);
-  id[to] = id[from];
-  i[to] = i[from];
-  j[to] = j[from];
-  radius[b] = radius[a];
-  radius0[b] = radius0[a];
-  length0[b] = length0[a];
-  fn[b] = fn[a];
-  fs.col(b) = fs.col(a);
-  mt[b] = mt[a];
-  mb.col(b) = mb.col(a);
-  n_prev.col(b) = n_prev.col(a);
-  sigma_c[b] = sigma_c[a];
-  tau_c[b] = tau_c[a];
-  cement[to] = cement[from];
+  for_each_field([=](const char*, auto& m) { move_entry(m, from, to); });
 }
 
 }  // namespace rd::dem

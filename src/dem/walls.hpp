@@ -10,12 +10,33 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <vector>
 
 namespace rd::dem {
 
 enum class WallMode : std::uint8_t { fixed, velocity, servo };
+
+/// What a planar wall is to the sample, set by whoever builds the walls (never guessed from a
+/// normal): the lateral walls of a box and the two platens. The stress area, the sample extents,
+/// the platens the cylinder segments follow and the lateral boundary of a test are found by role.
+/// `none`: a wall outside the sample's frame (its stress area is the one its builder sets).
+enum class WallRole : std::uint8_t { none = 0, x_low, x_high, y_low, y_high, bottom, top };
+/// Role names; they are also the wall names the sample builder gives ("bottom", "top", "x_lo", ...).
+inline constexpr const char* kWallRoleNames[] = {"none", "x_lo", "x_hi", "y_lo", "y_hi", "bottom", "top"};
+/// The role called `name` (a kWallRoleNames entry), or none.
+inline WallRole role_named(const std::string& name) {
+  for (std::size_t r = 0; r < std::size(kWallRoleNames); ++r)
+    if (name == kWallRoleNames[r]) return static_cast<WallRole>(r);
+  return WallRole::none;
+}
+/// Axis of a role (0, 1, 2), -1 for none.
+constexpr int axis_of(WallRole r) {
+  return r == WallRole::none ? -1 : (static_cast<int>(r) - 1) / 2;
+}
+/// True for the wall at the low end of its axis (its normal points along +axis).
+constexpr bool is_low_side(WallRole r) { return r != WallRole::none && (static_cast<int>(r) - 1) % 2 == 0; }
 
 /// Servo settings shared by every servo-controlled wall.
 struct ServoSettings {
@@ -26,6 +47,7 @@ struct ServoSettings {
 /// Infinite plane through `point` with unit `normal` pointing into the sample.
 struct PlanarWall {
   std::string name;
+  WallRole role = WallRole::none;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   WallMode mode = WallMode::fixed;

@@ -25,8 +25,8 @@ struct Pair {
   DemEngine e;
   explicit Pair(const dem::DemParams& p) : e(p) {
     test::add_pair(e, R, 2 * R + gap);
-    auto& pm = e.particles_mut();
-    pm.flags[0] = pm.flags[1] = dem::kFixed;  // both move as prescribed
+    e.set_fixed(0, true);
+  e.set_fixed(1, true);  // both move as prescribed
     e.add_bond(0, 1, dem::Mineral::calcite, p.bond.sigma_c, p.bond.tau_c);
     e.set_time_step(1e-9);
   }
@@ -59,7 +59,7 @@ TEST(ParallelBond, AxialStiffnessIsEAOverL) {
   const auto p = bond_params();
   Pair s(p);
   const double v = 1e-4, n = 50;
-  s.e.particles_mut().v.col(1) = Vector3d(v, 0, 0);  // pull apart
+  s.e.set_velocity(1, Vector3d(v, 0, 0));  // pull apart
   s.e.run(static_cast<long>(n));
   const double Rb = 0.5 * (R + R) * 0.5, A = kPi * Rb * Rb, u = v * 1e-9 * n;
   // Tension pulls b back towards a: F_x = -E A u / L. Tolerance: round-off of 50 increments.
@@ -71,7 +71,7 @@ TEST(ParallelBond, ShearStiffnessIsKsA) {
   const auto p = bond_params();
   Pair s(p);
   const double v = 1e-4, n = 50;
-  s.e.particles_mut().v.col(1) = Vector3d(0, v, 0);
+  s.e.set_velocity(1, Vector3d(0, v, 0));
   s.e.run(static_cast<long>(n));
   const double Rb = 0.5 * R, A = kPi * Rb * Rb, u = v * 1e-9 * n, ks = E / L / 2.5;
   // The bond axis tilts by u/L ~ 1e-8: the geometric error is (u/L)^2, far below 1e-9.
@@ -83,8 +83,8 @@ TEST(ParallelBond, BendingStiffnessIsEIOverL) {
   Pair s(p);
   // Counter-rotation about z: pure relative bending, contact points do not move.
   const double w = 10.0, n = 40;
-  s.e.particles_mut().omega.col(0) = Vector3d(0, 0, -w);
-  s.e.particles_mut().omega.col(1) = Vector3d(0, 0, w);
+  s.e.set_spin(0, Vector3d(0, 0, -w));
+  s.e.set_spin(1, Vector3d(0, 0, w));
   s.e.run(static_cast<long>(n));
   const double Rb = 0.5 * R, I = kPi * std::pow(Rb, 4) / 4, theta = 2 * w * 1e-9 * n;
   EXPECT_NEAR(s.e.bonds().mb(2, 0), -E * I * theta / L, 1e-9 * E * I * theta / L);
@@ -95,8 +95,8 @@ TEST(ParallelBond, TwistStiffnessIsKsJ) {
   const auto p = bond_params();
   Pair s(p);
   const double w = 10.0, n = 40;
-  s.e.particles_mut().omega.col(0) = Vector3d(-w, 0, 0);
-  s.e.particles_mut().omega.col(1) = Vector3d(w, 0, 0);
+  s.e.set_spin(0, Vector3d(-w, 0, 0));
+  s.e.set_spin(1, Vector3d(w, 0, 0));
   s.e.run(static_cast<long>(n));
   const double Rb = 0.5 * R, J = kPi * std::pow(Rb, 4) / 2, theta = 2 * w * 1e-9 * n, ks = E / L / 2.5;
   EXPECT_NEAR(s.e.bonds().mt[0], -ks * J * theta, 1e-9 * ks * J * theta);
@@ -111,7 +111,7 @@ double displacement_at_break(dem::DemParams p, int axis, double shrink_to, dem::
   const double v = 1e-3;
   Vector3d vel = Vector3d::Zero();
   vel[axis] = v;
-  s.e.particles_mut().v.col(1) = vel;
+  s.e.set_velocity(1, vel);
   for (long k = 0; k < 10'000'000 && s.e.bonds().size() == 1; ++k) s.e.step();
   EXPECT_EQ(s.e.events().size(), 1u);
   *cause = s.e.events().at(0).cause;
@@ -154,7 +154,7 @@ TEST(ParallelBond, ThinnerBondFailsAtForceScaledByAreaRatio) {
   for (double ratio : {1.0, 0.5, 0.25}) {
     Pair s(p);
     if (ratio < 1.0) s.e.set_bond_radius(0, ratio * Rb0);
-    s.e.particles_mut().v.col(1) = Vector3d(1e-3, 0, 0);
+    s.e.set_velocity(1, Vector3d(1e-3, 0, 0));
     double fmax = 0.0;
     while (s.e.bonds().size() == 1) {
       s.e.step();
@@ -170,8 +170,8 @@ TEST(ParallelBond, ShrinkingRescalesStoredForceAndBelowMinimumDissolves) {
   auto p = bond_params();
   p.bond.removal_fraction = 0.05;
   Pair s(p);
-  s.e.particles_mut().v.col(1) = Vector3d(1e-4, 1e-4, 0);
-  s.e.particles_mut().omega.col(1) = Vector3d(0, 0, 5.0);
+  s.e.set_velocity(1, Vector3d(1e-4, 1e-4, 0));
+  s.e.set_spin(1, Vector3d(0, 0, 5.0));
   s.e.run(20);
   const double fn = s.e.bonds().fn[0], mb = s.e.bonds().mb(2, 0), fs = s.e.bonds().fs(1, 0);
   const double Rb0 = s.e.bonds().radius[0];
@@ -194,11 +194,11 @@ TEST(ParallelBond, RotatedPairGivesRotatedForcesAndMoments) {
     DemEngine e(p);
     e.add_particle(rot * Vector3d(-0.5 * (2 * R + gap), 0, 0), R);
     e.add_particle(rot * Vector3d(0.5 * (2 * R + gap), 0, 0), R);
-    auto& pm = e.particles_mut();
-    pm.flags[0] = pm.flags[1] = dem::kFixed;
-    pm.v.col(1) = rot * Vector3d(2e-4, -1e-4, 3e-4);
-    pm.omega.col(1) = rot * Vector3d(3.0, 1.0, -2.0);
-    pm.omega.col(0) = rot * Vector3d(-1.0, 0.5, 0.0);
+    e.set_fixed(0, true);
+  e.set_fixed(1, true);
+    e.set_velocity(1, rot * Vector3d(2e-4, -1e-4, 3e-4));
+    e.set_spin(1, rot * Vector3d(3.0, 1.0, -2.0));
+    e.set_spin(0, rot * Vector3d(-1.0, 0.5, 0.0));
     e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
     e.set_time_step(1e-9);
     e.run(200);

@@ -24,10 +24,9 @@ DemEngine bonded_cluster(unsigned seed) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) e.add_particle(Vector3d(i, j, k) * (2 * R + 0.2e-6), R);
-  auto& pm = e.particles_mut();
-  for (std::size_t i = 0; i < pm.size(); ++i) {
-    pm.v.col(static_cast<Eigen::Index>(i)) = 1e-3 * Vector3d(u(rng), u(rng), u(rng));
-    pm.omega.col(static_cast<Eigen::Index>(i)) = 20.0 * Vector3d(u(rng), u(rng), u(rng));
+  for (std::size_t i = 0; i < e.particles().size(); ++i) {
+    e.set_velocity(i, 1e-3 * Vector3d(u(rng), u(rng), u(rng)));
+    e.set_spin(i, 20.0 * Vector3d(u(rng), u(rng), u(rng)));
   }
   std::mt19937_64 r2(seed);
   e.install_bonds(r2);

@@ -75,9 +75,8 @@ double measured_restitution(double e_target, double steps_per_contact) {
   DemEngine e(p);
   const double R = 50e-6, v0 = 0.1;
   test::add_pair(e, R, 2 * R + 1e-7);
-  auto& pm = e.particles_mut();
-  pm.v.col(0) = Vector3d(v0, 0, 0);
-  pm.v.col(1) = Vector3d(-v0, 0, 0);
+  e.set_velocity(0, Vector3d(v0, 0, 0));
+  e.set_velocity(1, Vector3d(-v0, 0, 0));
   // Contact duration t_c = pi / sqrt(k/m* (1 - beta^2)).
   const double m = e.particles().mass[0], kn = 1e9 * std::numbers::pi * R / 2;
   const double beta = std::get<dem::LinearLaw>(p.contact).beta;
@@ -118,14 +117,13 @@ TEST(Friction, SlidingForceIsMuTimesNormalForce) {
   const double m = 2650 * 4.0 / 3.0 * std::numbers::pi * R * R * R;
   const double kn = 1e9 * std::numbers::pi * R / 2;
   e.add_particle(Vector3d(0, 0, 2 * R - m * g / kn), R);  // at static overlap
-  auto& pm = e.particles_mut();
-  pm.flags[0] = dem::kFixed;
-  pm.v.col(0) = Vector3d(1.0, 0, 0);
-  pm.x.col(0) = Vector3d(0, 0, 0);
+  e.set_fixed(0, true);
+  e.set_velocity(0, Vector3d(1.0, 0, 0));
+  e.set_position(0, Vector3d(0, 0, 0));
   e.set_time_step(1e-9);
   for (int s = 0; s < 20; ++s) {
     // Keep A under B: the conveyor surface slides, its centre stays put.
-    e.particles_mut().x.col(0) = e.particles().x.col(1) - Vector3d(0, 0, e.particles().x(2, 1));
+    e.set_position(0, e.particles().x.col(1) - Vector3d(0, 0, e.particles().x(2, 1)));
     const Vector3d n = (e.particles().x.col(1) - e.particles().x.col(0)).normalized();  // at the force evaluation
     e.step();
     const Vector3d fc = e.particles().f.col(1) - m * p.gravity;  // contact force on B
@@ -142,9 +140,9 @@ TEST(Friction, StickingForceIsSpringBelowTheLimit) {
   auto p = test::undamped_linear(1e9, 0.5);
   DemEngine e(p);
   test::add_pair(e, R, 2 * R - delta);
-  auto& pm = e.particles_mut();
-  pm.flags[0] = pm.flags[1] = dem::kFixed;
-  pm.v.col(1) = Vector3d(0, v, 0);
+  e.set_fixed(0, true);
+  e.set_fixed(1, true);
+  e.set_velocity(1, Vector3d(0, v, 0));
   e.set_time_step(dt);
   const int n = 10;
   e.run(n - 1);

@@ -21,13 +21,13 @@ TEST(LocalDamping, AmplitudeRatioPerHalfCycleIsSqrtOneMinusAlphaOverOnePlusAlpha
     DemEngine e(p);
     const double R = 40e-6;
     test::add_pair(e, R, 2 * R + 0.02 * R);
-    e.particles_mut().flags[0] = dem::kFixed;
+    e.set_fixed(0, true);
     e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
     const double x0 = e.particles().x(0, 1);
     const double Rb = 0.5 * R, k = 1e9 * std::numbers::pi * Rb * Rb / (2 * R), m = e.particles().mass[1];
     const double period = 2 * std::numbers::pi * std::sqrt(m / k);
     e.set_time_step(period / 4000);  // first-order scheme: O(dt/T) = 2.5e-4 error in each ratio
-    e.particles_mut().v(0, 1) = 1e-3;
+    e.set_velocity(1, Vector3d(1e-3, 0, 0));
     std::vector<double> extremes;
     double prev = 0.0, prev2 = 0.0;
     for (long s = 0; s < 60000 && extremes.size() < 5; ++s) {
@@ -56,10 +56,10 @@ TEST(RollingResistance, ElasticThenCappedAtMuRTimesRStarTimesFn) {
   std::get<dem::LinearLaw>(p.contact).mu_roll = mur;
   DemEngine e(p);
   test::add_pair(e, R, 2 * R - delta);
-  auto& pm = e.particles_mut();
-  pm.flags[0] = pm.flags[1] = dem::kFixed;
-  pm.omega.col(0) = Vector3d(0, 0, -w);
-  pm.omega.col(1) = Vector3d(0, 0, w);
+  e.set_fixed(0, true);
+  e.set_fixed(1, true);
+  e.set_spin(0, Vector3d(0, 0, -w));
+  e.set_spin(1, Vector3d(0, 0, w));
   e.set_time_step(dt);
   const double kn = 1e9 * std::numbers::pi * R / 2, rs = 0.5 * R, kr = 2.25 * kn * mur * mur * rs * rs;
   const double mmax = mur * rs * kn * delta;
@@ -89,14 +89,13 @@ TEST_P(SlidingLaw, CoulombLimitHoldsForLinearAndHertz) {
   DemEngine e(p);
   e.add_particle(Vector3d(0, 0, 0), R);
   e.add_particle(Vector3d(0, 0, 2 * R - 1e-8), R);
-  auto& pm = e.particles_mut();
-  pm.flags[0] = dem::kFixed;
-  pm.v.col(0) = Vector3d(0.5, 0, 0);
+  e.set_fixed(0, true);
+  e.set_velocity(0, Vector3d(0.5, 0, 0));
   e.set_time_step(1e-9);
   const double m = e.particles().mass[1];
   int sliding_steps = 0, contact_steps = 0;
   for (int s = 0; s < 3000; ++s) {
-    e.particles_mut().x.col(0) = e.particles().x.col(1) - Vector3d(0, 0, e.particles().x(2, 1));
+    e.set_position(0, e.particles().x.col(1) - Vector3d(0, 0, e.particles().x(2, 1)));
     const Vector3d n = (e.particles().x.col(1) - e.particles().x.col(0)).normalized();
     e.step();
     const Vector3d fc = e.particles().f.col(1) - m * p.gravity;

@@ -37,10 +37,7 @@ TEST(Servo, PlanarWallsHoldTargetStressWithinOnePercent) {
   DemEngine e(params());
   std::mt19937_64 rng(3);
   dem::build_sample(e, small_box(), rng);
-  for (auto& w : e.walls_mut()) {
-    w.mode = dem::WallMode::servo;
-    w.target_stress = 2e6;
-  }
+  for (std::size_t w = 0; w < e.walls().size(); ++w) e.set_wall_control(w, {dem::WallMode::servo, 2e6, 0.0});
   e.run(20000);
   // Steady state: every wall, sampled over 2000 further steps, within 1 % of the target.
   double worst = 0.0;

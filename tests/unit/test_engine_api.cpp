@@ -55,9 +55,9 @@ TEST(EngineApi, ContactHistorySurvivesNeighbourRebuild) {
   auto run = [](bool rebuild) {
     DemEngine e(test::undamped_linear(1e9, 0.5));
     test::add_pair(e, 50e-6, 100e-6 - 2e-7);
-    auto& pm = e.particles_mut();
-    pm.flags[0] = pm.flags[1] = dem::kFixed;
-    pm.v.col(1) = Vector3d(0, 1e-3, 0);
+    e.set_fixed(0, true);
+  e.set_fixed(1, true);
+    e.set_velocity(1, Vector3d(0, 1e-3, 0));
     e.set_time_step(1e-9);
     e.run(5);
     if (rebuild) e.invalidate_neighbors();
@@ -88,12 +88,9 @@ TEST(EngineApi, RelaxReachesTheUnbalancedForceTolerance) {
   s.shape = dem::SampleShape::box;
   s.box = Eigen::Vector3d(0.35e-3, 0.35e-3, 0.35e-3);
   dem::build_sample(e, s, rng);
-  for (auto& w : e.walls_mut()) {
-    w.mode = dem::WallMode::servo;
-    w.target_stress = 1e6;
-  }
+  for (std::size_t w = 0; w < e.walls().size(); ++w) e.set_wall_control(w, {dem::WallMode::servo, 1e6, 0.0});
   e.run(3000);
-  for (auto& w : e.walls_mut()) w.mode = dem::WallMode::fixed;
+  for (std::size_t w = 0; w < e.walls().size(); ++w) e.set_wall_control(w, {dem::WallMode::fixed, 1e6, 0.0});
   const auto r = e.relax(1e-4, 200000);
   EXPECT_TRUE(r.converged);
   EXPECT_LT(e.unbalanced_ratio(), 1e-4);

@@ -1,0 +1,260 @@
+#include "dem/checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <cstring>
+#include <string>
+#include <type_traits>
+
+#include "common/error.hpp"
+#include "dem/engine.hpp"
+
+namespace rd::dem {
+namespace {
+
+constexpr char kMagic[8] = {'R', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
+
+template <class T> struct is_vec : std::false_type {};
+template <class T, class A> struct is_vec<std::vector<T, A>> : std::true_type {};
+
+/// Writes and reads in one definition: `Archive::io(name, field)` for every field, in order.
+class Writer {
+ public:
+  std::vector<char> out;
+  void raw(const void* p, std::size_t n) {
+    const auto* c = static_cast<const char*>(p);
+    out.insert(out.end(), c, c + n);
+  }
+  void tag(const char* name) {
+    const auto n = static_cast<std::uint32_t>(std::strlen(name));
+    raw(&n, sizeof n);
+    raw(name, n);
+  }
+  template <class T> void io(const char* name, const T& v) {
+    tag(name);
+    if constexpr (is_vec<T>::value) {
+      static_assert(std::is_trivially_copyable_v<typename T::value_type>);
+      const std::uint64_t bytes = v.size() * sizeof(typename T::value_type);
+      raw(&bytes, sizeof bytes);
+      raw(v.data(), bytes);
+    } else if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<T>, T>) {
+      const std::int64_t r = v.rows(), c = v.cols();
+      const std::uint64_t bytes = 2 * sizeof(std::int64_t) + static_cast<std::uint64_t>(v.size()) * sizeof(typename T::Scalar);
+      raw(&bytes, sizeof bytes);
+      raw(&r, sizeof r);
+      raw(&c, sizeof c);
+      raw(v.data(), static_cast<std::size_t>(v.size()) * sizeof(typename T::Scalar));
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      const std::uint64_t bytes = v.size();
+      raw(&bytes, sizeof bytes);
+      raw(v.data(), v.size());
+    } else {
+      static_assert(std::is_trivially_copyable_v<T>);
+      const std::uint64_t bytes = sizeof(T);
+      raw(&bytes, sizeof bytes);
+      raw(&v, sizeof(T));
+    }
+  }
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<char>& b) : in(b) {}
+  const std::vector<char>& in;
+  std::size_t pos = 0;
+  [[noreturn]] void fail(const char* name, const std::string& why) const {
+    throw InputError(fmt::format("checkpoint field '{}' at byte {}: {}; the file is damaged or not a reactdem DEM "
+                                 "checkpoint of format {} (start the run again without --resume)",
+                                 name, pos, why, kCheckpointVersion));
+  }
+  void raw(const char* name, void* p, std::size_t n) {
+    if (pos + n > in.size() || pos + n < pos) fail(name, "the buffer ends early");
+    std::memcpy(p, in.data() + pos, n);
+    pos += n;
+  }
+  void tag(const char* name) {
+    std::uint32_t n = 0;
+    raw(name, &n, sizeof n);
+    if (n != std::strlen(name) || pos + n > in.size() || std::memcmp(in.data() + pos, name, n) != 0) fail(name, "expected this field here");
+    pos += n;
+  }
+  std::uint64_t length(const char* name) {
+    std::uint64_t b = 0;
+    raw(name, &b, sizeof b);
+    if (b > in.size() - pos) fail(name, fmt::format("a length of {} bytes runs past the end", b));
+    return b;
+  }
+  template <class T> void io(const char* name, T& v) {
+    tag(name);
+    const std::uint64_t bytes = length(name);
+    if constexpr (is_vec<T>::value) {
+      using V = typename T::value_type;
+      if (bytes % sizeof(V) != 0) fail(name, "a length that is not a whole number of entries");
+      v.resize(bytes / sizeof(V));
+      raw(name, v.data(), bytes);
+    } else if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<T>, T>) {
+      std::int64_t r = 0, c = 0;
+      raw(name, &r, sizeof r);
+      raw(name, &c, sizeof c);
+      if (r < 0 || c < 0 || bytes != 2 * sizeof(std::int64_t) + static_cast<std::uint64_t>(r * c) * sizeof(typename T::Scalar) ||
+          (T::RowsAtCompileTime != Eigen::Dynamic && r != T::RowsAtCompileTime) ||
+          (T::ColsAtCompileTime != Eigen::Dynamic && c != T::ColsAtCompileTime))
+        fail(name, fmt::format("a {} x {} array that does not fit the field", r, c));
+      v.resize(r, c);
+      raw(name, v.data(), static_cast<std::size_t>(r * c) * sizeof(typename T::Scalar));
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      v.resize(bytes);
+      raw(name, v.data(), bytes);
+    } else {
+      if (bytes != sizeof(T)) fail(name, fmt::format("{} bytes for a field of {}", bytes, sizeof(T)));
+      raw(name, &v, sizeof(T));
+    }
+  }
+};
+
+template <class A, class W> void io_wall(A& a, W& w) {
+  a.io("wall.name", w.name);
+  a.io("wall.role", w.role);
+  a.io("wall.point", w.point);
+  a.io("wall.normal", w.normal);
+  a.io("wall.mode", w.mode);
+  a.io("wall.velocity", w.velocity);
+  a.io("wall.target_stress", w.target_stress);
+  a.io("wall.force", w.force);
+  a.io("wall.stiffness", w.stiffness);
+  a.io("wall.stress", w.stress);
+  a.io("wall.area", w.area);
+  a.io("wall.current_velocity", w.current_velocity);
+}
+
+template <class A, class C> void io_contacts(A& a, C& c) {
+  a.io("contacts.cand", c.cand);
+  a.io("contacts.us", c.us);
+  a.io("contacts.f", c.f);
+  a.io("contacts.kn", c.kn);
+  a.io("contacts.seg", c.seg);
+}
+
+template <class A, class S> void io_cylinder(A& a, S& cy) {
+  a.io("cyl.cx", cy.cx);
+  a.io("cyl.cy", cy.cy);
+  a.io("cyl.n_z", cy.n_z);
+  a.io("cyl.n_theta", cy.n_theta);
+  a.io("cyl.rigid", cy.rigid);
+  a.io("cyl.target_stress", cy.target_stress);
+  a.io("cyl.z_lo", cy.z_lo);
+  a.io("cyl.z_hi", cy.z_hi);
+  a.io("cyl.radius", cy.radius);
+  a.io("cyl.force", cy.force);
+  a.io("cyl.stiffness", cy.stiffness);
+  a.io("cyl.stress", cy.stress);
+  a.io("cyl.velocity", cy.velocity);
+}
+
+/// Every field of the state, in one order, for writing (S const) and reading.
+template <class A, class S> void io_state(A& a, S& s) {
+  static_assert(std::is_trivially_copyable_v<LinearLaw> && std::is_trivially_copyable_v<HertzMindlinLaw> &&
+                std::is_trivially_copyable_v<BondParams> && std::is_trivially_copyable_v<ServoSettings>);
+  auto& P = s.params;
+  a.io("params.contact", P.contact);
+  a.io("params.limit_damping", P.limit_damping);
+  a.io("params.density", P.density);
+  a.io("params.wall_friction", P.wall_friction);
+  a.io("params.local_damping", P.local_damping);
+  a.io("params.density_scaling", P.density_scaling);
+  a.io("params.time_step", P.time_step);
+  a.io("params.time_step_safety", P.time_step_safety);
+  a.io("params.skin", P.skin);
+  a.io("params.max_cells_per_particle", P.max_cells_per_particle);
+  a.io("params.sort_particles", P.sort_particles);
+  a.io("params.gravity", P.gravity);
+  a.io("params.servo", P.servo);
+  a.io("params.bond", P.bond);
+  s.p.for_each_field([&](const char* name, auto& f) { a.io(name, f); });
+  s.b.for_each_field([&](const char* name, auto& f) { a.io(name, f); });
+  a.io("nl.offset", s.pairs.nl.offset);
+  a.io("nl.partner", s.pairs.nl.partner);
+  a.io("nl.rev_offset", s.pairs.nl.rev_offset);
+  a.io("nl.rev_entry", s.pairs.nl.rev_entry);
+  a.io("pairs.us", s.pairs.us);
+  a.io("pairs.ur", s.pairs.ur);
+  a.io("pairs.pf", s.pairs.pf);
+  a.io("pairs.ptj", s.pairs.ptj);
+  a.io("pairs.touch", s.pairs.touch);
+  a.io("pairs.x_ref", s.pairs.x_ref);
+  std::uint64_t nw = s.bnd.walls.size();
+  a.io("walls.count", nw);
+  if constexpr (!std::is_const_v<S>) s.bnd.walls.resize(nw);
+  for (auto& w : s.bnd.walls) io_wall(a, w);
+  std::uint64_t nwc = s.bnd.wall_contacts.size();
+  a.io("wall_contacts.count", nwc);
+  if constexpr (!std::is_const_v<S>) s.bnd.wall_contacts.resize(nwc);
+  for (auto& c : s.bnd.wall_contacts) io_contacts(a, c);
+  bool has_cyl = s.bnd.cylinder.has_value();
+  a.io("cylinder.present", has_cyl);
+  if constexpr (!std::is_const_v<S>) {
+    if (has_cyl) s.bnd.cylinder.emplace();
+    else s.bnd.cylinder.reset();
+  }
+  if (has_cyl) io_cylinder(a, *s.bnd.cylinder);
+  io_contacts(a, s.bnd.cyl_contacts);
+  a.io("bnd.wall_ref", s.bnd.wall_ref);
+  a.io("bnd.cyl_ref", s.bnd.cyl_ref);
+  a.io("bres.f", s.bres.f);
+  a.io("bres.ti", s.bres.ti);
+  a.io("bres.tj", s.bres.tj);
+  a.io("bres.brk", s.bres.brk);
+  a.io("bres.pb_offset", s.bres.pb_offset);
+  a.io("bres.pb_list", s.bres.pb_list);
+  a.io("bres.dirty", s.bres.dirty);
+  a.io("ids.slot_of_pid", s.ids.slot_of_pid);
+  a.io("ids.slot_of_bid", s.ids.slot_of_bid);
+  a.io("ids.next_pid", s.ids.next_pid);
+  a.io("ids.next_bid", s.ids.next_bid);
+  a.io("clock", s.clock);
+  std::uint64_t ne = s.events.size();
+  a.io("events.count", ne);
+  if constexpr (!std::is_const_v<S>) s.events.resize(ne);
+  for (auto& e : s.events) {
+    a.io("event.bond_id", e.bond_id);
+    a.io("event.particle_i", e.particle_i);
+    a.io("event.particle_j", e.particle_j);
+    a.io("event.time", e.time);
+    a.io("event.position", e.position);
+    a.io("event.cause", e.cause);
+  }
+  a.io("broken", s.broken);
+}
+
+}  // namespace
+
+std::vector<char> write_checkpoint(const DemState& s) {
+  Writer w;
+  w.raw(kMagic, sizeof kMagic);
+  const std::uint32_t v = kCheckpointVersion;
+  w.raw(&v, sizeof v);
+  io_state(w, s);
+  w.tag("end");
+  return std::move(w.out);
+}
+
+DemState read_checkpoint(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  char magic[8];
+  r.raw("magic", magic, sizeof magic);
+  if (std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail("magic", "not a reactdem DEM checkpoint");
+  std::uint32_t v = 0;
+  r.raw("version", &v, sizeof v);
+  if (v != kCheckpointVersion) r.fail("version", fmt::format("format {} (this build reads {})", v, kCheckpointVersion));
+  DemState s;
+  io_state(r, s);
+  r.tag("end");
+  if (r.pos != bytes.size()) r.fail("end", fmt::format("{} bytes follow the end", bytes.size() - r.pos));
+  return s;
+}
+
+std::vector<char> DemEngine::checkpoint() const { return write_checkpoint(s_); }
+
+void DemEngine::restore(const std::vector<char>& bytes) { s_ = read_checkpoint(bytes); }
+
+}  // namespace rd::dem

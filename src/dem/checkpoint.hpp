@@ -1,0 +1,25 @@
+// reactdem DEM: checkpoints, the whole DemState (state.hpp) as bytes, so that a run resumed from
+// one equals the uninterrupted run bit for bit: parameters, particles and bonds (through their
+// field tables), bond incremental forces and moments, contact history on every neighbour entry and
+// wall candidate, walls and servo state, neighbour-list reference positions, bond index, ids,
+// clock, events and counters.
+//
+// Format (written here, not by HDF5: src/dem links no I/O library, and a byte image of the state
+// is what bit-identity needs): "RDEMCKPT", a format version (u32), then each field in a fixed
+// order as a tag (u32 length + name) and a payload (u64 byte count + raw little-endian bytes of
+// doubles and integers). Reading checks every tag and length, so a truncated, damaged or foreign
+// buffer is refused with the field it failed at. The caller writes the bytes atomically.
+#pragma once
+#include <vector>
+
+#include "dem/state.hpp"
+
+namespace rd::dem {
+
+inline constexpr unsigned kCheckpointVersion = 1;
+
+std::vector<char> write_checkpoint(const DemState& s);
+/// InputError naming the field when the buffer is not a checkpoint of this version.
+DemState read_checkpoint(const std::vector<char>& bytes);
+
+}  // namespace rd::dem

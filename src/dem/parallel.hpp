@@ -1,0 +1,41 @@
+// reactdem DEM: the loops over particles, bonds and entries, on the OpenMP team or serially.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+
+namespace rd::dem {
+
+// Below this many items a loop runs on one thread: a parallel region costs more than the work.
+// (Results do not depend on it: every loop writes its own slots.)
+constexpr std::int64_t kParallelMin = 512;
+
+/// Runs f(i) for i in [0, n): on the OpenMP team (dynamic chunks of 64: the cores of a shared
+/// machine do not run at the same speed, and grains near walls have fewer neighbours) when n is
+/// large, serially otherwise. Every f(i) writes its own slots only, so the result does not depend
+/// on the thread count or the schedule.
+template <class F>
+inline void parallel_for(std::int64_t n, F&& f) {
+  if (n > kParallelMin) {
+#pragma omp parallel for schedule(dynamic, 64)
+    for (std::int64_t i = 0; i < n; ++i) f(i);
+  } else {
+    for (std::int64_t i = 0; i < n; ++i) f(i);
+  }
+}
+
+/// As parallel_for; returns true if any f(i) returned true.
+template <class F>
+inline bool parallel_any(std::int64_t n, F&& f) {
+  int any = 0;
+  if (n > kParallelMin) {
+#pragma omp parallel for schedule(dynamic, 64) reduction(max : any)
+    for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);
+  } else {
+    for (std::int64_t i = 0; i < n; ++i) any = std::max(any, f(i) ? 1 : 0);
+  }
+  return any != 0;
+}
+
+}  // namespace rd::dem

@@ -1,0 +1,50 @@
+// reactdem DEM: the rooms of one time step, free functions over the DemState, called by the
+// engine facade in this order: (rebuild_contacts when needed), follow_platens, compute_forces
+// (pair_forces, bond_forces, boundary_forces, gather), integrate, update_servos, then the broken
+// bonds leave. Internal to src/dem: outside code uses DemEngine.
+#pragma once
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "dem/state.hpp"
+
+namespace rd::dem {
+
+/// Contact history keyed by stable ids, carried across a neighbour rebuild (contact_history.cpp).
+struct HistoryKeyed {
+  std::vector<std::uint64_t> pair_key;          ///< pair_key(id_lo, id_hi), sorted
+  std::vector<Eigen::Vector3d> pair_us, pair_ur;
+  std::vector<std::vector<std::pair<std::int64_t, Eigen::Vector3d>>> wall_us;  ///< per wall, by id
+  std::vector<std::pair<std::int64_t, Eigen::Vector3d>> cyl_us;
+};
+HistoryKeyed collect_history(const DemState& s);
+/// Re-sorts the particles (spatial_sort), rebuilds the neighbour list and the wall candidates,
+/// and puts the history back on the pairs and wall contacts that survive.
+void rebuild_contacts(DemState& s, const HistoryKeyed& h);
+/// Reorders the particle slots by cell (z-major), ties by id; remaps the bonds (spatial_sort.cpp).
+void sort_particles(DemState& s);
+
+/// The particle -> bonds index of the gather and the per-bond result arrays (bond_forces.cpp).
+void rebuild_bond_index(DemState& s);
+/// Particle-particle contact forces into the per-entry slots and each particle's own sums.
+void pair_forces(DemState& s);
+/// Parallel-bond forces into the per-bond slots; marks the bonds that break this step.
+void bond_forces(DemState& s);
+/// Planar wall and cylinder contact forces, wall forces and stiffnesses (boundary_forces.cpp).
+void boundary_forces(DemState& s);
+/// Adds the wall and cylinder contact forces to the particles (serially, in wall and candidate order).
+void apply_boundary_forces(DemState& s);
+/// All forces of the step: pairs, bonds and walls, gathered per particle in a fixed order (forces.cpp).
+void compute_forces(DemState& s);
+/// Leapfrog kick and drift with local damping; flags a rebuild when a particle moved half a skin
+/// (integrate.cpp).
+void integrate(DemState& s);
+/// The cylinder segments span the platens (servo.cpp).
+void follow_platens(DemState& s);
+/// Wall stresses, servo velocities and the wall motion of the step (servo.cpp).
+void update_servos(DemState& s);
+/// Removes bond `b` with `cause` (swap-and-pop), records the event (bond_forces.cpp).
+void remove_bond(DemState& s, std::size_t b, BreakCause cause);
+
+}  // namespace rd::dem

@@ -1,0 +1,92 @@
+// reactdem DEM: the whole state of a DEM run as plain data, one struct per room. The engine
+// (engine.hpp) is a facade over it; the rooms (pair_forces, parallel_bond, boundary_forces, servo,
+// contact_history, spatial_sort, time_step, measure, checkpoint) are free functions over it. A
+// checkpoint (checkpoint.hpp) writes every field listed here, so a resumed run equals the
+// uninterrupted one bit for bit: a field added here and left out of the checkpoint fails the
+// resume test (tests/physics/test_checkpoint.cpp).
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "dem/bonds.hpp"
+#include "dem/neighbor.hpp"
+#include "dem/params.hpp"
+#include "dem/particles.hpp"
+#include "dem/walls.hpp"
+
+namespace rd::dem {
+
+/// Particle-particle contacts: the neighbour list and the state aligned with its entries.
+struct PairState {
+  NeighborList nl;
+  Eigen::Matrix3Xd us, ur;         ///< tangential (m) and rolling (rad) spring history per entry
+  Eigen::Matrix3Xd pf, ptj;        ///< force (N) and torque (N m) on the partner per entry (valid where touch)
+  std::vector<std::uint8_t> touch; ///< 1 while the pair of an entry is in contact
+  Eigen::Matrix3Xd x_ref;          ///< positions at the last rebuild (m)
+};
+
+/// Contacts of the particles with one boundary: candidates (slots within the skin, slot order)
+/// and the state aligned with them.
+struct WallContacts {
+  std::vector<std::int32_t> cand;  ///< particle slots
+  Eigen::Matrix3Xd us;             ///< tangential spring history (m)
+  Eigen::Matrix3Xd f;              ///< force of the particle on the wall (N); the particle feels -f
+  std::vector<double> kn;          ///< normal stiffness, 0 where not touching (N/m)
+  std::vector<std::int32_t> seg;   ///< cylinder segment of each candidate (-1 for planes)
+};
+
+/// Walls, the segmented cylinder, their contacts and the wall positions at the last rebuild.
+struct BoundaryState {
+  std::vector<PlanarWall> walls;
+  std::optional<CylinderWall> cylinder;
+  std::vector<WallContacts> wall_contacts;  ///< one per planar wall
+  WallContacts cyl_contacts;
+  std::vector<double> wall_ref;             ///< wall offsets n.x at the last rebuild (m)
+  std::vector<double> cyl_ref;              ///< segment radii at the last rebuild (m)
+};
+
+/// Per-bond results of the current step and the particle -> bonds index of the gather.
+struct BondResults {
+  Eigen::Matrix3Xd f, ti, tj;              ///< force on j (N), torques on i and j (N m)
+  std::vector<std::uint8_t> brk;           ///< 0 intact, 1 tension, 2 shear (this step)
+  std::vector<std::int32_t> pb_offset, pb_list;  ///< particle -> bonds (~b when the particle is i)
+  bool dirty = true;                       ///< bond set changed: index and result arrays rebuilt
+};
+
+/// Stable ids: slots of particle and bond ids, the next ids to hand out.
+struct Identity {
+  std::vector<std::int64_t> slot_of_pid;   ///< particle id -> slot, -1 once removed
+  std::vector<std::int64_t> slot_of_bid;   ///< bond id -> slot, -1 once broken or removed
+  std::int64_t next_pid = 0, next_bid = 0;
+};
+
+/// Clock and counters.
+struct Clock {
+  double t = 0.0;     ///< simulated time (s)
+  double dt = 0.0;    ///< time step (s); 0 until the first step
+  long step = 0;
+  long rebuilds = 0;
+  bool need_rebuild = true;
+};
+
+struct DemState {
+  DemParams params;
+  ParticleStore p;
+  BondStore b;
+  PairState pairs;
+  BoundaryState bnd;
+  BondResults bres;
+  Identity ids;
+  Clock clock;
+  std::vector<BondEvent> events;
+  std::array<long, 4> broken{};  ///< bonds gone by BreakCause
+
+  double dyn_mass(Eigen::Index i) const { return p.mass[i] * params.density_scaling; }
+  /// Verlet skin (m): the configured one or 0.1 x the mean radius.
+  double skin() const { return params.skin > 0.0 ? params.skin : (p.size() ? 0.1 * p.radius.mean() : 0.0); }
+};
+
+}  // namespace rd::dem

@@ -15,6 +15,7 @@
 #include <iostream>
 #include <string>
 
+#include "common/process.hpp"
 #include "dem/engine.hpp"
 
 using namespace rd::dem;
@@ -27,6 +28,7 @@ static long peak_rss_kb() {
 }
 
 int main(int argc, char** argv) {
+  rd::default_passive_openmp_wait(argv);
   if (argc < 4) {
     std::cerr << "usage: bench_dem PACKDIR hertz|bonded NSTEPS [REPLICATE] [THREADS]\n";
     return 2;

@@ -31,7 +31,9 @@ reactdem_test(test_dem physics LINK reactdem_dem SOURCES
   physics/test_conservation.cpp
   physics/test_damping_rolling.cpp
   physics/test_triaxial.cpp
-  physics/test_servo_determinism.cpp)
+  physics/test_servo_determinism.cpp
+  physics/test_law_matrix.cpp
+  physics/test_checkpoint.cpp)
 reactdem_test(test_chem_unit unit LINK reactdem_chem SOURCES
   unit/test_thermo_db.cpp
   unit/test_chem_core.cpp)

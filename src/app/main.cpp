@@ -5,6 +5,7 @@
 
 #include <iostream>
 
+#include "common/process.hpp"
 #include "app/default_scenario.hpp"
 #include "app/run_output.hpp"
 #include "app/scenario.hpp"
@@ -21,6 +22,7 @@
 #include "io/atomic_file.hpp"
 
 int main(int argc, char** argv) {
+  rd::default_passive_openmp_wait(argv);
   CLI::App app{"reactdem: CO2-driven chemo-mechanical alteration of cemented sandstone (bonded-particle DEM)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("reactdem ") + REACTDEM_VERSION);

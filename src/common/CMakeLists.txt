@@ -1,5 +1,6 @@
 add_library(reactdem_common
   config.cpp
+  process.cpp
   text.cpp
   units.cpp)
 reactdem_module_includes(reactdem_common common)

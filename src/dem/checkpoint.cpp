@@ -21,6 +21,9 @@ template <class T, class A> struct is_vec<std::vector<T, A>> : std::true_type {}
 class Writer {
  public:
   std::vector<char> out;
+  [[noreturn]] void fail(const char* name, const std::string& why) const {
+    throw ModelError(fmt::format("checkpoint field '{}': {}", name, why));
+  }
   void raw(const void* p, std::size_t n) {
     const auto* c = static_cast<const char*>(p);
     out.insert(out.end(), c, c + n);
@@ -153,10 +156,30 @@ template <class A, class S> void io_cylinder(A& a, S& cy) {
 
 /// Every field of the state, in one order, for writing (S const) and reading.
 template <class A, class S> void io_state(A& a, S& s) {
-  static_assert(std::is_trivially_copyable_v<LinearLaw> && std::is_trivially_copyable_v<HertzMindlinLaw> &&
-                std::is_trivially_copyable_v<BondParams> && std::is_trivially_copyable_v<ServoSettings>);
+  // Structs go field by field: a struct's padding bytes are not copied by assignment, so a raw
+  // image of one would differ between two equal states.
   auto& P = s.params;
-  a.io("params.contact", P.contact);
+  std::uint64_t law = P.contact.index();
+  a.io("params.contact.law", law);
+  if constexpr (!std::is_const_v<S>) {
+    if (law == 0) P.contact = LinearLaw{};
+    else if (law == 1) P.contact = HertzMindlinLaw{};
+    else a.fail("params.contact.law", fmt::format("law {} is not registered", law));
+  }
+  std::visit(
+      [&](auto& l) {
+        a.io("law.E", l.E);
+        a.io("law.mu", l.mu);
+        a.io("law.beta", l.beta);
+        a.io("law.mu_roll", l.mu_roll);
+        if constexpr (requires { l.kn_kt; }) {
+          a.io("law.kn_kt", l.kn_kt);
+          a.io("law.rc_mean", l.rc_mean);
+        }
+        if constexpr (requires { l.nu; }) a.io("law.nu", l.nu);
+      },
+      P.contact);
+  static_assert(std::variant_size_v<ContactLaw> == 2, "a new contact law needs its fields in the checkpoint");
   a.io("params.limit_damping", P.limit_damping);
   a.io("params.density", P.density);
   a.io("params.wall_friction", P.wall_friction);
@@ -167,9 +190,24 @@ template <class A, class S> void io_state(A& a, S& s) {
   a.io("params.skin", P.skin);
   a.io("params.max_cells_per_particle", P.max_cells_per_particle);
   a.io("params.sort_particles", P.sort_particles);
+  a.io("params.track_orientation", P.track_orientation);
   a.io("params.gravity", P.gravity);
-  a.io("params.servo", P.servo);
-  a.io("params.bond", P.bond);
+  a.io("params.servo.alpha", P.servo.alpha);
+  a.io("params.servo.v_max", P.servo.v_max);
+  auto& B = P.bond;
+  a.io("bond.lambda", B.lambda);
+  a.io("bond.rule", B.rule);
+  a.io("bond.E", B.E);
+  a.io("bond.kn_kt", B.kn_kt);
+  a.io("bond.sigma_c", B.sigma_c);
+  a.io("bond.tau_c", B.tau_c);
+  a.io("bond.strength_cv", B.strength_cv);
+  a.io("bond.gap_tolerance", B.gap_tolerance);
+  a.io("bond.removal_fraction", B.removal_fraction);
+  a.io("bond.bonded_fraction", B.bonded_fraction);
+  a.io("bond.area_cv", B.area_cv);
+  a.io("bond.cement", B.cement);
+  a.io("bond.cement_fraction", B.cement_fraction);
   s.p.for_each_field([&](const char* name, auto& f) { a.io(name, f); });
   s.b.for_each_field([&](const char* name, auto& f) { a.io(name, f); });
   a.io("nl.offset", s.pairs.nl.offset);
@@ -211,7 +249,11 @@ template <class A, class S> void io_state(A& a, S& s) {
   a.io("ids.slot_of_bid", s.ids.slot_of_bid);
   a.io("ids.next_pid", s.ids.next_pid);
   a.io("ids.next_bid", s.ids.next_bid);
-  a.io("clock", s.clock);
+  a.io("clock.t", s.clock.t);
+  a.io("clock.dt", s.clock.dt);
+  a.io("clock.step", s.clock.step);
+  a.io("clock.rebuilds", s.clock.rebuilds);
+  a.io("clock.need_rebuild", s.clock.need_rebuild);
   std::uint64_t ne = s.events.size();
   a.io("events.count", ne);
   if constexpr (!std::is_const_v<S>) s.events.resize(ne);

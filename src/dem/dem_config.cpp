@@ -28,6 +28,7 @@ DemParams parse_dem_params(ConfigNode dem) {
   p.time_step = dem.quantity("time_step", Dim::time, d.time_step, Range::non_negative());
   p.time_step_safety = dem.number("time_step_safety", d.time_step_safety, {0.0, 1.0, true});
   p.limit_damping = dem.boolean("limit_damping", d.limit_damping);
+  p.track_orientation = dem.boolean("track_orientation", d.track_orientation);
   const auto g = dem.quantities("gravity", Dim::dimensionless, std::vector<double>{d.gravity.x(), d.gravity.y(), d.gravity.z()});
   if (g.size() != 3) dem.fail("gravity", "expected three components [gx, gy, gz] in m/s^2");
   p.gravity = Eigen::Vector3d(g[0], g[1], g[2]);

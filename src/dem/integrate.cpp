@@ -24,6 +24,7 @@ void integrate(DemState& s) {
   const double sk = s.skin();
   const double lim2 = 0.25 * sk * sk;
   const Eigen::Matrix3Xd& x_ref = s.pairs.x_ref;
+  const bool orientation = s.params.track_orientation;
   const bool rebuild = parallel_any(n, [&](std::int64_t i) {
     Eigen::Vector3d v = p.v.col(i), w = p.omega.col(i);
     if (!(p.flags[static_cast<std::size_t>(i)] & kFixed)) {  // fixed: moves with its prescribed v, omega
@@ -41,7 +42,7 @@ void integrate(DemState& s) {
     p.x.col(i) += dt * v;
     // Quaternion: q <- exp(dt w / 2) q, with cos h and sin h / h (h = |w| dt / 2) to third order
     // (the rotation per step is < 1e-3 rad in any stable run: error < 1e-13), then renormalised.
-    const double wn2 = w.squaredNorm();
+    const double wn2 = orientation ? w.squaredNorm() : 0.0;
     if (wn2 > 0.0) {
       const double h2 = 0.25 * wn2 * dt * dt, c = 1.0 - 0.5 * h2, sh = 0.5 * dt * (1.0 - h2 / 6.0);
       const Eigen::Quaterniond dq(c, sh * w.x(), sh * w.y(), sh * w.z());

@@ -50,6 +50,9 @@ struct DemParams {
   double skin = 0.0;              ///< Verlet skin (m); 0 = 0.1 * mean radius
   double max_cells_per_particle = 8.0;
   bool sort_particles = true;     ///< reorder slots by cell at each neighbour rebuild (cache locality)
+  /// Integrate the orientation quaternions (-). Spheres need no orientation for their forces and
+  /// nothing in reactdem reads it, so it is off: about 80 instructions per particle-step saved.
+  bool track_orientation = false;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< (m/s^2)
   ServoSettings servo;
   BondParams bond;

@@ -29,22 +29,22 @@ RateInput rate_input(const ChemicalSystem& sys, const Brine& b, double si) {
 }
 }  // namespace
 
-// k(T) = k25 exp(-Ea/R (1/T - 1/298.15)); values computed by hand (python, R = 8.314462618 J/mol/K).
+// k(T) = k25 exp(-Ea/R (1/T - 1/298.15)); values computed by hand (python, R = 8.31446261815324 J/mol/K, CODATA 2018 exact).
 TEST(RateLaws, PalandriKharakaConstantsAt25And50C) {
   const auto cal = palandri_kharaka("calcite");
   ASSERT_EQ(cal->mechanisms.size(), 3u);
   // Relative 1e-12: the same closed-form expression, only round-off differs.
   EXPECT_NEAR(cal->mechanisms[0].k(298.15), 0.5011872336272722, 1e-12);
-  EXPECT_NEAR(cal->mechanisms[0].k(323.15), 0.7855435473519806, 1e-12);
-  EXPECT_NEAR(cal->mechanisms[1].k(323.15), 3.224831524387804e-06, 1e-18);
+  EXPECT_NEAR(cal->mechanisms[0].k(323.15), 0.7855435473454743, 1e-12);
+  EXPECT_NEAR(cal->mechanisms[1].k(323.15), 3.2248315243442143e-06, 1e-18);
   EXPECT_NEAR(cal->mechanisms[2].k(298.15), 0.0003311311214825911, 1e-16);
-  EXPECT_NEAR(cal->mechanisms[2].k(323.15), 0.0009995247892172004, 1e-15);
+  EXPECT_NEAR(cal->mechanisms[2].k(323.15), 0.0009995247891968488, 1e-15);
   const auto hem = palandri_kharaka("hematite");
   ASSERT_EQ(hem->mechanisms.size(), 2u);
-  EXPECT_NEAR(hem->mechanisms[0].k(323.15), 3.215444974792085e-09, 1e-21);
-  EXPECT_NEAR(hem->mechanisms[1].k(323.15), 1.982627300217423e-14, 1e-26);
+  EXPECT_NEAR(hem->mechanisms[0].k(323.15), 3.2154449746696515e-09, 1e-21);
+  EXPECT_NEAR(hem->mechanisms[1].k(323.15), 1.9826273001419313e-14, 1e-26);
   const auto dol = palandri_kharaka("dolomite_disordered");
-  EXPECT_NEAR(dol->mechanisms[0].k(323.15), 0.0019919618335824075, 1e-15);
+  EXPECT_NEAR(dol->mechanisms[0].k(323.15), 0.0019919618335410465, 1e-15);
   EXPECT_DOUBLE_EQ(dol->mechanisms[0].activities[0].second, 0.5);
   EXPECT_DOUBLE_EQ(dol->mechanisms[2].pco2_exponent, 0.5);
   EXPECT_THROW(palandri_kharaka("calcit"), rd::InputError);
@@ -61,7 +61,7 @@ TEST(RateLaws, TransitionStateRateAndAffinity) {
   const auto law = palandri_kharaka("calcite");
   RateInput in = rate_input(sys, b, 0.0);
   const double aH = std::pow(10.0, -b.state.ph());
-  const double far = 0.7855435473519806 * aH + 3.224831524387804e-06 + 0.0009995247892172004 * b.fugacity_co2_atm;
+  const double far = 0.7855435473454743 * aH + 3.2248315243442143e-06 + 0.0009995247891968488 * b.fugacity_co2_atm;
   in.log10_omega = -30.0;
   EXPECT_NEAR(law->specific_rate(in), far, 1e-12 * far);
   // PHREEQC's rate at this state (kinetics CSV, t = 0, A = 0.01 m2): 6.142883942e-4 mol/s.
@@ -217,7 +217,7 @@ TEST(RateLaws, ModifiersMatchTheirClosedForms) {
   EXPECT_NEAR(tl->specific_rate(in), r0 / (1.0 + r0 / 1e-5), tol * r0);
   // Activation-energy offset: every mechanism's k(T) times exp(-dEa/R (1/T - 1/298.15)).
   const auto ea = read("rate: {preset: palandri_kharaka_calcite, activation_energy_offset: 10 kJ/mol}\n");
-  const double f = std::exp(-1e4 / 8.314462618 * (1.0 / 323.15 - 1.0 / 298.15));
+  const double f = std::exp(-1e4 / 8.31446261815324 * (1.0 / 323.15 - 1.0 / 298.15));
   EXPECT_NEAR(ea->specific_rate(in), r0 * f, tol * r0 * f);
   // P_CO2 exponent 0.5 in the carbonate term: the carbonate mechanism's part changes by f_CO2^(0.5-1).
   const auto* pk = dynamic_cast<const TransitionStateRate*>(base.get());

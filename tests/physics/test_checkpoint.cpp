@@ -1,0 +1,132 @@
+// Checkpoints of the DEM engine: a run resumed from a checkpoint equals the uninterrupted run bit
+// for bit (positions, velocities, spins, bond forces and moments, contact history, walls, servo
+// state, events), through neighbour rebuilds and bond breaks on both sides of the checkpoint; a
+// damaged buffer is refused with the field it failed at.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "common/error.hpp"
+#include "dem/boundary.hpp"
+#include "dem/checkpoint.hpp"
+#include "../test_util.hpp"
+
+using namespace rd;
+using dem::DemEngine;
+
+namespace {
+
+dem::DemParams params() {
+  dem::DemParams p;
+  p.density_scaling = 100.0;
+  p.bond.sigma_c = p.bond.tau_c = 4e6;  // weak: bonds break during the loading
+  p.bond.strength_cv = 0.3;
+  std::visit([](auto& l) { l.mu_roll = 0.05; }, p.contact);  // rolling history is carried too
+  p.track_orientation = true;                                  // and the orientations
+  return p;
+}
+
+/// A small bonded cylinder under servo confinement with the top platen driven down.
+DemEngine loaded_sample() {
+  DemEngine e(params());
+  std::mt19937_64 rng(11);
+  dem::SampleSpec s = test::small_cylinder(0.4e-3, 0.6e-3, 2, 6);
+  dem::build_sample(e, s, rng);
+  e.install_bonds(rng);
+  dem::set_lateral(e, dem::WallMode::servo, 1e6);
+  const auto top = static_cast<std::size_t>(e.wall_with_role(dem::WallRole::top));
+  e.set_wall_control(top, {dem::WallMode::velocity, 0.0, 0.05});
+  return e;
+}
+
+void expect_same_state(const DemEngine& a, const DemEngine& b) {
+  // The byte images cover every field of the state; equal images mean a bit-identical state.
+  const std::vector<char> ca = a.checkpoint(), cb = b.checkpoint();
+  ASSERT_EQ(ca.size(), cb.size());
+  EXPECT_EQ(std::memcmp(ca.data(), cb.data(), ca.size()), 0);
+  // And the fields a user reads, directly (so a field missing from the image still fails here).
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.steps(), b.steps());
+  EXPECT_TRUE(a.particles().x == b.particles().x);
+  EXPECT_TRUE(a.particles().v == b.particles().v);
+  EXPECT_TRUE(a.particles().omega == b.particles().omega);
+  EXPECT_TRUE(a.particles().q == b.particles().q);
+  EXPECT_TRUE(a.bonds().fn == b.bonds().fn);
+  EXPECT_TRUE(a.bonds().fs == b.bonds().fs);
+  EXPECT_TRUE(a.bonds().mb == b.bonds().mb);
+  EXPECT_EQ(a.events().size(), b.events().size());
+  ASSERT_EQ(a.walls().size(), b.walls().size());
+  for (std::size_t w = 0; w < a.walls().size(); ++w) {
+    EXPECT_EQ(a.walls()[w].point, b.walls()[w].point);
+    EXPECT_EQ(a.walls()[w].stress, b.walls()[w].stress);
+  }
+  const dem::CylinderWall* ca_cyl = a.cylinder();
+  const dem::CylinderWall* cb_cyl = b.cylinder();
+  ASSERT_TRUE(ca_cyl != nullptr && cb_cyl != nullptr);
+  EXPECT_EQ(ca_cyl->radius, cb_cyl->radius);
+  EXPECT_EQ(a.neighbor_rebuilds(), b.neighbor_rebuilds());
+}
+
+TEST(Checkpoint, ResumedRunEqualsTheUninterruptedRunBitForBit) {
+  DemEngine straight = loaded_sample();
+  straight.run(1500);
+  const std::vector<char> bytes = straight.checkpoint();
+  const std::size_t broken_before = straight.events().size();
+  const long rebuilds_before = straight.neighbor_rebuilds();
+  straight.run(1500);
+  ASSERT_GT(straight.events().size(), broken_before) << "bonds must break after the checkpoint";
+  ASSERT_GT(straight.neighbor_rebuilds(), rebuilds_before) << "the lists must be rebuilt after the checkpoint";
+
+  DemEngine resumed(dem::DemParams{});  // other parameters: the checkpoint brings its own
+  resumed.restore(bytes);
+  resumed.run(1500);
+  expect_same_state(straight, resumed);
+}
+
+TEST(Checkpoint, RoundTripIsExactAndRelaxAfterResumeMatches) {
+  DemEngine a = loaded_sample();
+  a.run(500);
+  const auto bytes = a.checkpoint();
+  DemEngine b(dem::DemParams{});
+  b.restore(bytes);
+  EXPECT_EQ(b.checkpoint(), bytes);
+  dem::RelaxCriterion crit;
+  crit.max_steps = 2000;
+  const auto ra = a.relax(crit), rb = b.relax(crit);
+  EXPECT_EQ(ra.steps, rb.steps);
+  expect_same_state(a, b);
+}
+
+TEST(Checkpoint, DamagedBuffersAreRefusedWithTheField) {
+  DemEngine a = loaded_sample();
+  a.run(10);
+  const auto bytes = a.checkpoint();
+  DemEngine b(dem::DemParams{});
+  auto message = [&](std::vector<char> buf) {
+    try {
+      b.restore(buf);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string truncated = message(std::vector<char>(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2)));
+  EXPECT_NE(truncated.find("checkpoint field"), std::string::npos) << truncated;
+  EXPECT_NE(truncated.find("without --resume"), std::string::npos) << truncated;
+  auto with_byte = [&](std::size_t k, char c) {
+    std::string img(bytes.begin(), bytes.end());
+    img.replace(k, 1, 1, c);
+    return std::vector<char>(img.begin(), img.end());
+  };
+  EXPECT_NE(message(with_byte(0, 'X')).find("not a reactdem DEM checkpoint"), std::string::npos);
+  const std::string version = message(with_byte(8, 99));
+  EXPECT_NE(version.find("format 99"), std::string::npos) << version;
+  std::vector<char> trailing = bytes;
+  trailing.push_back(0);
+  EXPECT_NE(message(trailing).find("follow the end"), std::string::npos);
+  // The engine that refused a buffer keeps its state.
+  b.restore(bytes);
+  EXPECT_EQ(b.checkpoint(), bytes);
+}
+
+}  // namespace

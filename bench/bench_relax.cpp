@@ -52,6 +52,23 @@ int main(int argc, char** argv) {
               "\"prerelax_converged\": %s}\n",
               e.particles().size(), e.bonds().size(), omp_get_max_threads(), setup_s, pre.steps, pre.converged ? "true" : "false");
   const std::vector<char> start = e.checkpoint();
+  const SampleGeometry g0 = sample_geometry(e);
+  std::printf("{\"height0_m\": %.9e, \"radius0_m\": %.9e}\n", g0.height, g0.radius);
+  if (argc >= 7 && std::string(argv[6]) == "trace") {
+    // The approach to equilibrium after the shrink, every 10 steps, with the damped dynamics.
+    std::vector<std::int64_t> ids(e.bonds().id.begin(), e.bonds().id.end());
+    std::vector<double> radii(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) radii[k] = 0.99 * e.bonds().radius[static_cast<Eigen::Index>(k)];
+    e.set_bond_radii(ids, radii);
+    for (long s = 0; s <= 4000; s += 10) {
+      const SampleGeometry g = sample_geometry(e);
+      std::printf("{\"trace_step\": %ld, \"ratio\": %.3e, \"stress_error\": %.3e, \"height_m\": %.12e, \"radius_m\": %.12e, "
+                  "\"ke_J\": %.3e, \"elastic_J\": %.3e}\n",
+                  s, e.unbalanced_ratio(), servo_error(e.state()), g.height, g.radius, e.kinetic_energy(), e.elastic_energy());
+      e.run(10);
+    }
+    return 0;
+  }
 
   for (const double tol : {1e-2, 1e-3, 1e-4}) {
     for (const RelaxMethod method : {RelaxMethod::damped, RelaxMethod::fire}) {

@@ -90,6 +90,10 @@ AlterationScenario parse(ConfigDocument& doc) {
     a.relax.force_tolerance = r.number("force_tolerance", d.force_tolerance, Range::positive());
     a.relax.force_tolerance_segmented = r.number("force_tolerance_segmented", d.force_tolerance_segmented, Range::positive());
     a.relax.stress_tolerance = r.number("stress_tolerance", d.stress_tolerance, Range::positive());
+    a.relax.boundary_motion_tolerance = r.number("boundary_motion_tolerance", d.boundary_motion_tolerance, Range::non_negative());
+    a.relax.method = r.choice("method", {"damped", "fire"}, d.method == dem::RelaxMethod::fire ? "fire" : "damped") == "fire"
+                         ? dem::RelaxMethod::fire
+                         : dem::RelaxMethod::damped;
     a.relax.check_interval = r.integer("check_interval", d.check_interval, 1, 1'000'000);
     a.relax.max_steps = r.integer("max_steps", d.max_steps, 1);
     r.finish();

@@ -17,9 +17,11 @@
 // include each other (DESIGN.md).
 #pragma once
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 
 #include "dem/bonds.hpp"
+#include "common/constants.hpp"
 #include "dem/params.hpp"
 
 namespace rd::dem {
@@ -68,5 +70,77 @@ struct ParallelBondLaw {
     return p.rule == BondRadiusRule::mean ? p.lambda * 0.5 * (ri + rj) : p.lambda * (ri < rj ? ri : rj);
   }
 };
+
+
+// ---- inline: called for every bond at every step
+
+inline BondSection ParallelBondLaw::section(double R) {
+  const double A = kPi * R * R, I = 0.25 * kPi * R * R * R * R;
+  return {A, I, 2.0 * I};
+}
+
+inline std::uint8_t ParallelBondLaw::break_mode(double fn, const Eigen::Vector3d& fs, double mt, const Eigen::Vector3d& mb, double R,
+                                         double sigma_c, double tau_c) {
+  // P&C 2004 eq. (12)-(13): sigma_max = -Fn/A + |Ms| R/I, tau_max = |Fs|/A + |Mn| R/J. With
+  // R/I = 4/(A R) and R/J = 2/(A R): sigma = (-Fn + 4 |Ms| / R) / A, tau = (|Fs| + 2 |Mn| / R) / A,
+  // one division by A R; the test against the strengths needs none (sigma_c, tau_c > 0).
+  const double A = kPi * R * R, inv_r = 1.0 / R;
+  const double sigma_a = -fn + 4.0 * mb.norm() * inv_r;       // sigma * A (N)
+  const double tau_a = fs.norm() + 2.0 * std::fabs(mt) * inv_r;  // tau * A (N)
+  const double sc = sigma_c * A, tc = tau_c * A;
+  if (sigma_a >= sc || tau_a >= tc) return sigma_a * tc >= tau_a * sc ? 1 : 2;  // the larger ratio decides
+  return 0;
+}
+
+inline BondLoad ParallelBondLaw::update(BondStore& b, Eigen::Index k, const BondKinematics& q, double dt) const {
+  const Eigen::Vector3d d = q.xb - q.xa;
+  const double dist = d.norm();
+  const Eigen::Vector3d nrm = d / dist;
+  // Rotate the stored shear force and bending moment with the bond: tilt of the normal plus
+  // the mean spin about it (P&C 2004 sec. 2.2; as in PFC and LAMMPS bpm).
+  const Eigen::Vector3d tilt = b.n_prev.col(k).cross(nrm) + (0.5 * (q.wa + q.wb).dot(nrm) * dt) * nrm;
+  Eigen::Vector3d fs = b.fs.col(k), mb = b.mb.col(k);
+  fs += tilt.cross(fs);
+  mb += tilt.cross(mb);
+  fs -= fs.dot(nrm) * nrm;
+  mb -= mb.dot(nrm) * nrm;
+  const double gap_half = 0.5 * (dist - q.Ra - q.Rb);
+  // Branch vectors to the bond centre: ra = la n, rb = -lb n (one cross product each side, as
+  // in the contact loop).
+  const double la = q.Ra + gap_half, lb = q.Rb + gap_half;
+  const Eigen::Vector3d vr = (q.vb - q.va) - (la * q.wa + lb * q.wb).cross(nrm);
+  const double vn = vr.dot(nrm);
+  const Eigen::Vector3d vt = vr - vn * nrm;
+  const double R = b.radius[k];
+  const BondSection s = section(R);
+  const double knb = kn(q.Ra, q.Rb), ksb = knb / kn_kt;  // (Pa/m), P&C 2004 with L = Ri + Rj
+  const Eigen::Vector3d dw = (q.wb - q.wa) * dt;
+  const double dwn = dw.dot(nrm);
+  // P&C 2004 eq. (9)-(10): dFn = kn A dUn, dFs = -ks A dUs, dMn = -ks J dThn, dMs = -kn I dThs
+  const double fn = b.fn[k] - knb * s.A * vn * dt;
+  fs -= ksb * s.A * vt * dt;
+  const double mt = b.mt[k] - ksb * s.J * dwn;
+  mb -= knb * s.I * (dw - dwn * nrm);
+  b.fn[k] = fn;
+  b.fs.col(k) = fs;
+  b.mt[k] = mt;
+  b.mb.col(k) = mb;
+  b.n_prev.col(k) = nrm;
+  BondLoad out;
+  out.brk = break_mode(fn, fs, mt, mb, R, b.sigma_c[k], b.tau_c[k]);
+  if (out.brk) {
+    out.force_b.setZero();
+    out.torque_a.setZero();
+    out.torque_b.setZero();
+    return out;
+  }
+  const Eigen::Vector3d F = fn * nrm + fs;  // on b
+  const Eigen::Vector3d M = mt * nrm + mb;  // on b
+  const Eigen::Vector3d nxf = nrm.cross(F);
+  out.force_b = F;
+  out.torque_b = M - lb * nxf;
+  out.torque_a = -la * nxf - M;
+  return out;
+}
 
 }  // namespace rd::dem

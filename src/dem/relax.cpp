@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/boundary.hpp"
 #include "dem/engine.hpp"
 
 namespace rd::dem {
@@ -69,8 +70,37 @@ struct Fire {
 
 }  // namespace
 
+namespace {
+
+/// Boundary strains (-) of `now` against the start of the relax: axial, lateral (radius or the two
+/// widths), summed in absolute value over the boundary's degrees of freedom.
+double boundary_strain(const SampleGeometry& ref, const SampleGeometry& now) {
+  double e = ref.height > 0.0 ? std::fabs(now.height / ref.height - 1.0) : 0.0;
+  if (ref.radius > 0.0) e += std::fabs(now.radius / ref.radius - 1.0);
+  else {
+    if (ref.width_x > 0.0) e += std::fabs(now.width_x / ref.width_x - 1.0);
+    if (ref.width_y > 0.0) e += std::fabs(now.width_y / ref.width_y - 1.0);
+  }
+  return e;
+}
+
+/// Strain between two states, per degree of freedom, summed (-).
+double strain_between(const SampleGeometry& ref, const SampleGeometry& a, const SampleGeometry& b) {
+  double e = ref.height > 0.0 ? std::fabs(a.height - b.height) / ref.height : 0.0;
+  if (ref.radius > 0.0) e += std::fabs(a.radius - b.radius) / ref.radius;
+  else {
+    if (ref.width_x > 0.0) e += std::fabs(a.width_x - b.width_x) / ref.width_x;
+    if (ref.width_y > 0.0) e += std::fabs(a.width_y - b.width_y) / ref.width_y;
+  }
+  return e;
+}
+
+}  // namespace
+
 RelaxStats DemEngine::relax(const RelaxCriterion& crit) {
   RelaxStats r;
+  const SampleGeometry g_start = sample_geometry(*this);
+  SampleGeometry g_prev = g_start;
   int passes = 0;
   double ke_prev = kinetic_energy();
   const auto* cyl = cylinder();
@@ -99,7 +129,12 @@ RelaxStats DemEngine::relax(const RelaxCriterion& crit) {
     const double ke = kinetic_energy();
     const bool calm = ke >= 0.9 * ke_prev || ke == 0.0;
     ke_prev = ke;
-    passes = (r.unbalanced_ratio < tol && r.stress_error < crit.stress_tolerance) ? passes + 1 : 0;
+    const SampleGeometry g = sample_geometry(*this);
+    const double total = boundary_strain(g_start, g), last = strain_between(g_start, g, g_prev);
+    g_prev = g;
+    r.boundary_motion = total > 0.0 ? last / total : 0.0;
+    const bool at_rest = crit.boundary_motion_tolerance <= 0.0 || last <= crit.boundary_motion_tolerance * total;
+    passes = (r.unbalanced_ratio < tol && r.stress_error < crit.stress_tolerance && at_rest) ? passes + 1 : 0;
     if (passes >= 2 && calm) {
       r.converged = true;
       break;

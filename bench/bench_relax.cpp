@@ -4,6 +4,7 @@
 // bit for bit). The equilibrium each reaches is compared: sample height, porosity, mean stresses.
 //
 // usage: bench_relax [DIAMETER_MM HEIGHT_MM SEGMENTS_Z SEGMENTS_THETA] [THREADS]
+//   (bench/run_relax_bench.sh runs it and writes bench/results/relax_<date>_<commit>.md)
 //   default 1.27 2.54 10 12: the seed paper's sample (about 7,900 grains, 10 x 12 servo segments)
 // prints one JSON line per (method, tolerance): steps, converged, ratio, stress error, height_m,
 // porosity, axial_Pa, lateral_Pa, wall_s; and a first line with the sample and the set-up cost.
@@ -52,14 +53,18 @@ int main(int argc, char** argv) {
               "\"prerelax_converged\": %s}\n",
               e.particles().size(), e.bonds().size(), omp_get_max_threads(), setup_s, pre.steps, pre.converged ? "true" : "false");
   const std::vector<char> start = e.checkpoint();
-  const SampleGeometry g0 = sample_geometry(e);
-  std::printf("{\"height0_m\": %.9e, \"radius0_m\": %.9e}\n", g0.height, g0.radius);
-  if (argc >= 7 && std::string(argv[6]) == "trace") {
-    // The approach to equilibrium after the shrink, every 10 steps, with the damped dynamics.
+  // Every bond radius down by 1 % (the coupler's typical step), by bond id.
+  auto shrink_bonds = [&e] {
     std::vector<std::int64_t> ids(e.bonds().id.begin(), e.bonds().id.end());
     std::vector<double> radii(ids.size());
     for (std::size_t k = 0; k < ids.size(); ++k) radii[k] = 0.99 * e.bonds().radius[static_cast<Eigen::Index>(k)];
     e.set_bond_radii(ids, radii);
+  };
+  const SampleGeometry g0 = sample_geometry(e);
+  std::printf("{\"height0_m\": %.9e, \"radius0_m\": %.9e}\n", g0.height, g0.radius);
+  {
+    // The approach to equilibrium after the shrink, every 10 steps, with the damped dynamics.
+    shrink_bonds();
     for (long s = 0; s <= 4000; s += 10) {
       const SampleGeometry g = sample_geometry(e);
       std::printf("{\"trace_step\": %ld, \"ratio\": %.3e, \"stress_error\": %.3e, \"height_m\": %.12e, \"radius_m\": %.12e, "
@@ -67,20 +72,17 @@ int main(int argc, char** argv) {
                   s, e.unbalanced_ratio(), servo_error(e.state()), g.height, g.radius, e.kinetic_energy(), e.elastic_energy());
       e.run(10);
     }
-    return 0;
   }
 
+  for (const double motion : {0.0, RelaxCriterion{}.boundary_motion_tolerance})
   for (const double tol : {1e-2, 1e-3, 1e-4}) {
     for (const RelaxMethod method : {RelaxMethod::damped, RelaxMethod::fire}) {
       e.restore(start);
-      std::vector<std::int64_t> ids(e.bonds().id.begin(), e.bonds().id.end());
-      std::vector<double> radii(ids.size());
-      for (std::size_t k = 0; k < ids.size(); ++k) radii[k] = 0.99 * e.bonds().radius[static_cast<Eigen::Index>(k)];
-      e.set_bond_radii(ids, radii);
+      shrink_bonds();
       RelaxCriterion c;
       c.force_tolerance = c.force_tolerance_segmented = tol;
-      c.max_steps = 200000;
-      c.check_interval = 10;
+      c.max_steps = 40000;
+      c.boundary_motion_tolerance = motion;
       c.method = method;
       const auto t1 = std::chrono::steady_clock::now();
       const RelaxStats r = e.relax(c);
@@ -89,10 +91,10 @@ int main(int argc, char** argv) {
       // would it have passed this state already at the first check?
       const SampleGeometry g = sample_geometry(e);
       const Measurements m = e.measure();
-      std::printf("{\"method\": \"%s\", \"tolerance\": %g, \"steps\": %ld, \"converged\": %s, \"ratio\": %.3e, "
+      std::printf("{\"method\": \"%s\", \"boundary_motion_tolerance\": %g, \"tolerance\": %g, \"steps\": %ld, \"converged\": %s, \"ratio\": %.3e, "
                   "\"stress_error\": %.3e, \"height_m\": %.9e, \"porosity\": %.7f, \"axial_Pa\": %.6e, \"lateral_Pa\": %.6e, "
                   "\"wall_s\": %.2f}\n",
-                  method == RelaxMethod::fire ? "fire" : "damped", tol, r.steps, r.converged ? "true" : "false", r.unbalanced_ratio,
+                  method == RelaxMethod::fire ? "fire" : "damped", motion, tol, r.steps, r.converged ? "true" : "false", r.unbalanced_ratio,
                   r.stress_error, g.height, m.porosity, axial_stress(e), lateral_stress(e), wall);
       std::fflush(stdout);
     }
@@ -100,10 +102,7 @@ int main(int argc, char** argv) {
   // The old criterion (force ratio only, every 10 steps) right after the shrink.
   for (const double tol : {1e-2, 1e-3}) {
     e.restore(start);
-    std::vector<std::int64_t> ids(e.bonds().id.begin(), e.bonds().id.end());
-    std::vector<double> radii(ids.size());
-    for (std::size_t k = 0; k < ids.size(); ++k) radii[k] = 0.99 * e.bonds().radius[static_cast<Eigen::Index>(k)];
-    e.set_bond_radii(ids, radii);
+    shrink_bonds();
     long steps = 0;
     while (steps < 200000) {
       e.run(10);

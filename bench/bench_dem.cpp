@@ -4,7 +4,8 @@
 // down at 0.146 m/s, dt = 2e-8 s, skin 12.5 um, no local damping.
 //
 // usage: bench_dem PACKDIR MODE NSTEPS [REPLICATE] [THREADS]
-//   MODE hertz | bonded (parallel bonds on every initial contact, same compression)
+//   MODE hertz | bonded (parallel bonds on every initial contact, same compression) |
+//        bonded_intact (the same bonds, unbreakable: a constant bond count)
 //   REPLICATE 1 (8000 grains), 8 (2x2x2 copies: 64,000), or 0.125 (the grains of one octant: ~1000)
 // prints one JSON line: particles, bonds, steps, loop_s, particle_steps_per_s, threads, peak_rss_kb
 #include <omp.h>
@@ -30,7 +31,7 @@ static long peak_rss_kb() {
 int main(int argc, char** argv) {
   rd::default_passive_openmp_wait(argv);
   if (argc < 4) {
-    std::cerr << "usage: bench_dem PACKDIR hertz|bonded NSTEPS [REPLICATE] [THREADS]\n";
+    std::cerr << "usage: bench_dem PACKDIR hertz|bonded|bonded_intact NSTEPS [REPLICATE] [THREADS]\n";
     return 2;
   }
   const std::string dir = argv[1], mode = argv[2];
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
   p.bond.lambda = 0.5;
   p.bond.E = 1e9;
   p.bond.sigma_c = p.bond.tau_c = 1e6;  // as YADE's cohesive variant (yade_bench.py, coh = 1e6 Pa)
+  // bonded_intact: bonds that never break, so the bond count stays constant over the timed loop.
+  if (mode == "bonded_intact") p.bond.sigma_c = p.bond.tau_c = 1e30;
   p.bond.gap_tolerance = 0.0;
   DemEngine e(p);
 
@@ -106,11 +109,11 @@ int main(int argc, char** argv) {
   wall(WallRole::top, o + Eigen::Vector3d(0, 0, span[2]), {0, 0, -1}, 0.146);
   e.set_time_step(2e-8);
   std::size_t nb = 0;
-  if (mode == "bonded") {
+  if (mode == "bonded" || mode == "bonded_intact") {
     std::mt19937_64 rng(1);
     nb = e.install_bonds(rng);
   } else if (mode != "hertz") {
-    std::cerr << "MODE must be hertz or bonded, got '" << mode << "'\n";
+    std::cerr << "MODE must be hertz, bonded or bonded_intact, got '" << mode << "'\n";
     return 2;
   }
   e.step();  // set-up (first neighbour build) outside the timed loop, as the peers' "run" excludes setup

@@ -33,6 +33,8 @@ lmp_run lammps_2 2
 rd hertz_8k_2t hertz "$steps" 1 2
 rd bonded_8k_1t bonded "$steps" 1 1
 rd bonded_8k_2t bonded "$steps" 1 2
+rd bonded_intact_8k_1t bonded_intact "$steps" 1 1
+rd bonded_intact_8k_2t bonded_intact "$steps" 1 2
 rd hertz_1k_1t hertz "$steps" 0.125 1
 rd hertz_64k_1t hertz $((steps / 5)) 8 1
 rd hertz_64k_2t hertz $((steps / 5)) 8 2
@@ -62,6 +64,8 @@ res["ratios"] = {
   "hertz_vs_lammps_1core": ps("hertz_8k_1t") / ps("lammps_1"),
   "hertz_vs_lammps_2cores": ps("hertz_8k_2t") / ps("lammps_2"),
   "bonded_cost_over_hertz_1t": ps("hertz_8k_1t") / ps("bonded_8k_1t"),
+  "bonded_intact_cost_over_hertz_1t": ps("hertz_8k_1t") / ps("bonded_intact_8k_1t"),
+  "two_threads_over_one_hertz_8k": ps("hertz_8k_2t") / ps("hertz_8k_1t"),
   "cost_per_particle_step_64k_over_8k_1t": ps("hertz_8k_1t") / ps("hertz_64k_1t"),
   "cost_per_particle_step_1k_over_8k_1t": ps("hertz_8k_1t") / ps("hertz_1k_1t"),
 }

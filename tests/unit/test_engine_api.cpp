@@ -118,3 +118,48 @@ TEST(EngineApi, SampleBuilderIsDeterministicAndReachesPorosity) {
   // Radius expansion in a fixed box reaches the target porosity up to one grain's volume.
   EXPECT_NEAR(r1.porosity_packed, 0.40, 0.02);
 }
+
+// The coupler's seams: stable bond ids through breaks and removals, batched mutations with one
+// rebuild, and the snapshot by id.
+TEST(EngineApi, BondIdsSurviveRemovalsAndBatchesAndTheSnapshotIsById) {
+  DemEngine e(test::undamped_linear());
+  const double R = 40e-6;
+  for (int k = 0; k < 5; ++k) e.add_particle(Vector3d(k * 2 * R, 0, 0), R);  // a touching chain
+  std::vector<std::int64_t> bond_ids;
+  for (std::size_t k = 0; k + 1 < 5; ++k) bond_ids.push_back(e.add_bond(k, k + 1, dem::Mineral::calcite, 1e30, 1e30));
+  EXPECT_EQ(bond_ids, (std::vector<std::int64_t>{0, 1, 2, 3}));
+  e.step();
+  // Bond 1 dissolves (below removal_fraction of its radius), bond 2 thins: one call.
+  const double rb = e.bonds().radius[e.bond_slot_of(2)];
+  EXPECT_EQ(e.set_bond_radii({1, 2}, {1e-12, 0.5 * rb}), 1u);
+  EXPECT_EQ(e.bond_slot_of(1), -1);
+  ASSERT_GE(e.bond_slot_of(2), 0);
+  EXPECT_DOUBLE_EQ(e.bonds().radius[e.bond_slot_of(2)], 0.5 * rb);
+  EXPECT_EQ(e.bonds().id[static_cast<std::size_t>(e.bond_slot_of(3))], 3);
+  // Particles 0 and 4 leave together (their bonds 0 and 3 with cause "removed"), one rebuild.
+  const long rebuilds = e.neighbor_rebuilds();
+  e.remove_particles({0, 4});
+  EXPECT_EQ(e.neighbor_rebuilds(), rebuilds + 1);
+  EXPECT_EQ(e.slot_of(0), -1);
+  EXPECT_EQ(e.slot_of(4), -1);
+  EXPECT_EQ(e.bond_slot_of(0), -1);
+  EXPECT_EQ(e.bond_slot_of(3), -1);
+  ASSERT_EQ(e.events().size(), 3u);
+  EXPECT_EQ(e.events()[0].cause, dem::BreakCause::dissolved);
+  const dem::Snapshot s = e.snapshot();
+  EXPECT_EQ(s.id, (std::vector<std::int64_t>{1, 2, 3}));
+  for (std::size_t k = 0; k < s.id.size(); ++k)
+    EXPECT_EQ(s.x.col(static_cast<Eigen::Index>(k)), e.particles().x.col(e.slot_of(s.id[k])));
+  EXPECT_EQ(s.bond_id, (std::vector<std::int64_t>{2}));
+  EXPECT_EQ(s.bond_i, (std::vector<std::int64_t>{2}));
+  EXPECT_EQ(s.bond_j, (std::vector<std::int64_t>{3}));
+  EXPECT_DOUBLE_EQ(s.bond_radius[0], 0.5 * rb);
+  // Unknown ids are refused with the id named.
+  try {
+    e.remove_particles({0});
+    FAIL() << "a removed id was accepted";
+  } catch (const ModelError& err) {
+    EXPECT_NE(std::string(err.what()).find("particle id 0"), std::string::npos) << err.what();
+  }
+  EXPECT_THROW(e.set_bond_radii({1}, {1e-6}), ModelError);
+}

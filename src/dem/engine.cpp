@@ -249,6 +249,9 @@ std::size_t DemEngine::set_bond_radii(const std::vector<std::int64_t>& bond_ids,
     by_slot.emplace_back(slot, radii[k]);
   }
   std::sort(by_slot.begin(), by_slot.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = 1; k < by_slot.size(); ++k)
+    if (by_slot[k].first == by_slot[k - 1].first)
+      throw ModelError(fmt::format("set_bond_radii: bond id {} is listed twice", s_.b.id[static_cast<std::size_t>(by_slot[k].first)]));
   std::size_t gone = 0;
   for (const auto& [slot, r] : by_slot)
     if (!set_bond_radius(static_cast<std::size_t>(slot), r)) ++gone;
@@ -268,11 +271,12 @@ void DemEngine::set_particle_radius(std::size_t slot, double radius) {
 
 void DemEngine::set_particle_radii(const std::vector<std::int64_t>& ids, const std::vector<double>& radii) {
   if (ids.size() != radii.size()) throw ModelError(fmt::format("set_particle_radii: {} ids and {} radii", ids.size(), radii.size()));
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    const std::int64_t slot = slot_of(ids[k]);
-    if (slot < 0) throw ModelError(fmt::format("set_particle_radii: particle id {} is not in the model", ids[k]));
-    set_particle_radius(static_cast<std::size_t>(slot), radii[k]);
+  for (std::size_t k = 0; k < ids.size(); ++k) {  // all checked before any changes
+    if (slot_of(ids[k]) < 0) throw ModelError(fmt::format("set_particle_radii: particle id {} is not in the model", ids[k]));
+    if (!(radii[k] > 0.0))
+      throw ModelError(fmt::format("set_particle_radii: radius {:g} m for particle id {}; remove the particle instead", radii[k], ids[k]));
   }
+  for (std::size_t k = 0; k < ids.size(); ++k) set_particle_radius(static_cast<std::size_t>(slot_of(ids[k])), radii[k]);
 }
 
 void DemEngine::remove_particle(std::size_t slot) {
@@ -282,13 +286,17 @@ void DemEngine::remove_particle(std::size_t slot) {
 
 void DemEngine::remove_particles(const std::vector<std::int64_t>& ids) {
   if (ids.empty()) return;
+  std::vector<std::int64_t> sorted = ids;  // all checked before any changes
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    if (slot_of(sorted[k]) < 0) throw ModelError(fmt::format("remove_particles: particle id {} is not in the model", sorted[k]));
+    if (k > 0 && sorted[k] == sorted[k - 1]) throw ModelError(fmt::format("remove_particles: particle id {} is listed twice", sorted[k]));
+  }
   const HistoryKeyed h = collect_history(s_);
   ParticleStore& p = s_.p;
   BondStore& B = s_.b;
   for (const std::int64_t id : ids) {
-    const std::int64_t sl = slot_of(id);
-    if (sl < 0) throw ModelError(fmt::format("remove_particles: particle id {} is not in the model", id));
-    const auto slot = static_cast<std::size_t>(sl);
+    const auto slot = static_cast<std::size_t>(slot_of(id));
     // Its bonds leave first (descending order keeps the indices of the others valid).
     for (std::size_t k = B.size(); k-- > 0;)
       if (static_cast<std::size_t>(B.i[k]) == slot || static_cast<std::size_t>(B.j[k]) == slot) remove_bond(k, BreakCause::removed);

@@ -162,4 +162,10 @@ TEST(EngineApi, BondIdsSurviveRemovalsAndBatchesAndTheSnapshotIsById) {
     EXPECT_NE(std::string(err.what()).find("particle id 0"), std::string::npos) << err.what();
   }
   EXPECT_THROW(e.set_bond_radii({1}, {1e-6}), ModelError);
+  EXPECT_THROW(e.set_bond_radii({2, 2}, {1e-6, 1e-6}), ModelError);
+  EXPECT_THROW(e.remove_particles({2, 2}), ModelError);
+  EXPECT_THROW(e.set_particle_radii({1, 2}, {R, -1.0}), ModelError);
+  EXPECT_EQ(e.particles().size(), 3u);  // a refused batch changes nothing
+  EXPECT_DOUBLE_EQ(e.particles().radius[e.slot_of(1)], R);
+  EXPECT_DOUBLE_EQ(e.bonds().radius[e.bond_slot_of(2)], 0.5 * rb);
 }

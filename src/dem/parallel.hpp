@@ -8,8 +8,12 @@
 namespace rd::dem {
 
 // Below this many items a loop runs on one thread: a parallel region costs more than the work.
-// (Results do not depend on it: every loop writes its own slots.)
-constexpr std::int64_t kParallelMin = 512;
+// (Results do not depend on it: every loop writes its own slots.) Measured on the 2-vCPU EPYC VM
+// with passive waiting (bench_dem hertz, 5000 steps): 988 grains take 0.79 s on 1 thread and
+// 1.08 s on 2 (each of the ~5 regions per step costs ~15 us to wake the team); 8000 grains 7.5 s
+// and 6.4 s. The break-even of a linear fit is about 2,500 items. Fusing the step into one region
+// would lower it (issue 11, later work).
+constexpr std::int64_t kParallelMin = 2500;
 
 /// Runs f(i) for i in [0, n): on the OpenMP team (dynamic chunks of 64: the cores of a shared
 /// machine do not run at the same speed, and grains near walls have fewer neighbours) when n is

@@ -191,6 +191,7 @@ template <class A, class S> void io_state(A& a, S& s) {
   a.io("params.max_cells_per_particle", P.max_cells_per_particle);
   a.io("params.sort_particles", P.sort_particles);
   a.io("params.track_orientation", P.track_orientation);
+  a.io("params.parallel_min_items", P.parallel_min_items);
   a.io("params.gravity", P.gravity);
   a.io("params.servo.alpha", P.servo.alpha);
   a.io("params.servo.v_max", P.servo.v_max);

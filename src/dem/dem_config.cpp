@@ -100,6 +100,7 @@ DemParams parse_dem_params(ConfigNode dem) {
     p.skin = n.quantity("skin", Dim::length, d.skin, Range::non_negative());
     p.max_cells_per_particle = n.number("max_cells_per_particle", d.max_cells_per_particle, Range::between(1.0, 1e6));
     p.sort_particles = n.boolean("sort_particles", d.sort_particles);
+    p.parallel_min_items = n.integer("parallel_min_items", d.parallel_min_items, 0, 1'000'000'000);
     n.finish();
   }
   dem.finish();

@@ -17,7 +17,7 @@ void compute_forces(DemState& s) {
   const PairState& ps = s.pairs;
   const BondResults& br = s.bres;
   const auto n = static_cast<std::int64_t>(p.size());
-  parallel_for(n, [&](std::int64_t i) {
+  parallel_for(n, s.params.parallel_min_items, [&](std::int64_t i) {
     Eigen::Vector3d f = p.f.col(i), t = p.torque.col(i);
     for (std::int32_t r = nl.rev_offset[static_cast<std::size_t>(i)]; r < nl.rev_offset[static_cast<std::size_t>(i) + 1]; ++r) {
       const std::int32_t e = nl.rev_entry[static_cast<std::size_t>(r)];

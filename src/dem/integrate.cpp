@@ -25,7 +25,7 @@ void integrate(DemState& s) {
   const double lim2 = 0.25 * sk * sk;
   const Eigen::Matrix3Xd& x_ref = s.pairs.x_ref;
   const bool orientation = s.params.track_orientation;
-  const bool rebuild = parallel_any(n, [&](std::int64_t i) {
+  const bool rebuild = parallel_any(n, s.params.parallel_min_items, [&](std::int64_t i) {
     Eigen::Vector3d v = p.v.col(i), w = p.omega.col(i);
     if (!(p.flags[static_cast<std::size_t>(i)] & kFixed)) {  // fixed: moves with its prescribed v, omega
       const double m = p.mass[i] * scale, I = p.inertia[i] * scale;

@@ -23,6 +23,7 @@ dem::DemParams params() {
   p.bond.strength_cv = 0.3;
   std::visit([](auto& l) { l.mu_roll = 0.05; }, p.contact);  // rolling history is carried too
   p.track_orientation = true;                                  // and the orientations
+  p.parallel_min_items = 0;                                    // every loop on the team
   return p;
 }
 

@@ -70,7 +70,9 @@ TEST(Servo, CylinderSegmentsHoldConfiningStressDuringAxialLoading) {
 namespace {
 std::vector<double> run_small(int threads, unsigned seed) {
   omp_set_num_threads(threads);
-  DemEngine e(params());
+  dem::DemParams p = params();
+  p.parallel_min_items = 0;  // every loop on the team, however small the sample
+  DemEngine e(p);
   std::mt19937_64 rng(seed);
   dem::build_sample(e, small_cylinder(), rng);
   e.install_bonds(rng);

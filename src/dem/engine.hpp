@@ -106,7 +106,10 @@ class DemEngine {
   /// Steps under the current boundary conditions (servos active) until the criterion holds
   /// (relax.hpp), or its step budget is spent.
   RelaxStats relax(const RelaxCriterion& criterion);
-  /// relax() with the force-ratio tolerance and step budget given, other criteria at defaults.
+  /// The force-ratio-only relax (checked every 10 steps) that the sample builder's genesis stages
+  /// use, in fixed containers where nothing creeps. It can pass a sample still settling under
+  /// servos (docs/dem.md); everything after genesis uses relax(RelaxCriterion). Moving the builder
+  /// to the full criterion changes every sample and is left for later.
   RelaxStats relax(double tolerance, long max_steps);
 
   // ----- coupler API (hold ids, not slots: slots change at removals and neighbour rebuilds)

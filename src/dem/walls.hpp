@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "common/constants.hpp"
+
 namespace rd::dem {
 
 enum class WallMode : std::uint8_t { fixed, velocity, servo };
@@ -88,7 +90,7 @@ struct CylinderWall {
   }
   /// Area of segment k (m^2): r_k * (2 pi / n_theta) * (z_hi - z_lo) / n_z.
   double segment_area(std::size_t k) const {
-    return radius[k] * (6.283185307179586 / n_theta) * (z_hi - z_lo) / n_z;
+    return radius[k] * (2.0 * kPi / n_theta) * (z_hi - z_lo) / n_z;
   }
   /// Mean radial stress of the wall: total force over total area (Pa), compression positive.
   double mean_stress() const {

@@ -15,7 +15,6 @@ using dem::DemEngine;
 using Eigen::Vector3d;
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 constexpr double R = 40e-6;         // grain radius (m)
 constexpr double gap = 0.02 * R;    // bonded across a small gap: no contact force
 constexpr double L = 2 * R;         // Ri + Rj

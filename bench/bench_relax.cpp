@@ -87,8 +87,6 @@ int main(int argc, char** argv) {
       const auto t1 = std::chrono::steady_clock::now();
       const RelaxStats r = e.relax(c);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-      // The force-ratio-only test the engine used before (checked every 10 steps from the shrink):
-      // would it have passed this state already at the first check?
       const SampleGeometry g = sample_geometry(e);
       const Measurements m = e.measure();
       std::printf("{\"method\": \"%s\", \"boundary_motion_tolerance\": %g, \"tolerance\": %g, \"steps\": %ld, \"converged\": %s, \"ratio\": %.3e, "

@@ -21,9 +21,6 @@ template <class T, class A> struct is_vec<std::vector<T, A>> : std::true_type {}
 class Writer {
  public:
   std::vector<char> out;
-  [[noreturn]] void fail(const char* name, const std::string& why) const {
-    throw ModelError(fmt::format("checkpoint field '{}': {}", name, why));
-  }
   void raw(const void* p, std::size_t n) {
     const auto* c = static_cast<const char*>(p);
     out.insert(out.end(), c, c + n);

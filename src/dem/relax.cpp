@@ -72,19 +72,8 @@ struct Fire {
 
 namespace {
 
-/// Boundary strains (-) of `now` against the start of the relax: axial, lateral (radius or the two
-/// widths), summed in absolute value over the boundary's degrees of freedom.
-double boundary_strain(const SampleGeometry& ref, const SampleGeometry& now) {
-  double e = ref.height > 0.0 ? std::fabs(now.height / ref.height - 1.0) : 0.0;
-  if (ref.radius > 0.0) e += std::fabs(now.radius / ref.radius - 1.0);
-  else {
-    if (ref.width_x > 0.0) e += std::fabs(now.width_x / ref.width_x - 1.0);
-    if (ref.width_y > 0.0) e += std::fabs(now.width_y / ref.width_y - 1.0);
-  }
-  return e;
-}
-
-/// Strain between two states, per degree of freedom, summed (-).
+/// Boundary strain from state `b` to state `a`, relative to the dimensions of `ref` (-): axial from
+/// the platens, lateral from the cylinder radius or the two box widths, summed in absolute value.
 double strain_between(const SampleGeometry& ref, const SampleGeometry& a, const SampleGeometry& b) {
   double e = ref.height > 0.0 ? std::fabs(a.height - b.height) / ref.height : 0.0;
   if (ref.radius > 0.0) e += std::fabs(a.radius - b.radius) / ref.radius;
@@ -130,7 +119,7 @@ RelaxStats DemEngine::relax(const RelaxCriterion& crit) {
     const bool calm = ke >= 0.9 * ke_prev || ke == 0.0;
     ke_prev = ke;
     const SampleGeometry g = sample_geometry(*this);
-    const double total = boundary_strain(g_start, g), last = strain_between(g_start, g, g_prev);
+    const double total = strain_between(g_start, g, g_start), last = strain_between(g_start, g, g_prev);
     g_prev = g;
     r.boundary_motion = total > 0.0 ? last / total : 0.0;
     const bool at_rest = crit.boundary_motion_tolerance <= 0.0 || last <= crit.boundary_motion_tolerance * total;

@@ -12,3 +12,4 @@ else()
   set(REACTDEM_YAML yaml-cpp)
 endif()
 find_package(NLopt REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the scenario text in the provenance

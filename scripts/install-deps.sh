@@ -8,7 +8,7 @@ set -euo pipefail
 pkgs=(build-essential cmake g++ pkg-config git
       libeigen3-dev libyaml-cpp-dev libhdf5-dev libcli11-dev libfmt-dev libspdlog-dev
       nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
-      libsundials-dev libnlopt-cxx-dev libcgal-dev libboost-dev
+      libsundials-dev libnlopt-cxx-dev libcgal-dev libboost-dev libssl-dev
       python3 python3-numpy python3-matplotlib python3-h5py)
 if [[ "${1:-}" == "--peers" ]]; then pkgs+=(lammps openmpi-bin valgrind yade paraview python3-paraview xvfb xauth); fi
 missing=()

@@ -2,6 +2,8 @@ add_library(reactdem_app_lib
   progress.cpp
   provenance.cpp
   run_output.cpp
+  run_control.cpp
+  run_checkpoint.cpp
   sample_file.cpp
   ensemble.cpp
   studies.cpp
@@ -14,7 +16,8 @@ add_library(reactdem_app_lib
   diagnose_models.cpp
   diagnose_study.cpp)
 reactdem_module_includes(reactdem_app_lib app)
-target_link_libraries(reactdem_app_lib PUBLIC reactdem_analysis reactdem_coupler reactdem_dem reactdem_pore reactdem_chem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json NLopt::nlopt)
+target_link_libraries(reactdem_app_lib PUBLIC reactdem_analysis reactdem_coupler reactdem_dem reactdem_pore reactdem_chem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json NLopt::nlopt
+  OpenSSL::Crypto)
 target_compile_definitions(reactdem_app_lib PRIVATE
   REACTDEM_GIT_COMMIT="${REACTDEM_GIT_COMMIT}"
   REACTDEM_VERSION="${PROJECT_VERSION}"

@@ -19,6 +19,7 @@
 #include "app/pore_bridge.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
+#include "app/run_control.hpp"
 #include "app/run_output.hpp"
 #include "chem/thermo_db.hpp"
 #include "common/error.hpp"
@@ -243,7 +244,12 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
   const auto wall0 = std::chrono::steady_clock::now();
-  RunOutput out(opt.out, doc->effective(), provenance(threads));
+  RunOutput out(opt.out, doc->effective(), provenance(threads, opt.command_line, doc->text()));
+  RunControl control(sc.base.output.checkpoint_interval, opt.time_limit);
+  const std::string resume_hint = fmt::format(
+      "alteration runs do not resume yet: run.h5 in {} (status partial) holds what was done; run the scenario again to "
+      "start over",
+      opt.out.string());
   Progress progress(opt.quiet, opt.out / "run.log");
   dem::DemEngine engine(sc.base.dem);
   std::mt19937_64 rng(sc.base.seed);
@@ -266,7 +272,6 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   io::Table& hist = out.history("alteration", coupler::alteration_columns(sc.phase_names));
   const double snap_every = sc.spec.duration / static_cast<double>(sc.base.output.snapshots - 1);
   double next_snap = 0.0, last_snap_t = -1.0;
-  auto last_ckpt = std::chrono::steady_clock::now();
   const double share = sc.then_triaxial ? 0.4 : 0.7;
   const coupler::PermeabilityProbe probe = [](const dem::DemEngine& e) {
     const pore::PoreNetwork net = pore::build_network(coupler::packing_from_engine(e));
@@ -284,11 +289,11 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
           while (next_snap <= r.t * (1.0 + 1e-12)) next_snap += snap_every;
         }
         progress.update("alteration", e.steps(), r.t, 0.3 + share * std::fmin(1.0, r.t / sc.spec.duration));
-        const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last_ckpt).count() > sc.base.output.checkpoint_interval) {
+        if (control.checkpoint_due()) {
           out.set_events(0, e.events());
           out.write(false);
-          last_ckpt = now;
+          control.checkpoint_written();
+          control.stop_if_asked(resume_hint);
         }
       },
       probe, &model);
@@ -349,9 +354,12 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["unbooked_mol"] = unbooked;
   }
   if (sc.then_triaxial) {
-    const SeriesResult before = run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, last_ckpt);
+    const SeriesCheckpoint partial = [&](const SeriesState&) { out.write(false); };
+    const SeriesResult before =
+        run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, control, partial, resume_hint);
     const SeriesResult after = run_triaxial_series(engine, sc.base, out, progress, "altered_", 0.85, 0.15,
-                                                   1 + static_cast<int>(sc.base.confining.size()), last_ckpt);
+                                                   1 + static_cast<int>(sc.base.confining.size()), control, partial,
+                                                   resume_hint);
     nlohmann::json cmp = nlohmann::json::array();
     for (std::size_t k = 0; k < sc.base.confining.size(); ++k) {
       const auto& u = before.tests[k];

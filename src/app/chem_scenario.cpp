@@ -432,7 +432,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
       {"database", sc.chem->database_file},
       {"database_warnings", sc.chem->db.warnings},
       {"run", {{"wall_time_s", wall}}}};
-  RunOutput out(opt.out, doc->effective(), provenance(1));
+  RunOutput out(opt.out, doc->effective(), provenance(1, opt.command_line, doc->text()));
   io::Table& h = out.history("kinetics", cols);
   h = table;
   out.write(true);

@@ -1,5 +1,7 @@
 // reactdem command line. Every error ends here as one clear message and a non-zero status:
-// 2 bad input, 3 model/solver failure, 4 file I/O failure, 1 anything else. Never a stack trace.
+// 2 bad input, 3 model/solver failure, 4 file I/O failure, 5 stopped early with a checkpoint
+// (SIGINT, SIGTERM, --time-limit; `reactdem run --resume OUT` continues), 1 anything else.
+// Never a stack trace.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -20,6 +22,33 @@
 #include "pore/conductance.hpp"
 #include "common/error.hpp"
 #include "io/atomic_file.hpp"
+#include "app/run_checkpoint.hpp"
+#include "common/text.hpp"
+
+#include <optional>
+
+namespace {
+/// The headline numbers of a compression or triaxial run on stdout.
+void print_compression(const nlohmann::json& s, const std::string& out_dir) {
+  fmt::print("reactdem: {} particles, {} bonds, porosity {:.3f}\n", s["sample"]["particles"].get<long>(),
+             s["sample"]["bonds"].get<long>(), s["sample"]["porosity"].get<double>());
+  for (const auto& c : s["triaxial"]) {
+    fmt::print("  sigma_3 {:.3g} MPa: peak q {:.3f} MPa at axial strain {:.4f}, E50 {:.3g} GPa, nu {:.3f}, BIp {:.3f}\n",
+               c["confining_stress_Pa"].get<double>() / 1e6, c["peak_deviatoric_stress_Pa"].get<double>() / 1e6,
+               c["axial_strain_at_peak"].get<double>(), c["young_modulus_Pa"].get<double>() / 1e9,
+               c["poisson_ratio"].get<double>(), c["brittleness_index"].get<double>());
+    fmt::print("    bonds broken: {} tension, {} shear; max inertia number {:.2e}\n",
+               c["bonds_broken_tension"].get<long>(), c["bonds_broken_shear"].get<long>(),
+               c["max_inertia_number"].get<double>());
+  }
+  if (s.contains("mohr_coulomb"))
+    fmt::print("  Mohr-Coulomb: cohesion {:.3f} MPa, friction angle {:.1f} deg\n",
+               s["mohr_coulomb"]["cohesion_Pa"].get<double>() / 1e6,
+               s["mohr_coulomb"]["friction_angle_deg"].get<double>());
+  fmt::print("  wall time {:.1f} s; results in {}/ (summary.json, run.h5, run.xdmf, histories/*.csv)\n",
+             s["run"]["wall_time_s"].get<double>(), out_dir);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   rd::default_passive_openmp_wait(argv);
@@ -40,7 +69,18 @@ int main(int argc, char** argv) {
   cmd_run->add_flag("--quiet,-q", run.quiet, "no progress output");
   cmd_run->add_option("--set", run.overrides, "override a scenario value: KEY.PATH=VALUE (repeatable)");
   bool check_only = false;
-  cmd_run->add_flag("--check", check_only, "validate the scenario and print the effective configuration; run nothing");
+  auto* opt_check = cmd_run->add_flag("--check", check_only, "validate the scenario and print the effective configuration; run nothing");
+  std::string resume_dir, time_limit;
+  auto* opt_resume = cmd_run->add_option("--resume", resume_dir,
+                                         "continue the interrupted run in this folder from its checkpoint.bin (the "
+                                         "scenario and overrides come from the checkpoint)")
+                         ->check(named_folder);
+  opt_resume->excludes("scenario")->excludes("--set")->excludes("--out")->excludes(opt_check);
+  auto* opt_overwrite = cmd_run->add_flag("--overwrite", run.overwrite,
+                                          "start again in a folder that holds an interrupted run's checkpoint (discards it)");
+  opt_overwrite->excludes(opt_resume);
+  cmd_run->add_option("--time-limit", time_limit,
+                      "wall time after which the run writes its checkpoint and stops with status 5, e.g. 2h or 30min");
 
   rd::app::RunOptions smp;
   std::string smp_out = "sample";
@@ -147,9 +187,42 @@ int main(int argc, char** argv) {
     return std::string(e.what()).find("does not exist") != std::string::npos ? 4 : 2;
   }
 
+  rd::install_stop_handlers();
   try {
     if (cmd_run->parsed()) {
       run.out = out_dir;
+      run.command_line.assign(argv, argv + argc);
+      if (!time_limit.empty()) {
+        std::string why;
+        const auto t = rd::parse_quantity(time_limit, rd::Dim::time, &why);
+        if (!t || !(*t > 0.0)) throw rd::InputError(fmt::format("--time-limit '{}': {}", time_limit, t ? "must be positive" : why));
+        run.time_limit = *t;
+      }
+      if (!resume_dir.empty()) {
+        run.out = resume_dir;
+        run.resume = true;
+        out_dir = resume_dir;
+        const rd::app::RunCheckpoint c = rd::app::read_run_checkpoint(run.out);
+        if (c.kind != "compression")
+          throw rd::InputError(fmt::format("{}/{}: a checkpoint of a {} run; only compression and triaxial runs resume",
+                                           resume_dir, rd::app::kCheckpointFile, c.kind));
+        run.scenario_file.clear();
+      }
+      // The folder: cleared of a finished run, refused when it holds an interrupted one (unless
+      // --resume or --overwrite), and locked against a second run (run_checkpoint.hpp).
+      std::optional<rd::io::FolderLock> lock;
+      if (!check_only) {
+        const auto cleared = rd::app::prepare_run_folder(run.out, run.resume, run.overwrite);
+        if (!run.quiet && !cleared.empty())
+          fmt::print(stderr, "reactdem: cleared the previous run's outputs from {}: {}\n", out_dir, rd::join(cleared, ", "));
+        rd::io::ensure_dir(run.out);
+        lock.emplace(run.out);
+      }
+      if (run.resume) {
+        const nlohmann::json s = rd::app::run_scenario(run);
+        if (!run.quiet) print_compression(s, out_dir);
+        return 0;
+      }
       auto peek = rd::app::load_scenario(run);
       const bool batch = rd::app::scenario_kind(*peek) == "batch";
       const bool transport = rd::app::scenario_kind(*peek) == "transport";
@@ -219,25 +292,7 @@ int main(int argc, char** argv) {
         return 0;
       }
       const nlohmann::json s = rd::app::run_scenario(run);
-      if (!run.quiet) {
-        fmt::print("reactdem: {} particles, {} bonds, porosity {:.3f}\n", s["sample"]["particles"].get<long>(),
-                   s["sample"]["bonds"].get<long>(), s["sample"]["porosity"].get<double>());
-        for (const auto& c : s["triaxial"]) {
-          fmt::print("  sigma_3 {:.3g} MPa: peak q {:.3f} MPa at axial strain {:.4f}, E50 {:.3g} GPa, nu {:.3f}, BIp {:.3f}\n",
-                     c["confining_stress_Pa"].get<double>() / 1e6, c["peak_deviatoric_stress_Pa"].get<double>() / 1e6,
-                     c["axial_strain_at_peak"].get<double>(), c["young_modulus_Pa"].get<double>() / 1e9,
-                     c["poisson_ratio"].get<double>(), c["brittleness_index"].get<double>());
-          fmt::print("    bonds broken: {} tension, {} shear; max inertia number {:.2e}\n",
-                     c["bonds_broken_tension"].get<long>(), c["bonds_broken_shear"].get<long>(),
-                     c["max_inertia_number"].get<double>());
-        }
-        if (s.contains("mohr_coulomb"))
-          fmt::print("  Mohr-Coulomb: cohesion {:.3f} MPa, friction angle {:.1f} deg\n",
-                     s["mohr_coulomb"]["cohesion_Pa"].get<double>() / 1e6,
-                     s["mohr_coulomb"]["friction_angle_deg"].get<double>());
-        fmt::print("  wall time {:.1f} s; results in {}/ (summary.json, run.h5, run.xdmf, histories/*.csv)\n",
-                   s["run"]["wall_time_s"].get<double>(), out_dir);
-      }
+      if (!run.quiet) print_compression(s, out_dir);
     } else if (cmd_sample->parsed()) {
       smp.out = smp_out;
       const nlohmann::json s = rd::app::make_sample(smp);
@@ -334,6 +389,9 @@ int main(int argc, char** argv) {
   } catch (const rd::IoError& e) {
     fmt::print(stderr, "reactdem: file error: {}\n", e.what());
     return 4;
+  } catch (const rd::StopRequested& e) {
+    fmt::print(stderr, "reactdem: {}\n", e.what());
+    return 5;
   } catch (const std::exception& e) {
     fmt::print(stderr, "reactdem: unexpected error: {}\n", e.what());
     return 1;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <fmt/format.h>
 #include <omp.h>
+#include <openssl/evp.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -17,13 +18,22 @@
 
 namespace rd::app {
 
-nlohmann::json provenance(int threads) {
+std::string sha256_hex(const std::string& text) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  if (EVP_Digest(text.data(), text.size(), md, &n, EVP_sha256(), nullptr) != 1) return "unavailable";
+  std::string hex;
+  for (unsigned int k = 0; k < n; ++k) hex += fmt::format("{:02x}", md[k]);
+  return hex;
+}
+
+nlohmann::json provenance(int threads, const std::vector<std::string>& command_line, const std::string& scenario_text) {
   char host[256] = {0};
   gethostname(host, sizeof(host) - 1);
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char date[64];
   std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return {
+  nlohmann::json p = {
       {"program", "reactdem"},
       {"version", REACTDEM_VERSION},
       {"git_commit", REACTDEM_GIT_COMMIT},
@@ -40,7 +50,11 @@ nlohmann::json provenance(int threads) {
       {"threads", threads},
       {"host", host},
       {"date_utc", date},
+      {"dirty_tree", std::string(REACTDEM_GIT_COMMIT).ends_with("-dirty")},
   };
+  if (!command_line.empty()) p["command_line"] = command_line;
+  if (!scenario_text.empty()) p["scenario_sha256"] = sha256_hex(scenario_text);
+  return p;
 }
 
 }  // namespace rd::app

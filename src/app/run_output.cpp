@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "common/archive.hpp"
 #include "common/error.hpp"
 #include "common/text.hpp"
 #include "io/atomic_file.hpp"
@@ -188,6 +189,97 @@ void RunOutput::write_summary(nlohmann::json summary) const {
   summary["provenance"] = provenance_;
   summary["effective_config"] = config_;
   io::write_text_atomic(dir_ / "summary.json", summary.dump(2) + "\n");
+}
+
+template <class A, class O> void io_output(A& a, O& o) {
+  // Maps go as a count and (key, value) entries in key order; the reader rebuilds them.
+  auto map_io = [&](const char* what, auto& m, auto&& entry) {
+    std::uint64_t n = m.size();
+    a.io(what, n);
+    if constexpr (A::reading) {
+      if (n > a.in.size() - a.pos) a.fail(what, "a count past the end");
+      for (std::uint64_t k = 0; k < n; ++k) {
+        typename std::remove_reference_t<decltype(m)>::key_type key{};
+        a.io("key", key);
+        entry(m[key]);
+      }
+    } else {
+      for (auto& [key, value] : m) {
+        a.io("key", key);
+        entry(value);
+      }
+    }
+  };
+  map_io("histories", o.histories_, [&](auto& t) {
+    a.io("columns", t.columns);
+    a.count("data", t.data);
+    for (auto& c : t.data) a.io("column", c);
+  });
+  a.count("snapshots", o.snapshots_);
+  for (auto& s : o.snapshots_) {
+    a.io("time", s.time);
+    a.io("label", s.label);
+    a.io("position", s.position);
+    a.io("velocity", s.velocity);
+    a.io("force", s.force);
+    a.io("radius", s.radius);
+    a.io("id", s.id);
+    a.io("mineral", s.mineral);
+    a.io("connectivity", s.connectivity);
+    a.io("bond_id", s.bond_id);
+    a.io("cement", s.cement);
+    a.io("bond_radius", s.bond_radius);
+    a.io("bond_normal_force", s.bond_normal_force);
+    a.io("bond_force", s.bond_force);
+  }
+  map_io("events", o.events_, [&](auto& list) {
+    a.count("count", list);
+    for (auto& e : list) {
+      a.io("bond_id", e.bond_id);
+      a.io("particle_i", e.particle_i);
+      a.io("particle_j", e.particle_j);
+      a.io("time", e.time);
+      a.io("position", e.position);
+      a.io("cause", e.cause);
+      if constexpr (A::reading)
+        if (e.cause > dem::BreakCause::removed) a.fail("cause", "an unknown break cause");
+    }
+  });
+  map_io("points", o.points_, [&](auto& p) {
+    a.io("name", p.name);
+    a.io("time", p.time);
+    a.io("position", p.position);
+    a.count("fields", p.fields);
+    for (auto& f : p.fields) {
+      a.io("name", f.name);
+      a.io("unit", f.unit);
+      a.io("values", f.values);
+    }
+  });
+  map_io("datasets", o.datasets_, [&](auto& d) {
+    a.io("values", d.first);
+    a.io("unit", d.second);
+  });
+}
+
+std::vector<char> RunOutput::save() const {
+  ArchiveWriter w;
+  w.tag("RDRUNOUTPUT1");
+  io_output(w, *this);
+  return std::move(w.out);
+}
+
+void RunOutput::load(const std::vector<char>& bytes) {
+  ArchiveReader r(bytes, "reactdem run-output checkpoint of format 1", "start the run again without --resume");
+  r.tag("RDRUNOUTPUT1");
+  RunOutput o(dir_, config_, provenance_);
+  io_output(r, o);
+  r.finish();
+  histories_ = std::move(o.histories_);
+  snapshots_ = std::move(o.snapshots_);
+  events_ = std::move(o.events_);
+  points_ = std::move(o.points_);
+  datasets_ = std::move(o.datasets_);
 }
 
 io::Table read_history(const std::string& h5file, const std::string& name) {

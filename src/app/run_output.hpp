@@ -63,6 +63,10 @@ class RunOutput {
   /// Writes summary.json atomically (the provenance and effective config are added).
   void write_summary(nlohmann::json summary) const;
   const std::filesystem::path& dir() const { return dir_; }
+  /// Everything added so far (histories, snapshots, events, point fields, datasets) as archive
+  /// bytes for a run checkpoint, and back (config and provenance are the running process's own).
+  std::vector<char> save() const;
+  void load(const std::vector<char>& bytes);
 
  private:
   std::filesystem::path dir_;
@@ -72,6 +76,7 @@ class RunOutput {
   std::map<int, std::vector<dem::BondEvent>> events_;
   std::map<std::string, PointFields> points_;
   std::map<std::string, std::pair<std::vector<double>, std::string>> datasets_;
+  template <class A, class O> friend void io_output(A& a, O& o);
 };
 
 /// Reads a history table back from a run file (for `reactdem export`).

@@ -7,11 +7,14 @@
 #include <chrono>
 #include <cstdlib>
 #include <random>
+#include <sstream>
 
 #include "app/default_scenario.hpp"
 #include "common/constants.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
+#include "app/run_checkpoint.hpp"
+#include "app/run_control.hpp"
 #include "app/run_output.hpp"
 #include "app/sample_file.hpp"
 #include "io/atomic_file.hpp"
@@ -155,42 +158,51 @@ SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& s
 
 SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionScenario& sc, RunOutput& out,
                                  Progress& progress, const std::string& prefix, double progress_from, double progress_span,
-                                 int event_offset, std::chrono::steady_clock::time_point& last_ckpt) {
-  SeriesResult series;
+                                 int event_offset, RunControl& control, const SeriesCheckpoint& checkpoint,
+                                 const std::string& resume_hint, SeriesState state) {
   // One test per confining stress, each on a copy of the same built sample.
   const bool single = sc.confining.size() == 1 && prefix.empty();
   const std::size_t ntests = sc.confining.size();
-  nlohmann::json& tests = series.tests;
-  tests = nlohmann::json::array();
-  std::vector<double>& peaks = series.peaks;
-  for (std::size_t k = 0; k < ntests; ++k) {
-    const auto test_wall0 = std::chrono::steady_clock::now();
-    dem::DemEngine run = base;
+  SeriesResult& series = state.result;
+  if (series.tests.is_null()) series.tests = nlohmann::json::array();
+  for (; state.test < ntests; ++state.test) {
+    const std::size_t k = state.test;
     dem::CompressionSpec spec = sc.test;
     spec.confining_stress = sc.confining[k];
+    if (!state.engine) {
+      state.engine.emplace(base);
+      state.run.emplace(spec, sc.stop_after_peak);
+      state.next_snap = 0.0;
+      state.test_wall = 0.0;
+    }
+    dem::DemEngine& run = *state.engine;
+    auto seg_wall0 = std::chrono::steady_clock::now();
     const std::string name = single ? "compression" : fmt::format("{}triaxial_{:.2f}MPa", prefix, spec.confining_stress / 1e6);
     io::Table& hist = out.history(name, dem::compression_columns());
     const double strain_step = spec.strain_limit / static_cast<double>(sc.output.snapshots - 1);
-    double next_snap = 0.0;
     const double share = progress_span / static_cast<double>(ntests);
-    const dem::CompressionResult res = dem::run_compression(
-        run, spec,
-        [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
-          hist.append(dem::to_vector(r));
-          if (r.axial_strain >= next_snap - 1e-12) {
-            out.add_snapshot(capture(e, fmt::format("{} axial_strain={:.4f}", name, r.axial_strain)));
-            next_snap += strain_step;
-          }
-          progress.update(name, e.steps(), e.time(),
-                          progress_from + share * (static_cast<double>(k) + std::fmin(1.0, r.axial_strain / spec.strain_limit)));
-          const auto now = std::chrono::steady_clock::now();
-          if (std::chrono::duration<double>(now - last_ckpt).count() > sc.output.checkpoint_interval) {
-            out.set_events(event_offset + static_cast<int>(k), e.events());
-            out.write(false);
-            last_ckpt = now;
-          }
-        },
-        sc.stop_after_peak);
+    const auto observe = [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
+      hist.append(dem::to_vector(r));
+      if (r.axial_strain >= state.next_snap - 1e-12) {
+        out.add_snapshot(capture(e, fmt::format("{} axial_strain={:.4f}", name, r.axial_strain)));
+        state.next_snap += strain_step;
+      }
+      progress.update(name, e.steps(), e.time(),
+                      progress_from + share * (static_cast<double>(k) + std::fmin(1.0, r.axial_strain / spec.strain_limit)));
+    };
+    // Between two chunks the state is whole: checkpoint there, and stop there when asked.
+    while (state.run->advance(run, observe)) {
+      if (!control.checkpoint_due()) continue;
+      const auto now = std::chrono::steady_clock::now();
+      state.test_wall += std::chrono::duration<double>(now - seg_wall0).count();
+      seg_wall0 = now;
+      out.set_events(event_offset + static_cast<int>(k), run.events());
+      checkpoint(state);
+      control.checkpoint_written();
+      control.stop_if_asked(resume_hint);
+    }
+    state.test_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - seg_wall0).count();
+    const dem::CompressionResult& res = state.run->result();
     out.add_snapshot(capture(run, name + " final"));
     out.set_events(event_offset + static_cast<int>(k), run.events());
     series.consolidation_steps += res.consolidation_steps;
@@ -202,7 +214,7 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
       el.push_back(r.lateral_strain);
     }
     const dem::CurveMetrics m = dem::curve_metrics(ea, q, el);
-    peaks.push_back(m.peak_q);
+    series.peaks.push_back(m.peak_q);
     const dem::CompressionRow& last = res.rows.back();
     if (!res.consolidated)
       series.failures.push_back(fmt::format("{}: consolidation did not reach test.consolidation_tolerance ({:g}) within "
@@ -212,30 +224,33 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
       series.failures.push_back(fmt::format("{}: the confining servo error reached {:.0f} % (the lateral stress was not "
                                             "held); lower test.strain_rate or raise dem.servo settings",
                                             name, 100.0 * res.max_confining_error));
-    tests.push_back({{"history", name},
-                     {"confining_stress_Pa", spec.confining_stress},
-                     {"peak_deviatoric_stress_Pa", m.peak_q},
-                     {"axial_strain_at_peak", m.strain_at_peak},
-                     {"young_modulus_Pa", m.young_modulus},
-                     {"poisson_ratio", m.poisson_ratio},
-                     {"residual_deviatoric_stress_Pa", m.has_residual ? m.residual_q : last.deviatoric_stress},
-                     {"has_residual_stage", m.has_residual},
-                     {"k_ac_Pa", m.k_ac},
-                     {"brittleness_index", m.bi_p},
-                     {"brittleness_bip1", m.bi_p1},
-                     {"brittleness_bip2", m.bi_p2},
-                     {"bonds_broken_tension", last.broken_tension},
-                     {"bonds_broken_shear", last.broken_shear},
-                     {"final_axial_strain", last.axial_strain},
-                     {"final_volumetric_strain", last.volumetric_strain},
-                     {"consolidated", res.consolidated},
-                     {"max_confining_stress_error", res.max_confining_error},
-                     {"max_confining_stress_error_to_peak", res.max_confining_error_to_peak},
-                     {"max_inertia_number", res.max_inertia_number},
-                     {"final_unbalanced_ratio", last.unbalanced_ratio},
-                     {"steps", res.consolidation_steps + res.loading_steps},
-                     {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - test_wall0).count()}});
+    series.tests.push_back({{"history", name},
+                            {"confining_stress_Pa", spec.confining_stress},
+                            {"peak_deviatoric_stress_Pa", m.peak_q},
+                            {"axial_strain_at_peak", m.strain_at_peak},
+                            {"young_modulus_Pa", m.young_modulus},
+                            {"poisson_ratio", m.poisson_ratio},
+                            {"residual_deviatoric_stress_Pa", m.has_residual ? m.residual_q : last.deviatoric_stress},
+                            {"has_residual_stage", m.has_residual},
+                            {"k_ac_Pa", m.k_ac},
+                            {"brittleness_index", m.bi_p},
+                            {"brittleness_bip1", m.bi_p1},
+                            {"brittleness_bip2", m.bi_p2},
+                            {"bonds_broken_tension", last.broken_tension},
+                            {"bonds_broken_shear", last.broken_shear},
+                            {"final_axial_strain", last.axial_strain},
+                            {"final_volumetric_strain", last.volumetric_strain},
+                            {"consolidated", res.consolidated},
+                            {"max_confining_stress_error", res.max_confining_error},
+                            {"max_confining_stress_error_to_peak", res.max_confining_error_to_peak},
+                            {"max_inertia_number", res.max_inertia_number},
+                            {"final_unbalanced_ratio", last.unbalanced_ratio},
+                            {"steps", res.consolidation_steps + res.loading_steps},
+                            {"wall_time_s", state.test_wall}});
+    state.engine.reset();
+    state.run.reset();
   }
+  const std::vector<double>& peaks = series.peaks;
   if (ntests >= 2) {
     const dem::MohrCoulomb mc = dem::mohr_coulomb_fit(sc.confining, peaks);
     series.mohr_coulomb = {{"cohesion_Pa", mc.cohesion},
@@ -284,38 +299,140 @@ nlohmann::json make_sample(const RunOptions& opt) {
   return summary;
 }
 
+namespace {
+/// The checkpoint of a compression run at `state` (the sample part is filled once by the caller).
+void fill_series(RunCheckpoint& c, const SeriesState& state, const RunOutput& out) {
+  c.test = state.test;
+  c.in_test = state.engine.has_value();
+  c.engine = c.in_test ? state.engine->checkpoint() : std::vector<char>{};
+  c.run = c.in_test ? state.run->save() : std::vector<char>{};
+  c.next_snap = state.next_snap;
+  c.test_wall = state.test_wall;
+  c.tests_json = state.result.tests.is_null() ? "[]" : state.result.tests.dump();
+  c.peaks = state.result.peaks;
+  c.consolidation_steps = state.result.consolidation_steps;
+  c.loading_steps = state.result.loading_steps;
+  c.failures = state.result.failures;
+  c.output = out.save();
+}
+
+SeriesState series_from(const RunCheckpoint& c, const CompressionScenario& sc) {
+  SeriesState state;
+  if (c.test > sc.confining.size())
+    throw InputError(fmt::format("checkpoint: test {} of a scenario with {}; start the run again with --overwrite", c.test,
+                                 sc.confining.size()));
+  state.test = c.test;
+  state.result.tests = nlohmann::json::parse(c.tests_json);
+  state.result.peaks = c.peaks;
+  state.result.consolidation_steps = c.consolidation_steps;
+  state.result.loading_steps = c.loading_steps;
+  state.result.failures = c.failures;
+  state.next_snap = c.next_snap;
+  state.test_wall = c.test_wall;
+  if (c.in_test) {
+    if (c.test >= sc.confining.size()) throw InputError("checkpoint: a test in progress past the last; start again with --overwrite");
+    state.engine.emplace(sc.dem);
+    state.engine->restore(c.engine);
+    dem::CompressionSpec spec = sc.test;
+    spec.confining_stress = sc.confining[c.test];
+    state.run.emplace(spec, sc.stop_after_peak);
+    state.run->load(c.run);
+  }
+  return state;
+}
+}  // namespace
+
 nlohmann::json run_scenario(const RunOptions& opt) {
-  auto doc = load_scenario(opt);
+  // A resumed run reads the scenario (text and overrides) from its checkpoint.
+  RunCheckpoint ckpt;
+  if (opt.resume) ckpt = read_run_checkpoint(opt.out);
+  auto doc = opt.resume ? ConfigDocument::from_string(ckpt.scenario_text, ckpt.scenario_name) : load_scenario(opt);
+  if (opt.resume)
+    for (const auto& o : ckpt.overrides) doc->apply_override(o);
   const CompressionScenario sc = parse_compression_scenario(*doc);
+  if (opt.resume && ckpt.kind != "compression")
+    throw InputError(fmt::format("{}/{}: a checkpoint of a {} run, not of a compression run", opt.out.string(),
+                                 kCheckpointFile, ckpt.kind));
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
   const auto wall0 = std::chrono::steady_clock::now();
 
-  RunOutput out(opt.out, doc->effective(), provenance(threads));
+  io::ensure_dir(opt.out);  // cleared and locked by the caller (main.cpp, run_checkpoint.hpp)
+  nlohmann::json prov = provenance(threads, opt.command_line, doc->text());
+  if (opt.resume) prov["resumes"] = ckpt.resumes + 1;
+  RunOutput out(opt.out, doc->effective(), prov);
   Progress progress(opt.quiet, opt.out / "run.log");
-  dem::DemEngine engine(sc.dem);
-  std::mt19937_64 rng(sc.seed);
-  const SampleResult smp = prepare_sample(engine, sc, rng, progress);
-  const dem::BuildReport& build = smp.build;
-  const std::size_t nbonds = smp.bonds;
-  const long build_steps = engine.steps();
+  RunControl control(sc.output.checkpoint_interval, opt.time_limit);
+  const std::string resume_hint = fmt::format("continue with 'reactdem run --resume {}'", opt.out.string());
 
-  auto last_ckpt = std::chrono::steady_clock::now();
-  const SeriesResult series = run_triaxial_series(engine, sc, out, progress, "", 0.3, 0.7, 0, last_ckpt);
+  dem::DemEngine engine(sc.dem);
+  SeriesState state;
+  SampleResult smp;
+  long build_steps = 0;
+  if (opt.resume) {
+    progress.note(fmt::format("resumed from {}/{} (resume {}): test {} of {}", opt.out.string(), kCheckpointFile,
+                              ckpt.resumes + 1, ckpt.test + 1, sc.confining.size()));
+    engine.restore(ckpt.sample);
+    if (ckpt.sample_numbers.size() != 4 || ckpt.sample_counts.size() != 3)
+      throw InputError(fmt::format("{}/{}: the sample record is damaged; start the run again with --overwrite",
+                                   opt.out.string(), kCheckpointFile));
+    smp.build.porosity_packed = ckpt.sample_numbers[0];
+    smp.build.porosity_consolidated = ckpt.sample_numbers[1];
+    smp.diameter = ckpt.sample_numbers[2];
+    smp.height = ckpt.sample_numbers[3];
+    smp.build.particles = static_cast<std::size_t>(ckpt.sample_counts[0]);
+    smp.bonds = smp.build.bonds = static_cast<std::size_t>(ckpt.sample_counts[1]);
+    build_steps = static_cast<long>(ckpt.sample_counts[2]);
+    out.load(ckpt.output);
+    state = series_from(ckpt, sc);
+    ckpt.resumes += 1;
+  } else {
+    std::mt19937_64 rng(sc.seed);
+    smp = prepare_sample(engine, sc, rng, progress);
+    build_steps = engine.steps();
+    ckpt.kind = "compression";
+    ckpt.scenario_name = doc->filename();
+    ckpt.scenario_text = doc->text();
+    ckpt.overrides = opt.overrides;
+    std::ostringstream rs;
+    rs << rng;
+    ckpt.rng = rs.str();
+    ckpt.sample = engine.checkpoint();
+    ckpt.sample_numbers = {smp.build.porosity_packed, smp.build.porosity_consolidated, smp.diameter, smp.height};
+    ckpt.sample_counts = {static_cast<std::int64_t>(smp.build.particles), static_cast<std::int64_t>(smp.bonds),
+                          static_cast<std::int64_t>(build_steps)};
+  }
+  const double wall_before = ckpt.wall_before;
+  const auto save = [&](const SeriesState& st) {
+    fill_series(ckpt, st, out);
+    ckpt.wall_before = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    write_run_checkpoint(opt.out, ckpt);
+    out.write(false);
+    progress.note(fmt::format("checkpoint: test {} of {}, step {}", st.test + 1, sc.confining.size(),
+                              st.engine ? st.engine->steps() : engine.steps()));
+  };
+  // The built sample is the first checkpoint: a run killed during its first test keeps it.
+  if (!opt.resume) {
+    save(state);
+    control.checkpoint_written();
+    control.stop_if_asked(resume_hint);
+  }
+  const SeriesResult series =
+      run_triaxial_series(engine, sc, out, progress, "", 0.3, 0.7, 0, control, save, resume_hint, std::move(state));
   const nlohmann::json& tests = series.tests;
   const bool single = sc.confining.size() == 1;
   progress.done();
   out.write(true);
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   nlohmann::json summary = {
       {"scenario", single ? "compression" : "triaxial"},
       {"title", sc.title},
       {"sample",
        {{"particles", engine.particles().size()},
-        {"bonds", nbonds},
-        {"porosity", build.porosity_consolidated},
-        {"porosity_after_expansion", build.porosity_packed},
+        {"bonds", smp.bonds},
+        {"porosity", smp.build.porosity_consolidated},
+        {"porosity_after_expansion", smp.build.porosity_packed},
         {"diameter_m", smp.diameter},
         {"height_m", smp.height},
         {"file", sc.sample_file}}},
@@ -329,11 +446,13 @@ nlohmann::json run_scenario(const RunOptions& opt) {
         {"loading_steps", series.loading_steps},
         {"neighbor_rebuilds", engine.neighbor_rebuilds()},
         {"threads", threads},
+        {"resumes", ckpt.resumes},
         {"wall_time_s", wall}}},
   };
   if (!series.mohr_coulomb.is_null()) summary["mohr_coulomb"] = series.mohr_coulomb;
   if (!series.failures.empty()) summary["failures"] = series.failures;
   out.write_summary(summary);
+  remove_run_checkpoint(opt.out);
   if (sc.output.plot) run_plot_script("plot_history.py", opt.out, opt.quiet);
   if (!series.failures.empty())
     throw ModelError(fmt::format("the run did not go as asked (outputs written to {}): {}", opt.out.string(),

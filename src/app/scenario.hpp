@@ -3,6 +3,8 @@
 #pragma once
 #include <chrono>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -43,6 +45,10 @@ struct RunOptions {
   int threads = 0;                      ///< 0: OpenMP default
   bool quiet = false;
   std::vector<std::string> overrides;   ///< --set KEY=VALUE
+  bool resume = false;                  ///< --resume: continue from OUT/checkpoint.bin
+  bool overwrite = false;               ///< --overwrite: discard an interrupted run's checkpoint in OUT
+  double time_limit = 0.0;              ///< --time-limit: checkpoint and stop after this wall time (s), 0 none
+  std::vector<std::string> command_line;  ///< argv, for the provenance
 };
 
 /// Loads the scenario file (or the default) and applies the overrides.
@@ -60,6 +66,7 @@ OutputSpec parse_output_section(ConfigNode o);
 
 class RunOutput;
 class Progress;
+class RunControl;
 
 struct SampleResult {
   dem::BuildReport build;
@@ -78,11 +85,26 @@ struct SeriesResult {
   /// the run writes its outputs and then fails (exit 3) instead of reporting success.
   std::vector<std::string> failures;
 };
+/// Where a series stands between two chunks of work: what a run checkpoint holds of it.
+struct SeriesState {
+  SeriesResult result;                    ///< the tests finished so far
+  std::size_t test = 0;                   ///< index of the test in progress (== tests: all done)
+  std::optional<dem::DemEngine> engine;   ///< that test's engine (empty: not begun)
+  std::optional<dem::CompressionTest> run;
+  double next_snap = 0.0;                 ///< axial strain of the next snapshot (-)
+  double test_wall = 0.0;                 ///< wall time of the test in progress before this process (s)
+};
+/// Called when `control` says a checkpoint is due (the state is complete between two chunks);
+/// after it returns the series stops if a stop was asked (StopRequested with `resume_hint`).
+using SeriesCheckpoint = std::function<void(const SeriesState&)>;
+
 /// One test per sc.confining on a copy of `base`; histories `<prefix>triaxial_<s3>MPa` (or
 /// `compression` for a single test without prefix), snapshots and events from `event_offset`.
+/// `state` is where to begin: empty for a new series, a checkpoint's for a resumed one.
 SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionScenario& sc, RunOutput& out,
                                  Progress& progress, const std::string& prefix, double progress_from, double progress_span,
-                                 int event_offset, std::chrono::steady_clock::time_point& last_ckpt);
+                                 int event_offset, RunControl& control, const SeriesCheckpoint& checkpoint,
+                                 const std::string& resume_hint, SeriesState state = {});
 
 /// Runs a scenario; returns the summary written to summary.json.
 nlohmann::json run_scenario(const RunOptions& opt);

@@ -146,7 +146,7 @@ std::unique_ptr<ConfigDocument> ConfigDocument::from_string(const std::string& t
   if (!root.IsMap())
     throw InputError(fmt::format("{}:1:1: the scenario must be a YAML map of sections (e.g. 'dem:'), found a {}",
                                  name, root.IsSequence() ? "list" : "scalar"));
-  return std::unique_ptr<ConfigDocument>(new ConfigDocument(root, name));
+  return std::unique_ptr<ConfigDocument>(new ConfigDocument(root, name, text));
 }
 
 void ConfigDocument::apply_override(const std::string& assignment) {

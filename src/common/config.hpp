@@ -104,6 +104,9 @@ class ConfigDocument {
   /// The document (overrides applied) as YAML text; comments of the file are not kept.
   std::string to_yaml() const;
   const std::string& filename() const { return filename_; }
+  /// The text the document was parsed from (before overrides): what a run checkpoint keeps so
+  /// that a resumed run reads the same scenario even if the file changed since.
+  const std::string& text() const { return text_; }
 
   /// Every value read, defaults included, in SI numbers (JSON, also valid YAML).
   const nlohmann::json& effective() const { return effective_; }
@@ -112,9 +115,11 @@ class ConfigDocument {
   const std::string* override_origin(const std::string& path) const;
 
  private:
-  ConfigDocument(YAML::Node root, std::string filename) : root_(std::move(root)), filename_(std::move(filename)) {}
+  ConfigDocument(YAML::Node root, std::string filename, std::string text)
+      : root_(std::move(root)), filename_(std::move(filename)), text_(std::move(text)) {}
   YAML::Node root_;
   std::string filename_;
+  std::string text_;
   nlohmann::json effective_ = nlohmann::json::object();
   std::map<std::string, std::string> overrides_;
 };

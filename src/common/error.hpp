@@ -26,4 +26,11 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run stopped early on request (SIGINT, SIGTERM, --time-limit) after writing its checkpoint;
+/// the message says how to continue. Exit status 5.
+class StopRequested : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace rd

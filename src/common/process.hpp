@@ -11,4 +11,11 @@ namespace rd {
 /// nothing needs doing or when the re-execution fails (the run then goes on with the default).
 void default_passive_openmp_wait(char** argv);
 
+/// Installs handlers for SIGINT and SIGTERM that only record the signal: a long run checks
+/// stop_signal() between two chunks of work, writes its checkpoint and ends (exit 5). A second
+/// signal of either kind ends the process at once (the default action), for a run that hangs.
+void install_stop_handlers();
+/// The signal that asked the run to stop (SIGINT or SIGTERM), 0 when none did.
+int stop_signal();
+
 }  // namespace rd

@@ -6,6 +6,7 @@
 #include <string>
 #include <type_traits>
 
+#include "common/archive.hpp"
 #include "common/error.hpp"
 #include "dem/engine.hpp"
 
@@ -13,104 +14,6 @@ namespace rd::dem {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
-
-template <class T> struct is_vec : std::false_type {};
-template <class T, class A> struct is_vec<std::vector<T, A>> : std::true_type {};
-
-/// Writes and reads in one definition: `Archive::io(name, field)` for every field, in order.
-class Writer {
- public:
-  std::vector<char> out;
-  void raw(const void* p, std::size_t n) {
-    const auto* c = static_cast<const char*>(p);
-    out.insert(out.end(), c, c + n);
-  }
-  void tag(const char* name) {
-    const auto n = static_cast<std::uint32_t>(std::strlen(name));
-    raw(&n, sizeof n);
-    raw(name, n);
-  }
-  template <class T> void io(const char* name, const T& v) {
-    tag(name);
-    if constexpr (is_vec<T>::value) {
-      static_assert(std::is_trivially_copyable_v<typename T::value_type>);
-      const std::uint64_t bytes = v.size() * sizeof(typename T::value_type);
-      raw(&bytes, sizeof bytes);
-      raw(v.data(), bytes);
-    } else if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<T>, T>) {
-      const std::int64_t r = v.rows(), c = v.cols();
-      const std::uint64_t bytes = 2 * sizeof(std::int64_t) + static_cast<std::uint64_t>(v.size()) * sizeof(typename T::Scalar);
-      raw(&bytes, sizeof bytes);
-      raw(&r, sizeof r);
-      raw(&c, sizeof c);
-      raw(v.data(), static_cast<std::size_t>(v.size()) * sizeof(typename T::Scalar));
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      const std::uint64_t bytes = v.size();
-      raw(&bytes, sizeof bytes);
-      raw(v.data(), v.size());
-    } else {
-      static_assert(std::is_trivially_copyable_v<T>);
-      const std::uint64_t bytes = sizeof(T);
-      raw(&bytes, sizeof bytes);
-      raw(&v, sizeof(T));
-    }
-  }
-};
-
-class Reader {
- public:
-  explicit Reader(const std::vector<char>& b) : in(b) {}
-  const std::vector<char>& in;
-  std::size_t pos = 0;
-  [[noreturn]] void fail(const char* name, const std::string& why) const {
-    throw InputError(fmt::format("checkpoint field '{}' at byte {}: {}; the file is damaged or not a reactdem DEM "
-                                 "checkpoint of format {} (start the run again without --resume)",
-                                 name, pos, why, kCheckpointVersion));
-  }
-  void raw(const char* name, void* p, std::size_t n) {
-    if (pos + n > in.size() || pos + n < pos) fail(name, "the buffer ends early");
-    std::memcpy(p, in.data() + pos, n);
-    pos += n;
-  }
-  void tag(const char* name) {
-    std::uint32_t n = 0;
-    raw(name, &n, sizeof n);
-    if (n != std::strlen(name) || pos + n > in.size() || std::memcmp(in.data() + pos, name, n) != 0) fail(name, "expected this field here");
-    pos += n;
-  }
-  std::uint64_t length(const char* name) {
-    std::uint64_t b = 0;
-    raw(name, &b, sizeof b);
-    if (b > in.size() - pos) fail(name, fmt::format("a length of {} bytes runs past the end", b));
-    return b;
-  }
-  template <class T> void io(const char* name, T& v) {
-    tag(name);
-    const std::uint64_t bytes = length(name);
-    if constexpr (is_vec<T>::value) {
-      using V = typename T::value_type;
-      if (bytes % sizeof(V) != 0) fail(name, "a length that is not a whole number of entries");
-      v.resize(bytes / sizeof(V));
-      raw(name, v.data(), bytes);
-    } else if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<T>, T>) {
-      std::int64_t r = 0, c = 0;
-      raw(name, &r, sizeof r);
-      raw(name, &c, sizeof c);
-      if (r < 0 || c < 0 || bytes != 2 * sizeof(std::int64_t) + static_cast<std::uint64_t>(r * c) * sizeof(typename T::Scalar) ||
-          (T::RowsAtCompileTime != Eigen::Dynamic && r != T::RowsAtCompileTime) ||
-          (T::ColsAtCompileTime != Eigen::Dynamic && c != T::ColsAtCompileTime))
-        fail(name, fmt::format("a {} x {} array that does not fit the field", r, c));
-      v.resize(r, c);
-      raw(name, v.data(), static_cast<std::size_t>(r * c) * sizeof(typename T::Scalar));
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      v.resize(bytes);
-      raw(name, v.data(), bytes);
-    } else {
-      if (bytes != sizeof(T)) fail(name, fmt::format("{} bytes for a field of {}", bytes, sizeof(T)));
-      raw(name, &v, sizeof(T));
-    }
-  }
-};
 
 template <class A, class W> void io_wall(A& a, W& w) {
   a.io("wall.name", w.name);
@@ -269,7 +172,7 @@ template <class A, class S> void io_state(A& a, S& s) {
 }  // namespace
 
 std::vector<char> write_checkpoint(const DemState& s) {
-  Writer w;
+  ArchiveWriter w;
   w.raw(kMagic, sizeof kMagic);
   const std::uint32_t v = kCheckpointVersion;
   w.raw(&v, sizeof v);
@@ -279,7 +182,8 @@ std::vector<char> write_checkpoint(const DemState& s) {
 }
 
 DemState read_checkpoint(const std::vector<char>& bytes) {
-  Reader r(bytes);
+  ArchiveReader r(bytes, fmt::format("reactdem DEM checkpoint of format {}", kCheckpointVersion),
+                  "start the run again without --resume");
   char magic[8];
   r.raw("magic", magic, sizeof magic);
   if (std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail("magic", "not a reactdem DEM checkpoint");
@@ -289,7 +193,7 @@ DemState read_checkpoint(const std::vector<char>& bytes) {
   DemState s;
   io_state(r, s);
   r.tag("end");
-  if (r.pos != bytes.size()) r.fail("end", fmt::format("{} bytes follow the end", bytes.size() - r.pos));
+  r.finish();
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/archive.hpp"
 #include "common/error.hpp"
 #include "dem/boundary.hpp"
 
@@ -27,118 +28,198 @@ std::vector<double> to_vector(const CompressionRow& r) {
           static_cast<double>(r.broken_shear), static_cast<double>(r.broken_dissolved)};
 }
 
+bool CompressionTest::advance(DemEngine& engine, const CompressionObserver& obs) {
+  const double s3 = spec_.confining_stress;
+  switch (stage_) {
+    case Stage::start: {
+      // 1. Uniaxial: the lateral walls leave. Then consolidation to sigma_3 (isotropic).
+      if (spec_.lateral == LateralBoundary::free) engine.remove_lateral_boundary();
+      if (engine.wall_with_role(WallRole::bottom) < 0 || engine.wall_with_role(WallRole::top) < 0)
+        throw ModelError("compression test needs the bottom and top platens (build the sample first)");
+      if (s3 > 0.0) {
+        set_platens(engine, WallMode::servo, s3);
+        set_lateral(engine, spec_.lateral == LateralBoundary::servo ? WallMode::servo : WallMode::fixed, s3);
+        res_.consolidated = spec_.max_consolidation_steps == 0;  // a cap of 0 asks for no consolidation
+        stage_ = Stage::consolidating;
+        if (spec_.max_consolidation_steps > 0) return true;
+      }
+      begin_loading(engine, obs);
+      return true;
+    }
+    case Stage::consolidating: {
+      const long chunk = 200;
+      engine.run(chunk);
+      res_.consolidation_steps += chunk;
+      const double ea = std::fabs(axial_stress(engine) / s3 - 1.0);
+      const double el = spec_.lateral == LateralBoundary::servo ? std::fabs(lateral_stress(engine) / s3 - 1.0) : 0.0;
+      if (ea < spec_.consolidation_tolerance && el < spec_.consolidation_tolerance && engine.unbalanced_ratio() < 1e-2)
+        res_.consolidated = true;
+      if (res_.consolidated || res_.consolidation_steps >= spec_.max_consolidation_steps) begin_loading(engine, obs);
+      return true;
+    }
+    case Stage::loading: {
+      // Wall stresses of a row are means over its interval (a transducer's reading, not one step's
+      // fluctuation when bonds break in an avalanche).
+      double sum_axial = 0.0, sum_lateral = 0.0;
+      for (long k = 0; k < spec_.history_interval; ++k) {
+        engine.step();
+        sum_axial += axial_stress(engine);
+        if (spec_.lateral != LateralBoundary::free) sum_lateral += lateral_stress(engine);
+      }
+      res_.loading_steps += spec_.history_interval;
+      const CompressionRow r = record(engine, obs, sum_axial, sum_lateral, spec_.history_interval);
+      bool stop = r.axial_strain >= spec_.strain_limit;
+      if (!stop && r.axial_strain >= spec_.min_strain) {
+        stop = (stop_after_peak_ > 0.0 && r.axial_strain > stop_after_peak_ * res_.axial_strain_at_peak &&
+                r.deviatoric_stress < 0.9 * res_.peak_deviatoric_stress) ||
+               (spec_.post_peak_drop > 0.0 && r.axial_strain > res_.axial_strain_at_peak &&
+                r.deviatoric_stress < (1.0 - spec_.post_peak_drop) * res_.peak_deviatoric_stress);
+      }
+      if (!stop) return true;
+      for (std::size_t k = 0; k < error_strain_.size(); ++k)
+        if (error_strain_[k] <= res_.axial_strain_at_peak)
+          res_.max_confining_error_to_peak = std::fmax(res_.max_confining_error_to_peak, error_value_[k]);
+      stage_ = Stage::done;
+      return false;
+    }
+    case Stage::done:
+      return false;
+  }
+  return false;
+}
+
+void CompressionTest::begin_loading(DemEngine& engine, const CompressionObserver& obs) {
+  // 2. Axial loading at constant strain rate: each platen moves at eps_dot H / 2.
+  g0_ = sample_geometry(engine);
+  const double vplaten = 0.5 * spec_.strain_rate * g0_.height;
+  for (const WallRole role : {WallRole::bottom, WallRole::top}) {
+    const auto w = static_cast<std::size_t>(engine.wall_with_role(role));
+    engine.set_wall_control(w, {WallMode::velocity, engine.walls()[w].target_stress, vplaten});
+  }
+  if (spec_.lateral == LateralBoundary::servo) set_lateral(engine, WallMode::servo, spec_.confining_stress);
+  else set_lateral(engine, WallMode::fixed, 0.0);
+  mean_d_ = 0.0;
+  for (Eigen::Index i = 0; i < engine.particles().radius.size(); ++i) mean_d_ += 2.0 * engine.particles().radius[i];
+  mean_d_ /= std::max<double>(1.0, static_cast<double>(engine.particles().size()));
+  rho_dyn_ = engine.params().density * engine.params().density_scaling;
+  stage_ = Stage::loading;
+  record(engine, obs, 0.0, 0.0, 0);  // n_mean 0: the first row reads the walls once
+}
+
+CompressionRow CompressionTest::record(DemEngine& engine, const CompressionObserver& obs, double sum_axial,
+                                       double sum_lateral, long n_mean) {
+  const Measurements m = engine.measure();
+  const SampleGeometry g = sample_geometry(engine);
+  CompressionRow r{};
+  r.time = engine.time();
+  r.step = engine.steps();
+  const Strains eps = strains(g0_, g);
+  r.axial_strain = eps.axial;
+  r.lateral_strain = eps.lateral;
+  r.volumetric_strain = eps.volumetric;
+  r.axial_stress = n_mean ? sum_axial / static_cast<double>(n_mean) : axial_stress(engine);
+  r.lateral_stress = spec_.lateral == LateralBoundary::free ? 0.0
+                     : n_mean                             ? sum_lateral / static_cast<double>(n_mean)
+                                                          : lateral_stress(engine);
+  r.deviatoric_stress = r.axial_stress - r.lateral_stress;
+  r.love_zz = m.stress_contacts(2, 2);
+  r.love_mean = m.stress_contacts.trace() / 3.0;
+  r.porosity = m.porosity;
+  r.coordination = m.coordination;
+  r.kinetic_energy = m.kinetic_energy;
+  r.unbalanced_ratio = m.unbalanced_ratio;
+  const double p = std::fmax((r.axial_stress + 2.0 * r.lateral_stress) / 3.0, 1.0);
+  r.inertia_number = spec_.strain_rate * mean_d_ * std::sqrt(rho_dyn_ / p);
+  r.bonds_intact = m.bonds_intact;
+  r.broken_tension = m.bonds_broken[static_cast<std::size_t>(BreakCause::tension)];
+  r.broken_shear = m.bonds_broken[static_cast<std::size_t>(BreakCause::shear)];
+  r.broken_dissolved = m.bonds_broken[static_cast<std::size_t>(BreakCause::dissolved)];
+  res_.rows.push_back(r);
+  if (r.deviatoric_stress > res_.peak_deviatoric_stress) {
+    res_.peak_deviatoric_stress = r.deviatoric_stress;
+    res_.axial_strain_at_peak = r.axial_strain;
+  }
+  if (r.axial_strain > 1e-4) res_.max_inertia_number = std::fmax(res_.max_inertia_number, r.inertia_number);
+  const double s3 = spec_.confining_stress;
+  if (spec_.lateral == LateralBoundary::servo && s3 > 0.0 && r.axial_strain > 1e-4) {
+    const double err = std::fabs(r.lateral_stress / s3 - 1.0);
+    res_.max_confining_error = std::fmax(res_.max_confining_error, err);
+    error_strain_.push_back(r.axial_strain);
+    error_value_.push_back(err);
+  }
+  if (obs) obs(engine, r);
+  return r;
+}
+
+template <class A, class T> void io_test(A& a, T& t) {
+  // The spec first: a checkpoint of another test is refused rather than continued.
+  auto& c = t.spec_;
+  a.io("spec.confining_stress", c.confining_stress);
+  a.io("spec.lateral", c.lateral);
+  a.io("spec.strain_rate", c.strain_rate);
+  a.io("spec.strain_limit", c.strain_limit);
+  a.io("spec.post_peak_drop", c.post_peak_drop);
+  a.io("spec.history_interval", c.history_interval);
+  a.io("spec.min_strain", c.min_strain);
+  a.io("spec.consolidation_tolerance", c.consolidation_tolerance);
+  a.io("spec.max_consolidation_steps", c.max_consolidation_steps);
+  a.io("stop_after_peak", t.stop_after_peak_);
+  a.io("stage", t.stage_);
+  auto& r = t.res_;
+  auto& rows = r.rows;  // CompressionRow: a plain struct of doubles and longs, no padding
+  static_assert(sizeof(CompressionRow) == 14 * sizeof(double) + 5 * sizeof(long));
+  a.io("rows", rows);
+  a.io("consolidation_steps", r.consolidation_steps);
+  a.io("loading_steps", r.loading_steps);
+  a.io("consolidated", r.consolidated);
+  a.io("peak_deviatoric_stress", r.peak_deviatoric_stress);
+  a.io("axial_strain_at_peak", r.axial_strain_at_peak);
+  a.io("max_inertia_number", r.max_inertia_number);
+  a.io("max_confining_error", r.max_confining_error);
+  a.io("max_confining_error_to_peak", r.max_confining_error_to_peak);
+  a.io("g0.height", t.g0_.height);
+  a.io("g0.width_x", t.g0_.width_x);
+  a.io("g0.width_y", t.g0_.width_y);
+  a.io("g0.radius", t.g0_.radius);
+  a.io("g0.volume", t.g0_.volume);
+  a.io("mean_d", t.mean_d_);
+  a.io("rho_dyn", t.rho_dyn_);
+  a.io("error_strain", t.error_strain_);
+  a.io("error_value", t.error_value_);
+}
+
+std::vector<char> CompressionTest::save() const {
+  ArchiveWriter w;
+  w.tag("RDCOMPRESSION1");
+  io_test(w, *this);
+  return std::move(w.out);
+}
+
+void CompressionTest::load(const std::vector<char>& bytes) {
+  ArchiveReader r(bytes, "reactdem compression-test checkpoint of format 1", "start the run again without --resume");
+  r.tag("RDCOMPRESSION1");
+  CompressionTest t(spec_, stop_after_peak_);
+  io_test(r, t);
+  r.finish();
+  const CompressionSpec& c = t.spec_;
+  const bool same = c.confining_stress == spec_.confining_stress && c.lateral == spec_.lateral &&
+                    c.strain_rate == spec_.strain_rate && c.strain_limit == spec_.strain_limit &&
+                    c.post_peak_drop == spec_.post_peak_drop && c.history_interval == spec_.history_interval &&
+                    c.min_strain == spec_.min_strain && c.consolidation_tolerance == spec_.consolidation_tolerance &&
+                    c.max_consolidation_steps == spec_.max_consolidation_steps && t.stop_after_peak_ == stop_after_peak_;
+  if (!same)
+    throw InputError("the checkpoint holds a compression test of another specification than the scenario's; start the "
+                     "run again without --resume");
+  if (t.stage_ > Stage::done) r.fail("stage", "an unknown stage");
+  *this = std::move(t);
+}
+
 CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs,
                                   double stop_after_peak) {
-  CompressionResult res;
-  const double s3 = spec.confining_stress;
-
-  // 1. Uniaxial: the lateral walls leave. Then consolidation to sigma_3 (isotropic).
-  if (spec.lateral == LateralBoundary::free) {
-    engine.remove_lateral_boundary();
+  CompressionTest test(spec, stop_after_peak);
+  while (test.advance(engine, obs)) {
   }
-  const std::int64_t bottom = engine.wall_with_role(WallRole::bottom), top = engine.wall_with_role(WallRole::top);
-  if (bottom < 0 || top < 0) throw ModelError("compression test needs the bottom and top platens (build the sample first)");
-  if (s3 > 0.0) {
-    set_platens(engine, WallMode::servo, s3);
-    set_lateral(engine, spec.lateral == LateralBoundary::servo ? WallMode::servo : WallMode::fixed, s3);
-    const long chunk = 200;
-    res.consolidated = spec.max_consolidation_steps == 0;  // a cap of 0 asks for no consolidation
-    while (res.consolidation_steps < spec.max_consolidation_steps) {
-      engine.run(chunk);
-      res.consolidation_steps += chunk;
-      const double ea = std::fabs(axial_stress(engine) / s3 - 1.0);
-      const double el = spec.lateral == LateralBoundary::servo ? std::fabs(lateral_stress(engine) / s3 - 1.0) : 0.0;
-      if (ea < spec.consolidation_tolerance && el < spec.consolidation_tolerance &&
-          engine.unbalanced_ratio() < 1e-2) {
-        res.consolidated = true;
-        break;
-      }
-    }
-  }
-  // 2. Axial loading at constant strain rate: each platen moves at eps_dot H / 2.
-  const SampleGeometry g0 = sample_geometry(engine);
-  const double vplaten = 0.5 * spec.strain_rate * g0.height;
-  for (const std::int64_t w : {bottom, top}) {
-    const PlanarWall& pw = engine.walls()[static_cast<std::size_t>(w)];
-    engine.set_wall_control(static_cast<std::size_t>(w), {WallMode::velocity, pw.target_stress, vplaten});
-  }
-  if (spec.lateral == LateralBoundary::servo) set_lateral(engine, WallMode::servo, s3);
-  else set_lateral(engine, WallMode::fixed, 0.0);
-
-  double mean_d = 0.0;
-  for (Eigen::Index i = 0; i < engine.particles().radius.size(); ++i) mean_d += 2.0 * engine.particles().radius[i];
-  mean_d /= std::max<double>(1.0, static_cast<double>(engine.particles().size()));
-  const double rho_dyn = engine.params().density * engine.params().density_scaling;
-
-  std::vector<std::pair<double, double>> errors;  // (axial strain, servo error) per row
-  double sum_axial = 0.0, sum_lateral = 0.0;
-  long n_mean = 0;  // 0: the first row reads the walls once
-  auto record = [&]() {
-    const Measurements m = engine.measure();
-    const SampleGeometry g = sample_geometry(engine);
-    CompressionRow r{};
-    r.time = engine.time();
-    r.step = engine.steps();
-    const Strains eps = strains(g0, g);
-    r.axial_strain = eps.axial;
-    r.lateral_strain = eps.lateral;
-    r.volumetric_strain = eps.volumetric;
-    r.axial_stress = n_mean ? sum_axial / static_cast<double>(n_mean) : axial_stress(engine);
-    r.lateral_stress = spec.lateral == LateralBoundary::free ? 0.0
-                       : n_mean                            ? sum_lateral / static_cast<double>(n_mean)
-                                                           : lateral_stress(engine);
-    r.deviatoric_stress = r.axial_stress - r.lateral_stress;
-    r.love_zz = m.stress_contacts(2, 2);
-    r.love_mean = m.stress_contacts.trace() / 3.0;
-    r.porosity = m.porosity;
-    r.coordination = m.coordination;
-    r.kinetic_energy = m.kinetic_energy;
-    r.unbalanced_ratio = m.unbalanced_ratio;
-    const double p = std::fmax((r.axial_stress + 2.0 * r.lateral_stress) / 3.0, 1.0);
-    r.inertia_number = spec.strain_rate * mean_d * std::sqrt(rho_dyn / p);
-    r.bonds_intact = m.bonds_intact;
-    r.broken_tension = m.bonds_broken[static_cast<std::size_t>(BreakCause::tension)];
-    r.broken_shear = m.bonds_broken[static_cast<std::size_t>(BreakCause::shear)];
-    r.broken_dissolved = m.bonds_broken[static_cast<std::size_t>(BreakCause::dissolved)];
-    res.rows.push_back(r);
-    if (r.deviatoric_stress > res.peak_deviatoric_stress) {
-      res.peak_deviatoric_stress = r.deviatoric_stress;
-      res.axial_strain_at_peak = r.axial_strain;
-    }
-    if (r.axial_strain > 1e-4) res.max_inertia_number = std::fmax(res.max_inertia_number, r.inertia_number);
-    if (spec.lateral == LateralBoundary::servo && s3 > 0.0 && r.axial_strain > 1e-4) {
-      const double err = std::fabs(r.lateral_stress / s3 - 1.0);
-      res.max_confining_error = std::fmax(res.max_confining_error, err);
-      errors.emplace_back(r.axial_strain, err);
-    }
-    if (obs) obs(engine, r);
-    return r;
-  };
-  record();
-  while (true) {
-    // Wall stresses of a row are means over its interval (a transducer's reading, not one step's
-    // fluctuation when bonds break in an avalanche).
-    sum_axial = sum_lateral = 0.0;
-    for (long k = 0; k < spec.history_interval; ++k) {
-      engine.step();
-      sum_axial += axial_stress(engine);
-      if (spec.lateral != LateralBoundary::free) sum_lateral += lateral_stress(engine);
-    }
-    n_mean = spec.history_interval;
-    res.loading_steps += spec.history_interval;
-    const CompressionRow r = record();
-    if (r.axial_strain >= spec.strain_limit) break;
-    if (r.axial_strain < spec.min_strain) continue;
-    if (stop_after_peak > 0.0 && r.axial_strain > stop_after_peak * res.axial_strain_at_peak &&
-        r.deviatoric_stress < 0.9 * res.peak_deviatoric_stress)
-      break;
-    if (spec.post_peak_drop > 0.0 && r.axial_strain > res.axial_strain_at_peak &&
-        r.deviatoric_stress < (1.0 - spec.post_peak_drop) * res.peak_deviatoric_stress)
-      break;
-  }
-  for (const auto& [strain, err] : errors)
-    if (strain <= res.axial_strain_at_peak) res.max_confining_error_to_peak = std::fmax(res.max_confining_error_to_peak, err);
-  return res;
+  return test.result();
 }
 
 }  // namespace rd::dem

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/boundary.hpp"
 #include "dem/engine.hpp"
 
 namespace rd::dem {
@@ -57,9 +58,45 @@ struct CompressionResult {
 /// Observer called after every history row (and may write snapshots / checkpoints).
 using CompressionObserver = std::function<void(const DemEngine&, const CompressionRow&)>;
 
-/// Runs the test on the sample held by `engine` (walls "bottom"/"top" + lateral boundary).
-/// `stop_after_peak` > 0 also ends the loading at that multiple of the strain at the running peak
-/// once the deviatoric stress has fallen below 90 % of it (the post-peak branch is then recorded).
+/// The test as a sequence of chunks, so that a run can stop between two of them, checkpoint
+/// (save) and later continue (load) bit for bit. Each advance() is one consolidation chunk of
+/// 200 steps or one history interval of loading; the state between two advances is this object
+/// plus the engine.
+class CompressionTest {
+ public:
+  /// `stop_after_peak` > 0 also ends the loading at that multiple of the strain at the running
+  /// peak once the deviatoric stress has fallen below 90 % of it (the post-peak branch is then
+  /// recorded).
+  CompressionTest(CompressionSpec spec, double stop_after_peak = 0.0) : spec_(spec), stop_after_peak_(stop_after_peak) {}
+  /// Runs the next chunk on `engine` (the sample with walls "bottom"/"top" + lateral boundary);
+  /// `obs` sees every history row. Returns false once the test has ended (result() is final).
+  bool advance(DemEngine& engine, const CompressionObserver& obs = {});
+  bool done() const { return stage_ == Stage::done; }
+  bool loading() const { return stage_ == Stage::loading || stage_ == Stage::done; }
+  const CompressionResult& result() const { return res_; }
+  const CompressionSpec& spec() const { return spec_; }
+
+  /// The state between two advances (spec included) as archive bytes (common/archive.hpp), and
+  /// back; load() refuses a buffer of another spec with InputError.
+  std::vector<char> save() const;
+  void load(const std::vector<char>& bytes);
+
+ private:
+  enum class Stage : std::uint8_t { start, consolidating, loading, done };
+  void begin_loading(DemEngine& engine, const CompressionObserver& obs);
+  CompressionRow record(DemEngine& engine, const CompressionObserver& obs, double sum_axial, double sum_lateral, long n_mean);
+  template <class A, class T> friend void io_test(A& a, T& t);
+
+  CompressionSpec spec_;
+  double stop_after_peak_ = 0.0;
+  Stage stage_ = Stage::start;
+  CompressionResult res_;
+  SampleGeometry g0_;                              ///< geometry at the start of loading
+  double mean_d_ = 0.0, rho_dyn_ = 0.0;            ///< mean grain diameter (m), dynamic density (kg/m3)
+  std::vector<double> error_strain_, error_value_; ///< (axial strain, servo error) per row (-)
+};
+
+/// Runs the whole test at once (CompressionTest::advance until it ends).
 CompressionResult run_compression(DemEngine& engine, const CompressionSpec& spec, const CompressionObserver& obs = {},
                                   double stop_after_peak = 0.0);
 

@@ -16,7 +16,7 @@ for f in summary.json run.h5 run.xdmf histories/compression.csv; do
 done
 grep -q '"peak_deviatoric_stress_Pa"' "$out/run/summary.json" || fail "summary lacks the peak"
 grep -q '"strain_limit": 0.004' "$out/run/summary.json" || fail "effective config lacks the override"
-ls "$out/run"/*.tmp 2>/dev/null && fail "temporary files left behind"
+ls "$out/run"/*.tmp* 2>/dev/null && fail "temporary files left behind"
 # The log file (whatever stderr is) and, with stderr redirected and not --quiet, progress lines.
 grep -q "^# reactdem .* run log" "$out/run/run.log" && grep -q " compression " "$out/run/run.log" || fail "run.log"
 "$exe" run --out "$out/run_log" --threads 2 --set test.strain_limit=0.002 > /dev/null 2> "$out/progress.txt" || fail "logged run"

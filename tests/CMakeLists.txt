@@ -79,6 +79,9 @@ set_tests_properties(cli.alteration PROPERTIES LABELS regression TIMEOUT 300)
 add_test(NAME cli.diagnose
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_diagnose_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/diagnose_out)
 set_tests_properties(cli.diagnose PROPERTIES LABELS regression TIMEOUT 300)
+add_test(NAME cli.resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resume_cli.sh $<TARGET_FILE:reactdem> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/resume_out)
+set_tests_properties(cli.resume PROPERTIES LABELS regression TIMEOUT 600)
 add_test(NAME cli.sample_file_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sample_file_errors.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/sample_errors_out)
 set_tests_properties(cli.sample_file_errors PROPERTIES LABELS regression TIMEOUT 300)

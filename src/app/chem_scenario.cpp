@@ -433,6 +433,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
       {"database_warnings", sc.chem->db.warnings},
       {"run", {{"wall_time_s", wall}}}};
   RunOutput out(opt.out, doc->effective(), provenance(1, opt.command_line, doc->text()));
+  out.set_input_warnings(doc->warnings(), opt.quiet);
   io::Table& h = out.history("kinetics", cols);
   h = table;
   out.write(true);

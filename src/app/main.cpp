@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
   cmd_sweep->add_option("--mode", sw_mode, "oat (one at a time around the scenario) or grid")
       ->check(CLI::IsMember({"oat", "grid"}))->capture_default_str();
   cmd_sweep->add_option("--out,-o", sw_out, "output folder")->check(named_folder)->capture_default_str();
-  cmd_sweep->add_option("--jobs,-j", sw.jobs, "runs at a time (one thread each)")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd_sweep->add_option("--jobs", sw.jobs, "runs at a time (one thread each; -j is --threads on every command)")->check(CLI::Range(1, 256))->capture_default_str();
   cmd_sweep->add_option("--set", sw.overrides, "override a scenario value for every run: KEY.PATH=VALUE");
   cmd_sweep->add_flag("--quiet,-q", sw.quiet, "no progress output");
 
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   auto* cmd_compare = app.add_subcommand("compare", "run alteration scenarios side by side: one table, overlaid plots");
   cmd_compare->add_option("scenarios", cmp.scenarios, "alteration scenario files (two or more)")->required()->check(CLI::ExistingFile);
   cmd_compare->add_option("--out,-o", cmp_out, "output folder (created)")->check(named_folder)->capture_default_str();
-  cmd_compare->add_option("--jobs,-j", cmp.jobs, "runs at a time (one thread each)")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd_compare->add_option("--jobs", cmp.jobs, "runs at a time (one thread each; -j is --threads on every command)")->check(CLI::Range(1, 256))->capture_default_str();
   cmd_compare->add_option("--set", cmp.overrides, "override a value in every scenario: KEY.PATH=VALUE (repeatable)");
   auto* cmd_export = app.add_subcommand("export", "export a history table of a run file to CSV");
   cmd_export->add_option("run_file", h5, "run HDF5 file (out/run.h5)")->required();
@@ -212,11 +212,11 @@ int main(int argc, char** argv) {
       // --resume or --overwrite), and locked against a second run (run_checkpoint.hpp).
       std::optional<rd::io::FolderLock> lock;
       if (!check_only) {
+        rd::io::ensure_dir(run.out);
+        lock.emplace(run.out);  // first: a folder in use is "in use", not "interrupted"
         const auto cleared = rd::app::prepare_run_folder(run.out, run.resume, run.overwrite);
         if (!run.quiet && !cleared.empty())
           fmt::print(stderr, "reactdem: cleared the previous run's outputs from {}: {}\n", out_dir, rd::join(cleared, ", "));
-        rd::io::ensure_dir(run.out);
-        lock.emplace(run.out);
       }
       if (run.resume) {
         const nlohmann::json s = rd::app::run_scenario(run);
@@ -233,6 +233,7 @@ int main(int argc, char** argv) {
         else if (transport) rd::app::check_transport_scenario(*doc);
         else if (alteration) rd::app::check_alteration_scenario(*doc);
         else rd::app::parse_compression_scenario(*doc);
+        for (const auto& w : doc->warnings()) fmt::print(stderr, "reactdem: warning: {}\n", w);
         std::cout << doc->effective().dump(2) << "\n";
         return 0;
       }

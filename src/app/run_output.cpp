@@ -185,7 +185,14 @@ void RunOutput::write(bool complete) {
   for (const auto& [name, t] : histories_) io::write_text_atomic(dir_ / "histories" / (name + ".csv"), io::to_csv(t));
 }
 
+void RunOutput::set_input_warnings(const std::vector<std::string>& warnings, bool quiet) {
+  input_warnings_ = warnings;
+  if (!quiet)
+    for (const auto& w : warnings) fmt::print(stderr, "reactdem: warning: {}\n", w);
+}
+
 void RunOutput::write_summary(nlohmann::json summary) const {
+  if (!input_warnings_.empty()) summary["input_warnings"] = input_warnings_;
   summary["provenance"] = provenance_;
   summary["effective_config"] = config_;
   io::write_text_atomic(dir_ / "summary.json", summary.dump(2) + "\n");

@@ -5,6 +5,8 @@
 //                         (attribute status = "partial" until the run completes)
 //   run.xdmf              ParaView sidecar for the snapshots in run.h5
 //   histories/<name>.csv  CSV copies of the history tables
+//   run.log               the log (app/progress.hpp)
+//   checkpoint.bin        until the run completes: what --resume continues from (app/run_checkpoint.hpp)
 #pragma once
 #include <filesystem>
 #include <map>
@@ -60,7 +62,10 @@ class RunOutput {
   void set_events(int test, const std::vector<dem::BondEvent>& ev) { events_[test] = ev; }
   /// Writes run.h5 (+ XDMF, CSVs) atomically; `complete` marks the final write.
   void write(bool complete);
-  /// Writes summary.json atomically (the provenance and effective config are added).
+  /// Doubts about accepted input (ConfigDocument::warnings): printed on stderr now (unless
+  /// `quiet`) and written to summary.json `input_warnings`.
+  void set_input_warnings(const std::vector<std::string>& warnings, bool quiet);
+  /// Writes summary.json atomically (the provenance, effective config and input warnings are added).
   void write_summary(nlohmann::json summary) const;
   const std::filesystem::path& dir() const { return dir_; }
   /// Everything added so far (histories, snapshots, events, point fields, datasets) as archive
@@ -71,6 +76,7 @@ class RunOutput {
  private:
   std::filesystem::path dir_;
   nlohmann::json config_, provenance_;
+  std::vector<std::string> input_warnings_;
   std::map<std::string, io::Table> histories_;
   std::vector<Snapshot> snapshots_;
   std::map<int, std::vector<dem::BondEvent>> events_;

@@ -2,19 +2,22 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <sstream>
 #include <unordered_map>
 
 #include "common/error.hpp"
 #include "common/text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
+#include "dem/checkpoint.hpp"
 
 namespace rd::app {
 
 void save_sample(const dem::DemEngine& e, const std::string& filename, const nlohmann::json& config,
-                 const nlohmann::json& provenance) {
+                 const nlohmann::json& provenance, const SampleState* state) {
   const auto tmp = io::temp_path(filename);
   {
     io::H5Writer h(tmp.string());
@@ -72,14 +75,22 @@ void save_sample(const dem::DemEngine& e, const std::string& filename, const nlo
     h.write("/bonds/radius0", rb0);
     h.write("/bonds/tensile_strength", sc);
     h.write("/bonds/shear_strength", tc);
+    if (state != nullptr) {
+      const std::vector<char> bonded = e.checkpoint();
+      h.write_bytes("/state/bonded", bonded);
+      h.write_bytes("/state/unbonded", state->unbonded.empty() ? bonded : state->unbonded);
+      h.attribute("/state", "rng_unbonded", state->rng_unbonded);
+      h.attribute("/state", "rng_bonded", state->rng_bonded);
+      h.attribute("/state", "format", fmt::format("reactdem DEM checkpoint {}", dem::kCheckpointVersion));
+    }
     h.close();
   }
   io::commit(tmp, filename);
 }
 
-std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool with_bonds) {
-  if (e.particles().size() != 0) throw ModelError("load_sample needs an empty engine");
-  io::H5Reader r(filename);
+namespace {
+/// The readable arrays of the file into `e` (validated: shapes, finiteness, ranges, ids).
+std::size_t load_arrays(dem::DemEngine& e, const io::H5Reader& r, const std::string& filename, bool with_bonds) {
   if (!r.exists("/particles/position") || !r.exists("/walls/point"))
     throw InputError(fmt::format("{}: not a reactdem sample file (no /particles or /walls); make one with "
                                  "'reactdem sample SCENARIO.yaml'",
@@ -180,6 +191,52 @@ std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool wit
     e.add_bond(a->second, b->second, static_cast<dem::Mineral>(cem[k]), sc[k], tc[k], rb[k], rb0[k]);
   }
   return rb.size();
+}
+
+/// The same sample in both engines: particles (position, radius, mineral; `ids` of the file
+/// against b's, a numbers its particles anew), walls and bonds.
+bool same_sample(const dem::DemEngine& a, const dem::DemEngine& b, const std::vector<double>& ids) {
+  const auto &pa = a.particles(), &pb = b.particles();
+  if (pa.size() != pb.size() || a.bonds().size() != b.bonds().size() || a.walls().size() != b.walls().size()) return false;
+  if (!(pa.x == pb.x) || !(pa.radius == pb.radius) || pa.mineral != pb.mineral || ids.size() != pb.size()) return false;
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    if (static_cast<double>(pb.id[i]) != ids[i]) return false;
+  for (std::size_t w = 0; w < a.walls().size(); ++w)
+    if (a.walls()[w].point != b.walls()[w].point || a.walls()[w].normal != b.walls()[w].normal) return false;
+  const auto &ba = a.bonds(), &bb = b.bonds();
+  // A bond's two ends are ordered by particle id, and a's ids are new: compare them unordered.
+  for (std::size_t k = 0; k < ba.size(); ++k)
+    if (std::minmax(ba.i[k], ba.j[k]) != std::minmax(bb.i[k], bb.j[k])) return false;
+  return ba.radius == bb.radius && ba.sigma_c == bb.sigma_c && ba.tau_c == bb.tau_c && ba.cement == bb.cement;
+}
+}  // namespace
+
+std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool with_bonds, std::mt19937_64* rng) {
+  if (e.particles().size() != 0) throw ModelError("load_sample needs an empty engine");
+  io::H5Reader r(filename);
+  const std::size_t nb = load_arrays(e, r, filename, with_bonds);
+  // The state image (sample_file.hpp): the exact engine, if it is the sample the arrays describe.
+  const std::string image = with_bonds ? "/state/bonded" : "/state/unbonded";
+  if (!r.exists(image)) return nb;
+  dem::DemEngine exact(e.params());
+  try {
+    exact.restore(r.read_bytes(image));
+  } catch (const InputError& err) {
+    throw InputError(fmt::format("{}: {}: the state image is damaged ({}); remove /state from the file to use its "
+                                 "arrays alone, or make the sample again",
+                                 filename, image, err.what()));
+  }
+  if (!same_sample(e, exact, r.read_doubles("/particles/id"))) return nb;  // arrays edited after the save: they are what the user asked for
+  exact.set_params(e.params());
+  e = std::move(exact);
+  if (rng != nullptr) {
+    std::istringstream in(r.attribute("/state", with_bonds ? "rng_bonded" : "rng_unbonded"));
+    std::mt19937_64 g;
+    in >> g;
+    if (in.fail()) throw InputError(fmt::format("{}: /state: the random-number state is damaged; make the sample again", filename));
+    *rng = g;
+  }
+  return nb;
 }
 
 }  // namespace rd::app

@@ -128,9 +128,19 @@ SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& s
     r.build = dem::build_sample(engine, sc.sample, rng, [&](const std::string& stage, double f) {
       progress.update(stage, engine.steps(), engine.time(), 0.3 * f);
     });
-    r.bonds = sc.dem.bond.lambda > 0.0 ? engine.install_bonds(rng) : 0;
+    const auto text = [](const std::mt19937_64& g) {
+      std::ostringstream o;
+      o << g;
+      return o.str();
+    };
+    r.state.rng_unbonded = text(rng);
+    if (sc.dem.bond.lambda > 0.0) {
+      r.state.unbonded = engine.checkpoint();
+      r.bonds = engine.install_bonds(rng);
+    }
+    r.state.rng_bonded = text(rng);
   } else {
-    r.bonds = load_sample(engine, sc.sample_file, sc.sample_file_bonds);
+    r.bonds = load_sample(engine, sc.sample_file, sc.sample_file_bonds, &rng);
     if (!sc.sample_file_bonds && sc.dem.bond.lambda > 0.0) r.bonds = engine.install_bonds(rng);
     r.build.particles = engine.particles().size();
     r.build.porosity_packed = r.build.porosity_consolidated = engine.measure().porosity;
@@ -251,6 +261,12 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
     state.run.reset();
   }
   const std::vector<double>& peaks = series.peaks;
+  for (const auto& t : series.tests)
+    if (t["max_inertia_number"].get<double>() > dem::kQuasiStaticInertiaNumber)
+      series.warnings.push_back(fmt::format(
+          "{}: the inertia number reached {:.3g}, above the quasi-static limit {:g} (GDR MiDi 2004): inertia is in the "
+          "result; lower test.strain_rate or dem.density_scaling",
+          t["history"].get<std::string>(), t["max_inertia_number"].get<double>(), dem::kQuasiStaticInertiaNumber));
   if (ntests >= 2) {
     const dem::MohrCoulomb mc = dem::mohr_coulomb_fit(sc.confining, peaks);
     series.mohr_coulomb = {{"cohesion_Pa", mc.cohesion},
@@ -273,7 +289,7 @@ nlohmann::json make_sample(const RunOptions& opt) {
   progress.done();
   const nlohmann::json prov = provenance(omp_get_max_threads());
   const std::string file = (opt.out / "sample.h5").string();
-  save_sample(engine, file, doc->effective(), prov);
+  save_sample(engine, file, doc->effective(), prov, &smp.state);
   std::array<long, 5> grains{}, cements{};
   for (auto m : engine.particles().mineral) ++grains[static_cast<std::size_t>(m)];
   for (auto m : engine.bonds().cement) ++cements[static_cast<std::size_t>(m)];
@@ -361,6 +377,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   nlohmann::json prov = provenance(threads, opt.command_line, doc->text());
   if (opt.resume) prov["resumes"] = ckpt.resumes + 1;
   RunOutput out(opt.out, doc->effective(), prov);
+  out.set_input_warnings(doc->warnings(), opt.quiet);
   Progress progress(opt.quiet, opt.out / "run.log");
   RunControl control(sc.output.checkpoint_interval, opt.time_limit);
   const std::string resume_hint = fmt::format("continue with 'reactdem run --resume {}'", opt.out.string());
@@ -451,6 +468,9 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   };
   if (!series.mohr_coulomb.is_null()) summary["mohr_coulomb"] = series.mohr_coulomb;
   if (!series.failures.empty()) summary["failures"] = series.failures;
+  if (!series.warnings.empty()) summary["warnings"] = series.warnings;
+  if (!opt.quiet)
+    for (const auto& w : series.warnings) fmt::print(stderr, "reactdem: warning: {}\n", w);
   out.write_summary(summary);
   remove_run_checkpoint(opt.out);
   if (sc.output.plot) run_plot_script("plot_history.py", opt.out, opt.quiet);

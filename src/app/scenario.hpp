@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/sample_file.hpp"
 #include "common/config.hpp"
 #include "dem/compression.hpp"
 #include "dem/engine.hpp"
@@ -72,6 +73,7 @@ struct SampleResult {
   dem::BuildReport build;
   std::size_t bonds = 0;
   double diameter = 0.0, height = 0.0;  ///< m
+  SampleState state;                    ///< of a built sample, for save_sample
 };
 /// Builds the sample (or reads it from sample.file), installs the bonds and sets the time step.
 SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& sc, std::mt19937_64& rng, Progress& progress);
@@ -84,6 +86,9 @@ struct SeriesResult {
   /// Tests that did not run as asked (consolidation cut by its step cap, servo error >= 100 %):
   /// the run writes its outputs and then fails (exit 3) instead of reporting success.
   std::vector<std::string> failures;
+  /// Tests that ran but not quasi-statically (max inertia number above
+  /// dem::kQuasiStaticInertiaNumber): reported, not failed.
+  std::vector<std::string> warnings;
 };
 /// Where a series stands between two chunks of work: what a run checkpoint holds of it.
 struct SeriesState {

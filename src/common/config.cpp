@@ -265,6 +265,13 @@ double ConfigNode::quantity(const std::string& key, Dim dim, std::optional<doubl
     const auto q = parse_quantity(n.Scalar(), dim, &why);
     if (!q) fail(key, fmt::format("expected {}, found '{}'", why, n.Scalar()));
     v = *q;
+    // A stress below 10 kPa given without a unit is almost surely MPa or kPa meant: rock stresses
+    // and moduli are MPa to GPa. Accepted (SI is the rule) but said.
+    const bool bare = n.Scalar().find_first_not_of("0123456789.eE+- ") == std::string::npos;
+    if (bare && dim == Dim::pressure && v != 0.0 && std::fabs(v) < 1e4)
+      doc_->warn(fmt::format("{}: {}: the bare number {} is read as {:g} Pa (SI); if {:g} MPa or kPa was meant, give the "
+                             "unit ('{} MPa')",
+                             where(key), key_path(key), n.Scalar(), v, v, n.Scalar()));
   }
   const bool below = range.lo_open ? !(v > range.lo) : !(v >= range.lo);
   if (below || !(v <= range.hi))

@@ -4,6 +4,7 @@
 // nobody asked for are rejected with a "did you mean". Every value read (defaults included) is
 // recorded in the effective configuration, which every output carries.
 #pragma once
+#include <algorithm>
 #include <yaml-cpp/yaml.h>
 
 #include <limits>
@@ -111,6 +112,12 @@ class ConfigDocument {
   /// Every value read, defaults included, in SI numbers (JSON, also valid YAML).
   const nlohmann::json& effective() const { return effective_; }
   void record(const std::string& path, nlohmann::json value);
+  /// Doubts about values that were accepted (a bare number for a stress: 6.9 read as 6.9 Pa), with
+  /// their place; the program prints them and puts them in summary.json `input_warnings`.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  void warn(std::string w) {
+    if (std::find(warnings_.begin(), warnings_.end(), w) == warnings_.end()) warnings_.push_back(std::move(w));
+  }
   /// Origin of an overridden key path, if it came from --set.
   const std::string* override_origin(const std::string& path) const;
 
@@ -122,6 +129,7 @@ class ConfigDocument {
   std::string text_;
   nlohmann::json effective_ = nlohmann::json::object();
   std::map<std::string, std::string> overrides_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace rd

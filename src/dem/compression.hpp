@@ -14,6 +14,10 @@
 
 namespace rd::dem {
 
+/// Inertia number I = eps_dot d sqrt(rho / p) below which a test is quasi-static (-): GDR MiDi
+/// (2004), Eur. Phys. J. E 14, 341-365, quasi-static regime I < 1e-3.
+inline constexpr double kQuasiStaticInertiaNumber = 1e-3;
+
 enum class LateralBoundary : std::uint8_t { servo, rigid, free };
 
 struct CompressionSpec {

@@ -145,6 +145,9 @@ class DemEngine {
   const std::vector<BondEvent>& events() const { return s_.events; }
   const DemParams& params() const { return s_.params; }
   const DemState& state() const { return s_; }
+  /// Replaces every parameter (a restored sample run with a scenario's own); state and history
+  /// are kept, the time step is not changed.
+  void set_params(const DemParams& p) { s_.params = p; }
   /// Replaces the contact law (e.g. frictionless during sample genesis); history is kept.
   void set_contact_law(const ContactLaw& law) { s_.params.contact = law; }
   /// Changes the mass multiplier of density scaling (-); the time step is not changed.

@@ -87,6 +87,10 @@ void H5Writer::write(const std::string& path, std::span<const double> data, std:
 void H5Writer::write(const std::string& path, std::span<const std::int64_t> data, std::size_t cols) {
   write_numeric(static_cast<hid_t>(file_), filename_, path, data, cols, H5T_NATIVE_INT64);
 }
+void H5Writer::write_bytes(const std::string& path, std::span<const char> bytes) {
+  const std::span<const std::uint8_t> u(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  write_numeric(static_cast<hid_t>(file_), filename_, path, u, 0, H5T_NATIVE_UINT8);
+}
 void H5Writer::write(const std::string& path, std::span<const std::int32_t> data, std::size_t cols) {
   write_numeric(static_cast<hid_t>(file_), filename_, path, data, cols, H5T_NATIVE_INT32);
 }
@@ -195,6 +199,19 @@ void check_text_type(hid_t type, hid_t space, const std::string& what, const std
                               !text ? "not text" : variable ? "a variable-length string" : fmt::format("{} strings", n)));
 }
 }  // namespace
+
+std::vector<char> H5Reader::read_bytes(const std::string& path) const {
+  Handle ds{check_id(H5Dopen2(static_cast<hid_t>(file_), path.c_str(), H5P_DEFAULT), "open dataset " + path, filename_),
+            H5Dclose};
+  Handle type{H5Dget_type(ds.id), H5Tclose};
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  if (H5Tget_class(type.id) != H5T_INTEGER || H5Tget_size(type.id) != 1 || H5Sget_simple_extent_ndims(space.id) != 1)
+    throw IoError(fmt::format("{}: dataset {} is not a 1-D array of bytes (not a file reactdem wrote)", filename_, path));
+  std::vector<char> out(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id)));
+  if (!out.empty())
+    check_st(H5Dread(ds.id, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read a dataset", filename_);
+  return out;
+}
 
 std::string H5Reader::read_text(const std::string& path) const {
   Handle ds{check_id(H5Dopen2(static_cast<hid_t>(file_), path.c_str(), H5P_DEFAULT), "open dataset " + path, filename_),

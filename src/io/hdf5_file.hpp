@@ -25,6 +25,8 @@ class H5Writer {
   void write(const std::string& path, std::span<const std::int32_t> data, std::size_t cols = 0);
   /// A scalar dataset holding text (configuration JSON, provenance).
   void write_text(const std::string& path, const std::string& text);
+  /// An opaque byte image (a checkpoint) as a 1-D dataset of unsigned 8-bit integers.
+  void write_bytes(const std::string& path, std::span<const char> bytes);
   /// String / number attribute on an existing group or dataset.
   void attribute(const std::string& obj_path, const std::string& name, const std::string& value);
   void attribute(const std::string& obj_path, const std::string& name, double value);
@@ -49,6 +51,8 @@ class H5Reader {
   /// Reads a numeric dataset as doubles; `shape` receives its dimensions.
   std::vector<double> read_doubles(const std::string& path, std::vector<std::size_t>* shape = nullptr) const;
   std::string read_text(const std::string& path) const;
+  /// What write_bytes wrote; IoError when the dataset is not 1-D unsigned 8-bit.
+  std::vector<char> read_bytes(const std::string& path) const;
   std::string attribute(const std::string& obj_path, const std::string& name) const;
 
  private:

@@ -2,7 +2,9 @@
 """Compares two reactdem run folders bit for bit: every history CSV byte for byte, every dataset
 and attribute of run.h5 (the provenance, which names the process, excepted), and summary.json
 with its wall times, thread counts, resume count and provenance left out. Exit 0 when equal;
-otherwise each difference on stderr and exit 1. Usage: compare_runs.py DIR_A DIR_B"""
+otherwise each difference on stderr and exit 1.
+Usage: compare_runs.py DIR_A DIR_B [NAME ...]: NAMEs are further summary keys and run.h5 items
+to leave out (e.g. config effective_config sample, for runs whose scenarios differ only there)."""
 import json
 import sys
 from pathlib import Path
@@ -40,6 +42,8 @@ def h5_items(path):
 
 def main():
     a, b = Path(sys.argv[1]), Path(sys.argv[2])
+    skip = set(sys.argv[3:])
+    SKIP_KEYS.update(skip)
     diffs = []
     csv_a = sorted(p.name for p in (a / "histories").glob("*.csv"))
     csv_b = sorted(p.name for p in (b / "histories").glob("*.csv"))
@@ -50,6 +54,8 @@ def main():
             diffs.append(f"histories/{name} differs")
     ia, ib = h5_items(a / "run.h5"), h5_items(b / "run.h5")
     for k in sorted(set(ia) | set(ib)):
+        if k in skip:
+            continue
         if k not in ia or k not in ib:
             diffs.append(f"run.h5 {k} only in {'A' if k in ia else 'B'}")
         elif ia[k] != ib[k]:

@@ -48,7 +48,7 @@ grep -q '"palandri_kharaka_calcite"' "$out/check.json" || fail "--check lacks th
 # A sweep compares kinetics scenarios: the P_CO2 convention (a list of names) changes t50 by the
 # carbonate term's ratio (it is 99 % of the rate here), not the end state.
 "$exe" sweep "$inputs/batch_calcite.yaml" --param "kinetics.minerals[0].rate.pco2=fugacity_atm,partial_pressure_bar" \
-  --out "$out/sweep" --quiet -j 2 || fail "batch sweep"
+  --out "$out/sweep" --quiet --jobs 2 || fail "batch sweep"
 $py - "$out/sweep/sweep.json" <<'PY' || fail "batch sweep report"
 import json, sys
 rows = json.load(open(sys.argv[1]))["rows"]

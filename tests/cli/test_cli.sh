@@ -59,4 +59,14 @@ msg=$("$exe" run --set dem.time_step=1e-5s --out "$out/dt" 2>&1); rc=$?
 msg=$("$exe" run --set test.max_consolidation_steps=200 --out "$out/cap" --quiet 2>&1); rc=$?
 [ $rc -eq 3 ] || fail "consolidation cap: rc $rc"; echo "$msg" | grep -q "test.max_consolidation_steps" || fail "cap message: $msg"
 [ -s "$out/cap/summary.json" ] && grep -q '"failures"' "$out/cap/summary.json" || fail "cap: summary.json without failures"
+# A bare number for a stress (6.9 read as 6.9 Pa) is accepted but said, with its place.
+msg=$("$exe" run --check --set test.confining_stress=6.9 2>&1 > /dev/null); rc=$?
+[ $rc -eq 0 ] && echo "$msg" | grep -q "warning: --set test.confining_stress=6.9: .*bare number 6.9 is read as 6.9 Pa" \
+  || fail "bare-number warning: rc $rc, $msg"
+msg=$("$exe" run --check --set "test.confining_stress=6.9 MPa" 2>&1 > /dev/null)
+echo "$msg" | grep -q "bare number" && fail "a stress with its unit was warned about: $msg"
+# -j is --threads; sweep and compare take --jobs.
+"$exe" default-scenario > "$out/s.yaml"
+msg=$("$exe" sweep "$out/s.yaml" --param dem.bond.lambda=0.3:0.5:2 -j 2 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q -- "-j" || fail "sweep -j: rc $rc, $msg"
 echo "cli tests passed"

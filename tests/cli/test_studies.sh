@@ -18,6 +18,16 @@ output: {snapshots: 2, plot: false}
 YAML
 "$exe" sample "$out/tiny.yaml" --out "$out/sample" -q || fail "sample"
 [ -s "$out/sample/sample.h5" ] || fail "no sample.h5"
+# A saved sample reproduces the run that built it (issue 12): read with its bonds, or re-bonded
+# with the same bond settings, the series equals the scenario run alone bit for bit (the file's
+# /state image carries velocities, contact history, bond forces, clock and the generator).
+"$exe" run "$out/tiny.yaml" --out "$out/alone" -q || fail "run alone"
+for mode in file install; do
+  "$exe" run "$out/tiny.yaml" --out "$out/from_$mode" -q \
+    --set "sample={file: \"$out/sample/sample.h5\", bonds: $mode}" || fail "run on the sample ($mode)"
+  $py "$here/compare_runs.py" "$out/alone" "$out/from_$mode" config effective_config sample \
+    || fail "the run on sample.h5 (bonds: $mode) differs from the run alone"
+done
 # Truth: the strength 14 MPa gives the target peak.
 "$exe" run "$out/tiny.yaml" --out "$out/truth" -q --set "dem.bond.tensile_strength=14 MPa" \
   --set "sample={file: \"$out/sample/sample.h5\", bonds: install}" || fail "truth run"
@@ -43,13 +53,22 @@ PY
 [ -s "$out/cal/calibrated.yaml" ] || fail "no calibrated.yaml"
 "$exe" run "$out/cal/calibrated.yaml" --check > /dev/null || fail "calibrated.yaml does not validate"
 # Sweep, one at a time, two jobs.
-"$exe" sweep "$out/tiny.yaml" --param dem.bond.lambda=0.3:0.7:2 --out "$out/sweep" -j 2 -q || fail "sweep"
+"$exe" sweep "$out/tiny.yaml" --param dem.bond.lambda=0.3:0.7:2 --out "$out/sweep" --jobs 2 -q || fail "sweep"
 [ "$(wc -l < "$out/sweep/sweep.csv")" -eq 4 ] || fail "sweep.csv should have a header and 3 rows"
 # Run 0 of a one-at-a-time sweep is the scenario itself, and the report says so.
 $py - "$out/sweep/sweep.json" <<'PY' || fail "sweep.json baseline"
 import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["baseline_run"] == 0 and r["rows"][0]["baseline"] and not any(x["baseline"] for x in r["rows"][1:]), r["rows"]
+PY
+# ... and on the shared sample it equals the scenario run alone.
+$py - "$out/sweep/sweep.json" "$out/alone/summary.json" <<'PY' || fail "the sweep baseline differs from the run alone"
+import json, sys
+row = json.load(open(sys.argv[1]))["rows"][0]
+alone = [t["peak_deviatoric_stress_Pa"] for t in json.load(open(sys.argv[2]))["triaxial"]]
+swept = [row[k] for k in sorted(k for k in row if k.startswith("peak_q_Pa_"))]
+print("baseline peaks", swept, "alone", alone)
+sys.exit(0 if swept == alone else 1)
 PY
 msg=$("$exe" sweep "$out/tiny.yaml" --param dem.bond.lambda=0.3:0.7 --out "$out/bad" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "bad --param rc $rc"

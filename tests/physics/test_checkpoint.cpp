@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "dem/boundary.hpp"
 #include "dem/checkpoint.hpp"
+#include "dem/compression.hpp"
 #include "../test_util.hpp"
 
 using namespace rd;
@@ -131,3 +132,65 @@ TEST(Checkpoint, DamagedBuffersAreRefusedWithTheField) {
 }
 
 }  // namespace
+
+// The compression test in chunks (dem/compression.hpp): stopped after consolidation and again in
+// the loading, its state saved with the engine's and loaded into fresh objects, it ends where the
+// uninterrupted test does, row for row; and a saved test of another specification is refused.
+TEST(Checkpoint, CompressionTestResumedMidwayEqualsTheWholeTest) {
+  dem::CompressionSpec spec;
+  spec.confining_stress = 1e6;
+  spec.strain_rate = 20.0;
+  spec.strain_limit = 0.006;
+  spec.history_interval = 100;
+  spec.consolidation_tolerance = 1e-3;  // a few chunks of consolidation
+  const DemEngine base = [] {
+    DemEngine e(params());
+    std::mt19937_64 rng(11);
+    dem::build_sample(e, test::small_cylinder(0.4e-3, 0.6e-3, 2, 6), rng);
+    e.install_bonds(rng);
+    return e;
+  }();
+  DemEngine whole = base;
+  const dem::CompressionResult full = dem::run_compression(whole, spec);
+  ASSERT_GT(full.rows.size(), 10u);
+
+  DemEngine e = base;
+  dem::CompressionTest t(spec);
+  std::vector<char> engine_bytes, test_bytes;
+  int chunks = 0;
+  for (const int stop_at : {2, 10}) {  // after one consolidation chunk, then in the loading
+    while (chunks < stop_at && t.advance(e)) ++chunks;
+    if (stop_at == 2) {
+      EXPECT_FALSE(t.loading()) << "the first stop must fall in the consolidation";
+    }
+    engine_bytes = e.checkpoint();
+    test_bytes = t.save();
+    DemEngine fresh(dem::DemParams{});
+    fresh.restore(engine_bytes);
+    dem::CompressionTest again(spec);
+    again.load(test_bytes);
+    e = std::move(fresh);
+    t = std::move(again);
+  }
+  EXPECT_TRUE(t.loading()) << "the second stop must fall in the loading";
+  while (t.advance(e)) {
+  }
+  const dem::CompressionResult& r = t.result();
+  ASSERT_EQ(r.rows.size(), full.rows.size());
+  EXPECT_EQ(std::memcmp(r.rows.data(), full.rows.data(), r.rows.size() * sizeof(dem::CompressionRow)), 0);
+  EXPECT_EQ(r.consolidation_steps, full.consolidation_steps);
+  EXPECT_EQ(r.max_confining_error_to_peak, full.max_confining_error_to_peak);
+  expect_same_state(whole, e);
+
+  dem::CompressionSpec other = spec;
+  other.strain_rate = 10.0;
+  dem::CompressionTest wrong(other);
+  try {
+    wrong.load(test_bytes);
+    FAIL() << "a test of another specification was loaded";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("another specification"), std::string::npos) << err.what();
+  }
+  const std::vector<char> cut(test_bytes.begin(), test_bytes.begin() + static_cast<long>(test_bytes.size() / 2));
+  EXPECT_THROW(dem::CompressionTest(spec).load(cut), InputError);
+}

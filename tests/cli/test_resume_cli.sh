@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# True restarts (issue 12): a triaxial series stopped by --time-limit (several times, resumed on
+# alternating thread counts), by SIGTERM and by SIGKILL and continued with `reactdem run --resume`
+# ends bit for bit where the uninterrupted run does (tests/cli/compare_runs.py: every history, every
+# run.h5 dataset, the summary without wall times). Also: the folder lock, a folder holding an
+# interrupted run, a damaged checkpoint, the exit codes and the provenance.
+set -u
+exe=$1; src=$2; out=$3
+rm -rf "$out"; mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+trap 'jobs -p | xargs -r kill -9 2> /dev/null' EXIT
+py=/usr/bin/python3; [ -x $py ] || py=python3
+$py -c "import h5py" 2> /dev/null || { echo "SKIP: h5py is not installed"; exit 0; }
+scenario="$src/inputs/examples/triaxial_small.yaml"
+# Two of the example's three tests and no plots: about 5 s uninterrupted on one core.
+args=(--set 'test.confining_stresses=[0.5 MPa, 5 MPa]' --set output.plot=false --set output.checkpoint_interval=0.2s)
+compare() { $py "$src/tests/cli/compare_runs.py" "$out/ref" "$1" || fail "$1 differs from the uninterrupted run"; }
+
+"$exe" run "$scenario" --out "$out/ref" -j 2 -q "${args[@]}" || fail "reference run"
+[ -e "$out/ref/checkpoint.bin" ] && fail "a completed run left its checkpoint"
+grep -q '"scenario_sha256": "'"$(sha256sum "$scenario" | cut -d' ' -f1)"'"' "$out/ref/summary.json" || fail "scenario hash"
+grep -q '"command_line"' "$out/ref/summary.json" && grep -q '"dirty_tree"' "$out/ref/summary.json" || fail "provenance"
+
+# 1. --time-limit: stop, resume, stop again ... on 1 and 2 threads in turn.
+"$exe" run "$scenario" --out "$out/limit" -j 1 -q --time-limit 0.5s "${args[@]}"
+rc=$?; [ $rc = 5 ] || fail "--time-limit exit status $rc (expected 5)"
+[ -s "$out/limit/checkpoint.bin" ] || fail "no checkpoint after --time-limit"
+stops=1
+for i in $(seq 1 40); do
+  "$exe" run --resume "$out/limit" -j $((1 + i % 2)) -q --time-limit 0.5s 2> "$out/limit.err"; rc=$?
+  [ $rc = 0 ] && break
+  [ $rc = 5 ] || { cat "$out/limit.err"; fail "resume $i exit status $rc"; }
+  grep -q "continue with 'reactdem run --resume" "$out/limit.err" || fail "the stop message says how to continue"
+  stops=$((stops + 1))
+done
+[ $rc = 0 ] || fail "the run did not finish in 40 resumes"
+[ $stops -ge 3 ] || fail "only $stops stops: the test did not interrupt the loading"
+grep -q '"resumes": '$stops "$out/limit/summary.json" || fail "summary counts $stops resumes"
+compare "$out/limit"
+echo "time-limit: $stops stops, equal to the uninterrupted run"
+
+# 2. SIGTERM: a checkpoint at the next chunk, exit 5; meanwhile a second run into the folder is refused.
+wait_for() {  # file, pattern: waits up to 60 s for a line of the log
+  for _ in $(seq 1 600); do grep -q "$2" "$1" 2> /dev/null && return 0; sleep 0.1; done; return 1
+}
+"$exe" run "$scenario" --out "$out/term" -j 1 -q "${args[@]}" & pid=$!
+wait_for "$out/term/run.log" "checkpoint: test 1 of 2, step" || fail "no checkpoint in the log"
+"$exe" run "$scenario" --out "$out/term" -q "${args[@]}" 2> "$out/lock.err"; rc=$?
+[ $rc = 4 ] && grep -q "in use by another reactdem run" "$out/lock.err" || { cat "$out/lock.err"; fail "lock: status $rc"; }
+kill -TERM $pid; wait $pid; rc=$?
+[ $rc = 5 ] || fail "SIGTERM: exit status $rc (expected 5; 0 means the run ended before the signal)"
+"$exe" run --resume "$out/term" -j 2 -q || fail "resume after SIGTERM"
+compare "$out/term"
+echo "SIGTERM: equal to the uninterrupted run"
+
+# 3. SIGKILL in the second test: the last periodic checkpoint is kept.
+"$exe" run "$scenario" --out "$out/kill" -j 1 -q "${args[@]}" & pid=$!
+wait_for "$out/kill/run.log" "checkpoint: test 2 of 2, step" || fail "no checkpoint of the second test"
+kill -KILL $pid; wait $pid 2> /dev/null
+[ -e "$out/kill/summary.json" ] && fail "the run ended before SIGKILL"
+# A new run into the folder is refused while it holds an interrupted run.
+"$exe" run "$scenario" --out "$out/kill" -q "${args[@]}" 2> "$out/busy.err"; rc=$?
+[ $rc = 2 ] && grep -q -- "--resume" "$out/busy.err" && grep -q -- "--overwrite" "$out/busy.err" || { cat "$out/busy.err"; fail "interrupted folder: status $rc"; }
+"$exe" run --resume "$out/kill" -j 2 -q || fail "resume after SIGKILL"
+compare "$out/kill"
+echo "SIGKILL: equal to the uninterrupted run"
+
+# 4. Errors: no checkpoint, a damaged one, --resume with a scenario.
+"$exe" run --resume "$out/ref" -q 2> "$out/none.err"; rc=$?
+[ $rc = 2 ] && grep -q "no checkpoint to resume from" "$out/none.err" || { cat "$out/none.err"; fail "no checkpoint: status $rc"; }
+"$exe" run "$scenario" --out "$out/damaged" -q --time-limit 0.1s "${args[@]}"; [ $? = 5 ] || fail "short run"
+head -c 5000 "$out/damaged/checkpoint.bin" > "$out/damaged/cut" && mv "$out/damaged/cut" "$out/damaged/checkpoint.bin"
+"$exe" run --resume "$out/damaged" -q 2> "$out/damaged.err"; rc=$?
+[ $rc = 2 ] && grep -q "checkpoint field .* the buffer ends early\|runs past the end" "$out/damaged.err" || { cat "$out/damaged.err"; fail "damaged checkpoint: status $rc"; }
+"$exe" run "$scenario" --resume "$out/damaged" -q 2> "$out/both.err"; rc=$?
+[ $rc = 2 ] && grep -q "excludes" "$out/both.err" || { cat "$out/both.err"; fail "--resume with a scenario: status $rc"; }
+# --overwrite starts again in a folder with a checkpoint.
+"$exe" run "$scenario" --out "$out/damaged" -q --overwrite --time-limit 0.1s "${args[@]}"; [ $? = 5 ] || fail "--overwrite"
+# 5. A finished folder is cleared first, and says so.
+"$exe" run "$scenario" --out "$out/ref" --time-limit 0.1s "${args[@]}" > /dev/null 2> "$out/clear.err"; rc=$?
+[ $rc = 5 ] && grep -q "cleared the previous run's outputs" "$out/clear.err" || { cat "$out/clear.err"; fail "clearing: $rc"; }
+[ -e "$out/ref/summary.json" ] && fail "an old summary.json beside a new partial run"
+echo "PASS"

@@ -175,6 +175,14 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
   const std::size_t ntests = sc.confining.size();
   SeriesResult& series = state.result;
   if (series.tests.is_null()) series.tests = nlohmann::json::array();
+  // A loading that cannot end in any sensible time (strain_rate: 1e-300 /s ran forever) is refused.
+  constexpr double kMaxLoadingSteps = 1e9;
+  const double loading_steps = sc.test.strain_limit / (sc.test.strain_rate * base.time_step());
+  if (!(loading_steps <= kMaxLoadingSteps))
+    throw InputError(fmt::format("test.strain_rate: {:g} /s needs about {:.3g} steps of {:.3g} s to reach "
+                                 "test.strain_limit {:g} (at most {:g}); raise the strain rate or dem.density_scaling",
+                                 sc.test.strain_rate, loading_steps, base.time_step(), sc.test.strain_limit,
+                                 kMaxLoadingSteps));
   for (; state.test < ntests; ++state.test) {
     const std::size_t k = state.test;
     dem::CompressionSpec spec = sc.test;

@@ -1,4 +1,5 @@
 #include "chem/thermo_db.hpp"
+#include "chem/system.hpp"
 #include "common/constants.hpp"
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -88,18 +90,25 @@ class Parser {
   double number(const std::string& t, const char* what) const {
     double v = 0.0;
     if (!to_number(t, v)) fail(fmt::format("expected a number for {}, found '{}'", what, t));
+    if (!std::isfinite(v)) fail(fmt::format("{} is '{}', not a finite number", what, t));
     return v;
   }
 
   std::vector<ReactionTerm> reaction(const std::string& st) const {
     const auto eq = st.find('=');
+    if (st.find('=', eq + 1) != std::string::npos) fail(fmt::format("reaction '{}' has more than one '='", st));
     std::vector<ReactionTerm> out;
     auto side = [&](const std::string& text, double sign) {
       const auto t = tokens(text);
       double pending = 0.0;
       bool has_pending = false;
+      double term_sign = 1.0;  // "- H2O": a term subtracted on its side (pitzer.dat, Akermanite)
       for (const auto& tok : t) {
         if (tok == "+") continue;
+        if (tok == "-") {
+          term_sign = -term_sign;
+          continue;
+        }
         double v = 0.0;
         if (to_number(tok, v)) {
           pending = v;
@@ -115,8 +124,9 @@ class Parser {
           c = number(tok.substr(0, k), "a reaction coefficient");
           sp = tok.substr(k);
         }
-        out.push_back({sign * c, sp});
+        out.push_back({sign * term_sign * c, sp});
         has_pending = false;
+        term_sign = 1.0;
       }
       if (has_pending) fail("a reaction coefficient is not followed by a species");
     };
@@ -332,6 +342,39 @@ const MasterSpecies* ThermoDatabase::master_of(const std::string& e) const {
   return nullptr;
 }
 
+namespace {
+/// Element and charge balance of every reaction read (PHREEQC checks the same when it reads a
+/// database). Coefficients are printed with 3-4 decimals in the databases (llnl.dat "0.5O2",
+/// "Fe(OH)2.7Cl.3"), so an imbalance below 1e-3 per element or charge is rounding, above it a
+/// mistake; tests/unit/test_thermo_db.cpp reads phreeqc.dat, pitzer.dat and llnl.dat through it.
+void check_balance(const std::vector<ReactionTerm>& r, const std::string& what, const std::string& file, int line) {
+  constexpr double kTolerance = 1e-3;
+  std::map<std::string, double> el;
+  double charge = 0.0;
+  for (const auto& t : r) {
+    if (t.species == "H2O" || t.species == "e-") {
+      if (t.species == "H2O") {
+        el["H"] += 2.0 * t.coef;
+        el["O"] += t.coef;
+      }
+      charge += t.coef * charge_of(t.species);
+      continue;
+    }
+    for (const auto& [e, n] : parse_formula(t.species)) el[e] += t.coef * n;
+    charge += t.coef * charge_of(t.species);
+  }
+  for (const auto& [e, n] : el)
+    if (std::fabs(n) > kTolerance)
+      throw InputError(fmt::format("{}:{}: the reaction of {} is not balanced in {} ({:+g} more on the left); fix "
+                                   "the coefficients",
+                                   file, line, what, e, n));
+  if (std::fabs(charge) > kTolerance)
+    throw InputError(fmt::format("{}:{}: the reaction of {} is not balanced in charge ({:+g} more on the left); fix "
+                                 "the coefficients or the species' charges",
+                                 file, line, what, charge));
+}
+}  // namespace
+
 ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name) {
   ThermoDatabase db;
   db.filename = name;
@@ -342,6 +385,8 @@ ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string
     if (!l.empty() && l.back() == '\r') l.pop_back();
     p.line(l, ++n);
   }
+  for (const auto& s : db.species) check_balance(s.reaction, s.name, name, s.line);
+  for (const auto& ph : db.phases) check_balance(ph.reaction, ph.name, name, ph.line);
   return db;
 }
 
@@ -365,7 +410,12 @@ void replace_or_add(std::vector<T>& into, const std::vector<T>& from, Key key) {
 }  // namespace
 
 ThermoDatabase read_phreeqc_database(const std::string& filename) {
-  return parse_phreeqc_database(slurp(filename), filename);
+  ThermoDatabase db = parse_phreeqc_database(slurp(filename), filename);
+  if (db.master.empty() || db.species.empty())
+    throw InputError(fmt::format("{}: not a PHREEQC-format database (no {} block); give phreeqc.dat, llnl.dat or a "
+                                 "database in their format",
+                                 filename, db.master.empty() ? "SOLUTION_MASTER_SPECIES" : "SOLUTION_SPECIES"));
+  return db;
 }
 
 void merge_phreeqc_definitions(ThermoDatabase& db, const std::string& filename) {

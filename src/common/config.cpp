@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
+#include <filesystem>
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -21,6 +23,8 @@ std::pair<std::string, long> indexed(const std::string& part) {
   if (b == std::string::npos || part.back() != ']') return {part, -1};
   const std::string num = part.substr(b + 1, part.size() - b - 2);
   if (num.empty() || num.find_first_not_of("0123456789") != std::string::npos) return {part, -1};
+  // An index too long for a long (the caller then finds no such item) is not a crash.
+  if (num.size() > 9) return {part.substr(0, b), std::numeric_limits<long>::max()};
   return {part.substr(0, b), std::stol(num)};
 }
 
@@ -87,6 +91,14 @@ std::string dim_name(Dim d) {
 // ---------------------------------------------------------------- ConfigDocument
 
 std::unique_ptr<ConfigDocument> ConfigDocument::from_file(const std::string& filename) {
+  // Scenario files are a few kB; a device (/dev/zero) or a huge file is refused before reading.
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(filename, ec))
+    throw InputError(fmt::format("{}: not a regular file; a scenario is a YAML text file", filename));
+  if (const auto size = std::filesystem::file_size(filename, ec); !ec && size > kMaxBytes)
+    throw InputError(fmt::format("{}: {} bytes; a scenario file is YAML text of at most {} MiB", filename, size,
+                                 kMaxBytes >> 20));
   std::ifstream in(filename);
   if (!in) throw InputError(fmt::format("{}: cannot open the scenario file (check the path)", filename));
   std::stringstream ss;

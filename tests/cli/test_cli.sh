@@ -69,4 +69,11 @@ echo "$msg" | grep -q "bare number" && fail "a stress with its unit was warned a
 "$exe" default-scenario > "$out/s.yaml"
 msg=$("$exe" sweep "$out/s.yaml" --param dem.bond.lambda=0.3:0.5:2 -j 2 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$msg" | grep -q -- "-j" || fail "sweep -j: rc $rc, $msg"
+# More of issue 12's fuzzing cases: each exits 2 promptly with a message.
+msg=$(timeout 20 "$exe" run /dev/zero --check 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q "not a regular file" || fail "/dev/zero: rc $rc, $msg"
+msg=$("$exe" run --check --set 'test.confining_stress[99999999999999999999]=1 MPa' 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "overflowing list index: rc $rc, $msg"
+msg=$(timeout 60 "$exe" run --set "test.strain_rate=1e-300 /s" --out "$out/slow" -q 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q "test.strain_rate: 1e-300 /s needs about" || fail "endless loading: rc $rc, $msg"
 echo "cli tests passed"

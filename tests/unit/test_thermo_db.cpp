@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "chem/thermo_db.hpp"
 #include "common/error.hpp"
@@ -117,5 +118,50 @@ TEST(ThermoDb, MalformedNumberNamesFileAndLine) {
     const std::string m = e.what();
     EXPECT_NE(m.find("my.dat:4"), std::string::npos) << m;
     EXPECT_NE(m.find("expected a number for log_k, found '-8.4x'"), std::string::npos) << m;
+  }
+}
+
+namespace {
+std::string refusal(const std::string& text) {
+  try {
+    parse_phreeqc_database(text, "my.dat");
+  } catch (const rd::InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+}  // namespace
+
+// Issue 12's fuzzing cases: a non-finite constant, a doubled '=', an element or charge imbalance
+// are refused with the file and line; a file that is no database says so.
+TEST(ThermoDb, BadReactionsAndConstantsAreRefusedWithTheLine) {
+  const std::string head = "SOLUTION_SPECIES\n";
+  EXPECT_NE(refusal(head + "CO3-2 + H+ = HCO3-\n\t-log_k nan\n").find("my.dat:3: log_k is 'nan', not a finite number"),
+            std::string::npos);
+  EXPECT_NE(refusal(head + "CO3-2 + H+ = HCO3-\n\t-log_k inf\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(refusal(head + "CO3-2 + H+ = = HCO3-\n").find("more than one '='"), std::string::npos);
+  const std::string el = refusal(head + "CO3-2 + 2H+ = HCO3-\n\t-log_k 10.3\n");
+  EXPECT_NE(el.find("my.dat:2: the reaction of HCO3- is not balanced in"), std::string::npos) << el;
+  const std::string ch = refusal(head + "CO3-2 + H = HCO3-\n\t-log_k 10.3\n");
+  EXPECT_NE(ch.find("not balanced in charge"), std::string::npos) << ch;
+  // A term subtracted on its side ("- H2O", pitzer.dat's Akermanite) is read with its sign.
+  const ThermoDatabase ok = parse_phreeqc_database(
+      "PHASES\nAkermanite\n\tCa2MgSi2O7 + 6 H+ = Mg+2 + 2 Ca+2 + 2 H4SiO4 - H2O\n\tlog_k 45.23\n", "my.dat");
+  ASSERT_EQ(ok.phases.size(), 1u);
+  EXPECT_EQ(ok.phases[0].reaction.back().species, "H2O");
+  EXPECT_EQ(ok.phases[0].reaction.back().coef, 1.0);  // right side (-1) times subtracted (-1)
+}
+
+TEST(ThermoDb, AFileThatIsNoDatabaseSaysSo) {
+  const std::string file = ::testing::TempDir() + "not_a_database.dat";
+  {
+    std::ofstream out(file);
+    out << "hello world\n";
+  }
+  try {
+    read_phreeqc_database(file);
+    FAIL();
+  } catch (const rd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a PHREEQC-format database"), std::string::npos) << e.what();
   }
 }

@@ -51,6 +51,7 @@ reactdem_test(test_coupler physics LINK reactdem_coupler SOURCES
   physics/test_alteration.cpp)
 # The application layer: outputs, scenario input errors, the diagnosis study front end.
 reactdem_test(test_app unit LINK reactdem_app_lib SOURCES
+  unit/test_fuzz.cpp
   unit/test_io.cpp
   unit/test_analysis.cpp
   input_errors/test_input_errors.cpp)
@@ -79,6 +80,9 @@ set_tests_properties(cli.alteration PROPERTIES LABELS regression TIMEOUT 300)
 add_test(NAME cli.diagnose
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_diagnose_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/diagnose_out)
 set_tests_properties(cli.diagnose PROPERTIES LABELS regression TIMEOUT 300)
+add_test(NAME cli.installed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_install_cli.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_out)
+set_tests_properties(cli.installed PROPERTIES LABELS regression TIMEOUT 300)
 add_test(NAME cli.resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resume_cli.sh $<TARGET_FILE:reactdem> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/resume_out)
 set_tests_properties(cli.resume PROPERTIES LABELS regression TIMEOUT 600)

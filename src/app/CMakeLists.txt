@@ -8,6 +8,7 @@ add_library(reactdem_app_lib
   ensemble.cpp
   studies.cpp
   scenario.cpp
+  scenario_check.cpp
   plotting.cpp
   chem_scenario.cpp
   pore_bridge.cpp
@@ -29,3 +30,9 @@ add_executable(reactdem main.cpp)
 target_link_libraries(reactdem PRIVATE reactdem_app_lib)
 target_compile_definitions(reactdem PRIVATE REACTDEM_VERSION="${PROJECT_VERSION}")
 reactdem_warnings(reactdem)
+
+# `cmake --install BUILD --prefix DIR`: DIR/bin/reactdem with its plot scripts and builtin
+# database in DIR/share/reactdem, where the binary looks for them first (plotting.hpp).
+install(TARGETS reactdem RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION share/reactdem/scripts FILES_MATCHING PATTERN "plot_*.py")
+install(FILES ${PROJECT_SOURCE_DIR}/data/reactdem_co2brine.dat DESTINATION share/reactdem/data)

@@ -283,7 +283,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
       [&](const dem::DemEngine& e, const coupler::AlterationRow& r) {
         hist.append(coupler::to_vector(r, sc.phase_names));
         if (r.t >= next_snap * (1.0 - 1e-12)) {
-          Snapshot snap = capture(e, fmt::format("alteration t={:.6g} s", r.t));
+          Snapshot snap = capture(e, "alteration", fmt::format("t={:.6g} s", r.t));
           snap.time = r.t;  // ParaView's time axis is the alteration's time, not the DEM's
           out.add_snapshot(std::move(snap));
           last_snap_t = r.t;
@@ -299,7 +299,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
       },
       probe, &model);
   if (last_snap_t < res.rows.back().t) {
-    Snapshot snap = capture(engine, "alteration final");
+    Snapshot snap = capture(engine, "alteration", "final");
     snap.time = res.rows.back().t;
     out.add_snapshot(std::move(snap));
   }

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -15,9 +16,6 @@
 #include "common/error.hpp"
 #include "common/text.hpp"
 
-#ifndef REACTDEM_SOURCE_DIR
-#define REACTDEM_SOURCE_DIR "."
-#endif
 
 namespace rd::app {
 
@@ -139,18 +137,43 @@ nlohmann::json solution_json(const ChemicalSystem& sys, const AqueousState& st) 
   j["water_activity"] = std::exp(st.ln_aw);
   j["water_kg"] = st.water_kg;
   const Eigen::VectorXd T = component_totals(sys, st);
-  nlohmann::json el;
-  for (int b = 1; b < sys.n_basis(); ++b) el[sys.basis_element[b]] = T[b] / st.water_kg;
+  // An element held only at the solver's trace floor (chem::kTraceTotal) is absent: its molality
+  // is 0, and a phase made of it has no saturation index (an SI of -35 is the floor, not a finding).
+  std::vector<bool> absent(static_cast<std::size_t>(sys.n_basis()), false);
+  nlohmann::json el, gone = nlohmann::json::array();
+  for (int b = 1; b < sys.n_basis(); ++b) {
+    absent[static_cast<std::size_t>(b)] = T[b] <= 100.0 * kTraceTotal;
+    el[sys.basis_element[b]] = absent[static_cast<std::size_t>(b)] ? 0.0 : T[b] / st.water_kg;
+    if (absent[static_cast<std::size_t>(b)]) gone.push_back(sys.basis_element[b]);
+  }
   j["molalities"] = el;
+  j["absent_elements"] = gone;
   const double co2 = st.molality(sys, "CO2") + 2.0 * st.molality(sys, "(CO2)2");
   j["CO2_molal"] = co2;
   nlohmann::json si;
   const Eigen::VectorXd s = saturation_indices(sys, st);
-  for (int p = 0; p < static_cast<int>(sys.phase.size()); ++p) si[sys.phase[p]] = s[p];
+  for (int p = 0; p < static_cast<int>(sys.phase.size()); ++p) {
+    bool made_of_absent = false;
+    for (int b = 1; b < sys.n_basis(); ++b)
+      made_of_absent = made_of_absent || (sys.phase_nu(p, b) != 0.0 && absent[static_cast<std::size_t>(b)]);
+    if (!made_of_absent) si[sys.phase[p]] = s[p];
+  }
   j["saturation_indices"] = si;
   nlohmann::json sp;
   for (int i = 0; i < static_cast<int>(sys.species.size()); ++i) sp[sys.species[i]] = std::exp(st.ln_m[i]);
   j["species_molal"] = sp;
+  // PHREEQC's "Distribution of species": every species above the trace floor, most abundant first.
+  std::vector<int> order;
+  for (int i = 0; i < static_cast<int>(sys.species.size()); ++i)
+    if (std::exp(st.ln_m[i]) > 1e3 * kTraceTotal) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return st.ln_m[a] > st.ln_m[b]; });
+  nlohmann::json dist = nlohmann::json::array();
+  for (int i : order)
+    dist.push_back({{"species", sys.species[i]},
+                    {"molality", std::exp(st.ln_m[i])},
+                    {"activity", std::pow(10.0, st.activity_log10(i))},
+                    {"log_gamma", st.log_gamma[i]}});
+  j["species_distribution"] = dist;
   return j;
 }
 
@@ -193,7 +216,9 @@ std::string scenario_kind(ConfigDocument& doc) {
 }
 
 std::string resolve_database(const std::string& name, const std::string& scenario_file) {
-  const fs::path data = fs::path(REACTDEM_SOURCE_DIR) / "data";
+  // The program's data folder (installed share/reactdem/data or the source tree, plotting.hpp).
+  const fs::path builtin = find_resource("data/reactdem_co2brine.dat");
+  const fs::path data = builtin.empty() ? fs::path("data") : builtin.parent_path();
   if (name == "builtin") return (data / "reactdem_co2brine.dat").string();
   const fs::path p(name);
   if (p.is_absolute()) return name;
@@ -467,6 +492,11 @@ nlohmann::json brine_report(const BrineCommand& c) {
   r.molalities = {{"Na", c.nacl}, {"Cl", c.nacl}};
   r.co2_saturated = c.co2_saturated;
   r.equilibrate_with = c.equilibrate_with;
+  for (const auto& ph : c.equilibrate_with)
+    if (chem->sys.phase_index(ph) < 0)
+      throw InputError(fmt::format("--equilibrate-with {}: no such phase among the {} of {} with --components '{}'{}; "
+                                   "phase names are case-sensitive as in the database",
+                                   ph, chem->sys.phase.size(), db, join(c.components, " "), did_you_mean(ph, chem->sys.phase)));
   r.co2_model = c.co2_model;
   if (c.ph) r.ph = *c.ph;
   const Brine b = make_brine(chem->sys, r);

@@ -229,10 +229,7 @@ int main(int argc, char** argv) {
       const bool alteration = rd::app::scenario_kind(*peek) == "alteration";
       if (check_only) {
         auto doc = rd::app::load_scenario(run);
-        if (batch) rd::app::parse_batch_scenario(*doc);
-        else if (transport) rd::app::check_transport_scenario(*doc);
-        else if (alteration) rd::app::check_alteration_scenario(*doc);
-        else rd::app::parse_compression_scenario(*doc);
+        rd::app::check_scenario(*doc);
         for (const auto& w : doc->warnings()) fmt::print(stderr, "reactdem: warning: {}\n", w);
         std::cout << doc->effective().dump(2) << "\n";
         return 0;
@@ -336,8 +333,13 @@ int main(int argc, char** argv) {
                      j["gas"]["CO2_fugacity_atm"].get<double>(), j["gas"]["CO2_fugacity_coefficient"].get<double>(),
                      j["gas"]["y_H2O"].get<double>(), j["gas"]["equation_of_state"].get<std::string>(),
                      j["gas"]["co2_model"].get<std::string>());
-        for (const auto& [el, m] : j["molalities"].items()) fmt::print("  {:8s} {:.6g} mol/kg\n", el, m.get<double>());
+        for (const auto& [el, m] : j["molalities"].items())
+          if (m.get<double>() > 0.0) fmt::print("  {:8s} {:.6g} mol/kg\n", el, m.get<double>());
         for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+        fmt::print("  {:<16s} {:>12s} {:>12s} {:>9s}\n", "species", "molality", "activity", "log_gamma");
+        for (const auto& d : j["species_distribution"])
+          fmt::print("  {:<16s} {:>12.4e} {:>12.4e} {:>9.4f}\n", d["species"].get<std::string>(), d["molality"].get<double>(),
+                     d["activity"].get<double>(), d["log_gamma"].get<double>());
         for (const auto& [ph, si] : j["saturation_indices"].items()) fmt::print("  SI {:12s} {:8.4f}\n", ph, si.get<double>());
       }
     } else if (cmd_perm->parsed()) {

@@ -2,7 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <iterator>
+
 #include "common/archive.hpp"
+#include "common/constants.hpp"
 #include "common/error.hpp"
 #include "common/text.hpp"
 #include "io/atomic_file.hpp"
@@ -13,12 +19,68 @@ namespace rd::app {
 
 namespace fs = std::filesystem;
 
-Snapshot capture(const dem::DemEngine& engine, const std::string& label) {
+namespace {
+/// "0=quartz,1=calcite,..." for the mineral and cement code datasets.
+std::string mineral_codes() {
+  std::vector<std::string> c;
+  for (std::size_t k = 0; k < std::size(dem::kMineralNames); ++k) c.push_back(fmt::format("{}={}", k, dem::kMineralNames[k]));
+  return join(c, ",");
+}
+
+/// The walls of `engine` as quadrilaterals (Snapshot::wall_*).
+void capture_walls(const dem::DemEngine& engine, Snapshot& s) {
+  const auto& p = engine.particles();
+  if (p.size() == 0) return;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (Eigen::Index i = 0; i < p.radius.size(); ++i) {
+    lo = lo.cwiseMin(p.x.col(i) - Eigen::Vector3d::Constant(p.radius[i]));
+    hi = hi.cwiseMax(p.x.col(i) + Eigen::Vector3d::Constant(p.radius[i]));
+  }
+  auto quad = [&](const std::array<Eigen::Vector3d, 4>& c, double stress, std::int64_t kind) {
+    const auto first = static_cast<std::int64_t>(s.wall_position.size() / 3);
+    for (const auto& v : c)
+      for (int k = 0; k < 3; ++k) s.wall_position.push_back(v[k]);
+    for (std::int64_t k = 0; k < 4; ++k) s.wall_connectivity.push_back(first + k);
+    s.wall_stress.push_back(stress);
+    s.wall_kind.push_back(kind);
+  };
+  for (const auto& w : engine.walls()) {
+    // Axis-aligned walls (every wall the sample builder makes) span the particles' extent.
+    int a = -1;
+    for (int k = 0; k < 3; ++k)
+      if (std::fabs(w.normal[k]) > 0.999) a = k;
+    if (a < 0) continue;
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    std::array<Eigen::Vector3d, 4> q;
+    for (int k = 0; k < 4; ++k) {
+      q[static_cast<std::size_t>(k)][a] = w.point[a];
+      q[static_cast<std::size_t>(k)][b] = (k == 1 || k == 2) ? hi[b] : lo[b];
+      q[static_cast<std::size_t>(k)][c] = k >= 2 ? hi[c] : lo[c];
+    }
+    quad(q, w.stress, 0);
+  }
+  if (const dem::CylinderWall* cy = engine.cylinder()) {
+    const double dth = 2.0 * kPi / cy->n_theta, dz = (cy->z_hi - cy->z_lo) / cy->n_z;
+    for (int iz = 0; iz < cy->n_z; ++iz)
+      for (int it = 0; it < cy->n_theta; ++it) {
+        const auto k = static_cast<std::size_t>(iz * cy->n_theta + it);
+        const double r = cy->radius[k], z0 = cy->z_lo + iz * dz, z1 = z0 + dz;
+        const double t0 = it * dth, t1 = t0 + dth;
+        auto at = [&](double t, double z) { return Eigen::Vector3d(cy->cx + r * std::cos(t), cy->cy + r * std::sin(t), z); };
+        quad({at(t0, z0), at(t1, z0), at(t1, z1), at(t0, z1)}, cy->stress[k], 1);
+      }
+  }
+}
+}  // namespace
+
+Snapshot capture(const dem::DemEngine& engine, const std::string& specimen, const std::string& detail) {
   const auto& p = engine.particles();
   const auto& b = engine.bonds();
   Snapshot s;
   s.time = engine.time();
-  s.label = label;
+  s.specimen = specimen;
+  s.label = specimen + " " + detail;
+  capture_walls(engine, s);
   const std::size_t n = p.size();
   s.position.resize(3 * n);
   s.velocity.resize(3 * n);
@@ -80,7 +142,7 @@ void RunOutput::write(bool complete) {
       for (std::size_t c = 0; c < t.columns.size(); ++c) h.write(g + "/" + t.columns[c], t.data[c]);
     }
     h.group("/snapshots");
-    std::vector<io::XdmfSnapshot> xs;
+    std::vector<std::pair<std::string, io::XdmfSnapshot>> xs;  // (specimen, snapshot)
     for (std::size_t k = 0; k < snapshots_.size(); ++k) {
       const Snapshot& s = snapshots_[k];
       const std::string g = fmt::format("/snapshots/{:04d}", k);
@@ -99,6 +161,14 @@ void RunOutput::write(bool complete) {
       h.write(g + "/bonds/radius", s.bond_radius);
       h.write(g + "/bonds/normal_force", s.bond_normal_force);
       h.write(g + "/bonds/force", s.bond_force, 3);
+      h.write(g + "/walls/position", s.wall_position, 3);
+      h.write(g + "/walls/connectivity", s.wall_connectivity, 4);
+      h.write(g + "/walls/stress", s.wall_stress);
+      h.write(g + "/walls/kind", s.wall_kind);
+      h.attribute(g + "/walls/kind", "codes", "0=planar wall (platen or box wall),1=cylinder segment");
+      h.attribute(g + "/particles/mineral", "codes", mineral_codes());
+      h.attribute(g + "/bonds/cement", "codes", mineral_codes());
+      h.attribute(g, "specimen", s.specimen);
       // One vertex cell per particle (XDMF Polyvertex with explicit connectivity): without it the
       // Xdmf3 readers of ParaView give 0 cells and draw nothing as Points.
       std::vector<std::int64_t> vertices(s.radius.size());
@@ -109,13 +179,16 @@ void RunOutput::write(bool complete) {
                {"particles/position", "m"}, {"particles/velocity", "m/s"}, {"particles/force", "N"},
                {"particles/radius", "m"}, {"particles/id", "-"}, {"particles/mineral", "-"},
                {"particles/connectivity", "-"}, {"bonds/connectivity", "-"}, {"bonds/id", "-"},
-               {"bonds/cement", "-"}, {"bonds/radius", "m"}, {"bonds/normal_force", "N"}, {"bonds/force", "N"}})
+               {"bonds/cement", "-"}, {"bonds/radius", "m"}, {"bonds/normal_force", "N"}, {"bonds/force", "N"},
+               {"walls/position", "m"}, {"walls/connectivity", "-"}, {"walls/stress", "Pa"}, {"walls/kind", "-"}})
         h.attribute(g + "/" + name, "units", unit);
       io::XdmfSnapshot x;
       x.time = s.time;
       x.group = g;
       x.particles = s.radius.size();
       x.bonds = s.bond_radius.size();
+      x.walls = s.wall_stress.size();
+      x.wall_attributes = {{"stress", g + "/walls/stress", 1, false}, {"kind", g + "/walls/kind", 1, true}};
       x.particle_attributes = {{"radius", g + "/particles/radius", 1, false},
                                {"velocity", g + "/particles/velocity", 3, false},
                                {"force", g + "/particles/force", 3, false},
@@ -125,7 +198,7 @@ void RunOutput::write(bool complete) {
                            {"normal_force", g + "/bonds/normal_force", 1, false},
                            {"force", g + "/bonds/force", 3, false},
                            {"cement", g + "/bonds/cement", 1, true}};
-      xs.push_back(x);
+      xs.emplace_back(s.specimen, x);
     }
     // Bond-break events.
     const std::string e = "/events/bond_breaks";
@@ -177,9 +250,28 @@ void RunOutput::write(bool complete) {
       h.attribute(path, "units", d.second);
     }
     h.close();
-    io::write_text_atomic(dir_ / "run.xdmf", io::xdmf_text("run.h5", xs));
-    io::write_text_atomic(dir_ / "particles.xdmf", io::xdmf_text("run.h5", xs, io::XdmfGrids::kParticles));
-    io::write_text_atomic(dir_ / "bonds.xdmf", io::xdmf_text("run.h5", xs, io::XdmfGrids::kBonds));
+    // One time series per specimen (a triaxial series runs several on copies of one sample, with
+    // overlapping times): the first specimen's in run.xdmf (and particles/bonds/walls.xdmf), each
+    // specimen's in its own files when there are several.
+    std::vector<std::string> specimens;
+    for (const auto& [sp, x] : xs)
+      if (std::find(specimens.begin(), specimens.end(), sp) == specimens.end()) specimens.push_back(sp);
+    auto of = [&](const std::string& sp) {
+      std::vector<io::XdmfSnapshot> list;
+      for (const auto& [name, x] : xs)
+        if (name == sp) list.push_back(x);
+      return list;
+    };
+    auto write_set = [&](const std::string& prefix, const std::vector<io::XdmfSnapshot>& list) {
+      io::write_text_atomic(dir_ / (prefix.empty() ? std::string("run.xdmf") : prefix.substr(0, prefix.size() - 1) + ".xdmf"),
+                            io::xdmf_text("run.h5", list));
+      io::write_text_atomic(dir_ / (prefix + "particles.xdmf"), io::xdmf_text("run.h5", list, io::XdmfGrids::kParticles));
+      io::write_text_atomic(dir_ / (prefix + "bonds.xdmf"), io::xdmf_text("run.h5", list, io::XdmfGrids::kBonds));
+      io::write_text_atomic(dir_ / (prefix + "walls.xdmf"), io::xdmf_text("run.h5", list, io::XdmfGrids::kWalls));
+    };
+    write_set("", of(specimens.empty() ? std::string() : specimens.front()));
+    if (specimens.size() > 1)
+      for (const auto& sp : specimens) write_set(sp + "_", of(sp));
   }
   io::commit(tmp, target);
   for (const auto& [name, t] : histories_) io::write_text_atomic(dir_ / "histories" / (name + ".csv"), io::to_csv(t));
@@ -225,6 +317,7 @@ template <class A, class O> void io_output(A& a, O& o) {
   a.count("snapshots", o.snapshots_);
   for (auto& s : o.snapshots_) {
     a.io("time", s.time);
+    a.io("specimen", s.specimen);
     a.io("label", s.label);
     a.io("position", s.position);
     a.io("velocity", s.velocity);
@@ -238,6 +331,10 @@ template <class A, class O> void io_output(A& a, O& o) {
     a.io("bond_radius", s.bond_radius);
     a.io("bond_normal_force", s.bond_normal_force);
     a.io("bond_force", s.bond_force);
+    a.io("wall_position", s.wall_position);
+    a.io("wall_connectivity", s.wall_connectivity);
+    a.io("wall_stress", s.wall_stress);
+    a.io("wall_kind", s.wall_kind);
   }
   map_io("events", o.events_, [&](auto& list) {
     a.count("count", list);

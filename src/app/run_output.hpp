@@ -3,7 +3,10 @@
 //   run.h5                effective config, provenance, histories (tables), particle and bond
 //                         snapshots, bond-break events; rewritten atomically at every checkpoint
 //                         (attribute status = "partial" until the run completes)
-//   run.xdmf              ParaView sidecar for the snapshots in run.h5
+//   run.xdmf              ParaView sidecar for the snapshots in run.h5 (particles, bonds, walls) of the
+//                         run's first specimen; particles.xdmf, bonds.xdmf, walls.xdmf one kind each;
+//                         with several specimens (a triaxial series) also <specimen>.xdmf (all
+//                         grids) and <specimen>_{particles,bonds,walls}.xdmf, each one time series
 //   histories/<name>.csv  CSV copies of the history tables
 //   run.log               the log (app/progress.hpp)
 //   checkpoint.bin        until the run completes: what --resume continues from (app/run_checkpoint.hpp)
@@ -21,6 +24,7 @@ namespace rd::app {
 
 struct Snapshot {
   double time = 0.0;
+  std::string specimen;                            ///< the test it belongs to (its history name)
   std::string label;
   std::vector<double> position, velocity, force;   // N x 3 row-major
   std::vector<double> radius;
@@ -28,6 +32,12 @@ struct Snapshot {
   std::vector<std::int64_t> connectivity;          // M x 2 particle indices of this snapshot
   std::vector<std::int64_t> bond_id, cement;
   std::vector<double> bond_radius, bond_normal_force, bond_force;  // bond_force M x 3 (on j)
+  // The boundary as quadrilaterals: planar walls (platens, box walls) over the particles' extent
+  // and each cylinder segment at its own radius.
+  std::vector<double> wall_position;               ///< 4W x 3 corner positions (m)
+  std::vector<std::int64_t> wall_connectivity;     ///< W x 4 corner indices
+  std::vector<double> wall_stress;                 ///< W normal stress on the wall (Pa), compression +
+  std::vector<std::int64_t> wall_kind;             ///< W: 0 planar wall, 1 cylinder segment
 };
 
 /// Fields on points (pores of a network) at one time, written to run.h5 under /<name> with a
@@ -43,8 +53,9 @@ struct PointFields {
   std::vector<Field> fields;
 };
 
-/// Captures a snapshot of the engine's particles and bonds.
-Snapshot capture(const dem::DemEngine& engine, const std::string& label);
+/// Captures a snapshot of the engine's particles, bonds and walls; `specimen` names the test (one
+/// XDMF time series per specimen), `detail` completes the label ("axial_strain=0.0100").
+Snapshot capture(const dem::DemEngine& engine, const std::string& specimen, const std::string& detail);
 
 class RunOutput {
  public:

@@ -23,9 +23,6 @@
 #include "dem/curve_metrics.hpp"
 #include "dem/dem_config.hpp"
 
-#ifndef REACTDEM_SOURCE_DIR
-#define REACTDEM_SOURCE_DIR "."
-#endif
 
 namespace rd::app {
 
@@ -202,7 +199,7 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
     const auto observe = [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
       hist.append(dem::to_vector(r));
       if (r.axial_strain >= state.next_snap - 1e-12) {
-        out.add_snapshot(capture(e, fmt::format("{} axial_strain={:.4f}", name, r.axial_strain)));
+        out.add_snapshot(capture(e, name, fmt::format("axial_strain={:.4f}", r.axial_strain)));
         state.next_snap += strain_step;
       }
       progress.update(name, e.steps(), e.time(),
@@ -221,7 +218,7 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
     }
     state.test_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - seg_wall0).count();
     const dem::CompressionResult& res = state.run->result();
-    out.add_snapshot(capture(run, name + " final"));
+    out.add_snapshot(capture(run, name, "final"));
     out.set_events(event_offset + static_cast<int>(k), run.events());
     series.consolidation_steps += res.consolidation_steps;
     series.loading_steps += res.loading_steps;

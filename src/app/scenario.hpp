@@ -54,6 +54,9 @@ struct RunOptions {
 
 /// Loads the scenario file (or the default) and applies the overrides.
 std::unique_ptr<ConfigDocument> load_scenario(const RunOptions& opt);
+/// Validates a scenario of any kind (compression, triaxial, batch, transport, alteration) as
+/// `reactdem run --check` does: every key, nothing run. InputError on the first problem.
+void check_scenario(ConfigDocument& doc);
 /// Validates and reads a compression scenario; every key is checked.
 CompressionScenario parse_compression_scenario(ConfigDocument& doc);
 /// Loads `file` with `overrides` and validates it; returns the document (its effective config).

@@ -16,9 +16,6 @@
 #include "io/atomic_file.hpp"
 #include "io/table.hpp"
 
-#ifndef REACTDEM_SOURCE_DIR
-#define REACTDEM_SOURCE_DIR "."
-#endif
 
 namespace rd::app {
 

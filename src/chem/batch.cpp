@@ -398,7 +398,7 @@ void phase_reaction(const ChemicalSystem& sys, int phase, Eigen::VectorXd& nu, d
 
 void parse_kinetic_reaction(const ChemicalSystem& sys, const std::string& mineral_formula, const std::string& text,
                             Eigen::VectorXd& nu, double& nu_w) {
-  const ThermoDatabase tmp = parse_phreeqc_database("PHASES\nX\n" + text + "\n", "reaction");
+  const ThermoDatabase tmp = parse_phreeqc_database("PHASES\nX\n" + text + "\n", "reaction", false);  // balance checked below
   const auto& terms = tmp.phases.at(0).reaction;
   if (terms.empty() || terms[0].species != mineral_formula)
     throw InputError(fmt::format("reaction '{}' must start with the mineral formula {}", text, mineral_formula));

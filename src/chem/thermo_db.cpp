@@ -375,7 +375,7 @@ void check_balance(const std::vector<ReactionTerm>& r, const std::string& what, 
 }
 }  // namespace
 
-ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name) {
+ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name, bool balance) {
   ThermoDatabase db;
   db.filename = name;
   Parser p(name, db);
@@ -385,8 +385,10 @@ ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string
     if (!l.empty() && l.back() == '\r') l.pop_back();
     p.line(l, ++n);
   }
-  for (const auto& s : db.species) check_balance(s.reaction, s.name, name, s.line);
-  for (const auto& ph : db.phases) check_balance(ph.reaction, ph.name, name, ph.line);
+  if (balance) {
+    for (const auto& s : db.species) check_balance(s.reaction, s.name, name, s.line);
+    for (const auto& ph : db.phases) check_balance(ph.reaction, ph.name, name, ph.line);
+  }
   return db;
 }
 

@@ -95,7 +95,9 @@ struct ThermoDatabase {
 /// and what was expected.
 ThermoDatabase read_phreeqc_database(const std::string& filename);
 /// The same from text (`name` stands for the file name in messages).
-ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name);
+/// `balance`: refuse a species or phase reaction out of element or charge balance (InputError with
+/// the line); false for a caller that checks the balance itself with its own message.
+ThermoDatabase parse_phreeqc_database(const std::string& text, const std::string& name, bool balance = true);
 /// Adds the definitions of a second file (e.g. the data blocks of a PHREEQC input) to `db`; a species,
 /// phase or master species defined again replaces the earlier one, as in PHREEQC.
 void merge_phreeqc_definitions(ThermoDatabase& db, const std::string& filename);

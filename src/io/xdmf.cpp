@@ -31,38 +31,47 @@ std::string xdmf_text(const std::string& h5, const std::vector<XdmfSnapshot>& al
     if (k + 1 == all.size() || all[k + 1].time != all[k].time) snaps.push_back(all[k]);
   std::string out =
       "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
-  if (grids != XdmfGrids::kBonds) {
-  out += "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (const auto& s : snaps) {
-    out += fmt::format("      <Grid Name=\"particles_{}\" GridType=\"Uniform\">\n", s.group);
-    out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", s.time);
-    out += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n",
-                       s.particles);
-    out += item(h5, s.group + "/particles/connectivity", s.particles, 1, true);
-    out += "        </Topology>\n";
-    out += "        <Geometry GeometryType=\"XYZ\">\n" + item(h5, s.group + "/particles/position", s.particles, 3, false) +
-           "        </Geometry>\n";
-    out += attrs(h5, s.particle_attributes, s.particles, "Node");
-    out += "      </Grid>\n";
-  }
-  out += "    </Grid>\n";
-  }
-  if (grids != XdmfGrids::kParticles) {
-  out += "    <Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (const auto& s : snaps) {
-    out += fmt::format("      <Grid Name=\"bonds_{}\" GridType=\"Uniform\">\n", s.group);
-    out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", s.time);
-    out += fmt::format("        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">\n",
-                       s.bonds);
-    out += item(h5, s.group + "/bonds/connectivity", s.bonds, 2, true);
-    out += "        </Topology>\n";
-    out += "        <Geometry GeometryType=\"XYZ\">\n" + item(h5, s.group + "/particles/position", s.particles, 3, false) +
-           "        </Geometry>\n";
-    out += attrs(h5, s.bond_attributes, s.bonds, "Cell");
-    out += "      </Grid>\n";
-  }
-  out += "    </Grid>\n";
-  }
+  // One temporal collection of one kind of grid.
+  auto collection = [&](const char* kind, auto&& topology, auto&& geometry, auto&& attributes) {
+    out += fmt::format("    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", kind);
+    for (const auto& s : snaps) {
+      out += fmt::format("      <Grid Name=\"{}_{}\" GridType=\"Uniform\">\n", kind, s.group);
+      out += fmt::format("        <Time Value=\"{:.17g}\"/>\n", s.time);
+      out += topology(s) + "        </Topology>\n";
+      out += "        <Geometry GeometryType=\"XYZ\">\n" + geometry(s) + "        </Geometry>\n";
+      out += attributes(s);
+      out += "      </Grid>\n";
+    }
+    out += "    </Grid>\n";
+  };
+  const auto points = [&](const XdmfSnapshot& s) { return item(h5, s.group + "/particles/position", s.particles, 3, false); };
+  if (grids == XdmfGrids::kAll || grids == XdmfGrids::kParticles)
+    collection(
+        "particles",
+        [&](const XdmfSnapshot& s) {
+          return fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n",
+                             s.particles) +
+                 item(h5, s.group + "/particles/connectivity", s.particles, 1, true);
+        },
+        points, [&](const XdmfSnapshot& s) { return attrs(h5, s.particle_attributes, s.particles, "Node"); });
+  if (grids == XdmfGrids::kAll || grids == XdmfGrids::kBonds)
+    collection(
+        "bonds",
+        [&](const XdmfSnapshot& s) {
+          return fmt::format("        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">\n",
+                             s.bonds) +
+                 item(h5, s.group + "/bonds/connectivity", s.bonds, 2, true);
+        },
+        points, [&](const XdmfSnapshot& s) { return attrs(h5, s.bond_attributes, s.bonds, "Cell"); });
+  if (grids == XdmfGrids::kAll || grids == XdmfGrids::kWalls)
+    collection(
+        "walls",
+        [&](const XdmfSnapshot& s) {
+          return fmt::format("        <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"{}\">\n", s.walls) +
+                 item(h5, s.group + "/walls/connectivity", s.walls, 4, true);
+        },
+        [&](const XdmfSnapshot& s) { return item(h5, s.group + "/walls/position", 4 * s.walls, 3, false); },
+        [&](const XdmfSnapshot& s) { return attrs(h5, s.wall_attributes, s.walls, "Cell"); });
   out += "  </Domain>\n</Xdmf>\n";
   return out;
 }

@@ -20,6 +20,19 @@ compare() { $py "$src/tests/cli/compare_runs.py" "$out/ref" "$1" || fail "$1 dif
 [ -e "$out/ref/checkpoint.bin" ] && fail "a completed run left its checkpoint"
 grep -q '"scenario_sha256": "'"$(sha256sum "$scenario" | cut -d' ' -f1)"'"' "$out/ref/summary.json" || fail "scenario hash"
 grep -q '"command_line"' "$out/ref/summary.json" && grep -q '"dirty_tree"' "$out/ref/summary.json" || fail "provenance"
+# One XDMF time series per specimen, with the walls (issue 12); ParaView opens them when installed.
+for sp in triaxial_0.50MPa triaxial_5.00MPa; do
+  for f in "$sp.xdmf" "${sp}_particles.xdmf" "${sp}_bonds.xdmf" "${sp}_walls.xdmf"; do [ -s "$out/ref/$f" ] || fail "missing $f"; done
+done
+grep -q 'TopologyType="Quadrilateral"' "$out/ref/walls.xdmf" || fail "walls.xdmf topology"
+pv=$(command -v pvbatch || command -v pvpython)
+if [ -n "$pv" ] && command -v xvfb-run > /dev/null; then
+  timeout 300 xvfb-run -a "$pv" "$src/tests/cli/check_series_xdmf.py" "$out/ref" triaxial_0.50MPa triaxial_5.00MPa \
+    > "$out/pv.txt" 2>&1 || fail "ParaView: $(tail -5 "$out/pv.txt")"
+  grep -q "series xdmf ok" "$out/pv.txt" || fail "ParaView check"
+else
+  echo "skipped: the ParaView check of the series XDMF (no pvpython/pvbatch or xvfb-run; scripts/install-deps.sh --peers installs them)"
+fi
 
 # 1. --time-limit: stop, resume, stop again ... on 1 and 2 threads in turn.
 "$exe" run "$scenario" --out "$out/limit" -j 1 -q --time-limit 0.5s "${args[@]}"

@@ -6,9 +6,6 @@
 #include <fstream>
 
 #include "app/scenario.hpp"
-#include "app/chem_scenario.hpp"
-#include "app/transport_scenario.hpp"
-#include "app/alteration_scenario.hpp"
 #include "common/error.hpp"
 
 namespace fs = std::filesystem;
@@ -40,10 +37,7 @@ TEST_P(InputErrors, FailsWithTheExpectedMessage) {
     o.scenario_file = file.string();
     o.overrides = overrides;
     auto doc = rd::app::load_scenario(o);
-    if (rd::app::scenario_kind(*doc) == "batch") rd::app::parse_batch_scenario(*doc);
-    else if (rd::app::scenario_kind(*doc) == "transport") rd::app::check_transport_scenario(*doc);
-    else if (rd::app::scenario_kind(*doc) == "alteration") rd::app::check_alteration_scenario(*doc);
-    else rd::app::parse_compression_scenario(*doc);
+    rd::app::check_scenario(*doc);
   } catch (const rd::InputError& e) {
     msg = e.what();
   }

@@ -271,7 +271,9 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   };
   std::unique_ptr<coupler::ChemistryModel> model;
   io::Table& hist = out.history("alteration", coupler::alteration_columns(sc.phase_names));
-  const double snap_every = sc.spec.duration / static_cast<double>(sc.base.output.snapshots - 1);
+  const double snap_every = sc.base.output.snapshot_time > 0.0
+                                ? sc.base.output.snapshot_time
+                                : sc.spec.duration / static_cast<double>(sc.base.output.snapshots - 1);
   double next_snap = 0.0, last_snap_t = -1.0;
   const double share = sc.then_triaxial ? 0.4 : 0.7;
   const coupler::PermeabilityProbe probe = [](const dem::DemEngine& e) {

@@ -139,7 +139,17 @@ void RunOutput::write(bool complete) {
       const std::string g = "/histories/" + name;
       h.group(g);
       h.attribute(g, "columns", join(t.columns, ","));
-      for (std::size_t c = 0; c < t.columns.size(); ++c) h.write(g + "/" + t.columns[c], t.data[c]);
+      for (std::size_t c = 0; c < t.columns.size(); ++c) {
+        const std::string d = g + "/" + t.columns[c];
+        if (io::is_count_column(t.columns[c])) {
+          std::vector<std::int64_t> n(t.data[c].size());
+          for (std::size_t r = 0; r < n.size(); ++r) n[r] = static_cast<std::int64_t>(std::llround(t.data[c][r]));
+          h.write(d, n);
+        } else {
+          h.write(d, t.data[c]);
+        }
+        h.attribute(d, "units", io::unit_of_column(t.columns[c]));
+      }
     }
     h.group("/snapshots");
     std::vector<std::pair<std::string, io::XdmfSnapshot>> xs;  // (specimen, snapshot)

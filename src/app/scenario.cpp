@@ -85,6 +85,9 @@ void parse_test_section(ConfigNode t, CompressionScenario& sc) {
 OutputSpec parse_output_section(ConfigNode o) {
   OutputSpec out;
   out.snapshots = o.integer("snapshots", 4, 2, 100000);
+  // The interval itself, if the user would rather give that than a count (0: use the count).
+  out.snapshot_strain = o.number("snapshot_strain", 0.0, Range::between(0.0, 1.0));
+  out.snapshot_time = o.quantity("snapshot_time", Dim::time, 0.0, Range::between(0.0, 1e15));
   out.checkpoint_interval = o.quantity("checkpoint_interval", Dim::time, 60.0, Range::positive());
   out.plot = o.boolean("plot", true);
   o.finish();
@@ -194,7 +197,9 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
     auto seg_wall0 = std::chrono::steady_clock::now();
     const std::string name = single ? "compression" : fmt::format("{}triaxial_{:.2f}MPa", prefix, spec.confining_stress / 1e6);
     io::Table& hist = out.history(name, dem::compression_columns());
-    const double strain_step = spec.strain_limit / static_cast<double>(sc.output.snapshots - 1);
+    const double strain_step = sc.output.snapshot_strain > 0.0
+                                   ? sc.output.snapshot_strain
+                                   : spec.strain_limit / static_cast<double>(sc.output.snapshots - 1);
     const double share = progress_span / static_cast<double>(ntests);
     const auto observe = [&](const dem::DemEngine& e, const dem::CompressionRow& r) {
       hist.append(dem::to_vector(r));

@@ -23,6 +23,8 @@ inline const std::vector<std::string> kScenarioKinds = {"compression", "triaxial
 
 struct OutputSpec {
   long snapshots = 4;               ///< particle/bond snapshots over the loading (>= 2: first and last)
+  double snapshot_strain = 0.0;     ///< > 0: a snapshot every this much axial strain instead (-)
+  double snapshot_time = 0.0;       ///< > 0: a snapshot every this much alteration time instead (s)
   double checkpoint_interval = 60;  ///< wall-clock seconds between rewrites of run.h5 (s)
   bool plot = true;                 ///< write PNG plots (needs python3-matplotlib)
 };

@@ -19,6 +19,20 @@ const std::vector<double>& Table::column(const std::string& name) const {
   throw IoError(fmt::format("no column '{}'{}; columns: {}", name, did_you_mean(name, columns), join(columns)));
 }
 
+std::string unit_of_column(const std::string& name) {
+  static const std::vector<std::pair<std::string, std::string>> suffixes = {
+      {"_mol_s", "mol/s"}, {"_m_s", "m/s"}, {"_molal", "mol/kg"}, {"_Pa", "Pa"}, {"_s", "s"}, {"_J", "J"},
+      {"_m2", "m2"}, {"_m3", "m3"}, {"_mol", "mol"}, {"_atm", "atm"}, {"_kg", "kg"}, {"_K", "K"}, {"_m", "m"}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) return unit;
+  return "-";
+}
+
+bool is_count_column(const std::string& name) {
+  return name == "step" || name == "steps" || name == "relax_steps" || name == "grains_removed" ||
+         name.rfind("bonds_", 0) == 0;
+}
+
 std::string to_csv(const Table& t) {
   std::string out = join(t.columns, ",") + "\n";
   for (std::size_t r = 0; r < t.rows(); ++r) {

@@ -18,6 +18,13 @@ struct Table {
   const std::vector<double>& column(const std::string& name) const;
 };
 
+/// The unit of a column from its name's suffix, the project's naming rule ("t_s" s,
+/// "axial_stress_Pa" Pa, "Ca_molal" mol/kg, "rate_Calcite_mol_s" mol/s, "permeability_m2" m2,
+/// "kinetic_energy_J" J, "fCO2_atm" atm, "water_kg" kg); "-" for a dimensionless column.
+std::string unit_of_column(const std::string& name);
+/// A column of counts ("step", "relax_steps", "bonds_*", "grains_removed"), stored as integers.
+bool is_count_column(const std::string& name);
+
 /// CSV text with a header row, values at full double precision (17 significant digits).
 std::string to_csv(const Table& t);
 

@@ -149,3 +149,19 @@ TEST(SampleFile, RoundTripKeepsGrainsWallsAndBonds) {
   EXPECT_EQ(c.bonds().size(), 0u);
   fs::remove(f);
 }
+
+// The unit of a history column follows from its name (one rule for CSV, HDF5 and plots).
+TEST(Table, UnitsAndCountsFromColumnNames) {
+  EXPECT_EQ(rd::io::unit_of_column("t_s"), "s");
+  EXPECT_EQ(rd::io::unit_of_column("axial_stress_Pa"), "Pa");
+  EXPECT_EQ(rd::io::unit_of_column("Ca_molal"), "mol/kg");
+  EXPECT_EQ(rd::io::unit_of_column("rate_Calcite_mol_s"), "mol/s");
+  EXPECT_EQ(rd::io::unit_of_column("dissolved_Calcite_mol"), "mol");
+  EXPECT_EQ(rd::io::unit_of_column("permeability_m2"), "m2");
+  EXPECT_EQ(rd::io::unit_of_column("kinetic_energy_J"), "J");
+  EXPECT_EQ(rd::io::unit_of_column("axial_strain"), "-");
+  EXPECT_EQ(rd::io::unit_of_column("pH"), "-");
+  EXPECT_TRUE(rd::io::is_count_column("bonds_broken_shear"));
+  EXPECT_TRUE(rd::io::is_count_column("step"));
+  EXPECT_FALSE(rd::io::is_count_column("porosity"));
+}

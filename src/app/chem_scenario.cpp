@@ -352,7 +352,12 @@ io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {
   cols.push_back("Fe_molal");
   for (const auto& m : p.minerals) cols.push_back("SI_" + m.name);
   for (const auto& m : p.minerals) cols.push_back("dissolved_" + m.name + "_mol");
-  for (const auto& r : p.reactions) cols.push_back("rate_" + r.name + "_mol_s");
+  // No colons in column names: "Hematite:reductive" -> rate_Hematite_reductive_mol_s.
+  for (const auto& r : p.reactions) {
+    std::string n = r.name;
+    std::replace(n.begin(), n.end(), ':', '_');
+    cols.push_back("rate_" + n + "_mol_s");
+  }
   for (const auto& c : {"ionic_strength_molal", "water_kg", "fCO2_atm", "a_H2O"}) cols.push_back(c);
   io::Table table(cols);
   std::vector<int> fe_basis;

@@ -50,11 +50,7 @@ bool is_run_output(const fs::path& p) {
 }  // namespace
 
 void write_run_checkpoint(const fs::path& dir, const RunCheckpoint& c) {
-  ArchiveWriter w;
-  w.tag(kTag);
-  io_run(w, c);
-  w.tag("end");
-  io::write_bytes_atomic(dir / kCheckpointFile, w.out);
+  io::write_bytes_atomic(dir / kCheckpointFile, archive_bytes(kTag, [&](ArchiveWriter& w) { io_run(w, c); }));
 }
 
 RunCheckpoint read_run_checkpoint(const fs::path& dir) {
@@ -64,13 +60,9 @@ RunCheckpoint read_run_checkpoint(const fs::path& dir) {
                                  "killed before its sample was built); run the scenario with --out {}",
                                  file.string(), dir.string()));
   const std::vector<char> bytes = io::read_bytes(file);
-  ArchiveReader r(bytes, fmt::format("reactdem run checkpoint ({})", file.string()),
-                  "start the run again with --overwrite");
-  r.tag(kTag);
   RunCheckpoint c;
-  io_run(r, c);
-  r.tag("end");
-  r.finish();
+  read_archive(bytes, kTag, fmt::format("reactdem run checkpoint ({})", file.string()),
+               "start the run again with --overwrite", [&](ArchiveReader& r) { io_run(r, c); });
   return c;
 }
 

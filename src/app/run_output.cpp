@@ -377,18 +377,13 @@ template <class A, class O> void io_output(A& a, O& o) {
 }
 
 std::vector<char> RunOutput::save() const {
-  ArchiveWriter w;
-  w.tag("RDRUNOUTPUT1");
-  io_output(w, *this);
-  return std::move(w.out);
+  return archive_bytes("RDRUNOUTPUT1", [&](ArchiveWriter& w) { io_output(w, *this); });
 }
 
 void RunOutput::load(const std::vector<char>& bytes) {
-  ArchiveReader r(bytes, "reactdem run-output checkpoint of format 1", "start the run again without --resume");
-  r.tag("RDRUNOUTPUT1");
   RunOutput o(dir_, config_, provenance_);
-  io_output(r, o);
-  r.finish();
+  read_archive(bytes, "RDRUNOUTPUT1", "reactdem run-output checkpoint of format 1", "start the run again with --overwrite",
+               [&](ArchiveReader& r) { io_output(r, o); });
   histories_ = std::move(o.histories_);
   snapshots_ = std::move(o.snapshots_);
   events_ = std::move(o.events_);

@@ -180,4 +180,25 @@ class ArchiveReader {
   std::string what_, fix_;
 };
 
+/// A whole archive: `tag` (names the format and its version, "RDRUNOUTPUT1"), the fields
+/// `fields(writer)` writes, and "end".
+template <class F> std::vector<char> archive_bytes(const char* tag, F&& fields) {
+  ArchiveWriter w;
+  w.tag(tag);
+  fields(w);
+  w.tag("end");
+  return std::move(w.out);
+}
+
+/// Reads what archive_bytes wrote: the tag, `fields(reader)`, "end", and nothing after it.
+/// `what` and `fix` are the ArchiveReader's message parts.
+template <class F>
+void read_archive(const std::vector<char>& bytes, const char* tag, std::string what, std::string fix, F&& fields) {
+  ArchiveReader r(bytes, std::move(what), std::move(fix));
+  r.tag(tag);
+  fields(r);
+  r.tag("end");
+  r.finish();
+}
+
 }  // namespace rd

@@ -183,7 +183,7 @@ std::vector<char> write_checkpoint(const DemState& s) {
 
 DemState read_checkpoint(const std::vector<char>& bytes) {
   ArchiveReader r(bytes, fmt::format("reactdem DEM checkpoint of format {}", kCheckpointVersion),
-                  "start the run again without --resume");
+                  "start the run again with --overwrite");
   char magic[8];
   r.raw("magic", magic, sizeof magic);
   if (std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail("magic", "not a reactdem DEM checkpoint");

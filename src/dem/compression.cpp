@@ -189,18 +189,13 @@ template <class A, class T> void io_test(A& a, T& t) {
 }
 
 std::vector<char> CompressionTest::save() const {
-  ArchiveWriter w;
-  w.tag("RDCOMPRESSION1");
-  io_test(w, *this);
-  return std::move(w.out);
+  return archive_bytes("RDCOMPRESSION1", [&](ArchiveWriter& w) { io_test(w, *this); });
 }
 
 void CompressionTest::load(const std::vector<char>& bytes) {
-  ArchiveReader r(bytes, "reactdem compression-test checkpoint of format 1", "start the run again without --resume");
-  r.tag("RDCOMPRESSION1");
   CompressionTest t(spec_, stop_after_peak_);
-  io_test(r, t);
-  r.finish();
+  read_archive(bytes, "RDCOMPRESSION1", "reactdem compression-test checkpoint of format 1",
+               "start the run again with --overwrite", [&](ArchiveReader& r) { io_test(r, t); });
   const CompressionSpec& c = t.spec_;
   const bool same = c.confining_stress == spec_.confining_stress && c.lateral == spec_.lateral &&
                     c.strain_rate == spec_.strain_rate && c.strain_limit == spec_.strain_limit &&
@@ -209,8 +204,9 @@ void CompressionTest::load(const std::vector<char>& bytes) {
                     c.max_consolidation_steps == spec_.max_consolidation_steps && t.stop_after_peak_ == stop_after_peak_;
   if (!same)
     throw InputError("the checkpoint holds a compression test of another specification than the scenario's; start the "
-                     "run again without --resume");
-  if (t.stage_ > Stage::done) r.fail("stage", "an unknown stage");
+                     "run again with --overwrite");
+  if (t.stage_ > Stage::done)
+    throw InputError("the compression-test checkpoint holds an unknown stage; start the run again with --overwrite");
   *this = std::move(t);
 }
 

@@ -114,7 +114,7 @@ TEST(Checkpoint, DamagedBuffersAreRefusedWithTheField) {
   };
   const std::string truncated = message(std::vector<char>(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2)));
   EXPECT_NE(truncated.find("checkpoint field"), std::string::npos) << truncated;
-  EXPECT_NE(truncated.find("without --resume"), std::string::npos) << truncated;
+  EXPECT_NE(truncated.find("with --overwrite"), std::string::npos) << truncated;
   auto with_byte = [&](std::size_t k, char c) {
     std::string img(bytes.begin(), bytes.end());
     img.replace(k, 1, 1, c);

@@ -187,7 +187,6 @@ int main(int argc, char** argv) {
     return std::string(e.what()).find("does not exist") != std::string::npos ? 4 : 2;
   }
 
-  rd::install_stop_handlers();
   try {
     if (cmd_run->parsed()) {
       run.out = out_dir;
@@ -219,6 +218,7 @@ int main(int argc, char** argv) {
           fmt::print(stderr, "reactdem: cleared the previous run's outputs from {}: {}\n", out_dir, rd::join(cleared, ", "));
       }
       if (run.resume) {
+        rd::install_stop_handlers();
         const nlohmann::json s = rd::app::run_scenario(run);
         if (!run.quiet) print_compression(s, out_dir);
         return 0;
@@ -234,6 +234,11 @@ int main(int argc, char** argv) {
         std::cout << doc->effective().dump(2) << "\n";
         return 0;
       }
+      // SIGINT/SIGTERM checkpoint and stop the runs that check for them between chunks
+      // (run_control.hpp); batch and transport runs keep the default action.
+      if (!batch && !transport) rd::install_stop_handlers();
+      if ((batch || transport) && run.time_limit > 0.0)
+        throw rd::InputError("--time-limit: batch and transport runs do not stop at checkpoints yet; remove the option");
       if (alteration) {
         const nlohmann::json s = rd::app::run_alteration_scenario(run);
         if (!run.quiet) {

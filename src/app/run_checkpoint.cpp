@@ -40,12 +40,13 @@ template <class A, class C> void io_run(A& a, C& c) {
   a.io("resumes", c.resumes);
 }
 
-/// What a run writes into its folder (run_output.hpp, the plots, the sample of `reactdem sample`).
+/// What `reactdem run` writes into its folder (run_output.hpp and the plots). Not sample.h5: a
+/// scenario may read the sample that `reactdem sample` left in the same folder.
 bool is_run_output(const fs::path& p) {
   const std::string name = p.filename().string();
   const std::string ext = p.extension().string();
-  return name == "summary.json" || name == "run.h5" || name == "run.log" || name == kCheckpointFile ||
-         name == "sample.h5" || name == "sample.json" || ext == ".xdmf" || ext == ".png";
+  return name == "summary.json" || name == "run.h5" || name == "run.log" || name == "plot.log" ||
+         name == kCheckpointFile || ext == ".xdmf" || ext == ".png";
 }
 }  // namespace
 

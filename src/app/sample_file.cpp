@@ -75,7 +75,7 @@ void save_sample(const dem::DemEngine& e, const std::string& filename, const nlo
     h.write("/bonds/radius0", rb0);
     h.write("/bonds/tensile_strength", sc);
     h.write("/bonds/shear_strength", tc);
-    if (state != nullptr) {
+    if (state != nullptr && !state->rng_bonded.empty()) {  // empty: a sample that was read, not built
       const std::vector<char> bonded = e.checkpoint();
       h.write_bytes("/state/bonded", bonded);
       h.write_bytes("/state/unbonded", state->unbonded.empty() ? bonded : state->unbonded);

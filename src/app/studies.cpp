@@ -23,14 +23,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The macro-properties recorded for every point: per test and the Mohr-Coulomb fit.
-std::vector<std::pair<std::string, std::string>> macro_columns(std::size_t ntests) {
+/// The macro-properties recorded for every point: per test, named by its confining stress
+/// ("peak_q_Pa_sigma3_0.5MPa": the unit of the value, then the test it belongs to), and the
+/// Mohr-Coulomb fit.
+std::vector<std::pair<std::string, std::string>> macro_columns(const std::vector<double>& confining) {
   std::vector<std::pair<std::string, std::string>> c;
+  const std::size_t ntests = confining.size();
   for (std::size_t k = 0; k < ntests; ++k) {
-    c.emplace_back(fmt::format("peak_q_Pa_{}", k), fmt::format("triaxial.{}.peak_deviatoric_stress_Pa", k));
-    c.emplace_back(fmt::format("E50_Pa_{}", k), fmt::format("triaxial.{}.young_modulus_Pa", k));
-    c.emplace_back(fmt::format("BIp_{}", k), fmt::format("triaxial.{}.brittleness_index", k));
-    c.emplace_back(fmt::format("poisson_{}", k), fmt::format("triaxial.{}.poisson_ratio", k));
+    const std::string test = fmt::format("sigma3_{:g}MPa", confining[k] / 1e6);
+    c.emplace_back("peak_q_Pa_" + test, fmt::format("triaxial.{}.peak_deviatoric_stress_Pa", k));
+    c.emplace_back("E50_Pa_" + test, fmt::format("triaxial.{}.young_modulus_Pa", k));
+    c.emplace_back("BIp_" + test, fmt::format("triaxial.{}.brittleness_index", k));
+    c.emplace_back("poisson_" + test, fmt::format("triaxial.{}.poisson_ratio", k));
   }
   if (ntests >= 2) {
     c.emplace_back("cohesion_Pa", "mohr_coulomb.cohesion_Pa");
@@ -68,9 +72,9 @@ std::vector<std::pair<std::string, std::string>> batch_columns(const std::string
   std::vector<std::pair<std::string, std::string>> c;
   for (std::size_t k = 0; k < sc.problem.minerals.size(); ++k) {
     const std::string& m = sc.problem.minerals[k].name;
-    c.emplace_back("t50_s_" + m, fmt::format("minerals.{}.t50_s", k));
-    c.emplace_back("t99_s_" + m, fmt::format("minerals.{}.t99_s", k));
-    c.emplace_back("dissolved_mol_" + m, fmt::format("minerals.{}.dissolved_final_mol", k));
+    c.emplace_back("t50_" + m + "_s", fmt::format("minerals.{}.t50_s", k));
+    c.emplace_back("t99_" + m + "_s", fmt::format("minerals.{}.t99_s", k));
+    c.emplace_back("dissolved_" + m + "_mol", fmt::format("minerals.{}.dissolved_final_mol", k));
   }
   c.emplace_back("final_pH", "final_solution.pH");
   return c;
@@ -86,10 +90,10 @@ void validate_point(const std::string& scenario, const std::vector<std::string>&
   else parse_compression_scenario(*doc);
 }
 
-std::size_t count_tests(const std::string& scenario, const std::vector<std::string>& overrides) {
+std::vector<double> confining_stresses(const std::string& scenario, const std::vector<std::string>& overrides) {
   CompressionScenario sc;
   validated_scenario(scenario, overrides, &sc);
-  return sc.confining.size();
+  return sc.confining;
 }
 
 }  // namespace
@@ -145,7 +149,7 @@ nlohmann::json run_sweep(const SweepOptions& opt) {
   if (!opt.quiet) fmt::print("reactdem: sweep of {} runs, {} at a time\n", pts.size(), opt.jobs);
   const auto res = run_ensemble(opt.scenario_file, base, pts, opt.jobs);
 
-  const auto macro = batch ? chem_cols : macro_columns(count_tests(opt.scenario_file, opt.overrides));
+  const auto macro = batch ? chem_cols : macro_columns(confining_stresses(opt.scenario_file, opt.overrides));
   std::vector<std::string> cols{"run"};
   for (const auto& p : params) cols.push_back(p.key);
   for (const auto& m : macro) cols.push_back(m.first);
@@ -233,7 +237,7 @@ nlohmann::json run_calibration(const CalibrateOptions& opt) {
     params.push_back(q);
   }
   if (params.empty()) root.fail("parameters", "give at least one parameter: - {key: dem.bond.tensile_strength, unit: MPa, min: 5, max: 30}");
-  const std::size_t ntests = count_tests(scenario, base);
+  const std::size_t ntests = confining_stresses(scenario, base).size();
   std::vector<double> target_peaks;
   double target_E = 0.0;
   {

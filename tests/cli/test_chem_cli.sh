@@ -53,9 +53,9 @@ $py - "$out/sweep/sweep.json" <<'PY' || fail "batch sweep report"
 import json, sys
 rows = json.load(open(sys.argv[1]))["rows"]
 assert len(rows) == 3 and all(r["ok"] for r in rows), rows
-f, p = rows[1]["t50_s_Calcite"], rows[2]["t50_s_Calcite"]
+f, p = rows[1]["t50_Calcite_s"], rows[2]["t50_Calcite_s"]
 assert 1.3 < f / p < 1.8, (f, p)
-assert abs(rows[1]["dissolved_mol_Calcite"] / rows[2]["dissolved_mol_Calcite"] - 1) < 1e-9
+assert abs(rows[1]["dissolved_Calcite_mol"] / rows[2]["dissolved_Calcite_mol"] - 1) < 1e-9
 PY
 
 # brine: text and JSON.

@@ -65,8 +65,10 @@ PY
 $py - "$out/sweep/sweep.json" "$out/alone/summary.json" <<'PY' || fail "the sweep baseline differs from the run alone"
 import json, sys
 row = json.load(open(sys.argv[1]))["rows"][0]
-alone = [t["peak_deviatoric_stress_Pa"] for t in json.load(open(sys.argv[2]))["triaxial"]]
-swept = [row[k] for k in sorted(k for k in row if k.startswith("peak_q_Pa_"))]
+tests = json.load(open(sys.argv[2]))["triaxial"]
+alone = [t["peak_deviatoric_stress_Pa"] for t in tests]
+# Columns are named by the test's confining stress (peak_q_Pa_sigma3_0.5MPa).
+swept = [row["peak_q_Pa_sigma3_%gMPa" % (t["confining_stress_Pa"] / 1e6)] for t in tests]
 print("baseline peaks", swept, "alone", alone)
 sys.exit(0 if swept == alone else 1)
 PY

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -483,18 +484,38 @@ nlohmann::json brine_report(const BrineCommand& c) {
                                  "10MPa)", c.pressure));
   if (!(c.nacl >= 0 && c.nacl <= 6)) throw InputError(fmt::format("--nacl: {:g} mol/kg is outside 0-6", c.nacl));
   if (c.ph && !(*c.ph >= -2 && *c.ph <= 16)) throw InputError(fmt::format("--ph: {:g} is outside -2 to 16", *c.ph));
+  // The recipe: --nacl, then every --molality EL=VALUE (the same bounds as brine.molalities).
+  std::vector<std::pair<std::string, double>> recipe = {{"Na", c.nacl}, {"Cl", c.nacl}};
+  std::vector<std::string> components = c.components;
+  for (const auto& m : c.molalities) {
+    const auto eq = m.find('=');
+    double v = 0.0;
+    const std::string el = eq == std::string::npos ? m : m.substr(0, eq);
+    const std::string num = eq == std::string::npos ? "" : m.substr(eq + 1);
+    const auto [end, ec] = std::from_chars(num.data(), num.data() + num.size(), v);
+    if (el.empty() || ec != std::errc{} || end != num.data() + num.size())
+      throw InputError(fmt::format("--molality '{}': expected ELEMENT=MOLALITY in mol/kg water, e.g. --molality K=2.5", m));
+    if (!(v >= 0.0 && v <= 10.0))
+      throw InputError(fmt::format("--molality {}: {:g} mol/kg is outside 0-10 (above every common salt's solubility)", el, v));
+    auto it = std::find_if(recipe.begin(), recipe.end(), [&](const auto& r) { return r.first == el; });
+    if (it == recipe.end()) recipe.emplace_back(el, v);
+    else it->second += v;
+    if (std::find(components.begin(), components.end(), el) == components.end()) components.push_back(el);
+  }
   SystemOptions opts;
-  opts.components = c.components;
+  opts.components = components;
   opts.activity_from_database = c.activity == "database";
   if (!opts.activity_from_database) opts.activity = parse_activity_model(c.activity);
   const std::string db = resolve_database(c.database, "");
   if (!fs::exists(db)) throw InputError(fmt::format("--database: '{}' not found (a PHREEQC-format file, or builtin)", c.database));
-  const auto chem = load_database(db, {});
+  for (const auto& x : c.extra_definitions)
+    if (!fs::exists(x)) throw InputError(fmt::format("--extra-definitions: '{}' not found", x));
+  const auto chem = load_database(db, c.extra_definitions);
   chem->sys = build_system(chem->db, opts);
   BrineRecipe r;
   r.temperature = c.temperature;
   r.pressure = c.pressure;
-  r.molalities = {{"Na", c.nacl}, {"Cl", c.nacl}};
+  r.molalities = recipe;
   r.co2_saturated = c.co2_saturated;
   r.equilibrate_with = c.equilibrate_with;
   for (const auto& ph : c.equilibrate_with)

@@ -80,6 +80,10 @@ struct BrineCommand {
   std::string activity = "database";
   std::string co2_model = "phreeqc";  ///< or duan_sun
   std::optional<double> ph;           ///< fixed pH instead of the charge balance
+  /// --molality EL=VALUE: any brine (K=2.5, Cl=2.5; Ca=1, Cl=2; S(6)=0.5 ...), mol/kg water, added
+  /// to --nacl's Na and Cl; an element not among `components` is added to them.
+  std::vector<std::string> molalities;
+  std::vector<std::string> extra_definitions;  ///< --extra-definitions FILE (PHREEQC data blocks)
 };
 /// `reactdem brine`: the equilibrium state as JSON.
 nlohmann::json brine_report(const BrineCommand& cmd);

@@ -141,6 +141,11 @@ int main(int argc, char** argv) {
   cmd_brine->add_option("--temperature", brine_t, "temperature, e.g. 50degC or 323.15 K")->capture_default_str();
   cmd_brine->add_option("--pressure", brine_p, "pressure, e.g. 10MPa")->capture_default_str();
   cmd_brine->add_option("--nacl", brine.nacl, "NaCl molality (mol/kg water)")->capture_default_str();
+  cmd_brine->add_option("--molality", brine.molalities,
+                        "ELEMENT=MOLALITY of any brine, mol/kg water, repeatable (--molality K=2.5 --molality Cl=2.5); "
+                        "added to --nacl");
+  cmd_brine->add_option("--extra-definitions", brine.extra_definitions,
+                        "PHREEQC data blocks merged into the database (repeatable)");
   cmd_brine->add_flag("--co2-saturated", brine.co2_saturated, "saturate with a CO2-H2O gas at the pressure (Peng-Robinson)");
   cmd_brine->add_option("--equilibrate-with", brine.equilibrate_with, "mineral brought to equilibrium (repeatable)");
   cmd_brine->add_option("--database", brine.database, "PHREEQC-format database (default: builtin)")->capture_default_str();

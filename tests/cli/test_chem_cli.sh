@@ -76,4 +76,24 @@ msg=$("$exe" brine --temperature 50 2>&1); rc=$?
 echo "$msg" | grep -q -- "--temperature: 50 K is outside 0-300 C" || fail "brine temperature message: $msg"
 msg=$("$exe" brine --nacl 1 --equilibrate-with Calcit 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "brine unknown mineral: rc $rc ($msg)"
+echo "$msg" | grep -q -- "--equilibrate-with Calcit: .*did you mean 'Calcite'" || fail "brine mineral message: $msg"
+# Any brine (issue 13): --molality EL=VALUE. Mass balance holds (K and Cl as given, per kg water,
+# with the CO2 that came in), charge balances, and Duan & Sun (2003, eq. 9) treat K as Na: a 1 m KCl
+# brine dissolves exactly the CO2 of a 1 m NaCl brine under co2_model duan_sun.
+"$exe" brine --molality K=1 --molality Cl=1 --co2-saturated --co2-model duan_sun --json > "$out/kcl.json" || fail "KCl brine"
+"$exe" brine --nacl 1 --co2-saturated --co2-model duan_sun --json > "$out/nacl_ds.json" || fail "NaCl brine"
+"$exe" brine --molality Ca=1 --molality Cl=2 --json > "$out/cacl2.json" || fail "CaCl2 brine"
+$py - "$out/kcl.json" "$out/nacl_ds.json" "$out/cacl2.json" <<'PY' || fail "--molality brines"
+import json, sys
+k, n, c = (json.load(open(f)) for f in sys.argv[1:])
+assert abs(k["molalities"]["K"] / k["molalities"]["Cl"] - 1) < 1e-12, k["molalities"]
+assert abs(k["charge_eq_per_kgw"]) < 1e-12, k["charge_eq_per_kgw"]
+assert abs(k["CO2_molal"] / n["CO2_molal"] - 1) < 1e-12, (k["CO2_molal"], n["CO2_molal"])
+assert abs(c["molalities"]["Cl"] / c["molalities"]["Ca"] - 2) < 1e-12, c["molalities"]
+# I = 0.5 sum m z^2 = 3 mol/kg for 1 m CaCl2 without ion pairs (the builtin data has none for Ca-Cl).
+assert abs(c["ionic_strength_molal"] - 3.0) < 1e-3, c["ionic_strength_molal"]
+print("KCl CO2", k["CO2_molal"], "NaCl CO2", n["CO2_molal"], "CaCl2 I", c["ionic_strength_molal"])
+PY
+msg=$("$exe" brine --molality K 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q -- "--molality 'K': expected ELEMENT=MOLALITY" || fail "bad --molality: rc $rc, $msg"
 echo "PASS"

@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
         const nlohmann::json s = rd::app::run_batch_scenario(run);
         if (!run.quiet) {
           const auto& f = s["final_solution"];
-          fmt::print("reactdem: batch kinetics, {} s of CPU in CVODE ({} right-hand sides, {:.2f} us each)\n",
+          fmt::print("reactdem: batch kinetics, {:.3g} s of CPU in CVODE ({} right-hand sides, {:.2f} us each)\n",
                      s["integration"]["cpu_integration_s"].get<double>(), s["integration"]["rhs_evaluations"].get<long>(),
                      s["integration"]["cpu_per_rhs_us"].get<double>());
           fmt::print("  initial pH {:.4f}, final pH {:.4f}\n", s["initial_solution"]["pH"].get<double>(), f["pH"].get<double>());

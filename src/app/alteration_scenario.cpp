@@ -246,6 +246,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunOutput out(opt.out, doc->effective(), provenance(threads, opt.command_line, doc->text()));
   out.set_input_warnings(doc->warnings(), opt.quiet);
+  out.set_vtp(sc.base.output.vtp);
   RunControl control(sc.base.output.checkpoint_interval, opt.time_limit);
   const std::string resume_hint = fmt::format(
       "alteration runs do not resume yet: run.h5 in {} (status partial) holds what was done; run the scenario again to "

@@ -46,7 +46,7 @@ bool is_run_output(const fs::path& p) {
   const std::string name = p.filename().string();
   const std::string ext = p.extension().string();
   return name == "summary.json" || name == "run.h5" || name == "run.log" || name == "plot.log" ||
-         name == kCheckpointFile || ext == ".xdmf" || ext == ".png";
+         name == kCheckpointFile || ext == ".xdmf" || ext == ".png" || ext == ".pvd";
 }
 }  // namespace
 
@@ -90,10 +90,11 @@ std::vector<std::string> prepare_run_folder(const fs::path& dir, bool resume, bo
     if (fs::remove(e.path(), ec)) cleared.push_back(e.path().filename().string());
     if (ec) throw IoError(fmt::format("{}: cannot remove the previous run's file: {}", e.path().string(), ec.message()));
   }
-  if (fs::is_directory(dir / "histories")) {
-    for (const auto& e : fs::directory_iterator(dir / "histories", ec))
-      if (e.is_regular_file() && e.path().extension() == ".csv" && fs::remove(e.path(), ec))
-        cleared.push_back("histories/" + e.path().filename().string());
+  for (const auto& [sub, ext] : {std::pair<const char*, const char*>{"histories", ".csv"}, {"vtp", ".vtp"}}) {
+    if (!fs::is_directory(dir / sub)) continue;
+    for (const auto& e : fs::directory_iterator(dir / sub, ec))
+      if (e.is_regular_file() && e.path().extension() == ext && fs::remove(e.path(), ec))
+        cleared.push_back(std::string(sub) + "/" + e.path().filename().string());
   }
   return cleared;
 }

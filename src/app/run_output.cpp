@@ -13,6 +13,7 @@
 #include "common/text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/vtk.hpp"
 #include "io/xdmf.hpp"
 
 namespace rd::app {
@@ -285,6 +286,28 @@ void RunOutput::write(bool complete) {
   }
   io::commit(tmp, target);
   for (const auto& [name, t] : histories_) io::write_text_atomic(dir_ / "histories" / (name + ".csv"), io::to_csv(t));
+  if (vtp_) write_vtp();
+}
+
+void RunOutput::write_vtp() const {
+  // Every snapshot's dump is written (again, atomically: a rewrite of the same snapshot gives the
+  // same bytes) and each specimen's collection lists its snapshots in time order.
+  io::ensure_dir(dir_ / "vtp");
+  std::map<std::string, std::vector<io::PvdEntry>> series;
+  for (std::size_t k = 0; k < snapshots_.size(); ++k) {
+    const Snapshot& s = snapshots_[k];
+    const std::string file = fmt::format("vtp/{}_{:04d}.vtp", s.specimen, k);
+    std::vector<double> mineral(s.mineral.begin(), s.mineral.end()), id(s.id.begin(), s.id.end());
+    const std::vector<io::VtkArray> arrays = {{"radius", 1, s.radius},     {"velocity", 3, s.velocity},
+                                              {"force", 3, s.force},       {"mineral", 1, mineral},
+                                              {"id", 1, id}};
+    if (!fs::exists(dir_ / file))
+      io::write_text_atomic(dir_ / file, io::vtp_points_text(s.radius.size(), s.position, arrays));
+    auto& list = series[s.specimen];
+    if (!list.empty() && list.back().time == s.time) list.pop_back();  // one dataset per time (the later)
+    list.push_back({s.time, file});
+  }
+  for (const auto& [specimen, list] : series) io::write_text_atomic(dir_ / (specimen + ".pvd"), io::pvd_text(list));
 }
 
 void RunOutput::set_input_warnings(const std::vector<std::string>& warnings, bool quiet) {

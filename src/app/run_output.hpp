@@ -8,6 +8,7 @@
 //                         with several specimens (a triaxial series) also <specimen>.xdmf (all
 //                         grids) and <specimen>_{particles,bonds,walls}.xdmf, each one time series
 //   histories/<name>.csv  CSV copies of the history tables
+//   vtp/, <specimen>.pvd  with output.vtp: VTK particle dumps and their time series
 //   run.log               the log (app/progress.hpp)
 //   checkpoint.bin        until the run completes: what --resume continues from (app/run_checkpoint.hpp)
 #pragma once
@@ -73,6 +74,9 @@ class RunOutput {
   void set_events(int test, const std::vector<dem::BondEvent>& ev) { events_[test] = ev; }
   /// Writes run.h5 (+ XDMF, CSVs) atomically; `complete` marks the final write.
   void write(bool complete);
+  /// Also write VTK particle dumps (io/vtk.hpp): vtp/<specimen>_NNNN.vtp per snapshot and
+  /// <specimen>.pvd per specimen (output.vtp).
+  void set_vtp(bool on) { vtp_ = on; }
   /// Doubts about accepted input (ConfigDocument::warnings): printed on stderr now (unless
   /// `quiet`) and written to summary.json `input_warnings`.
   void set_input_warnings(const std::vector<std::string>& warnings, bool quiet);
@@ -88,12 +92,14 @@ class RunOutput {
   std::filesystem::path dir_;
   nlohmann::json config_, provenance_;
   std::vector<std::string> input_warnings_;
+  bool vtp_ = false;
   std::map<std::string, io::Table> histories_;
   std::vector<Snapshot> snapshots_;
   std::map<int, std::vector<dem::BondEvent>> events_;
   std::map<std::string, PointFields> points_;
   std::map<std::string, std::pair<std::vector<double>, std::string>> datasets_;
   template <class A, class O> friend void io_output(A& a, O& o);
+  void write_vtp() const;
 };
 
 /// Reads a history table back from a run file (for `reactdem export`).

@@ -90,6 +90,7 @@ OutputSpec parse_output_section(ConfigNode o) {
   out.snapshot_time = o.quantity("snapshot_time", Dim::time, 0.0, Range::between(0.0, 1e15));
   out.checkpoint_interval = o.quantity("checkpoint_interval", Dim::time, 60.0, Range::positive());
   out.plot = o.boolean("plot", true);
+  out.vtp = o.boolean("vtp", false);
   o.finish();
   return out;
 }
@@ -388,6 +389,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   if (opt.resume) prov["resumes"] = ckpt.resumes + 1;
   RunOutput out(opt.out, doc->effective(), prov);
   out.set_input_warnings(doc->warnings(), opt.quiet);
+  out.set_vtp(sc.output.vtp);
   Progress progress(opt.quiet, opt.out / "run.log");
   RunControl control(sc.output.checkpoint_interval, opt.time_limit);
   const std::string resume_hint = fmt::format("continue with 'reactdem run --resume {}'", opt.out.string());

@@ -27,6 +27,7 @@ struct OutputSpec {
   double snapshot_time = 0.0;       ///< > 0: a snapshot every this much alteration time instead (s)
   double checkpoint_interval = 60;  ///< wall-clock seconds between rewrites of run.h5 (s)
   bool plot = true;                 ///< write PNG plots (needs python3-matplotlib)
+  bool vtp = false;                 ///< also VTK particle dumps: vtp/<specimen>_NNNN.vtp and <specimen>.pvd
 };
 
 struct CompressionScenario {

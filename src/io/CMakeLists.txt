@@ -2,6 +2,7 @@ add_library(reactdem_io
   atomic_file.cpp
   hdf5_file.cpp
   table.cpp
+  vtk.cpp
   xdmf.cpp)
 reactdem_module_includes(reactdem_io io)
 target_include_directories(reactdem_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -2,7 +2,7 @@
 # Command-line behaviour: a short default run writes every promised output; export works; bad
 # input gives one message and a non-zero status, never a crash.
 set -u
-exe=$1; out=$2
+exe=$1; out=$2; here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$out"; mkdir -p "$out"
 fail() { echo "FAIL: $*"; exit 1; }
 
@@ -76,4 +76,15 @@ msg=$("$exe" run --check --set 'test.confining_stress[99999999999999999999]=1 MP
 [ $rc -eq 2 ] || fail "overflowing list index: rc $rc, $msg"
 msg=$(timeout 60 "$exe" run --set "test.strain_rate=1e-300 /s" --out "$out/slow" -q 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$msg" | grep -q "test.strain_rate: 1e-300 /s needs about" || fail "endless loading: rc $rc, $msg"
+# VTK particle dumps (output.vtp) for LIGGGHTS/LAMMPS users: one .vtp per snapshot and a .pvd
+# time series that ParaView opens (when installed).
+"$exe" run --out "$out/vtp" --set test.strain_limit=0.004 --set output.vtp=true --set output.plot=false -q || fail "vtp run"
+[ -s "$out/vtp/compression.pvd" ] && [ -s "$out/vtp/vtp/compression_0000.vtp" ] || fail "no VTK dumps"
+pv=$(command -v pvbatch || command -v pvpython)
+if [ -n "$pv" ] && command -v xvfb-run > /dev/null; then
+  timeout 300 xvfb-run -a "$pv" "$here/check_vtp.py" "$out/vtp" compression 4 > "$out/pv_vtp.txt" 2>&1 \
+    || fail "ParaView, compression.pvd: $(tail -3 "$out/pv_vtp.txt")"
+else
+  echo "skipped: the ParaView check of the .pvd (no pvpython/pvbatch or xvfb-run)"
+fi
 echo "cli tests passed"

@@ -424,7 +424,15 @@ io::Table read_history(const std::string& h5file, const std::string& name) {
   const std::string g = "/histories/" + name;
   const std::vector<std::string> cols = split(r.attribute(g, "columns"), ',');
   io::Table t(cols);
-  for (std::size_t k = 0; k < cols.size(); ++k) t.data[k] = r.read_doubles(g + "/" + cols[k]);
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    if (!r.exists(g + "/" + cols[k]))
+      throw IoError(fmt::format("{}: history '{}' lists column '{}' but has no such dataset (a damaged file)", h5file,
+                                name, cols[k]));
+    t.data[k] = r.read_doubles(g + "/" + cols[k]);
+    if (t.data[k].size() != t.data[0].size())
+      throw IoError(fmt::format("{}: history '{}': column '{}' has {} rows, '{}' has {} (a damaged file)", h5file, name,
+                                cols[k], t.data[k].size(), cols[0], t.data[0].size()));
+  }
   return t;
 }
 

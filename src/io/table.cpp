@@ -34,6 +34,8 @@ bool is_count_column(const std::string& name) {
 }
 
 std::string to_csv(const Table& t) {
+  for (const auto& c : t.data)
+    if (c.size() != t.rows()) throw IoError("a table whose columns differ in length cannot be written as CSV");
   std::string out = join(t.columns, ",") + "\n";
   for (std::size_t r = 0; r < t.rows(); ++r) {
     for (std::size_t c = 0; c < t.columns.size(); ++c) {

@@ -32,4 +32,15 @@ corrupt cyl_neg 'g = f["cylinder/geometry"][...]; g[2] = -4; f["cylinder/geometr
 corrupt normal0 'n = f["walls/normal"][...]; n[0] = 0; f["walls/normal"][...] = n' "normal of length 0"
 corrupt vlen_names 'del f["walls"].attrs["names"]; f["walls"].attrs.create("names", "bottom,top", dtype=h5py.string_dtype())' \
   "variable-length string" 4   # an HDF5 type reactdem never writes: a file error
+# A run file whose history columns differ in length: `reactdem export` says so (exit 4), no garbage.
+"$exe" run --out "$out/run" --set test.strain_limit=0.002 --set output.plot=false -q || fail "run"
+$py - "$out/run/run.h5" <<'PY' || fail "h5py: shorten a column"
+import h5py, sys
+f = h5py.File(sys.argv[1], "r+")
+d = f["histories/compression/porosity"][...]
+del f["histories/compression/porosity"]
+f["histories/compression/porosity"] = d[:-1]
+PY
+msg=$("$exe" export "$out/run/run.h5" --history compression --csv - 2>&1 > /dev/null); rc=$?
+[ $rc -eq 4 ] && echo "$msg" | grep -q "column 'porosity' has .* rows" || fail "ragged history: rc $rc, $msg"
 echo "sample file errors: OK"

@@ -19,6 +19,7 @@
 #include "app/pore_bridge.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
+#include "app/run_checkpoint.hpp"
 #include "app/run_control.hpp"
 #include "app/run_output.hpp"
 #include "chem/thermo_db.hpp"
@@ -239,24 +240,41 @@ nlohmann::json layer_report(const dem::DemEngine& before, const dem::DemEngine& 
 void check_alteration_scenario(ConfigDocument& doc) { parse(doc); }
 
 nlohmann::json run_alteration_scenario(const RunOptions& opt) {
-  auto doc = load_scenario(opt);
+  // A resumed run reads the scenario (text and overrides) from its checkpoint.
+  RunCheckpoint ckpt;
+  auto doc = run_document(opt, ckpt, "alteration");
   const AlterationScenario sc = parse(*doc);
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
   const auto wall0 = std::chrono::steady_clock::now();
-  RunOutput out(opt.out, doc->effective(), provenance(threads, opt.command_line, doc->text()));
+  nlohmann::json prov = provenance(threads, opt.command_line, doc->text());
+  if (opt.resume) prov["resumes"] = ckpt.resumes + 1;
+  RunOutput out(opt.out, doc->effective(), prov);
   out.set_input_warnings(doc->warnings(), opt.quiet);
   out.set_vtp(sc.base.output.vtp);
   RunControl control(sc.base.output.checkpoint_interval, opt.time_limit);
-  const std::string resume_hint = fmt::format(
-      "alteration runs do not resume yet: run.h5 in {} (status partial) holds what was done; run the scenario again to "
-      "start over",
-      opt.out.string());
+  // Prescribed chemistry checkpoints its whole state; the pore-network chemistry (CVODE and
+  // transport state per cell) does not yet, so such a run stops cleanly but starts over.
+  const bool resumable = !sc.computed;
+  const std::string resume_hint =
+      resumable ? fmt::format("continue with 'reactdem run --resume {}'", opt.out.string())
+                : fmt::format("computed-chemistry alteration runs do not resume yet: run.h5 in {} (status partial) holds "
+                              "what was done; run the scenario again with --overwrite to start over",
+                              opt.out.string());
   Progress progress(opt.quiet, opt.out / "run.log");
-  dem::DemEngine engine(sc.base.dem);
-  std::mt19937_64 rng(sc.base.seed);
-  const SampleResult smp = prepare_sample(engine, sc.base, rng, progress);
-  const dem::DemEngine unaltered = engine;
+  dem::DemEngine engine(sc.base.dem), unaltered(sc.base.dem);
+  SampleResult smp;
+  long build_steps = 0;
+  if (opt.resume) {
+    smp = restore_sample(ckpt, opt.out, unaltered, build_steps);
+    out.load(ckpt.output);  // before any reference into its tables is taken
+  } else {
+    std::mt19937_64 rng(sc.base.seed);
+    smp = prepare_sample(engine, sc.base, rng, progress);
+    unaltered = engine;
+    build_steps = engine.steps();
+    store_sample(ckpt, "alteration", *doc, opt, engine, smp, build_steps, rng);
+  }
 
   // The chemistry is made once the sample is on the path (the pore network of the consolidated sample).
   const coupler::ChemistryFactory make_chemistry = [&](const dem::DemEngine& e) -> std::unique_ptr<coupler::ChemistryModel> {
@@ -281,27 +299,63 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     const pore::PoreNetwork net = pore::build_network(coupler::packing_from_engine(e));
     return pore::solve_flow(net).permeability;
   };
-  const coupler::AlterationResult res = coupler::run_alteration(
-      engine, make_chemistry, sc.spec,
-      [&](const dem::DemEngine& e, const coupler::AlterationRow& r) {
-        hist.append(coupler::to_vector(r, sc.phase_names));
-        if (r.t >= next_snap * (1.0 - 1e-12)) {
-          Snapshot snap = capture(e, "alteration", fmt::format("t={:.6g} s", r.t));
-          snap.time = r.t;  // ParaView's time axis is the alteration's time, not the DEM's
-          out.add_snapshot(std::move(snap));
-          last_snap_t = r.t;
-          while (next_snap <= r.t * (1.0 + 1e-12)) next_snap += snap_every;
-        }
-        progress.update("alteration", e.steps(), r.t, 0.3 + share * std::fmin(1.0, r.t / sc.spec.duration));
-        if (control.checkpoint_due()) {
-          out.set_events(0, e.events());
-          out.write(false);
-          control.checkpoint_written();
-          control.stop_if_asked(resume_hint);
-        }
-      },
-      probe, &model);
-  if (last_snap_t < res.rows.back().t) {
+  const coupler::AlterationObserver observe = [&](const dem::DemEngine& e, const coupler::AlterationRow& r) {
+    hist.append(coupler::to_vector(r, sc.phase_names));
+    if (r.t >= next_snap * (1.0 - 1e-12)) {
+      Snapshot snap = capture(e, "alteration", fmt::format("t={:.6g} s", r.t));
+      snap.time = r.t;  // ParaView's time axis is the alteration's time, not the DEM's
+      out.add_snapshot(std::move(snap));
+      last_snap_t = r.t;
+      while (next_snap <= r.t * (1.0 + 1e-12)) next_snap += snap_every;
+    }
+    progress.update("alteration", e.steps(), r.t, 0.3 + share * std::fmin(1.0, r.t / sc.spec.duration));
+  };
+  coupler::AlterationRun run(sc.spec);
+  const double wall_before = ckpt.wall_before;
+  // Between two coupled steps the state is whole: the engines, the run, the chemistry, the outputs.
+  const auto save = [&]() {
+    out.set_events(0, engine.events());
+    if (resumable) {
+      ckpt.stage = 0;
+      ckpt.altered = engine.checkpoint();
+      ckpt.alteration = run.save();
+      ckpt.chemistry = model->save();
+      ckpt.next_snap = next_snap;
+      ckpt.last_snap = last_snap_t;
+      ckpt.output = out.save();
+      ckpt.wall_before = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      write_run_checkpoint(opt.out, ckpt);
+    }
+    out.write(false);
+  };
+  if (opt.resume) {
+    progress.note(fmt::format("resumed from {}/{} (resume {})", opt.out.string(), kCheckpointFile, ckpt.resumes + 1));
+    engine.restore(ckpt.altered);
+    model = std::make_unique<coupler::PrescribedChemistry>(sc.prescribed, sc.spec.molar_volume, engine);
+    model->load(ckpt.chemistry);
+    run.load(ckpt.alteration);
+    next_snap = ckpt.next_snap;
+    last_snap_t = ckpt.last_snap;
+    ckpt.resumes += 1;
+  } else {
+    const dem::RelaxStats consolidation = coupler::apply_path(engine, sc.spec.path, sc.spec.relax);
+    model = make_chemistry(engine);
+    run.begin(engine, *model, consolidation, observe, probe);
+    save();  // the sample on its path: a run killed in its first steps keeps it
+    control.checkpoint_written();
+    control.stop_if_asked(resume_hint);
+  }
+  while (run.advance(engine, *model, observe, probe)) {
+    if (!control.checkpoint_due()) continue;
+    save();
+    control.checkpoint_written();
+    control.stop_if_asked(resume_hint);
+  }
+  const std::int64_t resumed_stage = opt.resume ? ckpt.stage : 0;
+  if (resumed_stage == 0) save();  // the alteration's end (stage 0 with the run done)
+  const coupler::AlterationResult& res = run.result();
+  // A run resumed in its triaxials has the final snapshot in its restored outputs already.
+  if (resumed_stage == 0 && last_snap_t < res.rows.back().t) {
     Snapshot snap = capture(engine, "alteration", "final");
     snap.time = res.rows.back().t;
     out.add_snapshot(std::move(snap));
@@ -358,12 +412,36 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["unbooked_mol"] = unbooked;
   }
   if (sc.then_triaxial) {
-    const SeriesCheckpoint partial = [&](const SeriesState&) { out.write(false); };
-    const SeriesResult before =
-        run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, control, partial, resume_hint);
-    const SeriesResult after = run_triaxial_series(engine, sc.base, out, progress, "altered_", 0.85, 0.15,
-                                                   1 + static_cast<int>(sc.base.confining.size()), control, partial,
-                                                   resume_hint);
+    // Stage 1 (the unaltered sample) and 2 (the altered one) checkpoint their test in progress.
+    SeriesResult before;
+    auto series_save = [&](std::int64_t stage) {
+      return [&, stage](const SeriesState& st) {
+        if (resumable) {
+          fill_series(ckpt, st, out);
+          ckpt.stage = stage;
+          ckpt.before_json = stage == 2 ? series_json(before).dump() : std::string();
+          ckpt.wall_before = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+          write_run_checkpoint(opt.out, ckpt);
+        }
+        out.write(false);
+      };
+    };
+    const int offset_after = 1 + static_cast<int>(sc.base.confining.size());
+    if (resumed_stage == 2) {
+      try {
+        before = series_result(nlohmann::json::parse(ckpt.before_json));
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("{}/{}: the unaltered series record is damaged ({}); start the run again with "
+                                     "--overwrite", opt.out.string(), kCheckpointFile, e.what()));
+      }
+    } else {
+      before = run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, control,
+                                   series_save(1), resume_hint,
+                                   resumed_stage == 1 ? series_from(ckpt, sc.base) : SeriesState{});
+    }
+    const SeriesResult after =
+        run_triaxial_series(engine, sc.base, out, progress, "altered_", 0.85, 0.15, offset_after, control, series_save(2),
+                            resume_hint, resumed_stage == 2 ? series_from(ckpt, sc.base) : SeriesState{});
     nlohmann::json cmp = nlohmann::json::array();
     for (std::size_t k = 0; k < sc.base.confining.size(); ++k) {
       const auto& u = before.tests[k];
@@ -383,8 +461,11 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
                     {"density_scaling", sc.base.dem.density_scaling},
                     {"dem_steps", engine.steps()},
                     {"threads", threads},
-                    {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
+                    {"resumes", ckpt.resumes},
+                    {"wall_time_s",
+                     wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
   out.write_summary(summary);
+  remove_run_checkpoint(opt.out);
   if (sc.base.output.plot) run_plot_script("plot_alteration.py", opt.out, opt.quiet);
   return summary;
 }

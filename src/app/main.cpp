@@ -48,6 +48,24 @@ void print_compression(const nlohmann::json& s, const std::string& out_dir) {
   fmt::print("  wall time {:.1f} s; results in {}/ (summary.json, run.h5, run.xdmf, histories/*.csv)\n",
              s["run"]["wall_time_s"].get<double>(), out_dir);
 }
+
+/// The headline numbers of an alteration run on stdout.
+void print_alteration(const nlohmann::json& s, const std::string& out_dir) {
+  const auto& a = s["alteration"];
+  const auto& i = a["initial"];
+  const auto& f = a["final"];
+  fmt::print("reactdem: {} alteration ({} chemistry), {:g} s in {} coupled steps ({})\n", a["path"].get<std::string>(),
+             a["chemistry"].get<std::string>(), f["t_s"].get<double>(), a["coupled_steps"].get<long>(),
+             a["stop_reason"].get<std::string>());
+  fmt::print("  axial strain {:.4e}, lateral strain {:.4e}, k0 {:.4f} -> {:.4f}\n", f["axial_strain"].get<double>(),
+             f["lateral_strain"].get<double>(), i["k0"].get<double>(), f["k0"].get<double>());
+  fmt::print("  bonds intact {} -> {} (dissolved {}, tension {}, shear {}), grains removed {}\n", i["bonds_intact"].get<double>(),
+             f["bonds_intact"].get<double>(), f["bonds_dissolved"].get<double>(), f["bonds_broken_tension"].get<double>(),
+             f["bonds_broken_shear"].get<double>(), f["grains_removed"].get<double>());
+  fmt::print("  conservation error {:.2e} (max relative per step), {:.0f} DEM steps per relax on average; results in "
+             "{}/ (summary.json, run.h5, histories/alteration.csv, alteration.png; docs/alteration.md lists them)\n",
+             a["max_conservation_error"].get<double>(), a["relax"]["steps_mean"].get<double>(), out_dir);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -202,14 +220,15 @@ int main(int argc, char** argv) {
         if (!t || !(*t > 0.0)) throw rd::InputError(fmt::format("--time-limit '{}': {}", time_limit, t ? "must be positive" : why));
         run.time_limit = *t;
       }
+      std::string resume_kind;
       if (!resume_dir.empty()) {
         run.out = resume_dir;
         run.resume = true;
         out_dir = resume_dir;
-        const rd::app::RunCheckpoint c = rd::app::read_run_checkpoint(run.out);
-        if (c.kind != "compression")
-          throw rd::InputError(fmt::format("{}/{}: a checkpoint of a {} run; only compression and triaxial runs resume",
-                                           resume_dir, rd::app::kCheckpointFile, c.kind));
+        resume_kind = rd::app::read_run_checkpoint(run.out).kind;
+        if (resume_kind != "compression" && resume_kind != "alteration")
+          throw rd::InputError(fmt::format("{}/{}: a checkpoint of a {} run; compression, triaxial and alteration runs "
+                                           "resume", resume_dir, rd::app::kCheckpointFile, resume_kind));
         run.scenario_file.clear();
       }
       // The folder: cleared of a finished run, refused when it holds an interrupted one (unless
@@ -224,8 +243,13 @@ int main(int argc, char** argv) {
       }
       if (run.resume) {
         rd::install_stop_handlers();
-        const nlohmann::json s = rd::app::run_scenario(run);
-        if (!run.quiet) print_compression(s, out_dir);
+        if (resume_kind == "alteration") {
+          const nlohmann::json s = rd::app::run_alteration_scenario(run);
+          if (!run.quiet) print_alteration(s, out_dir);
+        } else {
+          const nlohmann::json s = rd::app::run_scenario(run);
+          if (!run.quiet) print_compression(s, out_dir);
+        }
         return 0;
       }
       auto peek = rd::app::load_scenario(run);
@@ -246,22 +270,7 @@ int main(int argc, char** argv) {
         throw rd::InputError("--time-limit: batch and transport runs do not stop at checkpoints yet; remove the option");
       if (alteration) {
         const nlohmann::json s = rd::app::run_alteration_scenario(run);
-        if (!run.quiet) {
-          const auto& a = s["alteration"];
-          const auto& i = a["initial"];
-          const auto& f = a["final"];
-          fmt::print("reactdem: {} alteration ({} chemistry), {:g} s in {} coupled steps ({})\n", a["path"].get<std::string>(),
-                     a["chemistry"].get<std::string>(), f["t_s"].get<double>(), a["coupled_steps"].get<long>(),
-                     a["stop_reason"].get<std::string>());
-          fmt::print("  axial strain {:.4e}, lateral strain {:.4e}, k0 {:.4f} -> {:.4f}\n", f["axial_strain"].get<double>(),
-                     f["lateral_strain"].get<double>(), i["k0"].get<double>(), f["k0"].get<double>());
-          fmt::print("  bonds intact {} -> {} (dissolved {}, tension {}, shear {}), grains removed {}\n", i["bonds_intact"].get<double>(),
-                     f["bonds_intact"].get<double>(), f["bonds_dissolved"].get<double>(), f["bonds_broken_tension"].get<double>(),
-                     f["bonds_broken_shear"].get<double>(), f["grains_removed"].get<double>());
-          fmt::print("  conservation error {:.2e} (max relative per step), {:.0f} DEM steps per relax on average; results in "
-                     "{}/ (summary.json, run.h5, histories/alteration.csv, alteration.png; docs/alteration.md lists them)\n",
-                     a["max_conservation_error"].get<double>(), a["relax"]["steps_mean"].get<double>(), out_dir);
-        }
+        if (!run.quiet) print_alteration(s, out_dir);
         return 0;
       }
       if (transport) {

@@ -36,6 +36,12 @@ template <class A, class C> void io_run(A& a, C& c) {
   a.io("loading_steps", c.loading_steps);
   a.io("failures", c.failures);
   a.io("output", c.output);
+  a.io("stage", c.stage);
+  a.io("altered", c.altered);
+  a.io("alteration", c.alteration);
+  a.io("chemistry", c.chemistry);
+  a.io("last_snap", c.last_snap);
+  a.io("before_json", c.before_json);
   a.io("wall_before", c.wall_before);
   a.io("resumes", c.resumes);
 }

@@ -1,6 +1,6 @@
 // reactdem: the run checkpoint (OUT/checkpoint.bin) and the output folder's life cycle.
 //
-// A compression or triaxial run writes checkpoint.bin (atomically) right after its sample is
+// A compression, triaxial or (prescribed-chemistry) alteration run writes checkpoint.bin (atomically) right after its sample is
 // built and then every output.checkpoint_interval of wall time, on SIGINT/SIGTERM and at
 // --time-limit; `reactdem run --resume OUT` continues from it and ends bit for bit where the
 // uninterrupted run would have (tests/cli/test_resume_cli.sh). The file holds the scenario text
@@ -41,6 +41,13 @@ struct RunCheckpoint {
   std::int64_t consolidation_steps = 0, loading_steps = 0;
   std::vector<std::string> failures;
   std::vector<char> output;           ///< RunOutput::save()
+  // Alteration runs (the series fields above then hold the triaxial series in progress):
+  std::int64_t stage = 0;             ///< 0 alteration, 1 unaltered series, 2 altered series
+  std::vector<char> altered;          ///< engine checkpoint of the altered sample
+  std::vector<char> alteration;       ///< coupler::AlterationRun::save()
+  std::vector<char> chemistry;        ///< the chemistry model's state (ChemistryModel::save)
+  double last_snap = -1.0;            ///< time of the last snapshot (s)
+  std::string before_json;            ///< stage 2: the finished unaltered series (series_json)
   double wall_before = 0.0;           ///< wall time of the earlier processes (s)
   std::int64_t resumes = 0;           ///< how many times the run was resumed
 };

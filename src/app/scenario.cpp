@@ -326,7 +326,34 @@ nlohmann::json make_sample(const RunOptions& opt) {
   return summary;
 }
 
-namespace {
+nlohmann::json series_json(const SeriesResult& r) {
+  return {{"tests", r.tests.is_null() ? nlohmann::json::array() : r.tests},
+          {"peaks", r.peaks},
+          {"consolidation_steps", r.consolidation_steps},
+          {"loading_steps", r.loading_steps},
+          {"mohr_coulomb", r.mohr_coulomb},
+          {"failures", r.failures},
+          {"warnings", r.warnings}};
+}
+
+SeriesResult series_result(const nlohmann::json& j) {
+  SeriesResult r;
+  try {
+    r.tests = j.at("tests");
+    r.peaks = j.at("peaks").get<std::vector<double>>();
+    r.consolidation_steps = j.at("consolidation_steps").get<long>();
+    r.loading_steps = j.at("loading_steps").get<long>();
+    r.mohr_coulomb = j.at("mohr_coulomb");
+    r.failures = j.at("failures").get<std::vector<std::string>>();
+    r.warnings = j.at("warnings").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("checkpoint: the record of a finished series is damaged ({}); start the run again with "
+                                 "--overwrite",
+                                 e.what()));
+  }
+  return r;
+}
+
 /// The checkpoint of a compression run at `state` (the sample part is filled once by the caller).
 void fill_series(RunCheckpoint& c, const SeriesState& state, const RunOutput& out) {
   c.test = state.test;
@@ -367,19 +394,55 @@ SeriesState series_from(const RunCheckpoint& c, const CompressionScenario& sc) {
   }
   return state;
 }
-}  // namespace
+
+std::unique_ptr<ConfigDocument> run_document(const RunOptions& opt, RunCheckpoint& ckpt, const std::string& kind) {
+  if (!opt.resume) return load_scenario(opt);
+  ckpt = read_run_checkpoint(opt.out);
+  if (ckpt.kind != kind)
+    throw InputError(fmt::format("{}/{}: a checkpoint of a {} run, not of a {} run", opt.out.string(), kCheckpointFile,
+                                 ckpt.kind, kind));
+  auto doc = ConfigDocument::from_string(ckpt.scenario_text, ckpt.scenario_name);
+  for (const auto& o : ckpt.overrides) doc->apply_override(o);
+  return doc;
+}
+
+void store_sample(RunCheckpoint& c, const std::string& kind, const ConfigDocument& doc, const RunOptions& opt,
+                  const dem::DemEngine& sample, const SampleResult& s, long build_steps, const std::mt19937_64& rng) {
+  c.kind = kind;
+  c.scenario_name = doc.filename();
+  c.scenario_text = doc.text();
+  c.overrides = opt.overrides;
+  std::ostringstream rs;
+  rs << rng;
+  c.rng = rs.str();
+  c.sample = sample.checkpoint();
+  c.sample_numbers = {s.build.porosity_packed, s.build.porosity_consolidated, s.diameter, s.height};
+  c.sample_counts = {static_cast<std::int64_t>(s.build.particles), static_cast<std::int64_t>(s.bonds),
+                     static_cast<std::int64_t>(build_steps)};
+}
+
+SampleResult restore_sample(const RunCheckpoint& c, const std::filesystem::path& dir, dem::DemEngine& sample,
+                            long& build_steps) {
+  if (c.sample_numbers.size() != 4 || c.sample_counts.size() != 3)
+    throw InputError(fmt::format("{}/{}: the sample record is damaged; start the run again with --overwrite",
+                                 dir.string(), kCheckpointFile));
+  sample.restore(c.sample);
+  SampleResult smp;
+  smp.build.porosity_packed = c.sample_numbers[0];
+  smp.build.porosity_consolidated = c.sample_numbers[1];
+  smp.diameter = c.sample_numbers[2];
+  smp.height = c.sample_numbers[3];
+  smp.build.particles = static_cast<std::size_t>(c.sample_counts[0]);
+  smp.bonds = smp.build.bonds = static_cast<std::size_t>(c.sample_counts[1]);
+  build_steps = static_cast<long>(c.sample_counts[2]);
+  return smp;
+}
 
 nlohmann::json run_scenario(const RunOptions& opt) {
   // A resumed run reads the scenario (text and overrides) from its checkpoint.
   RunCheckpoint ckpt;
-  if (opt.resume) ckpt = read_run_checkpoint(opt.out);
-  auto doc = opt.resume ? ConfigDocument::from_string(ckpt.scenario_text, ckpt.scenario_name) : load_scenario(opt);
-  if (opt.resume)
-    for (const auto& o : ckpt.overrides) doc->apply_override(o);
+  auto doc = run_document(opt, ckpt, "compression");
   const CompressionScenario sc = parse_compression_scenario(*doc);
-  if (opt.resume && ckpt.kind != "compression")
-    throw InputError(fmt::format("{}/{}: a checkpoint of a {} run, not of a compression run", opt.out.string(),
-                                 kCheckpointFile, ckpt.kind));
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
   const auto wall0 = std::chrono::steady_clock::now();
@@ -401,17 +464,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
   if (opt.resume) {
     progress.note(fmt::format("resumed from {}/{} (resume {}): test {} of {}", opt.out.string(), kCheckpointFile,
                               ckpt.resumes + 1, ckpt.test + 1, sc.confining.size()));
-    engine.restore(ckpt.sample);
-    if (ckpt.sample_numbers.size() != 4 || ckpt.sample_counts.size() != 3)
-      throw InputError(fmt::format("{}/{}: the sample record is damaged; start the run again with --overwrite",
-                                   opt.out.string(), kCheckpointFile));
-    smp.build.porosity_packed = ckpt.sample_numbers[0];
-    smp.build.porosity_consolidated = ckpt.sample_numbers[1];
-    smp.diameter = ckpt.sample_numbers[2];
-    smp.height = ckpt.sample_numbers[3];
-    smp.build.particles = static_cast<std::size_t>(ckpt.sample_counts[0]);
-    smp.bonds = smp.build.bonds = static_cast<std::size_t>(ckpt.sample_counts[1]);
-    build_steps = static_cast<long>(ckpt.sample_counts[2]);
+    smp = restore_sample(ckpt, opt.out, engine, build_steps);
     out.load(ckpt.output);
     state = series_from(ckpt, sc);
     ckpt.resumes += 1;
@@ -419,17 +472,7 @@ nlohmann::json run_scenario(const RunOptions& opt) {
     std::mt19937_64 rng(sc.seed);
     smp = prepare_sample(engine, sc, rng, progress);
     build_steps = engine.steps();
-    ckpt.kind = "compression";
-    ckpt.scenario_name = doc->filename();
-    ckpt.scenario_text = doc->text();
-    ckpt.overrides = opt.overrides;
-    std::ostringstream rs;
-    rs << rng;
-    ckpt.rng = rs.str();
-    ckpt.sample = engine.checkpoint();
-    ckpt.sample_numbers = {smp.build.porosity_packed, smp.build.porosity_consolidated, smp.diameter, smp.height};
-    ckpt.sample_counts = {static_cast<std::int64_t>(smp.build.particles), static_cast<std::int64_t>(smp.bonds),
-                          static_cast<std::int64_t>(build_steps)};
+    store_sample(ckpt, "compression", *doc, opt, engine, smp, build_steps, rng);
   }
   const double wall_before = ckpt.wall_before;
   const auto save = [&](const SeriesState& st) {

@@ -117,6 +117,25 @@ SeriesResult run_triaxial_series(const dem::DemEngine& base, const CompressionSc
                                  int event_offset, RunControl& control, const SeriesCheckpoint& checkpoint,
                                  const std::string& resume_hint, SeriesState state = {});
 
+struct RunCheckpoint;
+/// The scenario of a run: `opt`'s file and overrides, or for --resume the checkpoint's (read into
+/// `ckpt`; InputError when it is a checkpoint of another kind than `kind`).
+std::unique_ptr<ConfigDocument> run_document(const RunOptions& opt, RunCheckpoint& ckpt, const std::string& kind);
+/// The prepared sample's part of a run checkpoint (scenario, generator, engine image, numbers).
+void store_sample(RunCheckpoint& c, const std::string& kind, const ConfigDocument& doc, const RunOptions& opt,
+                  const dem::DemEngine& sample, const SampleResult& s, long build_steps, const std::mt19937_64& rng);
+/// And back: `sample` takes the image; returns the numbers, `build_steps` the build's steps.
+SampleResult restore_sample(const RunCheckpoint& c, const std::filesystem::path& dir, dem::DemEngine& sample,
+                            long& build_steps);
+
+/// The series part of a run checkpoint: `state` (the test in progress, the finished tests) and
+/// `out`'s contents into `c`, and back (`sc` gives the specs of the tests).
+void fill_series(RunCheckpoint& c, const SeriesState& state, const RunOutput& out);
+SeriesState series_from(const RunCheckpoint& c, const CompressionScenario& sc);
+/// A finished series as JSON (every field; doubles round-trip exactly), and back.
+nlohmann::json series_json(const SeriesResult& r);
+SeriesResult series_result(const nlohmann::json& j);
+
 /// Runs a scenario; returns the summary written to summary.json.
 nlohmann::json run_scenario(const RunOptions& opt);
 /// Builds (or reads) the scenario's sample, bonds it and saves it to OUT/sample.h5 (`reactdem

@@ -1,5 +1,7 @@
 #include "coupler/alteration.hpp"
 
+#include "common/archive.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -236,99 +238,181 @@ std::vector<double> to_vector(const AlterationRow& r, const std::array<std::stri
 
 namespace {
 
-void run_steps(DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec, const AlterationObserver& obs,
-               const PermeabilityProbe& probe, AlterationResult& res) {
+}  // namespace
+
+AlterationRun::AlterationRun(const AlterationSpec& spec) : spec_(spec) {}
+
+void AlterationRun::record(const DemEngine& engine, ChemistryModel& chem, double dt, const RelaxStats& rs, double cons_err,
+                           const AlterationObserver& obs, const PermeabilityProbe& probe) {
+  AlterationRow r;
+  r.t = t_;
+  r.dt = dt;
+  r.step = step_;
+  const dem::Strains eps = dem::strains(g0_, dem::sample_geometry(engine));
+  r.axial_strain = eps.axial;
+  r.lateral_strain = eps.lateral;
+  r.volumetric_strain = eps.volumetric;
+  r.sigma_axial = dem::axial_stress(engine);
+  r.sigma_lateral = dem::lateral_stress(engine);
+  r.k0 = r.sigma_axial != 0.0 ? r.sigma_lateral / r.sigma_axial : 0.0;
+  const dem::Measurements m = engine.measure();
+  double cement = 0.0;
+  for (double v : cement_volumes(engine)) cement += v;
+  r.cement_volume = cement;
+  r.porosity = m.volume > 0.0 ? m.porosity - cement / m.volume : 0.0;
+  r.bonds_intact = m.bonds_intact;
+  r.broken_tension = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::tension)];
+  r.broken_shear = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::shear)];
+  r.bonds_dissolved = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::dissolved)];
+  r.grains_removed = static_cast<long>(n_grains0_ - engine.particles().size());
+  r.dissolved_mol = dissolved_;
+  r.effluent = chem.effluent();
+  const bool probe_now = probe && spec_.permeability_every > 0 &&
+                         (res_.rows.empty() || static_cast<long>(res_.rows.size()) % spec_.permeability_every == 0);
+  r.permeability = probe_now ? probe(engine) : chem.permeability();
+  r.relax_steps = rs.steps;
+  r.unbalanced_ratio = rs.unbalanced_ratio;
+  r.stress_error = rs.stress_error;
+  r.conservation_error = cons_err;
+  res_.rows.push_back(r);
+  if (obs) obs(engine, r);
+}
+
+void AlterationRun::begin(DemEngine& engine, ChemistryModel& chem, const RelaxStats& consolidation,
+                          const AlterationObserver& obs, const PermeabilityProbe& probe) {
+  res_.consolidation = consolidation;
+  g0_ = dem::sample_geometry(engine);
+  const auto& P = engine.particles();
+  grain_r0_.clear();
+  for (std::size_t g = 0; g < P.size(); ++g) grain_r0_[P.id[g]] = P.radius[static_cast<Eigen::Index>(g)];
+  n_grains0_ = P.size();
+  record(engine, chem, 0.0, res_.consolidation, 0.0, obs, probe);
+  dt_ = spec_.dt_initial;
+  res_.stop_reason = "duration";
+  done_ = !(t_ < spec_.duration * (1.0 - 1e-12));
+}
+
+bool AlterationRun::advance(DemEngine& engine, ChemistryModel& chem, const AlterationObserver& obs,
+                            const PermeabilityProbe& probe) {
   using clock = std::chrono::steady_clock;
   auto secs = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
-  const dem::SampleGeometry g0 = dem::sample_geometry(engine);
-  std::unordered_map<std::int64_t, double> grain_r0;
-  {
-    const auto& P = engine.particles();
-    for (std::size_t g = 0; g < P.size(); ++g) grain_r0[P.id[g]] = P.radius[static_cast<Eigen::Index>(g)];
+  if (done_) return false;
+  if (step_ >= spec_.max_steps) {
+    res_.stop_reason = "max_steps";
+    done_ = true;
+    return false;
   }
-  const std::size_t n_grains0 = engine.particles().size();
-  std::array<double, 5> dissolved{};
-  long step = 0;
-  double t = 0.0;
-  auto record = [&](double dt, const RelaxStats& rs, double cons_err) {
-    AlterationRow r;
-    r.t = t;
-    r.dt = dt;
-    r.step = step;
-    const dem::Strains eps = dem::strains(g0, dem::sample_geometry(engine));
-    r.axial_strain = eps.axial;
-    r.lateral_strain = eps.lateral;
-    r.volumetric_strain = eps.volumetric;
-    r.sigma_axial = dem::axial_stress(engine);
-    r.sigma_lateral = dem::lateral_stress(engine);
-    r.k0 = r.sigma_axial != 0.0 ? r.sigma_lateral / r.sigma_axial : 0.0;
-    const dem::Measurements m = engine.measure();
-    double cement = 0.0;
-    for (double v : cement_volumes(engine)) cement += v;
-    r.cement_volume = cement;
-    r.porosity = m.volume > 0.0 ? m.porosity - cement / m.volume : 0.0;
-    r.bonds_intact = m.bonds_intact;
-    r.broken_tension = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::tension)];
-    r.broken_shear = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::shear)];
-    r.bonds_dissolved = m.bonds_broken[static_cast<std::size_t>(dem::BreakCause::dissolved)];
-    r.grains_removed = static_cast<long>(n_grains0 - engine.particles().size());
-    r.dissolved_mol = dissolved;
-    r.effluent = chem.effluent();
-    const bool probe_now = probe && spec.permeability_every > 0 &&
-                           (res.rows.empty() || static_cast<long>(res.rows.size()) % spec.permeability_every == 0);
-    r.permeability = probe_now ? probe(engine) : chem.permeability();
-    r.relax_steps = rs.steps;
-    r.unbalanced_ratio = rs.unbalanced_ratio;
-    r.stress_error = rs.stress_error;
-    r.conservation_error = cons_err;
-    res.rows.push_back(r);
-    if (obs) obs(engine, r);
-  };
-  record(0.0, res.consolidation, 0.0);
-  const double dt_min = spec.dt_min > 0.0 ? spec.dt_min : spec.duration * 1e-9;
-  double dt = spec.dt_initial;
-  res.stop_reason = "duration";
-  while (t < spec.duration * (1.0 - 1e-12)) {
-    if (step >= spec.max_steps) {
-      res.stop_reason = "max_steps";
-      break;
-    }
-    dt = std::min({dt, spec.duration - t, spec.dt_max, chem.max_step()});
-    Plan plan;
-    while (true) {
-      const auto c0 = clock::now();
-      const Dissolution dis = chem.dissolve(engine, dt);
-      res.chemistry_s += secs(c0);
-      plan = make_plan(engine, dis, spec, grain_r0);
-      if (plan.max_change <= spec.max_radius_change * (1.0 + 1e-9) || dt <= dt_min || !chem.can_redo()) break;
-      dt = std::fmax(dt_min, dt * 0.9 * spec.max_radius_change / plan.max_change);
-      ++res.rejected_steps;
-    }
-    chem.accept();
-    const double cons = apply_plan(engine, plan, spec, res.detached_m3);
-    res.max_conservation_error = std::fmax(res.max_conservation_error, cons);
-    for (std::size_t m = 0; m < dissolved.size(); ++m) dissolved[m] += plan.dissolved_mol[m];
-    t += dt;
-    ++step;
-    const auto r0 = clock::now();
-    const RelaxStats rs = engine.relax(spec.relax);
-    res.relax_s += secs(r0);
-    res.relax_steps_total += rs.steps;
-    res.relax_steps_max = std::max(res.relax_steps_max, rs.steps);
-    if (!rs.converged) ++res.relax_unconverged;
-    res.max_stress_error = std::fmax(res.max_stress_error, rs.stress_error);
-    const auto s0 = clock::now();
-    chem.sync(engine);
-    res.sync_s += secs(s0);
-    record(dt, rs, cons);
-    if (spec.stop_when_cement_gone && chem.exhausted(engine)) {
-      res.stop_reason = "cement_gone";
-      break;
-    }
-    const double grow = plan.max_change > 0.0 ? 0.9 * spec.max_radius_change / plan.max_change : 1.5;
-    dt *= std::clamp(grow, 0.1, 1.5);
+  const double dt_min = spec_.dt_min > 0.0 ? spec_.dt_min : spec_.duration * 1e-9;
+  double dt = std::min({dt_, spec_.duration - t_, spec_.dt_max, chem.max_step()});
+  Plan plan;
+  while (true) {
+    const auto c0 = clock::now();
+    const Dissolution dis = chem.dissolve(engine, dt);
+    res_.chemistry_s += secs(c0);
+    plan = make_plan(engine, dis, spec_, grain_r0_);
+    if (plan.max_change <= spec_.max_radius_change * (1.0 + 1e-9) || dt <= dt_min || !chem.can_redo()) break;
+    dt = std::fmax(dt_min, dt * 0.9 * spec_.max_radius_change / plan.max_change);
+    ++res_.rejected_steps;
   }
-  res.coupled_steps = step;
+  chem.accept();
+  const double cons = apply_plan(engine, plan, spec_, res_.detached_m3);
+  res_.max_conservation_error = std::fmax(res_.max_conservation_error, cons);
+  for (std::size_t m = 0; m < dissolved_.size(); ++m) dissolved_[m] += plan.dissolved_mol[m];
+  t_ += dt;
+  ++step_;
+  res_.coupled_steps = step_;
+  const auto r0 = clock::now();
+  const RelaxStats rs = engine.relax(spec_.relax);
+  res_.relax_s += secs(r0);
+  res_.relax_steps_total += rs.steps;
+  res_.relax_steps_max = std::max(res_.relax_steps_max, rs.steps);
+  if (!rs.converged) ++res_.relax_unconverged;
+  res_.max_stress_error = std::fmax(res_.max_stress_error, rs.stress_error);
+  const auto s0 = clock::now();
+  chem.sync(engine);
+  res_.sync_s += secs(s0);
+  record(engine, chem, dt, rs, cons, obs, probe);
+  if (spec_.stop_when_cement_gone && chem.exhausted(engine)) {
+    res_.stop_reason = "cement_gone";
+    done_ = true;
+    return false;
+  }
+  const double grow = plan.max_change > 0.0 ? 0.9 * spec_.max_radius_change / plan.max_change : 1.5;
+  dt_ = dt * std::clamp(grow, 0.1, 1.5);
+  done_ = !(t_ < spec_.duration * (1.0 - 1e-12));
+  return !done_;
+}
+
+template <class A, class R> void io_alteration(A& a, R& run) {
+  auto& r = run.res_;
+  static_assert(sizeof(AlterationRow) % sizeof(double) == 0 && std::is_trivially_copyable_v<AlterationRow>,
+                "AlterationRow is stored as bytes: doubles, longs and arrays of them only");
+  a.io("rows", r.rows);
+  a.io("consolidation.steps", r.consolidation.steps);
+  a.io("consolidation.converged", r.consolidation.converged);
+  a.io("consolidation.unbalanced_ratio", r.consolidation.unbalanced_ratio);
+  a.io("consolidation.stress_error", r.consolidation.stress_error);
+  a.io("consolidation.boundary_motion", r.consolidation.boundary_motion);
+  a.io("coupled_steps", r.coupled_steps);
+  a.io("rejected_steps", r.rejected_steps);
+  a.io("relax_steps_total", r.relax_steps_total);
+  a.io("relax_steps_max", r.relax_steps_max);
+  a.io("relax_unconverged", r.relax_unconverged);
+  a.io("max_conservation_error", r.max_conservation_error);
+  a.io("max_stress_error", r.max_stress_error);
+  a.io("detached_m3", r.detached_m3);
+  a.io("stop_reason", r.stop_reason);
+  a.io("chemistry_s", r.chemistry_s);
+  a.io("relax_s", r.relax_s);
+  a.io("sync_s", r.sync_s);
+  a.io("g0.height", run.g0_.height);
+  a.io("g0.width_x", run.g0_.width_x);
+  a.io("g0.width_y", run.g0_.width_y);
+  a.io("g0.radius", run.g0_.radius);
+  a.io("g0.volume", run.g0_.volume);
+  // The map of initial grain radii as two sorted lists (an unordered_map has no fixed order).
+  std::vector<std::int64_t> ids;
+  std::vector<double> r0;
+  if constexpr (!A::reading) {
+    for (const auto& [id, v] : run.grain_r0_) ids.push_back(id);
+    std::sort(ids.begin(), ids.end());
+    for (auto id : ids) r0.push_back(run.grain_r0_.at(id));
+  }
+  a.io("grain_r0.ids", ids);
+  a.io("grain_r0.values", r0);
+  if constexpr (A::reading) {
+    if (ids.size() != r0.size()) a.fail("grain_r0.values", "a list of another length than the ids");
+    run.grain_r0_.clear();
+    for (std::size_t k = 0; k < ids.size(); ++k) run.grain_r0_[ids[k]] = r0[k];
+  }
+  a.io("n_grains0", run.n_grains0_);
+  a.io("dissolved", run.dissolved_);
+  a.io("step", run.step_);
+  a.io("t", run.t_);
+  a.io("dt", run.dt_);
+  a.io("done", run.done_);
+}
+
+std::vector<char> AlterationRun::save() const {
+  return archive_bytes("RDALTERATION1", [&](ArchiveWriter& w) { io_alteration(w, *this); });
+}
+
+void AlterationRun::load(const std::vector<char>& bytes) {
+  AlterationRun r(spec_);
+  read_archive(bytes, "RDALTERATION1", "reactdem alteration checkpoint of format 1", "start the run again with --overwrite",
+               [&](ArchiveReader& a) { io_alteration(a, r); });
+  *this = std::move(r);
+}
+
+namespace {
+
+void run_steps(DemEngine& engine, ChemistryModel& chem, const AlterationSpec& spec, const AlterationObserver& obs,
+               const PermeabilityProbe& probe, AlterationResult& res) {
+  AlterationRun run(spec);
+  run.begin(engine, chem, res.consolidation, obs, probe);
+  while (run.advance(engine, chem, obs, probe)) {
+  }
+  res = run.result();
 }
 
 void check(const AlterationSpec& spec) {

@@ -19,10 +19,12 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "coupler/boundary_path.hpp"
 #include "coupler/chemistry.hpp"
+#include "dem/boundary.hpp"
 
 namespace rd::coupler {
 
@@ -79,6 +81,40 @@ struct AlterationResult {
 
 using AlterationObserver = std::function<void(const dem::DemEngine&, const AlterationRow&)>;
 using PermeabilityProbe = std::function<double(const dem::DemEngine&)>;
+
+/// The coupled steps as a sequence, so that a run can stop between two of them, checkpoint
+/// (save, with the engine's and the chemistry's own) and continue bit for bit (load).
+class AlterationRun {
+ public:
+  explicit AlterationRun(const AlterationSpec& spec);
+  /// The sample is on the path (consolidated with `consolidation`) and the chemistry made: the
+  /// reference geometry and radii are taken and the first row recorded.
+  void begin(dem::DemEngine& engine, ChemistryModel& chem, const RelaxStats& consolidation,
+             const AlterationObserver& obs = {}, const PermeabilityProbe& probe = {});
+  /// One coupled step (with its rejected tries); false once the run has ended (result() final).
+  bool advance(dem::DemEngine& engine, ChemistryModel& chem, const AlterationObserver& obs = {},
+               const PermeabilityProbe& probe = {});
+  bool done() const { return done_; }
+  const AlterationResult& result() const { return res_; }
+  /// The state between two steps (rows and statistics included) as archive bytes, and back.
+  std::vector<char> save() const;
+  void load(const std::vector<char>& bytes);
+
+ private:
+  void record(const dem::DemEngine& engine, ChemistryModel& chem, double dt, const RelaxStats& rs, double cons_err,
+              const AlterationObserver& obs, const PermeabilityProbe& probe);
+  template <class A, class R> friend void io_alteration(A& a, R& run);
+
+  AlterationSpec spec_;
+  AlterationResult res_;
+  dem::SampleGeometry g0_;
+  std::unordered_map<std::int64_t, double> grain_r0_;  ///< initial radius by particle id (m)
+  std::size_t n_grains0_ = 0;
+  std::array<double, 5> dissolved_{};  ///< cumulative by dem::Mineral (mol)
+  long step_ = 0;
+  double t_ = 0.0, dt_ = 0.0;          ///< (s)
+  bool done_ = false;
+};
 
 /// Runs the alteration on the sample in `engine` (built, bonded): apply the path, then coupled
 /// steps until the duration (or the cement is gone). `probe` measures permeability when given.

@@ -46,6 +46,11 @@ class ChemistryModel {
   virtual bool exhausted(const dem::DemEngine& /*engine*/) const { return false; }
   /// Permeability of the current sample (m^2) along the flow axis, NaN when the model has none.
   virtual double permeability() const { return std::numeric_limits<double>::quiet_NaN(); }
+  /// Whether save()/load() hold the model's whole state (a resumed run then equals the
+  /// uninterrupted one); a model without them makes its run non-resumable, said, not guessed.
+  virtual bool checkpointable() const { return false; }
+  virtual std::vector<char> save() const { return {}; }
+  virtual void load(const std::vector<char>& /*bytes*/) {}
 };
 
 }  // namespace rd::coupler

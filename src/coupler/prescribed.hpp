@@ -43,6 +43,10 @@ class PrescribedChemistry final : public ChemistryModel {
   void accept() override { first_ = false; }
   /// No bond of a dissolving cement with its centre in the zone is left.
   bool exhausted(const dem::DemEngine& engine) const override;
+  /// The zone's bonds and grains, the initial grain radii and the first-step flag.
+  bool checkpointable() const override { return true; }
+  std::vector<char> save() const override;
+  void load(const std::vector<char>& bytes) override;
 
  private:
   PrescribedSpec spec_;

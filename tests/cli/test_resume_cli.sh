@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# True restarts (issue 12): a triaxial series stopped by --time-limit (several times, resumed on
+# True restarts (issue 12, issue 9): a triaxial series stopped by --time-limit (several times, resumed on
 # alternating thread counts), by SIGTERM and by SIGKILL and continued with `reactdem run --resume`
 # ends bit for bit where the uninterrupted run does (tests/cli/compare_runs.py: every history, every
 # run.h5 dataset, the summary without wall times). Also: the folder lock, a folder holding an
@@ -77,6 +77,26 @@ kill -KILL $pid; wait $pid 2> /dev/null
 "$exe" run --resume "$out/kill" -j 2 -q || fail "resume after SIGKILL"
 compare "$out/kill"
 echo "SIGKILL: equal to the uninterrupted run"
+
+# 3b. Alteration (prescribed chemistry) and alteration followed by triaxials on both samples:
+# stopped by --time-limit through the coupled steps and both series, resumed on 1 and 2 threads.
+# summary.json's alteration.time_s (wall-clock costs) is left out of the comparison.
+for ex in prescribed_k0 altered_triaxial_small; do
+  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_ref" -q --set output.plot=false || fail "$ex reference"
+  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_cut" -q --set output.plot=false --time-limit 0.7s
+  rc=$?; [ $rc = 5 ] || fail "$ex --time-limit: exit $rc"
+  n=1
+  for i in $(seq 1 60); do
+    "$exe" run --resume "$out/${ex}_cut" -q -j $((1 + i % 2)) --time-limit 0.7s 2> /dev/null; rc=$?
+    [ $rc = 0 ] && break
+    [ $rc = 5 ] || fail "$ex resume $i: exit $rc"
+    n=$((n + 1))
+  done
+  [ $rc = 0 ] || fail "$ex did not finish in 60 resumes"
+  [ $n -ge 2 ] || fail "$ex: only $n stop"
+  $py "$src/tests/cli/compare_runs.py" "$out/${ex}_ref" "$out/${ex}_cut" time_s || fail "$ex resumed differs"
+  echo "$ex: $n stops, equal to the uninterrupted run"
+done
 
 # 4. Errors: no checkpoint, a damaged one, --resume with a scenario.
 "$exe" run --resume "$out/ref" -q 2> "$out/none.err"; rc=$?

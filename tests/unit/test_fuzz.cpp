@@ -12,17 +12,20 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 
 #include "app/default_scenario.hpp"
+#include "app/run_output.hpp"
 #include "app/sample_file.hpp"
 #include "app/scenario.hpp"
 #include "chem/thermo_db.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
+#include "dem/compression.hpp"
 #include "dem/engine.hpp"
 #include "io/hdf5_file.hpp"
 
@@ -184,4 +187,40 @@ TEST(Fuzz, SampleReaderRefusesStructurallyDamagedFiles) {
     }
   }
   EXPECT_GT(refused, cases / 2) << refused << " of " << cases << " damaged files refused";
+}
+
+TEST(Fuzz, CheckpointReadersRefuseOrAcceptEveryMutant) {
+  // A run-output checkpoint with a history, a snapshot and events, and a compression test's state:
+  // byte-mutated, each must load or be refused with InputError (never read past the end, never
+  // allocate from a damaged count, never crash).
+  rd::app::RunOutput out(fs::path(::testing::TempDir()) / "fuzz_ckpt", nlohmann::json::object(), nlohmann::json::object());
+  rd::io::Table& t = out.history("compression", {"t_s", "step"});
+  for (int k = 0; k < 5; ++k) t.append({0.1 * k, static_cast<double>(k)});
+  rd::app::Snapshot snap;
+  snap.specimen = "compression";
+  snap.position = {0, 0, 0, 1e-4, 0, 0};
+  snap.radius = {5e-5, 5e-5};
+  out.add_snapshot(snap);
+  const std::vector<char> output = out.save();
+  rd::dem::CompressionTest test(rd::dem::CompressionSpec{});
+  const std::vector<char> state = test.save();
+  std::mt19937_64 rng(11);
+  int refused = 0;
+  for (int k = 0; k < 600; ++k) {
+    const std::vector<char>& seed = k % 2 ? output : state;
+    std::string m(seed.begin(), seed.end());
+    m = mutate(m, rng, {std::string(8, '\xff'), std::string(4, '\0'), "end", "rows"});
+    const std::vector<char> bytes(m.begin(), m.end());
+    try {
+      if (k % 2) out.load(bytes);
+      else rd::dem::CompressionTest(rd::dem::CompressionSpec{}).load(bytes);
+    } catch (const rd::InputError&) {
+      ++refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "checkpoint mutant " << k << " threw " << e.what();
+    }
+  }
+  // Edits inside a payload load as other values; most edits shift a tag or a length and are refused.
+  EXPECT_GT(refused, 300) << refused << " of 600 damaged checkpoints refused";
+  std::printf("%d of 600 damaged checkpoints refused\n", refused);
 }

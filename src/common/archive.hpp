@@ -13,6 +13,7 @@
 #pragma once
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -179,6 +180,28 @@ class ArchiveReader {
  private:
   std::string what_, fix_;
 };
+
+/// A map of ids to values (an unordered_map has no fixed order) as two lists sorted by id, so
+/// that equal maps give equal bytes; the reader refuses lists of different lengths.
+template <class A, class M> void io_id_map(A& a, const std::string& name, M& m) {
+  using K = typename std::remove_const_t<M>::key_type;
+  using V = typename std::remove_const_t<M>::mapped_type;
+  std::vector<K> keys;
+  std::vector<V> values;
+  if constexpr (!A::reading) {
+    for (const auto& kv : m) keys.push_back(kv.first);
+    std::sort(keys.begin(), keys.end());
+    for (const auto& k : keys) values.push_back(m.at(k));
+  }
+  const std::string kn = name + ".ids", vn = name + ".values";
+  a.io(kn.c_str(), keys);
+  a.io(vn.c_str(), values);
+  if constexpr (A::reading) {
+    if (keys.size() != values.size()) a.fail(vn.c_str(), "a list of another length than the ids");
+    m.clear();
+    for (std::size_t k = 0; k < keys.size(); ++k) m[keys[k]] = values[k];
+  }
+}
 
 /// A whole archive: `tag` (names the format and its version, "RDRUNOUTPUT1"), the fields
 /// `fields(writer)` writes, and "end".

@@ -365,26 +365,8 @@ template <class A, class R> void io_alteration(A& a, R& run) {
   a.io("chemistry_s", r.chemistry_s);
   a.io("relax_s", r.relax_s);
   a.io("sync_s", r.sync_s);
-  a.io("g0.height", run.g0_.height);
-  a.io("g0.width_x", run.g0_.width_x);
-  a.io("g0.width_y", run.g0_.width_y);
-  a.io("g0.radius", run.g0_.radius);
-  a.io("g0.volume", run.g0_.volume);
-  // The map of initial grain radii as two sorted lists (an unordered_map has no fixed order).
-  std::vector<std::int64_t> ids;
-  std::vector<double> r0;
-  if constexpr (!A::reading) {
-    for (const auto& [id, v] : run.grain_r0_) ids.push_back(id);
-    std::sort(ids.begin(), ids.end());
-    for (auto id : ids) r0.push_back(run.grain_r0_.at(id));
-  }
-  a.io("grain_r0.ids", ids);
-  a.io("grain_r0.values", r0);
-  if constexpr (A::reading) {
-    if (ids.size() != r0.size()) a.fail("grain_r0.values", "a list of another length than the ids");
-    run.grain_r0_.clear();
-    for (std::size_t k = 0; k < ids.size(); ++k) run.grain_r0_[ids[k]] = r0[k];
-  }
+  dem::io_geometry(a, run.g0_);
+  io_id_map(a, "grain_r0", run.grain_r0_);
   a.io("n_grains0", run.n_grains0_);
   a.io("dissolved", run.dissolved_);
   a.io("step", run.step_);

@@ -38,38 +38,29 @@ template <class T> std::vector<T> sorted(const std::unordered_set<T>& s) {
 }  // namespace
 
 std::vector<char> PrescribedChemistry::save() const {
-  std::vector<std::int64_t> ids;
-  std::vector<double> r0;
-  for (const auto& [id, r] : r0_) ids.push_back(id);
-  std::sort(ids.begin(), ids.end());
-  for (auto id : ids) r0.push_back(r0_.at(id));
   const std::vector<std::int64_t> bonds = sorted(bonds_in_zone_), grains = sorted(grains_in_zone_);
   return archive_bytes("RDPRESCRIBED1", [&](ArchiveWriter& w) {
     w.io("bonds_in_zone", bonds);
     w.io("grains_in_zone", grains);
-    w.io("r0.ids", ids);
-    w.io("r0.values", r0);
+    io_id_map(w, "r0", r0_);
     w.io("first", first_);
   });
 }
 
 void PrescribedChemistry::load(const std::vector<char>& bytes) {
-  std::vector<std::int64_t> bonds, grains, ids;
-  std::vector<double> r0;
+  std::vector<std::int64_t> bonds, grains;
+  std::unordered_map<std::int64_t, double> r0;
   bool first = true;
   read_archive(bytes, "RDPRESCRIBED1", "reactdem prescribed-chemistry checkpoint of format 1",
                "start the run again with --overwrite", [&](ArchiveReader& r) {
                  r.io("bonds_in_zone", bonds);
                  r.io("grains_in_zone", grains);
-                 r.io("r0.ids", ids);
-                 r.io("r0.values", r0);
-                 if (ids.size() != r0.size()) r.fail("r0.values", "a list of another length than the ids");
+                 io_id_map(r, "r0", r0);
                  r.io("first", first);
                });
   bonds_in_zone_ = {bonds.begin(), bonds.end()};
   grains_in_zone_ = {grains.begin(), grains.end()};
-  r0_.clear();
-  for (std::size_t k = 0; k < ids.size(); ++k) r0_[ids[k]] = r0[k];
+  r0_ = std::move(r0);
   first_ = first;
 }
 

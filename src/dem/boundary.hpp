@@ -15,6 +15,14 @@ struct SampleGeometry {
   double volume = 0;
 };
 SampleGeometry sample_geometry(const DemEngine& e);
+/// Its fields for a checkpoint archive (common/archive.hpp; A writes or reads).
+template <class A, class G> void io_geometry(A& a, G& g) {
+  a.io("geometry.height", g.height);
+  a.io("geometry.width_x", g.width_x);
+  a.io("geometry.width_y", g.width_y);
+  a.io("geometry.radius", g.radius);
+  a.io("geometry.volume", g.volume);
+}
 
 /// Mean stress of the platens (Pa).
 double axial_stress(const DemEngine& e);

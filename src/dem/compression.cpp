@@ -177,11 +177,7 @@ template <class A, class T> void io_test(A& a, T& t) {
   a.io("max_inertia_number", r.max_inertia_number);
   a.io("max_confining_error", r.max_confining_error);
   a.io("max_confining_error_to_peak", r.max_confining_error_to_peak);
-  a.io("g0.height", t.g0_.height);
-  a.io("g0.width_x", t.g0_.width_x);
-  a.io("g0.width_y", t.g0_.width_y);
-  a.io("g0.radius", t.g0_.radius);
-  a.io("g0.volume", t.g0_.volume);
+  io_geometry(a, t.g0_);
   a.io("mean_d", t.mean_d_);
   a.io("rho_dyn", t.rho_dyn_);
   a.io("error_strain", t.error_strain_);

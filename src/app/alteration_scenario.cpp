@@ -253,14 +253,10 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   out.set_input_warnings(doc->warnings(), opt.quiet);
   out.set_vtp(sc.base.output.vtp);
   RunControl control(sc.base.output.checkpoint_interval, opt.time_limit);
-  // Prescribed chemistry checkpoints its whole state; the pore-network chemistry (CVODE and
-  // transport state per cell) does not yet, so such a run stops cleanly but starts over.
-  const bool resumable = !sc.computed;
-  const std::string resume_hint =
-      resumable ? fmt::format("continue with 'reactdem run --resume {}'", opt.out.string())
-                : fmt::format("computed-chemistry alteration runs do not resume yet: run.h5 in {} (status partial) holds "
-                              "what was done; run the scenario again with --overwrite to start over",
-                              opt.out.string());
+  // Whether the run can resume is the chemistry's to say (ChemistryModel::checkpointable; the
+  // pore-network chemistry, with CVODE and transport state per cell, cannot yet): set once it is made.
+  bool resumable = false;
+  std::string resume_hint;
   Progress progress(opt.quiet, opt.out / "run.log");
   dem::DemEngine engine(sc.base.dem), unaltered(sc.base.dem);
   SampleResult smp;
@@ -328,10 +324,20 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     }
     out.write(false);
   };
+  const auto made = [&]() {
+    resumable = model->checkpointable();
+    resume_hint = resumable ? fmt::format("continue with 'reactdem run --resume {}'", opt.out.string())
+                            : fmt::format("{}-chemistry alteration runs do not resume yet: run.h5 in {} (status "
+                                          "partial) holds what was done; run the scenario again with --overwrite to "
+                                          "start over",
+                                          model->name(), opt.out.string());
+  };
   if (opt.resume) {
     progress.note(fmt::format("resumed from {}/{} (resume {})", opt.out.string(), kCheckpointFile, ckpt.resumes + 1));
     engine.restore(ckpt.altered);
-    model = std::make_unique<coupler::PrescribedChemistry>(sc.prescribed, sc.spec.molar_volume, engine);
+    model = make_chemistry(engine);  // then its state from the checkpoint
+    made();
+    if (!resumable) throw InputError(resume_hint);
     model->load(ckpt.chemistry);
     run.load(ckpt.alteration);
     next_snap = ckpt.next_snap;
@@ -340,6 +346,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   } else {
     const dem::RelaxStats consolidation = coupler::apply_path(engine, sc.spec.path, sc.spec.relax);
     model = make_chemistry(engine);
+    made();
     run.begin(engine, *model, consolidation, observe, probe);
     save();  // the sample on its path: a run killed in its first steps keeps it
     control.checkpoint_written();
@@ -419,7 +426,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
         if (resumable) {
           fill_series(ckpt, st, out);
           ckpt.stage = stage;
-          ckpt.before_json = stage == 2 ? series_json(before).dump() : std::string();
+          ckpt.before_json = stage == 2 ? series_json(before) : std::string();
           ckpt.wall_before = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
           write_run_checkpoint(opt.out, ckpt);
         }
@@ -428,12 +435,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     };
     const int offset_after = 1 + static_cast<int>(sc.base.confining.size());
     if (resumed_stage == 2) {
-      try {
-        before = series_result(nlohmann::json::parse(ckpt.before_json));
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(fmt::format("{}/{}: the unaltered series record is damaged ({}); start the run again with "
-                                     "--overwrite", opt.out.string(), kCheckpointFile, e.what()));
-      }
+      before = series_result(ckpt.before_json);
     } else {
       before = run_triaxial_series(unaltered, sc.base, out, progress, "unaltered_", 0.7, 0.15, 1, control,
                                    series_save(1), resume_hint,

@@ -87,10 +87,8 @@ std::vector<std::string> prepare_run_folder(const fs::path& dir, bool resume, bo
     return cleared;
   std::error_code ec;
   // summary.json first: from then on the folder never looks finished.
-  for (const fs::path& p : {dir / "summary.json"}) {
-    if (fs::exists(p) && fs::remove(p, ec)) cleared.push_back(p.filename().string());
-    if (ec) throw IoError(fmt::format("{}: cannot remove the previous run's file: {}", p.string(), ec.message()));
-  }
+  if (fs::remove(dir / "summary.json", ec)) cleared.push_back("summary.json");
+  if (ec) throw IoError(fmt::format("{}: cannot remove the previous run's file: {}", (dir / "summary.json").string(), ec.message()));
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (!e.is_regular_file() || !is_run_output(e.path())) continue;
     if (fs::remove(e.path(), ec)) cleared.push_back(e.path().filename().string());

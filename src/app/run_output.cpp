@@ -11,6 +11,7 @@
 #include "common/constants.hpp"
 #include "common/error.hpp"
 #include "common/text.hpp"
+#include "dem/checkpoint.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/vtk.hpp"
@@ -371,16 +372,7 @@ template <class A, class O> void io_output(A& a, O& o) {
   }
   map_io("events", o.events_, [&](auto& list) {
     a.count("count", list);
-    for (auto& e : list) {
-      a.io("bond_id", e.bond_id);
-      a.io("particle_i", e.particle_i);
-      a.io("particle_j", e.particle_j);
-      a.io("time", e.time);
-      a.io("position", e.position);
-      a.io("cause", e.cause);
-      if constexpr (A::reading)
-        if (e.cause > dem::BreakCause::removed) a.fail("cause", "an unknown break cause");
-    }
+    for (auto& e : list) dem::io_event(a, e);
   });
   map_io("points", o.points_, [&](auto& p) {
     a.io("name", p.name);

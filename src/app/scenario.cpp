@@ -326,19 +326,21 @@ nlohmann::json make_sample(const RunOptions& opt) {
   return summary;
 }
 
-nlohmann::json series_json(const SeriesResult& r) {
-  return {{"tests", r.tests.is_null() ? nlohmann::json::array() : r.tests},
-          {"peaks", r.peaks},
-          {"consolidation_steps", r.consolidation_steps},
-          {"loading_steps", r.loading_steps},
-          {"mohr_coulomb", r.mohr_coulomb},
-          {"failures", r.failures},
-          {"warnings", r.warnings}};
+std::string series_json(const SeriesResult& r) {
+  return nlohmann::json{{"tests", r.tests.is_null() ? nlohmann::json::array() : r.tests},
+                        {"peaks", r.peaks},
+                        {"consolidation_steps", r.consolidation_steps},
+                        {"loading_steps", r.loading_steps},
+                        {"mohr_coulomb", r.mohr_coulomb},
+                        {"failures", r.failures},
+                        {"warnings", r.warnings}}
+      .dump();
 }
 
-SeriesResult series_result(const nlohmann::json& j) {
+SeriesResult series_result(const std::string& text) {
   SeriesResult r;
   try {
+    const nlohmann::json j = nlohmann::json::parse(text);
     r.tests = j.at("tests");
     r.peaks = j.at("peaks").get<std::vector<double>>();
     r.consolidation_steps = j.at("consolidation_steps").get<long>();

@@ -132,9 +132,10 @@ SampleResult restore_sample(const RunCheckpoint& c, const std::filesystem::path&
 /// `out`'s contents into `c`, and back (`sc` gives the specs of the tests).
 void fill_series(RunCheckpoint& c, const SeriesState& state, const RunOutput& out);
 SeriesState series_from(const RunCheckpoint& c, const CompressionScenario& sc);
-/// A finished series as JSON (every field; doubles round-trip exactly), and back.
-nlohmann::json series_json(const SeriesResult& r);
-SeriesResult series_result(const nlohmann::json& j);
+/// A finished series as JSON text (every field; doubles round-trip exactly), and back
+/// (InputError when the text is damaged).
+std::string series_json(const SeriesResult& r);
+SeriesResult series_result(const std::string& text);
 
 /// Runs a scenario; returns the summary written to summary.json.
 nlohmann::json run_scenario(const RunOptions& opt);

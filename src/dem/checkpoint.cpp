@@ -121,13 +121,11 @@ template <class A, class S> void io_state(A& a, S& s) {
   a.io("pairs.ptj", s.pairs.ptj);
   a.io("pairs.touch", s.pairs.touch);
   a.io("pairs.x_ref", s.pairs.x_ref);
-  std::uint64_t nw = s.bnd.walls.size();
-  a.io("walls.count", nw);
-  if constexpr (!std::is_const_v<S>) s.bnd.walls.resize(nw);
+  // Counts go through ArchiveReader::count, which refuses a count larger than the bytes left (a
+  // damaged count would otherwise allocate without bound).
+  a.count("walls.count", s.bnd.walls);
   for (auto& w : s.bnd.walls) io_wall(a, w);
-  std::uint64_t nwc = s.bnd.wall_contacts.size();
-  a.io("wall_contacts.count", nwc);
-  if constexpr (!std::is_const_v<S>) s.bnd.wall_contacts.resize(nwc);
+  a.count("wall_contacts.count", s.bnd.wall_contacts);
   for (auto& c : s.bnd.wall_contacts) io_contacts(a, c);
   bool has_cyl = s.bnd.cylinder.has_value();
   a.io("cylinder.present", has_cyl);
@@ -155,17 +153,8 @@ template <class A, class S> void io_state(A& a, S& s) {
   a.io("clock.step", s.clock.step);
   a.io("clock.rebuilds", s.clock.rebuilds);
   a.io("clock.need_rebuild", s.clock.need_rebuild);
-  std::uint64_t ne = s.events.size();
-  a.io("events.count", ne);
-  if constexpr (!std::is_const_v<S>) s.events.resize(ne);
-  for (auto& e : s.events) {
-    a.io("event.bond_id", e.bond_id);
-    a.io("event.particle_i", e.particle_i);
-    a.io("event.particle_j", e.particle_j);
-    a.io("event.time", e.time);
-    a.io("event.position", e.position);
-    a.io("event.cause", e.cause);
-  }
+  a.count("events.count", s.events);
+  for (auto& e : s.events) io_event(a, e);
   a.io("broken", s.broken);
 }
 

@@ -18,6 +18,19 @@ namespace rd::dem {
 
 inline constexpr unsigned kCheckpointVersion = 1;
 
+/// The fields of one bond-break event for an archive (common/archive.hpp; A writes or reads,
+/// and a read cause outside BreakCause is refused).
+template <class A, class E> void io_event(A& a, E& e) {
+  a.io("event.bond_id", e.bond_id);
+  a.io("event.particle_i", e.particle_i);
+  a.io("event.particle_j", e.particle_j);
+  a.io("event.time", e.time);
+  a.io("event.position", e.position);
+  a.io("event.cause", e.cause);
+  if constexpr (A::reading)
+    if (e.cause > BreakCause::removed) a.fail("event.cause", "an unknown break cause");
+}
+
 std::vector<char> write_checkpoint(const DemState& s);
 /// InputError naming the field when the buffer is not a checkpoint of this version.
 DemState read_checkpoint(const std::vector<char>& bytes);

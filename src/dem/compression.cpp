@@ -192,12 +192,7 @@ void CompressionTest::load(const std::vector<char>& bytes) {
   CompressionTest t(spec_, stop_after_peak_);
   read_archive(bytes, "RDCOMPRESSION1", "reactdem compression-test checkpoint of format 1",
                "start the run again with --overwrite", [&](ArchiveReader& r) { io_test(r, t); });
-  const CompressionSpec& c = t.spec_;
-  const bool same = c.confining_stress == spec_.confining_stress && c.lateral == spec_.lateral &&
-                    c.strain_rate == spec_.strain_rate && c.strain_limit == spec_.strain_limit &&
-                    c.post_peak_drop == spec_.post_peak_drop && c.history_interval == spec_.history_interval &&
-                    c.min_strain == spec_.min_strain && c.consolidation_tolerance == spec_.consolidation_tolerance &&
-                    c.max_consolidation_steps == spec_.max_consolidation_steps && t.stop_after_peak_ == stop_after_peak_;
+  const bool same = t.spec_ == spec_ && t.stop_after_peak_ == stop_after_peak_;
   if (!same)
     throw InputError("the checkpoint holds a compression test of another specification than the scenario's; start the "
                      "run again with --overwrite");

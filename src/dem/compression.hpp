@@ -31,6 +31,7 @@ struct CompressionSpec {
                                       ///< loading has stress transients of a few % of sigma_3
   double consolidation_tolerance = 0.01;  ///< relative servo error accepted before loading (-)
   long max_consolidation_steps = 200000;
+  bool operator==(const CompressionSpec&) const = default;
 };
 
 /// One row of the time history (SI, compression positive). Wall stresses are means over the

@@ -36,9 +36,11 @@ reactdem_test(test_dem physics LINK reactdem_dem SOURCES
   physics/test_checkpoint.cpp)
 reactdem_test(test_chem_unit unit LINK reactdem_chem SOURCES
   unit/test_thermo_db.cpp
+  unit/test_pitzer.cpp
   unit/test_chem_core.cpp)
 reactdem_test(test_chem physics LINK reactdem_chem SOURCES
   physics/test_chem_phreeqc.cpp
+  physics/test_chem_pitzer.cpp
   physics/test_rate_laws.cpp
   physics/test_chem_models.cpp
   physics/test_batch_reactor.cpp

@@ -67,7 +67,9 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
     if (!fs::exists(extra.back()))
       node.fail("extra_definitions", fmt::format("file '{}' not found (looked for {})", e, extra.back()));
   }
-  const std::string act = node.choice("activity_model", {"database", "wateq", "davies", "bdot", "ideal"}, "database");
+  std::vector<std::string> models{"database"};
+  for (const auto& m : activity_model_names()) models.push_back(m);
+  const std::string act = node.choice("activity_model", models, "database");
   opts.activity_from_database = act == "database";
   if (act != "database") opts.activity = parse_activity_model(act);
   // Errors of the database files name their own file:line; those of the system's make-up are put
@@ -78,7 +80,8 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
   } catch (const InputError& e) {
     const std::string what = e.what();
     if (what.find("phase") != std::string::npos && !opts.phases.empty()) node.fail("phases", what);
-    if (what.find("Pitzer") != std::string::npos) node.fail("database", what);
+    if (what.find("SIT model") != std::string::npos) node.fail("database", what);
+    if (what.find("PITZER block") != std::string::npos) node.fail("activity_model", what);
     node.fail("components", what);
   }
   read_extra_salting_out(node.section("extra_salting_out"), chem->sys);

@@ -168,7 +168,9 @@ int main(int argc, char** argv) {
   cmd_brine->add_option("--equilibrate-with", brine.equilibrate_with, "mineral brought to equilibrium (repeatable)");
   cmd_brine->add_option("--database", brine.database, "PHREEQC-format database (default: builtin)")->capture_default_str();
   cmd_brine->add_option("--components", brine.components, "element valences besides H and O")->capture_default_str();
-  cmd_brine->add_option("--activity-model", brine.activity, "database, wateq, davies, bdot or ideal")->capture_default_str();
+  cmd_brine->add_option("--activity-model", brine.activity,
+                        "database (the database's own model) or one of: " + rd::join(rd::chem::activity_model_names(), ", "))
+      ->capture_default_str();
   cmd_brine->add_option("--co2-model", brine.co2_model, "phreeqc (Peng-Robinson + log K) or duan_sun")
       ->check(CLI::IsMember({"phreeqc", "duan_sun"}))
       ->capture_default_str();

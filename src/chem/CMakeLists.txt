@@ -8,6 +8,7 @@ add_library(reactdem_chem
   thermo_db.cpp
   water.cpp
   system.cpp
+  pitzer.cpp
   speciation.cpp
   peng_robinson.cpp
   brine.cpp

@@ -16,6 +16,11 @@ constexpr double kMaxStep = 4.0;    // largest change of ln m per Newton step
 constexpr double kTol = 1e-12;      // scaled residual at convergence
 constexpr int kMaxIter = 200;
 constexpr double kLnMin = -600.0, kLnMax = 7.0;  // the cold start keeps ln m within 1e-260..1100 mol/kg
+// Pitzer outer iteration: ln gamma and ln a_w converged to 1e-12 (the Newton solve's own residual
+// tolerance), at most 300 updates (the fixed point contracts by ~0.1 per update in 3 m NaCl at 20 MPa
+// CO2, where 2 lambda m_CO2 is the largest self-term).
+constexpr double kPitzerTol = 1e-12;
+constexpr int kPitzerMaxIter = 300;
 }  // namespace
 
 namespace {
@@ -121,10 +126,11 @@ struct Newton {
   SpeciationWorkspace& w;
   int nb, ns, nc, n;
   int iI, iAw, iW, iXi;
+  bool pitzer;
 
   Newton(const ChemicalSystem& s, const SpeciationInput& i, AqueousState& a)
       : sys(s), in(i), st(a), w(a.work), nb(s.n_basis()), ns(static_cast<int>(s.species.size())),
-        nc(static_cast<int>(i.constraints.size())) {
+        nc(static_cast<int>(i.constraints.size())), pitzer(s.activity == ActivityModel::kPitzer) {
     iI = nb;
     iAw = nb + 1;
     iW = nb + 2;
@@ -144,6 +150,10 @@ struct Newton {
       w.AMD.resize(nb + 3, nb + 2);
       w.sums.resize(nb + 3);
     }
+    if (pitzer && w.pz_lng.size() != ns) {
+      w.pz_lng = Eigen::VectorXd::Zero(ns);
+      w.pz_ln_aw = 0.0;
+    }
     w.F.resize(n);
     w.Fn.resize(n);
     w.dx.resize(n);
@@ -158,6 +168,7 @@ struct Newton {
     const Eigen::VectorXd& lk = st.cond.log_k;
     const Eigen::VectorXd& dlk = st.cond.dlog_k;
     for (int i = 0; i < ns; ++i) activity_coefficient(sys, st.cond, i, I, w.lg[i], w.dlg[i]);
+    if (pitzer) w.lg += w.pz_lng / kLn10;  // held fixed in this solve (the outer iteration updates them)
     w.D.setZero();
     for (int i = 0; i < ns; ++i) {
       double lnm;
@@ -239,8 +250,11 @@ struct Newton {
         w.J(iI, iI) += 1.0 / sc;
       }
     }
-    // Water activity.
-    {
+    // Water activity (Pitzer: the osmotic value held in this solve).
+    if (pitzer) {
+      F[iAw] = x[iAw] - w.pz_ln_aw;
+      if (jac) w.J(iAw, iAw) = 1.0;
+    } else {
       const double aw = std::max(1.0 - 0.017 * w.sums[nb + 2], 1e-3);
       F[iAw] = x[iAw] - std::log(aw);
       if (jac) {
@@ -412,6 +426,18 @@ struct Newton {
     st.xi = x.tail(nc);
   }
 
+  // Pitzer: ln gamma and ln a_w from the molalities at x; returns the largest change.
+  double update_pitzer(const Eigen::VectorXd& x) {
+    species(x);
+    Eigen::VectorXd& lng = w.pz_new;
+    lng.resize(ns);
+    const double ln_aw = pitzer_activity(sys.pitzer, st.cond.pitzer, st.cond.a_phi, w.m.data(), lng.data());
+    const double change = std::max((lng - w.pz_lng).lpNorm<Eigen::Infinity>(), std::abs(ln_aw - w.pz_ln_aw));
+    w.pz_lng = lng;
+    w.pz_ln_aw = ln_aw;
+    return change;
+  }
+
   void from_state(Eigen::VectorXd& x) const {
     x.resize(n);
     x.head(nb) = st.ln_m.head(nb);
@@ -523,6 +549,10 @@ bool start_from_dissolved_minerals(const ChemicalSystem& sys, const SpeciationIn
     xi[static_cast<std::size_t>(k)] = std::pow(10.0, lo);
   }
   if (!solve_with()) return false;
+  if (nw.pitzer) {  // that solution's activities start the outer iteration
+    nw.w.pz_lng = ps.work.pz_lng;
+    nw.w.pz_ln_aw = ps.work.pz_ln_aw;
+  }
   x.resize(nw.n);
   x.head(nb) = ps.ln_m.head(nb);
   x[nw.iI] = ps.ionic_strength;
@@ -571,10 +601,25 @@ bool speciate_once(const ChemicalSystem& sys, const SpeciationInput& in, Aqueous
   } else if (!(dissolved_start = start_from_dissolved_minerals(sys, in, nw, x))) {
     nw.cold_start(x);
   }
-  int it = nw.solve(x);
+  // Newton, and under the Pitzer model the outer iteration on ln gamma and ln a_w around it.
+  auto solve_model = [&]() {
+    int it = nw.solve(x);
+    if (!nw.pitzer || it < 0) return it;
+    for (int k = 1; k <= kPitzerMaxIter; ++k) {
+      if (nw.update_pitzer(x) < kPitzerTol) {
+        st.work.pz_iterations = k;
+        return it;
+      }
+      const int more = nw.solve(x);
+      if (more < 0) return -1;
+      it += more;
+    }
+    return -1;
+  };
+  int it = solve_model();
   if (it < 0 && (warm || dissolved_start)) {  // a start that fails gets the crude one
     nw.cold_start(x);
-    it = nw.solve(x);
+    it = solve_model();
   }
   if (it < 0) {
     st.valid = false;

@@ -9,12 +9,16 @@
 //   water:                                    W (1/M_w + sum_i nu_iw m_i) = T_w + sum_c nu_cw xi_c
 //   ionic strength:                           I = 1/2 sum_i z_i^2 m_i
 //   water activity (PHREEQC's form, Parkhurst & Appelo 2013 eq. 2-19): a_w = 1 - 0.017 sum_i m_i
+//     (Pitzer model: ln a_w from the osmotic coefficient, pitzer.hpp)
 //   phase c:                                  log IAP_c - log K_c = target_c (0, or log10 fugacity/atm)
 // with the mass action law for every secondary species
 //   ln m_i = ln K_i + sum_j nu_ij (ln m_j + ln gamma_j) + nu_iw ln a_w - ln gamma_i.
 // The Jacobian is analytic (including d ln gamma/dI); steps are limited to 4 in ln m and damped by a
 // backtracking line search on the scaled residual. log K depends on I through the molar volumes;
 // that dependence (and its derivative) is part of every iteration (system.hpp, update_log_k).
+// Under the Pitzer model gamma depends on every molality: ln gamma and ln a_w are held fixed in each
+// Newton solve and updated from its solution (a fixed-point outer iteration, as PHREEQC recomputes
+// its Pitzer gammas between Newton iterations); the rest is unchanged.
 #pragma once
 #include <Eigen/Dense>
 #include <optional>
@@ -52,6 +56,12 @@ struct SpeciationWorkspace {
   Eigen::VectorXd lg, dlg, m, sums, F, Fn, dx, xn, x;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   std::vector<char> positive;  ///< per component: every species carries it with nu >= 0 (log-form row)
+  /// Pitzer model: ln gamma per species and ln a_w held fixed during one Newton solve (they depend
+  /// on every molality); the outer iteration recomputes them from the solution until they change by
+  /// less than 1e-12 (speciation.cpp, speciate_once).
+  Eigen::VectorXd pz_lng, pz_new;
+  double pz_ln_aw = 0.0;
+  int pz_iterations = 0;       ///< outer (activity) iterations of the last Pitzer solve
 };
 
 /// The converged state of one solution.

@@ -37,22 +37,24 @@ std::string normalise_valence(const std::string& e) {
 }
 }  // namespace
 
+const std::vector<std::string>& activity_model_names() {
+  static const std::vector<std::string> names{"wateq", "davies", "bdot", "ideal", "pitzer"};
+  return names;
+}
+
 ActivityModel parse_activity_model(const std::string& n) {
-  if (n == "wateq" || n == "debye-hueckel" || n == "phreeqc") return ActivityModel::kWateq;
-  if (n == "davies") return ActivityModel::kDavies;
-  if (n == "bdot" || n == "b-dot" || n == "llnl") return ActivityModel::kBDot;
-  if (n == "ideal") return ActivityModel::kIdeal;
-  throw InputError(fmt::format("activity model '{}' is not known (wateq, davies, bdot, ideal)", n));
+  if (n == "debye-hueckel" || n == "phreeqc") return ActivityModel::kWateq;
+  if (n == "b-dot" || n == "llnl") return ActivityModel::kBDot;
+  const auto& names = activity_model_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (n == names[i]) return static_cast<ActivityModel>(i);
+  throw InputError(fmt::format("activity model '{}' is not known ({})", n, join(names, ", ")));
 }
 
 std::string to_string(ActivityModel m) {
-  switch (m) {
-    case ActivityModel::kWateq: return "wateq";
-    case ActivityModel::kDavies: return "davies";
-    case ActivityModel::kBDot: return "bdot";
-    case ActivityModel::kIdeal: return "ideal";
-  }
-  return "?";
+  const auto& names = activity_model_names();
+  const auto i = static_cast<std::size_t>(m);
+  return i < names.size() ? names[i] : "?";
 }
 
 std::vector<std::pair<std::string, double>> parse_formula(const std::string& formula) {
@@ -125,10 +127,14 @@ int ChemicalSystem::basis_index(const std::string& n) const {
 ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) {
   ChemicalSystem sys;
   sys.activity = opt.activity;
-  if (opt.activity_from_database && db.pitzer)
-    throw InputError(fmt::format("{}: this database is made for the Pitzer (or SIT) model, which reactdem does not "
-                                 "implement yet; use phreeqc.dat or llnl.dat, or set chemistry.activity_model "
+  if (opt.activity_from_database && db.sit)
+    throw InputError(fmt::format("{}: this database is made for the SIT model, which reactdem does not implement; "
+                                 "use phreeqc.dat, llnl.dat or pitzer.dat, or set chemistry.activity_model "
                                  "(davies, wateq) to accept that approximation knowingly", db.filename));
+  if (opt.activity_from_database && db.pitzer) sys.activity = ActivityModel::kPitzer;
+  if (sys.activity == ActivityModel::kPitzer && !db.pitzer)
+    throw InputError(fmt::format("{}: activity model pitzer needs a database with a PITZER block (pitzer.dat)",
+                                 db.filename));
   if (opt.activity_from_database && db.llnl) sys.activity = ActivityModel::kBDot;
   if (sys.activity == ActivityModel::kBDot) {
     if (!db.llnl || db.llnl->temperatures_c.empty() || db.llnl->dh_a.size() != db.llnl->temperatures_c.size() ||
@@ -281,9 +287,12 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
         }
         break;
       case ActivityModel::kIdeal: kind = 3; break;
+      case ActivityModel::kPitzer: kind = 6; break;
     }
     sys.gamma_kind[i] = kind;
   }
+  if (sys.activity == ActivityModel::kPitzer)
+    sys.pitzer = build_pitzer_model(db.pitzer_data, sys.species, sys.z, db.filename);
 
   // Phases.
   std::vector<std::string> wanted = opt.phases;
@@ -436,6 +445,10 @@ void evaluate_conditions(const ChemicalSystem& sys, double T, double P, Conditio
     c.dh_a = w.dh_a;
     c.dh_b = w.dh_b;
     c.bdot = 0.0;
+  }
+  if (sys.activity == ActivityModel::kPitzer) {
+    pitzer_coefficients(sys.pitzer, T, c.pitzer);
+    c.a_phi = c.dh_a * kLn10 / 3.0;
   }
   // Molar volumes (cm3/mol) of the species at (T, P) and I = 0; the I terms' coefficients.
   const int ns = static_cast<int>(sys.species.size());

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "chem/pitzer.hpp"
 #include "chem/thermo_db.hpp"
 #include "chem/water.hpp"
 
@@ -36,10 +37,14 @@ enum class ActivityModel {
   kDavies,  ///< Davies for every ion, 0.1 I for neutral species
   kBDot,    ///< llnl.dat (Helgeson 1969): -A z^2 sqrt(I)/(1 + B a sqrt(I)) + Bdot I; neutral species 0,
             ///< CO2 by Drummond (1981) with the database's -co2_coefs
-  kIdeal    ///< gamma = 1
+  kIdeal,   ///< gamma = 1
+  kPitzer   ///< pitzer.dat: the Pitzer model of the database's PITZER block (pitzer.hpp)
 };
 
-ActivityModel parse_activity_model(const std::string& name);  ///< "wateq", "davies", "bdot", "ideal"
+/// The activity models' names, in the order of ActivityModel (the one list the scenario key
+/// chemistry.activity_model, the --activity-model option and the error messages use).
+const std::vector<std::string>& activity_model_names();
+ActivityModel parse_activity_model(const std::string& name);  ///< one of activity_model_names()
 std::string to_string(ActivityModel m);
 
 struct SystemOptions {
@@ -75,7 +80,8 @@ struct ChemicalSystem {
   std::vector<double> z;                 ///< charge
   Eigen::MatrixXd nu;                    ///< n_species x n_basis formation coefficients
   Eigen::VectorXd nu_w;                  ///< H2O coefficient of the formation reaction
-  std::vector<int> gamma_kind;           ///< 0 extended DH (a, b), 1 Davies, 2 neutral b I, 3 ideal, 4 CO2 Drummond
+  std::vector<int> gamma_kind;           ///< 0 extended DH (a, b), 1 Davies, 2 neutral b I, 3 ideal, 4 CO2 Drummond,
+                                         ///< 5 B-dot, 6 Pitzer (from all molalities: pitzer.hpp)
   std::vector<double> gamma_a, gamma_b;  ///< Angstrom, kg/mol
   /// Extra salting-out per species on top of the activity model (Setschenow 1889 form):
   /// log10 gamma += (extra_b + extra_b_t (T - 298.15 K)) I, in kg/mol and kg/(mol K). Empty: none
@@ -107,6 +113,7 @@ struct ChemicalSystem {
   // B-dot tables (llnl.dat).
   std::vector<double> llnl_t, llnl_a, llnl_b, llnl_bdot;
   std::array<double, 5> co2_coefs{};
+  PitzerModel pitzer;  ///< the Pitzer parameters of the system's species (activity kPitzer)
 
   // Element composition of the basis species, for conservation checks.
   std::vector<std::string> elements;     ///< "C", "Ca", "Cl", "H", "Na", "O", ...
@@ -134,6 +141,8 @@ struct Conditions {
   double kappa = 0;             ///< 1e-6 (P - P0)/(R T ln 10), 1/(cm3/mol); 0 for P <= P0
   Eigen::VectorXd vm_b, vm_i4;  ///< per species: b_s(T) and i4_s of the ionic-strength volume term
   double dh_a = 0.5, dh_b = 0.33, bdot = 0.04;  ///< activity-model parameters at T
+  PitzerCoefficients pitzer;    ///< the Pitzer parameters at T (activity kPitzer)
+  double a_phi = 0.39;          ///< Debye-Hueckel A_phi = A ln(10)/3 (kg^1/2 mol^-1/2), Pitzer model
   // At the ionic strength of the last update_log_k():
   double ionic_strength = -1;
   Eigen::VectorXd log_k, phase_log_k;    ///< log10 K at I

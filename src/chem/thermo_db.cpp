@@ -63,9 +63,12 @@ class Parser {
     if (col0 && keywords().count(first[0])) {
       block_ = first[0];
       if (block_ == "LLNL_AQUEOUS_MODEL_PARAMETERS" && !db_.llnl) db_.llnl = LlnlParameters{};
-      if (block_ == "PITZER" || block_ == "SIT") db_.pitzer = true;
+      if (block_ == "PITZER") db_.pitzer = true;
+      if (block_ == "SIT") db_.sit = true;
+      pitzer_key_.clear();
       if (block_ != "SOLUTION_MASTER_SPECIES" && block_ != "SOLUTION_SPECIES" && block_ != "PHASES" &&
           block_ != "GAS_BINARY_PARAMETERS" && block_ != "LLNL_AQUEOUS_MODEL_PARAMETERS" && block_ != "END" &&
+          block_ != "PITZER" &&
           !warned_.count(block_)) {
         warned_.insert(block_);
         db_.warnings.push_back(fmt::format("{}:{}: keyword {} is not used by reactdem; block skipped", name_, line_, block_));
@@ -219,6 +222,8 @@ class Parser {
       option(st, nullptr, &db_.phases.back());
     } else if (block_ == "LLNL_AQUEOUS_MODEL_PARAMETERS") {
       llnl_statement(st);
+    } else if (block_ == "PITZER") {
+      pitzer_statement(st);
     } else if (block_ == "GAS_BINARY_PARAMETERS") {
       const auto t = tokens(st);
       if (t.size() != 3) fail("a gas binary parameter row needs: gas1 gas2 k12");
@@ -247,6 +252,54 @@ class Parser {
       return;
     }
     for (std::size_t i = i0; i < t.size(); ++i) dst->push_back(number(t[i], llnl_key_.c_str()));
+  }
+
+  // PITZER: a "-KEY" line chooses the parameter kind; each following row names its species and gives
+  // up to 6 coefficients of the temperature function (thermo_db.hpp, PitzerParameter).
+  void pitzer_statement(const std::string& st) {
+    const auto t = tokens(st);
+    if (t[0][0] == '-' && t[0].size() > 1 && !std::isdigit(static_cast<unsigned char>(t[0][1])) && t[0][1] != '.') {
+      const std::string key = lower(t[0].substr(1));
+      PitzerData& pz = db_.pitzer_data;
+      if (key == "use_etheta" || key == "macinnes" || key == "redox") {
+        const bool on = t.size() < 2 || lower(t[1])[0] == 't';
+        if (key == "use_etheta") pz.use_etheta = on;
+        else if (key == "macinnes") pz.macinnes = on;
+        else if (key == "redox" && on) unknown_option("redox");
+        pitzer_key_.clear();
+        return;
+      }
+      static const std::map<std::string, int> kinds{{"b0", 0},    {"b1", 1},     {"b2", 2},     {"c0", 3},
+                                                    {"theta", 4}, {"lamda", 5},  {"lambda", 5}, {"zeta", 6},
+                                                    {"psi", 7},   {"alphas", 8}, {"mu", 9},     {"eta", 9}};
+      const auto it = kinds.find(key);
+      if (it == kinds.end())
+        fail(fmt::format("unknown PITZER option -{} (expected -B0, -B1, -B2, -C0, -THETA, -LAMDA, -ZETA, -PSI, "
+                         "-ALPHAS, -use_etheta)", t[0].substr(1)));
+      if (it->second == 9)
+        fail(fmt::format("PITZER -{} (neutral-neutral-ion terms) is not implemented by reactdem, so this database's "
+                         "activities would differ from PHREEQC's; remove the block or use pitzer.dat", t[0].substr(1)));
+      pitzer_key_ = key == "lambda" ? "lamda" : key;
+      pitzer_kind_ = it->second;
+      if (t.size() > 1) fail(fmt::format("-{} takes its rows on the following lines", t[0].substr(1)));
+      return;
+    }
+    if (pitzer_key_.empty()) fail(fmt::format("PITZER row '{}' before any -B0, -B1, ... option", st));
+    if (pitzer_kind_ == 8) {  // -ALPHAS ion1 ion2 alpha1 [alpha2]
+      if (t.size() < 3 || t.size() > 4) fail("an -ALPHAS row needs: cation anion alpha1 [alpha2]");
+      PitzerAlpha al{t[0], t[1], number(t[2], "alpha1"), t.size() > 3 ? number(t[3], "alpha2") : 12.0};
+      db_.pitzer_data.alphas.push_back(al);
+      return;
+    }
+    const std::size_t ns = pitzer_kind_ >= 6 ? 3 : 2;
+    if (t.size() < ns + 1 || t.size() > ns + 6)
+      fail(fmt::format("a PITZER -{} row needs {} species and 1 to 6 coefficients, found '{}'", pitzer_key_, ns, st));
+    PitzerParameter p;
+    p.kind = static_cast<PitzerKind>(pitzer_kind_);
+    p.species.assign(t.begin(), t.begin() + static_cast<long>(ns));
+    for (std::size_t i = ns; i < t.size(); ++i) p.a[i - ns] = number(t[i], "a Pitzer coefficient");
+    p.line = line_;
+    db_.pitzer_data.parameters.push_back(p);
   }
 
   void option(const std::string& st, AqueousSpecies* s, Phase* p) {
@@ -295,6 +348,8 @@ class Parser {
   int line_ = 0;
   std::set<std::string> warned_;
   std::string llnl_key_;
+  std::string pitzer_key_;  ///< the current PITZER option ("b0", "lamda", ...), empty before the first
+  int pitzer_kind_ = 0;     ///< PitzerKind, 8 for -ALPHAS
 };
 
 }  // namespace
@@ -426,6 +481,16 @@ void merge_phreeqc_definitions(ThermoDatabase& db, const std::string& filename) 
   replace_or_add(db.species, extra.species, [](const AqueousSpecies& s) { return s.name; });
   replace_or_add(db.phases, extra.phases, [](const Phase& p) { return p.name; });
   for (const auto& g : extra.gas_binary) db.gas_binary.push_back(g);
+  // Pitzer rows given again replace the database's (same kind and species), as PHREEQC's do.
+  replace_or_add(db.pitzer_data.parameters, extra.pitzer_data.parameters, [](const PitzerParameter& p) {
+    return std::make_pair(static_cast<int>(p.kind), p.species);
+  });
+  replace_or_add(db.pitzer_data.alphas, extra.pitzer_data.alphas,
+                 [](const PitzerAlpha& a) { return std::make_pair(a.ion1, a.ion2); });
+  if (extra.pitzer) {
+    db.pitzer_data.use_etheta = extra.pitzer_data.use_etheta;
+    db.pitzer_data.macinnes = extra.pitzer_data.macinnes;
+  }
   for (const auto& w : extra.warnings) db.warnings.push_back(w);
 }
 

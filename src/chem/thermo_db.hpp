@@ -76,10 +76,42 @@ struct LlnlParameters {
   std::vector<double> co2_coefs;       ///< Drummond (1981) polynomial, 5 values
 };
 
+/// Kinds of Pitzer interaction parameters (PHREEQC's PITZER data block: -B0 -B1 -B2 -C0 -THETA
+/// -LAMDA/-LAMBDA -ZETA -PSI; Parkhurst & Appelo 2013, "PITZER"; Harvie, Moller & Weare 1984,
+/// GCA 48:723). C0 is C-phi; THETA pairs ions of like sign, LAMBDA a neutral species with any species
+/// (itself included), ZETA neutral-cation-anion, PSI two ions of like sign with one of the other.
+enum class PitzerKind { kB0, kB1, kB2, kC0, kTheta, kLambda, kZeta, kPsi };
+
+/// One parameter row. Its value at T (K), with Tr = 298.15 K (PHREEQC 3's temperature function):
+///   P(T) = a0 + a1 (1/T - 1/Tr) + a2 ln(T/Tr) + a3 (T - Tr) + a4 (T^2 - Tr^2) + a5 (1/T^2 - 1/Tr^2)
+/// (kg/mol for the binary terms, kg^2/mol^2 for C-phi, PSI and ZETA).
+struct PitzerParameter {
+  PitzerKind kind = PitzerKind::kB0;
+  std::vector<std::string> species;  ///< 2 names (B, C0, THETA, LAMBDA) or 3 (ZETA, PSI), as in the file
+  std::array<double, 6> a{};
+  int line = 0;
+};
+
+/// -ALPHAS: alpha1 and alpha2 of one cation-anion pair (defaults: 2 and 12, 1.4 and 12 for 2-2
+/// pairs, 2 and 50 for higher-valence pairs; Pitzer & Mayorga 1973, Pitzer & Silvester 1978).
+struct PitzerAlpha {
+  std::string ion1, ion2;
+  double alpha1 = 2.0, alpha2 = 12.0;
+};
+
+struct PitzerData {
+  std::vector<PitzerParameter> parameters;
+  std::vector<PitzerAlpha> alphas;
+  bool use_etheta = true;  ///< unsymmetric mixing terms E-theta (Pitzer 1975); -use_etheta false drops them
+  bool macinnes = true;    ///< individual-ion activities on the MacInnes scale (PHREEQC's default; pitzer.hpp)
+};
+
 struct ThermoDatabase {
   std::string filename;
   std::optional<LlnlParameters> llnl;
-  bool pitzer = false;  ///< the file has a PITZER or SIT block (pitzer.dat, sit.dat)
+  bool pitzer = false;  ///< the file has a PITZER block (pitzer.dat): the Pitzer activity model
+  bool sit = false;     ///< the file has a SIT block (sit.dat), which reactdem does not implement
+  PitzerData pitzer_data;
   std::vector<MasterSpecies> master;
   std::vector<AqueousSpecies> species;
   std::vector<Phase> phases;

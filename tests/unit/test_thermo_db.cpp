@@ -1,6 +1,8 @@
 // PHREEQC-format database reader against values read off the files by hand.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <fstream>
 
@@ -93,9 +95,49 @@ TEST(ThermoDb, ReadsLlnlAndPitzer) {
   EXPECT_GT(llnl.species.size(), 1000u);
   const ThermoDatabase pz = read_phreeqc_database(kDb + "pitzer.dat");
   EXPECT_NE(pz.phase("Calcite"), nullptr);
-  bool pitzer_skipped = false;
-  for (const auto& w : pz.warnings) pitzer_skipped = pitzer_skipped || w.find("keyword PITZER") != std::string::npos;
-  EXPECT_TRUE(pitzer_skipped);  // Pitzer parameters are not read yet: said, not ignored
+  EXPECT_TRUE(pz.pitzer);
+  for (const auto& w : pz.warnings) EXPECT_EQ(w.find("keyword PITZER"), std::string::npos) << w;
+  // The PITZER block as written (rows counted with awk): 54 B0, 48 B1, 8 B2, 32 C0, 30 THETA, 27 LAMBDA,
+  // 10 ZETA, 59 PSI.
+  std::array<int, 8> n{};
+  for (const auto& p : pz.pitzer_data.parameters) ++n[static_cast<std::size_t>(p.kind)];
+  EXPECT_EQ(n, (std::array<int, 8>{54, 48, 8, 32, 30, 27, 10, 59}));
+  // Na+ Cl- B0 with all six coefficients of the temperature function.
+  bool nacl = false;
+  for (const auto& p : pz.pitzer_data.parameters)
+    if (p.kind == PitzerKind::kB0 && p.species == std::vector<std::string>{"Cl-", "Na+"}) {
+      nacl = true;
+      EXPECT_EQ(p.a, (std::array<double, 6>{7.534e-2, 9598.4, 35.48, -5.8731e-2, 1.798e-5, -5e5}));
+    }
+  EXPECT_TRUE(nacl);
+  EXPECT_TRUE(pz.pitzer_data.use_etheta);
+  EXPECT_TRUE(pz.pitzer_data.macinnes);
+}
+
+// PITZER input errors name the line and say what is wrong.
+TEST(ThermoDb, PitzerBlockErrors) {
+  const std::string head = "SOLUTION_MASTER_SPECIES\nNa Na+ 0 Na 23\nSOLUTION_SPECIES\nNa+ = Na+\nPITZER\n";
+  auto message = [&](const std::string& body) {
+    try {
+      parse_phreeqc_database(head + body, "p.dat");
+    } catch (const rd::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("-MU\n CO2 CO2 CO2 1e-3\n").find("p.dat:6: PITZER -MU (neutral-neutral-ion terms) is not implemented"),
+            std::string::npos);
+  EXPECT_NE(message(" Na+ Cl- 0.07\n").find("p.dat:6: PITZER row 'Na+ Cl- 0.07' before any -B0"), std::string::npos);
+  EXPECT_NE(message("-B0\n Na+ Cl-\n").find("p.dat:7: a PITZER -b0 row needs 2 species and 1 to 6 coefficients"),
+            std::string::npos);
+  EXPECT_NE(message("-B0\n Na+ Cl- x\n").find("p.dat:7: expected a number for a Pitzer coefficient, found 'x'"),
+            std::string::npos);
+  EXPECT_NE(message("-GAMMA\n").find("unknown PITZER option -GAMMA"), std::string::npos);
+  const ThermoDatabase ok = parse_phreeqc_database(head + "-use_etheta false\n-MacInnes false\n-B0\n Na+ Cl- 0.07 1\n", "p.dat");
+  EXPECT_FALSE(ok.pitzer_data.use_etheta);
+  EXPECT_FALSE(ok.pitzer_data.macinnes);
+  ASSERT_EQ(ok.pitzer_data.parameters.size(), 1u);
+  EXPECT_EQ(ok.pitzer_data.parameters[0].line, 9);
 }
 
 TEST(ThermoDb, ChargeFromName) {

@@ -1,6 +1,7 @@
 // reactdem's Pitzer model against PHREEQC 3 on pitzer.dat (tests/data/reference/phreeqc/cases/
 // equilibrium_pitzer_50C.csv, computed by PHREEQC 3 from equil_pitzer.pqi beside it): CO2-saturated
-// NaCl brines at 50 C, 1-20 MPa, 0-3 mol/kg, with and without calcite (24 states).
+// NaCl brines at 50 C, 1-20 MPa, 0-3 mol/kg, with and without calcite (24 states); and batch
+// kinetics on the same model.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "chem/batch.hpp"
 #include "chem/brine.hpp"
 
 using namespace rd::chem;
@@ -95,4 +97,37 @@ TEST(PitzerPhreeqc, Co2SolubilityPhAndCalciteAt50C) {
   }
   std::printf("pitzer.dat vs PHREEQC: worst CO2 %.3f %%, pH %.4f, Ca %.3f %%, gamma_CO2 %.3f %%, a_w %.2e\n",
               100 * worst_co2, worst_ph, 100 * worst_ca, 100 * worst_gco2, worst_aw);
+}
+
+// Batch kinetics with the Pitzer model: calcite dissolving into a CO2-saturated 3 mol/kg NaCl
+// brine (50 C, 10 MPa, closed) ends at the state that a direct equilibrium speciation of the same
+// closed system gives (two independent paths: CVODE on the rate law to 1e9 s, and one Newton solve
+// with calcite at SI = 0): Ca within 1e-6 relative (the integrator's rtol 1e-10 and the rate's
+// approach to SI = 0, whose residual rate times the remaining time is below 1e-7 of Ca), and the
+// elements of solution plus calcite conserved to 1e-12 relative (by the extents formulation).
+TEST(PitzerPhreeqc, BatchCalciteEndsAtTheClosedEquilibrium) {
+  const ChemicalSystem sys = pitzer_system();
+  BrineRecipe rec;
+  rec.temperature = 323.15;
+  rec.pressure = 1e7;
+  rec.molalities = {{"Na", 3.0}, {"Cl", 3.0}};
+  rec.co2_saturated = true;
+  const Brine b = make_brine(sys, rec);
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Calcite", 1.0, 0.01, palandri_kharaka("calcite"));
+  p.times = {1e2, 1e4, 1e6, 1e9};
+  p.rtol = 1e-10;
+  p.warm_start = &b.state;
+  const BatchResult res = run_batch(p);
+  const AqueousState& fin = res.records.back().state;
+  const int cal = sys.phase_index("Calcite"), ca = sys.basis_index("Ca");
+  EXPECT_LT(std::abs(saturation_indices(sys, fin)[cal]), 1e-6);
+  SpeciationInput eq = b.input;
+  eq.constraints = {{cal, 0.0}};
+  AqueousState direct;
+  speciate(sys, eq, direct);
+  const double ca_kin = component_totals(sys, fin)[ca], ca_eq = component_totals(sys, direct)[ca];
+  EXPECT_NEAR(ca_kin, ca_eq, 1e-6 * ca_eq);
+  EXPECT_NEAR(ca_kin, res.records.back().extents[0], 1e-12 * ca_kin + 1e-20);  // all Ca came from calcite
+  const double c0 = component_totals(sys, b.state)[sys.basis_index("C")];
+  EXPECT_NEAR(component_totals(sys, fin)[sys.basis_index("C")], c0 + res.records.back().extents[0], 1e-12 * c0);
 }

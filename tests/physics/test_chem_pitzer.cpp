@@ -131,3 +131,50 @@ TEST(PitzerPhreeqc, BatchCalciteEndsAtTheClosedEquilibrium) {
   const double c0 = component_totals(sys, b.state)[sys.basis_index("C")];
   EXPECT_NEAR(component_totals(sys, fin)[sys.basis_index("C")], c0 + res.records.back().extents[0], 1e-12 * c0);
 }
+
+// CO2 solubility of every model reactdem offers against the two measured sets in NaCl brines
+// (inputs/data/measured: Hou, Maitland & Trusler 2013, 36 points, 2.5 and 4 mol/kg, 323-423 K,
+// 2.6-18 MPa; Chabab et al. 2019, 21 points, 1-3 mol/kg, 323-373 K, 1.7-23 MPa). Nothing is fitted
+// here. What each model was fitted on: Duan & Sun (2003) on data published before 2003, so on
+// neither set; phreeqc.dat's and pitzer.dat's CO2 terms by Appelo et al. (2014) and Appelo (2015)
+// on high-P, T solubilities that may include Hou et al. (2013), but not Chabab et al. (2019), which
+// came later. Mean absolute relative deviations, as recorded in
+// docs/chemistry.md (the 3 % goal is not reached: see there); a change of a model moves
+// them, so they are pinned to +-0.1 percentage point.
+TEST(MeasuredCo2Solubility, MeanAbsoluteDeviationPerModelAndDataSet) {
+  const std::string db = kRef + "databases/";
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C"};
+  const ChemicalSystem phq = build_system(read_phreeqc_database(db + "phreeqc.dat"), o);
+  const ChemicalSystem pz = build_system(read_phreeqc_database(db + "pitzer.dat"), o);
+  struct Expect {
+    const char* file;
+    double phreeqc, duan_sun, pitzer;  // MAD, %
+  };
+  for (const Expect& e : {Expect{"hou2013", 12.15, 6.90, 6.61}, Expect{"chabab2019", 6.50, 7.04, 6.95}}) {
+    const Csv c = read_csv(std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/data/measured/co2_solubility_nacl_" +
+                           e.file + ".csv");
+    ASSERT_GT(c.rows.size(), 20u) << e.file;
+    double mad[3] = {0, 0, 0};
+    for (std::size_t r = 0; r < c.rows.size(); ++r) {
+      for (int k = 0; k < 3; ++k) {
+        BrineRecipe rec;
+        rec.temperature = c.num(r, "temperature_K");
+        rec.pressure = c.num(r, "pressure_Pa");
+        const double s = c.num(r, "nacl_molal");
+        rec.molalities = {{"Na", s}, {"Cl", s}};
+        rec.co2_saturated = true;
+        if (k == 1) rec.co2_model = "duan_sun";
+        const ChemicalSystem& sys = k == 2 ? pz : phq;
+        const Brine b = make_brine(sys, rec);
+        const double m = component_totals(sys, b.state)[sys.basis_index("C")] / b.state.water_kg;
+        mad[k] += std::abs(m / c.num(r, "co2_molality") - 1.0);
+      }
+    }
+    for (double& v : mad) v *= 100.0 / static_cast<double>(c.rows.size());
+    std::printf("%s: MAD phreeqc.dat %.2f %%, duan_sun %.2f %%, pitzer.dat %.2f %%\n", e.file, mad[0], mad[1], mad[2]);
+    EXPECT_NEAR(mad[0], e.phreeqc, 0.1) << e.file;
+    EXPECT_NEAR(mad[1], e.duan_sun, 0.1) << e.file;
+    EXPECT_NEAR(mad[2], e.pitzer, 0.1) << e.file;
+  }
+}

@@ -356,7 +356,12 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
     sys.t_c.push_back(p.t_c);
     sys.p_c_atm.push_back(p.p_c / kAtmosphere);
     sys.omega.push_back(p.omega);
+    // Peng-Robinson k_ij with H2O: Soreide & Whitson (1992, Fluid Phase Equilib. 77:217) for CO2,
+    // H2S (0.19), CH4 and N2 (0.49), which PHREEQC uses unless GAS_BINARY_PARAMETERS says otherwise
+    // (pitzer.dat's closing notes); llnl.dat gives none.
     double k12 = 0.0;
+    if (p.formula == "CO2" || p.formula == "H2S") k12 = 0.19;
+    if (p.formula == "CH4" || p.formula == "N2") k12 = 0.49;
     for (const auto& g : db.gas_binary)
       if ((g.gas1 == "H2O(g)" && g.gas2 == p.name) || (g.gas2 == "H2O(g)" && g.gas1 == p.name)) k12 = g.k12;
     sys.gas_k12_h2o.push_back(k12);
@@ -468,7 +473,10 @@ void evaluate_conditions(const ChemicalSystem& sys, double T, double P, Conditio
   }
   const double v_h2o = 18.016 / (w.density / 1e3);
   const double dp = P - kAtmosphere;
-  c.kappa = dp > 0 ? 1e-6 * dp / (std::log(10.0) * kGasConstant * T) : 0.0;
+  // No pressure term for a database with LLNL_AQUEOUS_MODEL_PARAMETERS (llnl.dat): PHREEQC computes
+  // no molar volumes there (its species have no -Vm), not even water's, so log K does not depend on
+  // P; matching that is what equilibrium_llnl_50C.csv shows (tests/physics/test_chem_models.cpp).
+  c.kappa = dp > 0 && sys.llnl_t.empty() ? 1e-6 * dp / (std::log(10.0) * kGasConstant * T) : 0.0;
   std::vector<double> lk(sys.reactions.size());
   for (std::size_t r = 0; r < sys.reactions.size(); ++r) {
     const DbReaction& R = sys.reactions[r];

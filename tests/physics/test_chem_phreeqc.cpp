@@ -132,6 +132,47 @@ TEST(PhreeqcEquilibrium, Co2SolubilityAndPhAt50C) {
   std::printf("PHREEQC equilibrium grid: worst CO2 deviation %.3f %%, worst pH deviation %.4f\n", 100 * worst_co2, worst_ph);
 }
 
+// The same 24 states on llnl.dat with the Peng-Robinson constants that PHREEQC's input adds for
+// CO2(g) and H2O(g) (cases/equil_llnl.pqi, merged as extra definitions). Two PHREEQC conventions
+// matter: no pressure term in log K for a database with LLNL_AQUEOUS_MODEL_PARAMETERS (no molar
+// volumes there, not even water's), and the H2O-CO2 k_ij of Soreide & Whitson (0.19) where the
+// database has no GAS_BINARY_PARAMETERS. Before both, pH was low by up to 0.038, CO2 by 1.4 %, Ca high
+// by 6 % and y_H2O 2.5-5 times PHREEQC's. Tolerances: the issue's (0.01 pH, 0.5 % CO2 and Ca), and
+// a tenth of them, at 2-5 times the rounding of PHREEQC's printed 4-5 digits, for what this model
+// now achieves (y_H2O within 0.5 %).
+TEST(PhreeqcEquilibrium, LlnlWithPengRobinsonAt50C) {
+  ThermoDatabase db = read_phreeqc_database(kRef + "databases/llnl.dat");
+  merge_phreeqc_definitions(db, kRef + "cases/equil_llnl.pqi");
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C", "Ca"};
+  const ChemicalSystem sys = build_system(db, o);
+  const Csv c = read_csv(kRef + "cases/equilibrium_llnl_50C.csv");
+  ASSERT_EQ(c.rows.size(), 24u);
+  double worst_co2 = 0, worst_ph = 0, worst_ca = 0, worst_y = 0;
+  for (std::size_t r = 0; r < c.rows.size(); ++r) {
+    BrineRecipe rec = reference_brine(c.num(r, "P_MPa") * 1e6, c.num(r, "NaCl_molal"));
+    if (c.num(r, "calcite") > 0) rec.equilibrate_with = {"Calcite"};
+    const Brine b = make_brine(sys, rec);
+    const double co2 = std::abs(b.state.molality(sys, "CO2") / c.num(r, "mCO2_solubility") - 1.0);
+    const double dph = std::abs(b.state.ph() - c.num(r, "pH"));
+    const double dy = std::abs(b.y_h2o / c.num(r, "y_H2O") - 1.0);
+    worst_co2 = std::max(worst_co2, co2);
+    worst_ph = std::max(worst_ph, dph);
+    worst_y = std::max(worst_y, dy);
+    EXPECT_LT(co2, 0.0005) << "row " << r;
+    EXPECT_LT(dph, 0.001) << "row " << r;
+    EXPECT_LT(dy, 0.005) << "row " << r << ": y_H2O " << b.y_h2o << " vs " << c.num(r, "y_H2O");
+    if (c.num(r, "calcite") > 0) {
+      const double ca = component_totals(sys, b.state)[sys.basis_index("Ca")] / b.state.water_kg;
+      const double dca = std::abs(ca / c.num(r, "Ca_molal") - 1.0);
+      worst_ca = std::max(worst_ca, dca);
+      EXPECT_LT(dca, 0.0005) << "row " << r << ": Ca " << ca << " vs " << c.num(r, "Ca_molal");
+    }
+  }
+  std::printf("llnl.dat vs PHREEQC: worst CO2 %.4f %%, pH %.5f, Ca %.4f %%, y_H2O %.3f %%\n", 100 * worst_co2, worst_ph,
+              100 * worst_ca, 100 * worst_y);
+}
+
 // Batch calcite (A = 0.01 m2): t50, t99 and final Ca within 1 % of PHREEQC (issue tolerance).
 TEST(PhreeqcKinetics, CalciteClosedA001) {
   const ChemicalSystem sys = phreeqc_system({"Na", "Cl", "C", "Ca"});

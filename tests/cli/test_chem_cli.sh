@@ -96,4 +96,25 @@ print("KCl CO2", k["CO2_molal"], "NaCl CO2", n["CO2_molal"], "CaCl2 I", c["ionic
 PY
 msg=$("$exe" brine --molality K 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$msg" | grep -q -- "--molality 'K': expected ELEMENT=MOLALITY" || fail "bad --molality: rc $rc, $msg"
+# Pitzer (issue 13): pitzer.dat selects the model by itself; PHREEQC's state for 3 m NaCl at 50 C and
+# 20 MPa with calcite is pH 4.6535 (equilibrium_pitzer_50C.csv); the Pitzer batch example runs.
+pz="$(dirname "$inputs")/../tests/data/reference/phreeqc/databases/pitzer.dat"
+"$exe" brine --database "$pz" --components Na Cl C Ca --temperature 50degC --pressure 20MPa --nacl 3 --co2-saturated \
+  --equilibrate-with Calcite --json > "$out/pitzer.json" || fail "pitzer brine"
+$py - "$out/pitzer.json" <<'PY' || fail "pitzer brine json"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["activity_model"] == "pitzer", j.get("activity_model")
+assert abs(j["pH"] - 4.6535) < 0.001, j["pH"]
+PY
+"$exe" run "$inputs/batch_calcite_pitzer.yaml" --out "$out/pitzer_batch" --quiet || fail "pitzer batch"
+$py - "$out/pitzer_batch/summary.json" <<'PY' || fail "pitzer batch summary"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["activity_model"] == "pitzer", s["activity_model"]
+assert s["conservation"]["max_relative_element_error"] < 1e-9, s["conservation"]
+PY
+msg=$("$exe" brine --database "$pz" --components Na Cl C --activity-model pitzr 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q "activity model 'pitzr' is not known (wateq, davies, bdot, ideal, pitzer)" \
+  || fail "bad --activity-model: rc $rc, $msg"
 echo "PASS"

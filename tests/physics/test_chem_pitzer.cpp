@@ -11,37 +11,15 @@
 
 #include "chem/batch.hpp"
 #include "chem/brine.hpp"
+#include "reference_csv.hpp"
 
 using namespace rd::chem;
 
 namespace {
 const std::string kRef = std::string(REACTDEM_SHARED_DIR) + "/reference/phreeqc/";
 
-struct Csv {
-  std::vector<std::string> cols;
-  std::vector<std::vector<std::string>> rows;
-  double num(std::size_t r, const std::string& n) const {
-    for (std::size_t i = 0; i < cols.size(); ++i)
-      if (cols[i] == n) return std::stod(rows[r][i]);
-    ADD_FAILURE() << "no column " << n;
-    return NAN;
-  }
-};
-
-Csv read_csv(const std::string& f) {
-  Csv c;
-  std::ifstream in(f);
-  EXPECT_TRUE(in.good()) << f;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> v;
-    std::stringstream ss(line);
-    for (std::string t; std::getline(ss, t, ',');) v.push_back(t);
-    if (c.cols.empty()) c.cols = v;
-    else c.rows.push_back(v);
-  }
-  return c;
-}
+using rd::test::Csv;
+using rd::test::read_csv;
 
 ChemicalSystem pitzer_system() {
   SystemOptions o;

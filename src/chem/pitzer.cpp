@@ -118,7 +118,6 @@ void etheta_j(double x, double& j, double& jp) {
 PitzerModel build_pitzer_model(const PitzerData& data, const std::vector<std::string>& species,
                                const std::vector<double>& charge, const std::string& file) {
   PitzerModel m;
-  m.active = true;
   m.etheta = data.use_etheta;
   m.z = charge;
   const int ns = static_cast<int>(species.size());

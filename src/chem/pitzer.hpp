@@ -33,7 +33,6 @@ namespace rd::chem {
 /// The Pitzer parameters that concern one chemical system, by species index (structure of arrays
 /// per kind). Built once with the system; read-only afterwards.
 struct PitzerModel {
-  bool active = false;
   bool etheta = true;
   /// MacInnes scaling: the index of Cl- (-1: no scaling) and the K+ Cl- parameters (B0, B1, B2, C-phi).
   int macinnes_cl = -1;

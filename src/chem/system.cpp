@@ -136,6 +136,7 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
     throw InputError(fmt::format("{}: activity model pitzer needs a database with a PITZER block (pitzer.dat)",
                                  db.filename));
   if (opt.activity_from_database && db.llnl) sys.activity = ActivityModel::kBDot;
+  sys.pressure_log_k = !db.llnl;
   if (sys.activity == ActivityModel::kBDot) {
     if (!db.llnl || db.llnl->temperatures_c.empty() || db.llnl->dh_a.size() != db.llnl->temperatures_c.size() ||
         db.llnl->dh_b.size() != db.llnl->temperatures_c.size() || db.llnl->bdot.size() != db.llnl->temperatures_c.size())
@@ -475,8 +476,8 @@ void evaluate_conditions(const ChemicalSystem& sys, double T, double P, Conditio
   const double dp = P - kAtmosphere;
   // No pressure term for a database with LLNL_AQUEOUS_MODEL_PARAMETERS (llnl.dat): PHREEQC computes
   // no molar volumes there (its species have no -Vm), not even water's, so log K does not depend on
-  // P; matching that is what equilibrium_llnl_50C.csv shows (tests/physics/test_chem_models.cpp).
-  c.kappa = dp > 0 && sys.llnl_t.empty() ? 1e-6 * dp / (std::log(10.0) * kGasConstant * T) : 0.0;
+  // P; matching that is what equilibrium_llnl_50C.csv shows (tests/physics/test_chem_phreeqc.cpp).
+  c.kappa = dp > 0 && sys.pressure_log_k ? 1e-6 * dp / (std::log(10.0) * kGasConstant * T) : 0.0;
   std::vector<double> lk(sys.reactions.size());
   for (std::size_t r = 0; r < sys.reactions.size(); ++r) {
     const DbReaction& R = sys.reactions[r];

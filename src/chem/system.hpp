@@ -11,7 +11,8 @@
 //
 // log K(T, P, I) of a formation reaction is the sum of the database reactions it is built from, each
 //   log K(T) (analytical expression or van't Hoff, see thermo_db.hpp)
-//   - dV (P - P0) / (R T ln 10),  P0 = 1 atm, only for P > P0   (phreeqc.dat, closing notes),
+//   - dV (P - P0) / (R T ln 10),  P0 = 1 atm, only for P > P0   (phreeqc.dat, closing notes;
+//     not for databases with LLNL_AQUEOUS_MODEL_PARAMETERS, as in PHREEQC: pressure_log_k),
 // with dV from the molar volumes of the species (Redlich-type equation of Appelo, Parkhurst & Post
 // 2014, GCA 125:49, eq. 7-9, as stated at the end of phreeqc.dat):
 //   Vm = 41.84 (0.1 a1 + 100 a2/(2600 + p) + a3/(T - 228) + 1e4 a4/((2600 + p)(T - 228)))
@@ -114,6 +115,9 @@ struct ChemicalSystem {
   std::vector<double> llnl_t, llnl_a, llnl_b, llnl_bdot;
   std::array<double, 5> co2_coefs{};
   PitzerModel pitzer;  ///< the Pitzer parameters of the system's species (activity kPitzer)
+  /// log K depends on P through the molar volumes; false for a database with
+  /// LLNL_AQUEOUS_MODEL_PARAMETERS (llnl.dat), where PHREEQC computes no volumes.
+  bool pressure_log_k = true;
 
   // Element composition of the basis species, for conservation checks.
   std::vector<std::string> elements;     ///< "C", "Ca", "Cl", "H", "Na", "O", ...

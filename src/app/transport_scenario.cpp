@@ -361,7 +361,7 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
     const int nb = sys.n_basis();
     SpeciationInput in = inlet.input;
     in.totals = e.head(nb);
-    for (int j = 1; j < nb; ++j) in.totals[j] = std::max(in.totals[j], kTraceTotal);
+    floor_totals(sys, in.totals);
     in.water_moles = e[nb];
     in.charge = e[nb + 1];
     scale_state(eff_state, 1.0 / eff_state.water_kg);

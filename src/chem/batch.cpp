@@ -58,10 +58,9 @@ struct Rhs {
     // the rates are then evaluated at the trace amount (rate ~ 0). Larger deficits are errors that
     // make CVODE retry with a smaller step.
     const double allowed = 1e4 * p.atol;
-    for (int j = 1; j < in.totals.size(); ++j) {
-      if (in.totals[j] < -allowed) return false;
-      in.totals[j] = std::max(in.totals[j], kTraceTotal);
-    }
+    for (int j = 1; j < in.totals.size(); ++j)
+      if (j != p.sys->electron && in.totals[j] < -allowed) return false;
+    floor_totals(*p.sys, in.totals);
     return in.water_moles > 0.0;
   }
 
@@ -298,7 +297,7 @@ const Eigen::VectorXd& KineticCell::advance(double dt) {
     m.p.initial.water_moles += R.nu_w * m.step[k];
     m.p.minerals[static_cast<std::size_t>(R.mineral)].moles0 -= m.step[k];
   }
-  for (int j = 1; j < m.p.initial.totals.size(); ++j) m.p.initial.totals[j] = std::max(m.p.initial.totals[j], kTraceTotal);
+  floor_totals(*m.p.sys, m.p.initial.totals);
   m.state_current = false;
   return m.step;
 }

@@ -136,7 +136,7 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   // The closed system that the equilibrated brine is.
   in.totals = component_totals(sys, b.state);
   in.totals[0] = kTraceTotal;
-  for (int j = 1; j < sys.n_basis(); ++j) in.totals[j] = std::max(in.totals[j], kTraceTotal);
+  floor_totals(sys, in.totals);
   in.water_moles = water_component(sys, b.state);
   in.charge = solution_charge(sys, b.state);
   in.constraints.clear();

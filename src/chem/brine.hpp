@@ -46,9 +46,6 @@ struct Brine {
   std::vector<std::string> warnings;  ///< a model used outside its stated validity (said in every output)
 };
 
-/// Every component total is at least this (mol): a component absent from the recipe is numerically
-/// zero but keeps the Newton iteration finite.
-inline constexpr double kTraceTotal = 1e-30;
 
 Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& recipe);
 

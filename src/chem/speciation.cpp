@@ -76,6 +76,15 @@ void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i,
 }
 
 double AqueousState::ph() const { return -(ln_m[0] / kLn10 + log_gamma[0]); }
+double AqueousState::pe(const ChemicalSystem& s) const {
+  return s.electron < 0 ? std::nan("") : -ln_m[s.electron] / kLn10;
+}
+Eigen::VectorXd valence_totals(const ChemicalSystem& sys, const AqueousState& st) {
+  if (sys.valences.empty()) return Eigen::VectorXd();
+  Eigen::VectorXd m = st.ln_m.array().exp();
+  if (sys.electron >= 0) m[sys.electron] = 0.0;
+  return st.water_kg * (sys.valence_nu * m);
+}
 double AqueousState::activity_log10(int i) const { return ln_m[i] / kLn10 + log_gamma[i]; }
 double AqueousState::molality(const ChemicalSystem& s, const std::string& sp) const {
   const int i = s.species_index(sp);
@@ -190,6 +199,7 @@ struct Newton {
       }
       w.m[i] = std::exp(std::min(lnm, 300.0));
     }
+    if (sys.electron >= 0) w.m[sys.electron] = 0.0;  // e-: a master variable, not a solute
   }
 
   // Scaled residual F (and Jacobian w.J if `jac`).
@@ -218,6 +228,10 @@ struct Newton {
         const double c = sys.phase_nu(in.constraints[k].phase, j);
         target += c * x[iXi + k];
         scale = std::max(scale, std::abs(c * x[iXi + k]));
+      }
+      if (j == sys.electron) {
+        electron_row(x, target, F, jac);
+        continue;
       }
       // A component whose species all carry it with a positive coefficient is balanced in log form,
       // ln(W sum) - ln(target): well scaled over any number of orders of magnitude (a trace metal
@@ -293,6 +307,38 @@ struct Newton {
     }
   }
 
+  // The e- balance (redox): W (P - N) = target, with P and N the electrons carried by the reduced
+  // (nu_e > 0: H2, CH4, ...) and the oxidised (nu_e < 0: O2, Fe+3, ...) species, written as the log
+  // ratio  F = ln(W P + t-) - ln(W N + t+),  target = t+ - t-. Both sides are positive and move in
+  // opposite directions with ln a(e-), so Newton crosses the tens of pe units between a crude start
+  // and the solution in steps of the step limit (a linear row of exponentials moves by ~1/nu per step).
+  void electron_row(const Eigen::VectorXd& x, double target, Eigen::VectorXd& F, bool jac) {
+    const int e = sys.electron;
+    const double W = x[iW];
+    double P = 0.0, N = 0.0;
+    for (int i = 0; i < ns; ++i) {
+      const double a = w.A(e, i) * w.m[i];
+      (a > 0.0 ? P : N) += std::abs(a);
+    }
+    const double tp = std::max(target, 0.0), tn = std::max(-target, 0.0);
+    const double lp = W * P + tn, ln = W * N + tp;
+    F[e] = std::log(lp) - std::log(ln);
+    if (!jac) return;
+    w.J.row(e).setZero();
+    for (int i = 0; i < ns; ++i) {
+      const double a = w.A(e, i) * w.m[i];
+      if (a == 0.0) continue;
+      // d(A_ei m_i)/dx = A_ei m_i D_i (P collects a > 0, N collects -a for a < 0).
+      const double f = a > 0.0 ? W / lp : W / ln;  // d ln(lp) = W dP/lp; -d ln(ln) = -W dN/ln = W d(a)/ln
+      w.J.row(e).head(nb + 2) += (f * a) * w.D.row(i);
+    }
+    w.J(e, iW) = P / lp - N / ln;
+    for (int k = 0; k < nc; ++k) {
+      const double c = sys.phase_nu(in.constraints[k].phase, e);
+      w.J(e, iXi + k) = target >= 0.0 ? -c / ln : -c / lp;  // t+ = target, or t- = -target
+    }
+  }
+
   // Crude start: H+ at 1e-7, constrained components from their constraint, the others from their
   // totals, then a few Gauss-Seidel sweeps of one-dimensional mass balances and a bisection of the
   // charge balance on ln m_H+.
@@ -325,6 +371,7 @@ struct Newton {
       x[j] = std::log(std::max(in.totals[j] / x[iW], 1e-20));
       I0 += 0.5 * sys.z[j] * sys.z[j] * std::exp(x[j]);
     }
+    if (sys.electron >= 0) x[sys.electron] = -4.0 * kLn10;  // pe 4, PHREEQC's default start
     x[iI] = std::max(I0, 1e-7);
     auto from_constraints = [&]() {
       for (int j = 1; j < nb; ++j) {
@@ -338,7 +385,7 @@ struct Newton {
     };
     auto balance_components = [&]() {
       for (int j = 1; j < nb; ++j) {
-        if (fixed_by[j] >= 0 || in.totals[j] <= 0.0) continue;
+        if (fixed_by[j] >= 0 || in.totals[j] <= 0.0 || j == sys.electron) continue;
         for (int it = 0; it < 20; ++it) {  // 1-D Newton on ln m_j, the other basis species held
           species(x);
           double sum = 0.0, dsum = 0.0;
@@ -409,6 +456,15 @@ struct Newton {
         rhs[j] = dT[j] / target;  // the log-form row
         continue;
       }
+      if (j == sys.electron) {  // the log-ratio row: dF/dT = -1/(W N + t+) or -1/(W P + t-)
+        double P = 0.0, N = 0.0;
+        for (int i = 0; i < ns; ++i) {
+          const double a = w.A(j, i) * w.m[i];
+          (a > 0.0 ? P : N) += std::abs(a);
+        }
+        rhs[j] = dT[j] / (target >= 0.0 ? W * N + target : W * P - target);
+        continue;
+      }
       rhs[j] = (j == 0 ? dQ : dT[j]) / std::max({W * abs_sum, scale, 1e-30});
     }
     rhs[iW] = dTw / std::max(in.water_moles, 1e-30);
@@ -419,6 +475,7 @@ struct Newton {
     species(x, true);
     st.ln_m.resize(ns);
     for (int i = 0; i < ns; ++i) st.ln_m[i] = std::log(std::max(w.m[i], 1e-300));
+    if (sys.electron >= 0) st.ln_m[sys.electron] = x[sys.electron];  // ln a(e-) = -pe ln 10
     st.log_gamma = w.lg;
     st.ionic_strength = x[iI];
     st.ln_aw = x[iAw];
@@ -677,6 +734,11 @@ void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const
   const Eigen::VectorXd dx = out.work.lu.solve(rhs);
   x += eps * dx;
   nw.to_state(x);
+}
+
+void floor_totals(const ChemicalSystem& sys, Eigen::VectorXd& totals) {
+  for (int j = 1; j < totals.size(); ++j)
+    if (j != sys.electron) totals[j] = std::max(totals[j], kTraceTotal);
 }
 
 void scale_state(AqueousState& st, double f) {

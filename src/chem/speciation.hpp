@@ -80,9 +80,18 @@ struct AqueousState {
   bool valid = false;        ///< a converged state (usable as a warm start)
 
   double ph() const;                                          ///< -log10 a(H+)
+  double pe(const ChemicalSystem& s) const;                   ///< -log10 a(e-) (redox; NaN otherwise)
   double molality(const ChemicalSystem& s, const std::string& species) const;
   double activity_log10(int species) const;
 };
+
+/// Every component total is at least this (mol): a component absent from the recipe is numerically
+/// zero but keeps the Newton iteration finite.
+inline constexpr double kTraceTotal = 1e-30;
+/// Raises every component total to kTraceTotal, except entry 0 (H+, set by the charge balance) and
+/// the e- total of a redox system, which is signed (an oxidised solution holds fewer electrons than
+/// its basis species: Fe+3 counts -1 against Fe+2).
+void floor_totals(const ChemicalSystem& sys, Eigen::VectorXd& totals);
 
 /// Solves the speciation. Warm-starts from `state` if it is valid, else from crude guesses.
 /// Throws ModelError naming the components if it does not converge.
@@ -111,6 +120,8 @@ Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState
 Eigen::VectorXd component_totals(const ChemicalSystem& sys, const AqueousState& st);
 /// Moles of the H2O component in solution (free water plus H2O bound in the formation reactions).
 double water_component(const ChemicalSystem& sys, const AqueousState& st);
+/// Redox: moles of every element valence of ChemicalSystem::valences in solution (empty otherwise).
+Eigen::VectorXd valence_totals(const ChemicalSystem& sys, const AqueousState& st);
 /// Net charge of the solution (mol).
 double solution_charge(const ChemicalSystem& sys, const AqueousState& st);
 

@@ -35,6 +35,23 @@ std::string normalise_valence(const std::string& e) {
   if (!v.empty() && std::isdigit(static_cast<unsigned char>(v[0]))) return e.substr(0, a) + "(+" + v + ")";
   return e;
 }
+// The element of an element valence: "Fe(+3)" -> "Fe", "C(4)" -> "C", "Na" -> "Na".
+std::string element_of(const std::string& e) {
+  const auto a = e.find('(');
+  return a == std::string::npos ? e : e.substr(0, a);
+}
+
+// The valence of a master-species element name: "Fe(+3)" -> 3, "C(-4)" -> -4; false without one.
+bool valence_of(const std::string& e, double& v) {
+  const auto a = e.find('(');
+  if (a == std::string::npos || e.back() != ')') return false;
+  try {
+    v = std::stod(e.substr(a + 1, e.size() - a - 2));
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
 }  // namespace
 
 const std::vector<std::string>& activity_model_names() {
@@ -124,6 +141,70 @@ int ChemicalSystem::basis_index(const std::string& n) const {
   return -1;
 }
 
+namespace {
+// The valence of every redox-active element in every species (system.hpp, valences). An element is
+// redox-active when the database gives it master species of two or more valences; its basis species
+// has the valence of its master row (Fe+2: "Fe(+2)"), and a species formed with nu_e electrons per
+// n atoms of it has valence v_basis - nu_e/n (Fe+3: 2 + 1; CH4 from CO3-2 + 8 e-: 4 - 8).
+void redox_valences(const ThermoDatabase& db, ChemicalSystem& sys) {
+  const int nb = sys.n_basis(), ns = static_cast<int>(sys.species.size()), e = sys.electron;
+  std::vector<double> v_basis(static_cast<std::size_t>(nb), 0.0);
+  std::vector<char> active(static_cast<std::size_t>(nb), 0);
+  for (int j = 1; j < nb; ++j) {
+    if (j == e) continue;
+    const std::string el = element_of(sys.basis_element[j]);
+    int n_valences = 0;
+    for (const auto& m : db.master) {
+      double v;
+      if (element_of(m.element) != el || !valence_of(m.element, v)) continue;
+      ++n_valences;
+      if (m.species == sys.basis[j]) v_basis[static_cast<std::size_t>(j)] = v;
+    }
+    active[static_cast<std::size_t>(j)] = n_valences >= 2;
+  }
+  // (element, valence) -> row, named as the database's master rows name it where one exists.
+  std::map<std::pair<int, double>, int> row;
+  std::vector<std::vector<std::pair<int, double>>> entries;  // per row: (species, atoms)
+  auto name_of = [&](int j, double v) {
+    const std::string el = element_of(sys.basis_element[j]);
+    for (const auto& m : db.master) {
+      double w;
+      if (element_of(m.element) == el && valence_of(m.element, w) && w == v) return m.element;
+    }
+    return fmt::format("{}({:+g})", el, v);
+  };
+  for (int i = 0; i < ns; ++i) {
+    if (i == e) continue;
+    int redox_j = -1, n_active = 0;
+    for (int j = 1; j < nb; ++j)
+      if (j != e && active[static_cast<std::size_t>(j)] && sys.nu(i, j) != 0.0) {
+        redox_j = j;
+        ++n_active;
+      }
+    const double nu_e = sys.nu(i, e);
+    for (int j = 1; j < nb; ++j) {
+      if (j == e || !active[static_cast<std::size_t>(j)] || sys.nu(i, j) == 0.0) continue;
+      double v = v_basis[static_cast<std::size_t>(j)];
+      if (nu_e != 0.0) {
+        if (n_active != 1 || j != redox_j) continue;  // electrons shared by two redox elements: no split
+        v -= nu_e / sys.nu(i, j);
+      }
+      const auto key = std::make_pair(j, v);
+      auto it = row.find(key);
+      if (it == row.end()) {
+        it = row.emplace(key, static_cast<int>(sys.valences.size())).first;
+        sys.valences.push_back(name_of(j, v));
+        entries.emplace_back();
+      }
+      entries[static_cast<std::size_t>(it->second)].emplace_back(i, sys.nu(i, j));
+    }
+  }
+  sys.valence_nu = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(sys.valences.size()), ns);
+  for (std::size_t r = 0; r < entries.size(); ++r)
+    for (const auto& [i, n] : entries[r]) sys.valence_nu(static_cast<Eigen::Index>(r), i) = n;
+}
+}  // namespace
+
 ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) {
   ChemicalSystem sys;
   sys.activity = opt.activity;
@@ -155,7 +236,9 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
 
   sys.basis.push_back("H+");
   sys.basis_element.push_back("H(1)");
-  for (const auto& c : opt.components) {
+  for (const auto& c0 : opt.components) {
+    // Under redox equilibrium a component is an element: "Fe(3)" selects Fe (its master Fe+2).
+    const std::string c = opt.redox ? element_of(c0) : c0;
     const MasterSpecies* m = db.master_of(c);
     if (!m) m = db.master_of(normalise_valence(c));
     if (!m) {
@@ -166,13 +249,20 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
     }
     if (m->species == "H+" || m->species == "H2O" || m->species == "e-")
       throw InputError(fmt::format("component '{}': H and O are always in the system; list the other elements", c));
-    if (std::find(sys.basis.begin(), sys.basis.end(), m->species) != sys.basis.end())
+    if (std::find(sys.basis.begin(), sys.basis.end(), m->species) != sys.basis.end()) {
+      if (opt.redox) continue;  // Fe(2) and Fe(3) both listed: one element
       throw InputError(fmt::format("component '{}' is listed twice (its master species is {})", c, m->species));
+    }
     if (!by_name.count(m->species))
       throw InputError(fmt::format("{}: master species {} of '{}' has no SOLUTION_SPECIES reaction", db.filename,
                                    m->species, c));
     sys.basis.push_back(m->species);
     sys.basis_element.push_back(m->element);
+  }
+  if (opt.redox) {
+    sys.electron = sys.n_basis();
+    sys.basis.push_back("e-");
+    sys.basis_element.push_back("E");
   }
   const int nb = sys.n_basis();
 
@@ -291,6 +381,15 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
       case ActivityModel::kPitzer: kind = 6; break;
     }
     sys.gamma_kind[i] = kind;
+  }
+  if (sys.electron >= 0) {
+    // e- is a master variable only: no charge, no molality, no mass of its own, activity a(e-).
+    const int e = sys.electron;
+    sys.z[e] = 0.0;
+    sys.gamma_kind[e] = 3;
+    sys.nu(e, e) = 0.0;
+    sys.vm_n[e] = 0;
+    redox_valences(db, sys);
   }
   if (sys.activity == ActivityModel::kPitzer)
     sys.pitzer = build_pitzer_model(db.pitzer_data, sys.species, sys.z, db.filename);
@@ -412,7 +511,8 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
   std::map<std::string, int> el;
   std::vector<std::vector<std::pair<std::string, double>>> comp;
   for (int j = 0; j <= nb; ++j) {
-    comp.push_back(parse_formula(j < nb ? sys.basis[j] : "H2O"));
+    comp.push_back(j == sys.electron ? std::vector<std::pair<std::string, double>>{}
+                                     : parse_formula(j < nb ? sys.basis[j] : "H2O"));
     for (const auto& [e, c] : comp.back()) el.emplace(e, 0);
   }
   int k = 0;

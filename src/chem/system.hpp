@@ -50,6 +50,12 @@ std::string to_string(ActivityModel m);
 
 struct SystemOptions {
   std::vector<std::string> components;  ///< element valences besides H and O: "Na", "Cl", "C", "Ca", ...
+  /// Redox equilibrium (PHREEQC's default; Parkhurst & Appelo 2013, eq. 2-25..2-27): e- joins the basis
+  /// (pe = -log10 a(e-) is a master variable), every species whose reaction has e- is included
+  /// (Fe+3 from Fe+2, O2 and H2 from water, CH4 from carbonate), components name elements (a valence
+  /// such as "Fe(3)" selects its element), and the operational electrons (the e- component, PHREEQC's
+  /// "E") are conserved like any other component. false: every valence is its own component.
+  bool redox = false;
   std::vector<std::string> phases;      ///< phases wanted for saturation indices and equilibria (all
                                         ///< phases that can be written in the basis when empty)
   ActivityModel activity = ActivityModel::kWateq;
@@ -73,8 +79,17 @@ struct DbReaction {
 struct ChemicalSystem {
   // Basis: 0 = H+, 1.. = selected master species. H2O is separate.
   std::vector<std::string> basis;             ///< master species names ("H+", "Na+", "CO3-2", ...)
-  std::vector<std::string> basis_element;     ///< "H(1)", "Na", "C(4)", ...
+  std::vector<std::string> basis_element;     ///< "H(1)", "Na", "C(4)", ..., "E" for e- (redox)
   int n_basis() const { return static_cast<int>(basis.size()); }
+  /// Redox: the index of e- in the basis (and the species), -1 when redox is decoupled. e- carries
+  /// no mass, no charge and no molality: it enters only through the formation coefficients.
+  int electron = -1;
+  /// Redox: the element valences that species carry ("Fe(+2)", "Fe(+3)", "C(+4)", "C(-4)", ...) and
+  /// valence_nu (n_valences x n_species): atoms of the element at that valence per species, for
+  /// totals per valence (W valence_nu m). A species with two elements of several valences and e- in its
+  /// reaction has no unambiguous split and is left out of these totals.
+  std::vector<std::string> valences;
+  Eigen::MatrixXd valence_nu;
 
   // Species (the first n_basis are the basis species themselves), SoA.
   std::vector<std::string> species;

@@ -154,7 +154,7 @@ void ReactiveTransport::transport_implicit(double dt) {
   for (std::size_t i = 0; i < nc; ++i) {
     const Eigen::VectorXd u = W[i] * conc.row(static_cast<Eigen::Index>(i)).transpose();
     Eigen::VectorXd tot = u.head(nb);
-    for (int j = 1; j < nb; ++j) tot[j] = std::max(tot[j], kTraceTotal);
+    floor_totals(*p_.sys, tot);
     cells_[i]->set_solution(tot, u[nb], u[nb + 1]);
     water_[i] = W[i];
   }
@@ -266,7 +266,7 @@ void ReactiveTransport::transport(double dt) {
   }
   for (std::size_t i = 0; i < nc; ++i) {
     Eigen::VectorXd tot = u[i].head(nb);
-    for (int j = 1; j < nb; ++j) tot[j] = std::max(tot[j], kTraceTotal);
+    floor_totals(*p_.sys, tot);
     cells_[i]->set_solution(tot, u[i][nb], u[i][nb + 1]);
     water_[i] = u[i][nb + 2];
   }

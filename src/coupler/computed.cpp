@@ -62,7 +62,7 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
   const int nb = sys.n_basis();
   chem::SpeciationInput in = spec_.inlet.input;
   in.totals = e.head(nb);
-  for (int k = 1; k < nb; ++k) in.totals[k] = std::max(in.totals[k], chem::kTraceTotal);
+  chem::floor_totals(sys, in.totals);
   in.water_moles = e[nb];
   in.charge = e[nb + 1];
   chem::scale_state(effluent_state_, 1.0 / effluent_state_.water_kg);

@@ -61,7 +61,8 @@ KineticRun run_mineral(const ChemicalSystem& sys, const std::string& phase, cons
   p.atol = 1e-22;
   KineticRun out;
   out.res = run_batch(p);
-  const int ca = sys.basis_index("Ca"), fe = std::max(sys.basis_index("Fe(+3)"), sys.basis_index("Fh"));
+  const int ca = sys.basis_index("Ca");
+  const int fe = std::max({sys.basis_index("Fe(+3)"), sys.basis_index("Fh"), sys.basis_index("Fe")});
   for (const auto& r : out.res.records) {
     const Eigen::VectorXd T = component_totals(sys, r.state);
     out.t.push_back(r.t);
@@ -200,6 +201,51 @@ TEST(PhreeqcKinetics, HematiteClosedA1NoRedox) {
   const double t50 = crossing(k.t, k.fe, 0.5 * fin), rt50 = crossing(rt, rfe, 0.5 * ref);
   EXPECT_NEAR(t50, rt50, 0.02 * rt50);
   std::printf("hematite: final Fe %.5g (PHREEQC %.5g), t50 %.4g s (%.4g)\n", fin, ref, t50, rt50);
+}
+
+// The same hematite case under redox equilibrium (SystemOptions::redox: pe a master variable,
+// Fe(II)/Fe(III), O2/H2O and CH4/CO2 coupled through e-), against PHREEQC's run of it
+// (cases/kin_hematite_A1_closed_phreeqc_redox.pqi). Hematite releases Fe(III); the electrons that
+// turn part of it into Fe(II) come from water (O2), so at the end 4 m(O2) = m(Fe(II)) and pe follows
+// from Fe(III)/Fe(II). Tolerances: total Fe and Fe(III) and t50 within 2 % (the issue's, as for the
+// redox-free case); Fe(II), 700 times smaller and set by the same balance, within 5 %; pe within
+// 0.05 (PHREEQC's own end states scatter by 0.005 between output times).
+TEST(PhreeqcKinetics, HematiteClosedA1Redox) {
+  ThermoDatabase db = read_phreeqc_database(kRef + "databases/phreeqc.dat");
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C", "Fe"};
+  o.redox = true;
+  const ChemicalSystem sys = build_system(db, o);
+  ASSERT_GE(sys.electron, 0);
+  const Csv c = read_csv(kRef + "cases/kinetics_hematite_A1_closed_phreeqc_redox.csv");
+  const KineticRun k = run_mineral(sys, "Hematite", "hematite", 1.0, 1e-9, reference_times(c));
+  const auto& fin = k.res.records.back().state;
+  const Eigen::VectorXd v = valence_totals(sys, fin);
+  auto valence = [&](const std::string& name) {
+    for (std::size_t r = 0; r < sys.valences.size(); ++r)
+      if (sys.valences[r] == name) return v[static_cast<Eigen::Index>(r)] / fin.water_kg;
+    ADD_FAILURE() << "no valence " << name;
+    return std::nan("");
+  };
+  const std::size_t last = c.rows.size() - 1;
+  const double fe = component_totals(sys, fin)[sys.basis_index("Fe")] / fin.water_kg;
+  const double fe2 = valence("Fe(+2)"), fe3 = valence("Fe(+3)");
+  std::printf("hematite redox: Fe %.5g (PHREEQC %.5g), Fe(2) %.4g (%.4g), Fe(3) %.5g (%.5g), pH %.5f (%.5f), pe %.3f (%.3f)\n",
+              fe, c.num(last, "Fe_molal"), fe2, c.num(last, "Fe2_molal"), fe3, c.num(last, "Fe3_molal"), fin.ph(),
+              c.num(last, "pH"), fin.pe(sys), c.num(last, "pe"));
+  EXPECT_NEAR(fe, c.num(last, "Fe_molal"), 0.02 * c.num(last, "Fe_molal"));
+  EXPECT_NEAR(fe3, c.num(last, "Fe3_molal"), 0.02 * c.num(last, "Fe3_molal"));
+  EXPECT_NEAR(fe2, c.num(last, "Fe2_molal"), 0.05 * c.num(last, "Fe2_molal"));
+  EXPECT_NEAR(fe2 + fe3, fe, 1e-12 * fe);
+  EXPECT_NEAR(fin.pe(sys), c.num(last, "pe"), 0.05);
+  EXPECT_NEAR(fin.ph(), c.num(last, "pH"), 0.001);
+  std::vector<double> rt, rfe;
+  for (std::size_t r = 0; r < c.rows.size(); ++r) {
+    rt.push_back(c.num(r, "t_s"));
+    rfe.push_back(c.num(r, "Fe_molal"));
+  }
+  const double t50 = crossing(k.t, k.fe, 0.5 * k.fe.back()), rt50 = crossing(rt, rfe, 0.5 * rfe.back());
+  EXPECT_NEAR(t50, rt50, 0.02 * rt50);
 }
 
 // The time scale of a constant-area rate is 1/A exactly: doubling A halves t50 and t99, to the

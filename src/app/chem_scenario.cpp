@@ -72,6 +72,7 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
   const std::string act = node.choice("activity_model", models, "database");
   opts.activity_from_database = act == "database";
   if (act != "database") opts.activity = parse_activity_model(act);
+  opts.redox = node.boolean("redox", false);
   // Errors of the database files name their own file:line; those of the system's make-up are put
   // on the scenario key that chose it.
   auto chem = load_database(db, extra);
@@ -146,12 +147,20 @@ nlohmann::json solution_json(const ChemicalSystem& sys, const AqueousState& st) 
   std::vector<bool> absent(static_cast<std::size_t>(sys.n_basis()), false);
   nlohmann::json el, gone = nlohmann::json::array();
   for (int b = 1; b < sys.n_basis(); ++b) {
+    if (b == sys.electron) continue;  // the signed electron total is no element
     absent[static_cast<std::size_t>(b)] = T[b] <= 100.0 * kTraceTotal;
     el[sys.basis_element[b]] = absent[static_cast<std::size_t>(b)] ? 0.0 : T[b] / st.water_kg;
     if (absent[static_cast<std::size_t>(b)]) gone.push_back(sys.basis_element[b]);
   }
   j["molalities"] = el;
   j["absent_elements"] = gone;
+  if (sys.electron >= 0) {  // redox: pe and the molality of every element valence
+    j["pe"] = st.pe(sys);
+    nlohmann::json val;
+    const Eigen::VectorXd v = valence_totals(sys, st);
+    for (std::size_t r = 0; r < sys.valences.size(); ++r) val[sys.valences[r]] = v[static_cast<Eigen::Index>(r)] / st.water_kg;
+    j["valence_molalities"] = val;
+  }
   const double co2 = st.molality(sys, "CO2") + 2.0 * st.molality(sys, "(CO2)2");
   j["CO2_molal"] = co2;
   nlohmann::json si;
@@ -164,12 +173,13 @@ nlohmann::json solution_json(const ChemicalSystem& sys, const AqueousState& st) 
   }
   j["saturation_indices"] = si;
   nlohmann::json sp;
-  for (int i = 0; i < static_cast<int>(sys.species.size()); ++i) sp[sys.species[i]] = std::exp(st.ln_m[i]);
+  for (int i = 0; i < static_cast<int>(sys.species.size()); ++i)
+    if (i != sys.electron) sp[sys.species[i]] = std::exp(st.ln_m[i]);
   j["species_molal"] = sp;
   // PHREEQC's "Distribution of species": every species above the trace floor, most abundant first.
   std::vector<int> order;
   for (int i = 0; i < static_cast<int>(sys.species.size()); ++i)
-    if (std::exp(st.ln_m[i]) > 1e3 * kTraceTotal) order.push_back(i);
+    if (i != sys.electron && std::exp(st.ln_m[i]) > 1e3 * kTraceTotal) order.push_back(i);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return st.ln_m[a] > st.ln_m[b]; });
   nlohmann::json dist = nlohmann::json::array();
   for (int i : order)
@@ -213,6 +223,38 @@ std::string molality_column(const std::string& element) {
     e = e.substr(0, e.find('(')) + v;
   }
   return e + "_molal";
+}
+
+SolutionColumns::SolutionColumns(const ChemicalSystem& sys) : sys_(&sys) {
+  bool fe_element = false;
+  for (int b = 1; b < sys.n_basis(); ++b) {
+    if (b == sys.electron) continue;
+    names.push_back(molality_column(sys.basis_element[b]));
+    fe_element = fe_element || sys.basis_element[b] == "Fe";
+    if (sys.basis_element[b].rfind("Fe", 0) == 0) fe_basis_.push_back(b);
+  }
+  ca_missing_ = sys.basis_index("Ca") <= 0;
+  fe_sum_ = !fe_element;
+  if (ca_missing_) names.push_back("Ca_molal");
+  if (fe_sum_) names.push_back("Fe_molal");
+  for (const auto& v : sys.valences) names.push_back(molality_column(v));
+  if (sys.electron >= 0) names.push_back("pe");
+}
+
+void SolutionColumns::append(const AqueousState& st, std::vector<double>& row) const {
+  const ChemicalSystem& sys = *sys_;
+  const Eigen::VectorXd T = component_totals(sys, st);
+  for (int b = 1; b < sys.n_basis(); ++b)
+    if (b != sys.electron) row.push_back(T[b] / st.water_kg);
+  if (ca_missing_) row.push_back(0.0);
+  if (fe_sum_) {
+    double fe = 0.0;
+    for (int b : fe_basis_) fe += T[b] / st.water_kg;
+    row.push_back(fe);
+  }
+  const Eigen::VectorXd v = valence_totals(sys, st);
+  for (Eigen::Index r = 0; r < v.size(); ++r) row.push_back(v[r] / st.water_kg);
+  if (sys.electron >= 0) row.push_back(st.pe(sys));
 }
 
 std::string scenario_kind(ConfigDocument& doc) {
@@ -347,13 +389,8 @@ io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {
   const ChemicalSystem& sys = sc.chem->sys;
   const BatchProblem& p = sc.problem;
   std::vector<std::string> cols{"t_s", "pH"};
-  const int nb = sys.n_basis();
-  for (int b = 1; b < nb; ++b) {
-    cols.push_back(molality_column(sys.basis_element[b]));
-  }
-  const bool has_ca = sys.basis_index("Ca") > 0;
-  if (!has_ca) cols.push_back("Ca_molal");
-  cols.push_back("Fe_molal");
+  const SolutionColumns solution(sys);
+  cols.insert(cols.end(), solution.names.begin(), solution.names.end());
   for (const auto& m : p.minerals) cols.push_back("SI_" + m.name);
   for (const auto& m : p.minerals) cols.push_back("dissolved_" + m.name + "_mol");
   // No colons in column names: "Hematite:reductive" -> rate_Hematite_reductive_mol_s.
@@ -364,17 +401,9 @@ io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {
   }
   for (const auto& c : {"ionic_strength_molal", "water_kg", "fCO2_atm", "a_H2O"}) cols.push_back(c);
   io::Table table(cols);
-  std::vector<int> fe_basis;
-  for (int b = 1; b < nb; ++b)
-    if (sys.basis_element[b].rfind("Fe", 0) == 0) fe_basis.push_back(b);
   for (const auto& rec : res.records) {
     std::vector<double> row{rec.t, rec.state.ph()};
-    const Eigen::VectorXd T = component_totals(sys, rec.state);
-    for (int b = 1; b < nb; ++b) row.push_back(T[b] / rec.state.water_kg);
-    if (!has_ca) row.push_back(0.0);
-    double fe = 0.0;
-    for (int b : fe_basis) fe += T[b] / rec.state.water_kg;
-    row.push_back(fe);
+    solution.append(rec.state, row);
     for (const auto& m : p.minerals) row.push_back(rec.si[m.phase]);
     std::vector<double> d(p.minerals.size(), 0.0);
     for (std::size_t k = 0; k < p.reactions.size(); ++k) d[p.reactions[k].mineral] += rec.extents[static_cast<Eigen::Index>(k)];
@@ -463,6 +492,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
         {"cpu_integration_s", res.stats.cpu_integration_s},
         {"cpu_per_rhs_us", 1e6 * res.stats.cpu_integration_s / std::max<long>(res.stats.speciations, 1)}}},
       {"activity_model", to_string(sys.activity)},
+      {"redox", sys.electron >= 0},
       {"database", sc.chem->database_file},
       {"database_warnings", sc.chem->db.warnings},
       {"run", {{"wall_time_s", wall}}}};
@@ -509,6 +539,7 @@ nlohmann::json brine_report(const BrineCommand& c) {
   opts.components = components;
   opts.activity_from_database = c.activity == "database";
   if (!opts.activity_from_database) opts.activity = parse_activity_model(c.activity);
+  opts.redox = c.redox;
   const std::string db = resolve_database(c.database, "");
   if (!fs::exists(db)) throw InputError(fmt::format("--database: '{}' not found (a PHREEQC-format file, or builtin)", c.database));
   for (const auto& x : c.extra_definitions)
@@ -536,6 +567,7 @@ nlohmann::json brine_report(const BrineCommand& c) {
   j["charge_eq_per_kgw"] = b.input.charge / b.state.water_kg;
   j["database_warnings"] = chem->db.warnings;
   j["activity_model"] = to_string(chem->sys.activity);
+  j["redox"] = chem->sys.electron >= 0;
   j["warnings"] = b.warnings;
   if (c.co2_saturated)
     j["gas"] = {{"CO2_fugacity_atm", b.fugacity_co2_atm}, {"CO2_fugacity_coefficient", b.phi_co2},

@@ -58,6 +58,22 @@ void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, Batc
                         const ConfigNode* chemistry = nullptr);
 /// The history column of an element valence: "Ca" -> "Ca_molal", "Fe(+3)" -> "Fe3_molal".
 std::string molality_column(const std::string& element);
+
+/// The solution columns of every chemistry history (kinetics.csv, effluent.csv): one molality per
+/// basis element (e- left out), Ca_molal and Fe_molal where the components lack them (the fixed
+/// columns of the issues), and under redox equilibrium one molality per element valence
+/// (Fe2_molal, Fe3_molal, C4_molal, C-4_molal: chem::valence_totals) and pe. Molalities in mol/kg.
+struct SolutionColumns {
+  explicit SolutionColumns(const chem::ChemicalSystem& sys);
+  std::vector<std::string> names;
+  /// Appends this state's values, in the order of `names`.
+  void append(const chem::AqueousState& st, std::vector<double>& row) const;
+
+ private:
+  const chem::ChemicalSystem* sys_;
+  std::vector<int> fe_basis_;  ///< basis entries summed into Fe_molal (when no basis element is Fe)
+  bool ca_missing_ = false, fe_sum_ = false;
+};
 /// Reads a brine recipe section.
 chem::BrineRecipe read_brine(ConfigNode b);
 /// Reads and validates every key of a batch scenario (builds the chemical system).
@@ -79,6 +95,7 @@ struct BrineCommand {
   std::string database = "builtin";
   std::string activity = "database";
   std::string co2_model = "phreeqc";  ///< or duan_sun
+  bool redox = false;                 ///< --redox: redox equilibrium (pe a master variable)
   std::optional<double> ph;           ///< fixed pH instead of the charge balance
   /// --molality EL=VALUE: any brine (K=2.5, Cl=2.5; Ca=1, Cl=2; S(6)=0.5 ...), mol/kg water, added
   /// to --nacl's Na and Cl; an element not among `components` is added to them.

@@ -171,6 +171,8 @@ int main(int argc, char** argv) {
   cmd_brine->add_option("--activity-model", brine.activity,
                         "database (the database's own model) or one of: " + rd::join(rd::chem::activity_model_names(), ", "))
       ->capture_default_str();
+  cmd_brine->add_flag("--redox", brine.redox,
+                      "redox equilibrium: pe a master variable, valences coupled (components name elements)");
   cmd_brine->add_option("--co2-model", brine.co2_model, "phreeqc (Peng-Robinson + log K) or duan_sun")
       ->check(CLI::IsMember({"phreeqc", "duan_sun"}))
       ->capture_default_str();
@@ -356,6 +358,11 @@ int main(int argc, char** argv) {
                      j["gas"]["co2_model"].get<std::string>());
         for (const auto& [el, m] : j["molalities"].items())
           if (m.get<double>() > 0.0) fmt::print("  {:8s} {:.6g} mol/kg\n", el, m.get<double>());
+        if (j.contains("pe")) {
+          fmt::print("  pe {:.4f} (redox equilibrium)\n", j["pe"].get<double>());
+          for (const auto& [v, m] : j["valence_molalities"].items())
+            if (m.get<double>() > 0.0) fmt::print("  {:8s} {:.6g} mol/kg\n", v, m.get<double>());
+        }
         for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
         fmt::print("  {:<16s} {:>12s} {:>12s} {:>9s}\n", "species", "molality", "activity", "log_gamma");
         for (const auto& d : j["species_distribution"])

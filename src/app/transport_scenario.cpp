@@ -158,25 +158,14 @@ struct EffluentTable {
   const ChemicalSystem& sys;
   const std::vector<KineticMineral>& minerals;
   std::vector<std::string> cols{"t_s", "pore_volumes", "pH"};
-  std::vector<int> fe_basis;
-  bool has_ca = false;
-  EffluentTable(const ChemicalSystem& s, const std::vector<KineticMineral>& m) : sys(s), minerals(m) {
-    for (int b = 1; b < sys.n_basis(); ++b) cols.push_back(molality_column(sys.basis_element[b]));
-    has_ca = sys.basis_index("Ca") > 0;
-    if (!has_ca) cols.push_back("Ca_molal");
-    cols.push_back("Fe_molal");
+  SolutionColumns solution;
+  EffluentTable(const ChemicalSystem& s, const std::vector<KineticMineral>& m) : sys(s), minerals(m), solution(s) {
+    cols.insert(cols.end(), solution.names.begin(), solution.names.end());
     for (const auto& mn : minerals) cols.push_back("SI_" + mn.name);
-    for (int b = 1; b < sys.n_basis(); ++b)
-      if (sys.basis_element[b].rfind("Fe", 0) == 0) fe_basis.push_back(b);
   }
   std::vector<double> row(double t, double pv, const AqueousState& st) const {
-    const Eigen::VectorXd T = component_totals(sys, st);
     std::vector<double> r{t, pv, st.ph()};
-    for (int b = 1; b < sys.n_basis(); ++b) r.push_back(T[b] / st.water_kg);
-    if (!has_ca) r.push_back(0.0);
-    double fe = 0;
-    for (int b : fe_basis) fe += T[b] / st.water_kg;
-    r.push_back(fe);
+    solution.append(st, r);
     const Eigen::VectorXd si = saturation_indices(sys, st);
     for (const auto& mn : minerals) r.push_back(si[mn.phase]);
     return r;
@@ -319,7 +308,8 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
   const double len = nt.flow.length_walls;
   const int nslab = sc.profile_slabs, nb0 = sys.n_basis();
   std::vector<std::string> pcols{"t_s", "slab", "x_m", "pH"};
-  for (int b = 1; b < nb0; ++b) pcols.push_back(molality_column(sys.basis_element[b]));
+  for (int b = 1; b < nb0; ++b)
+    if (b != sys.electron) pcols.push_back(molality_column(sys.basis_element[b]));
   for (const auto& m : minerals) pcols.push_back("dissolved_" + m.name + "_mol");
   io::Table& prof = out.history("profiles", pcols);
   double last_profile = -1;
@@ -343,7 +333,8 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
     for (std::size_t k = 0; k < ns; ++k) {
       if (w[k] <= 0) continue;
       std::vector<double> row{rt.time(), static_cast<double>(k), x0 + (static_cast<double>(k) + 0.5) * len / nslab, ph[k] / w[k]};
-      for (int b = 1; b < nb0; ++b) row.push_back(mol[k][static_cast<std::size_t>(b)] / w[k]);
+      for (int b = 1; b < nb0; ++b)
+        if (b != sys.electron) row.push_back(mol[k][static_cast<std::size_t>(b)] / w[k]);
       for (double d : dis[k]) row.push_back(d);
       prof.append(row);
     }
@@ -421,7 +412,8 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
   pf.fields.push_back({"fluid_volume", "m3", vol});
   pf.fields.push_back({"pressure", "Pa", pres});
   pf.fields.push_back({"pH", "1", ph});
-  for (int b = 1; b < sys.n_basis(); ++b) pf.fields.push_back({molality_column(sys.basis_element[b]), "mol/kg", molal[static_cast<std::size_t>(b)]});
+  for (int b = 1; b < sys.n_basis(); ++b)
+    if (b != sys.electron) pf.fields.push_back({molality_column(sys.basis_element[b]), "mol/kg", molal[static_cast<std::size_t>(b)]});
   for (std::size_t m = 0; m < minerals.size(); ++m) pf.fields.push_back({"dissolved_" + minerals[m].name + "_mol", "mol", diss[m]});
   out.set_points(std::move(pf));
 

@@ -33,9 +33,29 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   in.totals = Eigen::VectorXd::Constant(sys.n_basis(), kTraceTotal);
   in.water_moles = r.water_kg / kWaterMolarMass;
   for (const auto& [comp, molal] : r.molalities) {
-    const int j = sys.basis_index(comp);
+    int j = sys.basis_index(comp);
+    // Redox: a valence ("Fe(3)") adds its element, and the electrons it lacks against the element's
+    // basis species (Fe(3) against Fe+2: -1 per mol) to the e- total.
+    double electrons = 0.0;
+    if (j <= 0 && sys.electron >= 0) {
+      const auto a = comp.find('(');
+      if (a != std::string::npos && comp.back() == ')') {
+        j = sys.basis_index(comp.substr(0, a));
+        double v = std::nan("");
+        try {
+          v = std::stod(comp.substr(a + 1, comp.size() - a - 2));
+        } catch (const std::exception&) {
+        }
+        const double vb = j > 0 ? sys.basis_valence[static_cast<std::size_t>(j)] : std::nan("");
+        if (j > 0 && (std::isnan(v) || std::isnan(vb)))
+          throw InputError(fmt::format("brine component '{}': {} has no valence states in this database", comp,
+                                       comp.substr(0, a)));
+        electrons = -(v - vb);
+      }
+    }
     if (j <= 0) throw InputError(fmt::format("brine component '{}' is not in chemistry.components", comp));
     in.totals[j] += molal * r.water_kg;
+    if (electrons != 0.0) in.totals[sys.electron] += electrons * molal * r.water_kg;
   }
   std::vector<PhaseConstraint> cons;
   for (const auto& m : r.equilibrate_with) cons.push_back({need_phase(sys, m, "equilibrate_with"), 0.0});

@@ -162,6 +162,9 @@ void redox_valences(const ThermoDatabase& db, ChemicalSystem& sys) {
     }
     active[static_cast<std::size_t>(j)] = n_valences >= 2;
   }
+  sys.basis_valence.assign(static_cast<std::size_t>(nb), std::nan(""));
+  for (int j = 1; j < nb; ++j)
+    if (active[static_cast<std::size_t>(j)]) sys.basis_valence[static_cast<std::size_t>(j)] = v_basis[static_cast<std::size_t>(j)];
   // (element, valence) -> row, named as the database's master rows name it where one exists.
   std::map<std::pair<int, double>, int> row;
   std::vector<std::vector<std::pair<int, double>>> entries;  // per row: (species, atoms)
@@ -389,6 +392,20 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
     sys.gamma_kind[e] = 3;
     sys.nu(e, e) = 0.0;
     sys.vm_n[e] = 0;
+    // The e- balance needs species on both sides (reduced and oxidised: H2 and O2 from water in
+    // phreeqc.dat and llnl.dat); a database without them (pitzer.dat keeps its gases uncoupled) has
+    // nothing to couple.
+    bool reduced = false, oxidised = false;
+    for (int i = 0; i < static_cast<int>(sys.species.size()); ++i) {
+      reduced = reduced || sys.nu(i, e) > 0.0;
+      oxidised = oxidised || sys.nu(i, e) < 0.0;
+    }
+    if (!reduced || !oxidised)
+      throw InputError(fmt::format("{}: redox equilibrium needs species that take up and give off electrons (such as "
+                                   "H2 and O2 from water); with components {} this database has {}; use the "
+                                   "decoupled valences (redox: false)",
+                                   db.filename, join(opt.components, ", "),
+                                   reduced || oxidised ? "only one side" : "none"));
     redox_valences(db, sys);
   }
   if (sys.activity == ActivityModel::kPitzer)

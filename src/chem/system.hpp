@@ -90,6 +90,9 @@ struct ChemicalSystem {
   /// reaction has no unambiguous split and is left out of these totals.
   std::vector<std::string> valences;
   Eigen::MatrixXd valence_nu;
+  /// Redox: the valence of each basis species' element (Fe+2: 2, CO3-2: 4), NaN where the element
+  /// has one valence only (Na+, Cl-) and for H+ and e-.
+  std::vector<double> basis_valence;
 
   // Species (the first n_basis are the basis species themselves), SoA.
   std::vector<std::string> species;

@@ -10,6 +10,7 @@
 
 #include "chem/batch.hpp"
 #include "chem/brine.hpp"
+#include "common/error.hpp"
 #include "reference_csv.hpp"
 
 using namespace rd::chem;
@@ -237,6 +238,10 @@ TEST(PhreeqcKinetics, HematiteClosedA1Redox) {
   EXPECT_NEAR(fe3, c.num(last, "Fe3_molal"), 0.02 * c.num(last, "Fe3_molal"));
   EXPECT_NEAR(fe2, c.num(last, "Fe2_molal"), 0.05 * c.num(last, "Fe2_molal"));
   EXPECT_NEAR(fe2 + fe3, fe, 1e-12 * fe);
+  // The electrons of Fe(II) come from water: Fe(II) = 4 O2 - 2 H2 - 8 CH4 (the initial brine holds
+  // ~1e-30 mol of electrons), to the Newton tolerance on the e- balance (1e-12 of its terms).
+  const double o2 = fin.molality(sys, "O2"), h2 = fin.molality(sys, "H2"), ch4 = fin.molality(sys, "CH4");
+  EXPECT_NEAR(fe2, 4 * o2 - 2 * h2 - 8 * ch4, 1e-9 * fe);
   EXPECT_NEAR(fin.pe(sys), c.num(last, "pe"), 0.05);
   EXPECT_NEAR(fin.ph(), c.num(last, "pH"), 0.001);
   std::vector<double> rt, rfe;
@@ -246,6 +251,48 @@ TEST(PhreeqcKinetics, HematiteClosedA1Redox) {
   }
   const double t50 = crossing(k.t, k.fe, 0.5 * k.fe.back()), rt50 = crossing(rt, rfe, 0.5 * rfe.back());
   EXPECT_NEAR(t50, rt50, 0.02 * rt50);
+}
+
+// Redox equilibrium against the textbook value for water in equilibrium with air: pe = 20.78 +
+// log10(p_O2/atm)/4 - pH at 25 C (Stumm & Morgan 1996, "Aquatic Chemistry", eq. 8.41), so 13.61 at
+// pH 7 and p_O2 = 0.21 atm. Tolerance 0.02: the spread of log K(O2(g) + 4 H+ + 4 e- = 2 H2O)
+// between compilations (83.1 there, 83.18 in phreeqc.dat) over 4.
+TEST(Redox, AirSaturatedWaterHasTheTextbookPe) {
+  SystemOptions o;
+  o.components = {"Na", "Cl"};
+  o.redox = true;
+  const ChemicalSystem sys = build_system(read_phreeqc_database(kRef + "databases/phreeqc.dat"), o);
+  SpeciationInput in;
+  in.temperature = 298.15;
+  in.pressure = 101325.0;
+  in.totals = Eigen::VectorXd::Constant(sys.n_basis(), kTraceTotal);
+  in.totals[sys.basis_index("Na")] = in.totals[sys.basis_index("Cl")] = 1e-3;
+  in.totals[sys.electron] = 0.0;
+  in.fixed_ph = 7.0;
+  in.constraints = {{sys.phase_index("O2(g)"), std::log10(0.21)}};
+  AqueousState st;
+  speciate(sys, in, st);
+  EXPECT_NEAR(st.ph(), 7.0, 1e-9);
+  EXPECT_NEAR(st.pe(sys), 20.78 + std::log10(0.21) / 4 - 7.0, 0.02);
+  // The oxygen dissolved: 0.21 atm x K_H(O2) = 10^-2.898 mol/(kg atm) (phreeqc.dat), 2.65e-4 mol/kg.
+  EXPECT_NEAR(st.molality(sys, "O2"), 2.65e-4, 0.02 * 2.65e-4);
+}
+
+// A database without redox couples (pitzer.dat keeps H2, O2, CH4 as uncoupled "gas" elements)
+// refuses redox equilibrium with the reason and the fix.
+TEST(Redox, RefusedWithoutRedoxCouples) {
+  SystemOptions o;
+  o.components = {"Na", "Cl", "C"};
+  o.redox = true;
+  try {
+    build_system(read_phreeqc_database(kRef + "databases/pitzer.dat"), o);
+    FAIL() << "accepted";
+  } catch (const rd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("redox equilibrium needs species that take up and give off electrons"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("redox: false"), std::string::npos) << e.what();
+  }
 }
 
 // The time scale of a constant-area rate is 1/A exactly: doubling A halves t50 and t99, to the

@@ -274,7 +274,8 @@ TEST(Redox, AirSaturatedWaterHasTheTextbookPe) {
   speciate(sys, in, st);
   EXPECT_NEAR(st.ph(), 7.0, 1e-9);
   EXPECT_NEAR(st.pe(sys), 20.78 + std::log10(0.21) / 4 - 7.0, 0.02);
-  // The oxygen dissolved: 0.21 atm x K_H(O2) = 10^-2.898 mol/(kg atm) (phreeqc.dat), 2.65e-4 mol/kg.
+  // The oxygen dissolved: 0.21 atm x K_H(O2), K_H = 10^-2.8983 mol/(kg atm) as phreeqc.dat prints it
+  // (2.65e-4 mol/kg); its analytic expression, which applies, gives 10^-2.8924 (1.4 % more): 2 %.
   EXPECT_NEAR(st.molality(sys, "O2"), 2.65e-4, 0.02 * 2.65e-4);
 }
 

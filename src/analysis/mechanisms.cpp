@@ -50,6 +50,12 @@ const std::vector<MechanismInfo> kLibrary = {
      {{"b", "kg/mol", -0.1, 0.3, 0.0, "salting-out coefficient at 25 C"},
       {"b_T", "kg/(mol K)", -2e-3, 2e-3, 0.0, "its temperature slope"}},
      {"batch", "column", "solubility"}},
+    {"activity_model_pitzer", "chemistry",
+     "the baseline's activity model itself is the wrong one for concentrated brines: the Pitzer model fits them",
+     "the Pitzer model of PHREEQC's pitzer.dat in place of the baseline's (Harvie, Moller & Weare 1984, GCA "
+     "48:723; Appelo 2015, Appl. Geochem. 55:62; src/chem/pitzer.hpp), no parameter fitted",
+     {},
+     {"solubility"}},
     {"temperature_dependence", "chemistry",
      "the rate constants' activation energies are mis-stated",
      "k(T) = k25 exp(-(Ea + dEa)/R (1/T - 1/298.15)) (Arrhenius; Palandri & Kharaka 2004, eq. 7)",
@@ -127,6 +133,9 @@ std::vector<std::string> mechanism_overrides(const MechanismInfo& m, const Scena
   } else if (id == "activity_model") {
     o.push_back(fmt::format("chemistry.extra_salting_out={{{}: {{b: {}, b_T: {}}}}}", s.salting_species, num(x[0]),
                             num(x[1])));
+  } else if (id == "activity_model_pitzer") {
+    o.push_back("chemistry.database=pitzer.dat");  // data/pitzer.dat, shipped with the program
+    o.push_back("chemistry.activity_model=database");
   } else if (id == "temperature_dependence") {
     for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.activation_energy_offset={} J/mol", p, num(x[0])));
   } else {

@@ -35,4 +35,5 @@ reactdem_warnings(reactdem)
 # database in DIR/share/reactdem, where the binary looks for them first (plotting.hpp).
 install(TARGETS reactdem RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION share/reactdem/scripts FILES_MATCHING PATTERN "plot_*.py")
-install(FILES ${PROJECT_SOURCE_DIR}/data/reactdem_co2brine.dat DESTINATION share/reactdem/data)
+install(FILES ${PROJECT_SOURCE_DIR}/data/reactdem_co2brine.dat ${PROJECT_SOURCE_DIR}/data/pitzer.dat
+        DESTINATION share/reactdem/data)

@@ -119,7 +119,7 @@ TEST(Diagnosis, NullDataNamesNothing) {
 // The real solubilities (inputs/data/measured, Hou et al. 2013): the baseline over-predicts CO2 in
 // NaCl brines by about 12 % (the issue measured +8 % on average over several data sets); the
 // diagnosis names the activity model and the salting-out term fitted on one salinity lowers the
-// held-out error on the other.
+// held-out error on the other; so does the Pitzer model (pitzer.dat), with nothing fitted.
 TEST(Diagnosis, HouSolubilitiesPointAtTheActivityModel) {
   rd::app::DiagnoseOptions d;
   d.study_file = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/diagnose/co2_solubility_hou2013.yaml";
@@ -136,4 +136,16 @@ TEST(Diagnosis, HouSolubilitiesPointAtTheActivityModel) {
     if (c["mechanism"] == "activity_model") test = c["rmse_test"].get<double>();
   EXPECT_LT(test, 0.5 * j["rmse_test_baseline"].get<double>());
   EXPECT_GT(j["recovered"]["b"].get<double>(), 0.0) << "more salting-out than the database's";
+  // The Pitzer model of pitzer.dat, with nothing fitted, is the other activity-model candidate: it
+  // lowers the held-out error too (measured: 13.6 sigma against the baseline's 22.5), less than the
+  // Setschenow term fitted on Hou's own other salinity (8.8).
+  bool pitzer = false;
+  for (const auto& c : j["candidates"])
+    if (c["mechanism"] == "activity_model_pitzer") {
+      pitzer = true;
+      EXPECT_TRUE(c["significant"].get<bool>());
+      EXPECT_LT(c["rmse_test"].get<double>(), 0.7 * j["rmse_test_baseline"].get<double>());
+      EXPECT_GT(c["rmse_test"].get<double>(), test);
+    }
+  EXPECT_TRUE(pitzer) << "the Pitzer candidate was not tried";
 }

@@ -250,7 +250,14 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   nlohmann::json prov = provenance(threads, opt.command_line, doc->text());
   if (opt.resume) prov["resumes"] = ckpt.resumes + 1;
   RunOutput out(opt.out, doc->effective(), prov);
-  out.set_input_warnings(doc->warnings(), opt.quiet);
+  if (sc.computed) {  // the brines' own warnings (a model outside its range), as the run will make them
+    const chem::ChemicalSystem& sys = sc.kin.chem->sys;
+    out.set_input_warnings(with_brine_warnings(doc->warnings(), chem::make_brine(sys, sc.kin.brine),
+                                               chem::make_brine(sys, sc.initial)),
+                           opt.quiet);
+  } else {
+    out.set_input_warnings(doc->warnings(), opt.quiet);
+  }
   out.set_vtp(sc.base.output.vtp);
   RunControl control(sc.base.output.checkpoint_interval, opt.time_limit);
   // Whether the run can resume is the chemistry's to say (ChemistryModel::checkpointable; the

@@ -257,6 +257,12 @@ void SolutionColumns::append(const AqueousState& st, std::vector<double>& row) c
   if (sys.electron >= 0) row.push_back(st.pe(sys));
 }
 
+std::vector<std::string> with_brine_warnings(std::vector<std::string> warnings, const Brine& inlet, const Brine& initial) {
+  for (const auto& w : inlet.warnings) warnings.push_back("inlet brine: " + w);
+  for (const auto& w : initial.warnings) warnings.push_back("initial brine: " + w);
+  return warnings;
+}
+
 std::string scenario_kind(ConfigDocument& doc) {
   return doc.root().choice("scenario", kScenarioKinds, "compression");
 }

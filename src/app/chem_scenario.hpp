@@ -102,6 +102,11 @@ struct BrineCommand {
   std::vector<std::string> molalities;
   std::vector<std::string> extra_definitions;  ///< --extra-definitions FILE (PHREEQC data blocks)
 };
+/// The input warnings of a run plus its inlet and initial brines' (chem::Brine::warnings: a model used
+/// outside its stated range), prefixed "inlet brine: " and "initial brine: ".
+std::vector<std::string> with_brine_warnings(std::vector<std::string> warnings, const chem::Brine& inlet,
+                                             const chem::Brine& initial);
+
 /// `reactdem brine`: the equilibrium state as JSON.
 nlohmann::json brine_report(const BrineCommand& cmd);
 

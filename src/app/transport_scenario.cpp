@@ -457,7 +457,7 @@ nlohmann::json run_transport_scenario(const RunOptions& opt) {
   const Brine inlet = make_brine(sys, sc.kin.brine);
   const Brine init = make_brine(sys, sc.initial);
   RunOutput out(opt.out, doc->effective(), provenance(1, opt.command_line, doc->text()));
-  out.set_input_warnings(doc->warnings(), opt.quiet);
+  out.set_input_warnings(with_brine_warnings(doc->warnings(), inlet, init), opt.quiet);
   nlohmann::json summary = sc.kind == "chain" ? run_chain(sc, inlet, init, out, opt.quiet) : run_sample(sc, inlet, init, out, opt);
   summary["scenario"] = "transport";
   summary["split"] = sc.strang ? "strang" : "lie";

@@ -165,7 +165,32 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   closed.xi.resize(0);
   speciate(sys, in, closed);
   b.state = closed;
+  for (auto& w : activity_model_warnings(sys, b.state)) b.warnings.push_back(std::move(w));
   return b;
+}
+
+std::vector<std::string> activity_model_warnings(const ChemicalSystem& sys, const AqueousState& st) {
+  std::vector<std::string> w;
+  const double I = st.ionic_strength, T = st.cond.temperature, P = st.cond.pressure;
+  switch (sys.activity) {
+    case ActivityModel::kWateq:
+    case ActivityModel::kDavies:
+    case ActivityModel::kBDot:
+      if (I > 1.01)  // 1 mol/kg and what CO2 adds to a 1 mol/kg NaCl brine (I = 1.001) pass
+        w.push_back(fmt::format("activity model {} used at ionic strength {:.2f} mol/kg; ion-association models are "
+                                "stated up to about seawater's 0.7 mol/kg (Parkhurst & Appelo 2013; Wolery 1992): "
+                                "use pitzer.dat for concentrated brines",
+                                to_string(sys.activity), I));
+      break;
+    case ActivityModel::kPitzer:
+      if (T < 273.15 || T > 473.15 || P > 1000.0 * kAtmosphere)
+        w.push_back(fmt::format("activity model pitzer used at {:.1f} K and {:.3g} Pa, outside pitzer.dat's 0-200 C and "
+                                "1-1000 atm (Appelo 2015)", T, P));
+      break;
+    case ActivityModel::kIdeal:
+      break;
+  }
+  return w;
 }
 
 }  // namespace rd::chem

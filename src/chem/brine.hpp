@@ -49,4 +49,12 @@ struct Brine {
 
 Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& recipe);
 
+/// Warnings for an activity model used outside its stated range at this solution (each names the
+/// model, the value, the range and its source); empty inside it. The ion-association models
+/// (wateq, davies, bdot) are stated up to about seawater's ionic strength (0.7 mol/kg: Parkhurst &
+/// Appelo 2013, "Aqueous Models"; Wolery 1992 for B-dot): warned above 1 mol/kg (1.01, so that a
+/// 1 mol/kg NaCl brine with its CO2, I = 1.001, passes). Pitzer on
+/// pitzer.dat: 0-200 C and 1-1000 atm (Appelo 2015, Appl. Geochem. 55:62, its title).
+std::vector<std::string> activity_model_warnings(const ChemicalSystem& sys, const AqueousState& st);
+
 }  // namespace rd::chem

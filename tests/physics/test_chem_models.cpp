@@ -114,7 +114,7 @@ TEST(ChemModels, DuanPhiIsContinuousAcrossTheWholeRange) {
 }
 
 // Duan & Sun outside its stated range (ionic strength above 4.3 mol/kg) is said, never silent;
-// inside it nothing is said.
+// inside it nothing is said. So are the activity models outside theirs (chem::activity_model_warnings).
 TEST(DuanSun, WarnsOutsideItsValidity) {
   SystemOptions o;
   o.components = {"Na", "Cl", "C", "Ca"};
@@ -126,8 +126,19 @@ TEST(DuanSun, WarnsOutsideItsValidity) {
   EXPECT_TRUE(make_brine(sys, rec).warnings.empty());
   rec.molalities = {{"Na", 5.0}, {"Cl", 5.0}};
   const Brine b = make_brine(sys, rec);
-  ASSERT_EQ(b.warnings.size(), 1u);
+  // Duan & Sun's own range, and phreeqc.dat's activity model (stated to seawater's ionic strength).
+  ASSERT_EQ(b.warnings.size(), 2u);
   EXPECT_NE(b.warnings[0].find("above its validated 4.3 mol/kg"), std::string::npos) << b.warnings[0];
+  EXPECT_NE(b.warnings[1].find("activity model wateq used at ionic strength 5.00 mol/kg"), std::string::npos)
+      << b.warnings[1];
+  // The Pitzer model has no such limit in ionic strength; outside 0-200 C it warns.
+  const ChemicalSystem pz = build_system(read_phreeqc_database(kDb + "pitzer.dat"), o);
+  EXPECT_TRUE(make_brine(pz, rec).warnings.size() == 1u) << "only Duan & Sun's";
+  rec.co2_model = "phreeqc";
+  rec.temperature = 483.15;
+  const Brine hot = make_brine(pz, rec);
+  ASSERT_EQ(hot.warnings.size(), 1u);
+  EXPECT_NE(hot.warnings[0].find("outside pitzer.dat's 0-200 C and 1-1000 atm"), std::string::npos) << hot.warnings[0];
 }
 
 // A trace component never makes a solve fail: on llnl.dat, CO2-saturated 1.5-3 mol/kg NaCl at

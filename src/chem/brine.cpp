@@ -37,21 +37,14 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
     // Redox: a valence ("Fe(3)") adds its element, and the electrons it lacks against the element's
     // basis species (Fe(3) against Fe+2: -1 per mol) to the e- total.
     double electrons = 0.0;
-    if (j <= 0 && sys.electron >= 0) {
-      const auto a = comp.find('(');
-      if (a != std::string::npos && comp.back() == ')') {
-        j = sys.basis_index(comp.substr(0, a));
-        double v = std::nan("");
-        try {
-          v = std::stod(comp.substr(a + 1, comp.size() - a - 2));
-        } catch (const std::exception&) {
-        }
-        const double vb = j > 0 ? sys.basis_valence[static_cast<std::size_t>(j)] : std::nan("");
-        if (j > 0 && (std::isnan(v) || std::isnan(vb)))
-          throw InputError(fmt::format("brine component '{}': {} has no valence states in this database", comp,
-                                       comp.substr(0, a)));
-        electrons = -(v - vb);
-      }
+    double v = 0.0;
+    if (j <= 0 && sys.electron >= 0 && valence_of(comp, v)) {
+      j = sys.basis_index(element_of(comp));
+      const double vb = j > 0 ? sys.basis_valence[static_cast<std::size_t>(j)] : std::nan("");
+      if (j > 0 && std::isnan(vb))
+        throw InputError(fmt::format("brine component '{}': {} has no valence states in this database", comp,
+                                     element_of(comp)));
+      electrons = -(v - vb);
     }
     if (j <= 0) throw InputError(fmt::format("brine component '{}' is not in chemistry.components", comp));
     in.totals[j] += molal * r.water_kg;

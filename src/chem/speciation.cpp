@@ -312,14 +312,20 @@ struct Newton {
   // ratio  F = ln(W P + t-) - ln(W N + t+),  target = t+ - t-. Both sides are positive and move in
   // opposite directions with ln a(e-), so Newton crosses the tens of pe units between a crude start
   // and the solution in steps of the step limit (a linear row of exponentials moves by ~1/nu per step).
+  // Electrons held by the reduced species (P) and missing in the oxidised ones (N), per kg (mol).
+  void electron_sides(double& P, double& N) const {
+    P = N = 0.0;
+    for (int i = 0; i < ns; ++i) {
+      const double a = w.A(sys.electron, i) * w.m[i];
+      (a > 0.0 ? P : N) += std::abs(a);
+    }
+  }
+
   void electron_row(const Eigen::VectorXd& x, double target, Eigen::VectorXd& F, bool jac) {
     const int e = sys.electron;
     const double W = x[iW];
-    double P = 0.0, N = 0.0;
-    for (int i = 0; i < ns; ++i) {
-      const double a = w.A(e, i) * w.m[i];
-      (a > 0.0 ? P : N) += std::abs(a);
-    }
+    double P, N;
+    electron_sides(P, N);
     const double tp = std::max(target, 0.0), tn = std::max(-target, 0.0);
     const double lp = W * P + tn, ln = W * N + tp;
     F[e] = std::log(lp) - std::log(ln);
@@ -457,11 +463,8 @@ struct Newton {
         continue;
       }
       if (j == sys.electron) {  // the log-ratio row: dF/dT = -1/(W N + t+) or -1/(W P + t-)
-        double P = 0.0, N = 0.0;
-        for (int i = 0; i < ns; ++i) {
-          const double a = w.A(j, i) * w.m[i];
-          (a > 0.0 ? P : N) += std::abs(a);
-        }
+        double P, N;
+        electron_sides(P, N);
         rhs[j] = dT[j] / (target >= 0.0 ? W * N + target : W * P - target);
         continue;
       }

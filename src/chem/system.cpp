@@ -35,24 +35,25 @@ std::string normalise_valence(const std::string& e) {
   if (!v.empty() && std::isdigit(static_cast<unsigned char>(v[0]))) return e.substr(0, a) + "(+" + v + ")";
   return e;
 }
-// The element of an element valence: "Fe(+3)" -> "Fe", "C(4)" -> "C", "Na" -> "Na".
+}  // namespace
+
 std::string element_of(const std::string& e) {
   const auto a = e.find('(');
   return a == std::string::npos ? e : e.substr(0, a);
 }
 
-// The valence of a master-species element name: "Fe(+3)" -> 3, "C(-4)" -> -4; false without one.
 bool valence_of(const std::string& e, double& v) {
   const auto a = e.find('(');
   if (a == std::string::npos || e.back() != ')') return false;
   try {
-    v = std::stod(e.substr(a + 1, e.size() - a - 2));
+    std::size_t used = 0;
+    const std::string t = e.substr(a + 1, e.size() - a - 2);
+    v = std::stod(t, &used);
+    return used == t.size();
   } catch (const std::exception&) {
     return false;
   }
-  return true;
 }
-}  // namespace
 
 const std::vector<std::string>& activity_model_names() {
   static const std::vector<std::string> names{"wateq", "davies", "bdot", "ideal", "pitzer"};

@@ -180,6 +180,11 @@ void update_log_k(const ChemicalSystem& sys, double ionic_strength, Conditions& 
 void evaluate_conditions(const ChemicalSystem& sys, double temperature, double pressure, double ionic_strength,
                          Conditions& out);
 
+/// The element of an element valence: "Fe(+3)" -> "Fe", "C(4)" -> "C", "Na" -> "Na".
+std::string element_of(const std::string& element_valence);
+/// The valence of an element valence: "Fe(+3)" -> 3, "C(-4)" -> -4, "Fe(3)" -> 3; false without one.
+bool valence_of(const std::string& element_valence, double& valence);
+
 /// Element counts of a formula ("CaHCO3+", "(CO2)2", "Fe2(OH)2+4"); the charge suffix is ignored.
 std::vector<std::pair<std::string, double>> parse_formula(const std::string& formula);
 

@@ -1,12 +1,12 @@
 # Batch dissolution of calcite in a CO2-saturated 3 mol/kg NaCl brine at 50 C and 10 MPa on
 # PHREEQC's pitzer.dat (the Pitzer activity model, src/chem/pitzer.hpp; the database as shipped
-# with PHREEQC 3, tests/data/reference/phreeqc/databases/, public domain). The equilibria of this
+# with PHREEQC 3, data/pitzer.dat, public domain). The equilibria of this
 # model match PHREEQC's to 0.0004 pH and 0.006 % CO2 (tests/physics/test_chem_pitzer.cpp).
 # Run: reactdem run inputs/chem/batch_calcite_pitzer.yaml --out out/batch_calcite_pitzer
 scenario: batch
 title: calcite in CO2-saturated 3 m NaCl brine, Pitzer model, closed system
 chemistry:
-  database: ../../tests/data/reference/phreeqc/databases/pitzer.dat
+  database: pitzer.dat       # data/pitzer.dat, shipped with the program
   components: [Na, Cl, C, Ca]
 brine:
   temperature: 50 degC

@@ -551,6 +551,15 @@ nlohmann::json brine_report(const BrineCommand& c) {
   for (const auto& x : c.extra_definitions)
     if (!fs::exists(x)) throw InputError(fmt::format("--extra-definitions: '{}' not found", x));
   const auto chem = load_database(db, c.extra_definitions);
+  std::vector<std::string> dropped;
+  if (!c.components_given) {
+    std::vector<std::string> kept;
+    for (const auto& comp : opts.components) {
+      const bool in_recipe = std::any_of(recipe.begin(), recipe.end(), [&](const auto& x) { return x.first == comp; });
+      (find_master(chem->db, comp, opts.redox) || in_recipe ? kept : dropped).push_back(comp);
+    }
+    opts.components = kept;
+  }
   chem->sys = build_system(chem->db, opts);
   BrineRecipe r;
   r.temperature = c.temperature;
@@ -574,6 +583,7 @@ nlohmann::json brine_report(const BrineCommand& c) {
   j["database_warnings"] = chem->db.warnings;
   j["activity_model"] = to_string(chem->sys.activity);
   j["redox"] = chem->sys.electron >= 0;
+  j["dropped_components"] = dropped;
   j["warnings"] = b.warnings;
   if (c.co2_saturated)
     j["gas"] = {{"CO2_fugacity_atm", b.fugacity_co2_atm}, {"CO2_fugacity_coefficient", b.phi_co2},

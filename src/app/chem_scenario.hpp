@@ -92,6 +92,9 @@ struct BrineCommand {
   bool co2_saturated = false;
   std::vector<std::string> equilibrate_with;
   std::vector<std::string> components{"Na", "Cl", "C", "Ca", "Mg", "Fe(3)"};
+  /// --components was given: every one must exist. Otherwise the defaults the database lacks
+  /// (pitzer.dat has no Fe(3)) are left out, and `dropped_components` in the JSON names them.
+  bool components_given = false;
   std::string database = "builtin";
   std::string activity = "database";
   std::string co2_model = "phreeqc";  ///< or duan_sun

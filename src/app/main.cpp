@@ -167,7 +167,8 @@ int main(int argc, char** argv) {
   cmd_brine->add_flag("--co2-saturated", brine.co2_saturated, "saturate with a CO2-H2O gas at the pressure (Peng-Robinson)");
   cmd_brine->add_option("--equilibrate-with", brine.equilibrate_with, "mineral brought to equilibrium (repeatable)");
   cmd_brine->add_option("--database", brine.database, "PHREEQC-format database (default: builtin)")->capture_default_str();
-  cmd_brine->add_option("--components", brine.components, "element valences besides H and O")->capture_default_str();
+  auto* components_opt =
+      cmd_brine->add_option("--components", brine.components, "element valences besides H and O")->capture_default_str();
   cmd_brine->add_option("--activity-model", brine.activity,
                         "database (the database's own model) or one of: " + rd::join(rd::chem::activity_model_names(), ", "))
       ->capture_default_str();
@@ -345,6 +346,7 @@ int main(int argc, char** argv) {
       brine.temperature = *T;
       brine.pressure = *P;
       if (std::isnan(brine_ph) || brine_ph > -99.0) brine.ph = brine_ph;
+      brine.components_given = components_opt->count() > 0;
       const nlohmann::json j = rd::app::brine_report(brine);
       if (brine_json) {
         std::cout << j.dump(2) << "\n";
@@ -364,6 +366,9 @@ int main(int argc, char** argv) {
             if (m.get<double>() > 0.0) fmt::print("  {:8s} {:.6g} mol/kg\n", v, m.get<double>());
         }
         for (const auto& w : j["warnings"]) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
+        if (!j["dropped_components"].empty())
+          fmt::print(stderr, "note: default components not in {}: {} (left out)\n", j["database"].get<std::string>(),
+                     rd::join(j["dropped_components"].get<std::vector<std::string>>(), ", "));
         fmt::print("  {:<16s} {:>12s} {:>12s} {:>9s}\n", "species", "molality", "activity", "log_gamma");
         for (const auto& d : j["species_distribution"])
           fmt::print("  {:<16s} {:>12.4e} {:>12.4e} {:>9.4f}\n", d["species"].get<std::string>(), d["molality"].get<double>(),

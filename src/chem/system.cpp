@@ -209,6 +209,13 @@ void redox_valences(const ThermoDatabase& db, ChemicalSystem& sys) {
 }
 }  // namespace
 
+const MasterSpecies* find_master(const ThermoDatabase& db, const std::string& component, bool redox) {
+  // Under redox equilibrium a component is an element: "Fe(3)" selects Fe (its master Fe+2).
+  const std::string c = redox ? element_of(component) : component;
+  const MasterSpecies* m = db.master_of(c);
+  return m ? m : db.master_of(normalise_valence(c));
+}
+
 ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) {
   ChemicalSystem sys;
   sys.activity = opt.activity;
@@ -241,10 +248,8 @@ ChemicalSystem build_system(const ThermoDatabase& db, const SystemOptions& opt) 
   sys.basis.push_back("H+");
   sys.basis_element.push_back("H(1)");
   for (const auto& c0 : opt.components) {
-    // Under redox equilibrium a component is an element: "Fe(3)" selects Fe (its master Fe+2).
     const std::string c = opt.redox ? element_of(c0) : c0;
-    const MasterSpecies* m = db.master_of(c);
-    if (!m) m = db.master_of(normalise_valence(c));
+    const MasterSpecies* m = find_master(db, c0, opt.redox);
     if (!m) {
       std::vector<std::string> names;
       for (const auto& x : db.master) names.push_back(x.element);

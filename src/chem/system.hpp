@@ -180,6 +180,10 @@ void update_log_k(const ChemicalSystem& sys, double ionic_strength, Conditions& 
 void evaluate_conditions(const ChemicalSystem& sys, double temperature, double pressure, double ionic_strength,
                          Conditions& out);
 
+/// The master species a component names (as build_system reads it: "Fe(3)" is "Fe(+3)"; under redox
+/// the element's), or nullptr when the database has none.
+const MasterSpecies* find_master(const ThermoDatabase& db, const std::string& component, bool redox);
+
 /// The element of an element valence: "Fe(+3)" -> "Fe", "C(4)" -> "C", "Na" -> "Na".
 std::string element_of(const std::string& element_valence);
 /// The valence of an element valence: "Fe(+3)" -> 3, "C(-4)" -> -4, "Fe(3)" -> 3; false without one.

@@ -107,6 +107,15 @@ j = json.load(open(sys.argv[1]))
 assert j["activity_model"] == "pitzer", j.get("activity_model")
 assert abs(j["pH"] - 4.6535) < 0.001, j["pH"]
 PY
+# Without --components, the defaults pitzer.dat lacks (Fe(3)) are left out and named; given ones must exist.
+"$exe" brine --database pitzer.dat --nacl 3 --json > "$out/pitzer_default.json" 2>/dev/null || fail "pitzer brine, default components"
+$py - "$out/pitzer_default.json" <<'PY' || fail "pitzer dropped_components"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["dropped_components"] == ["Fe(3)"], j["dropped_components"]
+PY
+msg=$("$exe" brine --database pitzer.dat --components Na Cl 'Fe(3)' 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q "component 'Fe(3)' has no SOLUTION_MASTER_SPECIES entry" || fail "given component: rc $rc, $msg"
 "$exe" run "$inputs/batch_calcite_pitzer.yaml" --out "$out/pitzer_batch" --quiet || fail "pitzer batch"
 $py - "$out/pitzer_batch/summary.json" <<'PY' || fail "pitzer batch summary"
 import json, sys

@@ -33,6 +33,16 @@ void g_functions(double x, double& g, double& gp) {
   gp = -2.0 * (1.0 - (1.0 + x + 0.5 * x2) * e) / x2;
 }
 
+// B = beta0 + beta1 g(alpha1 sqrt I) + beta2 g(alpha2 sqrt I) and B' = dB/dI (HMW 1984 eq. 5, 7),
+// at s = sqrt(I); B' is 0 at I = 0, where m_c m_a B' vanishes anyway.
+void b_terms(double b0, double b1, double b2, double alpha1, double alpha2, double s, double& B, double& Bp) {
+  double g1, gp1, g2, gp2;
+  g_functions(alpha1 * s, g1, gp1);
+  g_functions(alpha2 * s, g2, gp2);
+  B = b0 + b1 * g1 + b2 * g2;
+  Bp = s > 0.0 ? (b1 * gp1 + b2 * gp2) / (s * s) : 0.0;
+}
+
 // Sign class of a charge: +1 cation, -1 anion, 0 neutral.
 int sign_of(double z) { return z > 0 ? 1 : (z < 0 ? -1 : 0); }
 }  // namespace
@@ -293,16 +303,14 @@ double pitzer_activity(const PitzerModel& m, const PitzerCoefficients& c, double
   const bool charged = I > 1e-300;
   // Debye-Hueckel term f(I) and df/dI.
   double g = -a_phi * 4.0 * I / kB * std::log1p(kB * s);
-  double dg_di = -a_phi * 4.0 / kB * (std::log1p(kB * s) + 0.5 * kB * s / (1.0 + kB * s));
+  const double f_prime = -a_phi * 4.0 / kB * (std::log1p(kB * s) + 0.5 * kB * s / (1.0 + kB * s));
+  double dg_di = f_prime;
   double dg_dz = 0.0;
   // Cation-anion: 2 B + Z C.
   for (std::size_t p = 0; p < m.ca_c.size(); ++p) {
     const int ic = m.ca_c[p], ia = m.ca_a[p];
-    double g1, gp1, g2, gp2;
-    g_functions(m.alpha1[p] * s, g1, gp1);
-    g_functions(m.alpha2[p] * s, g2, gp2);
-    const double B = c.b0[p] + c.b1[p] * g1 + c.b2[p] * g2;
-    const double Bp = charged ? (c.b1[p] * gp1 + c.b2[p] * gp2) / I : 0.0;
+    double B, Bp;
+    b_terms(c.b0[p], c.b1[p], c.b2[p], m.alpha1[p], m.alpha2[p], s, B, Bp);
     const double C = c.cphi[p] / (2.0 * std::sqrt(std::abs(m.z[ic] * m.z[ia])));
     const double mm = mol[ic] * mol[ia], t = 2.0 * B + Z * C;
     g += mm * t;
@@ -366,12 +374,9 @@ double pitzer_activity(const PitzerModel& m, const PitzerCoefficients& c, double
   if (m.macinnes_cl >= 0 && charged) {
     // ln gamma+-KCl in pure KCl at this ionic strength (alpha1 = 2: a 1-1 salt), then the shift.
     const double mk = I;
-    double g1, gp1, g2, gp2;
-    g_functions(2.0 * s, g1, gp1);
-    g_functions(12.0 * s, g2, gp2);
-    const double B = c.kcl[0] + c.kcl[1] * g1 + c.kcl[2] * g2, Bp = (c.kcl[1] * gp1 + c.kcl[2] * gp2) / I;
-    const double dh = -a_phi * 2.0 / kB * (std::log1p(kB * s) + 0.5 * kB * s / (1.0 + kB * s));
-    const double ln_kcl = dh + 2.0 * mk * B + mk * mk * Bp + 1.5 * mk * mk * c.kcl[3];
+    double B, Bp;
+    b_terms(c.kcl[0], c.kcl[1], c.kcl[2], 2.0, 12.0, s, B, Bp);
+    const double ln_kcl = 0.5 * f_prime + 2.0 * mk * B + mk * mk * Bp + 1.5 * mk * mk * c.kcl[3];
     const double shift = lng[m.macinnes_cl] - ln_kcl;
     for (int i = 0; i < ns; ++i) lng[i] += m.z[i] * shift;
   }

@@ -666,10 +666,7 @@ bool speciate_once(const ChemicalSystem& sys, const SpeciationInput& in, Aqueous
     int it = nw.solve(x);
     if (!nw.pitzer || it < 0) return it;
     for (int k = 1; k <= kPitzerMaxIter; ++k) {
-      if (nw.update_pitzer(x) < kPitzerTol) {
-        st.work.pz_iterations = k;
-        return it;
-      }
+      if (nw.update_pitzer(x) < kPitzerTol) return it;
       const int more = nw.solve(x);
       if (more < 0) return -1;
       it += more;

@@ -61,7 +61,6 @@ struct SpeciationWorkspace {
   /// less than 1e-12 (speciation.cpp, speciate_once).
   Eigen::VectorXd pz_lng, pz_new;
   double pz_ln_aw = 0.0;
-  int pz_iterations = 0;       ///< outer (activity) iterations of the last Pitzer solve
 };
 
 /// The converged state of one solution.

@@ -260,8 +260,8 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   }
   out.set_vtp(sc.base.output.vtp);
   RunControl control(sc.base.output.checkpoint_interval, opt.time_limit);
-  // Whether the run can resume is the chemistry's to say (ChemistryModel::checkpointable; the
-  // pore-network chemistry, with CVODE and transport state per cell, cannot yet): set once it is made.
+  // Whether the run can resume is the chemistry's to say (ChemistryModel::checkpointable): set once
+  // it is made.
   bool resumable = false;
   std::string resume_hint;
   Progress progress(opt.quiet, opt.out / "run.log");
@@ -342,7 +342,11 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   if (opt.resume) {
     progress.note(fmt::format("resumed from {}/{} (resume {})", opt.out.string(), kCheckpointFile, ckpt.resumes + 1));
     engine.restore(ckpt.altered);
-    model = make_chemistry(engine);  // then its state from the checkpoint
+    {  // the model as it was made (from the sample at the alteration's start), then its state
+      dem::DemEngine start(sc.base.dem);
+      start.restore(ckpt.chemistry_engine);
+      model = make_chemistry(start);
+    }
     made();
     if (!resumable) throw InputError(resume_hint);
     model->load(ckpt.chemistry);
@@ -353,6 +357,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
   } else {
     const dem::RelaxStats consolidation = coupler::apply_path(engine, sc.spec.path, sc.spec.relax);
     model = make_chemistry(engine);
+    ckpt.chemistry_engine = engine.checkpoint();
     made();
     run.begin(engine, *model, consolidation, observe, probe);
     save();  // the sample on its path: a run killed in its first steps keeps it

@@ -13,7 +13,7 @@ namespace rd::app {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr const char* kTag = "RDRUNCKPT1";
+constexpr const char* kTag = "RDRUNCKPT2";  // 2: chemistry_engine
 
 template <class A, class C> void io_run(A& a, C& c) {
   a.io("kind", c.kind);
@@ -40,6 +40,7 @@ template <class A, class C> void io_run(A& a, C& c) {
   a.io("altered", c.altered);
   a.io("alteration", c.alteration);
   a.io("chemistry", c.chemistry);
+  a.io("chemistry_engine", c.chemistry_engine);
   a.io("last_snap", c.last_snap);
   a.io("before_json", c.before_json);
   a.io("wall_before", c.wall_before);

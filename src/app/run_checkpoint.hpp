@@ -1,6 +1,6 @@
 // reactdem: the run checkpoint (OUT/checkpoint.bin) and the output folder's life cycle.
 //
-// A compression, triaxial or (prescribed-chemistry) alteration run writes checkpoint.bin (atomically) right after its sample is
+// A compression, triaxial or alteration run (prescribed or computed chemistry) writes checkpoint.bin (atomically) right after its sample is
 // built and then every output.checkpoint_interval of wall time, on SIGINT/SIGTERM and at
 // --time-limit; `reactdem run --resume OUT` continues from it and ends bit for bit where the
 // uninterrupted run would have (tests/cli/test_resume_cli.sh). The file holds the scenario text
@@ -46,6 +46,10 @@ struct RunCheckpoint {
   std::vector<char> altered;          ///< engine checkpoint of the altered sample
   std::vector<char> alteration;       ///< coupler::AlterationRun::save()
   std::vector<char> chemistry;        ///< the chemistry model's state (ChemistryModel::save)
+  /// Engine checkpoint of the sample the chemistry model was made from (the alteration's start):
+  /// a resumed run makes the model from it again (the pore network of that geometry), then loads
+  /// its state.
+  std::vector<char> chemistry_engine;
   double last_snap = -1.0;            ///< time of the last snapshot (s)
   std::string before_json;            ///< stage 2: the finished unaltered series (series_json)
   double wall_before = 0.0;           ///< wall time of the earlier processes (s)

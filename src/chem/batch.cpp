@@ -11,6 +11,8 @@
 #include <map>
 
 #include "chem/brine.hpp"
+#include "chem/state_io.hpp"
+#include "common/archive.hpp"
 #include "common/error.hpp"
 
 namespace rd::chem {
@@ -331,6 +333,47 @@ const AqueousState& KineticCell::state() {
 
 const BatchProblem& KineticCell::problem() const { return impl_->p; }
 const BatchStats& KineticCell::stats() const { return impl_->stats; }
+
+namespace {
+// The mutable fields of a cell (its problem's constants, the rate laws and reactions, are the
+// owner's to rebuild); the mineral lists must have the problem's length.
+template <class A, class M> void io_cell(A& a, M& m) {
+  SpeciationInput& s = m.p.initial;
+  a.io("cell.totals", s.totals);
+  a.io("cell.water_moles", s.water_moles);
+  a.io("cell.charge", s.charge);
+  std::vector<double> moles, area;
+  if constexpr (!A::reading)
+    for (const auto& mn : m.p.minerals) {
+      moles.push_back(mn.moles0);
+      area.push_back(mn.area0);
+    }
+  a.io("cell.mineral_moles", moles);
+  a.io("cell.mineral_area", area);
+  if constexpr (A::reading) {
+    if (moles.size() != m.p.minerals.size() || area.size() != m.p.minerals.size())
+      a.fail("cell.mineral_moles", fmt::format("{} minerals for a cell of {}", moles.size(), m.p.minerals.size()));
+    for (std::size_t k = 0; k < moles.size(); ++k) {
+      m.p.minerals[k].moles0 = moles[k];
+      m.p.minerals[k].area0 = area[k];
+    }
+  }
+  io_aqueous_state(a, m.rhs.ws);
+  a.io("cell.step", m.step);
+  a.io("cell.stats", m.stats);
+  a.io("cell.state_current", m.state_current);
+}
+}  // namespace
+
+void KineticCell::save(ArchiveWriter& a) const { io_cell(a, *impl_); }
+
+void KineticCell::load(ArchiveReader& a) {
+  Impl& m = *impl_;
+  const Eigen::Index n = m.step.size();
+  io_cell(a, m);
+  if (m.step.size() != n) a.fail("cell.step", fmt::format("{} reactions for a cell of {}", m.step.size(), n));
+  m.rhs.load(m.p.initial);
+}
 
 BatchProblem single_mineral_problem(const ChemicalSystem& sys, const SpeciationInput& initial, double phi_co2,
                                     const std::string& phase, double moles, double area,

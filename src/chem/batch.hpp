@@ -18,6 +18,11 @@
 
 #include "chem/rates.hpp"
 
+namespace rd {
+class ArchiveWriter;
+class ArchiveReader;
+}  // namespace rd
+
 namespace rd::chem {
 
 enum class AreaModel { kConstant, kGrain, kSpecific };
@@ -115,6 +120,12 @@ class KineticCell {
   const AqueousState& state();
   const BatchProblem& problem() const;
   const BatchStats& stats() const;
+  /// The cell's whole mutable state (solution, mineral amounts and areas, the speciation's warm
+  /// start, the counters) into or out of a checkpoint: a cell made from the same problem and
+  /// loaded continues bit for bit as the saved one would have. CVODE keeps nothing between steps
+  /// (advance() re-initialises it), so it is not part of the state.
+  void save(ArchiveWriter& a) const;
+  void load(ArchiveReader& a);
 
  private:
   struct Impl;

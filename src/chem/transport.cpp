@@ -9,6 +9,7 @@
 #include <string>
 
 #include "chem/brine.hpp"
+#include "common/archive.hpp"
 #include "common/error.hpp"
 
 namespace rd::chem {
@@ -85,43 +86,50 @@ struct ReactiveTransport::Implicit {
 
 ReactiveTransport::~ReactiveTransport() = default;
 
+// The backward-Euler matrix for step dt with the carrier water `water` (kg per cell), factorised.
+void ReactiveTransport::factorise(double dt, const std::vector<double>& water) {
+  const auto& g = p_.graph;
+  const std::size_t nc = cells_.size();
+  const auto n = static_cast<Eigen::Index>(nc);
+  implicit_ = std::make_unique<Implicit>();
+  implicit_->dt = dt;
+  implicit_->water = water;
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t i = 0; i < nc; ++i) t.emplace_back(static_cast<int>(i), static_cast<int>(i), water[i] / dt);
+  for (std::size_t c = 0; c < g.a.size(); ++c) {
+    const double f = g.flow[static_cast<Eigen::Index>(c)], e = g.exchange[static_cast<Eigen::Index>(c)];
+    const int from = f > 0 ? g.a[c] : g.b[c], to = f > 0 ? g.b[c] : g.a[c];
+    if (f != 0) {
+      t.emplace_back(from, from, std::abs(f));
+      t.emplace_back(to, from, -std::abs(f));
+    }
+    if (e > 0) {
+      t.emplace_back(g.a[c], g.a[c], e);
+      t.emplace_back(g.b[c], g.b[c], e);
+      t.emplace_back(g.a[c], g.b[c], -e);
+      t.emplace_back(g.b[c], g.a[c], -e);
+    }
+  }
+  for (const auto& [c, r] : g.outflow) t.emplace_back(c, c, r);
+  for (const auto& [c, e] : g.inlet_exchange) t.emplace_back(c, c, e);
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  for (std::size_t i = 0; i < nc; ++i)
+    if (!(water[i] > 0)) throw ModelError(fmt::format("reactive transport: cell {} holds no water ({} kg)", i, water[i]));
+  implicit_->lu.compute(A);
+  if (implicit_->lu.info() != Eigen::Success)
+    throw ModelError(fmt::format("reactive transport: the implicit transport matrix could not be factorised ({})",
+                                 implicit_->lu.lastErrorMessage()));
+}
+
 void ReactiveTransport::transport_implicit(double dt) {
   const auto& g = p_.graph;
   const std::size_t nc = cells_.size();
   const int nb = p_.sys->n_basis();
   const auto n = static_cast<Eigen::Index>(nc);
-  if (!implicit_ || implicit_->dt != dt) {
-    implicit_ = std::make_unique<Implicit>();
-    implicit_->dt = dt;
-    implicit_->water = water_;
-    std::vector<Eigen::Triplet<double>> t;
-    for (std::size_t i = 0; i < nc; ++i) t.emplace_back(static_cast<int>(i), static_cast<int>(i), water_[i] / dt);
-    for (std::size_t c = 0; c < g.a.size(); ++c) {
-      const double f = g.flow[static_cast<Eigen::Index>(c)], e = g.exchange[static_cast<Eigen::Index>(c)];
-      const int from = f > 0 ? g.a[c] : g.b[c], to = f > 0 ? g.b[c] : g.a[c];
-      if (f != 0) {
-        t.emplace_back(from, from, std::abs(f));
-        t.emplace_back(to, from, -std::abs(f));
-      }
-      if (e > 0) {
-        t.emplace_back(g.a[c], g.a[c], e);
-        t.emplace_back(g.b[c], g.b[c], e);
-        t.emplace_back(g.a[c], g.b[c], -e);
-        t.emplace_back(g.b[c], g.a[c], -e);
-      }
-    }
-    for (const auto& [c, r] : g.outflow) t.emplace_back(c, c, r);
-    for (const auto& [c, e] : g.inlet_exchange) t.emplace_back(c, c, e);
-    Eigen::SparseMatrix<double> A(n, n);
-    A.setFromTriplets(t.begin(), t.end());
-    A.makeCompressed();
-    for (std::size_t i = 0; i < nc; ++i)
-      if (!(water_[i] > 0)) throw ModelError(fmt::format("reactive transport: cell {} holds no water ({} kg)", i, water_[i]));
-    implicit_->lu.compute(A);
-    if (implicit_->lu.info() != Eigen::Success)
-      throw ModelError(fmt::format("reactive transport: the implicit transport matrix could not be factorised ({})",
-                                   implicit_->lu.lastErrorMessage()));
-  }
+  // The matrix is kept while dt stays (with the water it was built with: part of the state).
+  if (!implicit_ || implicit_->dt != dt) factorise(dt, water_);
   const auto& W = implicit_->water;
   const int nq = nb + 2;  // components, H2O component, charge (the carrier water stays)
   Eigen::MatrixXd rhs(n, nq);
@@ -283,6 +291,62 @@ void ReactiveTransport::step(double dt, bool strang) {
     react(dt);
   }
   t_ += dt;
+}
+
+namespace {
+template <class A, class T> void io_totals(A& a, T& b) {
+  a.io("balance.in", b.in);
+  a.io("balance.out", b.out);
+  a.io("balance.reacted", b.reacted);
+  a.io("balance.stored", b.stored);
+  a.io("balance.stored0", b.stored0);
+}
+}  // namespace
+
+void ReactiveTransport::save(ArchiveWriter& a) const {
+  const std::uint64_t n = cells_.size();
+  a.io("transport.cells", n);
+  for (const auto& c : cells_) c->save(a);
+  for (const auto& r : reacted_) a.io("transport.reacted", r);
+  a.io("transport.water", water_);
+  a.io("transport.effluent", effluent_);
+  a.io("transport.t", t_);
+  a.io("transport.water_in", water_in_);
+  a.io("transport.nadv", nadv_);
+  a.io("transport.ndisp", ndisp_);
+  io_totals(a, bal_);
+  const double dt = implicit_ ? implicit_->dt : 0.0;
+  a.io("transport.implicit_dt", dt);
+  a.io("transport.implicit_water", implicit_ ? implicit_->water : std::vector<double>{});
+}
+
+void ReactiveTransport::load(ArchiveReader& a) {
+  std::uint64_t n = 0;
+  a.io("transport.cells", n);
+  if (n != cells_.size()) a.fail("transport.cells", fmt::format("{} cells for a transport of {}", n, cells_.size()));
+  for (auto& c : cells_) c->load(a);
+  for (std::size_t i = 0; i < reacted_.size(); ++i) {
+    const Eigen::Index k = reacted_[i].size();
+    a.io("transport.reacted", reacted_[i]);
+    if (reacted_[i].size() != k) a.fail("transport.reacted", fmt::format("cell {}: {} reactions, not {}", i, reacted_[i].size(), k));
+  }
+  a.io("transport.water", water_);
+  if (water_.size() != cells_.size()) a.fail("transport.water", "a list of another length than the cells");
+  a.io("transport.effluent", effluent_);
+  a.io("transport.t", t_);
+  a.io("transport.water_in", water_in_);
+  a.io("transport.nadv", nadv_);
+  a.io("transport.ndisp", ndisp_);
+  io_totals(a, bal_);
+  double dt = 0.0;
+  std::vector<double> water;
+  a.io("transport.implicit_dt", dt);
+  a.io("transport.implicit_water", water);
+  implicit_.reset();
+  if (dt > 0.0) {
+    if (water.size() != cells_.size()) a.fail("transport.implicit_water", "a list of another length than the cells");
+    factorise(dt, water);
+  }
 }
 
 void ReactiveTransport::react(double dt) {

@@ -88,10 +88,16 @@ class ReactiveTransport {
   const TransportTotals& balance() const { return bal_; }
   int last_advection_substeps() const { return nadv_; }
   int last_dispersion_substeps() const { return ndisp_; }
+  /// The whole mutable state (every cell, the booked balance, the clock, the effluent, and the
+  /// backward-Euler matrix's step and carrier water, refactorised on load) into or out of a
+  /// checkpoint: a transport made from the same problem and loaded continues bit for bit.
+  void save(ArchiveWriter& a) const;
+  void load(ArchiveReader& a);
 
  private:
   void transport(double dt);
   void transport_implicit(double dt);
+  void factorise(double dt, const std::vector<double>& water);
   void react(double dt);
   Eigen::VectorXd amounts(std::size_t i) const;  // (totals[0..nb), H2O component, charge, free water kg)
   TransportProblem p_;

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "chem/speciation.hpp"
+#include "chem/state_io.hpp"
+#include "common/archive.hpp"
 #include "common/error.hpp"
 #include "coupler/cement.hpp"
 #include "coupler/packing_sync.hpp"
@@ -94,6 +96,85 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
     if (const auto f = grain_index_.find(P.id[g]); f != grain_index_.end())
       current.radius[f->second] = P.radius[static_cast<Eigen::Index>(g)];
   refresh_minerals(nt_, current, *rt_);
+}
+
+namespace {
+constexpr const char* kNetworkTag = "RDCOMPUTED1";
+constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 1";
+
+// The network's fields that follow the cement radii (pore::update_bond_radii); the rest is fixed
+// by the triangulation of the start. Lengths are checked on reading: a network of another sample
+// is refused.
+template <class A, class N> void io_network_state(A& a, N& net) {
+  const auto sized = [&](const char* name, auto& v) {
+    const auto n = static_cast<std::size_t>(v.size());
+    a.io(name, v);
+    if constexpr (A::reading)
+      if (static_cast<std::size_t>(v.size()) != n)
+        a.fail(name, fmt::format("{} entries for a network of {}: not the network this run built", v.size(), n));
+  };
+  sized("net.volume", net.volume);
+  sized("net.cement_volume", net.cement_volume);
+  sized("net.pore_bond", net.pore_bond.value);
+  sized("net.pore_grain", net.pore_grain.value);
+  sized("net.pore_grain_raw", net.pore_grain_raw.value);
+  sized("net.grain_free_area", net.grain_free_area);
+  sized("net.bond_ring_area", net.bond_ring_area);
+  sized("net.bond_ring_volume", net.bond_ring_volume);
+  sized("net.bond_radius", net.bond_radius);
+  a.io("net.health", net.health);
+}
+}  // namespace
+
+std::vector<char> NetworkChemistry::save() const {
+  return archive_bytes(kNetworkTag, [&](ArchiveWriter& w) {
+    w.io("packing.bond_radius", packing_.bond_radius);
+    io_network_state(w, nt_.net);
+    std::vector<std::uint64_t> per_pore;
+    std::vector<PoreSurface> flat;
+    for (const auto& s : nt_.surfaces) {
+      per_pore.push_back(s.size());
+      flat.insert(flat.end(), s.begin(), s.end());
+    }
+    w.io("surfaces.per_pore", per_pore);
+    w.io("surfaces", flat);
+    rt_->save(w);
+    for (const auto& r : reacted_before_) w.io("reacted_before", r);
+    w.io("unbooked", unbooked_);
+    w.io("effluent", effluent_);
+    chem::io_aqueous_state(w, effluent_state_);
+  });
+}
+
+void NetworkChemistry::load(const std::vector<char>& bytes) {
+  read_archive(bytes, kNetworkTag, kNetworkWhat, "start the run again with --overwrite", [&](ArchiveReader& r) {
+    const Eigen::Index nb = packing_.bond_radius.size();
+    r.io("packing.bond_radius", packing_.bond_radius);
+    if (packing_.bond_radius.size() != nb)
+      r.fail("packing.bond_radius", fmt::format("{} bonds for a packing of {}", packing_.bond_radius.size(), nb));
+    io_network_state(r, nt_.net);
+    std::vector<std::uint64_t> per_pore;
+    std::vector<PoreSurface> flat;
+    r.io("surfaces.per_pore", per_pore);
+    r.io("surfaces", flat);
+    if (per_pore.size() != nt_.surfaces.size()) r.fail("surfaces.per_pore", "a list of another length than the pores");
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < per_pore.size(); ++q) {
+      if (per_pore[q] > flat.size() - k) r.fail("surfaces", "fewer surfaces than the pores count");
+      nt_.surfaces[q].assign(flat.begin() + static_cast<std::ptrdiff_t>(k), flat.begin() + static_cast<std::ptrdiff_t>(k + per_pore[q]));
+      k += per_pore[q];
+    }
+    if (k != flat.size()) r.fail("surfaces", "more surfaces than the pores count");
+    rt_->load(r);
+    for (auto& v : reacted_before_) {
+      const Eigen::Index n = v.size();
+      r.io("reacted_before", v);
+      if (v.size() != n) r.fail("reacted_before", "a cell with another number of reactions");
+    }
+    r.io("unbooked", unbooked_);
+    r.io("effluent", effluent_);
+    chem::io_aqueous_state(r, effluent_state_);
+  });
 }
 
 bool NetworkChemistry::exhausted(const dem::DemEngine& engine) const {

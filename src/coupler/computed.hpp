@@ -11,6 +11,11 @@
 //     areas and the pores of the network built at the start, and grain positions are those of the
 //     start: the network is not rebuilt during the run (a rebuild would need the transport state
 //     mapped onto new pores). Permeability is that of the start's network.
+// save()/load(): the model's whole mutable state (the network's cement-dependent fields, the
+//   surfaces, every kinetic cell and the transport, the booking and the effluent's warm start). A
+//   model made from the engine as it was when the first one was made (the alteration's start) and
+//   loaded continues bit for bit; one made from a later engine is refused by load (its network
+//   does not have the saved one's size) or would differ, so the run keeps that engine's image.
 // The step is bounded by max_step_pore_volumes pore volumes of flow (see there); Lie splitting
 // only (Strang, which the transport scenario offers, failed in CVODE on a pore here: later work).
 // A bond can be booked more than its ring still holds within one step (its pores' dissolution is
@@ -52,6 +57,9 @@ class NetworkChemistry final : public ChemistryModel {
   double permeability() const override { return nt_.flow.permeability; }
   bool exhausted(const dem::DemEngine& engine) const override;
   double max_step() const override { return spec_.max_step_pore_volumes * pore_volume_time(); }
+  bool checkpointable() const override { return true; }
+  std::vector<char> save() const override;
+  void load(const std::vector<char>& bytes) override;
   const NetworkTransport& network() const { return nt_; }
   const chem::ReactiveTransport& transport() const { return *rt_; }
   /// Moles the pores dissolved beyond what a bond or grain still held (capped), by dem::Mineral.

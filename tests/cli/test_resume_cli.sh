@@ -78,16 +78,21 @@ kill -KILL $pid; wait $pid 2> /dev/null
 compare "$out/kill"
 echo "SIGKILL: equal to the uninterrupted run"
 
-# 3b. Alteration (prescribed chemistry) and alteration followed by triaxials on both samples:
-# stopped by --time-limit through the coupled steps and both series, resumed on 1 and 2 threads.
-# summary.json's alteration.time_s (wall-clock costs) is left out of the comparison.
-for ex in prescribed_k0 altered_triaxial_small; do
-  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_ref" -q --set output.plot=false || fail "$ex reference"
-  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_cut" -q --set output.plot=false --time-limit 0.7s
+# 3b. Alteration with prescribed chemistry, alteration followed by triaxials on both samples, and
+# alteration with computed (pore-network reactive transport) chemistry: stopped by --time-limit
+# through the coupled steps and both series, resumed on 1 and 2 threads. summary.json's
+# alteration.time_s (wall-clock costs) is left out of the comparison. The computed run is cut to
+# 10 s of alteration (7 coupled steps of about 1 s of chemistry each).
+for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedometric 1s alteration.duration=10s"; do
+  read -r ex limit extra <<< "$case"
+  set_args=(--set output.plot=false)
+  [ -n "$extra" ] && set_args+=(--set "$extra")
+  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_ref" -q "${set_args[@]}" || fail "$ex reference"
+  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_cut" -q "${set_args[@]}" --time-limit $limit
   rc=$?; [ $rc = 5 ] || fail "$ex --time-limit: exit $rc"
   n=1
   for i in $(seq 1 60); do
-    "$exe" run --resume "$out/${ex}_cut" -q -j $((1 + i % 2)) --time-limit 0.7s 2> /dev/null; rc=$?
+    "$exe" run --resume "$out/${ex}_cut" -q -j $((1 + i % 2)) --time-limit $limit 2> /dev/null; rc=$?
     [ $rc = 0 ] && break
     [ $rc = 5 ] || fail "$ex resume $i: exit $rc"
     n=$((n + 1))

@@ -13,7 +13,10 @@
 
 #include "chem/batch.hpp"
 #include "chem/brine.hpp"
+#include "chem/state_io.hpp"
 #include "chem/transport.hpp"
+#include "common/archive.hpp"
+#include "common/error.hpp"
 
 using namespace rd::chem;
 
@@ -263,4 +266,85 @@ TEST(ReactiveTransport, BitIdenticalOnOneAndTwoThreads) {
   omp_set_num_threads(omp_get_num_procs());
   ASSERT_EQ(runs[0].size(), runs[1].size());
   for (std::size_t k = 0; k < runs[0].size(); ++k) EXPECT_EQ(runs[0][k], runs[1][k]) << k;
+}
+
+// A transport saved part-way (ReactiveTransport::save: every cell's solution, minerals and
+// speciation warm start, the balance, the clock, the implicit matrix's step and water) and loaded
+// into a transport made afresh from the same problem continues bit for bit as the uninterrupted
+// one: what a resumed alteration run needs. Both transport schemes, Strang and Lie steps; a
+// buffer cut short, or a transport of another size, is refused with the field it failed at.
+TEST(ReactiveTransport, LoadedFromASaveContinuesBitForBit) {
+  const Column col;
+  for (bool implicit : {false, true}) {
+    TransportProblem prob = col.problem(12);
+    prob.graph.implicit = implicit;
+    auto steps = [&](ReactiveTransport& rt, int from, int to) {
+      for (int s = from; s < to; ++s) rt.step(s % 3 == 2 ? 30.0 : 60.0, !implicit);
+    };
+    ReactiveTransport whole(prob);
+    steps(whole, 0, 9);
+    ReactiveTransport first(prob);
+    steps(first, 0, 4);
+    rd::ArchiveWriter w;
+    first.save(w);
+    ReactiveTransport resumed(prob);
+    rd::ArchiveReader r(w.out, "transport test", "none");
+    resumed.load(r);
+    r.finish();
+    steps(resumed, 4, 9);
+    ASSERT_EQ(resumed.time(), whole.time());
+    for (std::size_t i = 0; i < whole.cells(); ++i) {
+      const SpeciationInput& a = whole.cell(i).solution();
+      const SpeciationInput& b = resumed.cell(i).solution();
+      for (Eigen::Index j = 0; j < a.totals.size(); ++j) EXPECT_EQ(a.totals[j], b.totals[j]) << implicit << " cell " << i;
+      EXPECT_EQ(a.water_moles, b.water_moles);
+      EXPECT_EQ(whole.cell(i).moles(0), resumed.cell(i).moles(0));
+      EXPECT_EQ(whole.reacted()[i][0], resumed.reacted()[i][0]);
+      // Equal counts: the warm start (and its predictor) works from the same state.
+      EXPECT_EQ(whole.cell(i).stats().speciations, resumed.cell(i).stats().speciations);
+      EXPECT_EQ(whole.cell(i).stats().speciation_iterations, resumed.cell(i).stats().speciation_iterations) << i;
+      EXPECT_EQ(whole.cell(i).stats().steps, resumed.cell(i).stats().steps);
+    }
+    for (Eigen::Index j = 0; j < whole.effluent_per_kg().size(); ++j)
+      EXPECT_EQ(whole.effluent_per_kg()[j], resumed.effluent_per_kg()[j]);
+    EXPECT_EQ(whole.balance().relative_error(), resumed.balance().relative_error());
+    EXPECT_EQ(whole.water_in_kg(), resumed.water_in_kg());
+
+    // A damaged buffer and a transport of another size are refused, naming the field.
+    std::vector<char> cut(w.out.begin(), w.out.begin() + static_cast<std::ptrdiff_t>(w.out.size() / 2));
+    ReactiveTransport other(prob);
+    rd::ArchiveReader rc(cut, "transport test", "none");
+    EXPECT_THROW(other.load(rc), rd::InputError);
+    ReactiveTransport smaller(col.problem(6));
+    rd::ArchiveReader rs(w.out, "transport test", "none");
+    try {
+      smaller.load(rs);
+      ADD_FAILURE() << "a save of 12 cells loaded into 6";
+    } catch (const rd::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("12 cells for a transport of 6"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The speciation's warm start through a checkpoint: a state saved and loaded into a fresh one
+// gives the next solve (with its predictor step from the saved Jacobian and last species) the
+// same bits and the same iteration count as the state itself.
+TEST(ReactiveTransport, SpeciationWarmStartThroughACheckpoint) {
+  const Column col;
+  SpeciationInput in = col.initial.input;
+  AqueousState st = col.initial.state;
+  speciate(col.sys, in, st);
+  rd::ArchiveWriter w;
+  io_aqueous_state(w, st);
+  AqueousState loaded;
+  rd::ArchiveReader r(w.out, "state test", "none");
+  io_aqueous_state(r, loaded);
+  r.finish();
+  in.totals[col.sys.basis_index("Ca")] *= 1.0 + 1e-4;
+  in.totals[col.sys.basis_index("C")] *= 1.0 + 1e-4;
+  in.charge += 1e-7;  // the charge row's scale is the one that reads the last species' molalities
+  speciate(col.sys, in, st);
+  speciate(col.sys, in, loaded);
+  EXPECT_EQ(st.iterations, loaded.iterations);
+  for (Eigen::Index i = 0; i < st.ln_m.size(); ++i) EXPECT_EQ(st.ln_m[i], loaded.ln_m[i]) << i;
 }

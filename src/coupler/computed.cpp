@@ -165,6 +165,13 @@ void NetworkChemistry::load(const std::vector<char>& bytes) {
       k += per_pore[q];
     }
     if (k != flat.size()) r.fail("surfaces", "more surfaces than the pores count");
+    // Entries index the packing's bonds or grains and the kinetic minerals: a damaged one is
+    // refused here, not met as an access out of range in the next booking.
+    for (const auto& e : flat)
+      if (e.mineral >= nt_.mineral_moles0.size() || e.index < 0 ||
+          static_cast<std::size_t>(e.index) >= (e.on_bonds ? packing_.bonds() : packing_.grains()) || !(e.area >= 0.0))
+        r.fail("surfaces", fmt::format("an entry (mineral {}, {} {}, area {}) outside this network", e.mineral,
+                                       e.on_bonds ? "bond" : "grain", e.index, e.area));
     rt_->load(r);
     for (auto& v : reacted_before_) {
       const Eigen::Index n = v.size();

@@ -461,3 +461,39 @@ TEST(Alteration, OedometricCylinderHasNoLateralStrainAndHoldsTheVerticalStress) 
   EXPECT_GT(res.rows.back().axial_strain, 0.0);
   EXPECT_GT(res.rows.back().k0, 0.0);
 }
+
+TEST(ComputedAlteration, ModelLoadedFromItsSaveDissolvesTheSameMoles) {
+  // NetworkChemistry::save/load (what a resumed computed run uses): a model made from the same
+  // start and loaded from a save taken after two steps books the third step's moles bit for bit as
+  // the saved model does; a save of another sample's network is refused by its lengths.
+  const chem::ChemicalSystem sys = test::builtin_system();
+  const DemEngine e = sample(11);
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
+  coupler::NetworkChemistry a(ns, e);
+  const double dt = 0.2 * a.pore_volume_time();
+  for (int s = 0; s < 2; ++s) {
+    a.dissolve(e, dt);
+    a.accept();
+    a.sync(e);
+  }
+  const std::vector<char> bytes = a.save();
+  coupler::NetworkChemistry b(ns, e);
+  b.load(bytes);
+  const coupler::Dissolution da = a.dissolve(e, dt), db = b.dissolve(e, dt);
+  double total = 0.0;
+  ASSERT_EQ(da.bond_mol.size(), db.bond_mol.size());
+  for (std::size_t k = 0; k < da.bond_mol.size(); ++k) {
+    EXPECT_EQ(da.bond_mol[k], db.bond_mol[k]) << "bond slot " << k;
+    total += da.bond_mol[k];
+  }
+  EXPECT_GT(total, 0.0);
+  EXPECT_EQ(a.effluent().pH, b.effluent().pH);
+  EXPECT_EQ(a.transport().balance().relative_error(), b.transport().balance().relative_error());
+  coupler::NetworkChemistry other(ns, sample(12));
+  try {
+    other.load(bytes);
+    ADD_FAILURE() << "another sample's network loaded";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("computed-chemistry checkpoint"), std::string::npos) << err.what();
+  }
+}

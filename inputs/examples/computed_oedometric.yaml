@@ -56,12 +56,12 @@ network:
   surfaces:
     - {phase: Calcite, on: bonds, mineral: calcite}
 transport:
-  pressure_drop: 0.5 Pa       # about 1 m/day Darcy velocity across 0.5 mm at k = 1.3e-11 m2
+  pressure_drop: 0.5 Pa       # about 0.8 m/day Darcy velocity across 0.5 mm at k = 8.9e-12 m2 (cemented throats)
   max_step_pore_volumes: 0.1  # coupled steps of at most a tenth of a residence time (about 1.6 s here)
   dispersivity: 50 um
   diffusion_coefficient: 1e-9
 alteration:
-  duration: 2 min             # about 75 steps, 1.5 min on 2 cores; 10 min dissolves half the cement (6 min)
+  duration: 2 min             # 55 steps, under a minute on 2 cores; permeability 8.86e-12 -> 9.23e-12 m2
   dt: 2 s
   max_radius_change: 0.05
 output:

@@ -294,6 +294,31 @@ void ReactiveTransport::step(double dt, bool strang) {
 }
 
 namespace {
+// A list of (cell, rate) as two lists (a std::pair is not trivially copyable).
+template <class A, class L> void io_cell_rates(A& a, const std::string& name, L& list) {
+  std::vector<int> cell;
+  std::vector<double> rate;
+  if constexpr (!A::reading)
+    for (const auto& [c, r] : list) {
+      cell.push_back(c);
+      rate.push_back(r);
+    }
+  const std::string cn = name + ".cell", rn = name + ".rate";
+  a.io(cn.c_str(), cell);
+  a.io(rn.c_str(), rate);
+  if constexpr (A::reading) {
+    if (cell.size() != rate.size()) a.fail(rn.c_str(), "a list of another length than the cells");
+    list.clear();
+    for (std::size_t k = 0; k < cell.size(); ++k) list.emplace_back(cell[k], rate[k]);
+  }
+}
+template <class A, class G> void io_rates(A& a, G& g) {
+  a.io("graph.flow", g.flow);
+  a.io("graph.exchange", g.exchange);
+  io_cell_rates(a, "graph.inflow", g.inflow);
+  io_cell_rates(a, "graph.outflow", g.outflow);
+  io_cell_rates(a, "graph.inlet_exchange", g.inlet_exchange);
+}
 template <class A, class T> void io_totals(A& a, T& b) {
   a.io("balance.in", b.in);
   a.io("balance.out", b.out);
@@ -302,6 +327,20 @@ template <class A, class T> void io_totals(A& a, T& b) {
   a.io("balance.stored0", b.stored0);
 }
 }  // namespace
+
+void ReactiveTransport::set_rates(const TransportGraph& g) {
+  if (g.a != p_.graph.a || g.b != p_.graph.b || g.flow.size() != p_.graph.flow.size() ||
+      g.exchange.size() != p_.graph.exchange.size())
+    throw ModelError("reactive transport: new rates for other connections");
+  if (!g.flow.allFinite() || !g.exchange.allFinite())
+    throw ModelError("reactive transport: a connection's flow or exchange rate is not finite");
+  p_.graph.flow = g.flow;
+  p_.graph.exchange = g.exchange;
+  p_.graph.inflow = g.inflow;
+  p_.graph.outflow = g.outflow;
+  p_.graph.inlet_exchange = g.inlet_exchange;
+  implicit_.reset();  // the matrix holds the old rates
+}
 
 void ReactiveTransport::save(ArchiveWriter& a) const {
   const std::uint64_t n = cells_.size();
@@ -315,6 +354,7 @@ void ReactiveTransport::save(ArchiveWriter& a) const {
   a.io("transport.nadv", nadv_);
   a.io("transport.ndisp", ndisp_);
   io_totals(a, bal_);
+  io_rates(a, p_.graph);
   const double dt = implicit_ ? implicit_->dt : 0.0;
   a.io("transport.implicit_dt", dt);
   a.io("transport.implicit_water", implicit_ ? implicit_->water : std::vector<double>{});
@@ -338,6 +378,13 @@ void ReactiveTransport::load(ArchiveReader& a) {
   a.io("transport.nadv", nadv_);
   a.io("transport.ndisp", ndisp_);
   io_totals(a, bal_);
+  const Eigen::Index n_connections = p_.graph.flow.size();
+  io_rates(a, p_.graph);
+  if (p_.graph.flow.size() != n_connections || p_.graph.exchange.size() != n_connections)
+    a.fail("graph.flow", "rates for another number of connections");
+  for (const auto* list : {&p_.graph.inflow, &p_.graph.outflow, &p_.graph.inlet_exchange})
+    for (const auto& [c, r] : *list)
+      if (c < 0 || static_cast<std::size_t>(c) >= cells_.size()) a.fail("graph.inflow", fmt::format("a boundary rate at cell {}", c));
   double dt = 0.0;
   std::vector<double> water;
   a.io("transport.implicit_dt", dt);

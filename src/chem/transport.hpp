@@ -88,9 +88,14 @@ class ReactiveTransport {
   const TransportTotals& balance() const { return bal_; }
   int last_advection_substeps() const { return nadv_; }
   int last_dispersion_substeps() const { return ndisp_; }
-  /// The whole mutable state (every cell, the booked balance, the clock, the effluent, and the
-  /// backward-Euler matrix's step and carrier water, refactorised on load) into or out of a
-  /// checkpoint: a transport made from the same problem and loaded continues bit for bit.
+  /// New rates on the same connections (the flow changed: cement dissolved): `g`'s flow, exchange,
+  /// inflow, outflow and inlet exchange replace the problem's; the cells keep their water. Throws
+  /// ModelError when `g` has other connections.
+  void set_rates(const TransportGraph& g);
+  const TransportGraph& graph() const { return p_.graph; }
+  /// The whole mutable state (every cell, the booked balance, the clock, the effluent, the graph's
+  /// rates, and the backward-Euler matrix's step and carrier water, refactorised on load) into or
+  /// out of a checkpoint: a transport made from the same problem and loaded continues bit for bit.
   void save(ArchiveWriter& a) const;
   void load(ArchiveReader& a);
 

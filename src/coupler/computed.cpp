@@ -96,6 +96,7 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
     if (const auto f = grain_index_.find(P.id[g]); f != grain_index_.end())
       current.radius[f->second] = P.radius[static_cast<Eigen::Index>(g)];
   refresh_minerals(nt_, current, *rt_);
+  update_flow(nt_, *rt_);  // the throats followed the cement: the flow and the transport's rates follow them
 }
 
 namespace {
@@ -122,7 +123,64 @@ template <class A, class N> void io_network_state(A& a, N& net) {
   sized("net.bond_ring_area", net.bond_ring_area);
   sized("net.bond_ring_volume", net.bond_ring_volume);
   sized("net.bond_radius", net.bond_radius);
+  sized("net.throat_area", net.throat_area);
+  sized("net.throat_perimeter", net.throat_perimeter);
+  sized("net.throat_length", net.throat_length);
+  sized("net.conductance", net.conductance);
+  sized("net.facet_bond", net.facet_bond.value);
   a.io("net.health", net.health);
+}
+
+// The surfaces per pore as plain lists (a PoreSurface has padding bytes, which must not reach the
+// file: equal states give equal bytes).
+template <class A, class S> void io_surfaces(A& a, S& surfaces) {
+  std::vector<std::uint64_t> per_pore, mineral;
+  std::vector<std::uint8_t> on_bonds;
+  std::vector<std::int32_t> index;
+  std::vector<double> area;
+  if constexpr (!A::reading)
+    for (const auto& pore : surfaces) {
+      per_pore.push_back(pore.size());
+      for (const auto& e : pore) {
+        mineral.push_back(e.mineral);
+        on_bonds.push_back(e.on_bonds ? 1 : 0);
+        index.push_back(e.index);
+        area.push_back(e.area);
+      }
+    }
+  a.io("surfaces.per_pore", per_pore);
+  a.io("surfaces.mineral", mineral);
+  a.io("surfaces.on_bonds", on_bonds);
+  a.io("surfaces.index", index);
+  a.io("surfaces.area", area);
+  if constexpr (A::reading) {
+    if (per_pore.size() != surfaces.size()) a.fail("surfaces.per_pore", "a list of another length than the pores");
+    const std::size_t n = mineral.size();
+    if (on_bonds.size() != n || index.size() != n || area.size() != n) a.fail("surfaces.area", "lists of different lengths");
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < per_pore.size(); ++q) {
+      if (per_pore[q] > n - k) a.fail("surfaces.per_pore", "more surfaces than the lists hold");
+      surfaces[q].clear();
+      for (std::uint64_t m = 0; m < per_pore[q]; ++m, ++k)
+        surfaces[q].push_back({static_cast<std::size_t>(mineral[k]), on_bonds[k] != 0, index[k], area[k]});
+    }
+    if (k != n) a.fail("surfaces.per_pore", "fewer surfaces than the lists hold");
+  }
+}
+
+// The flow on the current throats (the next one is warm-started from its pressure field).
+template <class A, class F> void io_flow(A& a, F& f) {
+  const auto np = f.pressure.size(), nt = f.throat_flux.size();
+  a.io("flow.pressure", f.pressure);
+  a.io("flow.throat_flux", f.throat_flux);
+  if constexpr (A::reading)
+    if (f.pressure.size() != np || f.throat_flux.size() != nt) a.fail("flow.pressure", "a flow field of another network");
+  a.io("flow.scalars", f.flow_rate);
+  a.io("flow.outflow_rate", f.outflow_rate);
+  a.io("flow.permeability", f.permeability);
+  a.io("flow.permeability_layers", f.permeability_layers);
+  a.io("flow.iterations", f.iterations);
+  a.io("flow.unconnected_pores", f.unconnected_pores);
 }
 }  // namespace
 
@@ -130,14 +188,9 @@ std::vector<char> NetworkChemistry::save() const {
   return archive_bytes(kNetworkTag, [&](ArchiveWriter& w) {
     w.io("packing.bond_radius", packing_.bond_radius);
     io_network_state(w, nt_.net);
-    std::vector<std::uint64_t> per_pore;
-    std::vector<PoreSurface> flat;
-    for (const auto& s : nt_.surfaces) {
-      per_pore.push_back(s.size());
-      flat.insert(flat.end(), s.begin(), s.end());
-    }
-    w.io("surfaces.per_pore", per_pore);
-    w.io("surfaces", flat);
+    io_flow(w, nt_.flow);
+    w.io("water_rate", nt_.water_rate);
+    io_surfaces(w, nt_.surfaces);
     rt_->save(w);
     for (const auto& r : reacted_before_) w.io("reacted_before", r);
     w.io("unbooked", unbooked_);
@@ -153,25 +206,17 @@ void NetworkChemistry::load(const std::vector<char>& bytes) {
     if (packing_.bond_radius.size() != nb)
       r.fail("packing.bond_radius", fmt::format("{} bonds for a packing of {}", packing_.bond_radius.size(), nb));
     io_network_state(r, nt_.net);
-    std::vector<std::uint64_t> per_pore;
-    std::vector<PoreSurface> flat;
-    r.io("surfaces.per_pore", per_pore);
-    r.io("surfaces", flat);
-    if (per_pore.size() != nt_.surfaces.size()) r.fail("surfaces.per_pore", "a list of another length than the pores");
-    std::size_t k = 0;
-    for (std::size_t q = 0; q < per_pore.size(); ++q) {
-      if (per_pore[q] > flat.size() - k) r.fail("surfaces", "fewer surfaces than the pores count");
-      nt_.surfaces[q].assign(flat.begin() + static_cast<std::ptrdiff_t>(k), flat.begin() + static_cast<std::ptrdiff_t>(k + per_pore[q]));
-      k += per_pore[q];
-    }
-    if (k != flat.size()) r.fail("surfaces", "more surfaces than the pores count");
+    io_flow(r, nt_.flow);
+    r.io("water_rate", nt_.water_rate);
+    io_surfaces(r, nt_.surfaces);
     // Entries index the packing's bonds or grains and the kinetic minerals: a damaged one is
     // refused here, not met as an access out of range in the next booking.
-    for (const auto& e : flat)
-      if (e.mineral >= nt_.mineral_moles0.size() || e.index < 0 ||
-          static_cast<std::size_t>(e.index) >= (e.on_bonds ? packing_.bonds() : packing_.grains()) || !(e.area >= 0.0))
-        r.fail("surfaces", fmt::format("an entry (mineral {}, {} {}, area {}) outside this network", e.mineral,
-                                       e.on_bonds ? "bond" : "grain", e.index, e.area));
+    for (const auto& pore : nt_.surfaces)
+      for (const auto& e : pore)
+        if (e.mineral >= nt_.mineral_moles0.size() || e.index < 0 ||
+            static_cast<std::size_t>(e.index) >= (e.on_bonds ? packing_.bonds() : packing_.grains()) || !(e.area >= 0.0))
+          r.fail("surfaces", fmt::format("an entry (mineral {}, {} {}, area {}) outside this network", e.mineral,
+                                         e.on_bonds ? "bond" : "grain", e.index, e.area));
     rt_->load(r);
     for (auto& v : reacted_before_) {
       const Eigen::Index n = v.size();

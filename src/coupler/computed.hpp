@@ -6,11 +6,13 @@
 //     bonds and grains by id. A step cannot be redone (the transport state is not copied), so the
 //     coupler takes it and shortens the next one instead.
 //   sync(engine): the network follows the new cement radii (pore::update_bond_radii, no
-//     retriangulation) and every pore's mineral amounts and areas are set from the new solids:
-//     ring volumes V(Rb) and current grain volumes, shared by area. Grains that shrink keep the
-//     areas and the pores of the network built at the start, and grain positions are those of the
-//     start: the network is not rebuilt during the run (a rebuild would need the transport state
-//     mapped onto new pores). Permeability is that of the start's network.
+//     retriangulation: pore volumes, exposures and the throats' cement sections) and every pore's
+//     mineral amounts and areas are set from the new solids: ring volumes V(Rb) and current grain
+//     volumes, shared by area; the flow is solved again on the new throats and the transport takes
+//     its fluxes (update_flow), so the permeability follows the dissolution. Grains that shrink keep
+//     the areas and the pores of the network built at the start, and grain positions are those of
+//     the start: the network is not rebuilt during the run (a rebuild would need the transport
+//     state mapped onto new pores).
 // save()/load(): the model's whole mutable state (the network's cement-dependent fields, the
 //   surfaces, every kinetic cell and the transport, the booking and the effluent's warm start). A
 //   model made from the engine as it was when the first one was made (the alteration's start) and

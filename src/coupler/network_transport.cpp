@@ -67,26 +67,17 @@ void refresh_minerals(NetworkTransport& nt, const pore::Packing& p, chem::Reacti
     for (std::size_t m = 0; m < nm; ++m) rt.cell(q).set_mineral(m, pm.moles[q][m], pm.area[q][m]);
 }
 
-NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::BuildOptions& build,
-                                            const pore::FlowOptions& fo, const chem::BatchProblem& kin,
-                                            const std::vector<SurfaceSpec>& specs, const chem::Brine& initial,
-                                            const chem::Brine& inlet, double alpha, double de) {
-  NetworkTransport nt;
-  nt.net = pore::build_network(p, build);
-  nt.flow = pore::solve_flow(nt.net, fo);
+void transport_rates(NetworkTransport& nt) {
   const auto& net = nt.net;
   const std::size_t np = net.pores();
   chem::TransportGraph& g = nt.problem.graph;
-  g.implicit = true;
-  g.a.assign(net.throat_a.begin(), net.throat_a.end());
-  g.b.assign(net.throat_b.begin(), net.throat_b.end());
-  const auto nt_ = static_cast<Eigen::Index>(net.throats());
+  const auto n_throats = static_cast<Eigen::Index>(net.throats());
   g.flow = kWaterDensity * nt.flow.throat_flux;
-  g.exchange.resize(nt_);
-  for (Eigen::Index t = 0; t < nt_; ++t) {
+  g.exchange.resize(n_throats);
+  for (Eigen::Index t = 0; t < n_throats; ++t) {
     const double A = net.throat_area[t], L = net.throat_length[t];
     const double v = A > 0 ? std::abs(nt.flow.throat_flux[t]) / A : 0.0;
-    g.exchange[t] = (A > 0 && L > 0) ? kWaterDensity * (de + alpha * v) * A / L : 0.0;
+    g.exchange[t] = (A > 0 && L > 0) ? kWaterDensity * (nt.diffusion + nt.dispersivity * v) * A / L : 0.0;
   }
   std::vector<double> net_out(np, 0.0);
   for (std::size_t t = 0; t < net.throats(); ++t) {
@@ -94,6 +85,9 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
     net_out[static_cast<std::size_t>(net.throat_a[t])] += f;
     net_out[static_cast<std::size_t>(net.throat_b[t])] -= f;
   }
+  g.inflow.clear();
+  g.outflow.clear();
+  nt.water_rate = 0.0;
   for (std::size_t q = 0; q < np; ++q) {
     if (nt.flow.boundary[q] == 1 && net_out[q] > 0) {
       g.inflow.emplace_back(static_cast<int>(q), net_out[q]);
@@ -101,6 +95,37 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
     }
     if (nt.flow.boundary[q] == 2 && net_out[q] < 0) g.outflow.emplace_back(static_cast<int>(q), -net_out[q]);
   }
+}
+
+double update_flow(NetworkTransport& nt, chem::ReactiveTransport& rt) {
+  pore::FlowOptions fo = nt.flow_options;
+  const Eigen::VectorXd previous = nt.flow.pressure;
+  fo.initial = &previous;
+  nt.flow = pore::solve_flow(nt.net, fo);
+  transport_rates(nt);
+  if (nt.water_rate <= 0) throw ModelError("the pore network carries no flow from the inlet to the outlet any more (cement closed it)");
+  rt.set_rates(nt.problem.graph);
+  return nt.flow.permeability;
+}
+
+NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::BuildOptions& build,
+                                            const pore::FlowOptions& fo, const chem::BatchProblem& kin,
+                                            const std::vector<SurfaceSpec>& specs, const chem::Brine& initial,
+                                            const chem::Brine& inlet, double alpha, double de) {
+  NetworkTransport nt;
+  nt.net = pore::build_network(p, build);
+  nt.flow = pore::solve_flow(nt.net, fo);
+  nt.flow_options = fo;
+  nt.flow_options.initial = nullptr;
+  nt.dispersivity = alpha;
+  nt.diffusion = de;
+  const auto& net = nt.net;
+  const std::size_t np = net.pores();
+  chem::TransportGraph& g = nt.problem.graph;
+  g.implicit = true;
+  g.a.assign(net.throat_a.begin(), net.throat_a.end());
+  g.b.assign(net.throat_b.begin(), net.throat_b.end());
+  transport_rates(nt);
   nt.problem.sys = kin.sys;
   nt.problem.boundary = inlet.input;
   nt.problem.boundary_water_kg = inlet.state.water_kg;

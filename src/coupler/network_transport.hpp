@@ -4,6 +4,8 @@
 //   solution's neighbours; throats -> water fluxes (Stokes flow at the imposed pressure drop) and
 //   dispersive exchange e = rho (De + alpha |v|) A / L (v = Q / A of the throat); inlet pores
 //   receive the boundary brine at their net outflow, outlet pores discharge theirs.
+// The flow follows the cement: when update_bond_radii has changed the throats, update_flow solves
+// the flow again and hands the new rates to the transport (the cells keep their water).
 // Surfaces: each kinetic mineral can sit on the cement of bonds of one DEM cement mineral or on
 // grains of one DEM grain mineral; a pore's area of it is the sum of its exposure-map entries, its
 // amount the same share of each bond's ring volume (V(Rb)) or grain's volume, divided by the
@@ -45,7 +47,20 @@ struct NetworkTransport {
   std::vector<double> mineral_moles0;  ///< per kinetic mineral, in the whole sample
   std::vector<SurfaceSpec> specs;      ///< the surfaces it was built with
   long tiny_pores = 0;                 ///< pores without reactions (PoreMinerals::tiny_pores)
+  pore::FlowOptions flow_options;      ///< as built (its warm start is not kept)
+  double dispersivity = 0, diffusion = 0;  ///< m, m^2/s
 };
+
+/// The transport graph's water fluxes (kg/s, throat flux x 1000 kg/m3), dispersive exchanges
+/// e = rho (De + alpha |v|) A / L, and the boundary rates (inlet pores receive the boundary brine at
+/// their net outflow, outlet pores discharge theirs) from `nt.flow` and the throats of `nt.net`;
+/// sets nt.water_rate.
+void transport_rates(NetworkTransport& nt);
+
+/// After the throats changed (pore::update_bond_radii: the cement follows dissolution): the flow
+/// again (warm-started from the last pressure field), the transport graph's rates, and the
+/// transport's (chem::ReactiveTransport::set_rates). Returns the new permeability (m^2).
+double update_flow(NetworkTransport& nt, chem::ReactiveTransport& rt);
 
 /// Per pore: its surfaces, and per kinetic mineral the area (m^2) and the amount (mol) behind them
 /// (each bond's ring volume V(Rb) or grain's volume shared by area among its pores, over Vm).

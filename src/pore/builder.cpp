@@ -88,6 +88,65 @@ struct CellData {
   std::vector<std::pair<int, double>> bond_area;   // (bond, m^2)
   std::vector<std::pair<int, double>> bond_share;  // (bond, share of its ring in this cell)
 };
+// Throat area, perimeter, length and conductance from the facets with the cement of the bonds on
+// their edges: each facet loses its bond's ring section (area), and the grain arcs under it give
+// way to the cement's free edge (perimeter). The throat region's hydraulic radius scales with the
+// facet's fluid area alone, R_h = R_h0 A / A0: contact cement fills the cusps at the grain
+// contacts, which shortens the wetted perimeter too, and an A / P hydraulic radius would then rise
+// - more conductance for less fluid - whereas Stokes flow's minimum-dissipation theorem says that
+// solid added to the pore space can only lower the flow (Helmholtz-Korteweg). Holding the
+// perimeter keeps the conductance monotone (g ~ A^3 for the Chareyre form); the region's own
+// cement is not resolved in 3-D (an approximation, exact when the facet holds no cement). Facet
+// conductances add up per throat; the throat length is the area-weighted mean of its facets'.
+// Also the facets' section areas and the closed count.
+void throats_from_facets(PoreNetwork& net, const Packing& p, ConductanceModel model) {
+  const std::size_t nt = net.throat_a.size();
+  const auto nf = static_cast<std::size_t>(net.facet_area0.size());
+  std::vector<double> ta(nt, 0.0), tp(nt, 0.0), tl(nt, 0.0), tg(nt, 0.0);
+  net.health.facets_closed = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto e = static_cast<Eigen::Index>(f);
+    const double a0 = net.facet_area0[e], p0 = net.facet_perimeter0[e];
+    double area = a0, perim = p0;
+    for (auto k = net.facet_bond.offset[f]; k < net.facet_bond.offset[f + 1]; ++k) {
+      const auto b = static_cast<std::size_t>(net.facet_bond.index[static_cast<std::size_t>(k)]);
+      const int i = p.bond_i[b], j = p.bond_j[b];
+      const CementSection c = cement_section(p.radius[i], p.radius[j], (p.centre.col(i) - p.centre.col(j)).norm(),
+                                             p.bond_radius[static_cast<Eigen::Index>(b)]);
+      net.facet_bond.value[static_cast<std::size_t>(k)] = c.area;
+      area -= c.area;
+      perim += c.free_edge - c.arc_i - c.arc_j;
+    }
+    if (a0 > 0 && !(area > 0)) ++net.health.facets_closed;
+    area = std::max(area, 0.0);
+    perim = std::max(perim, 0.0);
+    ThroatGeometry g;
+    g.area = area;
+    g.perimeter = perim;
+    g.hydraulic_radius = a0 > 0 ? net.facet_hydraulic_radius0[e] * (area / a0) : 0.0;
+    g.length = net.facet_length[e];
+    g.half_a = net.facet_half_a[e];
+    g.half_b = net.facet_half_b[e];
+    g.pore_volume_a = net.volume[net.facet_pore_a[f]];
+    g.pore_volume_b = net.volume[net.facet_pore_b[f]];
+    const auto t = static_cast<std::size_t>(net.facet_throat[f]);
+    ta[t] += area;
+    tp[t] += perim;
+    tl[t] += area * g.length;
+    tg[t] += area > 0 ? conductance(model, g, net.viscosity) : 0.0;
+  }
+  net.throat_area.resize(static_cast<Eigen::Index>(nt));
+  net.throat_perimeter.resize(static_cast<Eigen::Index>(nt));
+  net.throat_length.resize(static_cast<Eigen::Index>(nt));
+  net.conductance.resize(static_cast<Eigen::Index>(nt));
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto e = static_cast<Eigen::Index>(t);
+    net.throat_area[e] = ta[t];
+    net.throat_perimeter[e] = tp[t];
+    net.throat_length[e] = ta[t] > 0 ? tl[t] / ta[t] : 0.0;
+    net.conductance[e] = tg[t];
+  }
+}
 }  // namespace
 
 double Csr::row_sum(std::size_t r) const {
@@ -221,17 +280,36 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   auto P = [&](Rt::Vertex_handle v) -> const Vector3d& { return pos[static_cast<std::size_t>(v->info())]; };
   auto G = [&](Rt::Vertex_handle v) { return grain_of[static_cast<std::size_t>(v->info())]; };
 
+  // One order for everything built from the triangulation, whatever order and orientation CGAL
+  // gave its cells and edges (they follow its internal history, which depends on memory
+  // addresses: two builds of one packing in one process differed in the last bit of 22 pore
+  // volumes): cells by their vertices' input indices, each cell's vertices and each edge's ends
+  // by input index, every construction (clipping, power centre, angles) from points in that order.
+  auto sorted_vertices = [](Cell c) {
+    std::array<Rt::Vertex_handle, 4> v = {c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)};
+    std::sort(v.begin(), v.end(), [](Rt::Vertex_handle a, Rt::Vertex_handle b) { return a->info() < b->info(); });
+    return v;
+  };
+  std::vector<std::pair<std::array<int, 4>, Cell>> cell_order;
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
+    c->info() = -1;
+    const auto sv = sorted_vertices(c);
+    cell_order.push_back({{sv[0]->info(), sv[1]->info(), sv[2]->info(), sv[3]->info()}, c});
+  }
+  std::sort(cell_order.begin(), cell_order.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  const auto power_centre = rt.geom_traits().construct_weighted_circumcenter_3_object();
+
   // Cells inside the box.
   std::vector<CellData> cells;
   std::vector<Cell> handles;
-  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
-    c->info() = -1;
-    const std::array<Vector3d, 4> v = {P(c->vertex(0)), P(c->vertex(1)), P(c->vertex(2)), P(c->vertex(3))};
+  for (const auto& [key, c] : cell_order) {
+    const auto sv = sorted_vertices(c);
+    const std::array<Vector3d, 4> v = {P(sv[0]), P(sv[1]), P(sv[2]), P(sv[3])};
     ClippedCell cl = clip_tet(v, box);
     if (!(cl.volume > 0)) continue;
     CellData d;
     d.clip = cl;
-    const auto pc = rt.dual(c);
+    const auto pc = power_centre(sv[0]->point(), sv[1]->point(), sv[2]->point(), sv[3]->point());
     d.power_centre = Vector3d(pc.x(), pc.y(), pc.z());
     // A flat (sliver) cell's power centre is at infinity in floating point: use its centroid.
     if (!d.power_centre.allFinite() || (d.power_centre - cl.centroid).norm() > 1e3 * rmax) {
@@ -239,7 +317,7 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
       ++net.health.sliver_cells;
     }
     for (int k = 0; k < 4; ++k) {
-      const int g = G(c->vertex(k));
+      const int g = G(sv[static_cast<std::size_t>(k)]);
       if (g < 0) continue;
       const double om = solid_angle(v[static_cast<std::size_t>(k)], v[static_cast<std::size_t>((k + 1) % 4)],
                                     v[static_cast<std::size_t>((k + 2) % 4)], v[static_cast<std::size_t>((k + 3) % 4)]);
@@ -265,8 +343,15 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
     if (rings[b].clamped) ++net.health.bonds_clamped;
   }
   const double two_pi = 2 * std::numbers::pi;
+  std::vector<std::pair<std::pair<int, int>, Rt::Edge>> edge_order;
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-    const auto va = e->first->vertex(e->second), vb = e->first->vertex(e->third);
+    const int ia = e->first->vertex(e->second)->info(), ib = e->first->vertex(e->third)->info();
+    edge_order.push_back({{std::min(ia, ib), std::max(ia, ib)}, *e});
+  }
+  std::sort(edge_order.begin(), edge_order.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& [key, e] : edge_order) {
+    auto va = e.first->vertex(e.second), vb = e.first->vertex(e.third);
+    if (va->info() > vb->info()) std::swap(va, vb);
     const int gi = G(va), gj = G(vb);
     if (gi < 0 || gj < 0) continue;
     const double dist = (p.centre.col(gi) - p.centre.col(gj)).norm();
@@ -280,15 +365,16 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
       cap_i = rings[static_cast<std::size_t>(bond)].cap_i;
       cap_j = rings[static_cast<std::size_t>(bond)].cap_j;
     }
-    auto circ = rt.incident_cells(*e), done = circ;
+    auto circ = rt.incident_cells(e), done = circ;
     do {
       const Cell c = circ;
       const int ci = rt.is_infinite(c) ? -1 : c->info();
       if (ci >= 0) {
-        int others[2], n = 0;
-        for (int k = 0; k < 4; ++k)
-          if (c->vertex(k) != va && c->vertex(k) != vb) others[n++] = k;
-        const double frac = dihedral_angle(P(va), P(vb), P(c->vertex(others[0])), P(c->vertex(others[1]))) / two_pi;
+        std::array<Rt::Vertex_handle, 2> others;
+        std::size_t n = 0;
+        for (const auto& v : sorted_vertices(c))
+          if (v != va && v != vb) others[n++] = v;
+        const double frac = dihedral_angle(P(va), P(vb), P(others[0]), P(others[1])) / two_pi;
         CellData& d = cells[static_cast<std::size_t>(ci)];
         d.solid -= frac * ov.lens;
         d.grain_area.emplace_back(gi, -frac * cap_i);
@@ -326,6 +412,7 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   struct Facet {
     int a, b;
     ThroatGeometry geo;
+    std::array<int, 3> bonds{-1, -1, -1};  // bonds on the facet's edges
   };
   std::vector<Facet> facets;
   const int nc = static_cast<int>(cells.size());
@@ -334,15 +421,16 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   std::vector<std::pair<double, int>> widest(static_cast<std::size_t>(nc), {-1.0, -1});
   for (int ci = 0; ci < nc; ++ci) {
     const Cell c = handles[static_cast<std::size_t>(ci)];
-    for (int f = 0; f < 4; ++f) {
-      const Cell nbh = c->neighbor(f);
+    const auto sv = sorted_vertices(c);
+    for (std::size_t opposite = 0; opposite < 4; ++opposite) {  // facets in the order of their opposite vertex
+      const Cell nbh = c->neighbor(c->index(sv[opposite]));
       const int cj = rt.is_infinite(nbh) ? -1 : nbh->info();
       if (cj <= ci) continue;  // each facet once; facets to dropped cells are not throats
       const CellData& A = cells[static_cast<std::size_t>(ci)];
       const CellData& B = cells[static_cast<std::size_t>(cj)];
       std::array<Rt::Vertex_handle, 3> fv;
-      for (int k = 0, n = 0; k < 4; ++k)
-        if (k != f) fv[static_cast<std::size_t>(n++)] = c->vertex(k);
+      for (std::size_t k = 0, n = 0; k < 4; ++k)
+        if (k != opposite) fv[n++] = sv[k];
       const Vector3d &x0 = P(fv[0]), &x1 = P(fv[1]), &x2 = P(fv[2]);
       const ClippedTriangle tri = clip_triangle(x0, x1, x2, box);
       for (const auto& [me, other] : {std::pair{ci, cj}, std::pair{cj, ci}})
@@ -377,6 +465,11 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
         }
       }
       Facet fc{ci, cj, {}};
+      for (int k = 0, n = 0; k < 3; ++k) {
+        const int g = G(fv[static_cast<std::size_t>(k)]), h = G(fv[static_cast<std::size_t>((k + 1) % 3)]);
+        if (g < 0 || h < 0) continue;
+        if (const auto it = bond_of.find(pair_key(g, h)); it != bond_of.end()) fc.bonds[static_cast<std::size_t>(n++)] = it->second;
+      }
       fc.geo.hydraulic_radius = ssol > 0 ? std::max(vreg - vsol, 0.0) / ssol : 0.0;
       fc.geo.area = std::max(area, 0.0);
       fc.geo.perimeter = perim;
@@ -480,41 +573,46 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
 
   // Throats: facets between distinct pores, parallel facets of one pair combined.
   std::map<std::pair<int, int>, std::size_t> throat_of;
-  std::vector<double> ta, tp, tl, tg;
-  for (auto& f : facets) {
+  std::vector<Eigen::Index> kept;
+  for (std::size_t k = 0; k < facets.size(); ++k) {
+    const Facet& f = facets[k];
     const int a = pore_of[static_cast<std::size_t>(f.a)], b = pore_of[static_cast<std::size_t>(f.b)];
     if (a == b) continue;
-    f.geo.pore_volume_a = net.volume[a];
-    f.geo.pore_volume_b = net.volume[b];
-    const double g = conductance(model, f.geo, opt.viscosity);
     const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-    auto [it, fresh] = throat_of.try_emplace(key, ta.size());
+    auto [it, fresh] = throat_of.try_emplace(key, net.throat_a.size());
     if (fresh) {
       net.throat_a.push_back(key.first);
       net.throat_b.push_back(key.second);
-      ta.push_back(0);
-      tp.push_back(0);
-      tl.push_back(0);
-      tg.push_back(0);
     }
-    const std::size_t t = it->second;
-    ta[t] += f.geo.area;
-    tp[t] += f.geo.perimeter;
-    tl[t] += f.geo.area * f.geo.length;
-    tg[t] += g;
+    net.facet_throat.push_back(static_cast<std::int32_t>(it->second));
+    net.facet_pore_a.push_back(a);
+    net.facet_pore_b.push_back(b);
+    kept.push_back(static_cast<Eigen::Index>(k));
   }
-  const std::size_t nt = ta.size();
-  net.throat_area.resize(static_cast<Eigen::Index>(nt));
-  net.throat_perimeter.resize(static_cast<Eigen::Index>(nt));
-  net.throat_length.resize(static_cast<Eigen::Index>(nt));
-  net.conductance.resize(static_cast<Eigen::Index>(nt));
+  const auto nf = static_cast<Eigen::Index>(kept.size());
+  for (Eigen::VectorXd* v : {&net.facet_area0, &net.facet_perimeter0, &net.facet_hydraulic_radius0, &net.facet_length,
+                             &net.facet_half_a, &net.facet_half_b})
+    v->resize(nf);
+  net.facet_bond = Csr{};
+  for (Eigen::Index k = 0; k < nf; ++k) {
+    const Facet& f = facets[static_cast<std::size_t>(kept[static_cast<std::size_t>(k)])];
+    net.facet_area0[k] = f.geo.area;
+    net.facet_perimeter0[k] = f.geo.perimeter;
+    net.facet_hydraulic_radius0[k] = f.geo.hydraulic_radius;
+    net.facet_length[k] = f.geo.length;
+    net.facet_half_a[k] = f.geo.half_a;
+    net.facet_half_b[k] = f.geo.half_b;
+    for (int b : f.bonds)
+      if (b >= 0) {
+        net.facet_bond.index.push_back(b);
+        net.facet_bond.value.push_back(0.0);
+      }
+    net.facet_bond.offset.push_back(static_cast<std::int64_t>(net.facet_bond.index.size()));
+  }
+  const std::size_t nt = net.throat_a.size();
+  throats_from_facets(net, p, model);
   std::vector<int> degree(static_cast<std::size_t>(np), 0);
   for (std::size_t t = 0; t < nt; ++t) {
-    const auto e = static_cast<Eigen::Index>(t);
-    net.throat_area[e] = ta[t];
-    net.throat_perimeter[e] = tp[t];
-    net.throat_length[e] = ta[t] > 0 ? tl[t] / ta[t] : 0.0;
-    net.conductance[e] = tg[t];
     ++degree[static_cast<std::size_t>(net.throat_a[t])];
     ++degree[static_cast<std::size_t>(net.throat_b[t])];
   }
@@ -581,6 +679,7 @@ void update_bond_radii(PoreNetwork& net, const Packing& p) {
   net.health.solid_volume_exact = solid_exact;
   net.health.volume_closure = std::abs(sum_pore + sum_solid - net.health.sample_volume) / net.health.sample_volume;
   net.health.solid_closure = std::abs(sum_solid - solid_exact) / net.health.sample_volume;
+  throats_from_facets(net, p, conductance_model(net.conductance_model));
 }
 
 }  // namespace rd::pore

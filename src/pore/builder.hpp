@@ -17,8 +17,14 @@
 //   dihedral angle / 2 pi. Sums over pores equal the closed forms (geometry.hpp) when the solid
 //   angles around each grain add to 4 pi and the dihedral angles around each edge to 2 pi.
 // - Throats = facets between two pores: fluid area = clipped triangle - the three circular sectors
-//   (theta_k r_k^2 / 2), wetted perimeter = sum theta_k r_k + wall edges, length = distance between
-//   the two cells' power centres (weighted circumcentres). Cells whose power centres coincide
+//   (theta_k r_k^2 / 2) - the cement section of every bond on the facet's edges (the ring cut by the
+//   facet's plane, on the facet's side of the axis: geometry.hpp cement_section), wetted perimeter =
+//   sum theta_k r_k + wall edges - the grain arcs under cement + the cement's free edges, length =
+//   distance between the two cells' power centres (weighted circumcentres). The throat region's
+//   hydraulic radius (conductance.hpp) is scaled by the facet's fluid area with and without cement
+//   (the perimeter held: filling the contact cusps must not raise the conductance, as Stokes flow's
+//   minimum-dissipation theorem forbids; the cement inside the region is not resolved in 3-D). A
+//   facet the cement fills carries no flow (health.facets_closed). Cells whose power centres coincide
 //   within `merge_tolerance` x mean grain radius are merged into one pore (a regular array, where
 //   four or more grains are co-spherical, would otherwise give zero-length throats); parallel
 //   facets between the same two pores add their conductances. A cell with less fluid than
@@ -46,8 +52,9 @@ PoreNetwork build_network(const Packing& packing, const BuildOptions& options = 
 /// Updates a network after the bonds' cement radii changed (dissolution), the grains unchanged:
 /// cement volume and fluid volume per pore, the pore -> bond ring areas, the grains' wetted areas
 /// (their caps under the cement) and the closed forms, from each bond's stored share of every pore
-/// (dihedral angle / 2 pi) - no triangulation, O(exposure entries). The pore partition and the throat
-/// conductances are kept (the cement is not part of the throat geometry). Rebuild instead when
+/// (dihedral angle / 2 pi), and the throats (area, perimeter, length, conductance) from their
+/// facets' cement sections - no triangulation, O(exposure entries + facets); the pore partition is
+/// kept. The result equals a rebuild of the same packing (tests: 1e-12). Rebuild instead when
 /// grains moved, shrank or left (the triangulation's weights change), or when a pore's cement
 /// filled it (`nonpositive_pores` > 0 after the update). Throws ModelError asking for a rebuild
 /// when the packing's grains or bonds are not the ones the network was built for.

@@ -182,6 +182,26 @@ Overlap sphere_overlap(double ri, double rj, double d) {
   return o;
 }
 
+CementSection cement_section(double ri, double rj, double d, double rb) {
+  CementSection c;
+  rb = std::min(rb, std::min(ri, rj));
+  const double r0 = sphere_overlap(ri, rj, d).radius;
+  if (!(rb > r0)) return c;
+  auto D = [](double r, double rho) {
+    const double u = rho / r;
+    if (u < 1e-2) return rho * rho * rho / (6.0 * r) * (1.0 + u * u * (3.0 / 20.0 + u * u * (3.0 / 56.0)));
+    return r * rho - 0.5 * (rho * std::sqrt(std::max(r * r - rho * rho, 0.0)) + r * r * std::asin(std::min(u, 1.0)));
+  };
+  const double sep = d - ri - rj;
+  c.area = std::max(sep * (rb - r0) + D(ri, rb) - D(ri, r0) + D(rj, rb) - D(rj, r0), 0.0);
+  auto arc = [&](double r) { return r * (std::asin(std::min(rb / r, 1.0)) - std::asin(std::min(r0 / r, 1.0))); };
+  c.arc_i = arc(ri);
+  c.arc_j = arc(rj);
+  auto drop = [](double r, double rho) { return rho * rho / (r + std::sqrt(std::max(r * r - rho * rho, 0.0))); };
+  c.free_edge = std::max(sep + drop(ri, rb) + drop(rj, rb), 0.0);
+  return c;
+}
+
 CementRing cement_ring(double ri, double rj, double d, double rb) {
   CementRing c;
   const double rmin = std::min(ri, rj);

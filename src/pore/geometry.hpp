@@ -16,6 +16,14 @@
 //   whose small-Rb limits for touching spheres are DESIGN.md's V = pi Rb^4 / (4 R*) and
 //   A = pi Rb^3 / R* with 1/R* = 1/Ri + 1/Rj. The cement covers a cap of each sphere out to
 //   max(Rb, rho_0): area 2 pi Rk (Rk - sqrt(Rk^2 - rho^2)).
+// - The ring's section by a plane through the axis, on one side of it (what the cement takes from
+//   a facet of the triangulation that holds the bond's edge):
+//     S(Rb) = int_{rho_0}^{Rb} gap(rho) drho
+//           = sep (Rb - rho_0) + sum_k [D_k(Rb) - D_k(rho_0)],  sep = d - Ri - Rj,
+//     D_k(rho) = int_0^rho (Rk - sqrt(Rk^2 - x^2)) dx = Rk rho - [rho sqrt(Rk^2 - rho^2) + Rk^2 asin(rho/Rk)] / 2
+//   (its series rho^3/(6 Rk) (1 + 3/20 u^2 + 3/56 u^4), u = rho/Rk, below u = 0.01, where the
+//   closed form cancels); the grain arcs it covers, Rk (asin(Rb/Rk) - asin(rho_0/Rk)), and its free
+//   edge gap(Rb). Rb is limited to the smaller radius as in the ring.
 // - Lens volume of two overlapping spheres (the intersection of two balls).
 // Units: metres, m^2, m^3, steradians, radians.
 #pragma once
@@ -57,6 +65,13 @@ struct CementRing {
   bool clamped = false;     ///< Rb exceeded the smaller radius and was limited to it
 };
 CementRing cement_ring(double ri, double rj, double d, double rb);
+/// The ring's section on one side of its axis (see the header): zeros when Rb <= rho_0.
+struct CementSection {
+  double area = 0;              ///< m^2
+  double arc_i = 0, arc_j = 0;  ///< m of each grain's outline under the cement
+  double free_edge = 0;         ///< m, the cement's own outline (gap(Rb))
+};
+CementSection cement_section(double ri, double rj, double d, double rb);
 /// Overlap of two spheres: lens volume (m^3) and the cap each loses (m^2); zeros when apart.
 struct Overlap {
   double lens = 0, cap_i = 0, cap_j = 0, radius = 0;  ///< radius: of the overlap circle (m)

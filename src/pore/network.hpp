@@ -39,6 +39,7 @@ struct NetworkHealth {
   std::size_t merged_cells = 0;        ///< cells merged into a neighbour (shared power centre or too small)
   std::size_t sliver_cells = 0;        ///< flat cells whose power centre is not finite (their centroid is used)
   std::size_t small_cells_merged = 0;  ///< of which: cells with (almost) no fluid
+  std::size_t facets_closed = 0;       ///< facets whose fluid area the cement filled (no flow through them)
   std::vector<std::string> problems() const;  ///< one line per failed check (empty: healthy)
 };
 
@@ -56,6 +57,17 @@ struct PoreNetwork {
   Eigen::VectorXd throat_perimeter;   ///< m wetted perimeter (grain arcs + wall edges)
   Eigen::VectorXd throat_length;      ///< m, between the cells' power centres
   Eigen::VectorXd conductance;        ///< m^3/(Pa s) at the viscosity the network was built for
+  // Facets (the triangles throats are made of; parallel facets of one pair of pores add up), kept
+  // so that the throats follow the cement (update_bond_radii). Without cement: the area and
+  // perimeter of builder.hpp; the cement takes its ring's section from every facet holding the
+  // bond's edge (geometry.hpp cement_section).
+  std::vector<std::int32_t> facet_throat;             ///< the facet's throat
+  std::vector<std::int32_t> facet_pore_a, facet_pore_b;  ///< its pores (half_a is pore a's side)
+  Eigen::VectorXd facet_area0;        ///< m^2 fluid area without cement
+  Eigen::VectorXd facet_perimeter0;   ///< m wetted perimeter without cement
+  Eigen::VectorXd facet_hydraulic_radius0;  ///< m, of the throat region without cement
+  Eigen::VectorXd facet_length, facet_half_a, facet_half_b;  ///< m
+  Csr facet_bond;                     ///< per facet: bonds on its edges, value = cement section area (m^2)
   // Exposure.
   Csr pore_grain;                     ///< wetted grain area per (pore, grain index), m^2
   Csr pore_bond;                      ///< exposed cement area per (pore, bond index), m^2

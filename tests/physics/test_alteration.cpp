@@ -423,8 +423,14 @@ TEST(ComputedAlteration, MolesTheBrineDissolvedAreTheMolesTheBondsLost) {
   // CO2 brine at 25 C against calcite: acidic at the outlet and carrying Ca out.
   EXPECT_LT(last.effluent.pH, 6.5);
   EXPECT_GT(last.effluent.Ca_molal, 1e-4);
-  // Steps bounded by half a residence time.
-  for (const auto& row : r.res.rows) EXPECT_LE(row.dt, 0.5 * r.pv_time * (1 + 1e-12));
+  // Steps bounded by half a residence time, the residence time of the step's start: the flow
+  // follows the cement (at a fixed pressure drop the water rate is proportional to k).
+  for (std::size_t i = 1; i < r.res.rows.size(); ++i) {
+    const double pv_then = r.pv_time * r.res.rows.back().permeability / r.res.rows[i - 1].permeability;
+    EXPECT_LE(r.res.rows[i].dt, 0.5 * pv_then * (1 + 1e-9)) << "row " << i;
+  }
+  // Dissolving cement opens the throats: the permeability rises from step to step.
+  for (std::size_t i = 1; i < r.res.rows.size(); ++i) EXPECT_GT(r.res.rows[i].permeability, r.res.rows[i - 1].permeability) << i;
   std::cout << "dissolved " << last.dissolved_mol[1] << " mol, unbooked " << r.unbooked << ", pH " << last.effluent.pH
             << ", Ca " << last.effluent.Ca_molal << ", steps " << r.res.coupled_steps << ", balance " << r.balance << "\n";
 }
@@ -479,6 +485,7 @@ TEST(ComputedAlteration, ModelLoadedFromItsSaveDissolvesTheSameMoles) {
   const std::vector<char> bytes = a.save();
   coupler::NetworkChemistry b(ns, e);
   b.load(bytes);
+  EXPECT_TRUE(b.save() == bytes) << "the loaded model saves other bytes";
   const coupler::Dissolution da = a.dissolve(e, dt), db = b.dissolve(e, dt);
   double total = 0.0;
   ASSERT_EQ(da.bond_mol.size(), db.bond_mol.size());

@@ -78,6 +78,125 @@ TEST(PoreGeometry, CementRingAgainstSmallRadiusLimitAndQuadrature) {
   EXPECT_NEAR(sphere_overlap(r, r, dl).lens, std::numbers::pi * (4 * r + dl) * std::pow(2 * r - dl, 2) / 12, 1e-14);
 }
 
+TEST(PoreGeometry, CementSectionAgainstQuadrature) {
+  // The ring's half-section S = int_{rho_0}^{Rb} gap(rho) drho against a midpoint quadrature of the
+  // gap itself, for touching, separated and overlapping grains of unequal radii; the covered arcs
+  // and the free edge against their definitions; the small-radius series and the closed form meet
+  // at the switch (u = 0.01) to 1e-9 (the closed form's cancellation there is ~1e-11).
+  const double ri = 1e-4, rj = 6e-5;
+  for (double d : {ri + rj, 1.02 * (ri + rj), 0.97 * (ri + rj)}) {
+    for (double rb : {0.05 * rj, 0.4 * rj, 0.9 * rj}) {
+      const CementSection c = cement_section(ri, rj, d, rb);
+      const double r0 = sphere_overlap(ri, rj, d).radius;
+      if (rb <= r0) {
+        EXPECT_EQ(c.area, 0.0);
+        continue;
+      }
+      const int n = 200000;
+      double q = 0;
+      for (int k = 0; k < n; ++k) {
+        const double rho = r0 + (rb - r0) * (k + 0.5) / n;
+        q += d - std::sqrt(ri * ri - rho * rho) - std::sqrt(rj * rj - rho * rho);
+      }
+      q *= (rb - r0) / n;
+      EXPECT_NEAR(c.area / q, 1.0, 1e-8) << d << " " << rb;  // midpoint error ~ (h/L)^2 = 2.5e-11
+      EXPECT_NEAR(c.arc_i, ri * (std::asin(rb / ri) - std::asin(r0 / ri)), 1e-15);
+      EXPECT_NEAR(c.free_edge, d - std::sqrt(ri * ri - rb * rb) - std::sqrt(rj * rj - rb * rb), 1e-16);
+    }
+  }
+  // No cement, or cement inside the overlap circle, takes nothing.
+  EXPECT_EQ(cement_section(ri, rj, ri + rj, 0.0).area, 0.0);
+  EXPECT_EQ(cement_section(ri, rj, ri + rj, 0.0).free_edge, 0.0);
+  const double at = 1e-2 * rj;  // the series / closed-form switch of the smaller grain
+  const CementSection lo = cement_section(ri, rj, ri + rj, at * (1 - 1e-12)), hi = cement_section(ri, rj, ri + rj, at * (1 + 1e-12));
+  EXPECT_NEAR(lo.area / hi.area, 1.0, 1e-9);
+}
+
+TEST(PoreNetwork, CementNarrowsTheThroatsItSitsIn) {
+  // Simple-cubic array with bonds along x, flow along z: the faces across z are squares of side 2a
+  // with a quarter disc at each corner and a bond on the two edges along x. Each face's fluid area
+  // is 4a^2 - pi a^2 - 2 S(Rb) and its wetted perimeter 2 pi a - 4 a asin(Rb/a) + 2 gap(Rb), exactly
+  // (touching grains: S = 2 [a Rb - (Rb sqrt(a^2 - Rb^2) + a^2 asin(Rb/a)) / 2]). Bonds of radius
+  // 0 change nothing (bit for bit); the permeability falls as the cement grows; the update path
+  // equals the rebuild.
+  const double a = 5e-5;
+  const Packing bare = rd::test::cubic_packing(5, a);
+  const double k_bare = solve_flow(build_network(bare)).permeability;
+  Packing zero = rd::test::cubic_packing(5, a, rd::test::LatticeBonds::along_x, 0.0);
+  EXPECT_EQ(solve_flow(build_network(zero)).permeability, k_bare);
+  double k_before = k_bare;
+  for (double f : {0.2, 0.4, 0.6}) {
+    const double rb = f * a;
+    const Packing p = rd::test::cubic_packing(5, a, rd::test::LatticeBonds::along_x, rb);
+    const PoreNetwork net = build_network(p);
+    const double S = 2 * (a * rb - 0.5 * (rb * std::sqrt(a * a - rb * rb) + a * a * std::asin(rb / a)));
+    const double gap = 2 * (a - std::sqrt(a * a - rb * rb));
+    const double area = 4 * a * a - std::numbers::pi * a * a - 2 * S;
+    const double perim = 2 * std::numbers::pi * a - 4 * a * std::asin(rb / a) + 2 * gap;
+    int faces = 0;
+    for (std::size_t t = 0; t < net.throats(); ++t) {
+      const Vector3d dc = net.centroid.col(net.throat_b[t]) - net.centroid.col(net.throat_a[t]);
+      const double cx = net.centroid(0, net.throat_a[t]), cy = net.centroid(1, net.throat_a[t]);
+      // Interior faces across z (the pores away from the lateral walls).
+      if (std::abs(dc[0]) > 1e-9 * a || std::abs(dc[1]) > 1e-9 * a || std::abs(std::abs(dc[2]) - 2 * a) > 1e-9 * a) continue;
+      if (cx < 2 * a || cx > 8 * a || cy < 2 * a || cy > 8 * a) continue;
+      ++faces;
+      EXPECT_NEAR(net.throat_area[static_cast<Eigen::Index>(t)] / area, 1.0, 1e-12) << f;
+      EXPECT_NEAR(net.throat_perimeter[static_cast<Eigen::Index>(t)] / perim, 1.0, 1e-12) << f;
+    }
+    EXPECT_GT(faces, 0);
+    const double k = solve_flow(net).permeability;
+    EXPECT_LT(k, k_before) << f;
+    k_before = k;
+    // From another radius by the update: the throats equal the rebuild's.
+    Packing from = p;
+    from.bond_radius *= 0.5;
+    PoreNetwork upd = build_network(from);
+    update_bond_radii(upd, p);
+    ASSERT_EQ(upd.throats(), net.throats());
+    const double gscale = net.conductance.maxCoeff();
+    for (Eigen::Index t = 0; t < net.conductance.size(); ++t) {
+      EXPECT_NEAR(upd.throat_area[t], net.throat_area[t], 1e-12 * 4 * a * a);
+      EXPECT_NEAR(upd.conductance[t], net.conductance[t], 1e-12 * gscale);
+    }
+    EXPECT_EQ(upd.health.facets_closed, net.health.facets_closed);
+  }
+}
+
+TEST(PoreNetwork, TwoBuildsOfOnePackingAreBitIdentical) {
+  // CGAL's cells and edges come in an order (and with a vertex orientation) that follows its
+  // internal history, which depends on memory addresses; the builder orders everything by input
+  // index, so a second build in the same process - after other allocations - gives the same bits
+  // (before it did not: 22 pore volumes differed in the last bit, which a resumed run, rebuilding
+  // its network, then carried into every pore's chemistry).
+  Packing p = read_text_packing(kPacking);
+  // Cement on every pair closer than 1.01 (Ri + Rj): its ring volumes go to the cells around each
+  // bond's edge, summed in the edges' order.
+  for (std::size_t i = 0; i < p.grains(); ++i)
+    for (std::size_t j = i + 1; j < p.grains(); ++j) {
+      const auto a = static_cast<Eigen::Index>(i), b = static_cast<Eigen::Index>(j);
+      if ((p.centre.col(a) - p.centre.col(b)).norm() < 1.01 * (p.radius[a] + p.radius[b])) {
+        p.bond_id.push_back(static_cast<std::int64_t>(p.bond_id.size()));
+        p.bond_i.push_back(static_cast<std::int32_t>(i));
+        p.bond_j.push_back(static_cast<std::int32_t>(j));
+      }
+    }
+  p.bond_radius = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(p.bond_id.size()), 0.3 * p.radius.minCoeff());
+  ASSERT_GT(p.bonds(), 1000u);
+  const PoreNetwork a = build_network(p);
+  std::vector<std::vector<double>> churn;
+  for (int k = 0; k < 50; ++k) churn.emplace_back(static_cast<std::size_t>(100 + 37 * k), 1.0);
+  const PoreNetwork b = build_network(p);
+  ASSERT_EQ(a.pores(), b.pores());
+  EXPECT_TRUE(a.volume == b.volume);
+  EXPECT_TRUE(a.cement_volume == b.cement_volume);
+  EXPECT_TRUE(a.centroid == b.centroid);
+  EXPECT_TRUE(a.throat_a == b.throat_a && a.throat_b == b.throat_b);
+  EXPECT_TRUE(a.conductance == b.conductance);
+  EXPECT_TRUE(a.pore_grain.value == b.pore_grain.value);
+  EXPECT_TRUE(a.pore_bond.value == b.pore_bond.value);
+}
+
 TEST(PoreNetwork, RandomPackingTilesTheSampleAndExposureSumsAreExact) {
   const Packing p = read_text_packing(kPacking);
   const PoreNetwork net = build_network(p);

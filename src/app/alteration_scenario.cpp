@@ -121,6 +121,7 @@ AlterationScenario parse(ConfigDocument& doc) {
         n.diffusion = t.number("diffusion_coefficient", 0.0, Range::between(0.0, 1e-6));  // m2/s
         n.max_step_pore_volumes = t.number("max_step_pore_volumes", coupler::NetworkChemistrySpec{}.max_step_pore_volumes,
                                            Range::positive());
+        n.strang = t.choice("split", {"lie", "strang"}, "lie") == "strang";
         t.finish();
       }
       const std::vector<std::string> names(std::begin(dem::kMineralNames), std::end(dem::kMineralNames));

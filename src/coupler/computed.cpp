@@ -29,7 +29,7 @@ NetworkChemistry::NetworkChemistry(const NetworkChemistrySpec& spec, const dem::
 NetworkChemistry::~NetworkChemistry() = default;
 
 Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) {
-  rt_->step(dt);
+  rt_->step(dt, spec_.strang);
   const SurfaceBooking book = book_dissolution(nt_, *rt_, packing_.bonds(), packing_.grains(), &reacted_before_);
   reacted_before_ = rt_->reacted();
   const auto& P = engine.particles();

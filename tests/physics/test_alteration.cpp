@@ -362,8 +362,9 @@ namespace {
 
 /// CO2-saturated 1 molal NaCl flowing into calcite-equilibrated brine (0.1 atm CO2), Palandri &
 /// Kharaka calcite on the calcite bonds; 1 kPa across a 0.5 mm box.
-coupler::NetworkChemistrySpec calcite_network(const chem::ChemicalSystem& sys, double max_step_pv) {
+coupler::NetworkChemistrySpec calcite_network(const chem::ChemicalSystem& sys, double max_step_pv, bool strang = false) {
   coupler::NetworkChemistrySpec n;
+  n.strang = strang;
   chem::BrineRecipe in;
   in.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
   in.co2_saturated = true;
@@ -389,11 +390,11 @@ struct ComputedRun {
   double reacted = 0, unbooked = 0, balance = 0, pv_time = 0;
 };
 
-ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, double max_step_pv) {
+ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, double max_step_pv, bool strang = false) {
   DemEngine e = sample(11);
   auto a = oedometric(duration, 0.3);
   a.dt_initial = duration;  // every step at the chemistry's bound, max_step_pv pore volumes
-  const coupler::NetworkChemistrySpec ns = calcite_network(sys, max_step_pv);
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, max_step_pv, strang);
   std::unique_ptr<coupler::ChemistryModel> kept;
   ComputedRun out;
   out.res = coupler::run_alteration(
@@ -438,9 +439,9 @@ TEST(ComputedAlteration, MolesTheBrineDissolvedAreTheMolesTheBondsLost) {
 TEST(ComputedAlteration, TheLieSplitConvergesAsTheStepShrinks) {
   // The split closes each pore for a step: its error is first order in the step. Steps of 0.4,
   // 0.2 and 0.1 pore volumes over the same 10 s: the dissolved moles must converge (each halving
-  // changes them less than the one before, by at least 1.5x; first order gives 2x, measured 2.3x),
-  // and the last halving by under 10 % (measured 5.9 %: the default 0.1 carries an error of that
-  // order, stated in docs/alteration.md).
+  // changes them less than the one before, by at least 1.5x; first order gives 2x, measured 1.86x
+  // with the flow following the cement), and the last halving by under 10 % (measured 7.5 %: the
+  // default 0.1 carries an error of that order, stated in docs/alteration.md).
   const chem::ChemicalSystem sys = test::builtin_system();
   std::vector<double> n;
   for (double pv : {0.4, 0.2, 0.1}) n.push_back(computed_run(sys, 10.0, pv).res.rows.back().dissolved_mol[1]);
@@ -466,6 +467,22 @@ TEST(Alteration, OedometricCylinderHasNoLateralStrainAndHoldsTheVerticalStress) 
   }
   EXPECT_GT(res.rows.back().axial_strain, 0.0);
   EXPECT_GT(res.rows.back().k0, 0.0);
+}
+
+TEST(ComputedAlteration, StrangAndLieDifferFarLessThanHalvingTheStep) {
+  // The splitting error is not what limits the coupled step: Strang (reactions dt/2, transport,
+  // reactions dt/2) and Lie (transport, reactions) dissolve the same moles over 10 s at 0.2 pore
+  // volumes per step to well under a tenth of what halving the step changes (measured: 1.7e-12 of
+  // 2.16e-9 mol against 1.6e-10, a ratio of 0.010). The first-order term is the backward-Euler
+  // transport's (chem/transport.hpp), which Strang does not remove. Strang also runs on pores at
+  // equilibrium from the first half-step (it failed in CVODE before the extents' tolerance floor).
+  const chem::ChemicalSystem sys = test::builtin_system();
+  const double lie = computed_run(sys, 10.0, 0.2).res.rows.back().dissolved_mol[1];
+  const double strang = computed_run(sys, 10.0, 0.2, true).res.rows.back().dissolved_mol[1];
+  const double halved = computed_run(sys, 10.0, 0.1).res.rows.back().dissolved_mol[1];
+  std::cout << "lie " << lie << ", strang " << strang << ", lie at half the step " << halved << "\n";
+  ASSERT_GT(lie, 0.0);
+  EXPECT_LT(std::fabs(strang - lie), 0.1 * std::fabs(halved - lie));
 }
 
 TEST(ComputedAlteration, ModelLoadedFromItsSaveDissolvesTheSameMoles) {

@@ -429,6 +429,9 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["network"]["pore_volumes"] = res.rows.back().t / net->pore_volume_time();
     summary["alteration"]["network"]["mass_balance_relative_error"] = net->transport().balance().relative_error();
     summary["alteration"]["network"]["pores_without_reactions"] = net->network().tiny_pores;
+    long continuations = 0;
+    for (std::size_t q = 0; q < net->transport().cells(); ++q) continuations += net->transport().cell(q).stats().continuations;
+    summary["alteration"]["network"]["cvode_continuations"] = continuations;
     summary["alteration"]["unbooked_mol"] = unbooked;
   }
   if (sc.then_triaxial) {

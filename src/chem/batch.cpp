@@ -18,6 +18,8 @@
 namespace rd::chem {
 
 namespace {
+constexpr int kCvodeContinuations = 4;  // further allowances of max_steps after CV_TOO_MUCH_WORK (KineticCell::advance)
+
 double cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -279,7 +281,15 @@ const Eigen::VectorXd& KineticCell::advance(double dt) {
   double t = 0.0;
   const double c0 = cpu_seconds();
   const long spec0 = m.rhs.speciations, it0 = m.rhs.iterations;
-  const int flag = CVode(m.cv->mem, dt, m.cv->y, &t, CV_NORMAL);
+  // CV_TOO_MUCH_WORK is CVODE's work limit (max_steps), not a failed error test: what it reached
+  // is accepted, and CVODE continues from there when called again (SUNDIALS 6 CVODE guide,
+  // CVode return values). A pore near equilibrium whose rate carries the speciation's noise can
+  // need more steps than one allowance; kCvodeContinuations more are given before the step fails.
+  int flag = CVode(m.cv->mem, dt, m.cv->y, &t, CV_NORMAL);
+  for (int k = 0; flag == CV_TOO_MUCH_WORK && k < kCvodeContinuations; ++k) {
+    ++m.stats.continuations;
+    flag = CVode(m.cv->mem, dt, m.cv->y, &t, CV_NORMAL);
+  }
   m.stats.cpu_integration_s += cpu_seconds() - c0;
   m.cv->add_stats(m.stats, n);
   m.stats.speciations += m.rhs.speciations - spec0;

@@ -85,6 +85,7 @@ struct BatchStats {
   long steps = 0, rhs_evals = 0, rhs_evals_jacobian = 0, jacobian_evals = 0, newton_iters = 0, speciations = 0,
        speciation_iterations = 0;
   double cpu_integration_s = 0;  ///< CPU seconds inside CVode()
+  long continuations = 0;        ///< kinetic cells: times CVODE reached max_steps and was called again
 };
 
 struct BatchResult {

@@ -342,59 +342,57 @@ void ReactiveTransport::set_rates(const TransportGraph& g) {
   implicit_.reset();  // the matrix holds the old rates
 }
 
-void ReactiveTransport::save(ArchiveWriter& a) const {
-  const std::uint64_t n = cells_.size();
+// One field list for save and load (common/archive.hpp); the lengths are checked on reading.
+template <class A, class Self> void ReactiveTransport::io_state(A& a, Self& self) {
+  std::uint64_t n = self.cells_.size();
   a.io("transport.cells", n);
-  for (const auto& c : cells_) c->save(a);
-  for (const auto& r : reacted_) a.io("transport.reacted", r);
-  a.io("transport.water", water_);
-  a.io("transport.effluent", effluent_);
-  a.io("transport.t", t_);
-  a.io("transport.water_in", water_in_);
-  a.io("transport.nadv", nadv_);
-  a.io("transport.ndisp", ndisp_);
-  io_totals(a, bal_);
-  io_rates(a, p_.graph);
-  const double dt = implicit_ ? implicit_->dt : 0.0;
-  a.io("transport.implicit_dt", dt);
-  a.io("transport.implicit_water", implicit_ ? implicit_->water : std::vector<double>{});
-}
-
-void ReactiveTransport::load(ArchiveReader& a) {
-  std::uint64_t n = 0;
-  a.io("transport.cells", n);
-  if (n != cells_.size()) a.fail("transport.cells", fmt::format("{} cells for a transport of {}", n, cells_.size()));
-  for (auto& c : cells_) c->load(a);
-  for (std::size_t i = 0; i < reacted_.size(); ++i) {
-    const Eigen::Index k = reacted_[i].size();
-    a.io("transport.reacted", reacted_[i]);
-    if (reacted_[i].size() != k) a.fail("transport.reacted", fmt::format("cell {}: {} reactions, not {}", i, reacted_[i].size(), k));
+  if constexpr (A::reading)
+    if (n != self.cells_.size()) a.fail("transport.cells", fmt::format("{} cells for a transport of {}", n, self.cells_.size()));
+  for (auto& c : self.cells_) {
+    if constexpr (A::reading) c->load(a);
+    else c->save(a);
   }
-  a.io("transport.water", water_);
-  if (water_.size() != cells_.size()) a.fail("transport.water", "a list of another length than the cells");
-  a.io("transport.effluent", effluent_);
-  a.io("transport.t", t_);
-  a.io("transport.water_in", water_in_);
-  a.io("transport.nadv", nadv_);
-  a.io("transport.ndisp", ndisp_);
-  io_totals(a, bal_);
-  const Eigen::Index n_connections = p_.graph.flow.size();
-  io_rates(a, p_.graph);
-  if (p_.graph.flow.size() != n_connections || p_.graph.exchange.size() != n_connections)
-    a.fail("graph.flow", "rates for another number of connections");
-  for (const auto* list : {&p_.graph.inflow, &p_.graph.outflow, &p_.graph.inlet_exchange})
-    for (const auto& [c, r] : *list)
-      if (c < 0 || static_cast<std::size_t>(c) >= cells_.size()) a.fail("graph.inflow", fmt::format("a boundary rate at cell {}", c));
-  double dt = 0.0;
-  std::vector<double> water;
+  for (std::size_t i = 0; i < self.reacted_.size(); ++i) {
+    const Eigen::Index k = self.reacted_[i].size();
+    a.io("transport.reacted", self.reacted_[i]);
+    if constexpr (A::reading)
+      if (self.reacted_[i].size() != k)
+        a.fail("transport.reacted", fmt::format("cell {}: {} reactions, not {}", i, self.reacted_[i].size(), k));
+  }
+  a.io("transport.water", self.water_);
+  if constexpr (A::reading)
+    if (self.water_.size() != self.cells_.size()) a.fail("transport.water", "a list of another length than the cells");
+  a.io("transport.effluent", self.effluent_);
+  a.io("transport.t", self.t_);
+  a.io("transport.water_in", self.water_in_);
+  a.io("transport.nadv", self.nadv_);
+  a.io("transport.ndisp", self.ndisp_);
+  io_totals(a, self.bal_);
+  const Eigen::Index n_connections = self.p_.graph.flow.size();
+  io_rates(a, self.p_.graph);
+  if constexpr (A::reading) {
+    if (self.p_.graph.flow.size() != n_connections || self.p_.graph.exchange.size() != n_connections)
+      a.fail("graph.flow", "rates for another number of connections");
+    for (const auto* list : {&self.p_.graph.inflow, &self.p_.graph.outflow, &self.p_.graph.inlet_exchange})
+      for (const auto& [c, r] : *list)
+        if (c < 0 || static_cast<std::size_t>(c) >= self.cells_.size()) a.fail("graph.inflow", fmt::format("a boundary rate at cell {}", c));
+  }
+  // The backward-Euler matrix: its step and the carrier water it was built with (refactorised).
+  double dt = self.implicit_ ? self.implicit_->dt : 0.0;
+  std::vector<double> water = self.implicit_ ? self.implicit_->water : std::vector<double>{};
   a.io("transport.implicit_dt", dt);
   a.io("transport.implicit_water", water);
-  implicit_.reset();
-  if (dt > 0.0) {
-    if (water.size() != cells_.size()) a.fail("transport.implicit_water", "a list of another length than the cells");
-    factorise(dt, water);
+  if constexpr (A::reading) {
+    self.implicit_.reset();
+    if (dt > 0.0) {
+      if (water.size() != self.cells_.size()) a.fail("transport.implicit_water", "a list of another length than the cells");
+      self.factorise(dt, water);
+    }
   }
 }
+
+void ReactiveTransport::save(ArchiveWriter& a) const { io_state(a, *this); }
+void ReactiveTransport::load(ArchiveReader& a) { io_state(a, *this); }
 
 void ReactiveTransport::react(double dt) {
   const std::size_t nc = cells_.size();

@@ -78,6 +78,7 @@ class ReactiveTransport {
   double time() const { return t_; }
   std::size_t cells() const { return cells_.size(); }
   KineticCell& cell(std::size_t i) { return *cells_[i]; }
+  const KineticCell& cell(std::size_t i) const { return *cells_[i]; }
   /// Moles reacted per cell and reaction since the start (dissolution > 0).
   const std::vector<Eigen::VectorXd>& reacted() const { return reacted_; }
   /// The outflow's mean composition over the last step (totals per kg water), and its water (kg/s).
@@ -103,6 +104,7 @@ class ReactiveTransport {
   void transport(double dt);
   void transport_implicit(double dt);
   void factorise(double dt, const std::vector<double>& water);
+  template <class A, class Self> static void io_state(A& a, Self& self);  // save / load (transport.cpp)
   void react(double dt);
   Eigen::VectorXd amounts(std::size_t i) const;  // (totals[0..nb), H2O component, charge, free water kg)
   TransportProblem p_;

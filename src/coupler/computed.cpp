@@ -184,49 +184,49 @@ template <class A, class F> void io_flow(A& a, F& f) {
 }
 }  // namespace
 
+// One field list for save and load; lengths and indices are checked on reading.
+template <class A, class Self> void NetworkChemistry::io_state(A& a, Self& self) {
+  const Eigen::Index nb = self.packing_.bond_radius.size();
+  a.io("packing.bond_radius", self.packing_.bond_radius);
+  if constexpr (A::reading)
+    if (self.packing_.bond_radius.size() != nb)
+      a.fail("packing.bond_radius", fmt::format("{} bonds for a packing of {}", self.packing_.bond_radius.size(), nb));
+  io_network_state(a, self.nt_.net);
+  io_flow(a, self.nt_.flow);
+  a.io("water_rate", self.nt_.water_rate);
+  io_surfaces(a, self.nt_.surfaces);
+  if constexpr (A::reading) {
+    // Entries index the packing's bonds or grains and the kinetic minerals: a damaged one is
+    // refused here, not met as an access out of range in the next booking.
+    for (const auto& pore : self.nt_.surfaces)
+      for (const auto& e : pore)
+        if (e.mineral >= self.nt_.mineral_moles0.size() || e.index < 0 ||
+            static_cast<std::size_t>(e.index) >= (e.on_bonds ? self.packing_.bonds() : self.packing_.grains()) ||
+            !(e.area >= 0.0))
+          a.fail("surfaces", fmt::format("an entry (mineral {}, {} {}, area {}) outside this network", e.mineral,
+                                         e.on_bonds ? "bond" : "grain", e.index, e.area));
+    self.rt_->load(a);
+  } else {
+    self.rt_->save(a);
+  }
+  for (auto& v : self.reacted_before_) {
+    const Eigen::Index n = v.size();
+    a.io("reacted_before", v);
+    if constexpr (A::reading)
+      if (v.size() != n) a.fail("reacted_before", "a cell with another number of reactions");
+  }
+  a.io("unbooked", self.unbooked_);
+  a.io("effluent", self.effluent_);
+  chem::io_aqueous_state(a, self.effluent_state_);
+}
+
 std::vector<char> NetworkChemistry::save() const {
-  return archive_bytes(kNetworkTag, [&](ArchiveWriter& w) {
-    w.io("packing.bond_radius", packing_.bond_radius);
-    io_network_state(w, nt_.net);
-    io_flow(w, nt_.flow);
-    w.io("water_rate", nt_.water_rate);
-    io_surfaces(w, nt_.surfaces);
-    rt_->save(w);
-    for (const auto& r : reacted_before_) w.io("reacted_before", r);
-    w.io("unbooked", unbooked_);
-    w.io("effluent", effluent_);
-    chem::io_aqueous_state(w, effluent_state_);
-  });
+  return archive_bytes(kNetworkTag, [&](ArchiveWriter& w) { io_state(w, *this); });
 }
 
 void NetworkChemistry::load(const std::vector<char>& bytes) {
-  read_archive(bytes, kNetworkTag, kNetworkWhat, "start the run again with --overwrite", [&](ArchiveReader& r) {
-    const Eigen::Index nb = packing_.bond_radius.size();
-    r.io("packing.bond_radius", packing_.bond_radius);
-    if (packing_.bond_radius.size() != nb)
-      r.fail("packing.bond_radius", fmt::format("{} bonds for a packing of {}", packing_.bond_radius.size(), nb));
-    io_network_state(r, nt_.net);
-    io_flow(r, nt_.flow);
-    r.io("water_rate", nt_.water_rate);
-    io_surfaces(r, nt_.surfaces);
-    // Entries index the packing's bonds or grains and the kinetic minerals: a damaged one is
-    // refused here, not met as an access out of range in the next booking.
-    for (const auto& pore : nt_.surfaces)
-      for (const auto& e : pore)
-        if (e.mineral >= nt_.mineral_moles0.size() || e.index < 0 ||
-            static_cast<std::size_t>(e.index) >= (e.on_bonds ? packing_.bonds() : packing_.grains()) || !(e.area >= 0.0))
-          r.fail("surfaces", fmt::format("an entry (mineral {}, {} {}, area {}) outside this network", e.mineral,
-                                         e.on_bonds ? "bond" : "grain", e.index, e.area));
-    rt_->load(r);
-    for (auto& v : reacted_before_) {
-      const Eigen::Index n = v.size();
-      r.io("reacted_before", v);
-      if (v.size() != n) r.fail("reacted_before", "a cell with another number of reactions");
-    }
-    r.io("unbooked", unbooked_);
-    r.io("effluent", effluent_);
-    chem::io_aqueous_state(r, effluent_state_);
-  });
+  read_archive(bytes, kNetworkTag, kNetworkWhat, "start the run again with --overwrite",
+               [&](ArchiveReader& r) { io_state(r, *this); });
 }
 
 bool NetworkChemistry::exhausted(const dem::DemEngine& engine) const {

@@ -73,6 +73,7 @@ class NetworkChemistry final : public ChemistryModel {
   double pore_volume_time() const { return nt_.water_kg / nt_.water_rate; }
 
  private:
+  template <class A, class Self> static void io_state(A& a, Self& self);  // save / load (computed.cpp)
   NetworkChemistrySpec spec_;
   pore::Packing packing_;  ///< as built (positions, radii), bond radii following the engine
   NetworkTransport nt_;

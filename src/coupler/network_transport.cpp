@@ -11,7 +11,7 @@ namespace rd::coupler {
 
 namespace {
 constexpr double kWaterDensity = 1000.0;  // kg of water per m3 of pore fluid (brine density not modelled)
-constexpr double kExtentResolution = 1e-14;  // finest absolute tolerance of a pore's extents, per mol of its minerals
+constexpr double kExtentResolution = 1e-14;  // finest absolute tolerance of a pore's extents, per mol of what they draw on
 }
 
 PoreMinerals pore_minerals(const pore::PoreNetwork& net, const pore::Packing& p, const std::vector<SurfaceSpec>& specs,
@@ -152,13 +152,20 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
     const std::vector<double>& area = pm.area[q];
     const std::vector<double>& moles = pm.moles[q];
     // solver.atol is stated for the 1 kg brine: the same relative accuracy per pore, but no finer
-    // than kExtentResolution of the kinetic minerals the pore holds. Near equilibrium the rate
-    // carries the speciation's noise (~1e-13 in SI); over a step that noise exceeds a tighter
-    // tolerance and CVODE runs out of steps (a Strang half-step on a calcite-equilibrated pore of
-    // 7e-12 kg water, atol 6.7e-32 mol, took 200,000 steps to reach 0.7 s).
-    double held = 0.0;
-    for (double n : moles) held += n;
-    b.atol = std::max(kin.atol * w / scale_ref, kExtentResolution * held);
+    // than kExtentResolution of what the extents draw on: the kinetic minerals the pore holds and
+    // the totals of the components a dissolution consumes (a reductant at trace level keeps the
+    // tolerance at the user's). Near equilibrium the rate carries the speciation's noise (~1e-13
+    // in SI); over a step that noise exceeds a tighter tolerance and CVODE runs out of steps (a
+    // Strang half-step on a calcite-equilibrated pore of 7e-12 kg water, atol 6.7e-32 mol, took
+    // 200,000 steps to reach 0.7 s).
+    double drawn = 0.0;
+    for (double n : moles) drawn += n;
+    for (const auto& r : kin.reactions) {
+      if (area[static_cast<std::size_t>(r.mineral)] <= 0) continue;
+      for (Eigen::Index j = 1; j < r.nu.size(); ++j)
+        if (r.nu[j] < 0.0 && j != kin.sys->electron) drawn = std::min(drawn, std::max(b.initial.totals[j], 0.0));
+    }
+    b.atol = std::max(kin.atol * w / scale_ref, kExtentResolution * drawn);
     std::vector<chem::KineticReaction> kept;
     for (const auto& r : b.reactions)
       if (area[static_cast<std::size_t>(r.mineral)] > 0) kept.push_back(r);

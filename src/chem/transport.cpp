@@ -20,8 +20,9 @@ namespace {
 double TransportTotals::relative_error() const {
   double worst = 0;
   for (int j = 1; j < stored.size(); ++j) {
+    const double f = floored.size() == stored.size() ? floored[j] : 0.0;
     const double scale = std::max({std::abs(stored0[j]), std::abs(in[j]), std::abs(stored[j]), 1e-300});
-    worst = std::max(worst, std::abs(stored[j] - stored0[j] - in[j] + out[j] - reacted[j]) / scale);
+    worst = std::max(worst, std::abs(stored[j] - stored0[j] - in[j] + out[j] - reacted[j] - f) / scale);
   }
   return worst;
 }
@@ -72,7 +73,7 @@ ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(probl
   water_.resize(nc);
   for (std::size_t i = 0; i < nc; ++i)
     water_[i] = p_.cells[i].reactions.empty() ? cells_[i]->solution().water_moles / kWaterMolesPerKg : cells_[i]->state().water_kg;
-  bal_.in = bal_.out = bal_.reacted = Eigen::VectorXd::Zero(nb);
+  bal_.in = bal_.out = bal_.reacted = bal_.floored = Eigen::VectorXd::Zero(nb);
   bal_.stored0 = Eigen::VectorXd::Zero(nb);
   for (std::size_t i = 0; i < nc; ++i) bal_.stored0 += cells_[i]->solution().totals;
   bal_.stored = bal_.stored0;
@@ -163,6 +164,7 @@ void ReactiveTransport::transport_implicit(double dt) {
     const Eigen::VectorXd u = W[i] * conc.row(static_cast<Eigen::Index>(i)).transpose();
     Eigen::VectorXd tot = u.head(nb);
     floor_totals(*p_.sys, tot);
+    bal_.floored += tot - u.head(nb);
     cells_[i]->set_solution(tot, u[nb], u[nb + 1]);
     water_[i] = W[i];
   }
@@ -275,6 +277,7 @@ void ReactiveTransport::transport(double dt) {
   for (std::size_t i = 0; i < nc; ++i) {
     Eigen::VectorXd tot = u[i].head(nb);
     floor_totals(*p_.sys, tot);
+    bal_.floored += tot - u[i].head(nb);
     cells_[i]->set_solution(tot, u[i][nb], u[i][nb + 1]);
     water_[i] = u[i][nb + 2];
   }
@@ -325,6 +328,7 @@ template <class A, class T> void io_totals(A& a, T& b) {
   a.io("balance.reacted", b.reacted);
   a.io("balance.stored", b.stored);
   a.io("balance.stored0", b.stored0);
+  a.io("balance.floored", b.floored);
 }
 }  // namespace
 
@@ -398,22 +402,27 @@ void ReactiveTransport::react(double dt) {
   const std::size_t nc = cells_.size();
   const int nb = p_.sys->n_basis();
   std::vector<std::string> errors(nc);
-  std::vector<Eigen::VectorXd> moved(nc, Eigen::VectorXd::Zero(nb));
+  std::vector<Eigen::VectorXd> moved(nc, Eigen::VectorXd::Zero(nb)), floored(nc, Eigen::VectorXd::Zero(nb));
 #pragma omp parallel for schedule(dynamic, 4)
   for (std::size_t i = 0; i < nc; ++i) {
     try {
       if (p_.cells[i].reactions.empty()) continue;
+      const Eigen::VectorXd before = cells_[i]->solution().totals;
       const Eigen::VectorXd& s = cells_[i]->advance(dt);
       water_[i] = cells_[i]->state().water_kg;
       reacted_[i] += s;
       for (std::size_t k = 0; k < p_.cells[i].reactions.size(); ++k) moved[i] += p_.cells[i].reactions[k].nu * s[static_cast<Eigen::Index>(k)];
+      floored[i] = cells_[i]->solution().totals - before - moved[i];  // what the cell's floor added
     } catch (const std::exception& e) {
       errors[i] = e.what();
     }
   }
   for (std::size_t i = 0; i < nc; ++i)
     if (!errors[i].empty()) throw ModelError(fmt::format("cell {} at t = {:g} s: {}", i, t_, errors[i]));
-  for (std::size_t i = 0; i < nc; ++i) bal_.reacted += moved[i];  // fixed order: thread-count independent
+  for (std::size_t i = 0; i < nc; ++i) {  // fixed order: thread-count independent
+    bal_.reacted += moved[i];
+    bal_.floored += floored[i];
+  }
   bal_.stored.setZero();
   for (std::size_t i = 0; i < nc; ++i) bal_.stored += cells_[i]->solution().totals;
 }

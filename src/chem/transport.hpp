@@ -64,7 +64,13 @@ struct TransportProblem {
 struct TransportTotals {
   Eigen::VectorXd in, out, reacted, stored;  ///< mol per basis component (entry 0, H+, is not booked)
   Eigen::VectorXd stored0;                   ///< mol per basis component at t = 0
-  double relative_error() const;             ///< worst |stored - stored0 - in + out - reacted| / scale
+  /// mol added by the trace floor (chem::floor_totals: a cell's total is kept >= kTraceTotal) after
+  /// transport and after reactions: a source the scheme itself adds, at most cells x 1e-30 mol per
+  /// component and step, booked so that a component absent from the brines (all its totals at the
+  /// floor) balances too (unbooked it showed a relative error of 1.2).
+  Eigen::VectorXd floored;
+  /// worst |stored - stored0 - in + out - reacted - floored| / scale over the components
+  double relative_error() const;
 };
 
 class ReactiveTransport {

@@ -348,3 +348,39 @@ TEST(ReactiveTransport, SpeciationWarmStartThroughACheckpoint) {
   EXPECT_EQ(st.iterations, loaded.iterations);
   for (Eigen::Index i = 0; i < st.ln_m.size(); ++i) EXPECT_EQ(st.ln_m[i], loaded.ln_m[i]) << i;
 }
+
+// A component absent from both brines (Fe here) sits at the trace floor in every cell
+// (floor_totals keeps totals >= 1e-30 mol); the floor's additions are booked (balance.floored),
+// so the component balance closes for it too. Unbooked they are the whole imbalance of that
+// component (the computed alteration example with Fe among its components reported 1.2).
+TEST(ReactiveTransport, TraceFloorAdditionsAreBookedInTheBalance) {
+  const ChemicalSystem sys = rd::test::builtin_system({"Na", "Cl", "C", "Ca", "Fe"});
+  BrineRecipe in = nacl(1.0);
+  in.co2_saturated = true;
+  const Brine inlet = make_brine(sys, in);
+  BrineRecipe ini = nacl(1.0);
+  ini.co2_saturated = true;
+  ini.co2_fugacity_atm = 0.1;
+  ini.equilibrate_with = {"Calcite"};
+  const Brine initial = make_brine(sys, ini);
+  TransportProblem p;
+  p.sys = &sys;
+  p.graph = chain_graph(10, 0.01, 1.0, 60.0, 0.002, 1e-9, true);
+  p.graph.implicit = true;
+  p.boundary = inlet.input;
+  p.boundary_water_kg = inlet.state.water_kg;
+  for (int i = 0; i < 10; ++i) {
+    BatchProblem b = single_mineral_problem(sys, initial.input, inlet.phi_co2, "Calcite", 1.0, 1e-3, palandri_kharaka("calcite"));
+    b.warm_start = &initial.state;
+    p.cells.push_back(b);
+  }
+  ReactiveTransport rt(p);
+  for (int s = 0; s < 10; ++s) rt.step(60.0);
+  const TransportTotals& t = rt.balance();
+  const int fe = sys.basis_index("Fe");
+  EXPECT_GT(t.floored[fe], 0.0);
+  const double scale = std::max({std::abs(t.stored0[fe]), std::abs(t.in[fe]), std::abs(t.stored[fe])});
+  // Unbooked, the floor is Fe's whole imbalance (measured 7.3e-5 here, 1.2 on the alteration example).
+  EXPECT_GT(std::abs(t.stored[fe] - t.stored0[fe] - t.in[fe] + t.out[fe] - t.reacted[fe]) / scale, 1e-6);
+  EXPECT_LT(t.relative_error(), 1e-12);
+}

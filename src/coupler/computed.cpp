@@ -175,7 +175,7 @@ template <class A, class F> void io_flow(A& a, F& f) {
   a.io("flow.throat_flux", f.throat_flux);
   if constexpr (A::reading)
     if (f.pressure.size() != np || f.throat_flux.size() != nt) a.fail("flow.pressure", "a flow field of another network");
-  a.io("flow.scalars", f.flow_rate);
+  a.io("flow.flow_rate", f.flow_rate);
   a.io("flow.outflow_rate", f.outflow_rate);
   a.io("flow.permeability", f.permeability);
   a.io("flow.permeability_layers", f.permeability_layers);

@@ -77,7 +77,9 @@ kinetics:
             mechanisms:
               - {name: reductive_CH4, log10_k25: -9.0, activation_energy: 66.2 kJ/mol, activities: {CH4: 1}}
 solver:
-  rtol: 1e-8
+  # 1e-6: on computed_oedometric.yaml (30 s) the dissolved calcite moves by 4e-9 of itself from
+  # rtol 1e-8, far below the split's ~7 % per coupled step, for 1.6x less chemistry time.
+  rtol: 1e-6
   atol: 1e-20
 network:
   axis: z

@@ -34,7 +34,8 @@ nlohmann::json network_summary(const pore::PoreNetwork& net) {
                  {"bonds_clamped", h.bonds_clamped},       {"nonpositive_pores", h.nonpositive_pores},
                  {"negative_wetted_areas", h.negative_wetted}, {"isolated_pores", h.isolated_pores},
                  {"merged_cells", h.merged_cells},         {"small_cells_merged", h.small_cells_merged},
-                 {"sliver_cells", h.sliver_cells},         {"problems", h.problems()}};
+                 {"sliver_cells", h.sliver_cells},         {"facets_closed", h.facets_closed},
+                 {"problems", h.problems()}};
   return j;
 }
 

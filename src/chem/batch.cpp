@@ -382,7 +382,6 @@ void KineticCell::load(ArchiveReader& a) {
   const Eigen::Index n = m.step.size();
   io_cell(a, m);
   if (m.step.size() != n) a.fail("cell.step", fmt::format("{} reactions for a cell of {}", m.step.size(), n));
-  m.rhs.load(m.p.initial);
 }
 
 BatchProblem single_mineral_problem(const ChemicalSystem& sys, const SpeciationInput& initial, double phi_co2,

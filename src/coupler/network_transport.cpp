@@ -158,18 +158,16 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
     // in SI); over a step that noise exceeds a tighter tolerance and CVODE runs out of steps (a
     // Strang half-step on a calcite-equilibrated pore of 7e-12 kg water, atol 6.7e-32 mol, took
     // 200,000 steps to reach 0.7 s).
-    double drawn = 0.0;
-    for (double n : moles) drawn += n;
-    for (const auto& r : kin.reactions) {
-      if (area[static_cast<std::size_t>(r.mineral)] <= 0) continue;
-      for (Eigen::Index j = 1; j < r.nu.size(); ++j)
-        if (r.nu[j] < 0.0 && j != kin.sys->electron) drawn = std::min(drawn, std::max(b.initial.totals[j], 0.0));
-    }
-    b.atol = std::max(kin.atol * w / scale_ref, kExtentResolution * drawn);
     std::vector<chem::KineticReaction> kept;
     for (const auto& r : b.reactions)
       if (area[static_cast<std::size_t>(r.mineral)] > 0) kept.push_back(r);
     b.reactions = kept;
+    double drawn = 0.0;
+    for (double n : moles) drawn += n;
+    for (const auto& r : b.reactions)
+      for (Eigen::Index j = 1; j < r.nu.size(); ++j)
+        if (r.nu[j] < 0.0 && j != kin.sys->electron) drawn = std::min(drawn, std::max(b.initial.totals[j], 0.0));
+    b.atol = std::max(kin.atol * w / scale_ref, kExtentResolution * drawn);
     for (std::size_t m = 0; m < nm; ++m) {
       b.minerals[m].area_model = chem::AreaModel::kConstant;
       b.minerals[m].area0 = area[m];

@@ -60,6 +60,8 @@ reactdem_test(test_app unit LINK reactdem_app_lib SOURCES
 # The diagnosis of measured data (src/analysis through the app's forward models).
 reactdem_test(test_diagnosis physics LINK reactdem_app_lib SOURCES
   physics/test_diagnosis.cpp)
+reactdem_test(test_diagnosis_triaxial physics LINK reactdem_app_lib SOURCES
+  physics/test_diagnosis_triaxial.cpp)
 reactdem_test(test_diagnosis_matrix slow LINK reactdem_app_lib SOURCES
   physics/test_diagnosis_matrix.cpp)
 

@@ -164,11 +164,28 @@ FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::ve
     return obj.best;
   }
   std::mt19937_64 gen(seed);
+  // The scan: a grid of opt.scan points per parameter at the cell centres of the unit cube.
+  std::vector<double> scan_best;
+  if (opt.scan > 0) {
+    double best = kFailed;
+    std::size_t cells = 1;
+    for (std::size_t j = 0; j < k; ++j) cells *= static_cast<std::size_t>(opt.scan);
+    for (std::size_t c = 0; c < cells; ++c) {
+      std::vector<double> u(k);
+      for (std::size_t j = 0, r = c; j < k; ++j, r /= static_cast<std::size_t>(opt.scan))
+        u[j] = (static_cast<double>(r % static_cast<std::size_t>(opt.scan)) + 0.5) / opt.scan;
+      const double f = obj(u.data());
+      if (f < best) {
+        best = f;
+        scan_best = u;
+      }
+    }
+  }
   for (int s = 0; s < std::max(opt.starts, 1); ++s) {
     std::vector<double> u(k);
     for (std::size_t j = 0; j < k; ++j) {
       const auto& p = m.parameters[j];
-      u[j] = s == 0 ? (p.start - p.lo) / (p.hi - p.lo) : uniform(gen);
+      u[j] = s == 0 ? (scan_best.empty() ? (p.start - p.lo) / (p.hi - p.lo) : scan_best[j]) : uniform(gen);
     }
     nlopt::opt solver(nlopt::LN_BOBYQA, static_cast<unsigned>(k));
     solver.set_lower_bounds(std::vector<double>(k, 0.0));
@@ -189,7 +206,8 @@ FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::ve
 }
 
 /// 1-sigma parameter uncertainties from the Gauss-Newton covariance (J^T J)^-1 of the normalised
-/// residuals at the optimum, J by central differences of 1e-3 of each parameter's range.
+/// residuals at the optimum, J by central differences of opt.jacobian_step of each parameter's
+/// range (one-sided where a bound is nearer).
 std::vector<double> parameter_sigma(const MechanismInfo& m, const DiagnosisOptions& opt,
                                     const std::vector<DataPoint>& pts, Evaluator& ev, const std::vector<double>& x) {
   const std::size_t k = m.parameters.size();
@@ -199,7 +217,7 @@ std::vector<double> parameter_sigma(const MechanismInfo& m, const DiagnosisOptio
   Eigen::MatrixXd J(static_cast<Eigen::Index>(pts.size()), static_cast<Eigen::Index>(k));
   for (std::size_t j = 0; j < k; ++j) {
     const auto& p = m.parameters[j];
-    const double h = 1e-3 * (p.hi - p.lo);
+    const double h = opt.jacobian_step * (p.hi - p.lo);
     std::vector<double> xp = x, xm = x;
     xp[j] = std::min(x[j] + h, p.hi);
     xm[j] = std::max(x[j] - h, p.lo);

@@ -10,6 +10,7 @@ namespace rd::analysis {
 
 namespace {
 const std::vector<std::string> kChemKinds = {"batch", "column"};
+const std::vector<std::string> kMechKinds = {"triaxial"};
 const std::vector<MechanismInfo> kLibrary = {
     {"surface_area_evolution", "chemistry",
      "the reactive surface shrinks (or not) with the amount dissolved other than the baseline's area model says",
@@ -61,9 +62,34 @@ const std::vector<MechanismInfo> kLibrary = {
      "k(T) = k25 exp(-(Ea + dEa)/R (1/T - 1/298.15)) (Arrhenius; Palandri & Kharaka 2004, eq. 7)",
      {{"dEa", "J/mol", -4e4, 4e4, 0.0, "offset of every mechanism's activation energy"}},
      kChemKinds},
+    // Mechanics (triaxial data). Appended after the chemistry ids so that their multi-start
+    // seeds (seed * 1000003 + index) stay what they were.
+    {"friction", "mechanics",
+     "the grains' contact friction is mis-stated: sphere bonded-particle models give too low a friction angle and "
+     "too linear an envelope at high confinement",
+     "Coulomb limit |Ft| <= mu Fn of the contact law (Cundall & Strack 1979, Geotechnique 29:47); the weakness of "
+     "sphere BPMs: Potyondy & Cundall 2004, IJRMMS 41:1329, sec. 5",
+     // Bounds: the sliding friction of mineral grains lies in 0.1-1.0 (e.g. quartz 0.1-0.5 measured grain
+     // on grain, Senetakis, Coop & Todisco 2013, Soils Found. 53:746; BPMs use up to 1); a larger
+     // fitted value would stand for interlocking, which rolling_resistance states explicitly, so the
+     // two stay distinct mechanisms.
+     {{"mu", "-", 0.1, 1.0, 0.5, "grain-grain friction coefficient (dem.contact.friction)"}},
+     kMechKinds},
+    {"rolling_resistance", "mechanics",
+     "the grains resist rolling (angular grains, interlocking) where the baseline's spheres roll freely",
+     "elastic-plastic rolling resistance, |Mr| <= mu_r R* Fn (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206:269, "
+     "model A), the usual remedy for the low friction angle of sphere packings",
+     {{"mu_roll", "-", 0.0, 0.5, 0.05, "rolling-resistance coefficient (dem.contact.rolling_friction)"}},
+     kMechKinds},
+    {"cement_weakening", "mechanics",
+     "the cement bonds are weaker than their geometry and the baseline's strengths say (flawed or altered cement)",
+     "parallel-bond strengths sigma_c, tau_c -> w sigma_c, w tau_c (Potyondy & Cundall 2004, IJRMMS 41:1329, "
+     "eq. 13-14: failure when the bond's peak stresses reach them)",
+     {{"factor", "-", 0.2, 1.0, 0.8, "factor w on the bond tensile and shear strengths"}},
+     kMechKinds},
 };
-const std::vector<std::string> kMechanics = {"rolling_resistance", "friction", "cement_weakening",
-                                             "grain_dissolution", "size_selective_dissolution",
+// The mechanics ids that act on alteration data, which the diagnosis does not drive yet.
+const std::vector<std::string> kMechanics = {"grain_dissolution", "size_selective_dissolution",
                                              "subcritical_bond_failure"};
 
 /// A YAML flow value written at full precision.
@@ -96,6 +122,12 @@ std::string not_applicable(const MechanismInfo& m, const ScenarioShape& s, const
   for (const auto& k : m.kinds) kind_ok = kind_ok || k == kind;
   if (!kind_ok) return fmt::format("acts on {} data, not {}", fmt::join(m.kinds, "/"), kind);
   const std::string& id = m.id;
+  if (m.domain == "mechanics") {
+    if (id == "cement_weakening" && !s.bonds_installed)
+      return "the baseline installs no bonds from dem.bond (no dem.bond.lambda, or bonds read from the sample file: "
+             "give sample.bonds: install)";
+    return "";
+  }
   if (kind != "solubility" && id != "co2_supply" && id != "activity_model" && s.rate_paths.empty())
     return "the baseline has no transition_state rate to change";
   if (id == "surface_area_evolution" && s.area_paths.empty())
@@ -138,6 +170,13 @@ std::vector<std::string> mechanism_overrides(const MechanismInfo& m, const Scena
     o.push_back("chemistry.activity_model=database");
   } else if (id == "temperature_dependence") {
     for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.activation_energy_offset={} J/mol", p, num(x[0])));
+  } else if (id == "friction") {
+    o.push_back("dem.contact.friction=" + num(x[0]));
+  } else if (id == "rolling_resistance") {
+    o.push_back("dem.contact.rolling_friction=" + num(x[0]));
+  } else if (id == "cement_weakening") {
+    o.push_back("dem.bond.tensile_strength=" + num(x[0] * s.tensile_strength) + " Pa");
+    o.push_back("dem.bond.shear_strength=" + num(x[0] * s.shear_strength) + " Pa");
   } else {
     throw ModelError("mechanism " + id + ": no scenario keys registered");
   }

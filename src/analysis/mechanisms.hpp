@@ -10,10 +10,12 @@
 //   transport_limitation    r / (1 + |r| / r_max)        rate.transport_limit {log10_max_rate}
 //   activity_model          log10 gamma_CO2 += (b + b_T (T - 298.15 K)) I   chemistry.extra_salting_out
 //   temperature_dependence  Ea -> Ea + dEa               rate.activation_energy_offset
-// The mechanics mechanisms of the issue (rolling_resistance, friction, cement_weakening,
-// grain_dissolution, size_selective_dissolution, subcritical_bond_failure) need the triaxial and
-// alteration data kinds, which the diagnosis does not drive yet: they are not registered, so a
-// study naming them gets an error that says so.
+//   friction                mu of the grain contacts     dem.contact.friction              (triaxial data)
+//   rolling_resistance      mu_r, rolling resistance     dem.contact.rolling_friction      (triaxial data)
+//   cement_weakening        sigma_c, tau_c times w       dem.bond.tensile_strength, shear_strength (triaxial)
+// The issue's other mechanics mechanisms (grain_dissolution, size_selective_dissolution,
+// subcritical_bond_failure) act on alteration data, which the diagnosis does not drive yet: they
+// are not registered, so a study naming them gets an error that says so.
 #pragma once
 #include <string>
 #include <vector>
@@ -30,7 +32,7 @@ struct MechanismParameter {
 
 struct MechanismInfo {
   std::string id;
-  std::string domain;  ///< "chemistry" (or "mechanics")
+  std::string domain;  ///< "chemistry" or "mechanics"
   std::string doc;     ///< one line: what the model lacks or mis-states
   std::string source;  ///< the formula's source
   std::vector<MechanismParameter> parameters;
@@ -41,7 +43,7 @@ struct MechanismInfo {
 const std::vector<MechanismInfo>& mechanism_library();
 const MechanismInfo* find_mechanism(const std::string& id);
 std::vector<std::string> mechanism_ids();
-/// The issue's mechanics ids that are named but not registered yet (see the header).
+/// The issue's mechanics ids that are named but not registered yet (alteration data; see the header).
 const std::vector<std::string>& unregistered_mechanics();
 
 /// What a mechanism needs to know of the baseline scenario and the data to act on them.
@@ -54,6 +56,10 @@ struct ScenarioShape {
   std::string inhibitor = "Ca+2";       ///< species of the inhibition mechanism
   std::string salting_species = "CO2";  ///< species of the activity_model mechanism
   int temperatures = 1;                 ///< distinct temperatures in the data
+  // Mechanics (triaxial data):
+  bool bonds_installed = false;         ///< the baseline installs bonds from dem.bond (cement_weakening acts on them)
+  double tensile_strength = 0;          ///< Pa, the baseline's dem.bond.tensile_strength
+  double shear_strength = 0;            ///< Pa, the baseline's dem.bond.shear_strength
   bool has_pco2_rates() const;
 };
 

@@ -2,14 +2,18 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
+#include <iterator>
 #include <set>
 
 #include "analysis/measured.hpp"
 #include "app/diagnose_models.hpp"
+#include "app/diagnose_triaxial.hpp"
 #include "app/plotting.hpp"
 #include "app/progress.hpp"
 #include "app/provenance.hpp"
@@ -24,8 +28,9 @@ namespace fs = std::filesystem;
 using analysis::DataPoint;
 
 namespace {
-const std::vector<std::string> kDriven = {"batch", "solubility"};  // kinds the diagnosis drives today
-const std::vector<std::string> kConditions = {"temperature_K", "pressure_Pa", "nacl_molal"};
+const std::vector<std::string> kDriven = {"batch", "solubility", "triaxial"};  // kinds the diagnosis drives today
+const std::vector<std::string> kConditions = {"temperature_K", "pressure_Pa", "nacl_molal", "confining_stress_Pa"};
+const std::vector<std::string> kTriaxialObservables = {"peak_deviatoric_stress_Pa", "peak_axial_stress_Pa"};
 const std::vector<std::string> kSplits = {"auto", "leave_one_condition_out", "alternate", "none"};
 
 struct StudyData {
@@ -69,9 +74,9 @@ Study read_study(const std::string& file) {
     for (const auto& k : kDriven) driven = driven || k == d.data.kind;
     if (!driven)
       m.fail(m.has("kind") ? "kind" : "file",
-             fmt::format("kind '{}': the diagnosis drives {} data so far (triaxial, column and alteration data are "
-                         "not diagnosed yet)",
-                         d.data.kind, join(kDriven, " and ")));
+             fmt::format("kind '{}': the diagnosis drives {} data so far (column and alteration data are not "
+                         "diagnosed yet)",
+                         d.data.kind, join(kDriven, ", ")));
     if (!s.kind.empty() && s.kind != d.data.kind)
       m.fail("file", fmt::format("kind '{}' after '{}': one study diagnoses one data kind", d.data.kind, s.kind));
     s.kind = d.data.kind;
@@ -84,6 +89,12 @@ Study read_study(const std::string& file) {
       if (d.data.column(o) < 0)
         m.fail("observables", fmt::format("'{}' is not a column of {} (it has {})", o, f, join(d.data.columns, ", ")));
     }
+    if (s.kind == "triaxial")
+      for (const auto& o : d.observables)
+        if (std::find(kTriaxialObservables.begin(), kTriaxialObservables.end(), o) == kTriaxialObservables.end())
+          m.fail("observables", fmt::format("'{}': triaxial data are diagnosed by their peaks ({}); curves are not "
+                                            "compared yet",
+                                            o, join(kTriaxialObservables, ", ")));
     if (s.kind == "batch" && d.data.column("t_s") < 0)
       m.fail("file", fmt::format("{}: a batch data set needs a t_s column (the time of every row)", f));
     m.finish();
@@ -97,8 +108,8 @@ Study read_study(const std::string& file) {
     }
     for (const auto& mech : analysis::unregistered_mechanics())
       if (mech == id)
-        root.fail("mechanisms", fmt::format("'{}' is a mechanics mechanism; it acts on triaxial and alteration data, "
-                                            "which the diagnosis does not drive yet (registered: {})",
+        root.fail("mechanisms", fmt::format("'{}' is a mechanics mechanism of alteration data, which the diagnosis "
+                                            "does not drive yet (registered: {})",
                                             id, join(ids, ", ")));
     root.fail("mechanisms", fmt::format("no mechanism '{}'{} (registered: {})", id, did_you_mean(id, ids), join(ids, ", ")));
   }
@@ -109,15 +120,21 @@ Study read_study(const std::string& file) {
     for (const auto& b : s.split_by)
       if (b != "file" && std::find(kConditions.begin(), kConditions.end(), b) == kConditions.end())
         sp.fail("by", fmt::format("'{}' is not a condition (one of file, {})", b, join(kConditions, ", ")));
-    if (!s.split_by.empty() && s.split != "leave_one_condition_out" && s.split != "auto")
-      sp.fail("by", "`by` goes with method leave_one_condition_out");
+    if (!s.split_by.empty() && s.split == "none")
+      sp.fail("by", "`by` goes with method leave_one_condition_out or alternate");
     sp.finish();
   }
   {
+    // Defaults per data kind: DEM peaks are rough in the micro-parameters (a change of failure mode
+    // moves a peak by a few per cent between close parameter values), so triaxial fits scan first
+    // and take the Jacobian as a secant over 5 % of the range; chemistry models are smooth.
+    const bool rough = s.kind == "triaxial";
     ConfigNode f = root.section("fit");
-    s.opt.starts = static_cast<int>(f.integer("starts", s.opt.starts, 1, 50));
-    s.opt.max_evaluations = static_cast<int>(f.integer("max_evaluations", s.opt.max_evaluations, 5, 10000));
+    s.opt.starts = static_cast<int>(f.integer("starts", rough ? 1 : s.opt.starts, 1, 50));
+    s.opt.max_evaluations = static_cast<int>(f.integer("max_evaluations", rough ? 6 : s.opt.max_evaluations, 5, 10000));
     s.opt.seed = static_cast<unsigned long>(f.integer("seed", static_cast<long>(s.opt.seed), 0));
+    s.opt.scan = static_cast<int>(f.integer("scan", rough ? 7 : s.opt.scan, 0, 50));
+    s.opt.jacobian_step = f.number("jacobian_step", rough ? 0.05 : s.opt.jacobian_step, Range::between(1e-6, 0.5));
     f.finish();
   }
   {
@@ -132,6 +149,18 @@ Study read_study(const std::string& file) {
   root.finish();
   s.opt.kind = s.kind;
   return s;
+}
+
+/// The key value of a condition a point does not have. Not NaN: under C++20's three-way comparison
+/// a NaN element makes two keys equivalent whatever follows it, which put every point of a file
+/// without temperature_K into one run.
+constexpr double kAbsent = -std::numeric_limits<double>::infinity();
+
+/// The values of the split's `by` conditions (or the data set, for `file`) of a point.
+std::vector<double> split_key(const DataPoint& p, const std::vector<std::string>& by) {
+  std::vector<double> key;
+  for (const auto& b : by) key.push_back(b == "file" ? p.dataset : p.conditions.count(b) ? p.conditions.at(b) : kAbsent);
+  return key;
 }
 
 struct Assembled {
@@ -153,15 +182,21 @@ Assembled assemble(const Study& s) {
           cond[c] = *v;
           key.push_back(*v);
         } else {
-          key.push_back(std::nan(""));
+          key.push_back(kAbsent);
         }
       if (s.kind == "solubility" && (!cond.count("temperature_K") || !cond.count("pressure_Pa")))
         throw InputError(fmt::format("{}:{}: a solubility point needs temperature_K and pressure_Pa (a column or a "
                                      "'# name: value' line)",
                                      md.file, md.lines[row]));
       int run = 0;
-      if (s.kind == "batch") {
-        const auto k = std::make_pair(static_cast<int>(d), key);
+      if (s.kind == "triaxial" && !cond.count("confining_stress_Pa"))
+        throw InputError(fmt::format("{}:{}: a triaxial point needs confining_stress_Pa (a column or a '# name: value' "
+                                     "line)",
+                                     md.file, md.lines[row]));
+      if (s.kind == "batch" || s.kind == "triaxial") {
+        // A batch run per data set and conditions; a triaxial test per confining stress, whatever
+        // file its points come from (one baseline sample).
+        const auto k = std::make_pair(s.kind == "batch" ? static_cast<int>(d) : 0, key);
         auto it = run_of.find(k);
         if (it == run_of.end()) {
           it = run_of.emplace(k, static_cast<int>(a.runs.size())).first;
@@ -220,9 +255,7 @@ Assembled assemble(const Study& s) {
   if (method == "leave_one_condition_out") {
     std::map<std::vector<double>, int> fold_of;
     for (auto& p : a.points) {
-      std::vector<double> key;
-      for (const auto& b : by) key.push_back(b == "file" ? p.dataset : p.conditions.count(b) ? p.conditions.at(b) : std::nan(""));
-      auto it = fold_of.emplace(key, static_cast<int>(fold_of.size())).first;
+      auto it = fold_of.emplace(split_key(p, by), static_cast<int>(fold_of.size())).first;
       p.fold = it->second;
     }
     if (fold_of.size() < 2)
@@ -230,6 +263,19 @@ Assembled assemble(const Study& s) {
                                    "alternate or none)",
                                    s.file, join(by, ", ")));
     a.split = fmt::format("leave one {} out ({} folds)", join(by, "+"), fold_of.size());
+  } else if (method == "alternate" && !by.empty()) {
+    // Alternate over the sorted distinct values of the conditions: every other value trains the
+    // fit that predicts the others (triaxial data: every other confining stress).
+    std::set<std::vector<double>> values;
+    for (const auto& p : a.points) values.insert(split_key(p, by));
+    if (values.size() < 2)
+      throw InputError(fmt::format("{}: split.by: {} takes one value in the data; nothing can be held out (use method "
+                                   "none)",
+                                   s.file, join(by, ", ")));
+    for (auto& p : a.points) p.fold = static_cast<int>(std::distance(values.begin(), values.find(split_key(p, by))) % 2);
+    a.split = fmt::format("alternate values of {} (every other value, in ascending order, trains the fit that predicts "
+                          "the others, and back; 2 folds)",
+                          join(by, "+"));
   } else if (method == "alternate") {
     for (auto& p : a.points) p.fold = p.row % 2;
     a.split = "alternate rows (even rows train the fit that predicts the odd ones, and back; 2 folds)";
@@ -242,11 +288,14 @@ Assembled assemble(const Study& s) {
 
 std::unique_ptr<analysis::ForwardModel> make_model(const Study& s, const Assembled& a) {
   if (s.kind == "batch") return std::make_unique<BatchForwardModel>(s.baseline, a.runs);
+  if (s.kind == "triaxial") return std::make_unique<TriaxialForwardModel>(s.baseline, a.runs);
   return std::make_unique<SolubilityForwardModel>(s.baseline, a.runs);
 }
 
 analysis::ScenarioShape shape_of(const Study& s, const Assembled& a) {
-  analysis::ScenarioShape sh = s.kind == "batch" ? batch_shape(s.baseline) : analysis::ScenarioShape{};
+  analysis::ScenarioShape sh = s.kind == "batch"      ? batch_shape(s.baseline)
+                               : s.kind == "triaxial" ? triaxial_shape(s.baseline)
+                                                      : analysis::ScenarioShape{};
   sh.inhibitor = s.opt.shape.inhibitor;
   std::set<double> temps;
   for (const auto& r : a.runs)
@@ -260,6 +309,8 @@ void validate_extended(const std::string& kind, const std::string& file) {
   auto doc = ConfigDocument::from_file(file);
   if (kind == "batch") {
     parse_batch_scenario(*doc);
+  } else if (kind == "triaxial") {
+    parse_compression_scenario(*doc);
   } else {
     ConfigNode root = doc->root();
     read_chemistry_section(root.section("chemistry"), file);
@@ -417,13 +468,14 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
     return i < v.size() && std::isfinite(v[i]) ? fmt::format("{:.10g}", v[i]) : std::string();
   };
   std::string csv =
-      "dataset,line,observable,fold,temperature_K,pressure_Pa,nacl_molal,t_s,measured,sigma,sigma_given,baseline,extended,"
-      "held_out\n";
+      "dataset,line,observable,fold,temperature_K,pressure_Pa,nacl_molal,confining_stress_Pa,t_s,measured,sigma,"
+      "sigma_given,baseline,extended,held_out\n";
   for (std::size_t i = 0; i < a.points.size(); ++i) {
     const DataPoint& p = a.points[i];
     auto c = [&](const char* n) { return p.conditions.count(n) ? fmt::format("{:.10g}", p.conditions.at(n)) : std::string(); };
-    csv += fmt::format("{},{},{},{},{},{},{},{},{:.10g},{:.6g},{},{:.10g},{},{}\n", p.dataset, p.line, p.observable, p.fold,
-                       c("temperature_K"), c("pressure_Pa"), c("nacl_molal"), c("t_s"), p.measured, p.sigma,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{:.10g},{:.6g},{},{:.10g},{},{}\n", p.dataset, p.line, p.observable,
+                       p.fold, c("temperature_K"), c("pressure_Pa"), c("nacl_molal"), c("confining_stress_Pa"), c("t_s"),
+                       p.measured, p.sigma,
                        p.sigma_given ? 1 : 0, r.baseline_values[i], opt_num(r.extended_values, i),
                        shown ? opt_num(shown->held_out_values, i) : std::string());
   }

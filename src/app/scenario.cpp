@@ -122,6 +122,22 @@ std::unique_ptr<ConfigDocument> validated_scenario(const std::string& file, cons
   return doc;
 }
 
+void set_run_time_step(dem::DemEngine& engine, const CompressionScenario& sc) {
+  if (sc.dem.time_step > 0.0) {
+    // A given time step above the stability estimate sqrt(m/k) (critical_time_step() without its
+    // safety factor) blows the sample apart: every bond breaks, or the neighbour search fails.
+    const double limit = engine.critical_time_step() / sc.dem.time_step_safety;
+    if (sc.dem.time_step > limit)
+      throw InputError(fmt::format("dem.time_step: {:.3g} s is {:.3g} times the critical time step of this sample "
+                                   "({:.3g} s, sqrt(m/k) over its particles and bonds); give at most {:.3g} s, or remove "
+                                   "the key for the automatic {:.3g} x critical",
+                                   sc.dem.time_step, sc.dem.time_step / limit, limit, limit, sc.dem.time_step_safety));
+    engine.set_time_step(sc.dem.time_step);
+  } else {
+    engine.set_time_step(engine.critical_time_step());
+  }
+}
+
 SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& sc, std::mt19937_64& rng,
                             Progress& progress, const BuildCheckpoints* ck) {
   SampleResult r;
@@ -175,19 +191,7 @@ SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& s
   const auto z = engine.extent(2), x = engine.extent(0);
   r.height = z.second - z.first;
   r.diameter = engine.cylinder() ? 2.0 * engine.cylinder()->mean_radius() : x.second - x.first;
-  if (sc.dem.time_step > 0.0) {
-    // A given time step above the stability estimate sqrt(m/k) (critical_time_step() without its
-    // safety factor) blows the sample apart: every bond breaks, or the neighbour search fails.
-    const double limit = engine.critical_time_step() / sc.dem.time_step_safety;
-    if (sc.dem.time_step > limit)
-      throw InputError(fmt::format("dem.time_step: {:.3g} s is {:.3g} times the critical time step of this sample "
-                                   "({:.3g} s, sqrt(m/k) over its particles and bonds); give at most {:.3g} s, or remove "
-                                   "the key for the automatic {:.3g} x critical",
-                                   sc.dem.time_step, sc.dem.time_step / limit, limit, limit, sc.dem.time_step_safety));
-    engine.set_time_step(sc.dem.time_step);
-  } else {
-    engine.set_time_step(engine.critical_time_step());
-  }
+  set_run_time_step(engine, sc);
   return r;
 }
 

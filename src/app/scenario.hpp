@@ -93,6 +93,9 @@ struct BuildCheckpoints {
   const std::vector<char>* resume_engine = nullptr;
   const std::vector<char>* resume_build = nullptr;
 };
+/// Sets the engine's time step: dem.time_step if given (refused with InputError above the stability
+/// limit), else the critical time step estimate with its safety factor.
+void set_run_time_step(dem::DemEngine& engine, const CompressionScenario& sc);
 /// Builds the sample (or reads it from sample.file), installs the bonds and sets the time step.
 /// `checkpoints`: null for a build that is not checkpointed (reactdem sample, sweeps).
 SampleResult prepare_sample(dem::DemEngine& engine, const CompressionScenario& sc, std::mt19937_64& rng, Progress& progress,

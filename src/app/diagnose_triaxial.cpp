@@ -1,0 +1,119 @@
+#include "app/diagnose_triaxial.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "app/chem_scenario.hpp"
+#include "app/progress.hpp"
+#include "app/sample_file.hpp"
+#include "app/scenario.hpp"
+#include "common/config.hpp"
+#include "common/error.hpp"
+#include "dem/compression.hpp"
+#include "dem/curve_metrics.hpp"
+
+namespace rd::app {
+
+namespace {
+std::string read_text(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("{}: cannot open the baseline scenario", file));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// The baseline read as a triaxial scenario, with overrides.
+CompressionScenario triaxial_scenario(const std::string& text, const std::string& file,
+                                      const std::vector<std::string>& overrides) {
+  auto doc = ConfigDocument::from_string(text, file);
+  for (const auto& o : overrides) doc->apply_override(o);
+  const std::string kind = scenario_kind(*doc);
+  if (kind != "triaxial" && kind != "compression")
+    throw InputError(fmt::format("{}: triaxial data need a triaxial (or compression) baseline scenario, not '{}'", file, kind));
+  return parse_compression_scenario(*doc);
+}
+
+std::string generator_text(const std::mt19937_64& g) {
+  std::ostringstream o;
+  o << g;
+  return o.str();
+}
+}  // namespace
+
+TriaxialForwardModel::TriaxialForwardModel(std::string file, std::vector<DiagnosisRun> runs)
+    : file_(std::move(file)), text_(read_text(file_)), runs_(std::move(runs)) {
+  for (const auto& r : runs_)
+    if (!r.conditions.count("confining_stress_Pa"))
+      throw InputError("diagnose: every triaxial point needs its confining_stress_Pa (a column or a '# name: value' line)");
+  const CompressionScenario sc = triaxial_scenario(text_, file_, {});
+  dem::DemEngine engine(sc.dem);
+  std::mt19937_64 rng(sc.seed);
+  Progress quiet(true);
+  const bool bonded = sc.dem.bond.lambda > 0.0;
+  if (sc.sample_file.empty()) {
+    // As prepare_sample builds it; the packing before its bonds and the generator then.
+    const SampleResult r = prepare_sample(engine, sc, rng, quiet);
+    install_ = bonded;
+    packing_ = bonded ? r.state.unbonded : engine.checkpoint();
+    rng_ = bonded ? r.state.rng_unbonded : r.state.rng_bonded;
+  } else {
+    load_sample(engine, sc.sample_file, sc.sample_file_bonds, &rng);
+    install_ = bonded && !sc.sample_file_bonds;
+    packing_ = engine.checkpoint();
+    rng_ = generator_text(rng);
+  }
+}
+
+std::vector<double> TriaxialForwardModel::predict(int run, const std::vector<std::string>& overrides) {
+  const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
+  const CompressionScenario sc = triaxial_scenario(text_, file_, overrides);
+  dem::DemEngine e(sc.dem);
+  e.restore(packing_);
+  e.set_params(sc.dem);
+  if (install_) {
+    std::mt19937_64 g;
+    std::istringstream in(rng_);
+    in >> g;
+    e.install_bonds(g);
+  }
+  set_run_time_step(e, sc);
+  dem::CompressionSpec spec = sc.test;
+  spec.confining_stress = r.conditions.at("confining_stress_Pa");
+  const dem::CompressionResult res = dem::run_compression(e, spec, {}, sc.stop_after_peak);
+  // A test that did not run as asked is a failed evaluation (the series reports the same cases as
+  // failures, app/scenario.cpp).
+  if (!res.consolidated)
+    throw ModelError(fmt::format("triaxial at {:g} MPa: consolidation did not reach its tolerance", spec.confining_stress / 1e6));
+  if (res.max_confining_error >= 1.0)
+    throw ModelError(fmt::format("triaxial at {:g} MPa: the confining servo was lost", spec.confining_stress / 1e6));
+  std::vector<double> ea, q, el;
+  for (const auto& row : res.rows) {
+    ea.push_back(row.axial_strain);
+    q.push_back(row.deviatoric_stress);
+    el.push_back(row.lateral_strain);
+  }
+  const double peak = dem::curve_metrics(ea, q, el).peak_q;
+  std::vector<double> v;
+  for (const auto& ob : r.observables) {
+    if (ob == "peak_deviatoric_stress_Pa") v.push_back(peak);
+    else if (ob == "peak_axial_stress_Pa") v.push_back(peak + spec.confining_stress);
+    else throw InputError(fmt::format("diagnose: '{}' is not an observable of triaxial data (peak_deviatoric_stress_Pa, "
+                                      "peak_axial_stress_Pa)", ob));
+  }
+  return v;
+}
+
+analysis::ScenarioShape triaxial_shape(const std::string& baseline_file) {
+  const CompressionScenario sc = triaxial_scenario(read_text(baseline_file), baseline_file, {});
+  analysis::ScenarioShape s;
+  s.bonds_installed = sc.dem.bond.lambda > 0.0 && (sc.sample_file.empty() || !sc.sample_file_bonds);
+  s.tensile_strength = sc.dem.bond.sigma_c;
+  s.shear_strength = sc.dem.bond.tau_c;
+  return s;
+}
+
+}  // namespace rd::app

@@ -1,0 +1,160 @@
+// The diagnosis of triaxial data finds what was hidden: peak strengths made by reactdem itself
+// (reactdem synthesize) on a small bonded cylinder (tests/data/diagnosis/triaxial, about 170
+// grains, four confining stresses) with one mechanics mechanism switched on at a parameter drawn
+// by the seed, plus noise, must be diagnosed as that mechanism and its parameter recovered; a null
+// data set names nothing. The forward model equals `reactdem run` of the baseline bit for bit.
+//
+// Noise 5 % (relative): the scatter of rock-strength replicates. Zigong sandstone's five UCS
+// specimens (inputs/data/measured/triaxial_peaks_zigong_sandstone.csv, Zhang et al. 2020) give
+// 100.1-114.9 MPa, a coefficient of variation of 5.2 %.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include "app/diagnose_study.hpp"
+#include "app/diagnose_triaxial.hpp"
+#include "app/scenario.hpp"
+#include "common/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kDir = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/triaxial";
+const std::string kStudy = kDir + "/study.yaml";
+constexpr double kNoise = 0.05;
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("reactdem_diagnosis_triaxial_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+struct Outcome {
+  nlohmann::json truth, diagnosis;
+};
+
+Outcome hide_and_diagnose(const std::string& mechanism, unsigned long seed) {
+  const fs::path dir = scratch(mechanism + "_" + std::to_string(seed));
+  rd::app::SynthesizeOptions s;
+  s.study_file = kStudy;
+  s.mechanism = mechanism;
+  s.seed = seed;
+  s.noise = kNoise;
+  s.out = dir / "synthetic";
+  Outcome o;
+  o.truth = rd::app::synthesize(s);
+  rd::app::DiagnoseOptions d;
+  d.study_file = (dir / "synthetic" / "study.yaml").string();
+  d.out = dir / "diagnosis";
+  d.quiet = true;
+  d.plot = false;
+  o.diagnosis = rd::app::run_diagnosis(d);
+  return o;
+}
+
+// Recovered within 4 of the fit's sigmas. The sigma is the Gauss-Newton one with the Jacobian as a
+// secant over 5 % of the parameter's range (the triaxial default): the peaks of a 170-grain sample
+// are rough in the micro-parameters (a sweep of mu over 0.30-0.40 moved the 2 MPa peak by -3.7 %
+// between 0.33 and 0.34, a change of failure mode, while the trend is +1 % per 0.01), so a local
+// derivative would measure the roughness, not what the data constrain.
+void expect_found(const Outcome& o, const std::string& mechanism) {
+  const auto& d = o.diagnosis;
+  ASSERT_FALSE(d["named_cause"].is_null()) << d["verdict"];
+  EXPECT_EQ(d["named_cause"].get<std::string>(), mechanism) << d["verdict"];
+  for (const auto& [name, truth] : o.truth["parameters"].items()) {
+    const double x = d["recovered"][name].get<double>(), s = d["recovered_sigma"][name].get<double>();
+    EXPECT_LE(std::abs(x - truth.get<double>()), 4.0 * s)
+        << mechanism << "." << name << ": recovered " << x << " +- " << s << ", hidden " << truth;
+  }
+  EXPECT_EQ(d["extended_scenario"], "extended_scenario.yaml");
+}
+}  // namespace
+
+class HiddenMechanicsMechanism : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HiddenMechanicsMechanism, IsNamedAndItsParameterRecovered) {
+  expect_found(hide_and_diagnose(GetParam(), 1), GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Triaxial, HiddenMechanicsMechanism,
+                         ::testing::Values("friction", "rolling_resistance", "cement_weakening"));
+
+TEST(TriaxialDiagnosis, NullDataNamesNothing) {
+  const Outcome o = hide_and_diagnose("none", 1);
+  EXPECT_TRUE(o.diagnosis["named_cause"].is_null()) << o.diagnosis["verdict"];
+  EXPECT_TRUE(o.diagnosis["confounded"].empty()) << o.diagnosis["verdict"];
+}
+
+// The forward model runs the test `reactdem run` runs: the same sample, bonds and bits; and the
+// same on 1 and 2 threads (the engine's loops are bit-identical on any thread count).
+TEST(TriaxialDiagnosis, ForwardModelEqualsTheRunOfTheBaseline) {
+  const fs::path dir = scratch("equal");
+  rd::app::RunOptions o;
+  o.scenario_file = kDir + "/baseline.yaml";
+  o.overrides = {"test.confining_stresses=[2 MPa]"};
+  o.out = dir / "run";
+  o.quiet = true;
+  const nlohmann::json s = rd::app::run_scenario(o);
+  const double run_peak = s["triaxial"][0]["peak_deviatoric_stress_Pa"].get<double>();
+  rd::app::DiagnosisRun r;
+  r.conditions = {{"confining_stress_Pa", 2e6}};
+  r.observables = {"peak_deviatoric_stress_Pa", "peak_axial_stress_Pa"};
+  rd::app::TriaxialForwardModel model(kDir + "/baseline.yaml", {r});
+  std::vector<std::vector<double>> v;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    v.push_back(model.predict(0, {}));
+  }
+  ASSERT_EQ(v[0].size(), 2u);
+  EXPECT_EQ(v[0][0], run_peak);
+  EXPECT_EQ(v[0][1], run_peak + 2e6);
+  EXPECT_EQ(v[0], v[1]);
+  // A mechanism's key acts: a lower friction lowers the peak at 2 MPa.
+  EXPECT_LT(model.predict(0, {"dem.contact.friction=0.1"})[0], run_peak);
+}
+
+// Located errors: a triaxial study needs a triaxial baseline, peak observables, and its points a
+// confining stress; mechanics mechanisms of alteration data are named as not driven yet.
+TEST(TriaxialDiagnosis, BadStudiesAreRefusedWithTheirCause) {
+  const fs::path dir = scratch("errors");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string peaks = kDir + "/peaks.csv";
+  auto expect_error = [&](const std::string& study, const std::string& needle) {
+    rd::app::DiagnoseOptions d;
+    d.study_file = study;
+    d.out = dir / "out";
+    d.quiet = true;
+    d.plot = false;
+    try {
+      rd::app::run_diagnosis(d);
+      ADD_FAILURE() << study << ": no error";
+    } catch (const rd::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  const std::string batch = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_base.yaml";
+  expect_error(write("batch_baseline.yaml", "study: diagnose\nbaseline: " + batch + "\nmeasured:\n  - {file: " + peaks +
+                                                ", observables: [peak_deviatoric_stress_Pa]}\n"),
+               "triaxial data need a triaxial (or compression) baseline scenario");
+  write("curve.csv", "# kind: triaxial\n# confining_stress_Pa: 1e6\naxial_strain,deviatoric_stress_Pa\n0.01,1e6\n");
+  expect_error(write("curve.yaml", "study: diagnose\nbaseline: " + kDir + "/baseline.yaml\nmeasured:\n  - {file: curve.csv, "
+                                   "observables: [deviatoric_stress_Pa]}\n"),
+               "triaxial data are diagnosed by their peaks");
+  write("no_sigma3.csv", "# kind: triaxial\npeak_deviatoric_stress_Pa\n5e6\n");
+  expect_error(write("no_sigma3.yaml", "study: diagnose\nbaseline: " + kDir + "/baseline.yaml\nmeasured:\n  - {file: "
+                                       "no_sigma3.csv, observables: [peak_deviatoric_stress_Pa]}\n"),
+               "no_sigma3.csv:3: a triaxial point needs confining_stress_Pa");
+  expect_error(write("alteration_mech.yaml", "study: diagnose\nbaseline: " + kDir + "/baseline.yaml\nmeasured:\n  - {file: " +
+                                                 peaks + ", observables: [peak_deviatoric_stress_Pa]}\nmechanisms: "
+                                                         "[grain_dissolution]\n"),
+               "'grain_dissolution' is a mechanics mechanism of alteration data");
+}

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """diagnosis.png of `reactdem diagnose`: every observable against its x axis (time for batch
-data, pressure for solubility data), measured points with their sigma, the baseline and the model
+data, pressure for solubility data, the confining stress for triaxial peaks), measured points with their sigma, the baseline and the model
 extended by the named cause (or the best candidate); below each, the residuals in units of sigma
 before and after. Usage: plot_diagnosis.py OUT_DIR"""
 import json
@@ -15,6 +15,44 @@ import matplotlib.pyplot as plt
 from plot_util import read_history, save_png
 
 
+def plot_triaxial(out, h, d, obs_col):
+    """Peak stress against the confining stress: measured (with sigma), baseline, extended."""
+    observables = sorted(set(obs_col))
+    cause = d["named_cause"] or "best candidate (not significant)"
+    fig, axes = plt.subplots(2, len(observables), figsize=(5.6 * len(observables), 7.2), squeeze=False,
+                             gridspec_kw={"height_ratios": [3, 1.4]})
+    for j, ob in enumerate(observables):
+        top, bottom = axes[0][j], axes[1][j]
+        idx = sorted((i for i in range(len(obs_col)) if obs_col[i] == ob), key=lambda i: h["confining_stress_Pa"][i])
+        x = [h["confining_stress_Pa"][i] / 1e6 for i in idx]
+        top.errorbar(x, [h["measured"][i] / 1e6 for i in idx], yerr=[h["sigma"][i] / 1e6 for i in idx], fmt="o",
+                     ms=3.5, color="k", alpha=0.8, label="measured")
+        # One model value per confining stress.
+        xs = sorted(set(x))
+        first = [next(i for i in idx if h["confining_stress_Pa"][i] / 1e6 == v) for v in xs]
+        top.plot(xs, [h["baseline"][i] / 1e6 for i in first], "--", color="C0", lw=1.4, label="baseline")
+        ext = [h["extended"][i] for i in first]
+        if not all(math.isnan(v) for v in ext):
+            top.plot(xs, [v / 1e6 for v in ext], "-", color="C3", lw=1.6, label="extended: " + cause)
+        bottom.plot(x, [(h["baseline"][i] - h["measured"][i]) / h["sigma"][i] for i in idx], "x", color="C0",
+                    ms=4, label="baseline")
+        if not all(math.isnan(h["extended"][i]) for i in idx):
+            bottom.plot(x, [(h["extended"][i] - h["measured"][i]) / h["sigma"][i] for i in idx], "o", color="C3",
+                        ms=3, mfc="none", label="extended")
+        for ax in (top, bottom):
+            ax.grid(alpha=0.3)
+        top.set_ylabel(ob.replace("_Pa", " (MPa)").replace("_", " "))
+        top.set_title(ob)
+        top.legend(fontsize=7, loc="best")
+        bottom.axhline(0, color="k", lw=0.8)
+        bottom.set_xlabel("confining stress sigma_3 (MPa)")
+        bottom.set_ylabel("(model - measured) / sigma")
+        bottom.legend(fontsize=7, loc="best")
+    fig.suptitle("{}: {}".format(os.path.basename(d["study"]), d["verdict"]), fontsize=9, wrap=True)
+    fig.tight_layout()
+    save_png(fig, os.path.join(out, "diagnosis.png"))
+
+
 def main(out):
     h = read_history(os.path.join(out, "residuals.csv"))
     with open(os.path.join(out, "diagnosis.json")) as f:
@@ -23,6 +61,9 @@ def main(out):
         return
     with open(os.path.join(out, "residuals.csv")) as f:
         obs_col = [line.split(",")[2] for line in f.read().splitlines()[1:]]
+    if d["kind"] == "triaxial":
+        plot_triaxial(out, h, d, obs_col)
+        return
     batch = d["kind"] == "batch"
     xname = "t_s" if batch else "pressure_Pa"
     observables = sorted(set(obs_col))

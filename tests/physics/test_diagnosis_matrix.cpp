@@ -1,7 +1,10 @@
 // The confusion matrix of the diagnosis (slow): every chemistry mechanism that acts on the batch
 // test study hidden at 5 seeds each (parameters drawn in the mechanism's bounds, noise 1 %; 0.5 %
 // for co2_supply, whose effect is small, see test_diagnosis.cpp), and 20 null data sets. The
-// matrix must be diagonal and the false-positive rate on null data at most 5 % (1 in 20).
+// matrix must be diagonal and the false-positive rate on null data at most 5 % (1 in 20). The same
+// for the mechanics mechanisms on the triaxial test study (tests/data/diagnosis/triaxial: peaks of a
+// 170-grain bonded cylinder at four confining stresses, noise 5 %, test_diagnosis_triaxial.cpp), 3
+// seeds each and 20 null data sets (about 40 min on 2 cores).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,12 +18,16 @@
 namespace fs = std::filesystem;
 
 namespace {
-std::string diagnose_hidden(const std::string& mechanism, unsigned long seed, double noise) {
+const std::string kBatchStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_study.yaml";
+const std::string kTriaxialStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/triaxial/study.yaml";
+
+std::string diagnose_hidden(const std::string& mechanism, unsigned long seed, double noise,
+                            const std::string& study = kBatchStudy) {
   const fs::path dir = fs::temp_directory_path() / ("reactdem_matrix_" + std::to_string(::getpid())) /
                        (mechanism + "_" + std::to_string(seed));
   fs::remove_all(dir);
   rd::app::SynthesizeOptions s;
-  s.study_file = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_study.yaml";
+  s.study_file = study;
   s.mechanism = mechanism;
   s.seed = seed;
   s.noise = noise;
@@ -34,6 +41,15 @@ std::string diagnose_hidden(const std::string& mechanism, unsigned long seed, do
   const nlohmann::json j = rd::app::run_diagnosis(d);
   fs::remove_all(dir);
   return j["named_cause"].is_null() ? (j["confounded"].empty() ? "none" : "confounded") : j["named_cause"].get<std::string>();
+}
+
+void print_matrix(const std::map<std::string, std::map<std::string, int>>& matrix) {
+  std::cout << "confusion matrix (hidden -> named: count)\n";
+  for (const auto& [hidden, row] : matrix) {
+    std::cout << "  " << hidden << ":";
+    for (const auto& [named, n] : row) std::cout << " " << named << "=" << n;
+    std::cout << "\n";
+  }
 }
 }  // namespace
 
@@ -54,10 +70,23 @@ TEST(DiagnosisMatrix, DiagonalAndFewFalsePositives) {
     if (got != "none") ++false_positives;
   }
   EXPECT_LE(false_positives, 1) << "false-positive rate above 5 % on 20 null data sets";
-  std::cout << "confusion matrix (hidden -> named: count)\n";
-  for (const auto& [hidden, row] : matrix) {
-    std::cout << "  " << hidden << ":";
-    for (const auto& [named, n] : row) std::cout << " " << named << "=" << n;
-    std::cout << "\n";
+  print_matrix(matrix);
+}
+
+TEST(DiagnosisMatrix, TriaxialMechanicsDiagonalAndFewFalsePositives) {
+  std::map<std::string, std::map<std::string, int>> matrix;
+  for (const std::string m : {"friction", "rolling_resistance", "cement_weakening"})
+    for (unsigned long seed = 1; seed <= 3; ++seed) {
+      const std::string got = diagnose_hidden(m, seed, 0.05, kTriaxialStudy);
+      ++matrix[m][got];
+      EXPECT_EQ(got, m) << "hidden " << m << ", seed " << seed;
+    }
+  int false_positives = 0;
+  for (unsigned long seed = 1; seed <= 20; ++seed) {
+    const std::string got = diagnose_hidden("none", seed, 0.05, kTriaxialStudy);
+    ++matrix["none"][got];
+    if (got != "none") ++false_positives;
   }
+  EXPECT_LE(false_positives, 1) << "false-positive rate above 5 % on 20 null data sets";
+  print_matrix(matrix);
 }

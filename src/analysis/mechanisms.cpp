@@ -133,6 +133,8 @@ std::string not_applicable(const MechanismInfo& m, const ScenarioShape& s, const
   if (id == "surface_area_evolution" && s.area_paths.empty())
     return "no kinetic mineral has a constant or grain area model";
   if (id == "carbonate_mechanism" && !s.has_pco2_rates()) return "no rate of the baseline has a P_CO2 term";
+  if (id == "co2_supply" && kind == "column")
+    return "a column's cells hold no gas phase: its CO2 comes with the inlet brine";
   if (id == "co2_supply" && !s.co2_saturated) return "the baseline brine is not CO2-saturated (no gas to open to)";
   if (id == "temperature_dependence" && s.temperatures < 2)
     return "the data hold one temperature: an activation energy cannot be told from a rate constant";

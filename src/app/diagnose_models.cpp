@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/transport_scenario.hpp"
 #include "chem/brine.hpp"
 #include "common/error.hpp"
 #include "common/text.hpp"
@@ -16,8 +17,7 @@ namespace rd::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-std::string read_text(const std::string& file) {
+std::string baseline_text(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot open the baseline scenario", file));
   std::stringstream ss;
@@ -25,6 +25,7 @@ std::string read_text(const std::string& file) {
   return ss.str();
 }
 
+namespace {
 std::string num(double v) { return fmt::format("{:.17g}", v); }
 
 /// The baseline document with the conditions and the mechanism applied.
@@ -52,7 +53,7 @@ std::vector<std::string> condition_overrides(const std::map<std::string, double>
 }
 
 BatchForwardModel::BatchForwardModel(std::string file, std::vector<DiagnosisRun> runs)
-    : file_(std::move(file)), text_(read_text(file_)), runs_(std::move(runs)), brines_(runs_.size()) {}
+    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)), brines_(runs_.size()) {}
 
 std::vector<double> BatchForwardModel::predict(int run, const std::vector<std::string>& overrides) {
   const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
@@ -98,7 +99,7 @@ std::vector<double> BatchForwardModel::predict(int run, const std::vector<std::s
 }
 
 SolubilityForwardModel::SolubilityForwardModel(std::string file, std::vector<DiagnosisRun> runs)
-    : file_(std::move(file)), text_(read_text(file_)), runs_(std::move(runs)) {}
+    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)) {}
 
 std::vector<double> SolubilityForwardModel::predict(int run, const std::vector<std::string>& overrides) {
   const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
@@ -128,9 +129,61 @@ std::vector<double> SolubilityForwardModel::predict(int run, const std::vector<s
   return out;
 }
 
+ColumnForwardModel::ColumnForwardModel(std::string file, std::vector<DiagnosisRun> runs)
+    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)) {}
+
+std::vector<double> ColumnForwardModel::predict(int run, const std::vector<std::string>& overrides) {
+  const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
+  auto doc = ConfigDocument::from_string(text_, file_);
+  if (scenario_kind(*doc) != "transport")
+    throw InputError(fmt::format("{}: column data need a transport baseline scenario (a chain network), not '{}'", file_,
+                                 scenario_kind(*doc)));
+  // The conditions hold for the inflowing brine and the solution in the column alike.
+  for (const auto& o : condition_overrides(r.conditions)) {
+    doc->apply_override(o);
+    doc->apply_override("initial" + o.substr(o.find('.')));
+  }
+  for (const auto& o : overrides) doc->apply_override(o);
+  doc->apply_override(fmt::format("solver.max_steps={}", BatchForwardModel::kDiagnosisMaxSteps));
+  doc->apply_override("output.plot=false");
+  const io::Table eff = chain_effluent(*doc);
+  const std::vector<double>& t = eff.column("t_s");
+  std::vector<double> out;
+  for (std::size_t k = 0; k < r.times.size(); ++k) {
+    const double tk = r.times[k];
+    if (tk > t.back() * (1 + 1e-12))
+      throw InputError(fmt::format("{}: a measured time t_s = {:g} s lies after the end of the column run ({:g} s: "
+                                   "transport.shifts x time_per_shift); run the baseline longer",
+                                   file_, tk, t.back()));
+    bool known = false;
+    for (const auto& c : eff.columns) known = known || c == r.observables[k];
+    if (!known)
+      throw InputError(fmt::format("observable '{}' is not a column of the effluent of {} (it has {})", r.observables[k],
+                                   file_, join(eff.columns, ", ")));
+    const std::vector<double>& y = eff.column(r.observables[k]);
+    // Linear between the effluent rows around tk (rows are at 0 and after every shift).
+    const auto hi = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), tk) - t.begin());
+    if (hi >= t.size()) {
+      out.push_back(y.back());
+    } else if (hi == 0 || t[hi] == tk) {
+      out.push_back(y[hi]);
+    } else {
+      const double w = (tk - t[hi - 1]) / (t[hi] - t[hi - 1]);
+      out.push_back((1 - w) * y[hi - 1] + w * y[hi]);
+    }
+  }
+  return out;
+}
+
 analysis::ScenarioShape batch_shape(const std::string& file) {
   auto doc = ConfigDocument::from_file(file);
-  BatchScenario sc = parse_batch_scenario(*doc);
+  BatchScenario sc;
+  if (scenario_kind(*doc) == "transport") {
+    ConfigNode root = doc->root();
+    read_kinetic_setup(root, file, sc);
+  } else {
+    sc = parse_batch_scenario(*doc);
+  }
   analysis::ScenarioShape s;
   s.open_system = sc.problem.open_co2;
   s.co2_saturated = sc.brine.co2_saturated;

@@ -5,6 +5,7 @@
 //                are the `kinetics` history columns at the measured times t_s.
 //   solubility:  one CO2-saturated brine (chem/brine) per row; co2_molality is the total C(4) per
 //                kg water, pH the brine's pH.
+//   column:      one chain transport run per data set; the effluent at the measured times.
 // Conditions become scenario keys: temperature_K -> brine.temperature, pressure_Pa ->
 // brine.pressure, nacl_molal -> brine.molalities {Na, Cl}.
 #pragma once
@@ -24,6 +25,9 @@ struct DiagnosisRun {
   std::vector<double> times;                 ///< s, per point (batch); empty for a brine state
   std::vector<std::string> observables;      ///< per point
 };
+
+/// The text of a baseline scenario file (InputError naming it when it cannot be read).
+std::string baseline_text(const std::string& file);
 
 /// The scenario overrides that set a run's conditions.
 std::vector<std::string> condition_overrides(const std::map<std::string, double>& conditions);
@@ -67,7 +71,26 @@ class SolubilityForwardModel final : public analysis::ForwardModel {
   std::unique_ptr<ChemistrySetup> cached_;
 };
 
-/// What the mechanisms need to know of a batch baseline (rates, areas, system, gas).
+/// Column runs: one chain transport scenario (app/transport_scenario, chain_effluent) per data set
+/// and condition tuple, in memory; the values are the effluent columns (histories/effluent.csv:
+/// pH, Ca_molal, ...) at the measured times t_s, linear between the effluent's rows (one per
+/// shift). Conditions set both brines: temperature_K and pressure_Pa -> brine.* and initial.*,
+/// nacl_molal -> the Na and Cl molalities of both. Thread-safe across runs. CVODE is capped as in
+/// the batch model.
+class ColumnForwardModel final : public analysis::ForwardModel {
+ public:
+  ColumnForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
+  int runs() const override { return static_cast<int>(runs_.size()); }
+  bool thread_safe() const override { return true; }
+  std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
+
+ private:
+  std::string file_, text_;
+  std::vector<DiagnosisRun> runs_;
+};
+
+/// What the mechanisms need to know of a batch or transport (column) baseline (rates, areas,
+/// system, gas).
 analysis::ScenarioShape batch_shape(const std::string& baseline_file);
 
 /// The baseline text with overrides applied (for the extended scenario): relative database paths

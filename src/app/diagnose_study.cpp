@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <random>
 #include <iterator>
+#include <random>
 #include <set>
 
 #include "analysis/measured.hpp"
@@ -16,6 +16,7 @@
 #include "app/diagnose_triaxial.hpp"
 #include "app/plotting.hpp"
 #include "app/progress.hpp"
+#include "app/transport_scenario.hpp"
 #include "app/provenance.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
@@ -28,7 +29,7 @@ namespace fs = std::filesystem;
 using analysis::DataPoint;
 
 namespace {
-const std::vector<std::string> kDriven = {"batch", "solubility", "triaxial"};  // kinds the diagnosis drives today
+const std::vector<std::string> kDriven = {"batch", "column", "solubility", "triaxial"};  // kinds the diagnosis drives today
 const std::vector<std::string> kConditions = {"temperature_K", "pressure_Pa", "nacl_molal", "confining_stress_Pa"};
 const std::vector<std::string> kTriaxialObservables = {"peak_deviatoric_stress_Pa", "peak_axial_stress_Pa"};
 const std::vector<std::string> kSplits = {"auto", "leave_one_condition_out", "alternate", "none"};
@@ -74,8 +75,8 @@ Study read_study(const std::string& file) {
     for (const auto& k : kDriven) driven = driven || k == d.data.kind;
     if (!driven)
       m.fail(m.has("kind") ? "kind" : "file",
-             fmt::format("kind '{}': the diagnosis drives {} data so far (column and alteration data are not "
-                         "diagnosed yet)",
+             fmt::format("kind '{}': the diagnosis drives {} data so far (alteration data are not diagnosed "
+                         "yet)",
                          d.data.kind, join(kDriven, ", ")));
     if (!s.kind.empty() && s.kind != d.data.kind)
       m.fail("file", fmt::format("kind '{}' after '{}': one study diagnoses one data kind", d.data.kind, s.kind));
@@ -95,8 +96,8 @@ Study read_study(const std::string& file) {
           m.fail("observables", fmt::format("'{}': triaxial data are diagnosed by their peaks ({}); curves are not "
                                             "compared yet",
                                             o, join(kTriaxialObservables, ", ")));
-    if (s.kind == "batch" && d.data.column("t_s") < 0)
-      m.fail("file", fmt::format("{}: a batch data set needs a t_s column (the time of every row)", f));
+    if ((s.kind == "batch" || s.kind == "column") && d.data.column("t_s") < 0)
+      m.fail("file", fmt::format("{}: a {} data set needs a t_s column (the time of every row)", f, s.kind));
     m.finish();
     s.sets.push_back(std::move(d));
   }
@@ -193,10 +194,11 @@ Assembled assemble(const Study& s) {
         throw InputError(fmt::format("{}:{}: a triaxial point needs confining_stress_Pa (a column or a '# name: value' "
                                      "line)",
                                      md.file, md.lines[row]));
-      if (s.kind == "batch" || s.kind == "triaxial") {
-        // A batch run per data set and conditions; a triaxial test per confining stress, whatever
-        // file its points come from (one baseline sample).
-        const auto k = std::make_pair(s.kind == "batch" ? static_cast<int>(d) : 0, key);
+      const bool series = s.kind == "batch" || s.kind == "column";  // time series: t_s per row
+      if (series || s.kind == "triaxial") {
+        // A batch or column run per data set and conditions; a triaxial test per confining stress,
+        // whatever file its points come from (one baseline sample).
+        const auto k = std::make_pair(series ? static_cast<int>(d) : 0, key);
         auto it = run_of.find(k);
         if (it == run_of.end()) {
           it = run_of.emplace(k, static_cast<int>(a.runs.size())).first;
@@ -220,7 +222,7 @@ Assembled assemble(const Study& s) {
         p.relative = analysis::find_column(obs)->relative;
         p.run = run;
         p.conditions = cond;
-        if (s.kind == "batch") {
+        if (series) {
           const double t = md.values[static_cast<std::size_t>(md.column("t_s"))][row];
           p.conditions["t_s"] = t;
           a.runs[static_cast<std::size_t>(run)].times.push_back(t);
@@ -233,7 +235,12 @@ Assembled assemble(const Study& s) {
   // The split into held-out folds.
   std::string method = s.split;
   std::vector<std::string> by = s.split_by;
-  if (method == "auto" || (method == "leave_one_condition_out" && by.empty())) {
+  if (method == "auto" && s.kind == "triaxial" && s.sets.size() == 1) {
+    // One triaxial data set: every other confining stress held out (leaving each one out in turn
+    // would cost a fit per confining stress, each of hundreds of tests).
+    method = "alternate";
+    by = {"confining_stress_Pa"};
+  } else if (method == "auto" || (method == "leave_one_condition_out" && by.empty())) {
     if (s.sets.size() > 1) {
       by = {"file"};
     } else {
@@ -288,12 +295,13 @@ Assembled assemble(const Study& s) {
 
 std::unique_ptr<analysis::ForwardModel> make_model(const Study& s, const Assembled& a) {
   if (s.kind == "batch") return std::make_unique<BatchForwardModel>(s.baseline, a.runs);
+  if (s.kind == "column") return std::make_unique<ColumnForwardModel>(s.baseline, a.runs);
   if (s.kind == "triaxial") return std::make_unique<TriaxialForwardModel>(s.baseline, a.runs);
   return std::make_unique<SolubilityForwardModel>(s.baseline, a.runs);
 }
 
 analysis::ScenarioShape shape_of(const Study& s, const Assembled& a) {
-  analysis::ScenarioShape sh = s.kind == "batch"      ? batch_shape(s.baseline)
+  analysis::ScenarioShape sh = s.kind == "batch" || s.kind == "column" ? batch_shape(s.baseline)
                                : s.kind == "triaxial" ? triaxial_shape(s.baseline)
                                                       : analysis::ScenarioShape{};
   sh.inhibitor = s.opt.shape.inhibitor;
@@ -311,6 +319,8 @@ void validate_extended(const std::string& kind, const std::string& file) {
     parse_batch_scenario(*doc);
   } else if (kind == "triaxial") {
     parse_compression_scenario(*doc);
+  } else if (kind == "column") {
+    check_transport_scenario(*doc);
   } else {
     ConfigNode root = doc->root();
     read_chemistry_section(root.section("chemistry"), file);

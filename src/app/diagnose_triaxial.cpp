@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <random>
 #include <sstream>
 
@@ -18,14 +17,6 @@
 namespace rd::app {
 
 namespace {
-std::string read_text(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(fmt::format("{}: cannot open the baseline scenario", file));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// The baseline read as a triaxial scenario, with overrides.
 CompressionScenario triaxial_scenario(const std::string& text, const std::string& file,
                                       const std::vector<std::string>& overrides) {
@@ -45,7 +36,7 @@ std::string generator_text(const std::mt19937_64& g) {
 }  // namespace
 
 TriaxialForwardModel::TriaxialForwardModel(std::string file, std::vector<DiagnosisRun> runs)
-    : file_(std::move(file)), text_(read_text(file_)), runs_(std::move(runs)) {
+    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)) {
   for (const auto& r : runs_)
     if (!r.conditions.count("confining_stress_Pa"))
       throw InputError("diagnose: every triaxial point needs its confining_stress_Pa (a column or a '# name: value' line)");
@@ -108,7 +99,7 @@ std::vector<double> TriaxialForwardModel::predict(int run, const std::vector<std
 }
 
 analysis::ScenarioShape triaxial_shape(const std::string& baseline_file) {
-  const CompressionScenario sc = triaxial_scenario(read_text(baseline_file), baseline_file, {});
+  const CompressionScenario sc = triaxial_scenario(baseline_text(baseline_file), baseline_file, {});
   analysis::ScenarioShape s;
   s.bonds_installed = sc.dem.bond.lambda > 0.0 && (sc.sample_file.empty() || !sc.sample_file_bonds);
   s.tensile_strength = sc.dem.bond.sigma_c;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <functional>
+#include <map>
 
 #include "app/chem_scenario.hpp"
 #include "coupler/network_transport.hpp"
@@ -184,7 +186,11 @@ void progress_line(bool quiet, int s, int n, double t, double pv) {
     fmt::print(stderr, "  transport: step {}/{} (t = {:g} s, {:.2f} pore volumes)\n", s, n, t, pv);
 }
 
-nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const Brine& init, RunOutput& out, bool quiet) {
+/// Where a run puts its history tables: RunOutput::history, or a map in memory (the diagnosis).
+using HistorySink = std::function<io::Table&(const std::string&, const std::vector<std::string>&)>;
+
+nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const Brine& init, const HistorySink& history,
+                         bool quiet) {
   const ChemicalSystem& sys = sc.kin.chem->sys;
   TransportProblem tp;
   tp.sys = &sys;
@@ -209,7 +215,7 @@ nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const 
   }
   ReactiveTransport rt(tp);
   const EffluentTable et(sys, sc.kin.problem.minerals);
-  io::Table& eff = out.history("effluent", et.cols);
+  io::Table& eff = history("effluent", et.cols);
   const double total_water = sc.water * sc.cells;
   KineticCell& outlet = rt.cell(static_cast<std::size_t>(sc.cells - 1));
   eff.append(et.row(0.0, 0.0, outlet.state()));
@@ -219,7 +225,7 @@ nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const 
   std::vector<std::string> pcols{"t_s", "cell", "x_m"};
   for (std::size_t k = 2; k < et.cols.size(); ++k) pcols.push_back(et.cols[k]);
   for (const auto& m : minerals) pcols.push_back("dissolved_" + m.name + "_mol");
-  io::Table& prof = out.history("profiles", pcols);
+  io::Table& prof = history("profiles", pcols);
   std::vector<double> dissolved(minerals.size(), 0.0);
   const auto& rx = sc.kin.problem.reactions;
   double last_profile = -1;
@@ -451,6 +457,23 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
 
 void check_transport_scenario(ConfigDocument& doc) { parse(doc); }
 
+io::Table chain_effluent(ConfigDocument& doc) {
+  const TransportScenario sc = parse(doc);
+  if (sc.kind != "chain")
+    throw InputError(fmt::format("{}: network.kind: a column is run in memory on a chain network (kind: chain); a "
+                                 "sample's network is not diagnosed yet",
+                                 doc.filename()));
+  const ChemicalSystem& sys = sc.kin.chem->sys;
+  const Brine inlet = make_brine(sys, sc.kin.brine);
+  const Brine init = make_brine(sys, sc.initial);
+  std::map<std::string, io::Table> tables;
+  const HistorySink sink = [&tables](const std::string& name, const std::vector<std::string>& cols) -> io::Table& {
+    return tables.try_emplace(name, cols).first->second;
+  };
+  run_chain(sc, inlet, init, sink, true);
+  return tables.at("effluent");
+}
+
 nlohmann::json run_transport_scenario(const RunOptions& opt) {
   auto doc = load_scenario(opt);
   const TransportScenario sc = parse(*doc);
@@ -461,7 +484,10 @@ nlohmann::json run_transport_scenario(const RunOptions& opt) {
   const Brine init = make_brine(sys, sc.initial);
   RunOutput out(opt.out, doc->effective(), provenance(1, opt.command_line, doc->text()));
   out.set_input_warnings(with_brine_warnings(doc->warnings(), inlet, init), opt.quiet);
-  nlohmann::json summary = sc.kind == "chain" ? run_chain(sc, inlet, init, out, opt.quiet) : run_sample(sc, inlet, init, out, opt);
+  const HistorySink sink = [&out](const std::string& name, const std::vector<std::string>& cols) -> io::Table& {
+    return out.history(name, cols);
+  };
+  nlohmann::json summary = sc.kind == "chain" ? run_chain(sc, inlet, init, sink, opt.quiet) : run_sample(sc, inlet, init, out, opt);
   summary["scenario"] = "transport";
   summary["split"] = sc.strang ? "strang" : "lie";
   summary["run"] = {{"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};

@@ -36,6 +36,10 @@ std::vector<coupler::SurfaceSpec> resolve_surfaces(const std::vector<SurfaceKey>
 
 /// Validates a transport scenario without running it (reactdem run --check).
 void check_transport_scenario(ConfigDocument& doc);
+/// Runs a chain (column) transport scenario in memory, nothing written: its effluent table, the
+/// columns of histories/effluent.csv (the diagnosis' column forward model). InputError for a
+/// sample network.
+io::Table chain_effluent(ConfigDocument& doc);
 /// Runs a transport scenario; returns the summary (also in OUT/summary.json).
 nlohmann::json run_transport_scenario(const RunOptions& opt);
 

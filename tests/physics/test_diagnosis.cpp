@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include "app/diagnose_study.hpp"
+#include "common/error.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,10 +32,13 @@ struct Outcome {
 };
 
 // Noise 1 % (relative, molalities) / 0.01 pH units: a careful batch experiment.
-Outcome hide_and_diagnose(const std::string& mechanism, unsigned long seed, double noise = 0.01) {
-  const fs::path dir = scratch(mechanism + "_" + std::to_string(seed));
+const std::string kColumnStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/column/study.yaml";
+
+Outcome hide_and_diagnose(const std::string& mechanism, unsigned long seed, double noise = 0.01,
+                          const std::string& study = kStudy) {
+  const fs::path dir = scratch(fs::path(study).parent_path().filename().string() + "_" + mechanism + "_" + std::to_string(seed));
   rd::app::SynthesizeOptions s;
-  s.study_file = kStudy;
+  s.study_file = study;
   s.mechanism = mechanism;
   s.seed = seed;
   s.noise = noise;
@@ -75,6 +79,19 @@ INSTANTIATE_TEST_SUITE_P(Batch, HiddenMechanism,
                          ::testing::Values("surface_area_evolution", "affinity_order", "carbonate_mechanism",
                                            "inhibition", "transport_limitation", "activity_model",
                                            "temperature_dependence"));
+
+// Column data (tests/data/diagnosis/column: effluent pH and Ca of a short kinetic calcite column, 8
+// cells, 30 shifts, 15 times; noise 1 % / 0.01 pH). transport_limitation is not among the column
+// study's mechanisms: at seed 1 its draw (log10 r_max = -10.3) stops the dissolution, the effluent
+// Ca falls to the inlet's trace floor, and a noise relative to that value makes the points
+// meaningless (measured: no recovery), a limit of the generator's relative noise, not of the fit.
+class HiddenColumnMechanism : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HiddenColumnMechanism, IsNamedAndItsParametersRecovered) {
+  expect_found(hide_and_diagnose(GetParam(), 1, 0.01, kColumnStudy), GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Column, HiddenColumnMechanism, ::testing::Values("inhibition", "carbonate_mechanism"));
 }  // namespace
 
 // Opening the closed batch to the CO2 gas moves dissolved carbon by a few per cent only (2 MPa,
@@ -106,6 +123,42 @@ TEST(Diagnosis, BitIdenticalOnOneAndTwoThreads) {
   for (auto* r : {&runs[0], &runs[1]})
     for (auto& c : *r) c.erase("wall_time_s");
   EXPECT_EQ(runs[0].dump(), runs[1].dump());
+}
+
+TEST(Diagnosis, ColumnNullDataNamesNothing) {
+  const Outcome o = hide_and_diagnose("none", 1, 0.01, kColumnStudy);
+  EXPECT_TRUE(o.diagnosis["named_cause"].is_null()) << o.diagnosis["verdict"];
+}
+
+// A column study needs a transport baseline and measured times within its run; located errors.
+TEST(Diagnosis, ColumnStudiesRefuseABatchBaselineAndTimesAfterTheRun) {
+  const fs::path dir = scratch("column_errors");
+  const std::string col = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/column";
+  auto run = [&](const std::string& baseline, const std::string& csv) {
+    std::ofstream(dir / "m.csv") << csv;
+    std::ofstream(dir / "s.yaml") << "study: diagnose\nbaseline: " << baseline
+                                  << "\nmeasured:\n  - {file: m.csv, observables: [Ca_molal]}\n";
+    rd::app::DiagnoseOptions d;
+    d.study_file = (dir / "s.yaml").string();
+    d.out = dir / "out";
+    d.quiet = true;
+    d.plot = false;
+    try {
+      rd::app::run_diagnosis(d);
+    } catch (const rd::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string early = "# kind: column\nt_s,Ca_molal\n120,0.005\n240,0.006\n";
+  EXPECT_NE(run(std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_base.yaml", early)
+                .find("column data need a transport baseline scenario"),
+            std::string::npos);
+  const std::string late = "# kind: column\nt_s,Ca_molal\n120,0.005\n1e5,0.006\n";
+  const std::string e = run(col + "/baseline.yaml", late);
+  EXPECT_NE(e.find("t_s = 100000 s lies after the end of the column run (1800 s"), std::string::npos) << e;
+  const std::string no_t = "# kind: column\nCa_molal\n0.005\n";
+  EXPECT_NE(run(col + "/baseline.yaml", no_t).find("a column data set needs a t_s column"), std::string::npos);
 }
 
 // Baseline plus noise: no mechanism may be named.

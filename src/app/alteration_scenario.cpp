@@ -24,6 +24,7 @@
 #include "app/run_output.hpp"
 #include "chem/thermo_db.hpp"
 #include "common/error.hpp"
+#include "common/text.hpp"
 #include "coupler/alteration.hpp"
 #include "coupler/packing_sync.hpp"
 #include "coupler/prescribed.hpp"
@@ -42,7 +43,7 @@ struct AlterationScenario {
   coupler::AlterationSpec spec;
   coupler::PrescribedSpec prescribed;
   std::string database;  ///< prescribed: where the molar volumes come from
-  std::array<std::string, 5> phase_names;  ///< database phase of each dem::Mineral that dissolves ("" = none)
+  std::array<std::string, dem::kMaxMinerals> phase_names;  ///< database phase of each mineral id that dissolves ("" = none)
   bool computed = false;
   BatchScenario kin;          ///< computed: chemistry, inlet brine, kinetics, solver
   chem::BrineRecipe initial;  ///< computed: the brine in every pore at the start
@@ -50,15 +51,17 @@ struct AlterationScenario {
   coupler::NetworkChemistrySpec network;  ///< computed: network, transport and surfaces
 };
 
-int mineral_code(ConfigNode& node, const std::string& key, const std::string& name) {
-  for (std::size_t m = 0; m < std::size(dem::kMineralNames); ++m)
-    if (name == dem::kMineralNames[m]) return static_cast<int>(m);
-  node.fail(key, fmt::format("unknown mineral '{}'; expected one of quartz, calcite, dolomite, hematite, inert", name));
+/// A mineral's id in the DEM's table (dem.minerals), or a located error naming the table.
+int mineral_code(ConfigNode& node, const std::string& key, const std::string& name, const std::vector<std::string>& table) {
+  for (std::size_t m = 0; m < table.size(); ++m)
+    if (name == table[m]) return static_cast<int>(m);
+  node.fail(key, fmt::format("unknown mineral '{}'{}; the mineral table (dem.minerals) has {}", name, did_you_mean(name, table),
+                             join(table, ", ")));
 }
 
 /// The database phase of a DEM mineral: its name capitalised (calcite -> Calcite).
-std::string phase_of(std::size_t m) {
-  std::string s = dem::kMineralNames[m];
+std::string phase_of(const std::string& mineral) {
+  std::string s = mineral;
   s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
   return s;
 }
@@ -125,8 +128,7 @@ AlterationScenario parse(ConfigDocument& doc) {
         n.strang = t.choice("split", {"lie", "strang"}, "lie") == "strang";
         t.finish();
       }
-      const std::vector<std::string> names(std::begin(dem::kMineralNames), std::end(dem::kMineralNames));
-      n.surfaces = resolve_surfaces(sc.surface_keys, names, sc.kin);
+      n.surfaces = resolve_surfaces(sc.surface_keys, sc.base.dem.minerals, sc.kin);
       for (const auto& sp : n.surfaces) {
         const auto m = static_cast<std::size_t>(sp.code);
         sc.spec.molar_volume[m] = sp.molar_volume;
@@ -141,10 +143,17 @@ AlterationScenario parse(ConfigDocument& doc) {
       p.bond_radius_rate = pr.quantity("bond_radius_rate", Dim::rate, 0.0, Range::non_negative());
       if (p.bond_area_rate > 0.0 && p.bond_radius_rate > 0.0)
         pr.fail("bond_radius_rate", "give bond_area_rate or bond_radius_rate, not both");
+      // Default: every cement of the table but quartz and inert (calcite, dolomite and hematite in
+      // the default table).
+      const std::vector<std::string>& table = sc.base.dem.minerals;
+      std::vector<std::string> soluble;
+      for (const auto& m : table)
+        if (m != "quartz" && m != "inert") soluble.push_back(m);
       p.cement_dissolves.fill(false);
-      for (const auto& name : pr.strings("cements", std::vector<std::string>{"calcite", "dolomite", "hematite"}))
-        p.cement_dissolves[static_cast<std::size_t>(mineral_code(pr, "cements", name))] = true;
-      if (pr.has("grain_mineral")) p.grain_mineral = mineral_code(pr, "grain_mineral", pr.string("grain_mineral", std::nullopt));
+      for (const auto& name : pr.strings("cements", soluble))
+        p.cement_dissolves[static_cast<std::size_t>(mineral_code(pr, "cements", name, table))] = true;
+      if (pr.has("grain_mineral"))
+        p.grain_mineral = mineral_code(pr, "grain_mineral", pr.string("grain_mineral", std::nullopt), table);
       p.grain_radius_rate = pr.quantity("grain_radius_rate", Dim::rate, 0.0, Range::non_negative());
       p.remove_grains = pr.boolean("remove_grains", false);
       if ((p.grain_radius_rate > 0.0 || p.remove_grains) && p.grain_mineral < 0)
@@ -184,21 +193,22 @@ AlterationScenario parse(ConfigDocument& doc) {
   if (!sc.computed) {
     // Molar volumes of the dissolving minerals: the database's -Vm (one source with the chemistry).
     const chem::ThermoDatabase db = chem::read_phreeqc_database(sc.database);
-    for (std::size_t m = 0; m < 5; ++m) {
+    const std::vector<std::string>& table = sc.base.dem.minerals;
+    for (std::size_t m = 0; m < table.size(); ++m) {
       const bool used = sc.prescribed.cement_dissolves[m] || sc.prescribed.grain_mineral == static_cast<int>(m);
       if (!used) continue;
-      const chem::Phase* ph = db.phase(phase_of(m));
+      const chem::Phase* ph = db.phase(phase_of(table[m]));
       if (!ph || !(ph->molar_volume > 0.0))
         throw InputError(fmt::format("{}: chemistry: the database {} has no phase '{}' with a molar volume (-Vm), which the {} "
-                                     "dissolution needs", doc.filename(), sc.database, phase_of(m), dem::kMineralNames[m]));
+                                     "dissolution needs", doc.filename(), sc.database, phase_of(table[m]), table[m]));
       sc.spec.molar_volume[m] = ph->molar_volume;
-      sc.phase_names[m] = phase_of(m);
+      sc.phase_names[m] = phase_of(table[m]);
     }
   }
   return sc;
 }
 
-nlohmann::json row_json(const coupler::AlterationRow& r, const std::array<std::string, 5>& minerals) {
+nlohmann::json row_json(const coupler::AlterationRow& r, const std::array<std::string, dem::kMaxMinerals>& minerals) {
   const auto cols = coupler::alteration_columns(minerals);
   const auto vals = coupler::to_vector(r, minerals);
   nlohmann::json j = nlohmann::json::object();

@@ -13,7 +13,9 @@ namespace rd::app {
 
 pore::Packing load_packing(const std::string& path) {
   if (path.size() > 3 && (path.ends_with(".h5") || path.ends_with(".hdf5"))) {
-    dem::DemEngine e{dem::DemParams{}};
+    dem::DemParams p;
+    p.minerals = sample_mineral_names(path);  // the packing keeps the file's mineral names
+    dem::DemEngine e{p};
     load_sample(e, path, true);
     return coupler::packing_from_engine(e);
   }

@@ -23,9 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 /// "0=quartz,1=calcite,..." for the mineral and cement code datasets.
-std::string mineral_codes() {
+std::string mineral_codes(const std::vector<std::string>& table) {
   std::vector<std::string> c;
-  for (std::size_t k = 0; k < std::size(dem::kMineralNames); ++k) c.push_back(fmt::format("{}={}", k, dem::kMineralNames[k]));
+  for (std::size_t k = 0; k < table.size(); ++k) c.push_back(fmt::format("{}={}", k, table[k]));
   return join(c, ",");
 }
 
@@ -90,6 +90,7 @@ Snapshot capture(const dem::DemEngine& engine, const std::string& specimen, cons
   s.radius.resize(n);
   s.id.resize(n);
   s.mineral.resize(n);
+  s.minerals = engine.params().minerals;
   for (std::size_t i = 0; i < n; ++i) {
     const auto ii = static_cast<Eigen::Index>(i);
     for (int k = 0; k < 3; ++k) {
@@ -178,8 +179,8 @@ void RunOutput::write(bool complete) {
       h.write(g + "/walls/stress", s.wall_stress);
       h.write(g + "/walls/kind", s.wall_kind);
       h.attribute(g + "/walls/kind", "codes", "0=planar wall (platen or box wall),1=cylinder segment");
-      h.attribute(g + "/particles/mineral", "codes", mineral_codes());
-      h.attribute(g + "/bonds/cement", "codes", mineral_codes());
+      h.attribute(g + "/particles/mineral", "codes", mineral_codes(s.minerals));
+      h.attribute(g + "/bonds/cement", "codes", mineral_codes(s.minerals));
       h.attribute(g, "specimen", s.specimen);
       // One vertex cell per particle (XDMF Polyvertex with explicit connectivity): without it the
       // Xdmf3 readers of ParaView give 0 cells and draw nothing as Points.
@@ -369,6 +370,7 @@ template <class A, class O> void io_output(A& a, O& o) {
     a.io("wall_connectivity", s.wall_connectivity);
     a.io("wall_stress", s.wall_stress);
     a.io("wall_kind", s.wall_kind);
+    a.io("minerals", s.minerals);
   }
   map_io("events", o.events_, [&](auto& list) {
     a.count("count", list);
@@ -392,12 +394,12 @@ template <class A, class O> void io_output(A& a, O& o) {
 }
 
 std::vector<char> RunOutput::save() const {
-  return archive_bytes("RDRUNOUTPUT1", [&](ArchiveWriter& w) { io_output(w, *this); });
+  return archive_bytes("RDRUNOUTPUT2", [&](ArchiveWriter& w) { io_output(w, *this); });
 }
 
 void RunOutput::load(const std::vector<char>& bytes) {
   RunOutput o(dir_, config_, provenance_);
-  read_archive(bytes, "RDRUNOUTPUT1", "reactdem run-output checkpoint of format 1", "start the run again with --overwrite",
+  read_archive(bytes, "RDRUNOUTPUT2", "reactdem run-output checkpoint of format 2", "start the run again with --overwrite",
                [&](ArchiveReader& r) { io_output(r, o); });
   histories_ = std::move(o.histories_);
   snapshots_ = std::move(o.snapshots_);

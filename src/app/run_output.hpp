@@ -29,7 +29,8 @@ struct Snapshot {
   std::string label;
   std::vector<double> position, velocity, force;   // N x 3 row-major
   std::vector<double> radius;
-  std::vector<std::int64_t> id, mineral;
+  std::vector<std::int64_t> id, mineral;          ///< mineral: ids into `minerals`
+  std::vector<std::string> minerals;               ///< the engine's mineral table (DemParams::minerals)
   std::vector<std::int64_t> connectivity;          // M x 2 particle indices of this snapshot
   std::vector<std::int64_t> bond_id, cement;
   std::vector<double> bond_radius, bond_normal_force, bond_force;  // bond_force M x 3 (on j)

@@ -39,6 +39,7 @@ void save_sample(const dem::DemEngine& e, const std::string& filename, const nlo
     h.write("/particles/position", x, 3);
     h.write("/particles/radius", r);
     h.write("/particles/mineral", mineral);
+    h.write_text("/particles/mineral_names", join(e.params().minerals, ","));
     std::vector<double> pts, nrm;
     std::vector<std::string> names;
     for (const auto& w : e.walls()) {
@@ -89,6 +90,12 @@ void save_sample(const dem::DemEngine& e, const std::string& filename, const nlo
 }
 
 namespace {
+/// The file's mineral table: /particles/mineral_names, or the default table for files written
+/// before tables existed.
+std::vector<std::string> file_minerals(const io::H5Reader& r) {
+  return r.exists("/particles/mineral_names") ? split(r.read_text("/particles/mineral_names"), ',') : dem::default_mineral_names();
+}
+
 /// The readable arrays of the file into `e` (validated: shapes, finiteness, ranges, ids).
 std::size_t load_arrays(dem::DemEngine& e, const io::H5Reader& r, const std::string& filename, bool with_bonds) {
   if (!r.exists("/particles/position") || !r.exists("/walls/point"))
@@ -105,11 +112,23 @@ std::size_t load_arrays(dem::DemEngine& e, const io::H5Reader& r, const std::str
       if (!std::isfinite(d)) return false;
     return true;
   };
-  constexpr double kMineralCodes = std::size(dem::kMineralNames);
+  // Codes are ids into the file's table; each becomes its name's id in the engine's table.
+  const std::vector<std::string> table = file_minerals(r);
+  const std::vector<std::string>& mine = e.params().minerals;
+  const auto kMineralCodes = static_cast<double>(table.size());
   auto codes_ok = [&](const std::vector<double>& v) {
     for (double d : v)
       if (!(d >= 0 && d < kMineralCodes && d == std::floor(d))) return false;
     return true;
+  };
+  auto engine_id = [&](double code, const char* what) {
+    const std::string& name = table[static_cast<std::size_t>(code)];
+    const auto it = std::find(mine.begin(), mine.end(), name);
+    if (it == mine.end())
+      throw InputError(fmt::format("{}: the sample holds {} of '{}', which the scenario's mineral table (dem.minerals: [{}]) "
+                                   "lacks; add '{}' to dem.minerals",
+                                   filename, what, name, join(mine, ", "), name));
+    return static_cast<dem::MineralId>(it - mine.begin());
   };
   const auto x = r.read_doubles("/particles/position");
   const auto rad = r.read_doubles("/particles/radius");
@@ -122,13 +141,13 @@ std::size_t load_arrays(dem::DemEngine& e, const io::H5Reader& r, const std::str
   need(min.size() == np, "/particles/mineral", fmt::format("{} codes for {} particles", min.size(), np));
   need(finite(x), "/particles/position", "a value is not finite");
   for (double v : rad) need(std::isfinite(v) && v > 0, "/particles/radius", fmt::format("radius {:g} m", v));
-  need(codes_ok(min), "/particles/mineral", fmt::format("a code outside 0-{} ({})", kMineralCodes - 1, join({std::begin(dem::kMineralNames), std::end(dem::kMineralNames)}, ", ")));
+  need(codes_ok(min), "/particles/mineral", fmt::format("a code outside 0-{} ({})", kMineralCodes - 1, join(table, ", ")));
   std::unordered_map<std::int64_t, std::size_t> slot;
   for (std::size_t i = 0; i < np; ++i)
     need(slot.emplace(static_cast<std::int64_t>(ids[i]), i).second, "/particles/id", fmt::format("id {:g} appears twice", ids[i]));
   slot.clear();
   for (std::size_t i = 0; i < rad.size(); ++i) {
-    e.add_particle(Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]), rad[i], static_cast<dem::Mineral>(min[i]));
+    e.add_particle(Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]), rad[i], engine_id(min[i], "grains"));
     slot[static_cast<std::int64_t>(ids[i])] = i;
   }
   const auto pts = r.read_doubles("/walls/point"), nrm = r.read_doubles("/walls/normal");
@@ -188,7 +207,7 @@ std::size_t load_arrays(dem::DemEngine& e, const io::H5Reader& r, const std::str
     const auto a = slot.find(static_cast<std::int64_t>(pair[2 * k])), b = slot.find(static_cast<std::int64_t>(pair[2 * k + 1]));
     if (a == slot.end() || b == slot.end())
       throw InputError(fmt::format("{}: bond {} joins a particle id that is not in the file (corrupt sample)", filename, k));
-    e.add_bond(a->second, b->second, static_cast<dem::Mineral>(cem[k]), sc[k], tc[k], rb[k], rb0[k]);
+    e.add_bond(a->second, b->second, engine_id(cem[k], "cement"), sc[k], tc[k], rb[k], rb0[k]);
   }
   return rb.size();
 }
@@ -211,6 +230,8 @@ bool same_sample(const dem::DemEngine& a, const dem::DemEngine& b, const std::ve
 }
 }  // namespace
 
+std::vector<std::string> sample_mineral_names(const std::string& filename) { return file_minerals(io::H5Reader(filename)); }
+
 std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool with_bonds, std::mt19937_64* rng) {
   if (e.particles().size() != 0) throw ModelError("load_sample needs an empty engine");
   io::H5Reader r(filename);
@@ -226,8 +247,8 @@ std::size_t load_sample(dem::DemEngine& e, const std::string& filename, bool wit
                                  "arrays alone, or make the sample again",
                                  filename, image, err.what()));
   }
+  exact.set_params(e.params());  // the engine's parameters, its mineral table matched by name
   if (!same_sample(e, exact, r.read_doubles("/particles/id"))) return nb;  // arrays edited after the save: they are what the user asked for
-  exact.set_params(e.params());
   e = std::move(exact);
   if (rng != nullptr) {
     std::istringstream in(r.attribute("/state", with_bonds ? "rng_bonded" : "rng_unbonded"));

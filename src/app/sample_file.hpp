@@ -30,7 +30,11 @@ struct SampleState {
 void save_sample(const dem::DemEngine& engine, const std::string& filename, const nlohmann::json& config,
                  const nlohmann::json& provenance, const SampleState* state = nullptr);
 
-/// Reads a sample into an empty engine; with `with_bonds` false the saved bonds are skipped (the
+/// The mineral table a sample file was written with (the default table for older files).
+std::vector<std::string> sample_mineral_names(const std::string& filename);
+
+/// Reads a sample into an empty engine; mineral codes are matched by name to the engine's table
+/// (InputError naming a mineral it lacks); with `with_bonds` false the saved bonds are skipped (the
 /// caller installs new ones with its own bond parameters). Returns the number of bonds read.
 /// Where the file has /state and its image is the sample the arrays describe (arrays edited
 /// after the save win), the engine is that image with the engine's own parameters, and `rng`

@@ -48,7 +48,7 @@ void parse_sample_section(ConfigDocument& doc, ConfigNode smp, CompressionScenar
     sc.sample_file_bonds = smp.choice("bonds", {"file", "install"}, "file") == "file";
     smp.finish();
   } else {
-    sc.sample = dem::parse_sample_spec(smp);
+    sc.sample = dem::parse_sample_spec(smp, sc.dem.minerals);
   }
 }
 
@@ -337,13 +337,14 @@ nlohmann::json make_sample(const RunOptions& opt) {
   if (ckpt.resumes > 0) prov["resumes"] = ckpt.resumes;
   const std::string file = (opt.out / "sample.h5").string();
   save_sample(engine, file, doc->effective(), prov, &smp.state);
-  std::array<long, 5> grains{}, cements{};
+  const std::vector<std::string>& table = engine.params().minerals;
+  std::vector<long> grains(table.size(), 0), cements(table.size(), 0);
   for (auto m : engine.particles().mineral) ++grains[static_cast<std::size_t>(m)];
   for (auto m : engine.bonds().cement) ++cements[static_cast<std::size_t>(m)];
   nlohmann::json by_grain, by_cement;
-  for (std::size_t m = 0; m < grains.size(); ++m) {
-    by_grain[dem::kMineralNames[m]] = grains[m];
-    by_cement[dem::kMineralNames[m]] = cements[m];
+  for (std::size_t m = 0; m < table.size(); ++m) {
+    by_grain[table[m]] = grains[m];
+    by_cement[table[m]] = cements[m];
   }
   nlohmann::json summary = {{"sample",
                              {{"file", file},

@@ -34,7 +34,7 @@ struct Item {
 struct Plan {
   std::vector<Item> bonds, grains;  ///< by slot at the step start
   double max_change = 0;            ///< largest |dR| / R0 of the items that stay (-)
-  std::array<double, 5> dissolved_mol{};
+  std::array<double, dem::kMaxMinerals> dissolved_mol{};
 };
 
 Plan make_plan(const DemEngine& e, const Dissolution& dis, const AlterationSpec& spec,
@@ -68,7 +68,7 @@ Plan make_plan(const DemEngine& e, const Dissolution& dis, const AlterationSpec&
     const double vm = spec.molar_volume[it.mineral];
     if (!(vm > 0.0))
       throw ModelError(fmt::format("the chemistry dissolved {:g} mol of the cement of bond {} ({}), which has no molar volume", n,
-                                   it.id, dem::kMineralNames[it.mineral]));
+                                   it.id, e.params().minerals[it.mineral]));
     it.dissolved = n * vm;
     plan.dissolved_mol[it.mineral] += n;
     const double target = it.v_before - it.dissolved;
@@ -94,7 +94,7 @@ Plan make_plan(const DemEngine& e, const Dissolution& dis, const AlterationSpec&
     const double vm = spec.molar_volume[it.mineral];
     if (!(vm > 0.0))
       throw ModelError(fmt::format("the chemistry dissolved {:g} mol of grain {} ({}), which has no molar volume", n, it.id,
-                                   dem::kMineralNames[it.mineral]));
+                                   e.params().minerals[it.mineral]));
     it.v_before = sphere_volume(it.ri);
     it.dissolved = n * vm;
     plan.dissolved_mol[it.mineral] += n;
@@ -114,7 +114,7 @@ Plan make_plan(const DemEngine& e, const Dissolution& dis, const AlterationSpec&
 }
 
 /// Applies the plan; returns the largest relative conservation error over the minerals.
-double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::array<double, 5>& detached_total) {
+double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::array<double, dem::kMaxMinerals>& detached_total) {
   // Bonds in descending slot order: a removal moves the last slot (already done) into its place.
   for (std::size_t b = plan.bonds.size(); b-- > 0;) {
     const Item& it = plan.bonds[b];
@@ -150,7 +150,7 @@ double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::arr
     const auto& P = e.particles();
     for (std::size_t g = 0; g < P.size(); ++g) grain_r[P.id[g]] = P.radius[static_cast<Eigen::Index>(g)];
   }
-  std::array<double, 5> lost{}, booked{}, held{};
+  std::array<double, dem::kMaxMinerals> lost{}, booked{}, held{};
   double worst = -1.0;
   const Item* worst_item = nullptr;
   bool worst_is_bond = true;
@@ -190,7 +190,7 @@ double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::arr
       throw ModelError(fmt::format(
           "conservation violated for {}: the solids lost {:.12g} m3 but {:.12g} m3 were dissolved or detached (relative error "
           "{:.3g} > {:g}, rounding floor included); worst: {} {} (lost {:.6g} m3, booked {:.6g} m3)",
-          dem::kMineralNames[m], lost[m], booked[m], e_m, spec.conservation_tolerance, worst_is_bond ? "bond" : "grain",
+          e.params().minerals[m], lost[m], booked[m], e_m, spec.conservation_tolerance, worst_is_bond ? "bond" : "grain",
           worst_item ? worst_item->id : -1, worst_item ? worst_item->v_before : 0.0,
           worst_item ? worst_item->dissolved + worst_item->detached : 0.0));
   }
@@ -199,8 +199,8 @@ double apply_plan(DemEngine& e, Plan& plan, const AlterationSpec& spec, std::arr
 
 }  // namespace
 
-std::array<double, 5> cement_volumes(const DemEngine& e) {
-  std::array<double, 5> v{};
+std::array<double, dem::kMaxMinerals> cement_volumes(const DemEngine& e) {
+  std::array<double, dem::kMaxMinerals> v{};
   const auto& P = e.particles();
   const auto& B = e.bonds();
   for (std::size_t b = 0; b < B.size(); ++b) {
@@ -211,7 +211,7 @@ std::array<double, 5> cement_volumes(const DemEngine& e) {
   return v;
 }
 
-std::vector<std::string> alteration_columns(const std::array<std::string, 5>& minerals) {
+std::vector<std::string> alteration_columns(const std::array<std::string, dem::kMaxMinerals>& minerals) {
   std::vector<std::string> c{"t_s", "axial_strain", "lateral_strain", "volumetric_strain", "sigma_axial_Pa",
                              "sigma_lateral_Pa", "k0", "porosity", "permeability_m2", "bonds_intact",
                              "bonds_broken_tension", "bonds_broken_shear", "bonds_dissolved", "grains_removed"};
@@ -223,7 +223,7 @@ std::vector<std::string> alteration_columns(const std::array<std::string, 5>& mi
   return c;
 }
 
-std::vector<double> to_vector(const AlterationRow& r, const std::array<std::string, 5>& minerals) {
+std::vector<double> to_vector(const AlterationRow& r, const std::array<std::string, dem::kMaxMinerals>& minerals) {
   auto L = [](long v) { return static_cast<double>(v); };
   std::vector<double> v{r.t, r.axial_strain, r.lateral_strain, r.volumetric_strain, r.sigma_axial, r.sigma_lateral, r.k0,
                         r.porosity, r.permeability, L(r.bonds_intact), L(r.broken_tension), L(r.broken_shear),
@@ -376,12 +376,12 @@ template <class A, class R> void io_alteration(A& a, R& run) {
 }
 
 std::vector<char> AlterationRun::save() const {
-  return archive_bytes("RDALTERATION1", [&](ArchiveWriter& w) { io_alteration(w, *this); });
+  return archive_bytes("RDALTERATION2", [&](ArchiveWriter& w) { io_alteration(w, *this); });
 }
 
 void AlterationRun::load(const std::vector<char>& bytes) {
   AlterationRun r(spec_);
-  read_archive(bytes, "RDALTERATION1", "reactdem alteration checkpoint of format 1", "start the run again with --overwrite",
+  read_archive(bytes, "RDALTERATION2", "reactdem alteration checkpoint of format 2", "start the run again with --overwrite",
                [&](ArchiveReader& a) { io_alteration(a, r); });
   *this = std::move(r);
 }

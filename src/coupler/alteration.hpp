@@ -40,7 +40,7 @@ struct AlterationSpec {
   double grain_min_radius_fraction = 0.3;  ///< grains below this fraction of their initial radius leave (-)
   double conservation_tolerance = 1e-9;    ///< relative, per mineral and step (-)
   long max_steps = 100000;           ///< coupled steps
-  std::array<double, 5> molar_volume{};    ///< m^3/mol by dem::Mineral (0: that mineral does not dissolve)
+  std::array<double, dem::kMaxMinerals> molar_volume{};    ///< m^3/mol by mineral id (0: that mineral does not dissolve)
   long permeability_every = 0;       ///< rows between permeability readings (0: never)
 };
 
@@ -53,7 +53,7 @@ struct AlterationRow {
   double porosity = 0;
   double permeability = std::numeric_limits<double>::quiet_NaN();
   long bonds_intact = 0, broken_tension = 0, broken_shear = 0, bonds_dissolved = 0, grains_removed = 0;
-  std::array<double, 5> dissolved_mol{};  ///< cumulative, by dem::Mineral (mol)
+  std::array<double, dem::kMaxMinerals> dissolved_mol{};  ///< cumulative, by mineral id (mol)
   Effluent effluent;
   double cement_volume = 0;     ///< intact bonds' cement (m^3)
   long relax_steps = 0;
@@ -62,10 +62,10 @@ struct AlterationRow {
   long step = 0;                  ///< coupled step
 };
 
-/// Column names of an alteration row, with `minerals` (by dem::Mineral; empty name = no column)
+/// Column names of an alteration row, with `minerals` (by mineral id; empty name = no column)
 /// giving the dissolved_<Mineral>_mol columns. Same order as to_vector().
-std::vector<std::string> alteration_columns(const std::array<std::string, 5>& minerals);
-std::vector<double> to_vector(const AlterationRow& r, const std::array<std::string, 5>& minerals);
+std::vector<std::string> alteration_columns(const std::array<std::string, dem::kMaxMinerals>& minerals);
+std::vector<double> to_vector(const AlterationRow& r, const std::array<std::string, dem::kMaxMinerals>& minerals);
 
 struct AlterationResult {
   std::vector<AlterationRow> rows;
@@ -74,7 +74,7 @@ struct AlterationResult {
   long relax_steps_total = 0, relax_steps_max = 0, relax_unconverged = 0;
   double max_conservation_error = 0;
   double max_stress_error = 0;     ///< largest servo error at the end of a relax (-)
-  std::array<double, 5> detached_m3{};  ///< volume that left with removed bonds and grains, by mineral
+  std::array<double, dem::kMaxMinerals> detached_m3{};  ///< volume that left with removed bonds and grains, by mineral
   std::string stop_reason;
   double chemistry_s = 0, relax_s = 0, sync_s = 0;  ///< wall time in dissolve(), relax and sync() (s)
 };
@@ -110,7 +110,7 @@ class AlterationRun {
   dem::SampleGeometry g0_;
   std::unordered_map<std::int64_t, double> grain_r0_;  ///< initial radius by particle id (m)
   std::size_t n_grains0_ = 0;
-  std::array<double, 5> dissolved_{};  ///< cumulative by dem::Mineral (mol)
+  std::array<double, dem::kMaxMinerals> dissolved_{};  ///< cumulative by mineral id (mol)
   long step_ = 0;
   double t_ = 0.0, dt_ = 0.0;          ///< (s)
   bool done_ = false;
@@ -128,7 +128,7 @@ AlterationResult run_alteration(dem::DemEngine& engine, const ChemistryFactory& 
                                 const AlterationObserver& obs = {}, const PermeabilityProbe& probe = {},
                                 std::unique_ptr<ChemistryModel>* keep = nullptr);
 
-/// Total cement volume of the intact bonds (m^3) by dem::Mineral, at the current geometry.
-std::array<double, 5> cement_volumes(const dem::DemEngine& engine);
+/// Total cement volume of the intact bonds (m^3) by mineral id, at the current geometry.
+std::array<double, dem::kMaxMinerals> cement_volumes(const dem::DemEngine& engine);
 
 }  // namespace rd::coupler

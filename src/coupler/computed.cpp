@@ -100,8 +100,8 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
 }
 
 namespace {
-constexpr const char* kNetworkTag = "RDCOMPUTED1";
-constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 1";
+constexpr const char* kNetworkTag = "RDCOMPUTED2";  // 2: per-mineral arrays of dem::kMaxMinerals
+constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 2";
 
 // The network's fields that follow the cement radii (pore::update_bond_radii); the rest is fixed
 // by the triangulation of the start. Lengths are checked on reading: a network of another sample

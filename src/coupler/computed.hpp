@@ -37,7 +37,7 @@ struct NetworkChemistrySpec {
   pore::BuildOptions build;
   pore::FlowOptions flow;
   chem::BatchProblem kinetics;        ///< rate laws; amounts and areas come from the surfaces
-  std::vector<SurfaceSpec> surfaces;  ///< codes are dem::Mineral values
+  std::vector<SurfaceSpec> surfaces;  ///< codes are mineral ids (dem::MineralId)
   chem::Brine initial, inlet;
   double dispersivity = 0;            ///< m
   double diffusion = 0;               ///< m^2/s
@@ -67,8 +67,8 @@ class NetworkChemistry final : public ChemistryModel {
   void load(const std::vector<char>& bytes) override;
   const NetworkTransport& network() const { return nt_; }
   const chem::ReactiveTransport& transport() const { return *rt_; }
-  /// Moles the pores dissolved beyond what a bond or grain still held (capped), by dem::Mineral.
-  const std::array<double, 5>& unbooked_mol() const { return unbooked_; }
+  /// Moles the pores dissolved beyond what a bond or grain still held (capped), by mineral id.
+  const std::array<double, dem::kMaxMinerals>& unbooked_mol() const { return unbooked_; }
   /// One pore volume of brine takes this long (s).
   double pore_volume_time() const { return nt_.water_kg / nt_.water_rate; }
 
@@ -80,8 +80,8 @@ class NetworkChemistry final : public ChemistryModel {
   std::unique_ptr<chem::ReactiveTransport> rt_;
   std::unordered_map<std::int64_t, std::int32_t> bond_index_, grain_index_;  ///< engine id -> packing index
   std::vector<Eigen::VectorXd> reacted_before_;
-  std::array<double, 5> unbooked_{};
-  std::array<double, 5> molar_volume_{};  ///< by dem::Mineral, from the surfaces
+  std::array<double, dem::kMaxMinerals> unbooked_{};
+  std::array<double, dem::kMaxMinerals> molar_volume_{};  ///< by mineral id, from the surfaces
   Effluent effluent_;
   chem::AqueousState effluent_state_;
 };

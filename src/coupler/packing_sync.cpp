@@ -23,7 +23,7 @@ pore::Packing packing_from_engine(const dem::DemEngine& e) {
     p.bond_j.push_back(B.j[b]);
   }
   p.bond_radius = B.radius.head(static_cast<Eigen::Index>(B.size()));
-  for (const char* name : dem::kMineralNames) p.mineral_names.emplace_back(name);
+  p.mineral_names = e.params().minerals;
   for (auto m : P.mineral) p.grain_mineral.push_back(static_cast<std::int32_t>(m));
   for (auto m : B.cement) p.bond_mineral.push_back(static_cast<std::int32_t>(m));
   double zlo = NAN, zhi = NAN;

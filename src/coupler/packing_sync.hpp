@@ -8,7 +8,7 @@ namespace rd::coupler {
 
 /// Grains, bonds and walls of an engine. A cylinder becomes a prism of max(48, 4 n_theta) sides
 /// circumscribing its mean segment radius between the platens; six planar walls become a box.
-/// Mineral codes are dem::Mineral values with dem::kMineralNames as the name table.
+/// Mineral codes are dem::MineralId values with the engine's mineral table (DemParams::minerals) as names.
 pore::Packing packing_from_engine(const dem::DemEngine& engine);
 
 }  // namespace rd::coupler

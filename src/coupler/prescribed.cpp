@@ -9,7 +9,7 @@
 
 namespace rd::coupler {
 
-PrescribedChemistry::PrescribedChemistry(const PrescribedSpec& spec, const std::array<double, 5>& molar_volume,
+PrescribedChemistry::PrescribedChemistry(const PrescribedSpec& spec, const std::array<double, dem::kMaxMinerals>& molar_volume,
                                          const dem::DemEngine& engine)
     : spec_(spec), vm_(molar_volume) {
   if (spec.bond_area_rate > 0.0 && spec.bond_radius_rate > 0.0)

@@ -27,8 +27,10 @@ struct Zone {
 struct PrescribedSpec {
   double bond_area_rate = 0.0;    ///< fraction of pi Rb0^2 lost per second (1/s)
   double bond_radius_rate = 0.0;  ///< fraction of Rb0 lost per second (1/s); exclusive with area
-  std::array<bool, 5> cement_dissolves{false, true, true, true, false};  ///< by dem::Mineral
-  int grain_mineral = -1;         ///< dem::Mineral of the shrinking grains; -1 none
+  /// By mineral id; the default, for the default table (dem::default_mineral_names), dissolves
+  /// every cement but quartz and inert (the app sets it from the names, prescribed_cements).
+  std::array<bool, dem::kMaxMinerals> cement_dissolves{false, true, true, true, false, false, false, false};
+  int grain_mineral = -1;         ///< mineral id of the shrinking grains; -1 none
   double grain_radius_rate = 0.0; ///< fraction of the initial radius lost per second (1/s)
   bool remove_grains = false;     ///< remove the grains whole at the first step
   Zone zone;
@@ -36,8 +38,8 @@ struct PrescribedSpec {
 
 class PrescribedChemistry final : public ChemistryModel {
  public:
-  /// `molar_volume` (m^3/mol) by dem::Mineral; the zone is fixed from `engine`'s extent now.
-  PrescribedChemistry(const PrescribedSpec& spec, const std::array<double, 5>& molar_volume, const dem::DemEngine& engine);
+  /// `molar_volume` (m^3/mol) by mineral id; the zone is fixed from `engine`'s extent now.
+  PrescribedChemistry(const PrescribedSpec& spec, const std::array<double, dem::kMaxMinerals>& molar_volume, const dem::DemEngine& engine);
   std::string name() const override { return "prescribed"; }
   Dissolution dissolve(const dem::DemEngine& engine, double dt) override;
   void accept() override { first_ = false; }
@@ -50,7 +52,7 @@ class PrescribedChemistry final : public ChemistryModel {
 
  private:
   PrescribedSpec spec_;
-  std::array<double, 5> vm_;
+  std::array<double, dem::kMaxMinerals> vm_;
   std::unordered_set<std::int64_t> bonds_in_zone_, grains_in_zone_;  ///< ids
   std::unordered_map<std::int64_t, double> r0_;  ///< initial radius of each shrinking grain, by id (m)
   bool first_ = true;

@@ -29,10 +29,10 @@ struct BondStore {
   Eigen::Matrix3Xd n_prev;             ///< unit normal of the previous step (rotates fs, mb)
   Eigen::VectorXd sigma_c;             ///< tensile strength (Pa)
   Eigen::VectorXd tau_c;               ///< shear strength (Pa)
-  std::vector<Mineral> cement;         ///< cement mineral
+  std::vector<MineralId> cement;       ///< cement mineral (index into DemParams::minerals)
 
   std::size_t size() const { return id.size(); }
-  /// Grows or shrinks every array to n entries (new entries zero, cement calcite, slots -1).
+  /// Grows or shrinks every array to n entries (new entries zero, cement kDefaultCementMineral, slots -1).
   void resize(std::size_t n);
   void move_slot(std::size_t from, std::size_t to);
 

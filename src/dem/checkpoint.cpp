@@ -80,6 +80,7 @@ template <class A, class S> void io_state(A& a, S& s) {
       },
       P.contact);
   static_assert(std::variant_size_v<ContactLaw> == 2, "a new contact law needs its fields in the checkpoint");
+  a.io("params.minerals", P.minerals);
   a.io("params.limit_damping", P.limit_damping);
   a.io("params.density", P.density);
   a.io("params.wall_friction", P.wall_friction);

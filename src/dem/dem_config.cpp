@@ -2,17 +2,38 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace rd::dem {
 
-Mineral parse_mineral(ConfigNode& node, const std::string& key, const std::string& def) {
-  const std::vector<std::string> names(std::begin(kMineralNames), std::end(kMineralNames));
-  const std::string m = node.choice(key, names, def);
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == m) return static_cast<Mineral>(i);
-  return Mineral::quartz;
+MineralId parse_mineral(ConfigNode& node, const std::string& key, const std::string& def,
+                        const std::vector<std::string>& table) {
+  const std::string m = node.choice(key, table, def);
+  return static_cast<MineralId>(std::find(table.begin(), table.end(), m) - table.begin());
 }
+
+namespace {
+/// `dem.minerals`: a list of distinct names, 1 to kMaxMinerals of them.
+std::vector<std::string> parse_mineral_table(ConfigNode& dem, const std::vector<std::string>& def) {
+  std::vector<std::string> t = dem.strings("minerals", def);
+  if (t.empty() || t.size() > kMaxMinerals)
+    dem.fail("minerals", fmt::format("give 1 to {} mineral names (the grains' and cements' minerals), found {}", kMaxMinerals,
+                                     t.size()));
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i].empty()) dem.fail("minerals", "a mineral name is empty");
+    for (std::size_t j = 0; j < i; ++j)
+      if (t[i] == t[j]) dem.fail("minerals", fmt::format("'{}' is listed twice", t[i]));
+  }
+  return t;
+}
+
+/// The name of the default table's entry `id` if the table has it, else the table's first name.
+std::string default_name(const std::vector<std::string>& table, MineralId id) {
+  const std::string& n = default_mineral_names()[id];
+  return std::find(table.begin(), table.end(), n) != table.end() ? n : table.front();
+}
+}  // namespace
 
 DemParams parse_dem_params(ConfigNode dem) {
   // The struct defaults are the one source of truth: the reader passes them as its defaults, so
@@ -29,6 +50,7 @@ DemParams parse_dem_params(ConfigNode dem) {
   p.time_step_safety = dem.number("time_step_safety", d.time_step_safety, {0.0, 1.0, true});
   p.limit_damping = dem.boolean("limit_damping", d.limit_damping);
   p.track_orientation = dem.boolean("track_orientation", d.track_orientation);
+  p.minerals = parse_mineral_table(dem, d.minerals);
   const auto g = dem.quantities("gravity", Dim::dimensionless, std::vector<double>{d.gravity.x(), d.gravity.y(), d.gravity.z()});
   if (g.size() != 3) dem.fail("gravity", "expected three components [gx, gy, gz] in m/s^2");
   p.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
@@ -75,12 +97,12 @@ DemParams parse_dem_params(ConfigNode dem) {
     bp.removal_fraction = b.number("removal_fraction", db.removal_fraction, Range::between(0.0, 1.0));
     bp.bonded_fraction = b.number("bonded_fraction", db.bonded_fraction, {0.0, 1.0, true});
     bp.area_cv = b.number("area_cv", db.area_cv, Range::between(0.0, 10.0));
-    bp.cement = parse_mineral(b, "cement", kMineralNames[static_cast<std::size_t>(db.cement)]);
+    bp.cement = parse_mineral(b, "cement", default_name(p.minerals, db.cement), p.minerals);
     if (b.has("cement_fractions")) {
       ConfigNode cf = b.section("cement_fractions");
       double total = 0.0;
-      for (std::size_t m = 0; m < bp.cement_fraction.size(); ++m) {
-        bp.cement_fraction[m] = cf.number(kMineralNames[m], 0.0, Range::unit_interval());
+      for (std::size_t m = 0; m < p.minerals.size(); ++m) {
+        bp.cement_fraction[m] = cf.number(p.minerals[m], 0.0, Range::unit_interval());
         total += bp.cement_fraction[m];
       }
       cf.finish();
@@ -107,7 +129,7 @@ DemParams parse_dem_params(ConfigNode dem) {
   return p;
 }
 
-SampleSpec parse_sample_spec(ConfigNode s) {
+SampleSpec parse_sample_spec(ConfigNode s, const std::vector<std::string>& minerals) {
   const SampleSpec d;
   SampleSpec sp;
   sp.shape = s.choice("shape", {"box", "cylinder"}, d.shape == SampleShape::box ? "box" : "cylinder") == "box" ? SampleShape::box : SampleShape::cylinder;
@@ -140,6 +162,7 @@ SampleSpec parse_sample_spec(ConfigNode s) {
   sp.max_steps_per_stage = s.integer("max_steps_per_stage", d.max_steps_per_stage, 10, 100'000'000);
   sp.calcite_grain_fraction = s.number("calcite_grain_fraction", d.calcite_grain_fraction, Range::unit_interval());
   sp.calcite_in_largest_pores = s.choice("calcite_placement", {"random", "largest_pores"}, d.calcite_in_largest_pores ? "largest_pores" : "random") == "largest_pores";
+  sp.pore_filling_mineral = parse_mineral(s, "pore_filling_mineral", default_name(minerals, d.pore_filling_mineral), minerals);
   const double extent = sp.shape == SampleShape::box ? sp.box.minCoeff() : std::min(sp.diameter, sp.height);
   if (extent < 2.0 * sp.d_max)
     s.fail(sp.shape == SampleShape::box ? "size" : "diameter",

@@ -8,9 +8,10 @@ namespace rd::dem {
 
 /// Reads the `dem:` section (contact law, damping, time step, bonds, servo, neighbour search).
 DemParams parse_dem_params(ConfigNode dem);
-/// Reads the `sample:` section.
-SampleSpec parse_sample_spec(ConfigNode sample);
-/// Mineral by name ("quartz", "calcite", "dolomite", "hematite", "inert"); InputError otherwise.
-Mineral parse_mineral(ConfigNode& node, const std::string& key, const std::string& def);
+/// Reads the `sample:` section; mineral names are those of the DEM's table (`dem.minerals`).
+SampleSpec parse_sample_spec(ConfigNode sample, const std::vector<std::string>& minerals = default_mineral_names());
+/// A mineral by name from `table` (DemParams::minerals); InputError naming the key otherwise.
+MineralId parse_mineral(ConfigNode& node, const std::string& key, const std::string& def,
+                        const std::vector<std::string>& table);
 
 }  // namespace rd::dem

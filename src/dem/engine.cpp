@@ -3,8 +3,10 @@
 #include "dem/engine.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -19,7 +21,35 @@ namespace rd::dem {
 
 using Vec3 = Eigen::Vector3d;
 
-DemEngine::DemEngine(DemParams params) { s_.params = std::move(params); }
+DemEngine::DemEngine(DemParams params) {
+  if (params.minerals.empty() || params.minerals.size() > kMaxMinerals)
+    throw ModelError(fmt::format("the mineral table has {} names; 1 to {} are allowed", params.minerals.size(), kMaxMinerals));
+  s_.params = std::move(params);
+}
+
+void DemEngine::set_params(const DemParams& p) {
+  if (p.minerals.empty() || p.minerals.size() > kMaxMinerals)
+    throw ModelError(fmt::format("the mineral table has {} names; 1 to {} are allowed", p.minerals.size(), kMaxMinerals));
+  if (p.minerals != s_.params.minerals) {
+    const auto& from = s_.params.minerals;
+    std::array<MineralId, kMaxMinerals> to{};
+    for (std::size_t m = 0; m < from.size(); ++m) {
+      const auto it = std::find(p.minerals.begin(), p.minerals.end(), from[m]);
+      to[m] = static_cast<MineralId>(it - p.minerals.begin());
+    }
+    // Checked first, mapped after: a refused table leaves the state as it was.
+    auto check = [&](MineralId id, const char* what) {
+      if (to[id] >= p.minerals.size())
+        throw ModelError(fmt::format("the sample holds {} of '{}', which the mineral table [{}] lacks: add it to dem.minerals",
+                                     what, from[id], fmt::join(p.minerals, ", ")));
+    };
+    for (MineralId m : s_.p.mineral) check(m, "grains");
+    for (MineralId c : s_.b.cement) check(c, "cement");
+    for (auto& m : s_.p.mineral) m = to[m];
+    for (auto& c : s_.b.cement) c = to[c];
+  }
+  s_.params = p;
+}
 
 void DemEngine::check_slot(std::size_t slot) const {
   if (slot >= s_.p.size()) throw ModelError(fmt::format("particle slot {} out of range ({} particles)", slot, s_.p.size()));
@@ -27,8 +57,11 @@ void DemEngine::check_slot(std::size_t slot) const {
 
 // ----------------------------------------------------------------------------- set-up
 
-std::int64_t DemEngine::add_particle(const Vec3& x, double radius, Mineral mineral) {
+std::int64_t DemEngine::add_particle(const Vec3& x, double radius, MineralId mineral) {
   if (!(radius > 0.0)) throw ModelError(fmt::format("particle radius must be > 0 m, got {:g}", radius));
+  if (mineral >= s_.params.minerals.size())
+    throw ModelError(fmt::format("add_particle: mineral id {} is outside the mineral table ({} names)", mineral,
+                                 s_.params.minerals.size()));
   const std::size_t k = s_.p.size();
   s_.p.resize(k + 1);
   const std::int64_t id = s_.ids.next_pid++;
@@ -54,10 +87,13 @@ void DemEngine::set_cylinder(const CylinderWall& cyl) {
   s_.clock.need_rebuild = true;
 }
 
-std::int64_t DemEngine::add_bond(std::size_t a, std::size_t b, Mineral cement, double sigma_c, double tau_c,
+std::int64_t DemEngine::add_bond(std::size_t a, std::size_t b, MineralId cement, double sigma_c, double tau_c,
                                  double radius, double radius0) {
   check_slot(a);
   check_slot(b);
+  if (cement >= s_.params.minerals.size())
+    throw ModelError(fmt::format("add_bond: cement mineral id {} is outside the mineral table ({} names)", cement,
+                                 s_.params.minerals.size()));
   ParticleStore& p = s_.p;
   BondStore& B = s_.b;
   if (p.id[a] > p.id[b]) std::swap(a, b);
@@ -109,12 +145,13 @@ std::size_t DemEngine::install_bonds(std::mt19937_64& rng) {
       // Strengths: normal distribution truncated at 10 % of the mean (P&C 2004 use mean +- std).
       const double s = std::fmax(0.1, 1.0 + bp.strength_cv * unit(rng));
       const double t = std::fmax(0.1, 1.0 + bp.strength_cv * unit(rng));
-      Mineral cement = bp.cement;
+      MineralId cement = bp.cement;
       if (total_fraction > 0.0) {
         double u = u01(rng) * total_fraction;
-        for (std::size_t m = 0; m < bp.cement_fraction.size(); ++m) {
-          if (u < bp.cement_fraction[m] || m + 1 == bp.cement_fraction.size()) {
-            cement = static_cast<Mineral>(m);
+        const std::size_t nm = s_.params.minerals.size();
+        for (std::size_t m = 0; m < nm; ++m) {
+          if (u < bp.cement_fraction[m] || m + 1 == nm) {
+            cement = static_cast<MineralId>(m);
             break;
           }
           u -= bp.cement_fraction[m];
@@ -156,8 +193,10 @@ void DemEngine::set_fixed(std::size_t slot, bool fixed) {
   f = fixed ? static_cast<std::uint8_t>(f | kFixed) : static_cast<std::uint8_t>(f & ~kFixed);
 }
 
-void DemEngine::set_mineral(std::size_t slot, Mineral m) {
+void DemEngine::set_mineral(std::size_t slot, MineralId m) {
   check_slot(slot);
+  if (m >= s_.params.minerals.size())
+    throw ModelError(fmt::format("set_mineral: mineral id {} is outside the mineral table ({} names)", m, s_.params.minerals.size()));
   s_.p.mineral[slot] = m;
 }
 

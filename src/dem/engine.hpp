@@ -49,7 +49,7 @@ struct Snapshot {
   std::vector<std::int64_t> id;       ///< particle ids, ascending
   Eigen::Matrix3Xd x;                 ///< positions (m), by id order
   Eigen::VectorXd radius;             ///< (m)
-  std::vector<Mineral> mineral;
+  std::vector<MineralId> mineral;
   std::vector<std::int64_t> bond_id;  ///< bond ids, ascending
   std::vector<std::int64_t> bond_i, bond_j;  ///< particle ids of each bond (id_i < id_j)
   Eigen::VectorXd bond_radius;        ///< cement radius (m)
@@ -63,7 +63,7 @@ class DemEngine {
 
   // ----- set-up
   /// Adds a sphere; returns its stable id. Mass and inertia follow from radius and density.
-  std::int64_t add_particle(const Eigen::Vector3d& x, double radius, Mineral mineral = Mineral::quartz);
+  std::int64_t add_particle(const Eigen::Vector3d& x, double radius, MineralId mineral = kDefaultGrainMineral);
   /// Adds a planar wall with its role (walls.hpp); returns its index.
   std::size_t add_wall(const PlanarWall& wall);
   void set_cylinder(const CylinderWall& cyl);
@@ -74,7 +74,7 @@ class DemEngine {
   /// Adds one bond between slots a and b with the radius from the bond rule, or with the given
   /// current and initial radii (m) when they are > 0 (a bond read back from a sample file).
   /// Returns the bond's stable id.
-  std::int64_t add_bond(std::size_t a, std::size_t b, Mineral cement, double sigma_c, double tau_c,
+  std::int64_t add_bond(std::size_t a, std::size_t b, MineralId cement, double sigma_c, double tau_c,
                         double radius = 0.0, double radius0 = 0.0);
   /// Velocity (m/s) and spin (rad/s) of a particle (initial conditions, prescribed motion).
   void set_velocity(std::size_t slot, const Eigen::Vector3d& v);
@@ -83,7 +83,7 @@ class DemEngine {
   void set_position(std::size_t slot, const Eigen::Vector3d& x);
   /// A fixed particle moves with its prescribed velocity and spin; forces do not change them.
   void set_fixed(std::size_t slot, bool fixed);
-  void set_mineral(std::size_t slot, Mineral m);
+  void set_mineral(std::size_t slot, MineralId m);
 
   // ----- boundaries
   void set_wall_control(std::size_t wall, const WallControl& c);
@@ -147,7 +147,9 @@ class DemEngine {
   const DemState& state() const { return s_; }
   /// Replaces every parameter (a restored sample run with a scenario's own); state and history
   /// are kept, the time step is not changed.
-  void set_params(const DemParams& p) { s_.params = p; }
+  /// A mineral table other than the state's is matched by name: every grain's mineral and bond's
+  /// cement takes its name's id in the new table (ModelError naming a mineral the new table lacks).
+  void set_params(const DemParams& p);
   /// Replaces the contact law (e.g. frictionless during sample genesis); history is kept.
   void set_contact_law(const ContactLaw& law) { s_.params.contact = law; }
   /// Changes the mass multiplier of density scaling (-); the time step is not changed.

@@ -32,13 +32,15 @@ struct BondParams {
   /// Coefficient of variation of a lognormal bond section area about the rule's pi Rb^2 (-), mean
   /// kept (Sac-Morane et al. 2024 draw lognormal areas); Rb capped at min(Ri, Rj). 0 = constant.
   double area_cv = 0.0;
-  Mineral cement = Mineral::calcite;          ///< default cement mineral
-  /// Fractions of bonds by cement mineral (index = Mineral), drawn per bond at installation;
+  MineralId cement = kDefaultCementMineral;   ///< default cement mineral (id in DemParams::minerals)
+  /// Fractions of bonds by cement mineral (index = mineral id), drawn per bond at installation;
   /// all zero = every bond gets `cement`.
-  std::array<double, 5> cement_fraction{};
+  std::array<double, kMaxMinerals> cement_fraction{};
 };
 
 struct DemParams {
+  /// The mineral table: grain and cement minerals are ids into it (at most kMaxMinerals names).
+  std::vector<std::string> minerals = default_mineral_names();
   ContactLaw contact = LinearLaw{};
   bool limit_damping = false;     ///< true: clamp the damped normal force at >= 0 (no attraction)
   double density = 2650.0;        ///< grain density (kg/m^3)

@@ -4,13 +4,29 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace rd::dem {
 
-/// Mineral tag of a grain or a cement (the chemistry dissolves these later).
-enum class Mineral : std::uint8_t { quartz = 0, calcite, dolomite, hematite, inert };
-inline constexpr const char* kMineralNames[] = {"quartz", "calcite", "dolomite", "hematite", "inert"};
+/// Mineral of a grain or a cement: an index into the scenario's mineral table (DemParams::minerals,
+/// YAML `dem.minerals`). The DEM knows minerals by id only; the coupler maps their names to
+/// chemistry phases.
+using MineralId = std::uint8_t;
+/// The largest mineral table (-): per-mineral sums are fixed-size arrays of this length.
+inline constexpr std::size_t kMaxMinerals = 8;
+/// The default mineral table (one source of truth: DemParams, the YAML reader and samples written
+/// before tables existed use it), and the ids of its entries for code that builds engines with it.
+inline const std::vector<std::string>& default_mineral_names() {
+  static const std::vector<std::string> names{"quartz", "calcite", "dolomite", "hematite", "inert"};
+  return names;
+}
+namespace default_minerals {
+inline constexpr MineralId quartz = 0, calcite = 1, dolomite = 2, hematite = 3, inert = 4;
+}
+/// Grains are quartz and cement calcite unless a scenario says otherwise.
+inline constexpr MineralId kDefaultGrainMineral = default_minerals::quartz;
+inline constexpr MineralId kDefaultCementMineral = default_minerals::calcite;
 
 /// Per-particle flag bits.
 /// kFixed: the particle moves with its prescribed velocity and spin; forces do not change them.
@@ -27,7 +43,7 @@ struct ParticleStore {
   Eigen::VectorXd radius;              ///< (m)
   Eigen::VectorXd mass;                ///< physical mass rho 4/3 pi R^3 (kg)
   Eigen::VectorXd inertia;             ///< physical moment of inertia 2/5 m R^2 (kg m^2)
-  std::vector<Mineral> mineral;
+  std::vector<MineralId> mineral;     ///< index into DemParams::minerals
   std::vector<std::uint8_t> flags;
 
   std::size_t size() const { return id.size(); }

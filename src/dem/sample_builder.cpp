@@ -100,7 +100,7 @@ void SampleBuilder::start(DemEngine& engine, std::mt19937_64& rng) {
                           r + (spec.box.z() - 2 * r) * u01(rng));
     }
     const bool calcite = !spec.calcite_in_largest_pores && u01(rng) < spec.calcite_grain_fraction;
-    engine.add_particle(x, kStart * r, calcite ? Mineral::calcite : Mineral::quartz);
+    engine.add_particle(x, kStart * r, calcite ? spec.pore_filling_mineral : kDefaultGrainMineral);
   }
   // Container.
   auto wall = [&](const char* name, Eigen::Vector3d p, Eigen::Vector3d n) {
@@ -265,7 +265,7 @@ void SampleBuilder::step_phase(DemEngine& engine, const BuildProgress& progress)
           return coord[a] != coord[b] ? coord[a] < coord[b] : ids[a] < ids[b];
         });
         const auto count = static_cast<std::size_t>(std::llround(spec_.calcite_grain_fraction * static_cast<double>(order.size())));
-        for (std::size_t k = 0; k < count; ++k) engine.set_mineral(order[k], Mineral::calcite);
+        for (std::size_t k = 0; k < count; ++k) engine.set_mineral(order[k], spec_.pore_filling_mineral);
       }
       rep_.particles = engine.particles().size();
       phase_ = Phase::done;

@@ -35,7 +35,9 @@ struct SampleSpec {
   double relax_tolerance = 1e-3;      ///< unbalanced-force ratio accepted at each stage (-)
   long max_steps_per_stage = 20000;
   int n_z = 10, n_theta = 12;         ///< lateral servo segments (cylinder)
-  double calcite_grain_fraction = 0.0;  ///< fraction of grains made pore-filling calcite (-)
+  double calcite_grain_fraction = 0.0;  ///< fraction of grains made pore-filling grains (-), calcite by default
+  /// Mineral of those pore-filling grains (id in DemParams::minerals; YAML sample.pore_filling_mineral).
+  MineralId pore_filling_mineral = kDefaultCementMineral;
   /// Where the calcite grains go: at random, or the grains with the fewest contacts after
   /// consolidation (those sitting loose in the largest pores; ties by id).
   bool calcite_in_largest_pores = false;

@@ -66,7 +66,7 @@ void ParticleStore::permute(const std::vector<std::size_t>& order) {
 void BondStore::resize(std::size_t n) {
   for_each_field([n](const char* name, auto& m) {
     const std::string_view s(name);
-    const int fill = s == "id" || s == "i" || s == "j" ? -1 : s == "cement" ? static_cast<int>(Mineral::calcite) : 0;
+    const int fill = s == "id" || s == "i" || s == "j" ? -1 : s == "cement" ? static_cast<int>(kDefaultCementMineral) : 0;
     resize_field(m, n, fill);
   });
 }

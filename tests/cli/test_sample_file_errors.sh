@@ -43,4 +43,35 @@ f["histories/compression/porosity"] = d[:-1]
 PY
 msg=$("$exe" export "$out/run/run.h5" --history compression --csv - 2>&1 > /dev/null); rc=$?
 [ $rc -eq 4 ] && echo "$msg" | grep -q "column 'porosity' has .* rows" || fail "ragged history: rc $rc, $msg"
+# The mineral table (dem.minerals): a sample cemented by siderite keeps its table in the file; a
+# scenario whose table lacks siderite is refused with the fix, one that has it (in another order)
+# reads the sample and counts its cements by name.
+"$exe" sample --out "$out/siderite" --quiet --set 'dem.minerals=[quartz, siderite]' --set dem.bond.cement=siderite || fail "siderite sample"
+$py - "$out/siderite" <<'PY' || fail "siderite sample: table or counts"
+import h5py, json, sys
+d = sys.argv[1]
+f = h5py.File(d + "/sample.h5", "r")
+names = f["particles/mineral_names"][()]
+names = names.decode() if isinstance(names, bytes) else str(names)
+assert names == "quartz,siderite", names
+s = json.load(open(d + "/sample.json"))["sample"]
+assert s["bonds_by_cement"]["siderite"] == s["bonds"] > 0, s
+assert s["grains_by_mineral"]["quartz"] == s["particles"], s
+PY
+msg=$("$exe" run --set "sample={file: $out/siderite/sample.h5}" --set test.strain_limit=0.002 --set output.plot=false \
+      --out "$out/run_siderite_missing" --quiet 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q "holds cement of 'siderite'.*add 'siderite' to dem.minerals" || fail "table without siderite: rc $rc, $msg"
+"$exe" run --set "sample={file: $out/siderite/sample.h5}" --set 'dem.minerals=[siderite, calcite, quartz]' \
+  --set dem.bond.cement=siderite --set test.strain_limit=0.002 --set output.plot=false --out "$out/run_siderite" --quiet \
+  || fail "a table with siderite in another order"
+$py - "$out/run_siderite/run.h5" <<'PY' || fail "run.h5 codes of the remapped table"
+import h5py, sys
+f = h5py.File(sys.argv[1], "r")
+g = [k for k in f["snapshots"].keys()][0]
+codes = f["snapshots/" + g + "/bonds/cement"].attrs["codes"]
+codes = codes.decode() if isinstance(codes, bytes) else str(codes)
+assert codes == "0=siderite,1=calcite,2=quartz", codes
+assert set(f["snapshots/" + g + "/bonds/cement"][...].tolist()) == {0}
+assert set(f["snapshots/" + g + "/particles/mineral"][...].tolist()) == {2}
+PY
 echo "sample file errors: OK"

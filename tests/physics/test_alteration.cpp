@@ -29,10 +29,10 @@ namespace {
 
 // Molar volumes of the builtin database (data/reactdem_co2brine.dat, -Vm): calcite 36.9, hematite
 // 30.39 cm3/mol; the tests only need them consistent between chemistry and coupler.
-std::array<double, 5> molar_volumes() {
-  std::array<double, 5> vm{};
-  vm[static_cast<std::size_t>(dem::Mineral::calcite)] = 36.9e-6;
-  vm[static_cast<std::size_t>(dem::Mineral::hematite)] = 30.39e-6;
+std::array<double, dem::kMaxMinerals> molar_volumes() {
+  std::array<double, dem::kMaxMinerals> vm{};
+  vm[static_cast<std::size_t>(dem::default_minerals::calcite)] = 36.9e-6;
+  vm[static_cast<std::size_t>(dem::default_minerals::hematite)] = 30.39e-6;
   return vm;
 }
 
@@ -170,7 +170,7 @@ TEST(Alteration, BondsAndPoreFillingGrainsDissolveWithVolumeConserved) {
   auto a = oedometric(30.0, 0.0);
   coupler::PrescribedSpec p;
   p.bond_area_rate = 0.04;  // all cement gone after 25 s
-  p.grain_mineral = static_cast<int>(dem::Mineral::calcite);
+  p.grain_mineral = static_cast<int>(dem::default_minerals::calcite);
   p.grain_radius_rate = 0.03;  // below 0.3 R0 after 23 s: they leave with their bonds
   coupler::PrescribedChemistry chem(p, a.molar_volume, e);
   const double grains0 = static_cast<double>(e.particles().size());
@@ -219,7 +219,7 @@ TEST(Alteration, ShorteningStaysBelowTheSolubleVolumeFraction) {
   auto a = oedometric(30.0, 0.0);
   coupler::PrescribedSpec p;
   p.bond_area_rate = 0.03;
-  p.grain_mineral = static_cast<int>(dem::Mineral::calcite);
+  p.grain_mineral = static_cast<int>(dem::default_minerals::calcite);
   p.grain_radius_rate = 0.03;
   coupler::PrescribedChemistry chem(p, a.molar_volume, e);
   double v0 = 0.0;
@@ -295,7 +295,7 @@ DemEngine altered(const DemEngine& base, bool remove_grains, bool thin_bonds) {
   coupler::PrescribedSpec p;
   p.bond_area_rate = thin_bonds ? 0.05 : 0.0;
   if (remove_grains) {
-    p.grain_mineral = static_cast<int>(dem::Mineral::calcite);
+    p.grain_mineral = static_cast<int>(dem::default_minerals::calcite);
     p.remove_grains = true;
   }
   coupler::PrescribedChemistry chem(p, a.molar_volume, e);
@@ -377,7 +377,7 @@ coupler::NetworkChemistrySpec calcite_network(const chem::ChemicalSystem& sys, d
                                             chem::palandri_kharaka("calcite"));
   n.kinetics.rtol = 1e-8;
   n.kinetics.atol = 1e-20;
-  n.surfaces = {{0, true, static_cast<int>(dem::Mineral::calcite), 36.9e-6}};
+  n.surfaces = {{0, true, static_cast<int>(dem::default_minerals::calcite), 36.9e-6}};
   n.flow.pressure_drop = 1.0;
   n.dispersivity = 5e-5;
   n.diffusion = 1e-9;

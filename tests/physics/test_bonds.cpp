@@ -26,7 +26,7 @@ struct Pair {
     test::add_pair(e, R, 2 * R + gap);
     e.set_fixed(0, true);
   e.set_fixed(1, true);  // both move as prescribed
-    e.add_bond(0, 1, dem::Mineral::calcite, p.bond.sigma_c, p.bond.tau_c);
+    e.add_bond(0, 1, dem::default_minerals::calcite, p.bond.sigma_c, p.bond.tau_c);
     e.set_time_step(1e-9);
   }
   Vector3d force_on_b() const { return e.particles().f.col(1); }
@@ -48,7 +48,7 @@ TEST(ParallelBond, RadiusFollowsTheChosenRule) {
     DemEngine e(p);
     e.add_particle(Vector3d(0, 0, 0), 30e-6);
     e.add_particle(Vector3d(81e-6, 0, 0), 50e-6);
-    e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
+    e.add_bond(0, 1, dem::default_minerals::calcite, 1e30, 1e30);
     const double expect = rule == dem::BondRadiusRule::mean ? 0.6 * 40e-6 : 0.6 * 30e-6;
     EXPECT_DOUBLE_EQ(e.bonds().radius[0], expect);
   }
@@ -198,7 +198,7 @@ TEST(ParallelBond, RotatedPairGivesRotatedForcesAndMoments) {
     e.set_velocity(1, rot * Vector3d(2e-4, -1e-4, 3e-4));
     e.set_spin(1, rot * Vector3d(3.0, 1.0, -2.0));
     e.set_spin(0, rot * Vector3d(-1.0, 0.5, 0.0));
-    e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
+    e.add_bond(0, 1, dem::default_minerals::calcite, 1e30, 1e30);
     e.set_time_step(1e-9);
     e.run(200);
     return std::make_pair(Vector3d(e.particles().f.col(1)), Vector3d(e.particles().torque.col(1)));

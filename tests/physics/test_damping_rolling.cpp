@@ -22,7 +22,7 @@ TEST(LocalDamping, AmplitudeRatioPerHalfCycleIsSqrtOneMinusAlphaOverOnePlusAlpha
     const double R = 40e-6;
     test::add_pair(e, R, 2 * R + 0.02 * R);
     e.set_fixed(0, true);
-    e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
+    e.add_bond(0, 1, dem::default_minerals::calcite, 1e30, 1e30);
     const double x0 = e.particles().x(0, 1);
     const double Rb = 0.5 * R, k = 1e9 * std::numbers::pi * Rb * Rb / (2 * R), m = e.particles().mass[1];
     const double period = 2 * std::numbers::pi * std::sqrt(m / k);

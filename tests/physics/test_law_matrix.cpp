@@ -181,7 +181,7 @@ TEST(BondLawMatrix, EnergyTraitMatchesTheWorkOfTheBondForces) {
   DemEngine e(p);
   const double R = 40e-6;
   test::add_pair(e, R, 2 * R + 1e-7);
-  e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
+  e.add_bond(0, 1, dem::default_minerals::calcite, 1e30, 1e30);
   e.set_velocity(1, Vector3d(2e-4, 1e-4, -1e-4));
   e.set_spin(0, Vector3d(5, -3, 8));
   e.set_time_step(0.05 * e.critical_time_step());
@@ -200,7 +200,7 @@ TEST(BondLawMatrix, AutomaticTimeStepIsStableAndBreakTestIsTheStrengthCriterion)
   DemEngine e(p);
   const double R = 40e-6;
   test::add_pair(e, R, 2 * R);
-  e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
+  e.add_bond(0, 1, dem::default_minerals::calcite, 1e30, 1e30);
   e.set_velocity(1, Vector3d(1e-4, 2e-4, 0));
   e.set_spin(1, Vector3d(0, 30, 40));
   e.step();

@@ -132,8 +132,8 @@ TEST(DiagnosisStudy, LocatedErrors) {
   std::string m = msg("s1.yaml", "mechanisms: [afinity_order]\n", ok);
   EXPECT_NE(m.find("mechanisms"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'affinity_order'"), std::string::npos) << m;
-  m = msg("s2.yaml", "mechanisms: [friction]\n", ok);
-  EXPECT_NE(m.find("'friction' is a mechanics mechanism"), std::string::npos) << m;
+  m = msg("s2.yaml", "mechanisms: [grain_dissolution]\n", ok);
+  EXPECT_NE(m.find("'grain_dissolution' is a mechanics mechanism of alteration data"), std::string::npos) << m;
   m = msg("s3.yaml", "", "{file: " + data.string() + ", observables: [pH]}");
   EXPECT_NE(m.find("'pH' is not a column of"), std::string::npos) << m;
   m = msg("s4.yaml", "", "{file: " + data.string() + ", kind: triaxial, observables: [Ca_molal]}");
@@ -153,6 +153,8 @@ TEST(Mechanisms, RegistryIsComplete) {
   s.area_paths = {"kinetics.minerals[0]"};
   s.co2_saturated = true;
   s.temperatures = 3;
+  s.bonds_installed = true;  // the mechanics shape: a bonded baseline with its strengths
+  s.tensile_strength = s.shear_strength = 10e6;
   for (const auto& m : mechanism_library()) {
     EXPECT_FALSE(m.doc.empty()) << m.id;
     EXPECT_FALSE(m.source.empty()) << m.id;

@@ -29,9 +29,9 @@ TEST(EngineApi, RemovingAParticleRemovesItsBondsAndKeepsIds) {
   DemEngine e(p);
   const double R = 40e-6;
   for (int i = 0; i < 4; ++i) e.add_particle(Vector3d(i * (2 * R + 1e-7), 0, 0), R);
-  e.add_bond(0, 1, dem::Mineral::calcite, 1e30, 1e30);
-  e.add_bond(1, 2, dem::Mineral::hematite, 1e30, 1e30);
-  e.add_bond(2, 3, dem::Mineral::dolomite, 1e30, 1e30);
+  e.add_bond(0, 1, dem::default_minerals::calcite, 1e30, 1e30);
+  e.add_bond(1, 2, dem::default_minerals::hematite, 1e30, 1e30);
+  e.add_bond(2, 3, dem::default_minerals::dolomite, 1e30, 1e30);
   e.set_time_step(1e-9);
   e.step();
   e.remove_particle(1);
@@ -45,7 +45,7 @@ TEST(EngineApi, RemovingAParticleRemovesItsBondsAndKeepsIds) {
   const auto& b = e.bonds();
   EXPECT_EQ(e.particles().id[static_cast<std::size_t>(b.i[0])], 2);
   EXPECT_EQ(e.particles().id[static_cast<std::size_t>(b.j[0])], 3);
-  EXPECT_EQ(b.cement[0], dem::Mineral::dolomite);
+  EXPECT_EQ(b.cement[0], dem::default_minerals::dolomite);
   e.run(10);  // still consistent
 }
 
@@ -126,7 +126,7 @@ TEST(EngineApi, BondIdsSurviveRemovalsAndBatchesAndTheSnapshotIsById) {
   const double R = 40e-6;
   for (int k = 0; k < 5; ++k) e.add_particle(Vector3d(k * 2 * R, 0, 0), R);  // a touching chain
   std::vector<std::int64_t> bond_ids;
-  for (std::size_t k = 0; k + 1 < 5; ++k) bond_ids.push_back(e.add_bond(k, k + 1, dem::Mineral::calcite, 1e30, 1e30));
+  for (std::size_t k = 0; k + 1 < 5; ++k) bond_ids.push_back(e.add_bond(k, k + 1, dem::default_minerals::calcite, 1e30, 1e30));
   EXPECT_EQ(bond_ids, (std::vector<std::int64_t>{0, 1, 2, 3}));
   e.step();
   // Bond 1 dissolves (below removal_fraction of its radius), bond 2 thins: one call.
@@ -168,4 +168,39 @@ TEST(EngineApi, BondIdsSurviveRemovalsAndBatchesAndTheSnapshotIsById) {
   EXPECT_EQ(e.particles().size(), 3u);  // a refused batch changes nothing
   EXPECT_DOUBLE_EQ(e.particles().radius[e.slot_of(1)], R);
   EXPECT_DOUBLE_EQ(e.bonds().radius[e.bond_slot_of(2)], 0.5 * rb);
+}
+
+// Minerals are ids into the parameters' table (issue 11: no chemistry vocabulary in the DEM). A
+// table of other names and order remaps every grain and cement by name; a table lacking a mineral
+// the state holds is refused and leaves the state as it was; ids outside the table are refused.
+TEST(EngineApi, MineralTableRemapsByNameAndRefusesMissingNames) {
+  auto p = test::undamped_linear();
+  p.minerals = {"quartz", "siderite", "calcite"};
+  DemEngine e(p);
+  const double R = 40e-6;
+  e.add_particle(Vector3d(0, 0, 0), R, 0);
+  e.add_particle(Vector3d(2 * R, 0, 0), R, 2);
+  e.add_bond(0, 1, 1, 1e30, 1e30);
+  EXPECT_THROW(e.add_particle(Vector3d(4 * R, 0, 0), R, 3), ModelError);
+  EXPECT_THROW(e.add_bond(0, 1, 7, 1e30, 1e30), ModelError);
+  auto q = p;
+  q.minerals = {"calcite", "quartz", "siderite"};
+  e.set_params(q);
+  const auto slot = [&](std::int64_t id) { return static_cast<std::size_t>(e.slot_of(id)); };
+  EXPECT_EQ(e.particles().mineral[slot(0)], 1);  // quartz
+  EXPECT_EQ(e.particles().mineral[slot(1)], 0);  // calcite
+  EXPECT_EQ(e.bonds().cement[0], 2);             // siderite
+  auto r = q;
+  r.minerals = {"quartz", "calcite"};
+  try {
+    e.set_params(r);
+    ADD_FAILURE() << "a table without siderite was accepted";
+  } catch (const ModelError& err) {
+    EXPECT_NE(std::string(err.what()).find("cement of 'siderite'"), std::string::npos) << err.what();
+  }
+  EXPECT_EQ(e.params().minerals, q.minerals);
+  EXPECT_EQ(e.bonds().cement[0], 2);
+  auto empty = p;
+  empty.minerals.clear();
+  EXPECT_THROW(DemEngine{empty}, ModelError);
 }

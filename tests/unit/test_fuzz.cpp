@@ -138,12 +138,12 @@ TEST(Fuzz, DatabaseReaderRefusesOrAcceptsEveryMutant) {
 TEST(Fuzz, SampleReaderRefusesStructurallyDamagedFiles) {
   // A valid sample file, then variants with one dataset replaced by a wrong one.
   rd::dem::DemEngine e{rd::dem::DemParams{}};
-  for (int i = 0; i < 4; ++i) e.add_particle(Eigen::Vector3d(1e-4 * i, 0, 0), 5e-5, rd::dem::Mineral::quartz);
+  for (int i = 0; i < 4; ++i) e.add_particle(Eigen::Vector3d(1e-4 * i, 0, 0), 5e-5, rd::dem::default_minerals::quartz);
   rd::dem::PlanarWall w;
   w.name = "bottom";
   w.role = rd::dem::WallRole::bottom;
   e.add_wall(w);
-  e.add_bond(0, 1, rd::dem::Mineral::calcite, 1e7, 1e7, 2e-5, 2e-5);
+  e.add_bond(0, 1, rd::dem::default_minerals::calcite, 1e7, 1e7, 2e-5, 2e-5);
   const std::string good = (fs::path(::testing::TempDir()) / "fuzz_sample_good.h5").string();
   rd::app::save_sample(e, good, nlohmann::json::object(), nlohmann::json::object());
   {

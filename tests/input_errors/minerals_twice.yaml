@@ -1,0 +1,4 @@
+# expect: dem.minerals
+# expect: 'quartz' is listed twice
+dem:
+  minerals: [quartz, calcite, quartz]

@@ -53,7 +53,7 @@ std::vector<std::string> condition_overrides(const std::map<std::string, double>
 }
 
 BatchForwardModel::BatchForwardModel(std::string file, std::vector<DiagnosisRun> runs)
-    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)), brines_(runs_.size()) {}
+    : BaselineForwardModel(std::move(file), std::move(runs)), brines_(runs_.size()) {}
 
 std::vector<double> BatchForwardModel::predict(int run, const std::vector<std::string>& overrides) {
   const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
@@ -98,9 +98,6 @@ std::vector<double> BatchForwardModel::predict(int run, const std::vector<std::s
   return out;
 }
 
-SolubilityForwardModel::SolubilityForwardModel(std::string file, std::vector<DiagnosisRun> runs)
-    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)) {}
-
 std::vector<double> SolubilityForwardModel::predict(int run, const std::vector<std::string>& overrides) {
   const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];
   auto doc = document(text_, file_, r.conditions, overrides);
@@ -128,9 +125,6 @@ std::vector<double> SolubilityForwardModel::predict(int run, const std::vector<s
   }
   return out;
 }
-
-ColumnForwardModel::ColumnForwardModel(std::string file, std::vector<DiagnosisRun> runs)
-    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)) {}
 
 std::vector<double> ColumnForwardModel::predict(int run, const std::vector<std::string>& overrides) {
   const DiagnosisRun& r = runs_[static_cast<std::size_t>(run)];

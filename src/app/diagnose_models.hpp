@@ -32,17 +32,29 @@ std::string baseline_text(const std::string& file);
 /// The scenario overrides that set a run's conditions.
 std::vector<std::string> condition_overrides(const std::map<std::string, double>& conditions);
 
+/// What every forward model of a baseline scenario holds: the file, its text (re-read with
+/// overrides at every evaluation) and the runs.
+class BaselineForwardModel : public analysis::ForwardModel {
+ public:
+  BaselineForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs)
+      : file_(std::move(baseline_file)), text_(baseline_text(file_)), runs_(std::move(runs)) {}
+  int runs() const override { return static_cast<int>(runs_.size()); }
+
+ protected:
+  std::string file_, text_;
+  std::vector<DiagnosisRun> runs_;
+};
+
 /// Batch runs. Thread-safe across runs (each run has its own cache slot): the brine of a run is
 /// made once per distinct chemistry/brine keys and reused while a mechanism changes only rates.
 /// Every evaluation caps CVODE at kDiagnosisMaxSteps steps (10 times what the test baselines take,
 /// 250-350 steps): a parameter set that needs more is a
 /// pathological corner of a mechanism's bounds (a rate with q < 1 chattering at equilibrium) and
 /// counts as a failed evaluation instead of costing minutes.
-class BatchForwardModel final : public analysis::ForwardModel {
+class BatchForwardModel final : public BaselineForwardModel {
  public:
   static constexpr long kDiagnosisMaxSteps = 3000;
   BatchForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
-  int runs() const override { return static_cast<int>(runs_.size()); }
   bool thread_safe() const override { return true; }
   std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
 
@@ -52,20 +64,15 @@ class BatchForwardModel final : public analysis::ForwardModel {
     std::string key;
     chem::Brine brine;
   };
-  std::string file_, text_;
-  std::vector<DiagnosisRun> runs_;
   std::vector<BrineCache> brines_;
 };
 
-class SolubilityForwardModel final : public analysis::ForwardModel {
+class SolubilityForwardModel final : public BaselineForwardModel {
  public:
-  SolubilityForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
-  int runs() const override { return static_cast<int>(runs_.size()); }
+  using BaselineForwardModel::BaselineForwardModel;
   std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
 
  private:
-  std::string file_, text_;
-  std::vector<DiagnosisRun> runs_;
   // The chemical system of the last mechanism overrides (the same for every row of one evaluation).
   std::vector<std::string> cached_overrides_;
   std::unique_ptr<ChemistrySetup> cached_;
@@ -77,16 +84,11 @@ class SolubilityForwardModel final : public analysis::ForwardModel {
 /// shift). Conditions set both brines: temperature_K and pressure_Pa -> brine.* and initial.*,
 /// nacl_molal -> the Na and Cl molalities of both. Thread-safe across runs. CVODE is capped as in
 /// the batch model.
-class ColumnForwardModel final : public analysis::ForwardModel {
+class ColumnForwardModel final : public BaselineForwardModel {
  public:
-  ColumnForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
-  int runs() const override { return static_cast<int>(runs_.size()); }
+  using BaselineForwardModel::BaselineForwardModel;
   bool thread_safe() const override { return true; }
   std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
-
- private:
-  std::string file_, text_;
-  std::vector<DiagnosisRun> runs_;
 };
 
 /// What the mechanisms need to know of a batch or transport (column) baseline (rates, areas,

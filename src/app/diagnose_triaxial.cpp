@@ -36,7 +36,7 @@ std::string generator_text(const std::mt19937_64& g) {
 }  // namespace
 
 TriaxialForwardModel::TriaxialForwardModel(std::string file, std::vector<DiagnosisRun> runs)
-    : file_(std::move(file)), text_(baseline_text(file_)), runs_(std::move(runs)) {
+    : BaselineForwardModel(std::move(file), std::move(runs)) {
   for (const auto& r : runs_)
     if (!r.conditions.count("confining_stress_Pa"))
       throw InputError("diagnose: every triaxial point needs its confining_stress_Pa (a column or a '# name: value' line)");

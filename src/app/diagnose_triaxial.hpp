@@ -20,20 +20,17 @@
 
 namespace rd::app {
 
-class TriaxialForwardModel final : public analysis::ForwardModel {
+class TriaxialForwardModel final : public BaselineForwardModel {
  public:
   /// Builds the baseline's sample (or reads sample.file). InputError: the baseline is not a
   /// triaxial (or compression) scenario, or a run has no confining_stress_Pa.
   TriaxialForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
-  int runs() const override { return static_cast<int>(runs_.size()); }
   bool thread_safe() const override { return true; }
   /// ModelError when the test cannot be run as asked (consolidation cut by its step cap, the
   /// confining servo lost, an unstable time step): a failed evaluation, not the end of the study.
   std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
 
  private:
-  std::string file_, text_;
-  std::vector<DiagnosisRun> runs_;
   std::vector<char> packing_;  ///< engine checkpoint of the sample before its bonds (or with the file's bonds)
   std::string rng_;            ///< the generator state at that moment (text form)
   bool install_ = false;       ///< bonds are installed from dem.bond per evaluation

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "../diagnosis_test_util.hpp"
 #include "app/diagnose_study.hpp"
 #include "common/error.hpp"
 
@@ -19,54 +20,19 @@ namespace fs = std::filesystem;
 
 namespace {
 const std::string kStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_study.yaml";
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("reactdem_diagnosis_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-struct Outcome {
-  nlohmann::json truth, diagnosis;
-};
-
-// Noise 1 % (relative, molalities) / 0.01 pH units: a careful batch experiment.
 const std::string kColumnStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/column/study.yaml";
 
+fs::path scratch(const std::string& name) { return rd::test::diagnosis_scratch("reactdem_diagnosis", name); }
+
+using Outcome = rd::test::DiagnosisOutcome;
+using rd::test::expect_found;  // 4 sigma: the chemistry mechanisms are mildly nonlinear in their
+                               // parameters at the noise used, so the linearised sigma holds
+
+// Noise 1 % (relative, molalities) / 0.01 pH units: a careful batch experiment.
 Outcome hide_and_diagnose(const std::string& mechanism, unsigned long seed, double noise = 0.01,
                           const std::string& study = kStudy) {
   const fs::path dir = scratch(fs::path(study).parent_path().filename().string() + "_" + mechanism + "_" + std::to_string(seed));
-  rd::app::SynthesizeOptions s;
-  s.study_file = study;
-  s.mechanism = mechanism;
-  s.seed = seed;
-  s.noise = noise;
-  s.out = dir / "synthetic";
-  Outcome o;
-  o.truth = rd::app::synthesize(s);
-  rd::app::DiagnoseOptions d;
-  d.study_file = (dir / "synthetic" / "study.yaml").string();
-  d.out = dir / "diagnosis";
-  d.quiet = true;
-  d.plot = false;
-  o.diagnosis = rd::app::run_diagnosis(d);
-  return o;
-}
-
-// Recovered within 4 sigma of the fit's own uncertainty (Gauss-Newton covariance from the noise):
-// a Gaussian deviation beyond 4 sigma has probability 6e-5; the mechanisms are mildly nonlinear in
-// their parameters at the noise level used, so the linearised sigma holds.
-void expect_found(const Outcome& o, const std::string& mechanism) {
-  const auto& d = o.diagnosis;
-  ASSERT_FALSE(d["named_cause"].is_null()) << d["verdict"];
-  EXPECT_EQ(d["named_cause"].get<std::string>(), mechanism) << d["verdict"];
-  for (const auto& [name, truth] : o.truth["parameters"].items()) {
-    const double x = d["recovered"][name].get<double>(), s = d["recovered_sigma"][name].get<double>();
-    EXPECT_LE(std::abs(x - truth.get<double>()), 4.0 * s)
-        << mechanism << "." << name << ": recovered " << x << " +- " << s << ", hidden " << truth;
-  }
-  EXPECT_EQ(d["extended_scenario"], "extended_scenario.yaml");
+  return rd::test::hide_and_diagnose(study, mechanism, seed, noise, dir);
 }
 
 class HiddenMechanism : public ::testing::TestWithParam<std::string> {};

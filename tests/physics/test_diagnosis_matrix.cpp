@@ -13,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "../diagnosis_test_util.hpp"
 #include "app/diagnose_study.hpp"
 
 namespace fs = std::filesystem;
@@ -23,24 +24,10 @@ const std::string kTriaxialStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagn
 
 std::string diagnose_hidden(const std::string& mechanism, unsigned long seed, double noise,
                             const std::string& study = kBatchStudy) {
-  const fs::path dir = fs::temp_directory_path() / ("reactdem_matrix_" + std::to_string(::getpid())) /
-                       (mechanism + "_" + std::to_string(seed));
+  const fs::path dir = rd::test::diagnosis_scratch("reactdem_matrix", mechanism + "_" + std::to_string(seed));
+  const std::string got = rd::test::named(rd::test::hide_and_diagnose(study, mechanism, seed, noise, dir).diagnosis);
   fs::remove_all(dir);
-  rd::app::SynthesizeOptions s;
-  s.study_file = study;
-  s.mechanism = mechanism;
-  s.seed = seed;
-  s.noise = noise;
-  s.out = dir / "synthetic";
-  rd::app::synthesize(s);
-  rd::app::DiagnoseOptions d;
-  d.study_file = (dir / "synthetic" / "study.yaml").string();
-  d.out = dir / "diagnosis";
-  d.quiet = true;
-  d.plot = false;
-  const nlohmann::json j = rd::app::run_diagnosis(d);
-  fs::remove_all(dir);
-  return j["named_cause"].is_null() ? (j["confounded"].empty() ? "none" : "confounded") : j["named_cause"].get<std::string>();
+  return got;
 }
 
 void print_matrix(const std::map<std::string, std::map<std::string, int>>& matrix) {

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "../diagnosis_test_util.hpp"
 #include "app/diagnose_study.hpp"
 #include "app/diagnose_triaxial.hpp"
 #include "app/scenario.hpp"
@@ -28,52 +29,20 @@ const std::string kDir = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/triax
 const std::string kStudy = kDir + "/study.yaml";
 constexpr double kNoise = 0.05;
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("reactdem_diagnosis_triaxial_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch(const std::string& name) { return rd::test::diagnosis_scratch("reactdem_diagnosis_triaxial", name); }
 
-struct Outcome {
-  nlohmann::json truth, diagnosis;
-};
+using Outcome = rd::test::DiagnosisOutcome;
 
 Outcome hide_and_diagnose(const std::string& mechanism, unsigned long seed) {
-  const fs::path dir = scratch(mechanism + "_" + std::to_string(seed));
-  rd::app::SynthesizeOptions s;
-  s.study_file = kStudy;
-  s.mechanism = mechanism;
-  s.seed = seed;
-  s.noise = kNoise;
-  s.out = dir / "synthetic";
-  Outcome o;
-  o.truth = rd::app::synthesize(s);
-  rd::app::DiagnoseOptions d;
-  d.study_file = (dir / "synthetic" / "study.yaml").string();
-  d.out = dir / "diagnosis";
-  d.quiet = true;
-  d.plot = false;
-  o.diagnosis = rd::app::run_diagnosis(d);
-  return o;
+  return rd::test::hide_and_diagnose(kStudy, mechanism, seed, kNoise, scratch(mechanism + "_" + std::to_string(seed)));
 }
 
-// Recovered within 4 of the fit's sigmas. The sigma is the Gauss-Newton one with the Jacobian as a
+// rd::test::expect_found: recovered within 4 of the fit's sigmas. The sigma is the Gauss-Newton one with the Jacobian as a
 // secant over 5 % of the parameter's range (the triaxial default): the peaks of a 170-grain sample
 // are rough in the micro-parameters (a sweep of mu over 0.30-0.40 moved the 2 MPa peak by -3.7 %
 // between 0.33 and 0.34, a change of failure mode, while the trend is +1 % per 0.01), so a local
 // derivative would measure the roughness, not what the data constrain.
-void expect_found(const Outcome& o, const std::string& mechanism) {
-  const auto& d = o.diagnosis;
-  ASSERT_FALSE(d["named_cause"].is_null()) << d["verdict"];
-  EXPECT_EQ(d["named_cause"].get<std::string>(), mechanism) << d["verdict"];
-  for (const auto& [name, truth] : o.truth["parameters"].items()) {
-    const double x = d["recovered"][name].get<double>(), s = d["recovered_sigma"][name].get<double>();
-    EXPECT_LE(std::abs(x - truth.get<double>()), 4.0 * s)
-        << mechanism << "." << name << ": recovered " << x << " +- " << s << ", hidden " << truth;
-  }
-  EXPECT_EQ(d["extended_scenario"], "extended_scenario.yaml");
-}
+using rd::test::expect_found;
 }  // namespace
 
 class HiddenMechanicsMechanism : public ::testing::TestWithParam<std::string> {};

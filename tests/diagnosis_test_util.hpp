@@ -1,0 +1,71 @@
+// Shared by the diagnosis tests (test_diagnosis, test_diagnosis_triaxial, test_diagnosis_matrix):
+// hide a mechanism in synthetic data (reactdem synthesize), diagnose it (reactdem diagnose), and
+// check that it was found.
+#pragma once
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/diagnose_study.hpp"
+
+namespace rd::test {
+
+/// An empty scratch folder <tmp>/<prefix>_<pid>/<name>.
+inline std::filesystem::path diagnosis_scratch(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / (prefix + "_" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+struct DiagnosisOutcome {
+  nlohmann::json truth, diagnosis;
+};
+
+/// Synthetic data of `study` with `mechanism` hidden ("none": nothing) at `seed` and `noise`, in
+/// `dir`/synthetic, and their diagnosis in `dir`/diagnosis (no plot).
+inline DiagnosisOutcome hide_and_diagnose(const std::string& study, const std::string& mechanism, unsigned long seed,
+                                          double noise, const std::filesystem::path& dir) {
+  rd::app::SynthesizeOptions s;
+  s.study_file = study;
+  s.mechanism = mechanism;
+  s.seed = seed;
+  s.noise = noise;
+  s.out = dir / "synthetic";
+  DiagnosisOutcome o;
+  o.truth = rd::app::synthesize(s);
+  rd::app::DiagnoseOptions d;
+  d.study_file = (dir / "synthetic" / "study.yaml").string();
+  d.out = dir / "diagnosis";
+  d.quiet = true;
+  d.plot = false;
+  o.diagnosis = rd::app::run_diagnosis(d);
+  return o;
+}
+
+/// The named cause is `mechanism` and every hidden parameter is recovered within 4 of the fit's
+/// own sigmas (Gauss-Newton covariance from the noise): a Gaussian deviation beyond 4 sigma has
+/// probability 6e-5. Each test file states why the linearised sigma holds for its models.
+inline void expect_found(const DiagnosisOutcome& o, const std::string& mechanism) {
+  const auto& d = o.diagnosis;
+  ASSERT_FALSE(d["named_cause"].is_null()) << d["verdict"];
+  EXPECT_EQ(d["named_cause"].get<std::string>(), mechanism) << d["verdict"];
+  for (const auto& [name, truth] : o.truth["parameters"].items()) {
+    const double x = d["recovered"][name].get<double>(), s = d["recovered_sigma"][name].get<double>();
+    EXPECT_LE(std::abs(x - truth.get<double>()), 4.0 * s)
+        << mechanism << "." << name << ": recovered " << x << " +- " << s << ", hidden " << truth;
+  }
+  EXPECT_EQ(d["extended_scenario"], "extended_scenario.yaml");
+}
+
+/// What a diagnosis named: the cause, "confounded", or "none".
+inline std::string named(const nlohmann::json& d) {
+  return d["named_cause"].is_null() ? (d["confounded"].empty() ? "none" : "confounded") : d["named_cause"].get<std::string>();
+}
+
+}  // namespace rd::test

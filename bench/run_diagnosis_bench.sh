@@ -7,15 +7,17 @@
 # - a column diagnosis (tests/data/diagnosis/column: effluent pH and Ca of a short kinetic calcite
 #   column, inhibition hidden, 1 % noise);
 # - with --triaxial: a triaxial diagnosis of the 500-grain triaxial_small sample (bench/data/
-#   triaxial_500: four confining stresses, friction hidden, 5 % noise; target < 10 min on 2 cores)
-#   and the Zigong sandstone study (inputs/diagnose/triaxial_zigong.yaml, 170 grains, 22 points);
-#   together about 30 min.
+#   triaxial_500: four confining stresses, friction hidden, 5 % noise; target < 10 min on 2 cores);
+# - with --zigong: the Zigong sandstone study (inputs/diagnose/triaxial_zigong.yaml, 170 grains,
+#   22 points, about 20 min).
 # No peer code runs a diagnosis. Writes bench/results/diagnosis_<date>_<commit>.md.
-# Usage: bench/run_diagnosis_bench.sh [BUILD_DIR] [--triaxial]
+# Usage: bench/run_diagnosis_bench.sh [BUILD_DIR] [--triaxial] [--zigong]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BUILD=build-ci; TRIAXIAL=0
-for a in "$@"; do if [[ $a == --triaxial ]]; then TRIAXIAL=1; else BUILD=$a; fi; done
+BUILD=build-ci; TRIAXIAL=0; ZIGONG=0
+for a in "$@"; do
+  case $a in --triaxial) TRIAXIAL=1 ;; --zigong) ZIGONG=1 ;; *) BUILD=$a ;; esac
+done
 EXE=$BUILD/src/app/reactdem
 commit=$(git rev-parse --short=12 HEAD)
 date=$(date +%F)
@@ -34,8 +36,11 @@ studies="batch_affinity batch_null solubility_hou2013 solubility_two_sets column
 if [[ $TRIAXIAL == 1 ]]; then
   "$EXE" synthesize bench/data/triaxial_500/study.yaml --mechanism friction --seed 1 --noise 0.05 --out "$tmp/syn_tri" > /dev/null
   "$EXE" diagnose "$tmp/syn_tri/study.yaml" --out "$tmp/triaxial_500_friction" --quiet --no-plot
+  studies="$studies triaxial_500_friction"
+fi
+if [[ $ZIGONG == 1 ]]; then
   "$EXE" diagnose inputs/diagnose/triaxial_zigong.yaml --out "$tmp/triaxial_zigong" --quiet --no-plot
-  studies="$studies triaxial_500_friction triaxial_zigong"
+  studies="$studies triaxial_zigong"
 fi
 python3 - "$tmp" "$out" "$commit" "$date" $studies <<'PY'
 import json, os, platform, sys

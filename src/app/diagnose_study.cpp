@@ -31,7 +31,6 @@ using analysis::DataPoint;
 namespace {
 const std::vector<std::string> kDriven = {"batch", "column", "solubility", "triaxial"};  // kinds the diagnosis drives today
 const std::vector<std::string> kConditions = {"temperature_K", "pressure_Pa", "nacl_molal", "confining_stress_Pa"};
-const std::vector<std::string> kTriaxialObservables = {"peak_deviatoric_stress_Pa", "peak_axial_stress_Pa"};
 const std::vector<std::string> kSplits = {"auto", "leave_one_condition_out", "alternate", "none"};
 
 struct StudyData {
@@ -92,10 +91,10 @@ Study read_study(const std::string& file) {
     }
     if (s.kind == "triaxial")
       for (const auto& o : d.observables)
-        if (std::find(kTriaxialObservables.begin(), kTriaxialObservables.end(), o) == kTriaxialObservables.end())
+        if (std::find(triaxial_observables().begin(), triaxial_observables().end(), o) == triaxial_observables().end())
           m.fail("observables", fmt::format("'{}': triaxial data are diagnosed by their peaks ({}); curves are not "
                                             "compared yet",
-                                            o, join(kTriaxialObservables, ", ")));
+                                            o, join(triaxial_observables(), ", ")));
     if ((s.kind == "batch" || s.kind == "column") && d.data.column("t_s") < 0)
       m.fail("file", fmt::format("{}: a {} data set needs a t_s column (the time of every row)", f, s.kind));
     m.finish();

@@ -1,6 +1,7 @@
 #include "app/diagnose_triaxial.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <random>
 #include <sstream>
@@ -28,12 +29,19 @@ CompressionScenario triaxial_scenario(const std::string& text, const std::string
   return parse_compression_scenario(*doc);
 }
 
+constexpr std::size_t kPeakQ = 0, kPeakAxial = 1;  // indices into triaxial_observables()
+
 std::string generator_text(const std::mt19937_64& g) {
   std::ostringstream o;
   o << g;
   return o.str();
 }
 }  // namespace
+
+const std::vector<std::string>& triaxial_observables() {
+  static const std::vector<std::string> names{"peak_deviatoric_stress_Pa", "peak_axial_stress_Pa"};
+  return names;
+}
 
 TriaxialForwardModel::TriaxialForwardModel(std::string file, std::vector<DiagnosisRun> runs)
     : BaselineForwardModel(std::move(file), std::move(runs)) {
@@ -90,10 +98,10 @@ std::vector<double> TriaxialForwardModel::predict(int run, const std::vector<std
   const double peak = dem::curve_metrics(ea, q, el).peak_q;
   std::vector<double> v;
   for (const auto& ob : r.observables) {
-    if (ob == "peak_deviatoric_stress_Pa") v.push_back(peak);
-    else if (ob == "peak_axial_stress_Pa") v.push_back(peak + spec.confining_stress);
-    else throw InputError(fmt::format("diagnose: '{}' is not an observable of triaxial data (peak_deviatoric_stress_Pa, "
-                                      "peak_axial_stress_Pa)", ob));
+    const auto& names = triaxial_observables();
+    if (ob == names[kPeakQ]) v.push_back(peak);
+    else if (ob == names[kPeakAxial]) v.push_back(peak + spec.confining_stress);
+    else throw InputError(fmt::format("diagnose: '{}' is not an observable of triaxial data ({})", ob, fmt::join(names, ", ")));
   }
   return v;
 }

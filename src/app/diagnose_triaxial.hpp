@@ -36,6 +36,9 @@ class TriaxialForwardModel final : public BaselineForwardModel {
   bool install_ = false;       ///< bonds are installed from dem.bond per evaluation
 };
 
+/// The observables the model predicts: peak_deviatoric_stress_Pa, peak_axial_stress_Pa.
+const std::vector<std::string>& triaxial_observables();
+
 /// What the mechanics mechanisms need to know of a triaxial baseline.
 analysis::ScenarioShape triaxial_shape(const std::string& baseline_file);
 

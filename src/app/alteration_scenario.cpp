@@ -105,6 +105,14 @@ AlterationScenario parse_alteration_scenario(ConfigDocument& doc) {
         n.flow.axis = net.choice("axis", {"x", "y", "z"}, "z")[0] - 'x';
         n.build.conductance = net.choice("conductance", pore::conductance_models(), n.build.conductance);
         sc.surface_keys = read_surface_keys(net);
+        if (net.has("rebuild")) {
+          ConfigNode rb = net.section("rebuild");
+          const coupler::NetworkRebuild d;  // the defaults live in the struct (one source)
+          n.rebuild.enabled = rb.boolean("enabled", d.enabled);
+          n.rebuild.displacement = rb.number("displacement", d.displacement, Range::positive());
+          n.rebuild.radius_change = rb.number("radius_change", d.radius_change, Range::between(0.0, 1.0));
+          rb.finish();
+        }
         net.finish();
       }
       {
@@ -465,7 +473,10 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["network"]["permeability_m2"] = net->permeability();
     summary["alteration"]["network"]["pore_volume_time_s"] = net->pore_volume_time();
     summary["alteration"]["network"]["pore_volumes"] = res.rows.back().t / net->pore_volume_time();
-    summary["alteration"]["network"]["mass_balance_relative_error"] = net->transport().balance().relative_error();
+    summary["alteration"]["network"]["mass_balance_relative_error"] = net->balance_error();
+    summary["alteration"]["network"]["rebuilds"] = net->rebuilds();
+    summary["alteration"]["network"]["last_rebuild_reason"] = net->last_rebuild_reason();
+    summary["alteration"]["network"]["rebuild_water_change_kg"] = net->rebuild_water_change_kg();
     summary["alteration"]["network"]["pores_without_reactions"] = net->network().tiny_pores;
     long continuations = 0;
     for (std::size_t q = 0; q < net->transport().cells(); ++q) continuations += net->transport().cell(q).stats().continuations;

@@ -92,6 +92,7 @@ class ReactiveTransport {
   double outflow_water_rate() const;
   double water_in_kg() const { return water_in_; }  ///< cumulative inflow (kg)
   double water_stored_kg() const;
+  double cell_water_kg(std::size_t i) const { return water_[i]; }  ///< cell i's free water (kg)
   const TransportTotals& balance() const { return bal_; }
   int last_advection_substeps() const { return nadv_; }
   int last_dispersion_substeps() const { return ndisp_; }

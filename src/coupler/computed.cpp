@@ -11,20 +11,98 @@
 #include "common/error.hpp"
 #include "coupler/cement.hpp"
 #include "coupler/packing_sync.hpp"
+#include "pore/nearest.hpp"
 
 namespace rd::coupler {
 
-NetworkChemistry::NetworkChemistry(const NetworkChemistrySpec& spec, const dem::DemEngine& engine)
-    : spec_(spec), packing_(packing_from_engine(engine)) {
-  nt_ = assemble_network_transport(packing_, spec.build, spec.flow, spec.kinetics, spec.surfaces, spec.initial, spec.inlet,
-                                   spec.dispersivity, spec.diffusion);
-  rt_ = std::make_unique<chem::ReactiveTransport>(nt_.problem);
-  reacted_before_ = rt_->reacted();
-  for (std::size_t b = 0; b < packing_.bond_id.size(); ++b) bond_index_[packing_.bond_id[b]] = static_cast<std::int32_t>(b);
-  for (std::size_t g = 0; g < packing_.id.size(); ++g) grain_index_[packing_.id[g]] = static_cast<std::int32_t>(g);
+NetworkChemistry::NetworkChemistry(const NetworkChemistrySpec& spec, const dem::DemEngine& engine) : spec_(spec) {
+  const pore::Packing packing = packing_from_engine(engine);
+  assemble(pore::build_network(packing, spec_.build), packing, {});
   for (const auto& s : spec.surfaces) molar_volume_[static_cast<std::size_t>(s.code)] = s.molar_volume;
   effluent_state_ = spec.initial.state;
+  solute_change_ = Eigen::VectorXd::Zero(spec.kinetics.sys->n_basis());
 }
+
+void NetworkChemistry::assemble(pore::PoreNetwork net, const pore::Packing& packing, const PoreInitial& initial) {
+  NetworkTransport nt = assemble_network_transport(std::move(net), packing, spec_.flow, spec_.kinetics,
+                                                   spec_.surfaces, spec_.initial, spec_.inlet, spec_.dispersivity,
+                                                   spec_.diffusion, initial);
+  // Made before the old transport goes: `initial` may read its cells.
+  auto rt = std::make_unique<chem::ReactiveTransport>(nt.problem);
+  nt_ = std::move(nt);
+  rt_ = std::move(rt);
+  packing_ = packing;
+  built_bond_radius_ = packing.bond_radius;
+  reacted_before_ = rt_->reacted();
+  bond_index_.clear();
+  grain_index_.clear();
+  for (std::size_t b = 0; b < packing_.bond_id.size(); ++b) bond_index_[packing_.bond_id[b]] = static_cast<std::int32_t>(b);
+  for (std::size_t g = 0; g < packing_.id.size(); ++g) grain_index_[packing_.id[g]] = static_cast<std::int32_t>(g);
+}
+
+std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const {
+  const NetworkRebuild& r = spec_.rebuild;
+  if (!r.enabled) return "";
+  const auto& P = engine.particles();
+  std::size_t held = 0;
+  double moved = 0.0, shrunk = 0.0;
+  for (std::size_t g = 0; g < P.size(); ++g) {
+    const auto f = grain_index_.find(P.id[g]);
+    if (f == grain_index_.end()) return fmt::format("grain {} is not in the network", P.id[g]);
+    ++held;
+    const auto k = static_cast<Eigen::Index>(f->second), gi = static_cast<Eigen::Index>(g);
+    moved = std::fmax(moved, (P.x.col(gi) - packing_.centre.col(k)).norm());
+    shrunk = std::fmax(shrunk, std::fabs(P.radius[gi] - packing_.radius[k]) / packing_.radius[k]);
+  }
+  if (held < packing_.grains()) return fmt::format("{} grain(s) left", packing_.grains() - held);
+  const pore::Region now = packing_from_engine(engine).region;
+  if (now.planes.size() != packing_.region.planes.size()) return "the walls changed";
+  for (std::size_t w = 0; w < now.planes.size(); ++w)
+    moved = std::fmax(moved, std::fabs(now.planes[w].offset - packing_.region.planes[w].offset));
+  const double mean_radius = packing_.radius.mean();
+  if (moved > r.displacement * mean_radius)
+    return fmt::format("a grain or wall moved {:.3g} mean radii (threshold {:g})", moved / mean_radius, r.displacement);
+  if (shrunk > r.radius_change) return fmt::format("a grain radius changed by {:.3g} (threshold {:g})", shrunk, r.radius_change);
+  return "";
+}
+
+void NetworkChemistry::rebuild(const dem::DemEngine& engine) {
+  balance_before_ = balance_error();
+  // The new network of the engine as it is; each new pore takes its nearest old pore's solution
+  // per kg of free water, for its own water (the header comment states what this conserves).
+  const pore::Packing fresh = packing_from_engine(engine);
+  const int nb = spec_.kinetics.sys->n_basis();
+  Eigen::VectorXd before = Eigen::VectorXd::Zero(nb), after = Eigen::VectorXd::Zero(nb);
+  double water_before = 0.0, water_after = 0.0;  // kg, as the transports carry it
+  // Each old solution's free water by its speciation (a cell without reactions carries the water
+  // of its H2O component instead: chem/transport.cpp), so that a new cell of fluid volume V holds
+  // rho V of free water, as the cells of the start do.
+  std::vector<double> free_water(rt_->cells());
+  for (std::size_t i = 0; i < rt_->cells(); ++i) {
+    before += rt_->cell(i).solution().totals;
+    water_before += rt_->cell_water_kg(i);
+    free_water[i] = rt_->cell(i).state().water_kg;
+  }
+  pore::PoreNetwork net = pore::build_network(fresh, spec_.build);
+  const std::vector<std::int32_t> from = pore::nearest_sites(nt_.net.centroid, net.centroid);
+  const chem::ReactiveTransport& old = *rt_;
+  auto remap = [&](std::size_t q, double water_kg, chem::BatchProblem& cell) {
+    const auto i = static_cast<std::size_t>(from[q]);
+    const chem::SpeciationInput& s = old.cell(i).solution();
+    const double f = water_kg / free_water[i];
+    cell.initial.totals = f * s.totals;
+    cell.initial.water_moles = f * s.water_moles;
+    cell.initial.charge = f * s.charge;
+    after += cell.initial.totals;
+  };
+  assemble(std::move(net), fresh, remap);
+  for (std::size_t i = 0; i < rt_->cells(); ++i) water_after += rt_->cell_water_kg(i);
+  water_change_ += water_after - water_before;
+  solute_change_ += after - before;
+  ++rebuilds_;
+}
+
+double NetworkChemistry::balance_error() const { return std::fmax(balance_before_, rt_->balance().relative_error()); }
 
 NetworkChemistry::~NetworkChemistry() = default;
 
@@ -81,6 +159,11 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
 }
 
 void NetworkChemistry::sync(const dem::DemEngine& engine) {
+  if (std::string why = rebuild_reason(engine); !why.empty()) {
+    last_rebuild_reason_ = std::move(why);
+    rebuild(engine);  // the new network holds the engine's cement radii and grains as they are
+    return;
+  }
   // Bond radii by id (a bond that left has none: radius 0, no ring); the grains' positions and
   // radii stay those of the network's triangulation, their volumes follow the engine.
   packing_.bond_radius.setZero();
@@ -100,8 +183,47 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
 }
 
 namespace {
-constexpr const char* kNetworkTag = "RDCOMPUTED2";  // 2: per-mineral arrays of dem::kMaxMinerals
-constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 2";
+// 2: per-mineral arrays of dem::kMaxMinerals; 3: the rebuilt network's packing and solutions.
+constexpr const char* kNetworkTag = "RDCOMPUTED3";
+constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 3";
+
+// A packing as plain lists (Region's planes split into normals, offsets and names).
+template <class A, class P> void io_packing(A& a, P& p) {
+  a.io("built.centre", p.centre);
+  a.io("built.radius", p.radius);
+  a.io("built.id", p.id);
+  a.io("built.bond_id", p.bond_id);
+  a.io("built.bond_i", p.bond_i);
+  a.io("built.bond_j", p.bond_j);
+  a.io("built.bond_radius", p.bond_radius);
+  a.io("built.grain_mineral", p.grain_mineral);
+  a.io("built.bond_mineral", p.bond_mineral);
+  a.io("built.mineral_names", p.mineral_names);
+  a.io("built.box_lo", p.box.lo);
+  a.io("built.box_hi", p.box.hi);
+  Eigen::Matrix3Xd normal(3, static_cast<Eigen::Index>(p.region.planes.size()));
+  Eigen::VectorXd offset(static_cast<Eigen::Index>(p.region.planes.size()));
+  std::vector<std::string> name;
+  for (std::size_t w = 0; w < p.region.planes.size(); ++w) {
+    normal.col(static_cast<Eigen::Index>(w)) = p.region.planes[w].normal;
+    offset[static_cast<Eigen::Index>(w)] = p.region.planes[w].offset;
+    name.push_back(p.region.planes[w].name);
+  }
+  a.io("built.plane_normal", normal);
+  a.io("built.plane_offset", offset);
+  a.io("built.plane_name", name);
+  if constexpr (A::reading) {
+    if (offset.size() != normal.cols() || name.size() != static_cast<std::size_t>(offset.size()))
+      a.fail("built.plane_name", "wall lists of different lengths");
+    p.region.planes.assign(name.size(), {});
+    for (std::size_t w = 0; w < name.size(); ++w)
+      p.region.planes[w] = {normal.col(static_cast<Eigen::Index>(w)), offset[static_cast<Eigen::Index>(w)], name[w]};
+  }
+  a.io("built.axis_plane", p.region.axis_plane);
+  a.io("built.region_volume", p.region.volume);
+  a.io("built.region_lo", p.region.lo);
+  a.io("built.region_hi", p.region.hi);
+}
 
 // The network's fields that follow the cement radii (pore::update_bond_radii); the rest is fixed
 // by the triangulation of the start. Lengths are checked on reading: a network of another sample
@@ -186,6 +308,52 @@ template <class A, class F> void io_flow(A& a, F& f) {
 
 // One field list for save and load; lengths and indices are checked on reading.
 template <class A, class Self> void NetworkChemistry::io_state(A& a, Self& self) {
+  // After a rebuild: the packing it was built from and every pore's initial solution, from which
+  // load rebuilds the same network and transport problem before the fields below are read into it.
+  long rebuilds = self.rebuilds_;
+  a.io("rebuilds", rebuilds);
+  const int nbasis = self.spec_.kinetics.sys->n_basis();
+  if (rebuilds > 0) {
+    pore::Packing built = self.packing_;
+    built.bond_radius = self.built_bond_radius_;
+    io_packing(a, built);
+    Eigen::MatrixXd initial(nbasis + 2, static_cast<Eigen::Index>(self.nt_.problem.cells.size()));
+    for (std::size_t q = 0; q < self.nt_.problem.cells.size(); ++q) {
+      const chem::SpeciationInput& in = self.nt_.problem.cells[q].initial;
+      const auto c = static_cast<Eigen::Index>(q);
+      initial.col(c).head(nbasis) = in.totals;
+      initial(nbasis, c) = in.water_moles;
+      initial(nbasis + 1, c) = in.charge;
+    }
+    a.io("built.initial", initial);
+    if constexpr (A::reading) {
+      if (rebuilds < 0) a.fail("rebuilds", "a negative count");
+      pore::PoreNetwork net;
+      try {
+        pore::validate(built, "the rebuilt packing");
+        net = pore::build_network(built, self.spec_.build);
+      } catch (const std::runtime_error& e) {
+        a.fail("built", e.what());
+      }
+      if (initial.rows() != nbasis + 2 || initial.cols() != static_cast<Eigen::Index>(net.pores()))
+        a.fail("built.initial", fmt::format("{} x {} initial solutions for {} pores", initial.rows(), initial.cols(), net.pores()));
+      self.assemble(std::move(net), built, [&](std::size_t q, double, chem::BatchProblem& cell) {
+        const auto c = static_cast<Eigen::Index>(q);
+        cell.initial.totals = initial.col(c).head(nbasis);
+        cell.initial.water_moles = initial(nbasis, c);
+        cell.initial.charge = initial(nbasis + 1, c);
+      });
+    }
+  } else if constexpr (A::reading) {
+    if (self.rebuilds_ > 0) a.fail("rebuilds", "a save of the start's network for a model that has rebuilt its own");
+  }
+  if constexpr (A::reading) self.rebuilds_ = rebuilds;
+  a.io("rebuild.water_change", self.water_change_);
+  a.io("rebuild.solute_change", self.solute_change_);
+  if constexpr (A::reading)
+    if (self.solute_change_.size() != nbasis) a.fail("rebuild.solute_change", "a list of another length than the components");
+  a.io("rebuild.balance_before", self.balance_before_);
+  a.io("rebuild.reason", self.last_rebuild_reason_);
   const Eigen::Index nb = self.packing_.bond_radius.size();
   a.io("packing.bond_radius", self.packing_.bond_radius);
   if constexpr (A::reading)

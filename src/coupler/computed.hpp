@@ -5,19 +5,29 @@
 //     pore's kinetic cell dissolved are booked to its surfaces by area and mapped to the engine's
 //     bonds and grains by id. A step cannot be redone (the transport state is not copied), so the
 //     coupler takes it and shortens the next one instead.
-//   sync(engine): the network follows the new cement radii (pore::update_bond_radii, no
+//   sync(engine): the network is updated or rebuilt (NetworkRebuild says when).
+//     Update: the network follows the new cement radii (pore::update_bond_radii, no
 //     retriangulation: pore volumes, exposures and the throats' cement sections) and every pore's
 //     mineral amounts and areas are set from the new solids: ring volumes V(Rb) and current grain
 //     volumes, shared by area; the flow is solved again on the new throats and the transport takes
-//     its fluxes (update_flow), so the permeability follows the dissolution. Grains that shrink keep
-//     the areas and the pores of the network built at the start, and grain positions are those of
-//     the start: the network is not rebuilt during the run (a rebuild would need the transport
-//     state mapped onto new pores).
+//     its fluxes (update_flow), so the permeability follows the dissolution. Grains keep the
+//     positions, areas and pores of the last build.
+//     Rebuild (a grain left, or grains or walls moved or grains shrank past the thresholds since
+//     the last build): a new triangulation of the engine's packing as it is now (positions, radii,
+//     bonds, walls), a new flow and a new transport; every new pore takes the solution of the
+//     nearest old pore (by centroid, pore::nearest_sites) per kg of free water, for its own water
+//     (its fluid volume x 1000 kg/m3). Solute is thus conserved per kg of water where the pore
+//     space did not change; the water the new pore space holds more (a removed grain's volume) or
+//     less (compaction) carries the local solution in or out, and that exchange is booked
+//     (rebuild_water_change_kg, rebuild_solute_change_mol) rather than hidden. The moles dissolved
+//     are booked per bond and grain by id, so the solids' ledger runs on across a rebuild.
 // save()/load(): the model's whole mutable state (the network's cement-dependent fields, the
-//   surfaces, every kinetic cell and the transport, the booking and the effluent's warm start). A
-//   model made from the engine as it was when the first one was made (the alteration's start) and
-//   loaded continues bit for bit; one made from a later engine is refused by load (its network
-//   does not have the saved one's size) or would differ, so the run keeps that engine's image.
+//   surfaces, every kinetic cell and the transport, the booking and the effluent's warm start, and
+//   after a rebuild the packing it was built from with every pore's initial solution). A model
+//   made from the engine as it was when the first one was made (the alteration's start) and loaded
+//   continues bit for bit: a save taken after a rebuild rebuilds that network on load. One made
+//   from a later engine is refused by load (its network does not have the saved one's size) or
+//   would differ, so the run keeps that engine's image.
 // The step is bounded by max_step_pore_volumes pore volumes of flow (see there); Lie splitting by
 // default, Strang as an option (NetworkChemistrySpec::strang, scenario key transport.split).
 // A bond can be booked more than its ring still holds within one step (its pores' dissolution is
@@ -25,6 +35,7 @@
 // unbooked moles, per mineral.
 #pragma once
 #include <memory>
+#include <string>
 #include <unordered_map>
 
 #include "chem/transport.hpp"
@@ -32,6 +43,19 @@
 #include "coupler/network_transport.hpp"
 
 namespace rd::coupler {
+
+/// When sync rebuilds the network instead of updating it. The update follows the cement alone; a
+/// grain that left, grains or walls that moved and grains that shrank change the triangulation's
+/// points and weights, which only a rebuild follows. A rebuild costs a triangulation, a flow solve
+/// and one speciation per pore (about the cost of the run's start), the update O(exposure entries).
+struct NetworkRebuild {
+  bool enabled = true;          ///< false: always update (the network of the start throughout)
+  /// Largest displacement of a grain centre or of a wall since the last build, in mean grain radii
+  /// of that build (-). 0.1: the pore volumes then change by a few per cent (a throat's length by
+  /// up to 10 % of a radius) before the network follows.
+  double displacement = 0.1;
+  double radius_change = 0.05;  ///< largest relative change of a grain radius since the last build (-)
+};
 
 struct NetworkChemistrySpec {
   pore::BuildOptions build;
@@ -48,6 +72,7 @@ struct NetworkChemistrySpec {
   /// Strang splitting of each reactive-transport step (reactions dt/2, transport dt, reactions
   /// dt/2; second order in dt, two reaction solves per step) instead of Lie (transport, reactions).
   bool strang = false;
+  NetworkRebuild rebuild;
 };
 
 class NetworkChemistry final : public ChemistryModel {
@@ -71,9 +96,25 @@ class NetworkChemistry final : public ChemistryModel {
   const std::array<double, dem::kMaxMinerals>& unbooked_mol() const { return unbooked_; }
   /// One pore volume of brine takes this long (s).
   double pore_volume_time() const { return nt_.water_kg / nt_.water_rate; }
+  /// Why sync would rebuild the network now, "" when an update suffices (NetworkRebuild).
+  std::string rebuild_reason(const dem::DemEngine& engine) const;
+  /// Rebuilds the network from the engine now, mapping the solutions (see the header comment).
+  void rebuild(const dem::DemEngine& engine);
+  long rebuilds() const { return rebuilds_; }
+  const std::string& last_rebuild_reason() const { return last_rebuild_reason_; }
+  /// Water (kg) and solute (mol per basis component) the rebuilds' new pore space took in (+) or
+  /// gave off (-), with the local solution.
+  double rebuild_water_change_kg() const { return water_change_; }
+  const Eigen::VectorXd& rebuild_solute_change_mol() const { return solute_change_; }
+  /// The worst relative mass-balance error of the transports of this run (each rebuild starts a
+  /// new one; chem::TransportTotals::relative_error).
+  double balance_error() const;
 
  private:
   template <class A, class Self> static void io_state(A& a, Self& self);  // save / load (computed.cpp)
+  // Flow, transport and id maps of the network `net` of `packing` (as built: its bond radii are
+  // those of the build), each pore's solution from `initial` when given.
+  void assemble(pore::PoreNetwork net, const pore::Packing& packing, const PoreInitial& initial);
   NetworkChemistrySpec spec_;
   pore::Packing packing_;  ///< as built (positions, radii), bond radii following the engine
   NetworkTransport nt_;
@@ -84,6 +125,11 @@ class NetworkChemistry final : public ChemistryModel {
   std::array<double, dem::kMaxMinerals> molar_volume_{};  ///< by mineral id, from the surfaces
   Effluent effluent_;
   chem::AqueousState effluent_state_;
+  long rebuilds_ = 0;
+  Eigen::VectorXd built_bond_radius_;  ///< m, the bond radii of the last build
+  double water_change_ = 0, balance_before_ = 0;
+  Eigen::VectorXd solute_change_;
+  std::string last_rebuild_reason_;
 };
 
 }  // namespace rd::coupler

@@ -112,8 +112,15 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
                                             const pore::FlowOptions& fo, const chem::BatchProblem& kin,
                                             const std::vector<SurfaceSpec>& specs, const chem::Brine& initial,
                                             const chem::Brine& inlet, double alpha, double de) {
+  return assemble_network_transport(pore::build_network(p, build), p, fo, kin, specs, initial, inlet, alpha, de, {});
+}
+
+NetworkTransport assemble_network_transport(pore::PoreNetwork built, const pore::Packing& p, const pore::FlowOptions& fo,
+                                            const chem::BatchProblem& kin, const std::vector<SurfaceSpec>& specs,
+                                            const chem::Brine& initial, const chem::Brine& inlet, double alpha, double de,
+                                            const PoreInitial& pore_initial) {
   NetworkTransport nt;
-  nt.net = pore::build_network(p, build);
+  nt.net = std::move(built);
   nt.flow = pore::solve_flow(nt.net, fo);
   nt.flow_options = fo;
   nt.flow_options.initial = nullptr;
@@ -148,6 +155,7 @@ NetworkTransport assemble_network_transport(const pore::Packing& p, const pore::
     b.initial.charge *= w / scale_ref;
     b.warm_start = &initial.state;
     b.warm_start_scale = w / scale_ref;
+    if (pore_initial) pore_initial(q, w, b);
     const std::vector<double>& area = pm.area[q];
     const std::vector<double>& moles = pm.moles[q];
     // solver.atol is stated for the 1 kg brine: the same relative accuracy per pore, but no finer

@@ -13,6 +13,7 @@
 // (the rate is linear in the area and the pore's solution is one), so they add up per bond and
 // per grain exactly.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "chem/batch.hpp"
@@ -85,6 +86,20 @@ NetworkTransport assemble_network_transport(const pore::Packing& packing, const 
                                             const pore::FlowOptions& flow, const chem::BatchProblem& kinetics,
                                             const std::vector<SurfaceSpec>& surfaces, const chem::Brine& initial,
                                             const chem::Brine& inlet, double dispersivity, double diffusion);
+
+/// A pore's own initial solution, for a network rebuilt from a previous one (coupler/computed.cpp):
+/// called for every pore q with its free water (kg) and its cell, whose `initial` (the `initial`
+/// brine scaled to that water) and warm start it may replace. The extents' tolerance is set after
+/// it, from the solution it leaves.
+using PoreInitial = std::function<void(std::size_t pore, double water_kg, chem::BatchProblem& cell)>;
+
+/// The same on a network already built (`net`, of `packing`), each pore's solution from
+/// `pore_initial` when given; the tolerances are stated per kg of the `initial` brine's water.
+NetworkTransport assemble_network_transport(pore::PoreNetwork net, const pore::Packing& packing,
+                                            const pore::FlowOptions& flow, const chem::BatchProblem& kinetics,
+                                            const std::vector<SurfaceSpec>& surfaces, const chem::Brine& initial,
+                                            const chem::Brine& inlet, double dispersivity, double diffusion,
+                                            const PoreInitial& pore_initial);
 
 /// Moles dissolved per bond and per grain (mol), by kinetic mineral: [mineral][bond or grain].
 struct SurfaceBooking {

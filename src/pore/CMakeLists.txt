@@ -5,7 +5,8 @@ add_library(reactdem_pore
   geometry.cpp
   builder.cpp
   conductance.cpp
-  flow.cpp)
+  flow.cpp
+  nearest.cpp)
 reactdem_module_includes(reactdem_pore pore)
 target_link_libraries(reactdem_pore PUBLIC reactdem_common Eigen3::Eigen fmt::fmt PRIVATE CGAL::CGAL)
 reactdem_warnings(reactdem_pore)

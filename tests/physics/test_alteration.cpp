@@ -18,6 +18,7 @@
 #include "chem/rates.hpp"
 #include "../chem_test_util.hpp"
 #include "coupler/prescribed.hpp"
+#include "pore/geometry.hpp"
 #include "common/error.hpp"
 #include "dem/compression.hpp"
 #include "dem/sample_builder.hpp"
@@ -519,5 +520,171 @@ TEST(ComputedAlteration, ModelLoadedFromItsSaveDissolvesTheSameMoles) {
     ADD_FAILURE() << "another sample's network loaded";
   } catch (const InputError& err) {
     EXPECT_NE(std::string(err.what()).find("computed-chemistry checkpoint"), std::string::npos) << err.what();
+  }
+}
+
+namespace {
+// Composition of every cell's solution: totals per mole of its H2O component (-), by pore.
+std::vector<Eigen::VectorXd> composition(const chem::ReactiveTransport& rt) {
+  std::vector<Eigen::VectorXd> c;
+  for (std::size_t i = 0; i < rt.cells(); ++i) c.push_back(rt.cell(i).solution().totals / rt.cell(i).solution().water_moles);
+  return c;
+}
+
+// The slot of the grain nearest the sample's centre (every wall at least three radii away).
+std::size_t interior_grain(const DemEngine& e) {
+  const auto& P = e.particles();
+  const Eigen::Vector3d mid = P.x.leftCols(static_cast<Eigen::Index>(P.size())).rowwise().mean();
+  std::size_t best = 0;
+  for (std::size_t g = 1; g < P.size(); ++g)
+    if ((P.x.col(static_cast<Eigen::Index>(g)) - mid).norm() < (P.x.col(static_cast<Eigen::Index>(best)) - mid).norm()) best = g;
+  return best;
+}
+}  // namespace
+
+TEST(NetworkRebuild, AnUnchangedPackingKeepsEveryPoresSolution) {
+  // A rebuild of the same packing gives the same network, and every pore takes its own solution
+  // back (its centroid is the nearest), scaled to rho V of free water: its composition (totals
+  // per mole of H2O component) is unchanged to round-off (1e-13 relative: one scaling, one
+  // division). The next step dissolves the moles the model without the rebuild dissolves, to
+  // within 10 x the relative water change: the old transport carries the free water of its
+  // matrix's factorisation (the start's, rho V), the rebuilt one the water the dissolution left,
+  // which shifts every concentration by that fraction (4.2e-4), and a rate near saturation,
+  // proportional to 1 - Omega, changes up to 1 / (1 - Omega) times more (measured: 1.6e-3).
+  const chem::ChemicalSystem sys = test::builtin_system();
+  const DemEngine e = sample(11);
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
+  coupler::NetworkChemistry a(ns, e), b(ns, e);
+  const double dt = 0.2 * a.pore_volume_time();
+  for (auto* m : {&a, &b})
+    for (int s = 0; s < 2; ++s) {
+      m->dissolve(e, dt);
+      m->accept();
+      m->sync(e);
+    }
+  EXPECT_EQ(a.rebuilds(), 0) << a.last_rebuild_reason();
+  EXPECT_EQ(a.rebuild_reason(e), "");
+  const std::size_t pores = a.network().net.pores(), throats = a.network().net.throats();
+  const std::vector<Eigen::VectorXd> c0 = composition(a.transport());
+  a.rebuild(e);
+  EXPECT_EQ(a.rebuilds(), 1);
+  ASSERT_EQ(a.network().net.pores(), pores);
+  EXPECT_EQ(a.network().net.throats(), throats);
+  const std::vector<Eigen::VectorXd> c1 = composition(a.transport());
+  double worst = 0.0;
+  for (std::size_t q = 0; q < pores; ++q)
+    for (Eigen::Index k = 1; k < c0[q].size(); ++k)
+      worst = std::fmax(worst, std::fabs(c1[q][k] - c0[q][k]) / std::fmax(std::fabs(c0[q][k]), 1e-300));
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_NEAR(a.permeability(), b.permeability(), 1e-9 * b.permeability());
+  const coupler::Dissolution da = a.dissolve(e, dt), db = b.dissolve(e, dt);
+  double na = 0.0, nb = 0.0;
+  for (double n : da.bond_mol) na += n;
+  for (double n : db.bond_mol) nb += n;
+  ASSERT_GT(nb, 0.0);
+  EXPECT_NEAR(na, nb, 10.0 * std::fabs(a.rebuild_water_change_kg()) / a.network().water_kg * nb);
+  std::cout << "worst composition change " << worst << ", moles " << na << " vs " << nb << ", water change "
+            << a.rebuild_water_change_kg() << " kg of " << a.network().water_kg << "\n";
+}
+
+TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
+  // Removing an interior grain (its bonds leave with it) makes the network rebuild, and the pore
+  // volume grows by what the grain and its cement held: 4/3 pi r^3 - the lenses it shared with the
+  // grains it overlaps + the rings V(Rb) of its bonds (closed forms, the triangulation not used),
+  // to 1e-9 of the sample volume (the network's own volume closure, tested in test_pore_network).
+  // The run goes on: the next step's moles go to bonds of the engine, all of them booked.
+  const chem::ChemicalSystem sys = test::builtin_system();
+  DemEngine e = sample(11);
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
+  coupler::NetworkChemistry a(ns, e);
+  const double dt = 0.2 * a.pore_volume_time();
+  a.dissolve(e, dt);
+  a.accept();
+  a.sync(e);
+  const double pore_before = a.network().net.health.pore_volume;
+  const auto& P = e.particles();
+  const std::size_t g = interior_grain(e);
+  const auto gi = static_cast<Eigen::Index>(g);
+  double freed = coupler::sphere_volume(P.radius[gi]);
+  for (std::size_t h = 0; h < P.size(); ++h)
+    if (h != g) {
+      const auto hi = static_cast<Eigen::Index>(h);
+      freed -= pore::sphere_overlap(P.radius[gi], P.radius[hi], (P.x.col(hi) - P.x.col(gi)).norm()).lens;
+    }
+  const auto& B = e.bonds();
+  int bonds = 0;
+  for (std::size_t k = 0; k < B.size(); ++k)
+    if (B.i[k] == static_cast<std::int32_t>(g) || B.j[k] == static_cast<std::int32_t>(g)) {
+      const auto i = static_cast<Eigen::Index>(B.i[k]), j = static_cast<Eigen::Index>(B.j[k]);
+      freed += coupler::cement_volume(P.radius[i], P.radius[j], (P.x.col(j) - P.x.col(i)).norm(), B.radius[static_cast<Eigen::Index>(k)]);
+      ++bonds;
+    }
+  ASSERT_GT(bonds, 0);
+  e.remove_particles({P.id[g]});
+  EXPECT_NE(a.rebuild_reason(e).find("left"), std::string::npos) << a.rebuild_reason(e);
+  a.sync(e);
+  ASSERT_EQ(a.rebuilds(), 1);
+  const auto& h = a.network().net.health;
+  EXPECT_NEAR(h.pore_volume - pore_before, freed, 1e-9 * h.sample_volume);
+  EXPECT_LT(h.volume_closure, 1e-9);
+  // The new pore space took water in (rho x the freed volume, less the bound-water difference).
+  EXPECT_GT(a.rebuild_water_change_kg(), 0.0);
+  const std::array<double, dem::kMaxMinerals> unbooked0 = a.unbooked_mol();
+  const coupler::Dissolution d = a.dissolve(e, dt);
+  ASSERT_EQ(d.bond_mol.size(), e.bonds().size());
+  double booked = 0.0, reacted = 0.0;
+  for (double n : d.bond_mol) booked += n;
+  for (const auto& r : a.transport().reacted()) reacted += r.sum();
+  EXPECT_GT(booked, 0.0);
+  EXPECT_NEAR(booked + a.unbooked_mol()[1] - unbooked0[1], reacted, 1e-12 * reacted);
+  EXPECT_LT(a.balance_error(), 1e-9);
+  std::cout << "freed " << freed << " m3 (" << bonds << " bonds), pore volume +" << h.pore_volume - pore_before
+            << ", water change " << a.rebuild_water_change_kg() << " kg\n";
+}
+
+TEST(NetworkRebuild, TheThresholdsSayWhenAndASaveAfterARebuildLoadsBitForBit) {
+  // A grain moved by 0.05 mean radii keeps the network (threshold 0.1), by 0.2 rebuilds it; a
+  // model made from the start and loaded from a save taken after the rebuild rebuilds the same
+  // network and dissolves the next step's moles bit for bit.
+  const chem::ChemicalSystem sys = test::builtin_system();
+  const DemEngine start = sample(11);
+  DemEngine e = start;
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
+  coupler::NetworkChemistry a(ns, e);
+  const double dt = 0.2 * a.pore_volume_time();
+  a.dissolve(e, dt);
+  a.accept();
+  a.sync(e);
+  const auto& P = e.particles();
+  const double mean_r = P.radius.head(static_cast<Eigen::Index>(P.size())).mean();
+  const std::size_t g = interior_grain(e);
+  const Eigen::Vector3d x0 = P.x.col(static_cast<Eigen::Index>(g));
+  e.set_position(g, x0 + Eigen::Vector3d(0.05 * mean_r, 0, 0));
+  EXPECT_EQ(a.rebuild_reason(e), "");
+  e.set_position(g, x0 + Eigen::Vector3d(0.2 * mean_r, 0, 0));
+  EXPECT_NE(a.rebuild_reason(e).find("moved"), std::string::npos) << a.rebuild_reason(e);
+  a.sync(e);
+  ASSERT_EQ(a.rebuilds(), 1);
+  a.dissolve(e, dt);
+  a.accept();
+  a.sync(e);
+  EXPECT_EQ(a.rebuilds(), 1) << a.last_rebuild_reason();
+  const std::vector<char> bytes = a.save();
+  coupler::NetworkChemistry b(ns, start);
+  b.load(bytes);
+  EXPECT_EQ(b.rebuilds(), 1);
+  EXPECT_TRUE(b.save() == bytes) << "the loaded model saves other bytes";
+  const coupler::Dissolution da = a.dissolve(e, dt), db = b.dissolve(e, dt);
+  ASSERT_EQ(da.bond_mol.size(), db.bond_mol.size());
+  for (std::size_t k = 0; k < da.bond_mol.size(); ++k) EXPECT_EQ(da.bond_mol[k], db.bond_mol[k]) << "bond slot " << k;
+  EXPECT_EQ(a.effluent().pH, b.effluent().pH);
+  // A save of the start's network is refused by a model that has rebuilt its own.
+  coupler::NetworkChemistry c(ns, start);
+  const std::vector<char> start_bytes = c.save();
+  try {
+    a.load(start_bytes);
+    ADD_FAILURE() << "a start save loaded into a rebuilt model";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("rebuilt"), std::string::npos) << err.what();
   }
 }

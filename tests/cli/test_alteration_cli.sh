@@ -65,11 +65,16 @@ assert float(last["effluent_Ca_molal"]) > 0 and float(last["dissolved_Calcite_mo
 assert float(last["permeability_m2"]) > 0, last["permeability_m2"]
 a = json.load(open(out + "/summary.json"))["alteration"]
 assert a["chemistry"] == "computed" and a["max_conservation_error"] < 1e-9, a["max_conservation_error"]
-for k in ("pores", "permeability_m2", "pore_volumes", "mass_balance_relative_error"):
+for k in ("pores", "permeability_m2", "pore_volumes", "mass_balance_relative_error", "rebuilds",
+          "last_rebuild_reason", "rebuild_water_change_kg"):
     assert k in a["network"], k
 assert a["network"]["mass_balance_relative_error"] < 1e-9
 assert "Calcite" in a["unbooked_mol"] and set(a["time_s"]) == {"chemistry", "relax", "network_update"}
 PY
+# A rebuild threshold out of range is refused, located.
+"$exe" run "$root/inputs/examples/computed_oedometric.yaml" --check --set network.rebuild.displacement=-1 > /dev/null 2> "$out/err.txt"; rc=$?
+[ $rc -eq 2 ] || fail "negative rebuild displacement: exit $rc"
+grep -q "displacement" "$out/err.txt" || fail "rebuild displacement message: $(cat "$out/err.txt")"
 # A prescribed-only key under computed chemistry is refused, located.
 "$exe" run "$root/inputs/examples/computed_oedometric.yaml" --check --set prescribed.bond_area_rate=0.1/s > /dev/null 2> "$out/err.txt"; rc=$?
 [ $rc -eq 2 ] || fail "prescribed key under computed: exit $rc"

@@ -85,29 +85,38 @@ echo "SIGKILL: equal to the uninterrupted run"
 # alteration with computed (pore-network reactive transport) chemistry: stopped by --time-limit
 # through the coupled steps and both series, resumed on 1 and 2 threads. summary.json's
 # alteration.time_s (wall-clock costs) is left out of the comparison. The computed run is cut to
-# 10 s of alteration (7 coupled steps of about 1 s of chemistry each).
-for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedometric 1s alteration.duration=10s"; do
-  read -r ex limit extra <<< "$case"
+# 10 s of alteration (7 coupled steps of about 1 s of chemistry each); its second case rebuilds the
+# pore network at every coupled step (any grain motion triggers it), so that stops fall after
+# rebuilds and the checkpoint's rebuilt network (format 3) is what the resumes continue from.
+for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedometric 1s alteration.duration=10s" \
+            "computed_oedometric:rebuilt 1s alteration.duration=10s network.rebuild.displacement=1e-6"; do
+  read -r name limit extra <<< "$case"
+  ex=${name%%:*}
+  [ "$name" != "$ex" ] && { tag=${name#*:}; name="${ex}_$tag"; }
   set_args=(--set output.plot=false)
-  [ -n "$extra" ] && set_args+=(--set "$extra")
-  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_ref" -q "${set_args[@]}" || fail "$ex reference"
-  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${ex}_cut" -q "${set_args[@]}" --time-limit $limit
-  rc=$?; [ $rc = 5 ] || fail "$ex --time-limit: exit $rc"
+  for s in $extra; do set_args+=(--set "$s"); done
+  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${name}_ref" -q "${set_args[@]}" || fail "$name reference"
+  "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${name}_cut" -q "${set_args[@]}" --time-limit $limit
+  rc=$?; [ $rc = 5 ] || fail "$name --time-limit: exit $rc"
   n=1
   for i in $(seq 1 60); do
-    "$exe" run --resume "$out/${ex}_cut" -q -j $((1 + i % 2)) --time-limit $limit 2> /dev/null; rc=$?
+    "$exe" run --resume "$out/${name}_cut" -q -j $((1 + i % 2)) --time-limit $limit 2> /dev/null; rc=$?
     [ $rc = 0 ] && break
-    [ $rc = 5 ] || fail "$ex resume $i: exit $rc"
+    [ $rc = 5 ] || fail "$name resume $i: exit $rc"
     n=$((n + 1))
   done
-  [ $rc = 0 ] || fail "$ex did not finish in 60 resumes"
-  [ $n -ge 2 ] || fail "$ex: only $n stop"
+  [ $rc = 0 ] || fail "$name did not finish in 60 resumes"
+  [ $n -ge 2 ] || fail "$name: only $n stop"
   # The two prescribed examples build their samples for longer than the limit: stops fall in the build.
   if [ "$ex" != computed_oedometric ]; then
-    grep -q "resumed from .*: the sample build" "$out/${ex}_cut/run.log" || fail "$ex: no stop fell in the sample build"
+    grep -q "resumed from .*: the sample build" "$out/${name}_cut/run.log" || fail "$name: no stop fell in the sample build"
   fi
-  $py "$src/tests/cli/compare_runs.py" "$out/${ex}_ref" "$out/${ex}_cut" time_s || fail "$ex resumed differs"
-  echo "$ex: $n stops, equal to the uninterrupted run"
+  $py "$src/tests/cli/compare_runs.py" "$out/${name}_ref" "$out/${name}_cut" time_s || fail "$name resumed differs"
+  if [ "$name" = computed_oedometric_rebuilt ]; then
+    $py -c "import json, sys; n = json.load(open(sys.argv[1]))['alteration']['network']['rebuilds']; assert n >= 3, n" \
+      "$out/${name}_ref/summary.json" || fail "$name: the network was not rebuilt"
+  fi
+  echo "$name: $n stops, equal to the uninterrupted run"
 done
 
 # 3c. `reactdem sample` checkpoints its build too: stopped by --time-limit, resumed on 1 and 2

@@ -478,9 +478,9 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["network"]["last_rebuild_reason"] = net->last_rebuild_reason();
     summary["alteration"]["network"]["rebuild_water_change_kg"] = net->rebuild_water_change_kg();
     summary["alteration"]["network"]["pores_without_reactions"] = net->network().tiny_pores;
-    long continuations = 0;
-    for (std::size_t q = 0; q < net->transport().cells(); ++q) continuations += net->transport().cell(q).stats().continuations;
-    summary["alteration"]["network"]["cvode_continuations"] = continuations;
+    const chem::BatchStats st = net->integration();
+    summary["alteration"]["network"]["cvode_continuations"] = st.continuations;
+    summary["alteration"]["network"]["integration"] = integration_json(st);
     summary["alteration"]["unbooked_mol"] = unbooked;
   }
   if (sc.then_triaxial) {

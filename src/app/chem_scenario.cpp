@@ -452,6 +452,24 @@ io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {
   return table;
 }
 
+nlohmann::json integration_json(const chem::BatchStats& st) {
+  nlohmann::json j{{"cvode_steps", st.steps},
+                   {"rhs_evaluations", st.rhs_evals + st.rhs_evals_jacobian},
+                   {"jacobian_evaluations", st.jacobian_evals},
+                   {"error_test_failures", st.error_test_failures},
+                   {"convergence_failures", st.convergence_failures},
+                   {"speciation_solves", st.speciations},
+                   {"speciation_newton_iterations", st.speciation_iterations},
+                   {"cpu_integration_s", st.cpu_integration_s},
+                   {"cpu_per_rhs_us", 1e6 * st.cpu_integration_s / static_cast<double>(std::max<long>(st.speciations, 1))}};
+  if (st.advances > 0) {
+    j["cell_steps"] = st.advances;
+    j["cvode_steps_per_cell_step"] = static_cast<double>(st.steps) / static_cast<double>(st.advances);
+    j["speciations_per_cell_step"] = static_cast<double>(st.speciations) / static_cast<double>(st.advances);
+  }
+  return j;
+}
+
 nlohmann::json run_batch_scenario(const RunOptions& opt) {
   auto doc = load_scenario(opt);
   BatchScenario sc = parse_batch_scenario(*doc);
@@ -504,7 +522,6 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
                       {"saturation_index_final", res.records.back().si[p.minerals[m].phase]}};
     minerals.push_back(mj);
   }
-  const long nrhs = res.stats.rhs_evals + res.stats.rhs_evals_jacobian;
   nlohmann::json summary{
       {"scenario", "batch"},
       {"initial_solution", solution_json(sys, res.records.front().state)},
@@ -517,14 +534,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
       {"final_solution", solution_json(sys, res.records.back().state)},
       {"minerals", minerals},
       {"conservation", {{"max_relative_element_error", cons}, {"max_relative_charge_imbalance", charge}}},
-      {"integration",
-       {{"cvode_steps", res.stats.steps},
-        {"rhs_evaluations", nrhs},
-        {"jacobian_evaluations", res.stats.jacobian_evals},
-        {"speciation_solves", res.stats.speciations},
-        {"speciation_newton_iterations", res.stats.speciation_iterations},
-        {"cpu_integration_s", res.stats.cpu_integration_s},
-        {"cpu_per_rhs_us", 1e6 * res.stats.cpu_integration_s / std::max<long>(res.stats.speciations, 1)}}},
+      {"integration", integration_json(res.stats)},
       {"activity_model", to_string(sys.activity)},
       {"redox", sys.electron >= 0},
       {"database", sc.chem->database_file},

@@ -91,6 +91,11 @@ chem::BatchResult solve_batch(BatchScenario& sc, const chem::Brine& brine);
 /// The `kinetics` history of a batch result (t_s, pH, <element>_molal, SI_, dissolved_, rate_, ...).
 io::Table kinetics_table(const BatchScenario& sc, const chem::BatchResult& res);
 /// Runs a batch scenario; returns the summary (also in OUT/summary.json).
+/// The integration counters of one cell or of many summed (summary.json `integration`):
+/// cvode_steps, rhs_evaluations (with the Jacobian's), jacobian_evaluations, speciation_solves,
+/// speciation_newton_iterations, cpu_integration_s, cpu_per_rhs_us, and for kinetic cells
+/// cell_steps (calls of advance), cvode_steps_per_cell_step, speciations_per_cell_step.
+nlohmann::json integration_json(const chem::BatchStats& stats);
 nlohmann::json run_batch_scenario(const RunOptions& opt);
 
 struct BrineCommand {

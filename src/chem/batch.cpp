@@ -250,6 +250,10 @@ struct Cvode {
     s.rhs_evals_jacobian += v * n;
     CVodeGetNumNonlinSolvIters(mem, &v);
     s.newton_iters += v;
+    CVodeGetNumErrTestFails(mem, &v);
+    s.error_test_failures += v;
+    CVodeGetNumNonlinSolvConvFails(mem, &v);
+    s.convergence_failures += v;
   }
 };
 }  // namespace
@@ -275,10 +279,27 @@ KineticCell::KineticCell(const BatchProblem& problem) {
 }
 KineticCell::~KineticCell() = default;
 
+BatchStats& BatchStats::operator+=(const BatchStats& o) {
+  steps += o.steps;
+  rhs_evals += o.rhs_evals;
+  rhs_evals_jacobian += o.rhs_evals_jacobian;
+  jacobian_evals += o.jacobian_evals;
+  newton_iters += o.newton_iters;
+  speciations += o.speciations;
+  speciation_iterations += o.speciation_iterations;
+  cpu_integration_s += o.cpu_integration_s;
+  continuations += o.continuations;
+  advances += o.advances;
+  error_test_failures += o.error_test_failures;
+  convergence_failures += o.convergence_failures;
+  return *this;
+}
+
 const Eigen::VectorXd& KineticCell::advance(double dt) {
   Impl& m = *impl_;
   const int n = static_cast<int>(m.p.reactions.size());
   if (n == 0) return m.step;
+  ++m.stats.advances;
   m.rhs.load(m.p.initial);
   for (int k = 0; k < n; ++k) NV_Ith_S(m.cv->y, k) = 0.0;
   check(CVodeReInit(m.cv->mem, 0.0, m.cv->y), "CVodeReInit");

@@ -111,6 +111,9 @@ struct BatchStats {
        speciation_iterations = 0;
   double cpu_integration_s = 0;  ///< CPU seconds inside CVode()
   long continuations = 0;        ///< kinetic cells: times CVODE reached max_steps and was called again
+  long advances = 0;             ///< kinetic cells: calls of advance() with reactions (one per step)
+  long error_test_failures = 0, convergence_failures = 0;  ///< CVODE's rejected steps, by cause
+  BatchStats& operator+=(const BatchStats& o);
 };
 
 struct BatchResult {

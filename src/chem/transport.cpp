@@ -181,6 +181,12 @@ Eigen::VectorXd ReactiveTransport::amounts(std::size_t i) const {
   return u;
 }
 
+BatchStats ReactiveTransport::stats() const {
+  BatchStats s;
+  for (const auto& c : cells_) s += c->stats();
+  return s;
+}
+
 double ReactiveTransport::outflow_water_rate() const {
   double q = 0;
   for (const auto& [c, r] : p_.graph.outflow) q += r;

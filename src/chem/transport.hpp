@@ -94,6 +94,8 @@ class ReactiveTransport {
   double water_stored_kg() const;
   double cell_water_kg(std::size_t i) const { return water_[i]; }  ///< cell i's free water (kg)
   const TransportTotals& balance() const { return bal_; }
+  /// The integration counters of every cell, summed in cell order.
+  BatchStats stats() const;
   int last_advection_substeps() const { return nadv_; }
   int last_dispersion_substeps() const { return ndisp_; }
   /// New rates on the same connections (the flow changed: cement dissolved): `g`'s flow, exchange,

@@ -68,6 +68,7 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
 
 void NetworkChemistry::rebuild(const dem::DemEngine& engine) {
   balance_before_ = balance_error();
+  stats_before_ = integration();
   // The new network of the engine as it is; each new pore takes its nearest old pore's solution
   // per kg of free water, for its own water (the header comment states what this conserves).
   const pore::Packing fresh = packing_from_engine(engine);
@@ -103,6 +104,12 @@ void NetworkChemistry::rebuild(const dem::DemEngine& engine) {
 }
 
 double NetworkChemistry::balance_error() const { return std::fmax(balance_before_, rt_->balance().relative_error()); }
+
+chem::BatchStats NetworkChemistry::integration() const {
+  chem::BatchStats s = stats_before_;
+  s += rt_->stats();
+  return s;
+}
 
 NetworkChemistry::~NetworkChemistry() = default;
 
@@ -353,6 +360,7 @@ template <class A, class Self> void NetworkChemistry::io_state(A& a, Self& self)
   if constexpr (A::reading)
     if (self.solute_change_.size() != nbasis) a.fail("rebuild.solute_change", "a list of another length than the components");
   a.io("rebuild.balance_before", self.balance_before_);
+  a.io("rebuild.stats_before", self.stats_before_);
   a.io("rebuild.reason", self.last_rebuild_reason_);
   const Eigen::Index nb = self.packing_.bond_radius.size();
   a.io("packing.bond_radius", self.packing_.bond_radius);

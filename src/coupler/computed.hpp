@@ -109,6 +109,8 @@ class NetworkChemistry final : public ChemistryModel {
   /// The worst relative mass-balance error of the transports of this run (each rebuild starts a
   /// new one; chem::TransportTotals::relative_error).
   double balance_error() const;
+  /// The kinetic cells' integration counters over the run (every transport since the start).
+  chem::BatchStats integration() const;
 
  private:
   template <class A, class Self> static void io_state(A& a, Self& self);  // save / load (computed.cpp)
@@ -128,6 +130,7 @@ class NetworkChemistry final : public ChemistryModel {
   long rebuilds_ = 0;
   Eigen::VectorXd built_bond_radius_;  ///< m, the bond radii of the last build
   double water_change_ = 0, balance_before_ = 0;
+  chem::BatchStats stats_before_;  ///< of the transports the rebuilds replaced
   Eigen::VectorXd solute_change_;
   std::string last_rebuild_reason_;
 };

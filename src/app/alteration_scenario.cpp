@@ -122,7 +122,7 @@ AlterationScenario parse_alteration_scenario(ConfigDocument& doc) {
         n.diffusion = t.number("diffusion_coefficient", 0.0, Range::between(0.0, 1e-6));  // m2/s
         n.max_step_pore_volumes = t.number("max_step_pore_volumes", coupler::NetworkChemistrySpec{}.max_step_pore_volumes,
                                            Range::positive());
-        n.strang = t.choice("split", {"lie", "strang"}, "lie") == "strang";
+        n.split = parse_split(t, "lie");
         t.finish();
       }
       n.surfaces = resolve_surfaces(sc.surface_keys, sc.base.dem.minerals, sc.kin);

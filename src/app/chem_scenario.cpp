@@ -452,6 +452,12 @@ io::Table kinetics_table(const BatchScenario& sc, const BatchResult& res) {
   return table;
 }
 
+chem::Split parse_split(ConfigNode& transport, const std::string& fallback) {
+  const std::vector<std::string>& names = chem::split_names();
+  const std::string name = transport.choice("split", names, fallback);
+  return static_cast<chem::Split>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
 nlohmann::json integration_json(const chem::BatchStats& st) {
   nlohmann::json j{{"cvode_steps", st.steps},
                    {"rhs_evaluations", st.rhs_evals + st.rhs_evals_jacobian},

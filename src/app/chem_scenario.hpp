@@ -23,6 +23,7 @@
 #include "app/scenario.hpp"
 #include "chem/batch.hpp"
 #include "chem/brine.hpp"
+#include "chem/transport.hpp"
 #include "io/table.hpp"
 
 namespace rd::app {
@@ -82,6 +83,8 @@ struct SolutionColumns {
 };
 /// Reads a brine recipe section.
 chem::BrineRecipe read_brine(ConfigNode b);
+/// The key `split` of a transport section: one of chem::split_names(), `fallback` when absent.
+chem::Split parse_split(ConfigNode& transport, const std::string& fallback);
 /// Reads and validates every key of a batch scenario (builds the chemical system).
 BatchScenario parse_batch_scenario(ConfigDocument& doc);
 /// Makes the brine of a parsed batch scenario, puts it in the problem and integrates the batch.

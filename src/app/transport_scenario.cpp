@@ -92,7 +92,8 @@ struct TransportScenario {
   std::vector<SurfaceKey> surfaces;
   // both
   double dispersivity = 0, diffusion = 0;
-  bool strang = true, plot = true;
+  chem::Split split = chem::Split::strang;
+  bool plot = true;
   std::vector<double> profiles_at;  ///< s: profiles are also written at the end
   int profile_slabs = 20;           ///< sample: slabs along the flow axis
 };
@@ -142,7 +143,7 @@ TransportScenario parse(ConfigDocument& doc) {
     }
     sc.dispersivity = t.quantity("dispersivity", Dim::length, 0.0, Range::non_negative());
     sc.diffusion = t.number("diffusion_coefficient", 0.0, Range::between(0.0, 1e-6));  // m2/s
-    sc.strang = t.choice("split", {"strang", "lie"}, "strang") == "strang";
+    sc.split = parse_split(t, "strang");
     t.finish();
   }
   {
@@ -250,7 +251,7 @@ nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const 
   std::sort(pending.begin(), pending.end());
   const auto cpu0 = std::clock();
   for (int s = 1; s <= sc.shifts; ++s) {
-    rt.step(sc.time_per_shift, sc.strang);
+    rt.step(sc.time_per_shift, sc.split);
     if (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) {
       add_profiles();
       while (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) pending.erase(pending.begin());
@@ -353,7 +354,7 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
   std::sort(pending.begin(), pending.end());
   const auto cpu0 = std::clock();
   for (int s = 1; s <= sc.steps; ++s) {
-    rt.step(dt, sc.strang);
+    rt.step(dt, sc.split);
     if (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) {
       add_profiles();
       while (!pending.empty() && rt.time() >= pending.front() * (1 - 1e-12)) pending.erase(pending.begin());
@@ -491,7 +492,7 @@ nlohmann::json run_transport_scenario(const RunOptions& opt) {
   };
   nlohmann::json summary = sc.kind == "chain" ? run_chain(sc, inlet, init, sink, opt.quiet) : run_sample(sc, inlet, init, out, opt);
   summary["scenario"] = "transport";
-  summary["split"] = sc.strang ? "strang" : "lie";
+  summary["split"] = chem::split_names()[static_cast<std::size_t>(sc.split)];
   summary["run"] = {{"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
   out.write(true);
   out.write_summary(summary);

@@ -6,7 +6,7 @@
 //   network: {kind: chain, cells: 20, length: 1 cm (per cell), water_per_cell: 1 kg}
 //   transport: {time_per_shift: 60 s, shifts: 100, dispersivity: 2 mm,
 //               diffusion_coefficient: 1e-9 (m2/s), correct_dispersion: true,
-//               inlet_dispersion: true, split: strang | lie}
+//               inlet_dispersion: true, split: strang | lie | source}
 //   output: {plot: true}
 // Outputs: summary.json (effluent plateau, breakthrough, dissolved moles per mineral, the
 // mass-balance error, cost per cell-step), run.h5 (config, provenance, histories), histories/

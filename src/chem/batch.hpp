@@ -138,7 +138,10 @@ class KineticCell {
 
   /// Integrates over dt (s); returns the moles reacted per reaction in this step (dissolution > 0).
   /// Throws ModelError naming the time when CVODE fails.
-  const Eigen::VectorXd& advance(double dt);
+  /// With `source` (per second: the totals of every component, the H2O component, the charge;
+  /// n_basis + 2 entries), the solution gains source x t during the step while it reacts (the
+  /// transport of a step spread over it: ReactiveTransport's Split::source) and source x dt in all.
+  const Eigen::VectorXd& advance(double dt, const Eigen::VectorXd* source = nullptr);
   /// The solution the next step starts from (totals per component, water, charge).
   const SpeciationInput& solution() const;
   void set_solution(const Eigen::VectorXd& totals, double water_moles, double charge);

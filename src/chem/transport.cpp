@@ -289,15 +289,40 @@ void ReactiveTransport::transport(double dt) {
   }
 }
 
-void ReactiveTransport::step(double dt, bool strang) {
+const std::vector<std::string>& split_names() {
+  static const std::vector<std::string> names{"lie", "strang", "source"};
+  return names;
+}
+
+void ReactiveTransport::step(double dt, Split split) {
   if (!(dt > 0)) throw ModelError(fmt::format("reactive transport: step {} s is not positive", dt));
-  if (strang) {
-    react(0.5 * dt);
-    transport(dt);
-    react(0.5 * dt);
-  } else {
-    transport(dt);
-    react(dt);
+  switch (split) {
+    case Split::strang:
+      react(0.5 * dt);
+      transport(dt);
+      react(0.5 * dt);
+      break;
+    case Split::lie:
+      transport(dt);
+      react(dt);
+      break;
+    case Split::source: {
+      // Each reacting cell's amounts before the transport; after it, the difference over dt is the
+      // cell's source and the cell goes back to where it was, to react and receive it together.
+      const std::size_t nc = cells_.size();
+      const int nb = p_.sys->n_basis();
+      std::vector<Eigen::VectorXd> before(nc), sources(nc);
+      for (std::size_t i = 0; i < nc; ++i)
+        if (!p_.cells[i].reactions.empty()) before[i] = amounts(i).head(nb + 2);
+      transport(dt);
+      for (std::size_t i = 0; i < nc; ++i) {
+        if (before[i].size() == 0) continue;
+        sources[i] = (amounts(i).head(nb + 2) - before[i]) / dt;
+        cells_[i]->set_solution(before[i].head(nb), before[i][nb], before[i][nb + 1]);
+      }
+      react(dt, &sources);
+      break;
+    }
   }
   t_ += dt;
 }
@@ -401,7 +426,7 @@ template <class A, class Self> void ReactiveTransport::io_state(A& a, Self& self
 void ReactiveTransport::save(ArchiveWriter& a) const { io_state(a, *this); }
 void ReactiveTransport::load(ArchiveReader& a) { io_state(a, *this); }
 
-void ReactiveTransport::react(double dt) {
+void ReactiveTransport::react(double dt, const std::vector<Eigen::VectorXd>* sources) {
   const std::size_t nc = cells_.size();
   const int nb = p_.sys->n_basis();
   std::vector<std::string> errors(nc);
@@ -410,8 +435,11 @@ void ReactiveTransport::react(double dt) {
   for (std::size_t i = 0; i < nc; ++i) {
     try {
       if (p_.cells[i].reactions.empty()) continue;
-      const Eigen::VectorXd before = cells_[i]->solution().totals;
-      const Eigen::VectorXd& s = cells_[i]->advance(dt);
+      const Eigen::VectorXd* src = sources && (*sources)[i].size() > 0 ? &(*sources)[i] : nullptr;
+      // What the cell holds without the reactions at the end of the step (its source included).
+      Eigen::VectorXd before = cells_[i]->solution().totals;
+      if (src) before += dt * src->head(nb);
+      const Eigen::VectorXd& s = cells_[i]->advance(dt, src);
       water_[i] = cells_[i]->state().water_kg;
       reacted_[i] += s;
       for (std::size_t k = 0; k < p_.cells[i].reactions.size(); ++k) moved[i] += p_.cells[i].reactions[k].nu * s[static_cast<Eigen::Index>(k)];

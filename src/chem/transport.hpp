@@ -20,11 +20,26 @@
 #pragma once
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "chem/batch.hpp"
 
 namespace rd::chem {
+
+/// How a coupling step splits transport and reactions (ReactiveTransport::step).
+enum class Split {
+  lie,     ///< transport over dt, then reactions over dt (first order in dt)
+  strang,  ///< reactions over dt/2, transport over dt, reactions over dt/2 (second order)
+  /// The transport over dt is computed first and handed to every reacting cell as a constant
+  /// source of its amounts while it reacts over dt (the sequential non-iterative approach with the
+  /// transport as a source term; e.g. Yeh & Tripathi 1989 on the splitting of reactive transport):
+  /// the end state holds the same transported amounts plus what reacted, as Lie's, but a cell never
+  /// reacts as a closed batch of fresh inflow, so no relaxation from it is resolved every step.
+  source,
+};
+/// The scenario names of Split ("lie", "strang", "source"), in that order.
+const std::vector<std::string>& split_names();
 
 struct TransportGraph {
   std::vector<int> a, b;          ///< connections between cells
@@ -79,8 +94,9 @@ class ReactiveTransport {
   ~ReactiveTransport();
   /// One coupling step of dt seconds. Lie: transport (advection, dispersion) then reactions over
   /// dt. Strang: reactions over dt/2, transport, reactions over dt/2 (second order in dt; as
-  /// PHREEQC's TRANSPORT, whose shift falls in the middle of each time step's reactions).
-  void step(double dt, bool strang = false);
+  /// PHREEQC's TRANSPORT, whose shift falls in the middle of each time step's reactions). Source:
+  /// the transport's change of every reacting cell spread over the reactions' dt (Split::source).
+  void step(double dt, Split split = Split::lie);
   double time() const { return t_; }
   std::size_t cells() const { return cells_.size(); }
   KineticCell& cell(std::size_t i) { return *cells_[i]; }
@@ -114,7 +130,9 @@ class ReactiveTransport {
   void transport_implicit(double dt);
   void factorise(double dt, const std::vector<double>& water);
   template <class A, class Self> static void io_state(A& a, Self& self);  // save / load (transport.cpp)
-  void react(double dt);
+  // Reactions over dt; with `sources` (per cell, per second: Split::source) each cell gains its
+  // source while it reacts.
+  void react(double dt, const std::vector<Eigen::VectorXd>* sources = nullptr);
   Eigen::VectorXd amounts(std::size_t i) const;  // (totals[0..nb), H2O component, charge, free water kg)
   TransportProblem p_;
   std::vector<std::unique_ptr<KineticCell>> cells_;

@@ -114,7 +114,7 @@ chem::BatchStats NetworkChemistry::integration() const {
 NetworkChemistry::~NetworkChemistry() = default;
 
 Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) {
-  rt_->step(dt, spec_.strang);
+  rt_->step(dt, spec_.split);
   const SurfaceBooking book = book_dissolution(nt_, *rt_, packing_.bonds(), packing_.grains(), &reacted_before_);
   reacted_before_ = rt_->reacted();
   const auto& P = engine.particles();

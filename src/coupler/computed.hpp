@@ -29,7 +29,8 @@
 //   from a later engine is refused by load (its network does not have the saved one's size) or
 //   would differ, so the run keeps that engine's image.
 // The step is bounded by max_step_pore_volumes pore volumes of flow (see there); Lie splitting by
-// default, Strang as an option (NetworkChemistrySpec::strang, scenario key transport.split).
+// default, Strang or the transport as a source as options (NetworkChemistrySpec::split, scenario
+// key transport.split).
 // A bond can be booked more than its ring still holds within one step (its pores' dissolution is
 // shared by area, its amount by volume); the excess is capped at what it holds and reported as
 // unbooked moles, per mineral.
@@ -69,9 +70,10 @@ struct NetworkChemistrySpec {
   /// reactions closed for the step: with steps much longer than the residence time every pore
   /// saturates once per step and the dissolution follows the step count, not the time.
   double max_step_pore_volumes = 0.1;
-  /// Strang splitting of each reactive-transport step (reactions dt/2, transport dt, reactions
-  /// dt/2; second order in dt, two reaction solves per step) instead of Lie (transport, reactions).
-  bool strang = false;
+  /// The split of each reactive-transport step (chem::Split): Lie (transport, reactions), Strang
+  /// (reactions dt/2, transport dt, reactions dt/2: two reaction solves per step) or the transport
+  /// as a source during the reactions.
+  chem::Split split = chem::Split::lie;
   NetworkRebuild rebuild;
 };
 

@@ -363,9 +363,10 @@ namespace {
 
 /// CO2-saturated 1 molal NaCl flowing into calcite-equilibrated brine (0.1 atm CO2), Palandri &
 /// Kharaka calcite on the calcite bonds; 1 kPa across a 0.5 mm box.
-coupler::NetworkChemistrySpec calcite_network(const chem::ChemicalSystem& sys, double max_step_pv, bool strang = false) {
+coupler::NetworkChemistrySpec calcite_network(const chem::ChemicalSystem& sys, double max_step_pv,
+                                             chem::Split split = chem::Split::lie) {
   coupler::NetworkChemistrySpec n;
-  n.strang = strang;
+  n.split = split;
   chem::BrineRecipe in;
   in.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
   in.co2_saturated = true;
@@ -389,13 +390,15 @@ coupler::NetworkChemistrySpec calcite_network(const chem::ChemicalSystem& sys, d
 struct ComputedRun {
   coupler::AlterationResult res;
   double reacted = 0, unbooked = 0, balance = 0, pv_time = 0;
+  double cvode_steps_per_cell_step = 0;
 };
 
-ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, double max_step_pv, bool strang = false) {
+ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, double max_step_pv,
+                         chem::Split split = chem::Split::lie) {
   DemEngine e = sample(11);
   auto a = oedometric(duration, 0.3);
   a.dt_initial = duration;  // every step at the chemistry's bound, max_step_pv pore volumes
-  const coupler::NetworkChemistrySpec ns = calcite_network(sys, max_step_pv, strang);
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, max_step_pv, split);
   std::unique_ptr<coupler::ChemistryModel> kept;
   ComputedRun out;
   out.res = coupler::run_alteration(
@@ -405,6 +408,8 @@ ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, doubl
   out.unbooked = net.unbooked_mol()[1];
   out.balance = net.transport().balance().relative_error();
   out.pv_time = net.pore_volume_time();
+  const chem::BatchStats st = net.integration();
+  out.cvode_steps_per_cell_step = static_cast<double>(st.steps) / static_cast<double>(st.advances);
   return out;
 }
 
@@ -479,7 +484,7 @@ TEST(ComputedAlteration, StrangAndLieDifferFarLessThanHalvingTheStep) {
   // equilibrium from the first half-step (it failed in CVODE before the extents' tolerance floor).
   const chem::ChemicalSystem sys = test::builtin_system();
   const double lie = computed_run(sys, 10.0, 0.2).res.rows.back().dissolved_mol[1];
-  const double strang = computed_run(sys, 10.0, 0.2, true).res.rows.back().dissolved_mol[1];
+  const double strang = computed_run(sys, 10.0, 0.2, chem::Split::strang).res.rows.back().dissolved_mol[1];
   const double halved = computed_run(sys, 10.0, 0.1).res.rows.back().dissolved_mol[1];
   std::cout << "lie " << lie << ", strang " << strang << ", lie at half the step " << halved << "\n";
   ASSERT_GT(lie, 0.0);
@@ -687,4 +692,34 @@ TEST(NetworkRebuild, TheThresholdsSayWhenAndASaveAfterARebuildLoadsBitForBit) {
   } catch (const InputError& err) {
     EXPECT_NE(std::string(err.what()).find("rebuilt"), std::string::npos) << err.what();
   }
+}
+
+TEST(ComputedAlteration, TheSourceSplitConvergesToLiesLimitWithFewerSteps) {
+  // Split::source hands each pore the step's transport as a constant source while it reacts. It
+  // is first order in the step, as Lie is (the backward-Euler transport's error, the same in both,
+  // dominates): over 10 s at 0.4, 0.2 and 0.1 pore volumes per step each halving must change the
+  // dissolved moles less than the one before, by at least 1.5x (first order gives 2x), and the
+  // Richardson limits 2 n(0.1) - n(0.2) of the two splits must agree within 2 % (measured 1.1 %:
+  // the extrapolation keeps the second-order remainder, which Lie's ratio of 1.86 instead of 2
+  // puts near 0.5 % of the moles). The source split never integrates a closed pore's relaxation
+  // from fresh inflow, so its CVODE steps per pore-step (a deterministic count, not a time) must
+  // stay well below Lie's: asserted below 0.7x (measured 92 against 171 here).
+  const chem::ChemicalSystem sys = test::builtin_system();
+  std::vector<ComputedRun> src;
+  for (double pv : {0.4, 0.2, 0.1}) src.push_back(computed_run(sys, 10.0, pv, chem::Split::source));
+  std::vector<ComputedRun> lie;
+  for (double pv : {0.2, 0.1}) lie.push_back(computed_run(sys, 10.0, pv));
+  auto moles = [](const ComputedRun& r) { return r.res.rows.back().dissolved_mol[1]; };
+  const double s4 = moles(src[0]), s2 = moles(src[1]), s1 = moles(src[2]), l2 = moles(lie[0]), l1 = moles(lie[1]);
+  const double src_limit = 2.0 * s1 - s2, lie_limit = 2.0 * l1 - l2;
+  std::cout << "source " << s4 << ", " << s2 << ", " << s1 << " (limit " << src_limit << "); lie " << l2 << ", " << l1
+            << " (limit " << lie_limit << "); CVODE steps per pore-step lie " << lie[1].cvode_steps_per_cell_step
+            << ", source " << src[2].cvode_steps_per_cell_step << "\n";
+  EXPECT_GT(std::fabs(s2 - s4), 1.5 * std::fabs(s1 - s2));
+  EXPECT_NEAR(src_limit, lie_limit, 0.02 * lie_limit);
+  for (const auto& r : src) {
+    EXPECT_LT(r.balance, 1e-9);
+    EXPECT_LT(r.res.max_conservation_error, 1e-9);
+  }
+  EXPECT_LT(src[2].cvode_steps_per_cell_step, 0.7 * lie[1].cvode_steps_per_cell_step);
 }

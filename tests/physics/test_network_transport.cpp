@@ -55,7 +55,7 @@ TEST(NetworkTransport, CementDissolutionIsBookedPerBondAndConserved) {
   coupler::NetworkTransport nt = coupler::assemble_network_transport(p, {}, fo, kin, {cement}, initial, inlet, 5e-6, 1e-9);
   chem::ReactiveTransport rt(nt.problem);
   const double dt = 0.2 * nt.water_kg / nt.water_rate;  // 0.2 pore volumes per step
-  for (int s = 0; s < 10; ++s) rt.step(dt, false);
+  for (int s = 0; s < 10; ++s) rt.step(dt, chem::Split::lie);
   // The component balance (in - out - reacted - stored) closes to round-off (the implicit
   // transport is in flux form; the LU solve's residual is ~1e-15).
   EXPECT_LT(rt.balance().relative_error(), 1e-10);
@@ -107,7 +107,7 @@ TEST(NetworkTransport, BitIdenticalOnOneAndTwoThreads) {
     const double dt = 0.25 * nt.water_kg / nt.water_rate;
     std::vector<double> ca;
     for (int s = 0; s < 4; ++s) {
-      rt.step(dt, true);
+      rt.step(dt, chem::Split::strang);
       for (std::size_t q = 0; q < rt.cells(); ++q) ca.push_back(rt.cell(q).solution().totals[sys.basis_index("Ca")]);
     }
     runs.push_back(ca);

@@ -211,7 +211,7 @@ TEST(ReactiveTransport, PhreeqcKineticCalciteColumn) {
   std::vector<double> pv{0}, ca{col.initial.input.totals[col.sys.basis_index("Ca")] / col.initial.state.water_kg};
   std::vector<double> ph;
   for (int s = 1; s <= 100; ++s) {
-    rt.step(60.0, true);
+    rt.step(60.0, Split::strang);
     pv.push_back(s / 20.0);
     // Effluent = the last cell after the shift and the reactions, as PHREEQC punches cell 20.
     const SpeciationInput& last = rt.cell(19).solution();
@@ -258,7 +258,7 @@ TEST(ReactiveTransport, BitIdenticalOnOneAndTwoThreads) {
     ReactiveTransport rt(col.problem(20));
     std::vector<double> out;
     for (int s = 0; s < 15; ++s) {
-      rt.step(60.0, true);
+      rt.step(60.0, Split::strang);
       for (std::size_t i = 0; i < rt.cells(); ++i) out.push_back(rt.cell(i).solution().totals[col.sys.basis_index("Ca")]);
     }
     runs.push_back(out);
@@ -279,7 +279,7 @@ TEST(ReactiveTransport, LoadedFromASaveContinuesBitForBit) {
     TransportProblem prob = col.problem(12);
     prob.graph.implicit = implicit;
     auto steps = [&](ReactiveTransport& rt, int from, int to) {
-      for (int s = from; s < to; ++s) rt.step(s % 3 == 2 ? 30.0 : 60.0, !implicit);
+      for (int s = from; s < to; ++s) rt.step(s % 3 == 2 ? 30.0 : 60.0, implicit ? Split::lie : Split::strang);
     };
     ReactiveTransport whole(prob);
     steps(whole, 0, 9);
@@ -383,4 +383,52 @@ TEST(ReactiveTransport, TraceFloorAdditionsAreBookedInTheBalance) {
   // Unbooked, the floor is Fe's whole imbalance (measured 7.3e-5 here, 1.2 on the alteration example).
   EXPECT_GT(std::abs(t.stored[fe] - t.stored0[fe] - t.in[fe] + t.out[fe] - t.reacted[fe]) / scale, 1e-6);
   EXPECT_LT(t.relative_error(), 1e-12);
+}
+
+// Split::source (the step's transport as a constant source while each cell reacts): the books
+// close (inflow - outflow - reacted - stored, 1e-12 relative as for the other splits), the result
+// is the same on 1 and 2 threads, a transport loaded from a save continues bit for bit (the
+// extents' tolerance follows the previous step's extents, which the cell's save holds), and on the
+// shared PHREEQC column it takes fewer CVODE steps per cell-step than Strang (a count, not a time:
+// measured 18.7 against 41.3; asserted below 0.7x).
+TEST(ReactiveTransport, SourceSplitConservesIsThreadIndependentAndResumes) {
+  const Column col;
+  for (bool implicit : {false, true}) {
+    TransportProblem prob = col.problem(12);
+    prob.graph.implicit = implicit;
+    auto run = [&](ReactiveTransport& rt, int from, int to) {
+      for (int s = from; s < to; ++s) rt.step(60.0, Split::source);
+    };
+    std::vector<std::vector<double>> totals;
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      ReactiveTransport rt(prob);
+      run(rt, 0, 9);
+      EXPECT_LT(rt.balance().relative_error(), 1e-12) << implicit;
+      totals.emplace_back();
+      for (std::size_t i = 0; i < rt.cells(); ++i) totals.back().push_back(rt.cell(i).solution().totals[col.sys.basis_index("Ca")]);
+    }
+    omp_set_num_threads(omp_get_num_procs());
+    EXPECT_EQ(totals[0], totals[1]) << implicit;
+    ReactiveTransport first(prob);
+    run(first, 0, 4);
+    rd::ArchiveWriter w;
+    first.save(w);
+    ReactiveTransport resumed(prob);
+    rd::ArchiveReader r(w.out, "transport test", "none");
+    resumed.load(r);
+    r.finish();
+    run(resumed, 4, 9);
+    for (std::size_t i = 0; i < resumed.cells(); ++i)
+      EXPECT_EQ(resumed.cell(i).solution().totals[col.sys.basis_index("Ca")], totals[0][i]) << implicit << " cell " << i;
+  }
+  std::vector<double> per_step;
+  for (Split split : {Split::strang, Split::source}) {
+    ReactiveTransport rt(col.problem(20));
+    for (int s = 0; s < 100; ++s) rt.step(60.0, split);
+    const BatchStats st = rt.stats();
+    per_step.push_back(static_cast<double>(st.steps) / static_cast<double>(st.advances));
+  }
+  std::printf("column CVODE steps per cell-step: strang %.1f, source %.1f\n", per_step[0], per_step[1]);
+  EXPECT_LT(per_step[1], 0.7 * per_step[0]);
 }

@@ -4,10 +4,11 @@
 #   packing): `reactdem permeability --json` on one thread (median of 5) and YADE 2023.02a's
 #   FlowEngine on one core (bench/peers/yade_permeability.py; Debian package yade; skipped with a
 #   note when absent); pores, permeability, time;
-# - the PHREEQC kinetic calcite column (inputs/transport/column_kin.yaml): CPU per cell-step beside
-#   PHREEQC's 2.8 ms (../shared/reference/README.md; PHREEQC is not a Debian package);
+# - the PHREEQC kinetic calcite column (inputs/transport/column_kin.yaml), with its own split
+#   (strang) and with transport.split: source: CPU per cell-step beside PHREEQC's 2.8 ms
+#   (../shared/reference/README.md; PHREEQC is not a Debian package) and the plateau's error;
 # - with --sample-flow: inputs/transport/sample_flow.yaml (builds the 7,900-grain sample, 5 pore
-#   volumes of reactive flow) on 2 threads, with its time breakdown (several minutes).
+#   volumes of reactive flow) on 2 threads, with its time breakdown, in both splits (many minutes).
 # Peak memory from /usr/bin/time when present. Writes bench/results/pore_<date>_<commit>.md.
 # Usage: bench/run_pore_bench.sh [BUILD_DIR] [--sample-flow]
 set -euo pipefail
@@ -24,7 +25,11 @@ if command -v yade > /dev/null; then
   yade -n -x -j1 bench/peers/yade_permeability.py tests/data/packing8000 "$tmp/yade.json" > "$tmp/yade.log" 2>&1 || true
 fi
 "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col" --quiet
-if [[ $SAMPLE_FLOW == 1 ]]; then "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow" --quiet; fi
+"$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_source" --quiet --set transport.split=source
+if [[ $SAMPLE_FLOW == 1 ]]; then
+  "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow" --quiet
+  "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow_source" --quiet --set transport.split=source
+fi
 mem="n/a"
 if [[ -x /usr/bin/time ]]; then
   mem=$( { /usr/bin/time -f "%M" "$EXE" permeability tests/data/packing8000/packing.txt > /dev/null; } 2>&1 | tail -1 )" KB"
@@ -56,14 +61,21 @@ with open(out, "w") as f:
         f.write("| YADE FlowEngine | not run (yade not installed) | |\n")
     f.write(f"| throats, porosity | {r['throats']}, {r['porosity']:.4f} | |\n")
     f.write(f"| peak memory of `reactdem permeability` | {mem} | |\n")
-    f.write(f"| column (20 cells, 100 shifts): CPU per cell-step | {cpu:.3f} ms | PHREEQC 2.8 ms ({2.8 / cpu:.1f}x); target 20x |\n")
-    f.write(f"| column effluent Ca at 5 PV | {col['effluent_final']['Ca_molal']:.6f} mol/kgw | PHREEQC 0.039728 |\n")
-    if os.path.exists(f"{tmp}/sflow/summary.json"):
-        s = json.load(open(f"{tmp}/sflow/summary.json"))
+    for tag in ("col", "col_source"):
+        c = json.load(open(f"{tmp}/{tag}/summary.json"))
+        cc = c["cost"]["cpu_per_cell_step_ms"]
+        ca = c["effluent_final"]["Ca_molal"]
+        f.write(f"| column (20 cells, 100 shifts, split {c['split']}): CPU per cell-step, CVODE steps per cell-step | {cc:.3f} ms, "
+                f"{c['integration']['cvode_steps_per_cell_step']:.1f} | PHREEQC 2.8 ms ({2.8 / cc:.1f}x); target 20x |\n")
+        f.write(f"| column (split {c['split']}): effluent Ca at 5 PV | {ca:.6f} mol/kgw ({100 * (ca / 0.039728 - 1):+.2f} %) | PHREEQC 0.039728 |\n")
+    for tag in ("sflow", "sflow_source"):
+        if not os.path.exists(f"{tmp}/{tag}/summary.json"):
+            continue
+        s = json.load(open(f"{tmp}/{tag}/summary.json"))
         c = s["cost"]
-        f.write(f"| sample_flow: {s['pores']} pores, 5 PV, 2 threads | {s['run']['wall_time_s']:.1f} s wall (sample {c['wall_sample_s']:.1f}, "
+        f.write(f"| sample_flow (split {s['split']}): {s['pores']} pores, 5 PV, 2 threads | {s['run']['wall_time_s']:.1f} s wall (sample {c['wall_sample_s']:.1f}, "
                 f"network+flow {c['wall_network_and_flow_s']:.1f}, cells {c['wall_cells_s']:.1f}, transport+reactions {c['wall_transport_s']:.1f}) | target < 60 s |\n")
-        f.write(f"| sample_flow: permeability, dissolved calcite | {s['permeability_m2']:.4e} m2, {s['dissolved']['dissolved_Calcite_mol']:.4e} mol "
+        f.write(f"| sample_flow (split {s['split']}): permeability, dissolved calcite | {s['permeability_m2']:.4e} m2, {s['dissolved']['dissolved_Calcite_mol']:.4e} mol "
                 f"of {s['minerals_initial']['Calcite_mol']:.4e} | balance {s['mass_balance_relative_error']:.1e} |\n")
 print(open(out).read())
 PY

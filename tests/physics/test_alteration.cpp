@@ -415,6 +415,15 @@ ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, doubl
 
 }  // namespace
 
+namespace {
+// One coupled step of a network model on an engine that does not move: dissolve, accept, sync.
+void coupled_step(coupler::NetworkChemistry& m, const DemEngine& e, double dt) {
+  m.dissolve(e, dt);
+  m.accept();
+  m.sync(e);
+}
+}  // namespace
+
 TEST(ComputedAlteration, MolesTheBrineDissolvedAreTheMolesTheBondsLost) {
   // Every mole the pores' kinetic cells dissolved is booked to a bond (or reported as unbooked when
   // a bond held less), the bonds lost exactly that solid volume (run-time check, 1e-9), and the
@@ -500,11 +509,7 @@ TEST(ComputedAlteration, ModelLoadedFromItsSaveDissolvesTheSameMoles) {
   const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
   coupler::NetworkChemistry a(ns, e);
   const double dt = 0.2 * a.pore_volume_time();
-  for (int s = 0; s < 2; ++s) {
-    a.dissolve(e, dt);
-    a.accept();
-    a.sync(e);
-  }
+  for (int s = 0; s < 2; ++s) coupled_step(a, e, dt);
   const std::vector<char> bytes = a.save();
   coupler::NetworkChemistry b(ns, e);
   b.load(bytes);
@@ -562,11 +567,7 @@ TEST(NetworkRebuild, AnUnchangedPackingKeepsEveryPoresSolution) {
   coupler::NetworkChemistry a(ns, e), b(ns, e);
   const double dt = 0.2 * a.pore_volume_time();
   for (auto* m : {&a, &b})
-    for (int s = 0; s < 2; ++s) {
-      m->dissolve(e, dt);
-      m->accept();
-      m->sync(e);
-    }
+    for (int s = 0; s < 2; ++s) coupled_step(*m, e, dt);
   EXPECT_EQ(a.rebuilds(), 0) << a.last_rebuild_reason();
   EXPECT_EQ(a.rebuild_reason(e), "");
   const std::size_t pores = a.network().net.pores(), throats = a.network().net.throats();
@@ -603,9 +604,7 @@ TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
   const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
   coupler::NetworkChemistry a(ns, e);
   const double dt = 0.2 * a.pore_volume_time();
-  a.dissolve(e, dt);
-  a.accept();
-  a.sync(e);
+  coupled_step(a, e, dt);
   const double pore_before = a.network().net.health.pore_volume;
   const auto& P = e.particles();
   const std::size_t g = interior_grain(e);
@@ -657,9 +656,7 @@ TEST(NetworkRebuild, TheThresholdsSayWhenAndASaveAfterARebuildLoadsBitForBit) {
   const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
   coupler::NetworkChemistry a(ns, e);
   const double dt = 0.2 * a.pore_volume_time();
-  a.dissolve(e, dt);
-  a.accept();
-  a.sync(e);
+  coupled_step(a, e, dt);
   const auto& P = e.particles();
   const double mean_r = P.radius.head(static_cast<Eigen::Index>(P.size())).mean();
   const std::size_t g = interior_grain(e);
@@ -670,9 +667,7 @@ TEST(NetworkRebuild, TheThresholdsSayWhenAndASaveAfterARebuildLoadsBitForBit) {
   EXPECT_NE(a.rebuild_reason(e).find("moved"), std::string::npos) << a.rebuild_reason(e);
   a.sync(e);
   ASSERT_EQ(a.rebuilds(), 1);
-  a.dissolve(e, dt);
-  a.accept();
-  a.sync(e);
+  coupled_step(a, e, dt);
   EXPECT_EQ(a.rebuilds(), 1) << a.last_rebuild_reason();
   const std::vector<char> bytes = a.save();
   coupler::NetworkChemistry b(ns, start);

@@ -268,6 +268,26 @@ TEST(ReactiveTransport, BitIdenticalOnOneAndTwoThreads) {
   for (std::size_t k = 0; k < runs[0].size(); ++k) EXPECT_EQ(runs[0][k], runs[1][k]) << k;
 }
 
+namespace {
+// A transport made from `prob`, run over steps [0, n) by `run`, saved, and loaded into one made
+// afresh from `prob` (what a resumed run does): the loaded one and the saved bytes.
+struct Loaded {
+  std::unique_ptr<ReactiveTransport> rt;
+  std::vector<char> bytes;
+};
+template <class Run> Loaded saved_and_loaded(const TransportProblem& prob, Run&& run, int n) {
+  ReactiveTransport first(prob);
+  run(first, 0, n);
+  rd::ArchiveWriter w;
+  first.save(w);
+  Loaded out{std::make_unique<ReactiveTransport>(prob), w.out};
+  rd::ArchiveReader r(out.bytes, "transport test", "none");
+  out.rt->load(r);
+  r.finish();
+  return out;
+}
+}  // namespace
+
 // A transport saved part-way (ReactiveTransport::save: every cell's solution, minerals and
 // speciation warm start, the balance, the clock, the implicit matrix's step and water) and loaded
 // into a transport made afresh from the same problem continues bit for bit as the uninterrupted
@@ -283,14 +303,9 @@ TEST(ReactiveTransport, LoadedFromASaveContinuesBitForBit) {
     };
     ReactiveTransport whole(prob);
     steps(whole, 0, 9);
-    ReactiveTransport first(prob);
-    steps(first, 0, 4);
-    rd::ArchiveWriter w;
-    first.save(w);
-    ReactiveTransport resumed(prob);
-    rd::ArchiveReader r(w.out, "transport test", "none");
-    resumed.load(r);
-    r.finish();
+    const Loaded loaded = saved_and_loaded(prob, steps, 4);
+    ReactiveTransport& resumed = *loaded.rt;
+    const std::vector<char>& saved = loaded.bytes;
     steps(resumed, 4, 9);
     ASSERT_EQ(resumed.time(), whole.time());
     for (std::size_t i = 0; i < whole.cells(); ++i) {
@@ -311,12 +326,12 @@ TEST(ReactiveTransport, LoadedFromASaveContinuesBitForBit) {
     EXPECT_EQ(whole.water_in_kg(), resumed.water_in_kg());
 
     // A damaged buffer and a transport of another size are refused, naming the field.
-    std::vector<char> cut(w.out.begin(), w.out.begin() + static_cast<std::ptrdiff_t>(w.out.size() / 2));
+    std::vector<char> cut(saved.begin(), saved.begin() + static_cast<std::ptrdiff_t>(saved.size() / 2));
     ReactiveTransport other(prob);
     rd::ArchiveReader rc(cut, "transport test", "none");
     EXPECT_THROW(other.load(rc), rd::InputError);
     ReactiveTransport smaller(col.problem(6));
-    rd::ArchiveReader rs(w.out, "transport test", "none");
+    rd::ArchiveReader rs(saved, "transport test", "none");
     try {
       smaller.load(rs);
       ADD_FAILURE() << "a save of 12 cells loaded into 6";
@@ -410,14 +425,8 @@ TEST(ReactiveTransport, SourceSplitConservesIsThreadIndependentAndResumes) {
     }
     omp_set_num_threads(omp_get_num_procs());
     EXPECT_EQ(totals[0], totals[1]) << implicit;
-    ReactiveTransport first(prob);
-    run(first, 0, 4);
-    rd::ArchiveWriter w;
-    first.save(w);
-    ReactiveTransport resumed(prob);
-    rd::ArchiveReader r(w.out, "transport test", "none");
-    resumed.load(r);
-    r.finish();
+    const Loaded loaded = saved_and_loaded(prob, run, 4);
+    ReactiveTransport& resumed = *loaded.rt;
     run(resumed, 4, 9);
     for (std::size_t i = 0; i < resumed.cells(); ++i)
       EXPECT_EQ(resumed.cell(i).solution().totals[col.sys.basis_index("Ca")], totals[0][i]) << implicit << " cell " << i;

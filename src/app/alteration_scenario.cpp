@@ -480,7 +480,7 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["network"]["pores_without_reactions"] = net->network().tiny_pores;
     const chem::BatchStats st = net->integration();
     summary["alteration"]["network"]["cvode_continuations"] = st.continuations;
-    summary["alteration"]["network"]["integration"] = integration_json(st);
+    summary["alteration"]["network"]["integration"] = integration_json(st, false);
     summary["alteration"]["unbooked_mol"] = unbooked;
   }
   if (sc.then_triaxial) {

@@ -458,16 +458,18 @@ chem::Split parse_split(ConfigNode& transport, const std::string& fallback) {
   return static_cast<chem::Split>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
-nlohmann::json integration_json(const chem::BatchStats& st) {
+nlohmann::json integration_json(const chem::BatchStats& st, bool with_cpu) {
   nlohmann::json j{{"cvode_steps", st.steps},
                    {"rhs_evaluations", st.rhs_evals + st.rhs_evals_jacobian},
                    {"jacobian_evaluations", st.jacobian_evals},
                    {"error_test_failures", st.error_test_failures},
                    {"convergence_failures", st.convergence_failures},
                    {"speciation_solves", st.speciations},
-                   {"speciation_newton_iterations", st.speciation_iterations},
-                   {"cpu_integration_s", st.cpu_integration_s},
-                   {"cpu_per_rhs_us", 1e6 * st.cpu_integration_s / static_cast<double>(std::max<long>(st.speciations, 1))}};
+                   {"speciation_newton_iterations", st.speciation_iterations}};
+  if (with_cpu) {
+    j["cpu_integration_s"] = st.cpu_integration_s;
+    j["cpu_per_rhs_us"] = 1e6 * st.cpu_integration_s / static_cast<double>(std::max<long>(st.speciations, 1));
+  }
   if (st.advances > 0) {
     j["cell_steps"] = st.advances;
     j["cvode_steps_per_cell_step"] = static_cast<double>(st.steps) / static_cast<double>(st.advances);
@@ -540,7 +542,7 @@ nlohmann::json run_batch_scenario(const RunOptions& opt) {
       {"final_solution", solution_json(sys, res.records.back().state)},
       {"minerals", minerals},
       {"conservation", {{"max_relative_element_error", cons}, {"max_relative_charge_imbalance", charge}}},
-      {"integration", integration_json(res.stats)},
+      {"integration", integration_json(res.stats, true)},
       {"activity_model", to_string(sys.activity)},
       {"redox", sys.electron >= 0},
       {"database", sc.chem->database_file},

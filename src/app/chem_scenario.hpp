@@ -95,10 +95,12 @@ chem::BatchResult solve_batch(BatchScenario& sc, const chem::Brine& brine);
 io::Table kinetics_table(const BatchScenario& sc, const chem::BatchResult& res);
 /// Runs a batch scenario; returns the summary (also in OUT/summary.json).
 /// The integration counters of one cell or of many summed (summary.json `integration`):
-/// cvode_steps, rhs_evaluations (with the Jacobian's), jacobian_evaluations, speciation_solves,
-/// speciation_newton_iterations, cpu_integration_s, cpu_per_rhs_us, and for kinetic cells
-/// cell_steps (calls of advance), cvode_steps_per_cell_step, speciations_per_cell_step.
-nlohmann::json integration_json(const chem::BatchStats& stats);
+/// cvode_steps, rhs_evaluations (with the Jacobian's), jacobian_evaluations, error_test_failures,
+/// convergence_failures, speciation_solves, speciation_newton_iterations, for kinetic cells
+/// cell_steps (calls of advance), cvode_steps_per_cell_step, speciations_per_cell_step, and with
+/// `with_cpu` the CPU times cpu_integration_s and cpu_per_rhs_us (left out where a resumed run
+/// must equal the uninterrupted one: the alteration summary).
+nlohmann::json integration_json(const chem::BatchStats& stats, bool with_cpu);
 nlohmann::json run_batch_scenario(const RunOptions& opt);
 
 struct BrineCommand {

@@ -274,7 +274,7 @@ nlohmann::json run_chain(const TransportScenario& sc, const Brine& inlet, const 
           {"mass_balance_relative_error", rt.balance().relative_error()},
           {"advection_substeps", rt.last_advection_substeps()},
           {"dispersion_substeps", rt.last_dispersion_substeps()},
-          {"integration", integration_json(rt.stats())},
+          {"integration", integration_json(rt.stats(), true)},
           {"cost", {{"cpu_s", cpu}, {"cpu_per_cell_step_ms", 1e3 * cpu / (static_cast<double>(sc.shifts) * sc.cells)}}}};
 }
 
@@ -447,7 +447,7 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
           {"minerals_initial", initial_mol},
           {"dissolved", mj},
           {"mass_balance_relative_error", rt.balance().relative_error()},
-          {"integration", integration_json(rt.stats())},
+          {"integration", integration_json(rt.stats(), true)},
           {"cost",
            {{"cpu_s", cpu},
             {"cpu_per_cell_step_ms", reacting ? 1e3 * cpu / (static_cast<double>(sc.steps) * reacting) : 0.0},

@@ -55,7 +55,7 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
     shrunk = std::fmax(shrunk, std::fabs(P.radius[gi] - packing_.radius[k]) / packing_.radius[k]);
   }
   if (held < packing_.grains()) return fmt::format("{} grain(s) left", packing_.grains() - held);
-  const pore::Region now = packing_from_engine(engine).region;
+  const pore::Region now = walls_from_engine(engine).region;  // the walls alone, not a copy of the packing
   if (now.planes.size() != packing_.region.planes.size()) return "the walls changed";
   for (std::size_t w = 0; w < now.planes.size(); ++w)
     moved = std::fmax(moved, std::fabs(now.planes[w].offset - packing_.region.planes[w].offset));

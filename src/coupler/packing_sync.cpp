@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "common/error.hpp"
 
@@ -26,6 +27,14 @@ pore::Packing packing_from_engine(const dem::DemEngine& e) {
   p.mineral_names = e.params().minerals;
   for (auto m : P.mineral) p.grain_mineral.push_back(static_cast<std::int32_t>(m));
   for (auto m : B.cement) p.bond_mineral.push_back(static_cast<std::int32_t>(m));
+  SampleWalls w = walls_from_engine(e);
+  p.box = w.box;
+  p.region = std::move(w.region);
+  return p;
+}
+
+SampleWalls walls_from_engine(const dem::DemEngine& e) {
+  SampleWalls out;
   double zlo = NAN, zhi = NAN;
   pore::Box box;
   int found = 0;
@@ -43,15 +52,15 @@ pore::Packing packing_from_engine(const dem::DemEngine& e) {
   if (const auto* c = e.cylinder()) {
     if (std::isnan(zlo) || std::isnan(zhi)) throw InputError("a cylindrical sample needs its two platens for a pore network");
     const int sides = std::max(48, 4 * c->n_theta);
-    p.region = pore::Region::cylinder(c->cx, c->cy, c->mean_radius(), zlo, zhi, sides);
-    p.box.lo = p.region.lo;
-    p.box.hi = p.region.hi;
+    out.region = pore::Region::cylinder(c->cx, c->cy, c->mean_radius(), zlo, zhi, sides);
+    out.box.lo = out.region.lo;
+    out.box.hi = out.region.hi;
   } else {
     if (found != 6) throw InputError(fmt::format("the sample has {} planar walls and no cylinder: the pore network needs a box or a cylinder", found));
-    p.box = box;
-    p.region = pore::Region::from_box(box);
+    out.box = box;
+    out.region = pore::Region::from_box(box);
   }
-  return p;
+  return out;
 }
 
 }  // namespace rd::coupler

@@ -11,4 +11,11 @@ namespace rd::coupler {
 /// Mineral codes are dem::MineralId values with the engine's mineral table (DemParams::minerals) as names.
 pore::Packing packing_from_engine(const dem::DemEngine& engine);
 
+/// The engine's walls alone, as packing_from_engine gives them (its `box` and `region`).
+struct SampleWalls {
+  pore::Box box;
+  pore::Region region;
+};
+SampleWalls walls_from_engine(const dem::DemEngine& engine);
+
 }  // namespace rd::coupler

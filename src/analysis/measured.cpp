@@ -24,6 +24,10 @@ const std::vector<ColumnSpec> kColumns = {
     {"temperature_K", "K", R::kCondition, 273.15, 573.15, false, "temperature"},
     {"pressure_Pa", "Pa", R::kCondition, 1e3, 1e8, false, "total pressure"},
     {"nacl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "NaCl molality of the brine"},
+    // KCl dissolves to about 4.8 mol/kg at 25 C, Na2SO4 to about 3.5 mol/kg above 32 C (CRC Handbook).
+    {"kcl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "KCl molality of the brine (added to nacl_molal's Cl)"},
+    {"na2so4_molal", "mol/kg", R::kCondition, 0.0, 4.0, false,
+     "Na2SO4 molality of the brine (2 Na and 1 SO4 per mole, added to nacl_molal's Na)"},
     {"confining_stress_Pa", "Pa", R::kCondition, 0.0, 1e9, false, "confining stress sigma_3 of a triaxial test"},
     {"axial_stress_Pa", "Pa", R::kCondition, 0.0, 1e9, false, "axial (vertical) stress held during an alteration"},
     {"co2_molality", "mol/kg", R::kObservable, 0.0, 10.0, true, "dissolved CO2 (total C(4)) per kg water"},
@@ -118,6 +122,15 @@ void check_range(const std::string& file, int line, const ColumnSpec& c, bool si
 }  // namespace
 
 const std::vector<ColumnSpec>& measured_columns() { return kColumns; }
+const std::vector<std::string>& condition_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& c : kColumns)
+      if (c.role == ColumnRole::kCondition) v.emplace_back(c.name);
+    return v;
+  }();
+  return names;
+}
 const std::vector<std::string>& measured_kinds() { return kKinds; }
 
 const ColumnSpec* find_column(const std::string& name) {

@@ -27,6 +27,8 @@ struct ColumnSpec {
 
 /// The known columns (conditions, observables, time). `sigma_<name>` is accepted for every observable.
 const std::vector<ColumnSpec>& measured_columns();
+/// The names of the condition columns, in measured_columns()' order.
+const std::vector<std::string>& condition_names();
 /// The spec of a column name, or null.
 const ColumnSpec* find_column(const std::string& name);
 /// Every data kind a study may name (whether or not the diagnosis drives it yet).

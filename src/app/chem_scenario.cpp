@@ -570,7 +570,9 @@ nlohmann::json brine_report(const BrineCommand& c) {
   if (!(c.nacl >= 0 && c.nacl <= 6)) throw InputError(fmt::format("--nacl: {:g} mol/kg is outside 0-6", c.nacl));
   if (c.ph && !(*c.ph >= -2 && *c.ph <= 16)) throw InputError(fmt::format("--ph: {:g} is outside -2 to 16", *c.ph));
   // The recipe: --nacl, then every --molality EL=VALUE (the same bounds as brine.molalities).
-  std::vector<std::pair<std::string, double>> recipe = {{"Na", c.nacl}, {"Cl", c.nacl}};
+  // --nacl 0 (its default) adds nothing, so that a brine without Na needs no Na among --components.
+  std::vector<std::pair<std::string, double>> recipe;
+  if (c.nacl > 0) recipe = {{"Na", c.nacl}, {"Cl", c.nacl}};
   std::vector<std::string> components = c.components;
   for (const auto& m : c.molalities) {
     const auto eq = m.find('=');

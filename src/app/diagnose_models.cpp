@@ -39,6 +39,9 @@ std::unique_ptr<ConfigDocument> baseline_document(const std::string& text, const
 
 namespace {
 std::string num(double v) { return fmt::format("{:.17g}", v); }
+/// The measured-data salt columns (analysis/measured.cpp) and the salts they are.
+const std::vector<std::pair<std::string, std::string>> kSaltColumns = {
+    {"nacl_molal", "NaCl"}, {"kcl_molal", "KCl"}, {"na2so4_molal", "Na2SO4"}};
 
 /// The baseline document with the conditions and the mechanism applied.
 std::unique_ptr<ConfigDocument> document(const std::string& text, const std::string& file,
@@ -57,11 +60,13 @@ std::vector<std::string> condition_overrides(const std::map<std::string, double>
     if (k == "temperature_K") o.push_back("brine.temperature=" + num(v) + " K");
     else if (k == "pressure_Pa") o.push_back("brine.pressure=" + num(v) + " Pa");
     else if (k == "axial_stress_Pa") o.push_back("boundary.axial_stress=" + num(v) + " Pa");
-    else if (k == "nacl_molal") {
-      o.push_back("brine.molalities.Na=" + num(v));
-      o.push_back("brine.molalities.Cl=" + num(v));
-    }
   }
+  // The salt columns, summed per element (chem::salt_ions: NaCl -> Na + Cl, KCl -> K + Cl,
+  // Na2SO4 -> 2 Na + S); a salt column given as 0 still sets its elements to 0.
+  std::vector<std::pair<std::string, double>> salts;
+  for (const auto& [column, salt] : kSaltColumns)
+    if (c.count(column)) salts.emplace_back(salt, c.at(column));
+  for (const auto& [el, m] : chem::salt_ions(salts)) o.push_back("brine.molalities." + el + "=" + num(m));
   return o;
 }
 

@@ -7,7 +7,8 @@
 //                kg water, pH the brine's pH.
 //   column:      one chain transport run per data set; the effluent at the measured times.
 // Conditions become scenario keys: temperature_K -> brine.temperature, pressure_Pa ->
-// brine.pressure, nacl_molal -> brine.molalities {Na, Cl}, axial_stress_Pa ->
+// brine.pressure, nacl_molal / kcl_molal / na2so4_molal -> brine.molalities {Na, Cl, K, S} summed
+// per ion (Na = NaCl + 2 Na2SO4, Cl = NaCl + KCl; the baseline's components must hold them), axial_stress_Pa ->
 // boundary.axial_stress (alteration data). The DEM kinds have their own files: triaxial
 // (app/diagnose_triaxial.hpp), alteration (app/diagnose_alteration.hpp).
 #pragma once

@@ -32,8 +32,6 @@ using analysis::DataPoint;
 
 namespace {
 const std::vector<std::string> kDriven = {"batch", "column", "solubility", "triaxial", "alteration"};  // kinds the diagnosis drives
-const std::vector<std::string> kConditions = {"temperature_K", "pressure_Pa", "nacl_molal", "confining_stress_Pa",
-                                              "axial_stress_Pa"};
 const std::vector<std::string> kSplits = {"auto", "leave_one_condition_out", "alternate", "none"};
 
 struct StudyData {
@@ -119,8 +117,8 @@ Study read_study(const std::string& file) {
     s.split = sp.choice("method", kSplits, "auto");
     s.split_by = sp.strings("by", std::vector<std::string>{});
     for (const auto& b : s.split_by)
-      if (b != "file" && std::find(kConditions.begin(), kConditions.end(), b) == kConditions.end())
-        sp.fail("by", fmt::format("'{}' is not a condition (one of file, {})", b, join(kConditions, ", ")));
+      if (b != "file" && std::find(analysis::condition_names().begin(), analysis::condition_names().end(), b) == analysis::condition_names().end())
+        sp.fail("by", fmt::format("'{}' is not a condition (one of file, {})", b, join(analysis::condition_names(), ", ")));
     if (!s.split_by.empty() && s.split == "none")
       sp.fail("by", "`by` goes with method leave_one_condition_out or alternate");
     sp.finish();
@@ -186,7 +184,7 @@ Assembled assemble(const Study& s) {
     for (std::size_t row = 0; row < md.rows(); ++row) {
       std::map<std::string, double> cond;
       std::vector<double> key;
-      for (const auto& c : kConditions)
+      for (const auto& c : analysis::condition_names())
         if (auto v = md.condition(c, row)) {
           cond[c] = *v;
           key.push_back(*v);
@@ -254,7 +252,7 @@ Assembled assemble(const Study& s) {
     } else {
       std::string pick;
       std::size_t fewest = 0;
-      for (const auto& c : kConditions) {
+      for (const auto& c : analysis::condition_names()) {
         std::set<double> vals;
         for (const auto& p : a.points)
           if (p.conditions.count(c)) vals.insert(p.conditions.at(c));
@@ -489,17 +487,18 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
   auto opt_num = [](const std::vector<double>& v, std::size_t i) {
     return i < v.size() && std::isfinite(v[i]) ? fmt::format("{:.10g}", v[i]) : std::string();
   };
-  std::string csv =
-      "dataset,line,observable,fold,temperature_K,pressure_Pa,nacl_molal,confining_stress_Pa,axial_stress_Pa,t_s,measured,sigma,"
-      "sigma_given,baseline,extended,held_out\n";
+  // Every condition column (analysis::condition_names(), in its order), then the time.
+  std::string csv = "dataset,line,observable,fold," + join(analysis::condition_names(), ",") +
+                    ",t_s,measured,sigma,sigma_given,baseline,extended,held_out\n";
   for (std::size_t i = 0; i < a.points.size(); ++i) {
     const DataPoint& p = a.points[i];
-    auto c = [&](const char* n) { return p.conditions.count(n) ? fmt::format("{:.10g}", p.conditions.at(n)) : std::string(); };
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{:.10g},{:.6g},{},{:.10g},{},{}\n", p.dataset, p.line, p.observable,
-                       p.fold, c("temperature_K"), c("pressure_Pa"), c("nacl_molal"), c("confining_stress_Pa"),
-                       c("axial_stress_Pa"), c("t_s"),
-                       p.measured, p.sigma,
-                       p.sigma_given ? 1 : 0, r.baseline_values[i], opt_num(r.extended_values, i),
+    auto c = [&](const std::string& n) {
+      return p.conditions.count(n) ? fmt::format("{:.10g}", p.conditions.at(n)) : std::string();
+    };
+    csv += fmt::format("{},{},{},{},", p.dataset, p.line, p.observable, p.fold);
+    for (const auto& name : analysis::condition_names()) csv += c(name) + ",";
+    csv += fmt::format("{},{:.10g},{:.6g},{},{:.10g},{},{}\n", c("t_s"), p.measured, p.sigma, p.sigma_given ? 1 : 0,
+                       r.baseline_values[i], opt_num(r.extended_values, i),
                        shown ? opt_num(shown->held_out_values, i) : std::string());
   }
   io::write_text_atomic(o.out / "residuals.csv", csv);

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "chem/duan_sun.hpp"
@@ -160,6 +161,43 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
   b.state = closed;
   for (auto& w : activity_model_warnings(sys, b.state)) b.warnings.push_back(std::move(w));
   return b;
+}
+
+namespace {
+struct Salt {
+  const char* name;
+  std::vector<std::pair<const char*, double>> ions;  // element, moles per mole of salt
+};
+const std::vector<Salt>& salts() {
+  static const std::vector<Salt> s = {{"NaCl", {{"Na", 1}, {"Cl", 1}}},   {"KCl", {{"K", 1}, {"Cl", 1}}},
+                                      {"CaCl2", {{"Ca", 1}, {"Cl", 2}}},  {"MgCl2", {{"Mg", 1}, {"Cl", 2}}},
+                                      {"Na2SO4", {{"Na", 2}, {"S", 1}}}};
+  return s;
+}
+}  // namespace
+
+const std::vector<std::string>& salt_names() {
+  static const std::vector<std::string> n = [] {
+    std::vector<std::string> v;
+    for (const auto& s : salts()) v.emplace_back(s.name);
+    return v;
+  }();
+  return n;
+}
+
+std::vector<std::pair<std::string, double>> salt_ions(const std::vector<std::pair<std::string, double>>& in) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [name, m] : in) {
+    const auto s = std::find_if(salts().begin(), salts().end(), [&](const Salt& x) { return name == x.name; });
+    if (s == salts().end())
+      throw InputError(fmt::format("salt '{}' is not known (known: {})", name, join(salt_names(), ", ")));
+    for (const auto& [el, nu] : s->ions) {
+      auto it = std::find_if(out.begin(), out.end(), [&](const auto& x) { return x.first == el; });
+      if (it == out.end()) out.emplace_back(el, nu * m);
+      else it->second += nu * m;
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> activity_model_warnings(const ChemicalSystem& sys, const AqueousState& st) {

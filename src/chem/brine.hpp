@@ -49,6 +49,13 @@ struct Brine {
 
 Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& recipe);
 
+/// The salts salt_ions() knows, with their ions: NaCl (Na + Cl), KCl (K + Cl), CaCl2 (Ca + 2 Cl),
+/// MgCl2 (Mg + 2 Cl), Na2SO4 (2 Na + S, sulfate as the element S).
+const std::vector<std::string>& salt_names();
+/// The element molalities (mol/kg water) of a brine made of salts (formula -> mol/kg water),
+/// summed per element in first-appearance order. An unknown salt throws InputError naming the known ones.
+std::vector<std::pair<std::string, double>> salt_ions(const std::vector<std::pair<std::string, double>>& salts);
+
 /// Warnings for an activity model used outside its stated range at this solution (each names the
 /// model, the value, the range and its source); empty inside it. The ion-association models
 /// (wateq, davies, bdot) are stated up to about seawater's ionic strength (0.7 mol/kg: Parkhurst &

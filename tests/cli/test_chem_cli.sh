@@ -83,6 +83,8 @@ echo "$msg" | grep -q -- "--equilibrate-with Calcit: .*did you mean 'Calcite'" |
 "$exe" brine --molality K=1 --molality Cl=1 --co2-saturated --co2-model duan_sun --json > "$out/kcl.json" || fail "KCl brine"
 "$exe" brine --nacl 1 --co2-saturated --co2-model duan_sun --json > "$out/nacl_ds.json" || fail "NaCl brine"
 "$exe" brine --molality Ca=1 --molality Cl=2 --json > "$out/cacl2.json" || fail "CaCl2 brine"
+# A brine without Na needs no Na among --components (--nacl 0, its default, adds nothing).
+"$exe" brine --molality K=1 --molality Cl=1 --components K Cl C --co2-saturated > /dev/null || fail "KCl brine without Na"
 $py - "$out/kcl.json" "$out/nacl_ds.json" "$out/cacl2.json" <<'PY' || fail "--molality brines"
 import json, sys
 k, n, c = (json.load(open(f)) for f in sys.argv[1:])

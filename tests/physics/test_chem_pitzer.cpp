@@ -4,6 +4,9 @@
 // kinetics on the same model.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <tuple>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -110,49 +113,90 @@ TEST(PitzerPhreeqc, BatchCalciteEndsAtTheClosedEquilibrium) {
   EXPECT_NEAR(component_totals(sys, fin)[sys.basis_index("C")], c0 + res.records.back().extents[0], 1e-12 * c0);
 }
 
-// CO2 solubility of every model reactdem offers against the two measured sets in NaCl brines
-// (inputs/data/measured: Hou, Maitland & Trusler 2013, 36 points, 2.5 and 4 mol/kg, 323-423 K,
-// 2.6-18 MPa; Chabab et al. 2019, 21 points, 1-3 mol/kg, 323-373 K, 1.7-23 MPa). Nothing is fitted
-// here. What each model was fitted on: Duan & Sun (2003) on data published before 2003, so on
-// neither set; phreeqc.dat's and pitzer.dat's CO2 terms by Appelo et al. (2014) and Appelo (2015)
-// on high-P, T solubilities that may include Hou et al. (2013), but not Chabab et al. (2019), which
-// came later. Mean absolute relative deviations, as recorded in
-// docs/chemistry.md (the 3 % goal is not reached: see there); a change of a model moves
-// them, so they are pinned to +-0.1 percentage point.
+// CO2 solubility of every model reactdem offers against the measured sets in inputs/data/measured
+// (README there): Hou, Maitland & Trusler 2013 in NaCl (36 points) and in KCl (36), 2.5 and 4 mol/kg,
+// 323-423 K, 2.6-18 MPa; Chabab et al. 2019, NaCl, 21 points, 1-3 mol/kg, 323-373 K; dos Santos et al.
+// 2021, 6 m NaCl and 3 m NaCl + 1 m Na2SO4, 30 points, 303-423 K, 1.5-20 MPa; and 84 points at 323 K
+// from eleven laboratories' NaCl, KCl and Na2SO4 brines (GasBrineBench co2_part1). Nothing is fitted
+// here. What each model was fitted on: Duan & Sun (2003) on data published before 2003, so on none of
+// these but Corti 1990 and Rumpf 1993 (in the 323 K set); phreeqc.dat's and pitzer.dat's CO2 terms by
+// Appelo et al. (2014) and Appelo (2015) on high-P, T solubilities that may include Hou et al. (2013),
+// pitzer.dat's CO2-SO4 term on Rumpf & Maurer (1993). Mean absolute relative deviation and mean
+// deviation (bias), as recorded in docs/chemistry.md (the 3 % goal is not reached: see
+// there); a change of a model moves them, so they are pinned to +-0.1 percentage point.
 TEST(MeasuredCo2Solubility, MeanAbsoluteDeviationPerModelAndDataSet) {
   const std::string db = kRef + "databases/";
   SystemOptions o;
-  o.components = {"Na", "Cl", "C"};
+  o.components = {"Na", "K", "Cl", "S", "C"};
   const ChemicalSystem phq = build_system(read_phreeqc_database(db + "phreeqc.dat"), o);
   const ChemicalSystem pz = build_system(read_phreeqc_database(db + "pitzer.dat"), o);
   struct Expect {
     const char* file;
-    double phreeqc, duan_sun, pitzer;  // MAD, %
+    double mad[3], bias[3];  // %, per model: phreeqc.dat, duan_sun, pitzer.dat
   };
-  for (const Expect& e : {Expect{"hou2013", 12.15, 6.90, 6.61}, Expect{"chabab2019", 6.50, 7.04, 6.95}}) {
-    const Csv c = read_csv(std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/data/measured/co2_solubility_nacl_" +
-                           e.file + ".csv");
+  const Expect sets[] = {
+      {"co2_solubility_nacl_hou2013", {12.15, 6.90, 6.61}, {11.86, 6.86, 5.17}},
+      {"co2_solubility_nacl_chabab2019", {6.50, 7.04, 6.95}, {5.57, 0.67, -0.21}},
+      {"co2_solubility_kcl_hou2013", {6.83, 10.40, 11.96}, {-5.74, -9.65, 11.96}},
+      {"co2_solubility_nacl_na2so4_dossantos2021", {28.31, 10.03, 9.78}, {28.31, 7.20, 1.29}},
+      {"co2_solubility_323K_multilab", {25.89, 18.24, 8.34}, {21.51, 8.14, 5.99}},
+  };
+  const char* model[3] = {"phreeqc.dat", "duan_sun", "pitzer.dat"};
+  for (const Expect& e : sets) {
+    const Csv c = read_csv(std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/data/measured/" + e.file + ".csv");
     ASSERT_GT(c.rows.size(), 20u) << e.file;
-    double mad[3] = {0, 0, 0};
+    double mad[3] = {0, 0, 0}, bias[3] = {0, 0, 0};
+    // Per laboratory where the file names its rows ("#   rows 1-6: Teymouri 2017, NaCl"), else the
+    // set's 323.15 K points on their own: printed for docs/chemistry.md, not asserted.
+    std::vector<std::tuple<std::size_t, std::size_t, std::string>> labs;
+    {
+      std::ifstream in(std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/data/measured/" + e.file + ".csv");
+      for (std::string line; std::getline(in, line);) {
+        std::size_t a = 0, b = 0;
+        char label[128] = {0};
+        if (std::sscanf(line.c_str(), "#   rows %zu-%zu: %127[^\n]", &a, &b, label) == 3) labs.emplace_back(a, b, label);
+      }
+    }
+    if (labs.empty()) labs.emplace_back(0, 0, "its 323.15 K points");
+    std::vector<std::array<double, 4>> lab_sum(labs.size(), {0, 0, 0, 0});  // bias per model, count
     for (std::size_t r = 0; r < c.rows.size(); ++r) {
+      std::vector<std::pair<std::string, double>> salts;
+      for (const auto& [column, salt] : {std::pair{"nacl_molal", "NaCl"}, {"kcl_molal", "KCl"}, {"na2so4_molal", "Na2SO4"}})
+        if (c.col(column) >= 0) salts.emplace_back(salt, c.num(r, column));
       for (int k = 0; k < 3; ++k) {
         BrineRecipe rec;
         rec.temperature = c.num(r, "temperature_K");
         rec.pressure = c.num(r, "pressure_Pa");
-        const double s = c.num(r, "nacl_molal");
-        rec.molalities = {{"Na", s}, {"Cl", s}};
+        rec.molalities = salt_ions(salts);
         rec.co2_saturated = true;
         if (k == 1) rec.co2_model = "duan_sun";
         const ChemicalSystem& sys = k == 2 ? pz : phq;
         const Brine b = make_brine(sys, rec);
         const double m = component_totals(sys, b.state)[sys.basis_index("C")] / b.state.water_kg;
-        mad[k] += std::abs(m / c.num(r, "co2_molality") - 1.0);
+        const double d = m / c.num(r, "co2_molality") - 1.0;
+        mad[k] += std::abs(d);
+        bias[k] += d;
+        for (std::size_t l = 0; l < labs.size(); ++l) {
+          const auto& [first, last, label] = labs[l];
+          const bool in =
+              first > 0 ? (r + 1 >= first && r + 1 <= last) : std::abs(c.num(r, "temperature_K") - 323.15) < 0.5;
+          if (in) {
+            lab_sum[l][static_cast<std::size_t>(k)] += d;
+            if (k == 0) lab_sum[l][3] += 1;
+          }
+        }
       }
     }
-    for (double& v : mad) v *= 100.0 / static_cast<double>(c.rows.size());
-    std::printf("%s: MAD phreeqc.dat %.2f %%, duan_sun %.2f %%, pitzer.dat %.2f %%\n", e.file, mad[0], mad[1], mad[2]);
-    EXPECT_NEAR(mad[0], e.phreeqc, 0.1) << e.file;
-    EXPECT_NEAR(mad[1], e.duan_sun, 0.1) << e.file;
-    EXPECT_NEAR(mad[2], e.pitzer, 0.1) << e.file;
+    for (std::size_t l = 0; l < labs.size(); ++l)
+      std::printf("%s, %s (%g points): bias phreeqc.dat %+.1f %%, duan_sun %+.1f %%, pitzer.dat %+.1f %%\n", e.file,
+                  std::get<2>(labs[l]).c_str(), lab_sum[l][3], 100 * lab_sum[l][0] / lab_sum[l][3],
+                  100 * lab_sum[l][1] / lab_sum[l][3], 100 * lab_sum[l][2] / lab_sum[l][3]);
+    for (int k = 0; k < 3; ++k) {
+      mad[k] *= 100.0 / static_cast<double>(c.rows.size());
+      bias[k] *= 100.0 / static_cast<double>(c.rows.size());
+      std::printf("%s: %s MAD %.2f %%, bias %+.2f %%\n", e.file, model[k], mad[k], bias[k]);
+      EXPECT_NEAR(mad[k], e.mad[k], 0.1) << e.file << " " << model[k];
+      EXPECT_NEAR(bias[k], e.bias[k], 0.1) << e.file << " " << model[k];
+    }
   }
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,7 +11,9 @@
 #include "analysis/mechanisms.hpp"
 #include "analysis/measured.hpp"
 #include "analysis/statistics.hpp"
+#include "app/diagnose_models.hpp"
 #include "app/diagnose_study.hpp"
+#include "chem/brine.hpp"
 #include "common/error.hpp"
 
 namespace fs = std::filesystem;
@@ -113,6 +116,26 @@ TEST(MeasuredData, LocatedErrors) {
   EXPECT_NE(m.find("did you mean 'batch'"), std::string::npos) << m;
   m = msg("neg_sigma.csv", "# kind: batch\nt_s,Ca_molal,sigma_Ca_molal\n1,0.1,0\n");
   EXPECT_NE(m.find("neg_sigma.csv:3: column 'sigma_Ca_molal': 0 is not a positive uncertainty"), std::string::npos) << m;
+}
+
+// The salt columns of measured data become element molalities, summed per element: 1 m NaCl +
+// 0.5 m KCl + 0.25 m Na2SO4 is Na 1.5, Cl 1.5, K 0.5, S 0.25 mol/kg (by stoichiometry).
+TEST(MeasuredData, SaltColumnsBecomeElementMolalities) {
+  const auto o = rd::app::condition_overrides(
+      {{"nacl_molal", 1.0}, {"kcl_molal", 0.5}, {"na2so4_molal", 0.25}, {"temperature_K", 323.15}});
+  for (const char* want : {"brine.molalities.Na=1.5", "brine.molalities.Cl=1.5", "brine.molalities.K=0.5",
+                           "brine.molalities.S=0.25", "brine.temperature=323.14999999999998 K"})
+    EXPECT_NE(std::find(o.begin(), o.end(), want), o.end()) << want;
+  EXPECT_EQ(o.size(), 5u);
+  // A salt column given as 0 still sets its elements (a KCl brine: Na 0, Cl = K).
+  const auto k = rd::app::condition_overrides({{"nacl_molal", 0.0}, {"kcl_molal", 2.0}});
+  EXPECT_EQ(k, (std::vector<std::string>{"brine.molalities.Na=0", "brine.molalities.Cl=2", "brine.molalities.K=2"}));
+  const std::string m = input_error([] { rd::chem::salt_ions({{"NaCI", 1.0}}); });
+  EXPECT_NE(m.find("salt 'NaCI' is not known (known: NaCl, KCl, CaCl2, MgCl2, Na2SO4)"), std::string::npos) << m;
+  const auto f = write("na2so4.csv", "# kind: solubility\ntemperature_K,pressure_Pa,na2so4_molal,co2_molality\n"
+                                     "323,1e6,5,0.1\n");
+  const std::string r = input_error([&] { read_measured(f.string()); });
+  EXPECT_NE(r.find("na2so4.csv:3: column 'na2so4_molal': 5 mol/kg is outside"), std::string::npos) << r;
 }
 
 // Study errors name the study file's key and say what to do.

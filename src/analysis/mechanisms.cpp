@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -116,6 +117,27 @@ const std::vector<MechanismInfo> kLibrary = {
      // box 0 already breaks a third of the bonds and beyond it the sample collapses).
      {{"log10_loss", "-", -3.0, 0.0, -1.0, "log10 of the fraction of R0 a bond at its strength loses over the record T"}},
      kAltKinds},
+    // Ion-specific salting-out in the Pitzer model (solubility data in brines of that salt).
+    // Appended last, so that every earlier id keeps its multi-start seeds. Bounds: the neutral-ion
+    // lambdas of pitzer.dat lie in -0.14-0.24 (B(OH)3 K+, Ca+2 H4SiO4), so -0.2-0.4 is generous; a
+    // slope of 3e-3 /K moves lambda by 0.375 over 25-150 C, more than any row of the file does
+    // (beyond it a 2 m sulfate brine would salt CO2 in or out by a factor of 4).
+    {"co2_sulfate_interaction", "chemistry",
+     "the interaction of CO2(aq) with sulfate (its salting-out by SO4-2) is mis-stated by the Pitzer model, or lacks "
+     "its temperature dependence (pitzer.dat's lambda(CO2, SO4-2) = 0.075 at every T)",
+     "Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m_SO4, lambda(T) = a0 + a_T (T - 298.15 K) (Harvie, Moller & "
+     "Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, thermo_db.hpp)",
+     {{"a0", "kg/mol", -0.2, 0.4, 0.075, "lambda(CO2, SO4-2) at 25 C"},
+      {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
+     {"solubility"}},
+    {"co2_potassium_interaction", "chemistry",
+     "the interaction of CO2(aq) with potassium (its salting-out by K+) is mis-stated by the Pitzer model, or lacks "
+     "its temperature dependence (pitzer.dat's lambda(CO2, K+) = 0.051 at every T)",
+     "Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m_K, lambda(T) = a0 + a_T (T - 298.15 K) (Harvie, Moller & "
+     "Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, thermo_db.hpp)",
+     {{"a0", "kg/mol", -0.2, 0.4, 0.051, "lambda(CO2, K+) at 25 C"},
+      {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
+     {"solubility"}},
 };
 
 /// A YAML flow value written at full precision.
@@ -167,6 +189,14 @@ std::string not_applicable(const MechanismInfo& m, const ScenarioShape& s, const
              "give sample.bonds: install)";
     return "";
   }
+  if (id == "co2_sulfate_interaction" || id == "co2_potassium_interaction") {
+    if (!s.pitzer) return "the baseline's activity model is not Pitzer (chemistry.database: pitzer.dat)";
+    const std::string salt = id == "co2_sulfate_interaction" ? "na2so4_molal" : "kcl_molal";
+    if (std::find(s.salts.begin(), s.salts.end(), salt) == s.salts.end())
+      return fmt::format("the data hold no {} brine (column {})", id == "co2_sulfate_interaction" ? "Na2SO4" : "KCl",
+                         salt);
+    return "";
+  }
   if (kind != "solubility" && id != "co2_supply" && id != "activity_model" && s.rate_paths.empty())
     return "the baseline has no transition_state rate to change";
   if (id == "surface_area_evolution" && s.area_paths.empty())
@@ -209,6 +239,9 @@ std::vector<std::string> mechanism_overrides(const MechanismInfo& m, const Scena
   } else if (id == "activity_model_pitzer") {
     o.push_back("chemistry.database=pitzer.dat");  // data/pitzer.dat, shipped with the program
     o.push_back("chemistry.activity_model=database");
+  } else if (id == "co2_sulfate_interaction" || id == "co2_potassium_interaction") {
+    o.push_back(fmt::format("chemistry.pitzer_lambda={{CO2: {{{}: {{a0: {}, a_T: {}}}}}}}",
+                            id == "co2_sulfate_interaction" ? "SO4-2" : "K+", num(x[0]), num(x[1])));
   } else if (id == "temperature_dependence") {
     for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.activation_energy_offset={} J/mol", p, num(x[0])));
   } else if (id == "friction") {

@@ -10,6 +10,8 @@
 //   transport_limitation    r / (1 + |r| / r_max)        rate.transport_limit {log10_max_rate}
 //   activity_model          log10 gamma_CO2 += (b + b_T (T - 298.15 K)) I   chemistry.extra_salting_out
 //   temperature_dependence  Ea -> Ea + dEa               rate.activation_energy_offset
+//   co2_sulfate_interaction   Pitzer lambda(CO2, SO4-2) = a0 + a_T (T - 298.15 K)   chemistry.pitzer_lambda (solubility)
+//   co2_potassium_interaction Pitzer lambda(CO2, K+) = a0 + a_T (T - 298.15 K)      chemistry.pitzer_lambda (solubility)
 //   friction                mu of the grain contacts     dem.contact.friction              (triaxial data)
 //   rolling_resistance      mu_r, rolling resistance     dem.contact.rolling_friction      (triaxial data)
 //   cement_weakening        sigma_c, tau_c times w       dem.bond.tensile_strength, shear_strength (triaxial)
@@ -57,6 +59,8 @@ struct ScenarioShape {
   std::string inhibitor = "Ca+2";       ///< species of the inhibition mechanism
   std::string salting_species = "CO2";  ///< species of the activity_model mechanism
   int temperatures = 1;                 ///< distinct temperatures in the data
+  bool pitzer = false;                  ///< the baseline's activity model is Pitzer (pitzer.dat)
+  std::vector<std::string> salts;       ///< salt columns of the data with a value > 0 ("kcl_molal", ...)
   // Mechanics (triaxial data):
   bool bonds_installed = false;         ///< the baseline installs bonds from dem.bond (cement_weakening acts on them)
   double tensile_strength = 0;          ///< Pa, the baseline's dem.bond.tensile_strength

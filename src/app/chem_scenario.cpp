@@ -52,6 +52,36 @@ void read_extra_salting_out(ConfigNode node, ChemicalSystem& sys) {
   }
 }
 
+/// chemistry.pitzer_lambda: {NEUTRAL: {ION: {a0: kg/mol, a_T: kg/(mol K)}}} replaces (or adds) the
+/// Pitzer -LAMDA row of the pair: lambda(T) = a0 + a_T (T - 298.15 K), PHREEQC's temperature function
+/// with a3 = a_T and the other terms 0 (thermo_db.hpp); the diagnosis' co2_*_interaction mechanisms.
+/// Returns the pairs, checked against the built system by check_pitzer_lambda.
+std::vector<std::pair<std::string, std::string>> read_pitzer_lambda(ConfigNode node, ThermoDatabase& db) {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const auto& neutral : node.keys()) {
+    ConfigNode n = node.section(neutral);
+    for (const auto& ion : n.keys()) {
+      ConfigNode e = n.section(ion);
+      PitzerParameter p;
+      p.kind = PitzerKind::kLambda;
+      p.species = {neutral, ion};
+      // |lambda| <= 1 kg/mol: pitzer.dat's neutral-ion rows are at most 0.24 (Ca+2 H4SiO4).
+      p.a[0] = e.number("a0", 0.0, Range::between(-1.0, 1.0));
+      p.a[3] = e.number("a_T", 0.0, Range::between(-0.01, 0.01));
+      e.finish();
+      auto& rows = db.pitzer_data.parameters;
+      const auto same = [&](const PitzerParameter& r) {
+        return r.kind == PitzerKind::kLambda && r.species.size() == 2 &&
+               ((r.species[0] == neutral && r.species[1] == ion) || (r.species[0] == ion && r.species[1] == neutral));
+      };
+      rows.erase(std::remove_if(rows.begin(), rows.end(), same), rows.end());
+      rows.push_back(p);
+      pairs.emplace_back(neutral, ion);
+    }
+  }
+  return pairs;
+}
+
 std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::string& scenario_file) {
   const std::string dbname = node.string("database", "builtin");
   const std::string db = resolve_database(dbname, scenario_file);
@@ -76,6 +106,7 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
   // Errors of the database files name their own file:line; those of the system's make-up are put
   // on the scenario key that chose it.
   auto chem = load_database(db, extra);
+  const auto lambdas = read_pitzer_lambda(node.section("pitzer_lambda"), chem->db);
   try {
     chem->sys = build_system(chem->db, opts);
   } catch (const InputError& e) {
@@ -85,6 +116,15 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
     if (what.find("PITZER block") != std::string::npos) node.fail("activity_model", what);
     node.fail("components", what);
   }
+  if (!lambdas.empty() && chem->sys.activity != ActivityModel::kPitzer)
+    node.fail("pitzer_lambda", fmt::format("needs the Pitzer activity model ({} has no PITZER block, or "
+                                           "chemistry.activity_model is not database); use chemistry.extra_salting_out "
+                                           "for the other models", db));
+  for (const auto& [n, i] : lambdas)
+    for (const auto& sp : {n, i})
+      if (chem->sys.species_index(sp) < 0)
+        node.section("pitzer_lambda").fail(n, fmt::format("species '{}' is not in the chemical system{}", sp,
+                                                          did_you_mean(sp, chem->sys.species)));
   read_extra_salting_out(node.section("extra_salting_out"), chem->sys);
   node.finish();
   return chem;
@@ -291,7 +331,7 @@ void read_kinetic_setup(ConfigNode& root, const std::string& scenario_file, Batc
   const ChemicalSystem& sys = sc.chem->sys;
   sc.brine = read_brine(root.section("brine"));
   for (const auto& [c, m] : sc.brine.molalities)
-    if (sys.basis_index(c) <= 0)
+    if (sys.basis_index(c) <= 0 && m != 0.0)  // 0 of an element the system lacks is nothing (make_brine)
       root.section("brine").section("molalities").fail(c, fmt::format("component '{}' is not in chemistry.components ({})",
                                                                        c, join(std::vector<std::string>(sys.basis_element.begin() + 1, sys.basis_element.end()))));
   BatchProblem& p = sc.problem;
@@ -574,16 +614,29 @@ nlohmann::json brine_report(const BrineCommand& c) {
   std::vector<std::pair<std::string, double>> recipe;
   if (c.nacl > 0) recipe = {{"Na", c.nacl}, {"Cl", c.nacl}};
   std::vector<std::string> components = c.components;
-  for (const auto& m : c.molalities) {
+  // NAME=VALUE of --molality (an element) and --salt (a salt), 0-10 mol/kg water.
+  auto name_value = [](const std::string& m, const char* option, const char* what, const char* example) {
     const auto eq = m.find('=');
     double v = 0.0;
-    const std::string el = eq == std::string::npos ? m : m.substr(0, eq);
+    const std::string name = eq == std::string::npos ? m : m.substr(0, eq);
     const std::string num = eq == std::string::npos ? "" : m.substr(eq + 1);
     const auto [end, ec] = std::from_chars(num.data(), num.data() + num.size(), v);
-    if (el.empty() || ec != std::errc{} || end != num.data() + num.size())
-      throw InputError(fmt::format("--molality '{}': expected ELEMENT=MOLALITY in mol/kg water, e.g. --molality K=2.5", m));
+    if (name.empty() || ec != std::errc{} || end != num.data() + num.size())
+      throw InputError(fmt::format("{} '{}': expected {}=MOLALITY in mol/kg water, e.g. {} {}", option, m, what, option, example));
     if (!(v >= 0.0 && v <= 10.0))
-      throw InputError(fmt::format("--molality {}: {:g} mol/kg is outside 0-10 (above every common salt's solubility)", el, v));
+      throw InputError(fmt::format("{} {}: {:g} mol/kg is outside 0-10 (above every common salt's solubility)", option, name, v));
+    return std::pair{name, v};
+  };
+  std::vector<std::pair<std::string, double>> elements;
+  for (const auto& m : c.molalities) elements.push_back(name_value(m, "--molality", "ELEMENT", "K=2.5"));
+  std::vector<std::pair<std::string, double>> salts;
+  for (const auto& m : c.salts) salts.push_back(name_value(m, "--salt", "SALT", "KCl=2.5"));
+  try {
+    for (const auto& e : salt_ions(salts)) elements.push_back(e);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--salt: {}", e.what()));
+  }
+  for (const auto& [el, v] : elements) {
     auto it = std::find_if(recipe.begin(), recipe.end(), [&](const auto& r) { return r.first == el; });
     if (it == recipe.end()) recipe.emplace_back(el, v);
     else it->second += v;

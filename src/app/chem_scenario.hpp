@@ -119,6 +119,9 @@ struct BrineCommand {
   /// --molality EL=VALUE: any brine (K=2.5, Cl=2.5; Ca=1, Cl=2; S(6)=0.5 ...), mol/kg water, added
   /// to --nacl's Na and Cl; an element not among `components` is added to them.
   std::vector<std::string> molalities;
+  /// --salt NAME=VALUE: a salt of chem::salt_names() (NaCl, KCl, CaCl2, MgCl2, Na2SO4), mol/kg
+  /// water, as its elements (chem::salt_ions), added like --molality.
+  std::vector<std::string> salts;
   std::vector<std::string> extra_definitions;  ///< --extra-definitions FILE (PHREEQC data blocks)
 };
 /// The input warnings of a run plus its inlet and initial brines' (chem::Brine::warnings: a model used

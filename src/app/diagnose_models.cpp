@@ -39,9 +39,6 @@ std::unique_ptr<ConfigDocument> baseline_document(const std::string& text, const
 
 namespace {
 std::string num(double v) { return fmt::format("{:.17g}", v); }
-/// The measured-data salt columns (analysis/measured.cpp) and the salts they are.
-const std::vector<std::pair<std::string, std::string>> kSaltColumns = {
-    {"nacl_molal", "NaCl"}, {"kcl_molal", "KCl"}, {"na2so4_molal", "Na2SO4"}};
 
 /// The baseline document with the conditions and the mechanism applied.
 std::unique_ptr<ConfigDocument> document(const std::string& text, const std::string& file,
@@ -54,7 +51,14 @@ std::unique_ptr<ConfigDocument> document(const std::string& text, const std::str
 }
 }  // namespace
 
+const std::vector<std::pair<std::string, std::string>>& salt_columns() {
+  static const std::vector<std::pair<std::string, std::string>> s = {
+      {"nacl_molal", "NaCl"}, {"kcl_molal", "KCl"}, {"na2so4_molal", "Na2SO4"}};
+  return s;
+}
+
 std::vector<std::string> condition_overrides(const std::map<std::string, double>& c) {
+  const auto& salts_of = salt_columns();
   std::vector<std::string> o;
   for (const auto& [k, v] : c) {
     if (k == "temperature_K") o.push_back("brine.temperature=" + num(v) + " K");
@@ -62,10 +66,14 @@ std::vector<std::string> condition_overrides(const std::map<std::string, double>
     else if (k == "axial_stress_Pa") o.push_back("boundary.axial_stress=" + num(v) + " Pa");
   }
   // The salt columns, summed per element (chem::salt_ions: NaCl -> Na + Cl, KCl -> K + Cl,
-  // Na2SO4 -> 2 Na + S); a salt column given as 0 still sets its elements to 0.
+  // Na2SO4 -> 2 Na + S). They replace the baseline's brine salts: once a point has any salt column,
+  // every element of every salt column is set, a missing column counting as 0 (a KCl point leaves
+  // no Na of the baseline's NaCl). A zero molality of an element that is not among the baseline's
+  // components is ignored there (chem::make_brine).
+  if (std::none_of(salts_of.begin(), salts_of.end(), [&](const auto& s) { return c.count(s.first) > 0; }))
+    return o;
   std::vector<std::pair<std::string, double>> salts;
-  for (const auto& [column, salt] : kSaltColumns)
-    if (c.count(column)) salts.emplace_back(salt, c.at(column));
+  for (const auto& [column, salt] : salts_of) salts.emplace_back(salt, c.count(column) ? c.at(column) : 0.0);
   for (const auto& [el, m] : chem::salt_ions(salts)) o.push_back("brine.molalities." + el + "=" + num(m));
   return o;
 }
@@ -199,6 +207,7 @@ analysis::ScenarioShape batch_shape(const std::string& file) {
   analysis::ScenarioShape s;
   s.open_system = sc.problem.open_co2;
   s.co2_saturated = sc.brine.co2_saturated;
+  s.pitzer = sc.chem->sys.activity == chem::ActivityModel::kPitzer;
   // Rate key paths in the order the scenario lists minerals and reactions (chem_scenario.cpp).
   std::size_t k = 0;
   ConfigNode root = doc->root();

@@ -308,7 +308,8 @@ std::unique_ptr<analysis::ForwardModel> make_model(const Study& s, const Assembl
 }
 
 analysis::ScenarioShape shape_of(const Study& s, const Assembled& a) {
-  analysis::ScenarioShape sh = s.kind == "batch" || s.kind == "column" ? batch_shape(s.baseline)
+  // A solubility baseline is a batch (or transport) scenario too; its shape says whether it is Pitzer.
+  analysis::ScenarioShape sh = s.kind == "batch" || s.kind == "column" || s.kind == "solubility" ? batch_shape(s.baseline)
                                : s.kind == "triaxial"   ? triaxial_shape(s.baseline)
                                : s.kind == "alteration" ? alteration_shape(s.baseline)
                                                       : analysis::ScenarioShape{};
@@ -317,6 +318,10 @@ analysis::ScenarioShape shape_of(const Study& s, const Assembled& a) {
   for (const auto& r : a.runs)
     if (r.conditions.count("temperature_K")) temps.insert(r.conditions.at("temperature_K"));
   sh.temperatures = std::max<int>(1, static_cast<int>(temps.size()));
+  for (const auto& [salt, formula] : salt_columns())
+    if (std::any_of(a.runs.begin(), a.runs.end(),
+                    [&](const auto& r) { return r.conditions.count(salt) && r.conditions.at(salt) > 0; }))
+      sh.salts.push_back(salt);
   return sh;
 }
 

@@ -181,6 +181,9 @@ int main(int argc, char** argv) {
   cmd_brine->add_option("--molality", brine.molalities,
                         "ELEMENT=MOLALITY of any brine, mol/kg water, repeatable (--molality K=2.5 --molality Cl=2.5); "
                         "added to --nacl");
+  cmd_brine->add_option("--salt", brine.salts,
+                        "SALT=MOLALITY, mol/kg water, repeatable, as its elements (" + rd::join(rd::chem::salt_names(), ", ") +
+                            "): --salt KCl=2.5 --salt Na2SO4=0.5; added to --nacl and --molality");
   cmd_brine->add_option("--extra-definitions", brine.extra_definitions,
                         "PHREEQC data blocks merged into the database (repeatable)");
   cmd_brine->add_flag("--co2-saturated", brine.co2_saturated, "saturate with a CO2-H2O gas at the pressure (Peng-Robinson)");

@@ -47,6 +47,7 @@ Brine make_brine(const ChemicalSystem& sys, const BrineRecipe& r) {
                                      element_of(comp)));
       electrons = -(v - vb);
     }
+    if (j <= 0 && molal == 0.0) continue;  // nothing of an element the system does not have
     if (j <= 0) throw InputError(fmt::format("brine component '{}' is not in chemistry.components", comp));
     in.totals[j] += molal * r.water_kg;
     if (electrons != 0.0) in.totals[sys.electron] += electrons * molal * r.water_kg;

@@ -96,6 +96,17 @@ assert abs(c["molalities"]["Cl"] / c["molalities"]["Ca"] - 2) < 1e-12, c["molali
 assert abs(c["ionic_strength_molal"] - 3.0) < 1e-3, c["ionic_strength_molal"]
 print("KCl CO2", k["CO2_molal"], "NaCl CO2", n["CO2_molal"], "CaCl2 I", c["ionic_strength_molal"])
 PY
+# --salt NAME=VALUE is the salt's elements (chem::salt_ions): 0.5 m Na2SO4 + 1 m KCl is Na 1, S 0.5, K 1, Cl 1.
+"$exe" brine --database pitzer.dat --salt Na2SO4=0.5 --salt KCl=1 --json > "$out/salts.json" || fail "--salt brine"
+"$exe" brine --database pitzer.dat --molality Na=1 --molality S=0.5 --molality K=1 --molality Cl=1 --json > "$out/salts_el.json" || fail "element brine"
+$py - "$out/salts.json" "$out/salts_el.json" <<'PY' || fail "--salt equals its elements"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert a["molalities"] == b["molalities"], (a["molalities"], b["molalities"])
+assert abs(a["pH"] - b["pH"]) == 0, (a["pH"], b["pH"])
+PY
+msg=$("$exe" brine --salt NaCI=1 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q -- "--salt: salt 'NaCI' is not known (known: NaCl, KCl, CaCl2, MgCl2, Na2SO4)" || fail "bad --salt: rc $rc, $msg"
 msg=$("$exe" brine --molality K 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$msg" | grep -q -- "--molality 'K': expected ELEMENT=MOLALITY" || fail "bad --molality: rc $rc, $msg"
 # Pitzer (issue 13): pitzer.dat selects the model by itself; PHREEQC's state for 3 m NaCl at 50 C and

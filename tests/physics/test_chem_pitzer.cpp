@@ -139,7 +139,8 @@ TEST(MeasuredCo2Solubility, MeanAbsoluteDeviationPerModelAndDataSet) {
       {"co2_solubility_nacl_chabab2019", {6.50, 7.04, 6.95}, {5.57, 0.67, -0.21}},
       {"co2_solubility_kcl_hou2013", {6.83, 10.40, 11.96}, {-5.74, -9.65, 11.96}},
       {"co2_solubility_nacl_na2so4_dossantos2021", {28.31, 10.03, 9.78}, {28.31, 7.20, 1.29}},
-      {"co2_solubility_323K_multilab", {25.89, 18.24, 8.34}, {21.51, 8.14, 5.99}},
+      {"co2_solubility_323K_multilab", {8.53, 7.99, 3.50}, {2.07, -6.90, 0.03}},
+      {"co2_solubility_na2so4_multilab", {51.37, 29.25, 11.38}, {51.37, 29.25, 6.21}},
   };
   const char* model[3] = {"phreeqc.dat", "duan_sun", "pitzer.dat"};
   for (const Expect& e : sets) {

@@ -3,6 +3,7 @@
 // must be diagnosed as that mechanism, its parameters recovered within the uncertainty the fit
 // derives from the noise; data with nothing hidden must name nothing. And the real data: the CO2
 // solubilities of Hou, Maitland & Trusler (2013) point at the activity model.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,7 +14,9 @@
 #include <omp.h>
 
 #include "../diagnosis_test_util.hpp"
+#include "app/chem_scenario.hpp"
 #include "app/diagnose_study.hpp"
+#include "common/config.hpp"
 #include "common/error.hpp"
 
 namespace fs = std::filesystem;
@@ -167,6 +170,64 @@ TEST(Diagnosis, HouSolubilitiesPointAtTheActivityModel) {
       EXPECT_GT(c["rmse_test"].get<double>(), test);
     }
   EXPECT_TRUE(pitzer) << "the Pitzer candidate was not tried";
+}
+
+// chemistry.pitzer_lambda replaces pitzer.dat's lambda(CO2, SO4-2) = 0.075 by a0 + a_T (T - 298.15 K).
+// At a fixed CO2 fugacity the activity of CO2(aq) is fixed, so ln m(CO2) falls by exactly the rise
+// of ln gamma_CO2, whose lambda term is 2 lambda m(SO4-2) (Harvie, Moller & Weare 1984, eq. 7): the
+// change is 2 (lambda1 m1 - lambda0 m0) with each state's free sulfate, plus the change of CO2's
+// own term 2 lambda(CO2, CO2) m_CO2 as m_CO2 moves (measured: the two agree to 1.8e-6 in ln m).
+TEST(PitzerLambda, ShiftsLnGammaCO2ByTwoLambdaM) {
+  const std::string base = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/chem/co2_brines_pitzer.yaml";
+  auto state = [&](const std::vector<std::string>& overrides) {
+    auto doc = rd::ConfigDocument::from_file(base);
+    doc->apply_override("brine.temperature=373.15 K");
+    doc->apply_override("brine.molalities={Na: 2, Cl: 0, K: 0, S: 1}");
+    for (const auto& o : overrides) doc->apply_override(o);
+    rd::app::BatchScenario sc = rd::app::parse_batch_scenario(*doc);
+    rd::chem::BrineRecipe r = sc.brine;
+    r.co2_fugacity_atm = 50.0;
+    const rd::chem::Brine b = rd::chem::make_brine(sc.chem->sys, r);
+    return std::pair{b.state.molality(sc.chem->sys, "CO2"), b.state.molality(sc.chem->sys, "SO4-2")};
+  };
+  const auto [co2_0, so4_0] = state({});
+  const double a0 = 0.15, a_t = -4e-4, lambda1 = a0 + a_t * (373.15 - 298.15);
+  const auto [co2_1, so4_1] = state({fmt::format("chemistry.pitzer_lambda={{CO2: {{SO4-2: {{a0: {}, a_T: {}}}}}}}", a0, a_t)});
+  // CO2's own term 2 lambda(CO2, CO2) m_CO2 moves with m_CO2: pitzer.dat's row "CO2 CO2 -1.34e-2 348
+  // 0.803", lambda = a0 + a1 (1/T - 1/Tr) + a2 ln(T/Tr) (thermo_db.hpp).
+  const double T = 373.15, Tr = 298.15, lambda_cc = -1.34e-2 + 348.0 * (1.0 / T - 1.0 / Tr) + 0.803 * std::log(T / Tr);
+  const double expect = -2.0 * (lambda1 * so4_1 - 0.075 * so4_0) - 2.0 * lambda_cc * (co2_1 - co2_0);
+  // Left out: zeta(CO2, Na+, SO4-2) m_Na (m1 - m0) = -0.015 x 2 x -6e-5 = 2e-6, 2e-5 of the effect.
+  EXPECT_NEAR(std::log(co2_1 / co2_0), expect, 1e-4 * std::abs(expect)) << "free SO4 " << so4_0 << " -> " << so4_1;
+  // The key needs the Pitzer model, and names a species the system lacks.
+  auto err = [&](const std::string& db, const std::string& ion) {
+    try {
+      auto doc = rd::ConfigDocument::from_file(base);
+      doc->apply_override("chemistry.database=" + db);
+      if (db == "builtin") {  // the builtin database has no sulfur
+        doc->apply_override("chemistry.components=[Na, Cl, C, Ca]");
+        doc->apply_override("brine.molalities={Na: 1, Cl: 1}");
+      }
+      doc->apply_override("chemistry.pitzer_lambda={CO2: {" + ion + ": {a0: 0.1}}}");
+      rd::app::parse_batch_scenario(*doc);
+    } catch (const rd::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string m = err("builtin", "SO4-2");
+  EXPECT_NE(m.find("chemistry.pitzer_lambda"), std::string::npos) << m;
+  EXPECT_NE(m.find("needs the Pitzer activity model"), std::string::npos) << m;
+  m = err("pitzer.dat", "SO4--");
+  EXPECT_NE(m.find("species 'SO4--' is not in the chemical system"), std::string::npos) << m;
+}
+
+// A hidden Pitzer lambda(CO2, SO4-2)(T) in NaCl, Na2SO4 and mixed brines at 323-423 K is named
+// co2_sulfate_interaction (not the ionic-strength salting-out activity_model, which would act on
+// the NaCl-only points too) and its a0 and a_T are recovered (expect_found: within 4 sigma).
+TEST(Diagnosis, HiddenSulfateInteractionIsNamed) {
+  const std::string study = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/sulfate/study.yaml";
+  expect_found(hide_and_diagnose("co2_sulfate_interaction", 1, 0.01, study), "co2_sulfate_interaction");
 }
 
 // The pH of CO2-saturated water, Toews et al. 1995 (the band 2.80-2.95 at 70-200 atm, 25-70 C;

@@ -127,9 +127,12 @@ TEST(MeasuredData, SaltColumnsBecomeElementMolalities) {
                            "brine.molalities.S=0.25", "brine.temperature=323.14999999999998 K"})
     EXPECT_NE(std::find(o.begin(), o.end(), want), o.end()) << want;
   EXPECT_EQ(o.size(), 5u);
-  // A salt column given as 0 still sets its elements (a KCl brine: Na 0, Cl = K).
-  const auto k = rd::app::condition_overrides({{"nacl_molal", 0.0}, {"kcl_molal", 2.0}});
-  EXPECT_EQ(k, (std::vector<std::string>{"brine.molalities.Na=0", "brine.molalities.Cl=2", "brine.molalities.K=2"}));
+  // The salts replace the baseline's: every salt element is set, a missing column counting as 0
+  // (a KCl point: Na 0, Cl = K, S 0); without salt columns the baseline's brine stays.
+  const auto k = rd::app::condition_overrides({{"kcl_molal", 2.0}});
+  EXPECT_EQ(k, (std::vector<std::string>{"brine.molalities.Na=0", "brine.molalities.Cl=2", "brine.molalities.K=2",
+                                         "brine.molalities.S=0"}));
+  EXPECT_EQ(rd::app::condition_overrides({{"temperature_K", 300.0}}).size(), 1u);
   const std::string m = input_error([] { rd::chem::salt_ions({{"NaCI", 1.0}}); });
   EXPECT_NE(m.find("salt 'NaCI' is not known (known: NaCl, KCl, CaCl2, MgCl2, Na2SO4)"), std::string::npos) << m;
   const auto f = write("na2so4.csv", "# kind: solubility\ntemperature_K,pressure_Pa,na2so4_molal,co2_molality\n"

@@ -184,6 +184,8 @@ TEST(Mechanisms, RegistryIsComplete) {
   s.prescribed = true;  // the alteration shape: prescribed dissolution over 30 s, pore-filling calcite
   s.duration = 30.0;
   s.pore_filling_mineral = "calcite";
+  s.pitzer = true;  // the solubility shape: a Pitzer baseline, data in KCl and Na2SO4 brines
+  s.salts = {"kcl_molal", "na2so4_molal"};
   for (const auto& m : mechanism_library()) {
     ScenarioShape sh = s;
     if (m.id == "size_selective_dissolution") sh.grains_dissolve = sh.grains_shrink = true;  // it changes how they shrink
@@ -199,4 +201,15 @@ TEST(Mechanisms, RegistryIsComplete) {
     EXPECT_EQ(not_applicable(m, sh, m.kinds[0]), "") << m.id;
     EXPECT_FALSE(mechanism_overrides(m, sh, x).empty()) << m.id;
   }
+  // The Pitzer lambda mechanisms need a Pitzer baseline and data in a brine of their salt.
+  const MechanismInfo* so4 = find_mechanism("co2_sulfate_interaction");
+  ASSERT_NE(so4, nullptr);
+  ScenarioShape n = s;
+  n.pitzer = false;
+  EXPECT_NE(not_applicable(*so4, n, "solubility").find("not Pitzer"), std::string::npos);
+  n.pitzer = true;
+  n.salts = {"nacl_molal"};
+  EXPECT_EQ(not_applicable(*so4, n, "solubility"), "the data hold no Na2SO4 brine (column na2so4_molal)");
+  EXPECT_EQ(mechanism_overrides(*so4, s, {0.1, -1e-3}),
+            std::vector<std::string>{"chemistry.pitzer_lambda={CO2: {SO4-2: {a0: 0.10000000000000001, a_T: -0.001}}}"});
 }

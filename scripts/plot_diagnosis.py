@@ -73,15 +73,25 @@ def main(out):
         return None if math.isnan(v) else v
     observables = sorted(set(obs_col))
     cause = d["named_cause"] or "best candidate (not significant)"
-    fig, axes = plt.subplots(2, len(observables), figsize=(5.2 * len(observables), 7.2), squeeze=False,
+    # One colour per data set (batch) or per brine (solubility: its salt columns, e.g. "3 m NaCl + 1 m Na2SO4").
+    salts = [(c, name) for c, name in (("nacl_molal", "NaCl"), ("kcl_molal", "KCl"), ("na2so4_molal", "Na2SO4"))
+             if c in h]
+
+    def brine_of(i):
+        parts = ["{:g} m {}".format(h[c][i], name) for c, name in salts if not math.isnan(h[c][i]) and h[c][i] > 0]
+        return " + ".join(parts) if parts else "water"
+
+    def group_of(i):
+        return h["dataset"][i] if batch else brine_of(i)
+    groups = sorted(set(group_of(i) for i in range(len(obs_col))))
+    fig, axes = plt.subplots(2, len(observables), figsize=(5.2 * len(observables) + (4.6 if len(groups) > 8 else 0), 7.2),
+                             squeeze=False,
                              gridspec_kw={"height_ratios": [3, 1.4]})
-    # One colour per data set (batch) or per NaCl molality (solubility).
-    groups = sorted(set(h["dataset"] if batch else h["nacl_molal"]))
     colours = plt.cm.viridis([i / max(len(groups) - 1, 1) for i in range(len(groups))])
     for j, ob in enumerate(observables):
         top, bottom = axes[0][j], axes[1][j]
         for g, col in zip(groups, colours):
-          members = [i for i in range(len(obs_col)) if obs_col[i] == ob and (h["dataset"][i] if batch else h["nacl_molal"][i]) == g]
+          members = [i for i in range(len(obs_col)) if obs_col[i] == ob and group_of(i) == g]
           # One curve per temperature (a solubility data set holds isotherms).
           temps = set(temp_of(i) for i in members)
           for k, temp in enumerate(sorted(temps, key=lambda t: -1.0 if t is None else t)):
@@ -90,7 +100,7 @@ def main(out):
             if batch:
                 label = "measured" if temp is None else "measured, T = {:.0f} C".format(temp - 273.15)
             else:
-                label = "measured, {:g} mol/kg NaCl".format(g) if k == 0 else None
+                label = "measured, {}".format(g) if k == 0 else None
                 top.annotate("{:.0f} C".format(temp - 273.15), (x[-1], h["measured"][idx[-1]]), fontsize=6,
                              color=col, xytext=(3, 0), textcoords="offset points")
             top.errorbar(x, [h["measured"][i] for i in idx], yerr=[h["sigma"][i] for i in idx], fmt="o", ms=3.5,
@@ -116,7 +126,10 @@ def main(out):
         if j == 0:
             top.plot([], [], "k--", label="baseline")
             top.plot([], [], "k-", label="extended: " + cause)
-            top.legend(fontsize=7, loc="best")
+            if len(groups) > 8:  # many brines: the legend beside the axes, in two columns
+                top.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0), ncol=2, borderaxespad=0.0)
+            else:
+                top.legend(fontsize=7, loc="best")
             bottom.plot([], [], "kx", label="baseline")
             bottom.plot([], [], "ko", mfc="none", label="extended")
             bottom.legend(fontsize=7, loc="best")

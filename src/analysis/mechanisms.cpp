@@ -14,7 +14,7 @@ namespace {
 const std::vector<std::string> kChemKinds = {"batch", "column"};
 const std::vector<std::string> kMechKinds = {"triaxial"};
 const std::vector<std::string> kAltKinds = {"alteration"};
-const std::vector<MechanismInfo> kLibrary = {
+const std::vector<MechanismInfo> kBaseLibrary = {
     {"surface_area_evolution", "chemistry",
      "the reactive surface shrinks (or not) with the amount dissolved other than the baseline's area model says",
      "A = A0 (n/n0)^p; p = 2/3 for shrinking spheres (Lasaga 1998, Kinetic Theory in the Earth Sciences, ch. 7)",
@@ -117,28 +117,50 @@ const std::vector<MechanismInfo> kLibrary = {
      // box 0 already breaks a third of the bonds and beyond it the sample collapses).
      {{"log10_loss", "-", -3.0, 0.0, -1.0, "log10 of the fraction of R0 a bond at its strength loses over the record T"}},
      kAltKinds},
-    // Ion-specific salting-out in the Pitzer model (solubility data in brines of that salt).
-    // Appended last, so that every earlier id keeps its multi-start seeds. Bounds: the neutral-ion
-    // lambdas of pitzer.dat lie in -0.14-0.24 (B(OH)3 K+, Ca+2 H4SiO4), so -0.2-0.4 is generous; a
-    // slope of 3e-3 /K moves lambda by 0.375 over 25-150 C, more than any row of the file does
-    // (beyond it a 2 m sulfate brine would salt CO2 in or out by a factor of 4).
-    {"co2_sulfate_interaction", "chemistry",
-     "the interaction of CO2(aq) with sulfate (its salting-out by SO4-2) is mis-stated by the Pitzer model, or lacks "
-     "its temperature dependence (pitzer.dat's lambda(CO2, SO4-2) = 0.075 at every T)",
-     "Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m_SO4, lambda(T) = a0 + a_T (T - 298.15 K) (Harvie, Moller & "
-     "Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, thermo_db.hpp)",
-     {{"a0", "kg/mol", -0.2, 0.4, 0.075, "lambda(CO2, SO4-2) at 25 C"},
-      {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
-     {"solubility"}},
-    {"co2_potassium_interaction", "chemistry",
-     "the interaction of CO2(aq) with potassium (its salting-out by K+) is mis-stated by the Pitzer model, or lacks "
-     "its temperature dependence (pitzer.dat's lambda(CO2, K+) = 0.051 at every T)",
-     "Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m_K, lambda(T) = a0 + a_T (T - 298.15 K) (Harvie, Moller & "
-     "Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, thermo_db.hpp)",
-     {{"a0", "kg/mol", -0.2, 0.4, 0.051, "lambda(CO2, K+) at 25 C"},
-      {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
-     {"solubility"}},
 };
+
+/// The Pitzer neutral-ion mechanisms: lambda(CO2, ion) of pitzer.dat refitted with a temperature
+/// slope, on solubility data in a brine of the ion's salt (one row per ion; the salt column is the
+/// measured-data name, analysis/measured.cpp).
+struct IonInteraction {
+  const char* id;
+  const char* ion;          ///< species, as in pitzer.dat
+  const char* ion_name;     ///< for the doc line
+  const char* salt_column;  ///< measured-data condition that holds the salt
+  const char* salt;         ///< the salt, for the not-applicable reason
+  double database_value;    ///< pitzer.dat's lambda(CO2, ion), kg/mol, at every T
+};
+const std::vector<IonInteraction> kIonInteractions = {
+    {"co2_sulfate_interaction", "SO4-2", "sulfate", "na2so4_molal", "Na2SO4", 0.075},
+    {"co2_potassium_interaction", "K+", "potassium", "kcl_molal", "KCl", 0.051},
+};
+
+const IonInteraction* ion_interaction(const std::string& id) {
+  for (const auto& x : kIonInteractions)
+    if (id == x.id) return &x;
+  return nullptr;
+}
+
+// Appended after every other id, so that those keep their multi-start seeds. Bounds: the
+// neutral-ion lambdas of pitzer.dat lie in -0.14-0.24 (B(OH)3 K+, Ca+2 H4SiO4), so -0.2-0.4 is
+// generous; a slope of 3e-3 /K moves lambda by 0.375 over 25-150 C, more than any row of the file
+// does (beyond it a 2 m sulfate brine would salt CO2 in or out by a factor of 4).
+const std::vector<MechanismInfo> kLibrary = [] {
+  std::vector<MechanismInfo> v = kBaseLibrary;
+  for (const auto& x : kIonInteractions)
+    v.push_back({x.id, "chemistry",
+                 fmt::format("the interaction of CO2(aq) with {} (its salting-out by {}) is mis-stated by the Pitzer "
+                             "model, or lacks its temperature dependence (pitzer.dat's lambda(CO2, {}) = {} at every T)",
+                             x.ion_name, x.ion, x.ion, x.database_value),
+                 fmt::format("Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m({}), lambda(T) = a0 + a_T (T - 298.15 K) "
+                             "(Harvie, Moller & Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, "
+                             "thermo_db.hpp)",
+                             x.ion),
+                 {{"a0", "kg/mol", -0.2, 0.4, x.database_value, fmt::format("lambda(CO2, {}) at 25 C", x.ion)},
+                  {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
+                 {"solubility"}});
+  return v;
+}();
 
 /// A YAML flow value written at full precision.
 std::string num(double v) { return fmt::format("{:.17g}", v); }
@@ -189,12 +211,10 @@ std::string not_applicable(const MechanismInfo& m, const ScenarioShape& s, const
              "give sample.bonds: install)";
     return "";
   }
-  if (id == "co2_sulfate_interaction" || id == "co2_potassium_interaction") {
+  if (const IonInteraction* x = ion_interaction(id)) {
     if (!s.pitzer) return "the baseline's activity model is not Pitzer (chemistry.database: pitzer.dat)";
-    const std::string salt = id == "co2_sulfate_interaction" ? "na2so4_molal" : "kcl_molal";
-    if (std::find(s.salts.begin(), s.salts.end(), salt) == s.salts.end())
-      return fmt::format("the data hold no {} brine (column {})", id == "co2_sulfate_interaction" ? "Na2SO4" : "KCl",
-                         salt);
+    if (std::find(s.salts.begin(), s.salts.end(), x->salt_column) == s.salts.end())
+      return fmt::format("the data hold no {} brine (column {})", x->salt, x->salt_column);
     return "";
   }
   if (kind != "solubility" && id != "co2_supply" && id != "activity_model" && s.rate_paths.empty())
@@ -239,9 +259,9 @@ std::vector<std::string> mechanism_overrides(const MechanismInfo& m, const Scena
   } else if (id == "activity_model_pitzer") {
     o.push_back("chemistry.database=pitzer.dat");  // data/pitzer.dat, shipped with the program
     o.push_back("chemistry.activity_model=database");
-  } else if (id == "co2_sulfate_interaction" || id == "co2_potassium_interaction") {
-    o.push_back(fmt::format("chemistry.pitzer_lambda={{CO2: {{{}: {{a0: {}, a_T: {}}}}}}}",
-                            id == "co2_sulfate_interaction" ? "SO4-2" : "K+", num(x[0]), num(x[1])));
+  } else if (const IonInteraction* ion = ion_interaction(id)) {
+    o.push_back(fmt::format("chemistry.pitzer_lambda={{CO2: {{{}: {{a0: {}, a_T: {}}}}}}}", ion->ion, num(x[0]),
+                            num(x[1])));
   } else if (id == "temperature_dependence") {
     for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.activation_energy_offset={} J/mol", p, num(x[0])));
   } else if (id == "friction") {

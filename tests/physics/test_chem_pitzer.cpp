@@ -116,14 +116,15 @@ TEST(PitzerPhreeqc, BatchCalciteEndsAtTheClosedEquilibrium) {
 // CO2 solubility of every model reactdem offers against the measured sets in inputs/data/measured
 // (README there): Hou, Maitland & Trusler 2013 in NaCl (36 points) and in KCl (36), 2.5 and 4 mol/kg,
 // 323-423 K, 2.6-18 MPa; Chabab et al. 2019, NaCl, 21 points, 1-3 mol/kg, 323-373 K; dos Santos et al.
-// 2021, 6 m NaCl and 3 m NaCl + 1 m Na2SO4, 30 points, 303-423 K, 1.5-20 MPa; and 84 points at 323 K
-// from eleven laboratories' NaCl, KCl and Na2SO4 brines (GasBrineBench co2_part1). Nothing is fitted
-// here. What each model was fitted on: Duan & Sun (2003) on data published before 2003, so on none of
-// these but Corti 1990 and Rumpf 1993 (in the 323 K set); phreeqc.dat's and pitzer.dat's CO2 terms by
-// Appelo et al. (2014) and Appelo (2015) on high-P, T solubilities that may include Hou et al. (2013),
-// pitzer.dat's CO2-SO4 term on Rumpf & Maurer (1993). Mean absolute relative deviation and mean
-// deviation (bias), as recorded in docs/chemistry.md (the 3 % goal is not reached: see
-// there); a change of a model moves them, so they are pinned to +-0.1 percentage point.
+// 2021, 6 m NaCl and 3 m NaCl + 1 m Na2SO4, 30 points, 303-423 K, 1.5-20 MPa; 57 points at 323 K from
+// seven laboratories' NaCl and KCl brines and 59 in pure Na2SO4 brines at 323-423 K from four
+// (GasBrineBench co2_part1). Nothing is fitted here. What each model was fitted on: Duan & Sun (2003)
+// on data published before 2003, so on none of these but perhaps Corti 1990 and Rumpf 1993 (in the
+// Na2SO4 set); phreeqc.dat's and pitzer.dat's CO2 terms by Appelo et al. (2014) and Appelo (2015) on
+// high-P, T solubilities that may include Hou et al. (2013), pitzer.dat's CO2-SO4 term on Rumpf &
+// Maurer (1993). Mean absolute relative deviation and mean deviation (bias), as recorded in
+// docs/chemistry.md (the 3 % goal is not reached: see there); a change of a model moves
+// them, so they are pinned to +-0.1 percentage point.
 TEST(MeasuredCo2Solubility, MeanAbsoluteDeviationPerModelAndDataSet) {
   const std::string db = kRef + "databases/";
   SystemOptions o;

@@ -1,4 +1,4 @@
-# The CO2 solubility of the Pitzer model (PHREEQC's pitzer.dat) against six measured sets in
+# The CO2 solubility of the Pitzer model (PHREEQC's pitzer.dat) against six measured sets (239 points) in
 # NaCl, KCl, Na2SO4 and NaCl + Na2SO4 brines, 303-423 K, 0.5-40 MPa (inputs/data/measured/README.md):
 # Hou, Maitland & Trusler 2013 NaCl (Table 2) and KCl (Table 3), Chabab et al. 2019 NaCl,
 # dos Santos et al. 2021 (6 m NaCl; 3 m NaCl + 1 m Na2SO4), seven laboratories' 323 K points in NaCl

@@ -1,7 +1,7 @@
 # The CO2 solubility of the Pitzer model (PHREEQC's pitzer.dat) against six measured sets (239 points) in
 # NaCl, KCl, Na2SO4 and NaCl + Na2SO4 brines, 303-423 K, 0.5-40 MPa (inputs/data/measured/README.md):
 # Hou, Maitland & Trusler 2013 NaCl (Table 2) and KCl (Table 3), Chabab et al. 2019 NaCl,
-# dos Santos et al. 2021 (6 m NaCl; 3 m NaCl + 1 m Na2SO4), seven laboratories' 323 K points in NaCl
+# dos Santos et al. 2021 (6 m NaCl; 3 m NaCl + 1 m Na2SO4), five laboratories' 323 K points in NaCl
 # and KCl and four laboratories' Na2SO4 brines at 323-423 K (GasBrineBench co2_part1). Split by
 # file: a mechanism fitted on five sets is scored on the sixth.
 # This variant fits the sulfate term alone (co2_sulfate_interaction), so that residuals.csv holds

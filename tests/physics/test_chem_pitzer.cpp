@@ -117,7 +117,7 @@ TEST(PitzerPhreeqc, BatchCalciteEndsAtTheClosedEquilibrium) {
 // (README there): Hou, Maitland & Trusler 2013 in NaCl (36 points) and in KCl (36), 2.5 and 4 mol/kg,
 // 323-423 K, 2.6-18 MPa; Chabab et al. 2019, NaCl, 21 points, 1-3 mol/kg, 323-373 K; dos Santos et al.
 // 2021, 6 m NaCl and 3 m NaCl + 1 m Na2SO4, 30 points, 303-423 K, 1.5-20 MPa; 57 points at 323 K from
-// seven laboratories' NaCl and KCl brines and 59 in pure Na2SO4 brines at 323-423 K from four
+// five laboratories' NaCl and KCl brines and 59 in pure Na2SO4 brines at 323-423 K from four
 // (GasBrineBench co2_part1). Nothing is fitted here. What each model was fitted on: Duan & Sun (2003)
 // on data published before 2003, so on none of these but perhaps Corti 1990 and Rumpf 1993 (in the
 // Na2SO4 set); phreeqc.dat's and pitzer.dat's CO2 terms by Appelo et al. (2014) and Appelo (2015) on

@@ -5,7 +5,7 @@
 # and KCl and four laboratories' Na2SO4 brines at 323-423 K (GasBrineBench co2_part1). Split by
 # file: a mechanism fitted on five sets is scored on the sixth.
 # This variant fits the sulfate term alone (co2_sulfate_interaction), so that residuals.csv holds
-# its held-out predictions for every set (scripts/residuals_by_dataset.py tabulates them).
+# its held-out predictions for every set (report.md's "Per data set").
 # Run: reactdem diagnose inputs/diagnose/co2_solubility_sulfate.yaml --out out/diagnose_sulfate
 study: diagnose
 baseline: ../chem/co2_brines_pitzer.yaml

@@ -345,6 +345,43 @@ void validate_extended(const std::string& kind, const std::string& file) {
 
 std::string fmt_num(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "-"; }
 
+/// Per data set and observable: the mean absolute deviation and the mean deviation (bias) of the
+/// baseline and of a candidate's held-out predictions, relative ((model - measured)/measured, per
+/// cent) for relative observables (molalities), absolute otherwise (pH). What tells one
+/// laboratory's disagreement from a term the model lacks.
+nlohmann::json held_out_by_dataset(const Study& s, const Assembled& a, const std::vector<double>& baseline,
+                                   const std::vector<double>& held_out) {
+  struct Sum {
+    double b_abs = 0, b = 0, c_abs = 0, c = 0;
+    int n = 0;
+  };
+  std::map<std::pair<int, std::string>, Sum> sums;
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    const DataPoint& p = a.points[i];
+    const double v = i < held_out.size() ? held_out[i] : std::nan("");
+    if (!std::isfinite(v)) continue;
+    const double scale = p.relative ? std::abs(p.measured) / 100.0 : 1.0;
+    const double db = (baseline[i] - p.measured) / scale, dc = (v - p.measured) / scale;
+    Sum& x = sums[{p.dataset, p.observable}];
+    x.b_abs += std::abs(db);
+    x.b += db;
+    x.c_abs += std::abs(dc);
+    x.c += dc;
+    ++x.n;
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [key, x] : sums) {
+    const bool rel = analysis::find_column(key.second)->relative;
+    out.push_back({{"file", s.sets[static_cast<std::size_t>(key.first)].data.file},
+                   {"observable", key.second},
+                   {"points", x.n},
+                   {"measure", rel ? "per cent of measured: (model - measured)/measured" : "model - measured"},
+                   {"baseline", {{"mean_abs", x.b_abs / x.n}, {"bias", x.b / x.n}}},
+                   {"held_out", {{"mean_abs", x.c_abs / x.n}, {"bias", x.c / x.n}}}});
+  }
+  return out;
+}
+
 std::string report_md(const Study& s, const Assembled& a, const analysis::DiagnosisResult& r, const nlohmann::json& j) {
   std::string md = fmt::format("# Diagnosis: {}\n\nBaseline scenario `{}`; {} points of {} data ({}); split: {}.\n\n",
                                s.file, s.baseline, a.points.size(), s.kind, s.sets.size() == 1 ? "1 file" : fmt::format("{} files", s.sets.size()), a.split);
@@ -376,6 +413,41 @@ std::string report_md(const Study& s, const Assembled& a, const analysis::Diagno
   md += fmt::format("\nCriterion: delta BIC <= {} (very strong evidence, Kass & Raftery 1995) and a lower held-out RMSE "
                     "than the baseline's; candidates within {} of the best BIC are confounded.\n\n",
                     s.opt.significance_delta_bic, s.opt.confounded_delta_bic);
+  // Per data set: the baseline and every tried candidate's held-out predictions.
+  std::vector<std::pair<std::string, const nlohmann::json*>> tried;
+  for (const auto& cj : j["candidates"])
+    if (cj.contains("held_out_by_dataset") && !cj["held_out_by_dataset"].empty())
+      tried.emplace_back(cj["mechanism"].get<std::string>(), &cj["held_out_by_dataset"]);
+  if (!tried.empty() && s.sets.size() > 1) {
+    md += "## Per data set\n\nMean absolute deviation (bias in brackets) of the baseline and of each candidate "
+          "fitted without the point's fold; per cent of the measured value for molalities, model - measured "
+          "otherwise. One set far from the others, with the rest unmoved by every candidate, is a "
+          "laboratory's disagreement rather than a term the model lacks.\n\n| data set | observable | points | "
+          "baseline |";
+    std::string rule = "|---|---|---|---|";
+    for (const auto& t : tried) {
+      md += " " + t.first + " (held out) |";
+      rule += "---|";
+    }
+    md += "\n" + rule + "\n";
+    const auto& first = *tried.front().second;
+    for (std::size_t k = 0; k < first.size(); ++k) {
+      const auto& row = first[k];
+      auto cell = [](const nlohmann::json& v) {
+        return fmt::format("{:.3g} ({:+.3g})", v["mean_abs"].get<double>(), v["bias"].get<double>());
+      };
+      md += fmt::format("| `{}` | {} | {} | {} |", row["file"].get<std::string>(), row["observable"].get<std::string>(),
+                        row["points"].get<int>(), cell(row["baseline"]));
+      for (const auto& t : tried) {
+        const nlohmann::json* hit = nullptr;
+        for (const auto& x : *t.second)
+          if (x["file"] == row["file"] && x["observable"] == row["observable"]) hit = &x;
+        md += hit ? " " + cell((*hit)["held_out"]) + " |" : " - |";
+      }
+      md += "\n";
+    }
+    md += "\n";
+  }
   md += "## Verdict\n\n" + r.verdict + "\n";
   if (!r.named_cause.empty()) {
     const analysis::MechanismInfo* m = analysis::find_mechanism(r.named_cause);
@@ -431,7 +503,9 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
                   {"measure", analysis::find_column(ob)->relative ? "relative RMS (model - measured)/measured"
                                                                   : "RMS model - measured"}};
     }
-    cj.update({{"held_out_by_observable", ho}, {"rmse_test_by_fold", c.rmse_test_by_fold}, {"parameters", pj}, {"parameter_sigma", sj}, {"rmse_train", c.rmse_train},
+    cj.update({{"held_out_by_observable", ho},
+               {"held_out_by_dataset", held_out_by_dataset(s, a, r.baseline_values, c.held_out_values)},
+               {"rmse_test_by_fold", c.rmse_test_by_fold}, {"parameters", pj}, {"parameter_sigma", sj}, {"rmse_train", c.rmse_train},
                {"rmse_test", std::isfinite(c.rmse_test) ? nlohmann::json(c.rmse_test) : nlohmann::json(nullptr)},
                {"delta_bic", c.delta_bic}, {"significant", c.significant}, {"chi2_train", c.chi2_train},
                {"evaluations", c.evaluations}, {"failed_evaluations", c.failed_evaluations}, {"wall_time_s", c.wall_time_s},

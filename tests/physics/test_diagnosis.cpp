@@ -227,7 +227,18 @@ TEST(PitzerLambda, ShiftsLnGammaCO2ByTwoLambdaM) {
 // the NaCl-only points too) and its a0 and a_T are recovered (expect_found: within 4 sigma).
 TEST(Diagnosis, HiddenSulfateInteractionIsNamed) {
   const std::string study = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/sulfate/study.yaml";
-  expect_found(hide_and_diagnose("co2_sulfate_interaction", 1, 0.01, study), "co2_sulfate_interaction");
+  const Outcome o = hide_and_diagnose("co2_sulfate_interaction", 1, 0.01, study);
+  expect_found(o, "co2_sulfate_interaction");
+  // Per data set (one here): the held-out predictions of the named cause are closer to the data
+  // than the baseline, and a mean absolute deviation is never below its bias.
+  for (const auto& c : o.diagnosis["candidates"])
+    if (c["mechanism"] == "co2_sulfate_interaction") {
+      ASSERT_EQ(c["held_out_by_dataset"].size(), 1u);
+      const auto& d = c["held_out_by_dataset"][0];
+      EXPECT_EQ(d["points"].get<int>(), 18);
+      EXPECT_LT(d["held_out"]["mean_abs"].get<double>(), 0.5 * d["baseline"]["mean_abs"].get<double>());
+      EXPECT_GE(d["baseline"]["mean_abs"].get<double>(), std::abs(d["baseline"]["bias"].get<double>()));
+    }
 }
 
 // The pH of CO2-saturated water, Toews et al. 1995 (the band 2.80-2.95 at 70-200 atm, 25-70 C;

@@ -24,7 +24,8 @@ const std::vector<ColumnSpec> kColumns = {
     {"temperature_K", "K", R::kCondition, 273.15, 573.15, false, "temperature"},
     {"pressure_Pa", "Pa", R::kCondition, 1e3, 1e8, false, "total pressure"},
     {"nacl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "NaCl molality of the brine"},
-    // KCl dissolves to about 4.8 mol/kg at 25 C, Na2SO4 to about 3.5 mol/kg above 32 C (CRC Handbook).
+    // Bounds near the salts' solubility: KCl about 4.8 mol/kg at 25 C (more when hot), Na2SO4 about
+    // 3.5 mol/kg above 32 C (CRC Handbook, aqueous solubility of inorganic compounds).
     {"kcl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "KCl molality of the brine (added to nacl_molal's Cl)"},
     {"na2so4_molal", "mol/kg", R::kCondition, 0.0, 4.0, false,
      "Na2SO4 molality of the brine (2 Na and 1 SO4 per mole, added to nacl_molal's Na)"},

@@ -55,7 +55,7 @@ void read_extra_salting_out(ConfigNode node, ChemicalSystem& sys) {
 /// chemistry.pitzer_lambda: {NEUTRAL: {ION: {a0: kg/mol, a_T: kg/(mol K)}}} replaces (or adds) the
 /// Pitzer -LAMDA row of the pair: lambda(T) = a0 + a_T (T - 298.15 K), PHREEQC's temperature function
 /// with a3 = a_T and the other terms 0 (thermo_db.hpp); the diagnosis' co2_*_interaction mechanisms.
-/// Returns the pairs, checked against the built system by check_pitzer_lambda.
+/// Returns the pairs, which read_chemistry checks against the built system.
 std::vector<std::pair<std::string, std::string>> read_pitzer_lambda(ConfigNode node, ThermoDatabase& db) {
   std::vector<std::pair<std::string, std::string>> pairs;
   for (const auto& neutral : node.keys()) {

@@ -116,9 +116,10 @@ Study read_study(const std::string& file) {
     ConfigNode sp = root.section("split");
     s.split = sp.choice("method", kSplits, "auto");
     s.split_by = sp.strings("by", std::vector<std::string>{});
+    const auto& conditions = analysis::condition_names();
     for (const auto& b : s.split_by)
-      if (b != "file" && std::find(analysis::condition_names().begin(), analysis::condition_names().end(), b) == analysis::condition_names().end())
-        sp.fail("by", fmt::format("'{}' is not a condition (one of file, {})", b, join(analysis::condition_names(), ", ")));
+      if (b != "file" && std::find(conditions.begin(), conditions.end(), b) == conditions.end())
+        sp.fail("by", fmt::format("'{}' is not a condition (one of file, {})", b, join(conditions, ", ")));
     if (!s.split_by.empty() && s.split == "none")
       sp.fail("by", "`by` goes with method leave_one_condition_out or alternate");
     sp.finish();

@@ -5,13 +5,17 @@
 # and KCl and four laboratories' Na2SO4 brines at 323-423 K (GasBrineBench co2_part1). Split by
 # file: a mechanism fitted on five sets is scored on the sixth.
 # Run: reactdem diagnose inputs/diagnose/co2_solubility_brines.yaml --out out/diagnose_brines
+# systematic: 0.03 adds a 3 % uncertainty common to each file's points (a laboratory's calibration)
+# to its per-point sigma: the sets' stated uncertainties are replicate scatter (Hou: 0.3-2 %) or
+# none, while the laboratories differ by up to 13 % at 323 K (docs/chemistry.md). 3 % is the order of
+# the stated total uncertainty of such measurements (dos Santos et al. 2021: 2.28 %).
 study: diagnose
 baseline: ../chem/co2_brines_pitzer.yaml
 measured:
-  - {file: ../data/measured/co2_solubility_nacl_hou2013.csv, kind: solubility, observables: [co2_molality]}
-  - {file: ../data/measured/co2_solubility_nacl_chabab2019.csv, kind: solubility, observables: [co2_molality]}
-  - {file: ../data/measured/co2_solubility_kcl_hou2013.csv, kind: solubility, observables: [co2_molality]}
-  - {file: ../data/measured/co2_solubility_nacl_na2so4_dossantos2021.csv, kind: solubility, observables: [co2_molality]}
-  - {file: ../data/measured/co2_solubility_323K_multilab.csv, kind: solubility, observables: [co2_molality]}
-  - {file: ../data/measured/co2_solubility_na2so4_multilab.csv, kind: solubility, observables: [co2_molality]}
+  - {file: ../data/measured/co2_solubility_nacl_hou2013.csv, kind: solubility, observables: [co2_molality], systematic: 0.03}
+  - {file: ../data/measured/co2_solubility_nacl_chabab2019.csv, kind: solubility, observables: [co2_molality], systematic: 0.03}
+  - {file: ../data/measured/co2_solubility_kcl_hou2013.csv, kind: solubility, observables: [co2_molality], systematic: 0.03}
+  - {file: ../data/measured/co2_solubility_nacl_na2so4_dossantos2021.csv, kind: solubility, observables: [co2_molality], systematic: 0.03}
+  - {file: ../data/measured/co2_solubility_323K_multilab.csv, kind: solubility, observables: [co2_molality], systematic: 0.03}
+  - {file: ../data/measured/co2_solubility_na2so4_multilab.csv, kind: solubility, observables: [co2_molality], systematic: 0.03}
 split: {method: leave_one_condition_out, by: [file]}

@@ -382,6 +382,8 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
   if (!ev.values({}, all_runs, res.baseline_values))
     throw ModelError("diagnose: the baseline scenario fails at the measured conditions");
   estimate_sigmas(pts, res.baseline_values);
+  for (auto& p : pts)
+    if (p.systematic > 0) p.sigma = std::hypot(p.sigma, p.relative ? p.systematic * std::abs(p.measured) : p.systematic);
   res.baseline = characterise(pts, res.baseline_values, opt.trend_p_value);
   int n_all = 0;
   const double chi2_base = chi2_of(pts, res.baseline_values, all_folds, n_all);

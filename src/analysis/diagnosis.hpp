@@ -30,6 +30,9 @@ struct DataPoint {
   double measured = 0;     ///< SI
   double sigma = 0;        ///< standard uncertainty (SI), given or estimated
   bool sigma_given = false;
+  /// A file-wide systematic uncertainty (a laboratory's calibration), added in quadrature to sigma
+  /// after any estimate: a fraction of the value for relative observables, SI otherwise; 0: none.
+  double systematic = 0;
   bool relative = false;   ///< residuals read as relative deviations
   int run = 0;             ///< forward-model run it belongs to (a batch run, a brine state)
   int fold = 0;            ///< held-out group of the split

@@ -37,6 +37,7 @@ const std::vector<std::string> kSplits = {"auto", "leave_one_condition_out", "al
 struct StudyData {
   analysis::MeasuredData data;
   std::vector<std::string> observables;
+  double systematic = 0;  ///< measured[].systematic (DataPoint::systematic)
 };
 
 struct Study {
@@ -80,6 +81,9 @@ Study read_study(const std::string& file) {
       m.fail("file", fmt::format("kind '{}' after '{}': one study diagnoses one data kind", d.data.kind, s.kind));
     s.kind = d.data.kind;
     d.observables = m.strings("observables", std::nullopt);
+    // A laboratory's systematic uncertainty, common to the file's points: a fraction (relative
+    // observables) or SI (pH); below 1 (100 %, or a pH unit).
+    d.systematic = m.number("systematic", 0.0, Range::between(0.0, 1.0));
     if (d.observables.empty()) m.fail("observables", "name at least one observable column of the file");
     for (const auto& o : d.observables) {
       const analysis::ColumnSpec* c = analysis::find_column(o);
@@ -227,6 +231,7 @@ Assembled assemble(const Study& s) {
         p.sigma_given = sc >= 0;
         if (p.sigma_given) p.sigma = md.values[static_cast<std::size_t>(sc)][row];
         p.relative = analysis::find_column(obs)->relative;
+        p.systematic = s.sets[d].systematic;
         p.run = run;
         p.conditions = cond;
         if (series) {

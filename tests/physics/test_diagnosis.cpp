@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
@@ -220,6 +222,54 @@ TEST(PitzerLambda, ShiftsLnGammaCO2ByTwoLambdaM) {
   EXPECT_NE(m.find("needs the Pitzer activity model"), std::string::npos) << m;
   m = err("pitzer.dat", "SO4--");
   EXPECT_NE(m.find("species 'SO4--' is not in the chemical system"), std::string::npos) << m;
+}
+
+// measured[].systematic is added in quadrature to each point's sigma: Toews' band (sigma 0.075 pH)
+// with 0.04 systematic gives sqrt(0.075^2 + 0.04^2) = 0.085 in residuals.csv; the baseline's bias
+// in sigma units falls by the same factor. A value outside 0-1 is refused with its key.
+TEST(Diagnosis, SystematicUncertaintyAddsInQuadrature) {
+  const std::string src = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS);
+  const fs::path dir = scratch("systematic");
+  auto study = [&](const std::string& name, const std::string& extra) {
+    const fs::path f = dir / name;
+    std::ofstream(f) << "study: diagnose\nbaseline: " << src << "/inputs/chem/batch_calcite.yaml\nmeasured:\n"
+                     << "  - {file: " << src << "/inputs/data/measured/ph_co2_water_toews1995_band.csv, kind: solubility, "
+                     << "observables: [pH]" << extra << "}\nsplit: {method: alternate}\nmechanisms: [activity_model]\n";
+    return f.string();
+  };
+  auto run = [&](const std::string& file) {
+    rd::app::DiagnoseOptions d;
+    d.study_file = file;
+    d.out = dir / (fs::path(file).stem().string() + "_out");
+    d.quiet = true;
+    d.plot = false;
+    return std::pair{rd::app::run_diagnosis(d), d.out};
+  };
+  const auto [plain, plain_dir] = run(study("plain.yaml", ""));
+  const auto [sys, sys_dir] = run(study("systematic.yaml", ", systematic: 0.04"));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  std::ifstream res(sys_dir / "residuals.csv");
+  std::string header, first;
+  std::getline(res, header);
+  std::getline(res, first);
+  const std::vector<std::string> h = split(header), v = split(first);
+  const auto col = std::find(h.begin(), h.end(), "sigma") - h.begin();
+  ASSERT_LT(static_cast<std::size_t>(col), v.size());
+  EXPECT_NEAR(std::stod(v[static_cast<std::size_t>(col)]), std::hypot(0.075, 0.04), 1e-6);
+  const double b0 = plain["baseline"]["bias"].get<double>(), b1 = sys["baseline"]["bias"].get<double>();
+  EXPECT_NEAR(b1, b0 * 0.075 / std::hypot(0.075, 0.04), 1e-9 * std::abs(b0));
+  bool refused = false;
+  try {
+    run(study("bad.yaml", ", systematic: 2"));
+  } catch (const rd::InputError& e) {
+    refused = std::string(e.what()).find("systematic") != std::string::npos;
+  }
+  EXPECT_TRUE(refused);
 }
 
 // A hidden Pitzer lambda(CO2, SO4-2)(T) in NaCl, Na2SO4 and mixed brines at 323-423 K is named

@@ -23,12 +23,12 @@ const std::vector<ColumnSpec> kColumns = {
     {"t_s", "s", R::kTime, 0.0, 1e12, false, "time since the start of the experiment"},
     {"temperature_K", "K", R::kCondition, 273.15, 573.15, false, "temperature"},
     {"pressure_Pa", "Pa", R::kCondition, 1e3, 1e8, false, "total pressure"},
-    {"nacl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "NaCl molality of the brine"},
+    {"nacl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "NaCl molality of the brine", "NaCl"},
     // Bounds near the salts' solubility: KCl about 4.8 mol/kg at 25 C (more when hot), Na2SO4 about
     // 3.5 mol/kg above 32 C (CRC Handbook, aqueous solubility of inorganic compounds).
-    {"kcl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "KCl molality of the brine (added to nacl_molal's Cl)"},
+    {"kcl_molal", "mol/kg", R::kCondition, 0.0, 6.0, false, "KCl molality of the brine (added to nacl_molal's Cl)", "KCl"},
     {"na2so4_molal", "mol/kg", R::kCondition, 0.0, 4.0, false,
-     "Na2SO4 molality of the brine (2 Na and 1 SO4 per mole, added to nacl_molal's Na)"},
+     "Na2SO4 molality of the brine (2 Na and 1 SO4 per mole, added to nacl_molal's Na)", "Na2SO4"},
     {"confining_stress_Pa", "Pa", R::kCondition, 0.0, 1e9, false, "confining stress sigma_3 of a triaxial test"},
     {"axial_stress_Pa", "Pa", R::kCondition, 0.0, 1e9, false, "axial (vertical) stress held during an alteration"},
     {"co2_molality", "mol/kg", R::kObservable, 0.0, 10.0, true, "dissolved CO2 (total C(4)) per kg water"},

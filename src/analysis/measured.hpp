@@ -23,6 +23,7 @@ struct ColumnSpec {
   double lo, hi;         ///< physically valid range of the values (SI)
   bool relative;         ///< residuals compared as relative deviations (positive, spans decades)
   const char* doc;       ///< one line for the docs and the report
+  const char* salt = nullptr;  ///< a condition that is a salt's molality: the salt (chem::salt_names), e.g. "KCl"
 };
 
 /// The known columns (conditions, observables, time). `sigma_<name>` is accepted for every observable.

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/measured.hpp"
 #include "app/transport_scenario.hpp"
 #include "chem/brine.hpp"
 #include "common/error.hpp"
@@ -52,8 +53,12 @@ std::unique_ptr<ConfigDocument> document(const std::string& text, const std::str
 }  // namespace
 
 const std::vector<std::pair<std::string, std::string>>& salt_columns() {
-  static const std::vector<std::pair<std::string, std::string>> s = {
-      {"nacl_molal", "NaCl"}, {"kcl_molal", "KCl"}, {"na2so4_molal", "Na2SO4"}};
+  static const std::vector<std::pair<std::string, std::string>> s = [] {
+    std::vector<std::pair<std::string, std::string>> v;
+    for (const auto& c : analysis::measured_columns())
+      if (c.salt) v.emplace_back(c.name, c.salt);
+    return v;
+  }();
   return s;
 }
 

@@ -41,7 +41,8 @@ std::unique_ptr<ConfigDocument> baseline_document(const std::string& text, const
 
 /// The scenario overrides that set a run's conditions.
 std::vector<std::string> condition_overrides(const std::map<std::string, double>& conditions);
-/// The measured-data salt columns (analysis/measured.cpp) and the salts (chem::salt_names) they are.
+/// The measured-data salt columns and the salts (chem::salt_names) they are, from
+/// analysis::measured_columns() (ColumnSpec::salt).
 const std::vector<std::pair<std::string, std::string>>& salt_columns();
 
 /// What every forward model of a baseline scenario holds: the file, its text (re-read with

@@ -324,10 +324,12 @@ analysis::ScenarioShape shape_of(const Study& s, const Assembled& a) {
   for (const auto& r : a.runs)
     if (r.conditions.count("temperature_K")) temps.insert(r.conditions.at("temperature_K"));
   sh.temperatures = std::max<int>(1, static_cast<int>(temps.size()));
-  for (const auto& [salt, formula] : salt_columns())
+  for (const auto& sc : salt_columns()) {
+    const std::string& column = sc.first;
     if (std::any_of(a.runs.begin(), a.runs.end(),
-                    [&](const auto& r) { return r.conditions.count(salt) && r.conditions.at(salt) > 0; }))
-      sh.salts.push_back(salt);
+                    [&](const auto& r) { return r.conditions.count(column) && r.conditions.at(column) > 0; }))
+      sh.salts.push_back(column);
+  }
   return sh;
 }
 

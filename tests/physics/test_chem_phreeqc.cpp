@@ -244,6 +244,48 @@ TEST(PhreeqcKinetics, HematiteClosedA1Redox) {
   EXPECT_NEAR(fe2, 4 * o2 - 2 * h2 - 8 * ch4, 1e-9 * fe);
   EXPECT_NEAR(fin.pe(sys), c.num(last, "pe"), 0.05);
   EXPECT_NEAR(fin.ph(), c.num(last, "pH"), 0.001);
+  // Where the 4 % in Fe(II) comes from. At one pH, ionic strength, T and P every Fe(III) species is
+  // an Fe(II) species times 10^pe (Fe+2 = Fe+3 + e-), so Fe(II)/Fe(III) at PHREEQC's pe is ours times
+  // 10^(pe_ours - pe_PHREEQC): the Fe couple, its complexes and activities are checked exactly,
+  // whatever the electron count. Tolerance 0.1 %: PHREEQC's pH and ionic strength equal ours to 1e-5
+  // here, and the phreeqc.dat states agree to 1e-4 (PhreeqcEquilibrium.Co2SolubilityAndPhAt50C).
+  const double pe_ours = fin.pe(sys), pe_ref = c.num(last, "pe");
+  const double ratio_at_ref_pe = fe2 / fe3 * std::pow(10.0, pe_ours - pe_ref);
+  const double ratio_ref = c.num(last, "Fe2_molal") / c.num(last, "Fe3_molal");
+  EXPECT_NEAR(ratio_at_ref_pe, ratio_ref, 1e-3 * ratio_ref);
+  // What is left is the electron count, and PHREEQC's does not hold at this level (it carries the
+  // electrons in its H and O balances, ~111 and ~55 mol). From its own output: (a) at t = 0.002 s
+  // its electrons are at least its Fe(II) (1.1e-14 mol/kg; O2 at pe 2.3 is ~1e-56); by t = 0.0126 s,
+  // at pe 13.1, they are at most Fe(II) + 2 H2 + 8 CH4 (H2 and CH4 scaled from our final state by
+  // 10^(-2 dpe) and 10^(-8 dpe) at the same pH): they fell by > 1e-14 mol/kg while only hematite,
+  // which moves no electrons, reacted. (b) After t = 800 s Fe(III) is constant to 1e-5 (hematite at
+  // equilibrium) while Fe(II) wanders by 1.5 %, nothing reacting. Our Fe(II), 2.8e-14 mol/kg above
+  // PHREEQC's (5 x that in electrons: dFe(II) = dE / 5 at fixed Fe(III)), lies within that scatter's
+  // order; ours conserves the electrons to 1e-12 (above).
+  auto row_at = [&](double t) {
+    std::size_t r = 0;
+    while (r + 1 < c.rows.size() && c.num(r, "t_s") < t * (1 - 1e-9)) ++r;
+    return r;
+  };
+  const std::size_t ra = row_at(0.001995262315), rb = row_at(0.01258925412);
+  const double dpe_b = c.num(rb, "pe") - pe_ours;
+  const double reduced_b = 2 * h2 * std::pow(10.0, -2 * dpe_b) + 8 * ch4 * std::pow(10.0, -8 * dpe_b);
+  const double electron_drop = c.num(ra, "Fe2_molal") - (c.num(rb, "Fe2_molal") + reduced_b);
+  double fe2_lo = 1e300, fe2_hi = 0, fe3_lo = 1e300, fe3_hi = 0;
+  for (std::size_t r = row_at(800.0); r < c.rows.size(); ++r) {
+    fe2_lo = std::min(fe2_lo, c.num(r, "Fe2_molal"));
+    fe2_hi = std::max(fe2_hi, c.num(r, "Fe2_molal"));
+    fe3_lo = std::min(fe3_lo, c.num(r, "Fe3_molal"));
+    fe3_hi = std::max(fe3_hi, c.num(r, "Fe3_molal"));
+  }
+  std::printf("hematite redox: Fe(II)/Fe(III) at PHREEQC's pe %.6g (PHREEQC %.6g); PHREEQC's electrons fall by %.3g "
+              "mol/kg between t = %.4g and %.4g s; after 800 s its Fe(III) spans %.2g, its Fe(II) %.3g (relative); ours "
+              "- PHREEQC's Fe(II) %.3g mol/kg\n",
+              ratio_at_ref_pe, ratio_ref, electron_drop, c.num(ra, "t_s"), c.num(rb, "t_s"), fe3_hi / fe3_lo - 1,
+              fe2_hi / fe2_lo - 1, fe2 - c.num(last, "Fe2_molal"));
+  EXPECT_GT(electron_drop, 1e-14);
+  EXPECT_LT(fe3_hi / fe3_lo - 1, 1e-5);
+  EXPECT_GT(fe2_hi / fe2_lo - 1, 0.01);
   std::vector<double> rt, rfe;
   for (std::size_t r = 0; r < c.rows.size(); ++r) {
     rt.push_back(c.num(r, "t_s"));

@@ -31,6 +31,9 @@ const std::vector<ColumnSpec> kColumns = {
      "Na2SO4 molality of the brine (2 Na and 1 SO4 per mole, added to nacl_molal's Na)", "Na2SO4"},
     {"confining_stress_Pa", "Pa", R::kCondition, 0.0, 1e9, false, "confining stress sigma_3 of a triaxial test"},
     {"axial_stress_Pa", "Pa", R::kCondition, 0.0, 1e9, false, "axial (vertical) stress held during an alteration"},
+    // Column experiments run at 1e-7 (field) to 1e-3 m/s (fast laboratory floods).
+    {"pore_velocity_m_s", "m/s", R::kCondition, 1e-9, 1.0, false,
+     "mean pore-water velocity of a column experiment (the chain's network.length over its time per shift)"},
     {"co2_molality", "mol/kg", R::kObservable, 0.0, 10.0, true, "dissolved CO2 (total C(4)) per kg water"},
     {"pH", "-", R::kObservable, -2.0, 16.0, false, "pH on the activity scale of the model"},
     {"Ca_molal", "mol/kg", R::kObservable, 0.0, 10.0, true, "total dissolved Ca per kg water"},

@@ -171,7 +171,12 @@ std::vector<double> ColumnForwardModel::predict(int run, const std::vector<std::
   for (const auto& o : overrides) doc->apply_override(o);
   doc->apply_override(fmt::format("solver.max_steps={}", BatchForwardModel::kDiagnosisMaxSteps));
   doc->apply_override("output.plot=false");
-  const io::Table eff = chain_effluent(*doc);
+  // A measured flow rate replaces the baseline's time per shift; the run then lasts to the last
+  // measured time (a faster column reaches the same pore volumes sooner).
+  const auto v = r.conditions.find("pore_velocity_m_s");
+  const io::Table eff = v == r.conditions.end()
+                            ? chain_effluent(*doc)
+                            : chain_effluent(*doc, v->second, *std::max_element(r.times.begin(), r.times.end()));
   const std::vector<double>& t = eff.column("t_s");
   std::vector<double> out;
   for (std::size_t k = 0; k < r.times.size(); ++k) {

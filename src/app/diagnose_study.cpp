@@ -205,6 +205,10 @@ Assembled assemble(const Study& s) {
         throw InputError(fmt::format("{}:{}: a triaxial point needs confining_stress_Pa (a column or a '# name: value' "
                                      "line)",
                                      md.file, md.lines[row]));
+      if (s.kind != "column" && cond.count("pore_velocity_m_s"))
+        throw InputError(fmt::format("{}:{}: pore_velocity_m_s is the flow rate of a column experiment; a {} data set "
+                                     "has none (remove the column, or name kind: column)",
+                                     md.file, md.lines[row], s.kind));
       const bool series = s.kind == "batch" || s.kind == "column" || s.kind == "alteration";  // time series: t_s per row
       if (series || s.kind == "triaxial") {
         // A batch or column run per data set and conditions; a triaxial test per confining stress,

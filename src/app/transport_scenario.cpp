@@ -460,8 +460,8 @@ nlohmann::json run_sample(const TransportScenario& sc, const Brine& inlet, const
 
 void check_transport_scenario(ConfigDocument& doc) { parse(doc); }
 
-io::Table chain_effluent(ConfigDocument& doc) {
-  const TransportScenario sc = parse(doc);
+namespace {
+io::Table chain_effluent(ConfigDocument& doc, const TransportScenario& sc) {
   if (sc.kind != "chain")
     throw InputError(fmt::format("{}: network.kind: a column is run in memory on a chain network (kind: chain); a "
                                  "sample's network is not diagnosed yet",
@@ -475,6 +475,20 @@ io::Table chain_effluent(ConfigDocument& doc) {
   };
   run_chain(sc, inlet, init, sink, true);
   return tables.at("effluent");
+}
+}  // namespace
+
+io::Table chain_effluent(ConfigDocument& doc) { return chain_effluent(doc, parse(doc)); }
+
+io::Table chain_effluent(ConfigDocument& doc, double pore_velocity, double t_end) {
+  TransportScenario sc = parse(doc);
+  if (!(pore_velocity > 0) || !std::isfinite(pore_velocity))
+    throw InputError(fmt::format("{}: a pore velocity of {:g} m/s: it must be positive", doc.filename(), pore_velocity));
+  sc.time_per_shift = sc.dx / pore_velocity;
+  // The fewest shifts that reach t_end; a relative slack of 1e-12 keeps a t_end that is a whole
+  // number of shifts from taking one more.
+  sc.shifts = std::max(1, static_cast<int>(std::ceil(t_end / sc.time_per_shift * (1 - 1e-12))));
+  return chain_effluent(doc, sc);
 }
 
 nlohmann::json run_transport_scenario(const RunOptions& opt) {

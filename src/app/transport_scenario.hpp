@@ -40,6 +40,10 @@ void check_transport_scenario(ConfigDocument& doc);
 /// columns of histories/effluent.csv (the diagnosis' column forward model). InputError for a
 /// sample network.
 io::Table chain_effluent(ConfigDocument& doc);
+/// The same at another flow rate: the mean pore-water velocity `pore_velocity` (m/s) sets the time
+/// per shift to network.length / pore_velocity (s), and the run takes the fewest shifts that reach
+/// `t_end` (s) (at least one). The column diagnosis' condition pore_velocity_m_s.
+io::Table chain_effluent(ConfigDocument& doc, double pore_velocity, double t_end);
 /// Runs a transport scenario; returns the summary (also in OUT/summary.json).
 nlohmann::json run_transport_scenario(const RunOptions& opt);
 

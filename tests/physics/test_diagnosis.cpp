@@ -52,7 +52,7 @@ INSTANTIATE_TEST_SUITE_P(Batch, HiddenMechanism,
                                            "temperature_dependence"));
 
 // Column data (tests/data/diagnosis/column: effluent pH and Ca of a short kinetic calcite column, 8
-// cells, 30 shifts, 15 times; noise 1 % / 0.01 pH). transport_limitation is not among the column
+// cells, 3.75 pore volumes at two flow rates, 15 times each; noise 1 % / 0.01 pH). transport_limitation is not among the column
 // study's mechanisms: at seed 1 its draw (log10 r_max = -10.3) stops the dissolution, the effluent
 // Ca falls to the inlet's trace floor, and a noise relative to that value makes the points
 // meaningless (measured: no recovery), a limit of the generator's relative noise, not of the fit.

@@ -81,8 +81,11 @@ def main(out):
         parts = ["{:g} m {}".format(h[c][i], name) for c, name in salts if not math.isnan(h[c][i]) and h[c][i] > 0]
         return " + ".join(parts) if parts else "water"
 
-    def group_of(i):
-        return h["dataset"][i] if batch else brine_of(i)
+    def group_of(i):  # a column measured at several flow rates: one curve per rate
+        if not batch:
+            return brine_of(i)
+        v = h["pore_velocity_m_s"][i] if "pore_velocity_m_s" in h else float("nan")
+        return "set {:g}".format(h["dataset"][i]) + ("" if math.isnan(v) else ", v = {:.3g} m/s".format(v))
     groups = sorted(set(group_of(i) for i in range(len(obs_col))))
     fig, axes = plt.subplots(2, len(observables), figsize=(5.2 * len(observables) + (4.6 if len(groups) > 8 else 0), 7.2),
                              squeeze=False,
@@ -99,6 +102,8 @@ def main(out):
             x = [h[xname][i] if batch else h[xname][i] / 1e6 for i in idx]
             if batch:
                 label = "measured" if temp is None else "measured, T = {:.0f} C".format(temp - 273.15)
+                if len(groups) > 1:
+                    label += ", " + g
             else:
                 label = "measured, {}".format(g) if k == 0 else None
                 top.annotate("{:.0f} C".format(temp - 273.15), (x[-1], h["measured"][idx[-1]]), fontsize=6,

@@ -18,6 +18,7 @@
 #include "../diagnosis_test_util.hpp"
 #include "app/chem_scenario.hpp"
 #include "app/diagnose_study.hpp"
+#include "app/transport_scenario.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
 
@@ -130,6 +131,37 @@ TEST(Diagnosis, ColumnStudiesRefuseABatchBaselineAndTimesAfterTheRun) {
   EXPECT_NE(e.find("t_s = 100000 s lies after the end of the column run (1800 s"), std::string::npos) << e;
   const std::string no_t = "# kind: column\nCa_molal\n0.005\n";
   EXPECT_NE(run(col + "/baseline.yaml", no_t).find("a column data set needs a t_s column"), std::string::npos);
+  // A flow rate belongs to column data only.
+  const std::string batch_v = "# kind: batch\nt_s,pore_velocity_m_s,Ca_molal\n120,1e-4,0.005\n";
+  const std::string ev = run(std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/batch_base.yaml", batch_v);
+  EXPECT_NE(ev.find("m.csv:3: pore_velocity_m_s is the flow rate of a column experiment; a batch data set has none"),
+            std::string::npos)
+      << ev;
+}
+
+// The condition pore_velocity_m_s sets the time per shift to network.length / v and runs to the
+// last measured time. At the baseline's own velocity (1 cm / 60 s) the effluent is the baseline's
+// (to 1e-9: 0.01 / (0.01 / 60) is 60 to one rounding); three times faster, the same 30 shifts
+// (3.75 pore volumes) take 600 s, and the steady effluent Ca is lower but above a third of the slow
+// column's: a third of the residence time, at a rate that rises as Ca falls (the TST affinity term).
+TEST(Diagnosis, ColumnPoreVelocitySetsTheTimePerShift) {
+  const std::string base = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/column/baseline.yaml";
+  auto doc = rd::ConfigDocument::from_file(base);
+  const rd::io::Table ref = rd::app::chain_effluent(*doc);
+  doc = rd::ConfigDocument::from_file(base);
+  const rd::io::Table same = rd::app::chain_effluent(*doc, 0.01 / 60.0, 1800.0);
+  ASSERT_EQ(same.column("t_s").size(), ref.column("t_s").size());
+  for (const std::string col : {"t_s", "Ca_molal", "pH"})
+    for (std::size_t r = 0; r < ref.column(col).size(); ++r)
+      EXPECT_NEAR(same.column(col)[r], ref.column(col)[r], 1e-9 * std::abs(ref.column(col)[r]) + 1e-15) << col << " row " << r;
+  doc = rd::ConfigDocument::from_file(base);
+  const rd::io::Table fast = rd::app::chain_effluent(*doc, 3 * 0.01 / 60.0, 600.0);
+  EXPECT_EQ(fast.column("t_s").size(), ref.column("t_s").size());
+  EXPECT_NEAR(fast.column("t_s").back(), 600.0, 1e-9);
+  const double slow_ca = ref.column("Ca_molal").back(), fast_ca = fast.column("Ca_molal").back();
+  EXPECT_LT(fast_ca, slow_ca);
+  EXPECT_GT(fast_ca, slow_ca / 3);
+  std::printf("column effluent Ca after 3.75 pore volumes: %.5g mol/kg at 1.67e-4 m/s, %.5g at 5e-4 m/s\n", slow_ca, fast_ca);
 }
 
 // Baseline plus noise: no mechanism may be named.

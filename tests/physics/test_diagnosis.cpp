@@ -97,6 +97,58 @@ TEST(Diagnosis, BitIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(runs[0].dump(), runs[1].dump());
 }
 
+// The case that one flow rate could not tell apart (2026-12-17, seed 2 of the column matrix): a weak
+// product inhibition, log10 K_I = -1.30 (an effect of about 3 sigma RMS), which at one flow rate
+// fitted as well as a transport cap (delta BIC -397.8 against -397.1). Hidden by hand (the baseline
+// with the inhibition, synthesized with nothing drawn), diagnosed against the plain baseline: with
+// the second flow rate the cap falls far behind (measured: -311 against -398) and the constant is
+// recovered within 4 sigma.
+TEST(Diagnosis, WeakInhibitionIsToldFromATransportCapByTwoFlowRates) {
+  const fs::path dir = scratch("weak_inhibition");
+  const std::string col = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/column";
+  std::ifstream in(col + "/baseline.yaml");
+  std::stringstream hidden;
+  for (std::string line; std::getline(in, line);) {
+    hidden << line << "\n";
+    if (line == "        pco2: fugacity_atm") hidden << "        inhibition: {species: Ca+2, log10_k: -1.30}\n";
+  }
+  ASSERT_NE(hidden.str().find("log10_k: -1.30"), std::string::npos) << "the baseline's rate section moved";
+  std::ofstream(dir / "hidden.yaml") << hidden.str();
+  std::ofstream(dir / "study.yaml") << "study: diagnose\nbaseline: hidden.yaml\nmeasured:\n  - {file: " << col
+                                    << "/effluent.csv, kind: column, observables: [pH, Ca_molal]}\n";
+  rd::app::SynthesizeOptions s;
+  s.study_file = (dir / "study.yaml").string();
+  s.seed = 2;
+  s.min_effect = 0;
+  s.out = dir / "synthetic";
+  rd::app::synthesize(s);
+  std::ofstream(dir / "synthetic" / "study.yaml")
+      << "study: diagnose\nbaseline: " << col << "/baseline.yaml\nmeasured: [{file: measured_0.csv, kind: column, "
+      << "observables: [pH, Ca_molal]}]\nmechanisms: [inhibition, transport_limitation, carbonate_mechanism]\n"
+      << "fit: {starts: 2, max_evaluations: 30, seed: 1}\nplot: false\n";
+  rd::app::DiagnoseOptions d;
+  d.study_file = (dir / "synthetic" / "study.yaml").string();
+  d.out = dir / "diagnosis";
+  d.quiet = true;
+  d.plot = false;
+  const nlohmann::json j = rd::app::run_diagnosis(d);
+  ASSERT_FALSE(j["named_cause"].is_null()) << j["verdict"];
+  EXPECT_EQ(j["named_cause"].get<std::string>(), "inhibition") << j["verdict"];
+  double bic_inhibition = 0, bic_cap = 0;
+  for (const auto& c : j["candidates"]) {
+    if (c["mechanism"] == "inhibition") {
+      bic_inhibition = c["delta_bic"].get<double>();
+      const double x = c["parameters"]["log10_k"].get<double>(), sx = c["parameter_sigma"]["log10_k"].get<double>();
+      EXPECT_LE(std::abs(x - -1.30), 4 * sx) << "recovered " << x << " +- " << sx;
+    }
+    if (c["mechanism"] == "transport_limitation") bic_cap = c["delta_bic"].get<double>();
+  }
+  // 10 BIC units is "very strong" evidence (Kass & Raftery 1995, JASA 90:773, sec. 3.2).
+  EXPECT_LT(bic_inhibition, bic_cap - 10) << "inhibition " << bic_inhibition << ", transport cap " << bic_cap;
+  std::printf("weak inhibition at two flow rates: delta BIC inhibition %.1f, transport_limitation %.1f\n", bic_inhibition,
+              bic_cap);
+}
+
 TEST(Diagnosis, ColumnNullDataNamesNothing) {
   const Outcome o = hide_and_diagnose("none", 1, 0.01, kColumnStudy);
   EXPECT_TRUE(o.diagnosis["named_cause"].is_null()) << o.diagnosis["verdict"];

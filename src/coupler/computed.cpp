@@ -46,22 +46,40 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
   const auto& P = engine.particles();
   std::size_t held = 0;
   double moved = 0.0, shrunk = 0.0;
+  std::string what;  // the grain or wall that moved most
+  // A grain that touches nothing (no contact, no bond) is not part of the skeleton: local damping
+  // acts on unbalanced force, so such a grain keeps the velocity it had (on the paper-size sample
+  // one flew at 0.016 m/s through every relax and moved 0.144 mean radii in 2.5 s, rebuilding the
+  // network at every coupled step). Its cage bounds its flight; it counts only once it has left
+  // that (one mean radius).
+  const std::vector<int> coordination = engine.coordination_per_particle();
+  const double mean_radius = packing_.radius.mean();
   for (std::size_t g = 0; g < P.size(); ++g) {
     const auto f = grain_index_.find(P.id[g]);
     if (f == grain_index_.end()) return fmt::format("grain {} is not in the network", P.id[g]);
     ++held;
     const auto k = static_cast<Eigen::Index>(f->second), gi = static_cast<Eigen::Index>(g);
-    moved = std::fmax(moved, (P.x.col(gi) - packing_.centre.col(k)).norm());
+    const double d = (P.x.col(gi) - packing_.centre.col(k)).norm();
+    if (coordination[g] == 0 && d < mean_radius) continue;
+    if (d > moved) {
+      moved = d;
+      what = fmt::format("grain {}", P.id[g]);
+    }
     shrunk = std::fmax(shrunk, std::fabs(P.radius[gi] - packing_.radius[k]) / packing_.radius[k]);
   }
   if (held < packing_.grains()) return fmt::format("{} grain(s) left", packing_.grains() - held);
   const pore::Region now = walls_from_engine(engine).region;  // the walls alone, not a copy of the packing
   if (now.planes.size() != packing_.region.planes.size()) return "the walls changed";
-  for (std::size_t w = 0; w < now.planes.size(); ++w)
-    moved = std::fmax(moved, std::fabs(now.planes[w].offset - packing_.region.planes[w].offset));
-  const double mean_radius = packing_.radius.mean();
+  for (std::size_t w = 0; w < now.planes.size(); ++w) {
+    const double d = std::fabs(now.planes[w].offset - packing_.region.planes[w].offset);
+    if (d > moved) {
+      moved = d;
+      what = fmt::format("wall plane {}", w);
+    }
+  }
   if (moved > r.displacement * mean_radius)
-    return fmt::format("a grain or wall moved {:.3g} mean radii (threshold {:g})", moved / mean_radius, r.displacement);
+    return fmt::format("a grain or wall moved {:.3g} mean radii ({}; threshold {:g})", moved / mean_radius, what,
+                       r.displacement);
   if (shrunk > r.radius_change) return fmt::format("a grain radius changed by {:.3g} (threshold {:g})", shrunk, r.radius_change);
   return "";
 }

@@ -53,7 +53,8 @@ struct NetworkRebuild {
   bool enabled = true;          ///< false: always update (the network of the start throughout)
   /// Largest displacement of a grain centre or of a wall since the last build, in mean grain radii
   /// of that build (-). 0.1: the pore volumes then change by a few per cent (a throat's length by
-  /// up to 10 % of a radius) before the network follows.
+  /// up to 10 % of a radius) before the network follows. A grain that touches nothing counts only
+  /// once it moved one mean radius (it flies about its cage: computed.cpp).
   double displacement = 0.1;
   double radius_change = 0.05;  ///< largest relative change of a grain radius since the last build (-)
 };

@@ -2,8 +2,10 @@
 // the cement-ring inverse, the run-time conservation check, the boundary stress held, the
 // Sac-Morane et al. (2024) k0 evolution and the Cha & Santamarina (2022) bound on shortening
 // (../shared/reference/published.md, "DEM dissolution results"). Small boxes of about 350 grains.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <iostream>
@@ -644,6 +646,35 @@ TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
   EXPECT_LT(a.balance_error(), 1e-9);
   std::cout << "freed " << freed << " m3 (" << bonds << " bonds), pore volume +" << h.pore_volume - pore_before
             << ", water change " << a.rebuild_water_change_kg() << " kg\n";
+}
+
+TEST(NetworkRebuild, AFloatingGrainCountsOnlyOnceItLeftItsCage) {
+  // A grain that touches nothing (no contact, no bond) keeps its velocity under local damping and
+  // flies about its cage; moved 0.5 mean radii it keeps the network (threshold 0.1), moved 1.2 it
+  // rebuilds it. A grain of the skeleton moved 0.5 rebuilds it.
+  const chem::ChemicalSystem sys = test::builtin_system();
+  DemEngine e = sample(11);
+  const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
+  coupler::NetworkChemistry a(ns, e);
+  coupled_step(a, e, 0.2 * a.pore_volume_time());
+  ASSERT_EQ(a.rebuild_reason(e), "");
+  const auto& P = e.particles();
+  const double mean_r = P.radius.head(static_cast<Eigen::Index>(P.size())).mean();
+  const std::vector<int> c = e.coordination_per_particle();
+  const auto floating = std::find(c.begin(), c.end(), 0);
+  ASSERT_NE(floating, c.end()) << "the sample has no grain that touches nothing";
+  const auto g = static_cast<std::size_t>(floating - c.begin());
+  const Eigen::Vector3d x0 = P.x.col(static_cast<Eigen::Index>(g));
+  e.set_position(g, x0 + Eigen::Vector3d(0.5 * mean_r, 0, 0));
+  EXPECT_EQ(a.rebuild_reason(e), "");
+  e.set_position(g, x0 + Eigen::Vector3d(1.2 * mean_r, 0, 0));
+  EXPECT_NE(a.rebuild_reason(e).find(fmt::format("grain {};", P.id[g])), std::string::npos) << a.rebuild_reason(e);
+  e.set_position(g, x0);
+  const std::size_t held = interior_grain(e);
+  ASSERT_GT(c[held], 0);
+  const Eigen::Vector3d y0 = P.x.col(static_cast<Eigen::Index>(held));
+  e.set_position(held, y0 + Eigen::Vector3d(0.5 * mean_r, 0, 0));
+  EXPECT_NE(a.rebuild_reason(e).find("moved"), std::string::npos) << a.rebuild_reason(e);
 }
 
 TEST(NetworkRebuild, TheThresholdsSayWhenAndASaveAfterARebuildLoadsBitForBit) {

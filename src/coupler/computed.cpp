@@ -59,13 +59,12 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
     if (f == grain_index_.end()) return fmt::format("grain {} is not in the network", P.id[g]);
     ++held;
     const auto k = static_cast<Eigen::Index>(f->second), gi = static_cast<Eigen::Index>(g);
+    shrunk = std::fmax(shrunk, std::fabs(P.radius[gi] - packing_.radius[k]) / packing_.radius[k]);
     const double d = (P.x.col(gi) - packing_.centre.col(k)).norm();
-    if (coordination[g] == 0 && d < mean_radius) continue;
-    if (d > moved) {
+    if (d > moved && (coordination[g] > 0 || d >= mean_radius)) {
       moved = d;
       what = fmt::format("grain {}", P.id[g]);
     }
-    shrunk = std::fmax(shrunk, std::fabs(P.radius[gi] - packing_.radius[k]) / packing_.radius[k]);
   }
   if (held < packing_.grains()) return fmt::format("{} grain(s) left", packing_.grains() - held);
   const pore::Region now = walls_from_engine(engine).region;  // the walls alone, not a copy of the packing

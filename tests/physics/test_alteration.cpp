@@ -651,7 +651,8 @@ TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
 TEST(NetworkRebuild, AFloatingGrainCountsOnlyOnceItLeftItsCage) {
   // A grain that touches nothing (no contact, no bond) keeps its velocity under local damping and
   // flies about its cage; moved 0.5 mean radii it keeps the network (threshold 0.1), moved 1.2 it
-  // rebuilds it. A grain of the skeleton moved 0.5 rebuilds it.
+  // rebuilds it; a change of its radius counts as any grain's. A grain of the skeleton moved 0.5
+  // rebuilds it.
   const chem::ChemicalSystem sys = test::builtin_system();
   DemEngine e = sample(11);
   const coupler::NetworkChemistrySpec ns = calcite_network(sys, 0.2);
@@ -670,6 +671,12 @@ TEST(NetworkRebuild, AFloatingGrainCountsOnlyOnceItLeftItsCage) {
   e.set_position(g, x0 + Eigen::Vector3d(1.2 * mean_r, 0, 0));
   EXPECT_NE(a.rebuild_reason(e).find(fmt::format("grain {};", P.id[g])), std::string::npos) << a.rebuild_reason(e);
   e.set_position(g, x0);
+  EXPECT_EQ(a.rebuild_reason(e), "");
+  // Its radius still counts as any grain's (a pore-filling grain that dissolves floats, often).
+  const double r0 = P.radius[static_cast<Eigen::Index>(g)];
+  e.set_particle_radii({P.id[g]}, {0.9 * r0});
+  EXPECT_NE(a.rebuild_reason(e).find("radius changed by 0.1"), std::string::npos) << a.rebuild_reason(e);
+  e.set_particle_radii({P.id[g]}, {r0});
   const std::size_t held = interior_grain(e);
   ASSERT_GT(c[held], 0);
   const Eigen::Vector3d y0 = P.x.col(static_cast<Eigen::Index>(held));

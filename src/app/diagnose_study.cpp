@@ -357,41 +357,57 @@ void validate_extended(const std::string& kind, const std::string& file) {
 
 std::string fmt_num(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "-"; }
 
-/// Per data set and observable: the mean absolute deviation and the mean deviation (bias) of the
-/// baseline and of a candidate's held-out predictions, relative ((model - measured)/measured, per
-/// cent) for relative observables (molalities), absolute otherwise (pH). What tells one
-/// laboratory's disagreement from a term the model lacks.
-nlohmann::json held_out_by_dataset(const Study& s, const Assembled& a, const std::vector<double>& baseline,
-                                   const std::vector<double>& held_out) {
+/// The held-out predictions of a candidate against the baseline, in one pass over the points:
+/// - by_observable: the RMS of the relative (molalities) or absolute (pH) residual, baseline and candidate;
+/// - by_dataset: per data set and observable, the mean absolute deviation and the mean deviation
+///   (bias), relative in per cent ((model - measured)/measured) or absolute: what tells one
+///   laboratory's disagreement from a term the model lacks.
+struct HeldOutTables {
+  nlohmann::json by_observable = nlohmann::json::object(), by_dataset = nlohmann::json::array();
+};
+HeldOutTables held_out_tables(const Study& s, const Assembled& a, const std::vector<double>& baseline,
+                              const std::vector<double>& held_out) {
   struct Sum {
-    double b_abs = 0, b = 0, c_abs = 0, c = 0;
+    double b_abs = 0, b = 0, c_abs = 0, c = 0, b2 = 0, c2 = 0;
     int n = 0;
   };
-  std::map<std::pair<int, std::string>, Sum> sums;
+  std::map<std::pair<int, std::string>, Sum> per_set;
+  std::map<std::string, Sum> per_observable;
   for (std::size_t i = 0; i < a.points.size(); ++i) {
     const DataPoint& p = a.points[i];
     const double v = i < held_out.size() ? held_out[i] : std::nan("");
     if (!std::isfinite(v)) continue;
-    const double scale = p.relative ? std::abs(p.measured) / 100.0 : 1.0;
+    const double scale = p.relative ? std::abs(p.measured) : 1.0;
     const double db = (baseline[i] - p.measured) / scale, dc = (v - p.measured) / scale;
-    Sum& x = sums[{p.dataset, p.observable}];
-    x.b_abs += std::abs(db);
-    x.b += db;
-    x.c_abs += std::abs(dc);
-    x.c += dc;
+    Sum& o = per_observable[p.observable];
+    o.b2 += db * db;
+    o.c2 += dc * dc;
+    ++o.n;
+    const double pct_scale = p.relative ? std::abs(p.measured) / 100.0 : 1.0;  // per cent of measured
+    const double pb = (baseline[i] - p.measured) / pct_scale, pc = (v - p.measured) / pct_scale;
+    Sum& x = per_set[{p.dataset, p.observable}];
+    x.b_abs += std::abs(pb);
+    x.b += pb;
+    x.c_abs += std::abs(pc);
+    x.c += pc;
     ++x.n;
   }
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& [key, x] : sums) {
+  HeldOutTables t;
+  for (const auto& [ob, x] : per_observable)
+    t.by_observable[ob] = {{"baseline", std::sqrt(x.b2 / x.n)},
+                           {"candidate", std::sqrt(x.c2 / x.n)},
+                           {"measure", analysis::find_column(ob)->relative ? "relative RMS (model - measured)/measured"
+                                                                           : "RMS model - measured"}};
+  for (const auto& [key, x] : per_set) {
     const bool rel = analysis::find_column(key.second)->relative;
-    out.push_back({{"file", s.sets[static_cast<std::size_t>(key.first)].data.file},
-                   {"observable", key.second},
-                   {"points", x.n},
-                   {"measure", rel ? "per cent of measured: (model - measured)/measured" : "model - measured"},
-                   {"baseline", {{"mean_abs", x.b_abs / x.n}, {"bias", x.b / x.n}}},
-                   {"held_out", {{"mean_abs", x.c_abs / x.n}, {"bias", x.c / x.n}}}});
+    t.by_dataset.push_back({{"file", s.sets[static_cast<std::size_t>(key.first)].data.file},
+                            {"observable", key.second},
+                            {"points", x.n},
+                            {"measure", rel ? "per cent of measured: (model - measured)/measured" : "model - measured"},
+                            {"baseline", {{"mean_abs", x.b_abs / x.n}, {"bias", x.b / x.n}}},
+                            {"held_out", {{"mean_abs", x.c_abs / x.n}, {"bias", x.c / x.n}}}});
   }
-  return out;
+  return t;
 }
 
 std::string report_md(const Study& s, const Assembled& a, const analysis::DiagnosisResult& r, const nlohmann::json& j) {
@@ -494,29 +510,9 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
       pj[m->parameters[k].name] = c.parameters[k];
       sj[m->parameters[k].name] = c.parameter_sigma[k];
     }
-    // Per observable, on the held-out points: RMS of the relative (or absolute) residual of the
-    // baseline and of the fit that did not see the point.
-    nlohmann::json ho = nlohmann::json::object();
-    {
-      std::map<std::string, std::pair<double, double>> sum;
-      std::map<std::string, int> n;
-      for (std::size_t i = 0; i < a.points.size(); ++i) {
-        const double v = c.held_out_values.empty() ? std::nan("") : c.held_out_values[i];
-        if (!std::isfinite(v)) continue;
-        const DataPoint& p = a.points[i];
-        const double scale = p.relative ? std::abs(p.measured) : 1.0;
-        sum[p.observable].first += std::pow((r.baseline_values[i] - p.measured) / scale, 2);
-        sum[p.observable].second += std::pow((v - p.measured) / scale, 2);
-        ++n[p.observable];
-      }
-      for (const auto& [ob, pr] : sum)
-        ho[ob] = {{"baseline", std::sqrt(pr.first / n[ob])},
-                  {"candidate", std::sqrt(pr.second / n[ob])},
-                  {"measure", analysis::find_column(ob)->relative ? "relative RMS (model - measured)/measured"
-                                                                  : "RMS model - measured"}};
-    }
-    cj.update({{"held_out_by_observable", ho},
-               {"held_out_by_dataset", held_out_by_dataset(s, a, r.baseline_values, c.held_out_values)},
+    const HeldOutTables ho = held_out_tables(s, a, r.baseline_values, c.held_out_values);
+    cj.update({{"held_out_by_observable", ho.by_observable},
+               {"held_out_by_dataset", ho.by_dataset},
                {"rmse_test_by_fold", c.rmse_test_by_fold}, {"parameters", pj}, {"parameter_sigma", sj}, {"rmse_train", c.rmse_train},
                {"rmse_test", std::isfinite(c.rmse_test) ? nlohmann::json(c.rmse_test) : nlohmann::json(nullptr)},
                {"delta_bic", c.delta_bic}, {"significant", c.significant}, {"chi2_train", c.chi2_train},

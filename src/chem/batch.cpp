@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <map>
 
 #include "chem/brine.hpp"
@@ -150,15 +151,28 @@ int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double*
     double h = 1e-5 * std::max(std::abs(yy[k]), typ);
     const double yk = yy[k];
     // Forward, or backward where the forward step would take a reactant's total below zero (a
-    // reductant running out).
+    // reductant running out). Where both would (a reactant and a product both at trace level: a
+    // reductive dissolution in a brine without its reductant, whose product Fe(2) is absent too),
+    // the step is the larger of the two that leaves half of every total it draws on; before, the
+    // Jacobian failed at every try and CVODE stopped at t = 0 with h ~ 1e-48 s
+    // (RateLaws.AReductiveMechanismWithoutItsReductantRuns).
     yy[k] = yk + h;
-    const bool forward_ok = r.totals(yy);
-    if (!forward_ok) {
+    if (!r.totals(yy)) {
       h = -h;
       yy[k] = yk + h;
       if (!r.totals(yy)) {
-        yy[k] = yk;
-        return 1;
+        double fwd = std::numeric_limits<double>::infinity(), bwd = fwd;
+        for (int j = 1; j < nb; ++j) {
+          if (j == r.p.sys->electron || R.nu[j] == 0.0) continue;
+          const double room = std::max(in_y.totals[j], 0.0) / std::abs(R.nu[j]);
+          (R.nu[j] < 0 ? fwd : bwd) = std::min(R.nu[j] < 0 ? fwd : bwd, room);
+        }
+        h = std::max(fwd, bwd) == fwd ? std::min(std::abs(h), 0.5 * fwd) : -std::min(std::abs(h), 0.5 * bwd);
+        yy[k] = yk + h;
+        if (!(h != 0.0) || !r.totals(yy)) {
+          yy[k] = yk;
+          return 1;
+        }
       }
     }
     try {

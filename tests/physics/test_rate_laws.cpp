@@ -151,6 +151,39 @@ TEST(RateLaws, ReductiveHematiteConsumesReductant) {
   EXPECT_GT(T1[ch4], 0.0);  // the rate slows as CH4 runs out; it never overshoots
 }
 
+// The same mechanism in a brine without its reductant: CH4 and the product Fe(2) are both at the
+// trace floor, so a finite-difference step of the extent either way would take one of them below
+// zero. The Jacobian's step then shrinks to what the totals hold; before, the Jacobian failed at
+// every try and CVODE stopped at t = 0 (h ~ 1e-48 s; the pore of a computed alteration with a
+// CH4-free brine). With nothing to reduce, nothing dissolves: Fe(2) and C(-4) stay at the floor
+// (1e-20 mol: the integrator's absolute tolerance bounds what a rate at the floor can move), and
+// the elements are conserved.
+TEST(RateLaws, AReductiveMechanismWithoutItsReductantRuns) {
+  const ChemicalSystem sys = make_system({"Na", "Cl", "C", "Fe(3)", "Fe(2)", "C(-4)"});
+  BrineRecipe r;
+  r.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
+  r.co2_saturated = true;
+  const Brine b = make_brine(sys, r);
+  auto law = std::make_shared<TransitionStateRate>();
+  law->affinity = false;
+  law->mechanisms.push_back({"reductive", -7.0, 0.0, {{sys.species_index("CH4"), 1.0}}, 0.0, false});
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Hematite", 1.0, 10.0, law);
+  KineticReaction& k = p.reactions[0];
+  k.name = "Hematite:reductive";
+  parse_kinetic_reaction(sys, "Fe2O3", "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O", k.nu, k.nu_w);
+  p.rtol = 1e-6;
+  p.atol = 1e-20;
+  p.times = {1e-3, 1.0, 1e4};
+  const BatchResult res = run_batch(p);
+  ASSERT_EQ(res.records.size(), 4u);
+  const int fe2 = sys.basis_index("Fe(+2)"), ch4 = sys.basis_index("C(-4)");
+  const Eigen::VectorXd T0 = component_totals(sys, res.records.front().state);
+  const Eigen::VectorXd T1 = component_totals(sys, res.records.back().state);
+  EXPECT_LT(T1[fe2], 1e-20);
+  EXPECT_LT(T1[ch4], 1e-20);
+  EXPECT_NEAR(T1[sys.basis_index("Na")], T0[sys.basis_index("Na")], 1e-15);
+}
+
 TEST(RateLaws, SurfaceAreaModels) {
   KineticMineral m;
   m.moles0 = 2.0;

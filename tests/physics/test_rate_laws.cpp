@@ -27,6 +27,24 @@ RateInput rate_input(const ChemicalSystem& sys, const Brine& b, double si) {
   in.log10_omega = si;
   return in;
 }
+/// Hematite (1 mol, 10 m2) dissolving by the reductive CH4 mechanism alone (k = 1e-7 mol m-2 s-1
+/// per unit CH4 activity, no affinity term) in a CO2-saturated 1 mol/kg NaCl brine holding
+/// `ch4_molal` of C(-4) (0: none).
+BatchProblem reductive_hematite(const ChemicalSystem& sys, double ch4_molal) {
+  BrineRecipe r;
+  r.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
+  if (ch4_molal > 0) r.molalities.push_back({"C(-4)", ch4_molal});
+  r.co2_saturated = true;
+  const Brine b = make_brine(sys, r);
+  auto law = std::make_shared<TransitionStateRate>();
+  law->affinity = false;
+  law->mechanisms.push_back({"reductive", -7.0, 0.0, {{sys.species_index("CH4"), 1.0}}, 0.0, false});
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Hematite", 1.0, 10.0, law);
+  KineticReaction& k = p.reactions[0];
+  k.name = "Hematite:reductive";
+  parse_kinetic_reaction(sys, "Fe2O3", "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O", k.nu, k.nu_w);
+  return p;
+}
 }  // namespace
 
 // k(T) = k25 exp(-Ea/R (1/T - 1/298.15)); values computed by hand (python, R = 8.31446261815324 J/mol/K, CODATA 2018 exact).
@@ -118,17 +136,7 @@ TEST(RateLaws, PlummerWigleyParkhurst) {
 // conserves every element, and leaves Fe(III) untouched when it is the only mechanism.
 TEST(RateLaws, ReductiveHematiteConsumesReductant) {
   const ChemicalSystem sys = make_system({"Na", "Cl", "C", "Fe(3)", "Fe(2)", "C(-4)"});
-  BrineRecipe r;
-  r.molalities = {{"Na", 1.0}, {"Cl", 1.0}, {"C(-4)", 1e-3}};
-  r.co2_saturated = true;
-  const Brine b = make_brine(sys, r);
-  auto law = std::make_shared<TransitionStateRate>();
-  law->affinity = false;
-  law->mechanisms.push_back({"reductive", -7.0, 0.0, {{sys.species_index("CH4"), 1.0}}, 0.0, false});
-  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Hematite", 1.0, 10.0, law);
-  KineticReaction& k = p.reactions[0];
-  k.name = "Hematite:reductive";
-  parse_kinetic_reaction(sys, "Fe2O3", "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O", k.nu, k.nu_w);
+  BatchProblem p = reductive_hematite(sys, 1e-3);
   p.times = {1e4, 1e6, 1e8};
   const BatchResult res = run_batch(p);
   const int fe2 = sys.basis_index("Fe(+2)"), fe3 = sys.basis_index("Fe(+3)"), ch4 = sys.basis_index("C(-4)");
@@ -160,17 +168,7 @@ TEST(RateLaws, ReductiveHematiteConsumesReductant) {
 // the elements are conserved.
 TEST(RateLaws, AReductiveMechanismWithoutItsReductantRuns) {
   const ChemicalSystem sys = make_system({"Na", "Cl", "C", "Fe(3)", "Fe(2)", "C(-4)"});
-  BrineRecipe r;
-  r.molalities = {{"Na", 1.0}, {"Cl", 1.0}};
-  r.co2_saturated = true;
-  const Brine b = make_brine(sys, r);
-  auto law = std::make_shared<TransitionStateRate>();
-  law->affinity = false;
-  law->mechanisms.push_back({"reductive", -7.0, 0.0, {{sys.species_index("CH4"), 1.0}}, 0.0, false});
-  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Hematite", 1.0, 10.0, law);
-  KineticReaction& k = p.reactions[0];
-  k.name = "Hematite:reductive";
-  parse_kinetic_reaction(sys, "Fe2O3", "Fe2O3 + 0.25 CH4 + 3.5 H+ = 2 Fe+2 + 0.25 CO3-2 + 2.25 H2O", k.nu, k.nu_w);
+  BatchProblem p = reductive_hematite(sys, 0.0);
   p.rtol = 1e-6;
   p.atol = 1e-20;
   p.times = {1e-3, 1.0, 1e4};

@@ -104,7 +104,7 @@ TEST(DiagnosisMatrix, AlterationMechanismsDiagonalAndFewFalsePositives) {
                   10);
 }
 
-// Column data (tests/data/diagnosis/column: effluent pH and Ca of an 8-cell kinetic calcite column,
+// Column data (tests/data/diagnosis/column: effluent pH and Ca of an 8-cell kinetic calcite column at two flow rates,
 // noise 1 % / 0.01 pH, test_diagnosis.cpp): inhibition and carbonate_mechanism hidden at 3 seeds
 // each, transport_limitation a candidate only (its draws can stop the dissolution and leave the
 // effluent at the trace floor, where a relative noise means nothing: test_diagnosis.cpp), and 20

@@ -164,10 +164,10 @@ int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double*
         double fwd = std::numeric_limits<double>::infinity(), bwd = fwd;
         for (int j = 1; j < nb; ++j) {
           if (j == r.p.sys->electron || R.nu[j] == 0.0) continue;
-          const double room = std::max(in_y.totals[j], 0.0) / std::abs(R.nu[j]);
-          (R.nu[j] < 0 ? fwd : bwd) = std::min(R.nu[j] < 0 ? fwd : bwd, room);
+          double& side = R.nu[j] < 0 ? fwd : bwd;  // forward consumes the reactants, backward the products
+          side = std::min(side, std::max(in_y.totals[j], 0.0) / std::abs(R.nu[j]));
         }
-        h = std::max(fwd, bwd) == fwd ? std::min(std::abs(h), 0.5 * fwd) : -std::min(std::abs(h), 0.5 * bwd);
+        h = fwd >= bwd ? std::min(std::abs(h), 0.5 * fwd) : -std::min(std::abs(h), 0.5 * bwd);
         yy[k] = yk + h;
         if (!(h != 0.0) || !r.totals(yy)) {
           yy[k] = yk;

@@ -46,7 +46,8 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
   const auto& P = engine.particles();
   std::size_t held = 0;
   double moved = 0.0, shrunk = 0.0;
-  std::string what;  // the grain or wall that moved most
+  std::int64_t grain = -1;  // the grain that moved most (its id), or -1
+  std::size_t wall = 0;     // else the wall plane, when one moved more
   // A grain that touches nothing (no contact, no bond) is not part of the skeleton: local damping
   // acts on unbalanced force, so such a grain keeps the velocity it had (on the paper-size sample
   // one flew at 0.016 m/s through every relax and moved 0.144 mean radii in 2.5 s, rebuilding the
@@ -63,7 +64,7 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
     const double d = (P.x.col(gi) - packing_.centre.col(k)).norm();
     if (d > moved && (coordination[g] > 0 || d >= mean_radius)) {
       moved = d;
-      what = fmt::format("grain {}", P.id[g]);
+      grain = P.id[g];
     }
   }
   if (held < packing_.grains()) return fmt::format("{} grain(s) left", packing_.grains() - held);
@@ -73,12 +74,13 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
     const double d = std::fabs(now.planes[w].offset - packing_.region.planes[w].offset);
     if (d > moved) {
       moved = d;
-      what = fmt::format("wall plane {}", w);
+      grain = -1;
+      wall = w;
     }
   }
   if (moved > r.displacement * mean_radius)
-    return fmt::format("a grain or wall moved {:.3g} mean radii ({}; threshold {:g})", moved / mean_radius, what,
-                       r.displacement);
+    return fmt::format("a grain or wall moved {:.3g} mean radii ({}; threshold {:g})", moved / mean_radius,
+                       grain >= 0 ? fmt::format("grain {}", grain) : fmt::format("wall plane {}", wall), r.displacement);
   if (shrunk > r.radius_change) return fmt::format("a grain radius changed by {:.3g} (threshold {:g})", shrunk, r.radius_change);
   return "";
 }

@@ -16,6 +16,7 @@
 #include <omp.h>
 
 #include "../diagnosis_test_util.hpp"
+#include "reference_csv.hpp"
 #include "app/chem_scenario.hpp"
 #include "app/diagnose_study.hpp"
 #include "app/transport_scenario.hpp"
@@ -331,20 +332,9 @@ TEST(Diagnosis, SystematicUncertaintyAddsInQuadrature) {
   };
   const auto [plain, plain_dir] = run(study("plain.yaml", ""));
   const auto [sys, sys_dir] = run(study("systematic.yaml", ", systematic: 0.04"));
-  auto split = [](const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
-    return out;
-  };
-  std::ifstream res(sys_dir / "residuals.csv");
-  std::string header, first;
-  std::getline(res, header);
-  std::getline(res, first);
-  const std::vector<std::string> h = split(header), v = split(first);
-  const auto col = std::find(h.begin(), h.end(), "sigma") - h.begin();
-  ASSERT_LT(static_cast<std::size_t>(col), v.size());
-  EXPECT_NEAR(std::stod(v[static_cast<std::size_t>(col)]), std::hypot(0.075, 0.04), 1e-6);
+  const rd::test::Csv res = rd::test::read_csv((sys_dir / "residuals.csv").string());
+  ASSERT_FALSE(res.rows.empty());
+  EXPECT_NEAR(res.num(0, "sigma"), std::hypot(0.075, 0.04), 1e-6);
   const double b0 = plain["baseline"]["bias"].get<double>(), b1 = sys["baseline"]["bias"].get<double>();
   EXPECT_NEAR(b1, b0 * 0.075 / std::hypot(0.075, 0.04), 1e-9 * std::abs(b0));
   bool refused = false;

@@ -47,6 +47,8 @@ reactdem_test(test_chem physics LINK reactdem_chem SOURCES
   physics/test_transport.cpp)
 reactdem_test(test_pore physics LINK reactdem_pore SOURCES
   physics/test_pore_network.cpp)
+reactdem_test(test_pore_unit unit LINK reactdem_pore SOURCES
+  unit/test_amg.cpp)
 # The coupler (above dem, pore and chem): network transport and alteration under constant boundary stress.
 reactdem_test(test_coupler physics LINK reactdem_coupler SOURCES
   physics/test_network_transport.cpp

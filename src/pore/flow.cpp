@@ -9,12 +9,32 @@
 #include <deque>
 
 #include "common/error.hpp"
+#include "pore/amg.hpp"
 
 namespace rd::pore {
+namespace {
+
+/// Eigen's CG with preconditioner P from `guess` to relative residual `tol`; throws when it fails.
+template <class P>
+Eigen::VectorXd conjugate_gradient(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
+                                   double tol, int& iterations) {
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, P> cg;
+  cg.setTolerance(tol);
+  cg.setMaxIterations(10 * a.rows() + 100);
+  cg.compute(a);
+  if (cg.info() != Eigen::Success) throw ModelError("flow: the preconditioner of the pressure matrix could not be built (not positive definite)");
+  Eigen::VectorXd x = cg.solveWithGuess(rhs, guess);
+  iterations = static_cast<int>(cg.iterations());
+  if (cg.info() != Eigen::Success) throw ModelError(fmt::format("flow: CG did not converge ({} iterations)", cg.iterations()));
+  return x;
+}
+
+}  // namespace
 
 FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
   if (o.axis < 0 || o.axis > 2) throw InputError(fmt::format("flow axis {} is not 0, 1 or 2", o.axis));
-  if (o.solver != "ldlt" && o.solver != "cg") throw InputError(fmt::format("flow solver '{}' is not ldlt or cg", o.solver));
+  if (o.solver != "ldlt" && o.solver != "cg" && o.solver != "amg")
+    throw InputError(fmt::format("flow solver '{}' is not amg, cg or ldlt", o.solver));
   const int np = static_cast<int>(net.pores());
   const int in_plane = net.region.axis_plane[static_cast<std::size_t>(o.axis)][0];
   const int out_plane = net.region.axis_plane[static_cast<std::size_t>(o.axis)][1];
@@ -101,12 +121,8 @@ FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
       if (solver.info() != Eigen::Success) throw ModelError("flow: the pressure matrix could not be factorised");
       x = solver.solve(rhs);
     } else {
-      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg;
-      cg.setTolerance(o.cg_tolerance);
-      cg.setMaxIterations(10 * nu + 100);
-      cg.compute(A);
       // Start from the linear field between the walls: it carries the smooth part of the answer,
-      // which is what CG resolves slowest (2,303 iterations instead of 2,619 on the 8000-grain packing).
+      // which is what Jacobi-CG resolves slowest (2,303 iterations instead of 2,619 on the 8000-grain packing).
       const auto& lo = net.region.planes[static_cast<std::size_t>(in_plane)];
       const double x0 = -lo.offset, len = net.region.planes[static_cast<std::size_t>(out_plane)].offset - x0;
       Eigen::VectorXd guess(nu);
@@ -116,9 +132,11 @@ FlowResult solve_flow(const PoreNetwork& net, const FlowOptions& o) {
       if (o.initial && o.initial->size() == np)
         for (int q = 0; q < np; ++q)
           if (unk[static_cast<std::size_t>(q)] >= 0) guess[unk[static_cast<std::size_t>(q)]] = (*o.initial)[q];
-      x = cg.solveWithGuess(rhs, guess);
-      r.iterations = static_cast<int>(cg.iterations());
-      if (cg.info() != Eigen::Success) throw ModelError(fmt::format("flow: CG did not converge ({} iterations)", cg.iterations()));
+      if (o.solver == "amg") {
+        x = conjugate_gradient<SmoothedAggregationAmg>(A, rhs, guess, o.cg_tolerance, r.iterations);
+      } else {
+        x = conjugate_gradient<Eigen::DiagonalPreconditioner<double>>(A, rhs, guess, o.cg_tolerance, r.iterations);
+      }
     }
   }
   r.pressure = Eigen::VectorXd::Zero(np);

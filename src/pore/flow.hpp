@@ -2,9 +2,10 @@
 //
 // Mass balance in every pore, sum_t g_t (p_j - p_i) = 0 (Chareyre et al. 2012, eq. 8), with the
 // pressure imposed in the pores that touch the inlet wall (p = dp) and the outlet wall (p = 0) of
-// the chosen axis; no flow through the other walls. Solved with Eigen's sparse Cholesky
-// (SimplicialLDLT) or its conjugate gradient with a diagonal preconditioner, warm-started from a previous
-// field (the default: 0.5 s for the 46,000 pores of 8000 grains against 3.5 s for the factorisation).
+// the chosen axis; no flow through the other walls. Solved with Eigen's conjugate gradient
+// preconditioned by smoothed-aggregation AMG (pore/amg.hpp; the default: 43 iterations, 0.2 s for the
+// 46,000 pores of 8000 grains) or by its diagonal (2,306 iterations, 0.6 s), both warm-started from
+// a previous field, or with Eigen's sparse Cholesky (SimplicialLDLT, 3.5 s for the factorisation).
 // Darcy: k = Q mu L / (A dp), A = the sample's cross-section, Q = the flow out of the inlet pores.
 // Length conventions (both reported): "walls" (the default, YADE FlowEngine's): L = the distance
 // between the two walls; the boundary pores straddle the walls (mirror images), their power centres
@@ -23,7 +24,7 @@ namespace rd::pore {
 struct FlowOptions {
   int axis = 2;                 ///< 0 x, 1 y, 2 z
   double pressure_drop = 1e3;   ///< Pa
-  std::string solver = "cg";    ///< "cg" (Jacobi-preconditioned CG, warm-started from `initial`) or "ldlt"
+  std::string solver = "amg";   ///< "amg" (CG preconditioned by smoothed-aggregation AMG), "cg" (Jacobi-preconditioned CG), both warm-started from `initial`, or "ldlt"
   double cg_tolerance = 1e-12;  ///< relative residual
   const Eigen::VectorXd* initial = nullptr;  ///< warm start for "cg"
 };

@@ -357,6 +357,28 @@ TEST(PoreNetwork, RandomPackingPermeabilityLinearIsotropicAndNearKozenyCarman) {
   EXPECT_NEAR(y.permeability / z1.permeability, 1.0, 0.06);
 }
 
+TEST(PoreNetwork, TheThreeFlowSolversGiveOnePermeability) {
+  // AMG-preconditioned CG (the default), Jacobi CG and the sparse LDL^T on the 46,264 pores of the
+  // dense packing. The iterative ones stop at a relative residual of 1e-12; measured, all three
+  // agree to 2.2e-11 in k and AMG's pressures lie 1.0e-11 from LDL^T's. 1e-9 is the linearity
+  // test's bound above: an AMG cycle that were not symmetric or lost the coarse correction would
+  // converge to a wrong answer or not at all.
+  const PoreNetwork net = build_network(read_text_packing(kPacking));
+  FlowOptions o;
+  const FlowResult amg = solve_flow(net, o);
+  o.solver = "cg";
+  const FlowResult cg = solve_flow(net, o);
+  o.solver = "ldlt";
+  const FlowResult ldlt = solve_flow(net, o);
+  EXPECT_NEAR(amg.permeability / ldlt.permeability, 1.0, 1e-9);
+  EXPECT_NEAR(cg.permeability / ldlt.permeability, 1.0, 1e-9);
+  EXPECT_LT((amg.pressure - ldlt.pressure).norm() / ldlt.pressure.norm(), 1e-9);
+  // Measured: 43 iterations against 2,306.
+  EXPECT_LT(amg.iterations * 20, cg.iterations) << amg.iterations << " vs " << cg.iterations;
+  o.solver = "multigrid";
+  EXPECT_THROW(solve_flow(net, o), rd::InputError);
+}
+
 TEST(PoreNetwork, CylindricalSampleTilesThePrismAndFlowsAlongItsAxis) {
   // The grains of the dense packing that lie wholly inside a cylinder (a 48-sided prism) of radius
   // 0.7 mm about the box axis, between its platens.

@@ -4,9 +4,10 @@
 #   packing): `reactdem permeability --json` on one thread (median of 5) and YADE 2023.02a's
 #   FlowEngine on one core (bench/peers/yade_permeability.py; Debian package yade; skipped with a
 #   note when absent); pores, permeability, time;
-# - the PHREEQC kinetic calcite column (inputs/transport/column_kin.yaml), with its own split
-#   (strang) and with transport.split: source: CPU per cell-step beside PHREEQC's 2.8 ms
-#   (../shared/reference/README.md; PHREEQC is not a Debian package) and the plateau's error;
+# - the PHREEQC kinetic calcite column (inputs/transport/column_kin.yaml) as posed (split lie,
+#   rtol 1e-5), at rtol 1e-9 (the accuracy reference), split strang at rtol 1e-9 and split source:
+#   CPU per cell-step beside PHREEQC's 2.8 ms (../shared/reference/README.md; PHREEQC is not a
+#   Debian package), the plateau's error and the largest effluent difference from the reference;
 # - with --sample-flow: inputs/transport/sample_flow.yaml (builds the 7,900-grain sample, 5 pore
 #   volumes of reactive flow) on 2 threads, with its time breakdown, in both splits (many minutes).
 # Peak memory from /usr/bin/time when present. Writes bench/results/pore_<date>_<commit>.md.
@@ -24,8 +25,14 @@ for k in 1 2 3 4 5; do OMP_NUM_THREADS=1 "$EXE" permeability tests/data/packing8
 if command -v yade > /dev/null; then
   yade -n -x -j1 bench/peers/yade_permeability.py tests/data/packing8000 "$tmp/yade.json" > "$tmp/yade.log" 2>&1 || true
 fi
-"$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col" --quiet
-"$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_source" --quiet --set transport.split=source
+# The column as the scenario poses it (split lie, rtol 1e-5), the same at rtol 1e-9 (the accuracy
+# reference), Strang at rtol 1e-9 and the source split; three runs each (CPU: the median).
+for k in 1 2 3; do
+  "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_$k" --quiet
+  "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_tight_$k" --quiet --set solver.rtol=1e-9
+  "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_strang_$k" --quiet --set transport.split=strang --set solver.rtol=1e-9
+  "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_source_$k" --quiet --set transport.split=source
+done
 if [[ $SAMPLE_FLOW == 1 ]]; then
   "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow" --quiet
   "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow_source" --quiet --set transport.split=source
@@ -41,8 +48,6 @@ runs = [json.load(open(f"{tmp}/perm{k}.json")) for k in range(1, 6)]
 ext = statistics.median(r["time_s"]["extraction"] for r in runs)
 flow = statistics.median(r["time_s"]["flow"] for r in runs)
 both = statistics.median(r["time_s"]["extraction"] + r["time_s"]["flow"] for r in runs)
-col = json.load(open(f"{tmp}/col/summary.json"))
-cpu = col["cost"]["cpu_per_cell_step_ms"]
 cpuinfo = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
 r = runs[0]
 y = json.load(open(f"{tmp}/yade.json")) if os.path.exists(f"{tmp}/yade.json") else None
@@ -51,7 +56,7 @@ with open(out, "w") as f:
     f.write(f"Machine: {cpuinfo}, {os.cpu_count()} cores. Command: bench/run_pore_bench.sh\n\n")
     f.write("| what | reactdem | peer / target |\n|---|---|---|\n")
     f.write(f"| extraction, 8000 grains, 1 thread | {ext:.3f} s | target < 2 s |\n")
-    f.write(f"| flow solve (Jacobi CG, {r['cg_iterations']} iterations), 1 thread | {flow:.3f} s | target < 0.5 s |\n")
+    f.write(f"| flow solve (AMG-preconditioned CG, {r['cg_iterations']} iterations), 1 thread | {flow:.3f} s | target < 0.5 s |\n")
     if y:
         f.write(f"| extraction + flow, 1 core | {both:.3f} s | YADE FlowEngine {y['time_triangulation_and_solve_s']:.3f} s "
                 f"({y['time_triangulation_and_solve_s'] / both:.2f}x reactdem's time; target >= 2x) |\n")
@@ -61,13 +66,22 @@ with open(out, "w") as f:
         f.write("| YADE FlowEngine | not run (yade not installed) | |\n")
     f.write(f"| throats, porosity | {r['throats']}, {r['porosity']:.4f} | |\n")
     f.write(f"| peak memory of `reactdem permeability` | {mem} | |\n")
-    for tag in ("col", "col_source"):
-        c = json.load(open(f"{tmp}/{tag}/summary.json"))
-        cc = c["cost"]["cpu_per_cell_step_ms"]
+    def effluent(tag):
+        import csv
+        return [(float(r["Ca_molal"]), float(r["pH"])) for r in csv.DictReader(open(f"{tmp}/{tag}_1/histories/effluent.csv"))]
+    tight = effluent("col_tight")
+    for tag, rtol in (("col", "1e-5"), ("col_tight", "1e-9"), ("col_strang", "1e-9"), ("col_source", "1e-5")):
+        cs = [json.load(open(f"{tmp}/{tag}_{k}/summary.json")) for k in (1, 2, 3)]
+        c = cs[0]
+        cc = statistics.median(x["cost"]["cpu_per_cell_step_ms"] for x in cs)
         ca = c["effluent_final"]["Ca_molal"]
-        f.write(f"| column (20 cells, 100 shifts, split {c['split']}): CPU per cell-step, CVODE steps per cell-step | {cc:.3f} ms, "
+        e = effluent(tag)
+        dca = max(abs(a[0] / b[0] - 1) for a, b in zip(e, tight))
+        dph = max(abs(a[1] - b[1]) for a, b in zip(e, tight))
+        f.write(f"| column (20 cells, 100 shifts, split {c['split']}, rtol {rtol}): CPU per cell-step (median of 3), CVODE steps per cell-step | {cc:.3f} ms, "
                 f"{c['integration']['cvode_steps_per_cell_step']:.1f} | PHREEQC 2.8 ms ({2.8 / cc:.1f}x); target 20x |\n")
-        f.write(f"| column (split {c['split']}): effluent Ca at 5 PV | {ca:.6f} mol/kgw ({100 * (ca / 0.039728 - 1):+.2f} %) | PHREEQC 0.039728 |\n")
+        f.write(f"| column (split {c['split']}, rtol {rtol}): effluent Ca at 5 PV; largest difference over the history from lie at rtol 1e-9 | {ca:.6f} mol/kgw ({100 * (ca / 0.039728 - 1):+.2f} %); "
+                f"Ca {dca:.1e} relative, pH {dph:.1e} | PHREEQC 0.039728 |\n")
     for tag in ("sflow", "sflow_source"):
         if not os.path.exists(f"{tmp}/{tag}/summary.json"):
             continue

@@ -33,7 +33,10 @@ kinetics:                    # per cell
         preset: palandri_kharaka_calcite
         pco2: fugacity_atm
 solver:
-  rtol: 1e-9
+  # rtol 1e-5: the effluent history equals rtol 1e-9's to 7e-7 relative in Ca and 3e-7 in pH, at
+  # 21.7 instead of 48.2 CVODE steps per cell-step (ReactiveTransport.PhreeqcKineticCalciteColumn,
+  # bench/run_pore_bench.sh).
+  rtol: 1e-5
   atol: 1e-15
 network:
   kind: chain
@@ -46,7 +49,9 @@ transport:
   dispersivity: 2 mm
   diffusion_coefficient: 1e-9   # m2/s
   correct_dispersion: true
-  split: strang
+  # lie: shift (and mix), then react over the shift's time, as PHREEQC's TRANSPORT does; the plateau
+  # lies 0.25 % below PHREEQC's, against 0.62 % for strang and 1.12 % for source.
+  split: lie
 output:
   profiles_at: [10 min, 30 min, 100 min]   # profiles along the column (and at the end)
   plot: true

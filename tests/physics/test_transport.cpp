@@ -3,6 +3,7 @@
 // (tests/data/reference/phreeqc/cases/col_kin.pqi and column_kin_effluent.csv);
 // element mass balance; bit-identical on 1 and 2 threads.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include "../chem_test_util.hpp"
 #include <omp.h>
@@ -56,7 +57,7 @@ struct Column {
   ChemicalSystem sys = make_system();
   Brine inlet, initial;
   std::shared_ptr<const RateLaw> law = palandri_kharaka("calcite");
-  TransportProblem problem(int cells) const {
+  TransportProblem problem(int cells, double rtol = 1e-9) const {
     TransportProblem p;
     p.sys = &sys;
     p.graph = chain_graph(cells, 0.2 / cells, 20.0 / cells, 60.0 * 20 / cells, 0.002, 1e-9, true);
@@ -68,7 +69,7 @@ struct Column {
       s.totals *= scale;
       s.water_moles *= scale;
       BatchProblem b = single_mineral_problem(sys, s, inlet.phi_co2, "Calcite", 10.0 * scale, 1e-3 * scale, law);
-      b.rtol = 1e-9;
+      b.rtol = rtol;
       b.atol = 1e-15;
       b.warm_start = &initial.state;
       p.cells.push_back(b);
@@ -207,34 +208,6 @@ TEST(ReactiveTransport, PhreeqcKineticCalciteColumn) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   const std::size_t ica = column("Ca_molal"), iph = column("pH"), ipv = column("pore_volumes");
-  ReactiveTransport rt(col.problem(20));
-  std::vector<double> pv{0}, ca{col.initial.input.totals[col.sys.basis_index("Ca")] / col.initial.state.water_kg};
-  std::vector<double> ph;
-  for (int s = 1; s <= 100; ++s) {
-    rt.step(60.0, Split::strang);
-    pv.push_back(s / 20.0);
-    // Effluent = the last cell after the shift and the reactions, as PHREEQC punches cell 20.
-    const SpeciationInput& last = rt.cell(19).solution();
-    ca.push_back(last.totals[col.sys.basis_index("Ca")] / rt.cell(19).state().water_kg);
-    if (s >= 40) ph.push_back(rt.cell(19).state().ph());
-  }
-  // Plateau: pore volumes >= 2 (shifts >= 40): Ca within 1 %, pH within 0.01 (the bounds).
-  double worst_ca = 0, worst_ph = 0;
-  for (const auto& r : ref) {
-    const int s = static_cast<int>(std::lround(r[0]));
-    if (s < 40 || s > 100) continue;
-    worst_ca = std::max(worst_ca, std::abs(ca[static_cast<std::size_t>(s)] / r[ica] - 1));
-    worst_ph = std::max(worst_ph, std::abs(ph[static_cast<std::size_t>(s - 40)] - r[iph]));
-  }
-  EXPECT_LT(worst_ca, 0.01);
-  EXPECT_LT(worst_ph, 0.01);
-  // Breakthrough: the pore volume at which the effluent Ca reaches half the plateau (linear
-  // interpolation between shifts), within 2 %.
-  auto breakthrough = [](const std::vector<double>& x, const std::vector<double>& y, double level) -> double {
-    for (std::size_t k = 1; k < y.size(); ++k)
-      if (y[k] >= level && y[k - 1] < level) return x[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (x[k] - x[k - 1]);
-    return NAN;
-  };
   std::vector<double> rpv, rca;
   for (const auto& r : ref) {
     rpv.push_back(r[ipv]);
@@ -243,11 +216,60 @@ TEST(ReactiveTransport, PhreeqcKineticCalciteColumn) {
   const double plateau = rca.back();
   EXPECT_NEAR(plateau, 0.039728, 1e-6);  // the README's steady effluent Ca
   const double half = 0.5 * (plateau + rca.front());
-  const double b_ref = breakthrough(rpv, rca, half), b = breakthrough(pv, ca, half);
-  EXPECT_NEAR(b / b_ref, 1.0, 0.02);
-  EXPECT_LT(rt.balance().relative_error(), 1e-8);
-  std::printf("column: plateau Ca %.6f (PHREEQC %.6f), worst Ca %.4f %%, worst pH %.4f, breakthrough %.4f PV (PHREEQC %.4f)\n",
-              ca.back(), plateau, 100 * worst_ca, worst_ph, b, b_ref);
+  auto breakthrough = [](const std::vector<double>& x, const std::vector<double>& y, double level) -> double {
+    for (std::size_t k = 1; k < y.size(); ++k)
+      if (y[k] >= level && y[k - 1] < level) return x[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (x[k] - x[k - 1]);
+    return NAN;
+  };
+  const double b_ref = breakthrough(rpv, rca, half);
+  // Strang (the chain's default in code) and Lie at rtol 1e-9, and Lie at rtol 1e-5 (the column
+  // scenario's setting: inputs/transport/column_kin.yaml).
+  struct Case {
+    Split split;
+    double rtol;
+  };
+  std::vector<std::vector<double>> effluents;
+  for (const Case c : {Case{Split::strang, 1e-9}, Case{Split::lie, 1e-9}, Case{Split::lie, 1e-5}}) {
+    ReactiveTransport rt(col.problem(20, c.rtol));
+    std::vector<double> pv{0}, ca{col.initial.input.totals[col.sys.basis_index("Ca")] / col.initial.state.water_kg};
+    std::vector<double> ph;
+    for (int s = 1; s <= 100; ++s) {
+      rt.step(60.0, c.split);
+      pv.push_back(s / 20.0);
+      // Effluent = the last cell after the shift and the reactions, as PHREEQC punches cell 20.
+      const SpeciationInput& last = rt.cell(19).solution();
+      ca.push_back(last.totals[col.sys.basis_index("Ca")] / rt.cell(19).state().water_kg);
+      if (s >= 40) ph.push_back(rt.cell(19).state().ph());
+    }
+    // Plateau: pore volumes >= 2 (shifts >= 40): Ca within 1 %, pH within 0.01 (the bounds).
+    double worst_ca = 0, worst_ph = 0;
+    for (const auto& r : ref) {
+      const int s = static_cast<int>(std::lround(r[0]));
+      if (s < 40 || s > 100) continue;
+      worst_ca = std::max(worst_ca, std::abs(ca[static_cast<std::size_t>(s)] / r[ica] - 1));
+      worst_ph = std::max(worst_ph, std::abs(ph[static_cast<std::size_t>(s - 40)] - r[iph]));
+    }
+    const std::string name = fmt::format("{} rtol {:g}", split_names()[static_cast<std::size_t>(c.split)], c.rtol);
+    EXPECT_LT(worst_ca, 0.01) << name;
+    EXPECT_LT(worst_ph, 0.01) << name;
+    // Breakthrough: the pore volume at which the effluent Ca reaches half the plateau (linear
+    // interpolation between shifts), within 2 %.
+    const double b = breakthrough(pv, ca, half);
+    EXPECT_NEAR(b / b_ref, 1.0, 0.02) << name;
+    EXPECT_LT(rt.balance().relative_error(), 1e-8) << name;
+    std::printf("column (%s): plateau Ca %.6f (PHREEQC %.6f), worst Ca %.4f %%, worst pH %.4f, breakthrough %.4f PV (PHREEQC %.4f), "
+                "%.1f CVODE steps per cell-shift\n",
+                name.c_str(), ca.back(), plateau, 100 * worst_ca, worst_ph, b, b_ref,
+                static_cast<double>(rt.stats().steps) / (20.0 * 100.0));
+    effluents.push_back(ca);
+  }
+  // The looser tolerance gives the same effluent: each of CVODE's steps keeps its local error below
+  // rtol, and the transport mixes what is left; measured 6.9e-7 relative at most over the 100 shifts
+  // (bench/results: the same to 4e-7 at rtol 1e-6). 1e-5 = rtol itself: an error that grew beyond
+  // one step's bound would show.
+  double worst = 0;
+  for (std::size_t k = 0; k < effluents[1].size(); ++k) worst = std::max(worst, std::abs(effluents[2][k] / effluents[1][k] - 1));
+  EXPECT_LT(worst, 1e-5);
 }
 
 TEST(ReactiveTransport, BitIdenticalOnOneAndTwoThreads) {

@@ -462,13 +462,26 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
   }
 
   // The named cause: the significant candidate of lowest BIC, unless another explains the data
-  // equally well (confounded).
+  // equally well (confounded). A nested extension (mechanism_extends) that does not beat the
+  // mechanism it extends by more than confounded_delta_bic has not earned its extra parameters
+  // (its chi2 can only be lower, by about one per parameter on pure noise): it steps aside and
+  // the simpler one stands for both.
+  auto stands = [&](const Candidate& c) {
+    if (!c.skipped.empty() || !c.significant) return false;
+    const std::string simpler = mechanism_extends(c.mechanism);
+    if (simpler.empty()) return true;
+    for (const auto& o : res.candidates)
+      if (o.mechanism == simpler && o.skipped.empty() && o.significant &&
+          c.delta_bic > o.delta_bic - opt.confounded_delta_bic)
+        return false;
+    return true;
+  };
   const Candidate* best = nullptr;
   for (const auto& c : res.candidates)
-    if (c.skipped.empty() && c.significant && (!best || c.delta_bic < best->delta_bic)) best = &c;
+    if (stands(c) && (!best || c.delta_bic < best->delta_bic)) best = &c;
   if (best) {
     for (const auto& c : res.candidates)
-      if (c.skipped.empty() && c.significant && &c != best && c.delta_bic - best->delta_bic < opt.confounded_delta_bic)
+      if (stands(c) && &c != best && c.delta_bic - best->delta_bic < opt.confounded_delta_bic)
         res.confounded.push_back(c.mechanism);
     if (!res.confounded.empty()) res.confounded.insert(res.confounded.begin(), best->mechanism);
     else res.named_cause = best->mechanism;

@@ -121,7 +121,8 @@ const std::vector<MechanismInfo> kBaseLibrary = {
 
 /// The Pitzer neutral-ion mechanisms: lambda(CO2, ion) of pitzer.dat refitted with a temperature
 /// slope, on solubility data in a brine of the ion's salt (one row per ion; the salt column is the
-/// measured-data name, analysis/measured.cpp).
+/// measured-data name, analysis/measured.cpp). `curved` adds PHREEQC's a1 (1/T - 1/Tr) term, so
+/// that lambda can fall steeply above 25 C and flatten towards 150 C (or the reverse).
 struct IonInteraction {
   const char* id;
   const char* ion;          ///< species, as in pitzer.dat
@@ -129,10 +130,12 @@ struct IonInteraction {
   const char* salt_column;  ///< measured-data condition that holds the salt
   const char* salt;         ///< the salt, for the not-applicable reason
   double database_value;    ///< pitzer.dat's lambda(CO2, ion), kg/mol, at every T
+  bool curved = false;      ///< with the a1 (1/T - 1/Tr) term
 };
 const std::vector<IonInteraction> kIonInteractions = {
     {"co2_sulfate_interaction", "SO4-2", "sulfate", "na2so4_molal", "Na2SO4", 0.075},
     {"co2_potassium_interaction", "K+", "potassium", "kcl_molal", "KCl", 0.051},
+    {"co2_sulfate_interaction_curved", "SO4-2", "sulfate", "na2so4_molal", "Na2SO4", 0.075, true},
 };
 
 const IonInteraction* ion_interaction(const std::string& id) {
@@ -144,21 +147,25 @@ const IonInteraction* ion_interaction(const std::string& id) {
 // Appended after every other id, so that those keep their multi-start seeds. Bounds: the
 // neutral-ion lambdas of pitzer.dat lie in -0.14-0.24 (B(OH)3 K+, Ca+2 H4SiO4), so -0.2-0.4 is
 // generous; a slope of 3e-3 /K moves lambda by 0.375 over 25-150 C, more than any row of the file
-// does (beyond it a 2 m sulfate brine would salt CO2 in or out by a factor of 4).
+// does (beyond it a 2 m sulfate brine would salt CO2 in or out by a factor of 4); a1 = 500 kg K/mol
+// moves it by 0.50 over the same range (1/T falls by 9.9e-4 /K from 298 to 423 K), the same order.
 const std::vector<MechanismInfo> kLibrary = [] {
   std::vector<MechanismInfo> v = kBaseLibrary;
-  for (const auto& x : kIonInteractions)
-    v.push_back({x.id, "chemistry",
-                 fmt::format("the interaction of CO2(aq) with {} (its salting-out by {}) is mis-stated by the Pitzer "
-                             "model, or lacks its temperature dependence (pitzer.dat's lambda(CO2, {}) = {} at every T)",
-                             x.ion_name, x.ion, x.ion, x.database_value),
-                 fmt::format("Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m({}), lambda(T) = a0 + a_T (T - 298.15 K) "
-                             "(Harvie, Moller & Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, "
-                             "thermo_db.hpp)",
-                             x.ion),
-                 {{"a0", "kg/mol", -0.2, 0.4, x.database_value, fmt::format("lambda(CO2, {}) at 25 C", x.ion)},
-                  {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
-                 {"solubility"}});
+  for (const auto& x : kIonInteractions) {
+    MechanismInfo m{x.id, "chemistry",
+                    fmt::format("the interaction of CO2(aq) with {} (its salting-out by {}) is mis-stated by the Pitzer "
+                                "model, or lacks its temperature dependence{} (pitzer.dat's lambda(CO2, {}) = {} at every T)",
+                                x.ion_name, x.ion, x.curved ? ", curved in T" : "", x.ion, x.database_value),
+                    fmt::format("Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m({}), lambda(T) = a0 + a_T (T - 298.15 K){} "
+                                "(Harvie, Moller & Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, "
+                                "thermo_db.hpp)",
+                                x.ion, x.curved ? " + a1 (1/T - 1/298.15 K)" : ""),
+                    {{"a0", "kg/mol", -0.2, 0.4, x.database_value, fmt::format("lambda(CO2, {}) at 25 C", x.ion)},
+                     {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
+                    {"solubility"}};
+    if (x.curved) m.parameters.push_back({"a1", "kg K/mol", -500.0, 500.0, 0.0, "its 1/T term (PHREEQC's A1)"});
+    v.push_back(std::move(m));
+  }
   return v;
 }();
 
@@ -172,6 +179,14 @@ const MechanismInfo* find_mechanism(const std::string& id) {
   for (const auto& m : kLibrary)
     if (m.id == id) return &m;
   return nullptr;
+}
+
+std::string mechanism_extends(const std::string& id) {
+  const IonInteraction* x = ion_interaction(id);
+  if (!x || !x->curved) return "";
+  for (const auto& y : kIonInteractions)
+    if (!y.curved && std::string(y.ion) == x->ion) return y.id;
+  return "";
 }
 
 std::vector<std::string> mechanism_ids() {
@@ -260,8 +275,9 @@ std::vector<std::string> mechanism_overrides(const MechanismInfo& m, const Scena
     o.push_back("chemistry.database=pitzer.dat");  // data/pitzer.dat, shipped with the program
     o.push_back("chemistry.activity_model=database");
   } else if (const IonInteraction* ion = ion_interaction(id)) {
-    o.push_back(fmt::format("chemistry.pitzer_lambda={{CO2: {{{}: {{a0: {}, a_T: {}}}}}}}", ion->ion, num(x[0]),
-                            num(x[1])));
+    const std::string a1 = ion->curved ? ", a1: " + num(x[2]) : "";
+    o.push_back(fmt::format("chemistry.pitzer_lambda={{CO2: {{{}: {{a0: {}, a_T: {}{}}}}}}}", ion->ion, num(x[0]),
+                            num(x[1]), a1));
   } else if (id == "temperature_dependence") {
     for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.activation_energy_offset={} J/mol", p, num(x[0])));
   } else if (id == "friction") {

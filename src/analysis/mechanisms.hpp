@@ -48,6 +48,11 @@ struct MechanismInfo {
 const std::vector<MechanismInfo>& mechanism_library();
 const MechanismInfo* find_mechanism(const std::string& id);
 std::vector<std::string> mechanism_ids();
+/// The mechanism that `id` extends ("" none): with its extra (last) parameters at their starts it
+/// is that mechanism (co2_sulfate_interaction_curved extends co2_sulfate_interaction). A nested
+/// extension is named only where it beats that one by more than
+/// DiagnosisOptions::confounded_delta_bic (diagnosis.cpp).
+std::string mechanism_extends(const std::string& id);
 
 /// What a mechanism needs to know of the baseline scenario and the data to act on them.
 struct ScenarioShape {

@@ -52,9 +52,10 @@ void read_extra_salting_out(ConfigNode node, ChemicalSystem& sys) {
   }
 }
 
-/// chemistry.pitzer_lambda: {NEUTRAL: {ION: {a0: kg/mol, a_T: kg/(mol K)}}} replaces (or adds) the
-/// Pitzer -LAMDA row of the pair: lambda(T) = a0 + a_T (T - 298.15 K), PHREEQC's temperature function
-/// with a3 = a_T and the other terms 0 (thermo_db.hpp); the diagnosis' co2_*_interaction mechanisms.
+/// chemistry.pitzer_lambda: {NEUTRAL: {ION: {a0: kg/mol, a_T: kg/(mol K), a1: kg K/mol}}} replaces (or
+/// adds) the Pitzer -LAMDA row of the pair: lambda(T) = a0 + a1 (1/T - 1/298.15 K) + a_T (T - 298.15 K),
+/// PHREEQC's temperature function with a3 = a_T and a2, a4, a5 = 0 (thermo_db.hpp); the diagnosis'
+/// co2_*_interaction mechanisms.
 /// Returns the pairs, which read_chemistry checks against the built system.
 std::vector<std::pair<std::string, std::string>> read_pitzer_lambda(ConfigNode node, ThermoDatabase& db) {
   std::vector<std::pair<std::string, std::string>> pairs;
@@ -68,6 +69,8 @@ std::vector<std::pair<std::string, std::string>> read_pitzer_lambda(ConfigNode n
       // |lambda| <= 1 kg/mol: pitzer.dat's neutral-ion rows are at most 0.24 (Ca+2 H4SiO4).
       p.a[0] = e.number("a0", 0.0, Range::between(-1.0, 1.0));
       p.a[3] = e.number("a_T", 0.0, Range::between(-0.01, 0.01));
+      // |a1| <= 1000 kg K/mol: it moves lambda by at most 1 kg/mol between 25 and 150 C.
+      p.a[1] = e.number("a1", 0.0, Range::between(-1000.0, 1000.0));
       e.finish();
       auto& rows = db.pitzer_data.parameters;
       const auto same = [&](const PitzerParameter& r) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -258,7 +259,8 @@ TEST(Diagnosis, HouSolubilitiesPointAtTheActivityModel) {
   EXPECT_TRUE(pitzer) << "the Pitzer candidate was not tried";
 }
 
-// chemistry.pitzer_lambda replaces pitzer.dat's lambda(CO2, SO4-2) = 0.075 by a0 + a_T (T - 298.15 K).
+// chemistry.pitzer_lambda replaces pitzer.dat's lambda(CO2, SO4-2) = 0.075 by
+// a0 + a1 (1/T - 1/298.15 K) + a_T (T - 298.15 K).
 // At a fixed CO2 fugacity the activity of CO2(aq) is fixed, so ln m(CO2) falls by exactly the rise
 // of ln gamma_CO2, whose lambda term is 2 lambda m(SO4-2) (Harvie, Moller & Weare 1984, eq. 7): the
 // change is 2 (lambda1 m1 - lambda0 m0) with each state's free sulfate, plus the change of CO2's
@@ -277,8 +279,10 @@ TEST(PitzerLambda, ShiftsLnGammaCO2ByTwoLambdaM) {
     return std::pair{b.state.molality(sc.chem->sys, "CO2"), b.state.molality(sc.chem->sys, "SO4-2")};
   };
   const auto [co2_0, so4_0] = state({});
-  const double a0 = 0.15, a_t = -4e-4, lambda1 = a0 + a_t * (373.15 - 298.15);
-  const auto [co2_1, so4_1] = state({fmt::format("chemistry.pitzer_lambda={{CO2: {{SO4-2: {{a0: {}, a_T: {}}}}}}}", a0, a_t)});
+  const double a0 = 0.15, a_t = -4e-4, a1 = 120.0;
+  const double lambda1 = a0 + a1 * (1.0 / 373.15 - 1.0 / 298.15) + a_t * (373.15 - 298.15);
+  const auto [co2_1, so4_1] =
+      state({fmt::format("chemistry.pitzer_lambda={{CO2: {{SO4-2: {{a0: {}, a_T: {}, a1: {}}}}}}}", a0, a_t, a1)});
   // CO2's own term 2 lambda(CO2, CO2) m_CO2 moves with m_CO2: pitzer.dat's row "CO2 CO2 -1.34e-2 348
   // 0.803", lambda = a0 + a1 (1/T - 1/Tr) + a2 ln(T/Tr) (thermo_db.hpp).
   const double T = 373.15, Tr = 298.15, lambda_cc = -1.34e-2 + 348.0 * (1.0 / T - 1.0 / Tr) + 0.803 * std::log(T / Tr);
@@ -362,6 +366,65 @@ TEST(Diagnosis, HiddenSulfateInteractionIsNamed) {
       EXPECT_LT(d["held_out"]["mean_abs"].get<double>(), 0.5 * d["baseline"]["mean_abs"].get<double>());
       EXPECT_GE(d["baseline"]["mean_abs"].get<double>(), std::abs(d["baseline"]["bias"].get<double>()));
     }
+}
+
+// A lambda(CO2, SO4-2) that falls steeply above 25 C and flattens towards 150 C (a0 0.15 kg/mol,
+// a_T 2.5e-3 kg/(mol K), a1 400 kg K/mol: 0.109, 0.068 and 0.066 at 323, 373 and 423 K), hidden by
+// hand in the baseline and synthesized at 1 % noise in 1 m Na2SO4 and 3 m NaCl + 1 m Na2SO4 at five
+// temperatures: the curved term is named over the linear one, which cannot follow the bend, and
+// its three parameters are recovered within 4 of their sigmas (expect_found's bound; the
+// linearised sigma holds here as for the linear term: the model is smooth in the parameters over
+// a sigma, and a1 and a_T, though correlated, are both determined by five temperatures).
+TEST(Diagnosis, ACurvedSulfateTermIsToldFromALinearOne) {
+  const fs::path dir = scratch("sulfate_curved");
+  const std::string data = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/sulfate_curved";
+  const std::string baseline = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/chem/co2_brines_pitzer.yaml";
+  std::ifstream in(baseline);
+  std::stringstream hidden;
+  for (std::string line; std::getline(in, line);) {
+    hidden << line << "\n";
+    if (line == "chemistry:") hidden << "  pitzer_lambda: {CO2: {SO4-2: {a0: 0.15, a_T: 2.5e-3, a1: 400}}}\n";
+  }
+  ASSERT_NE(hidden.str().find("a1: 400"), std::string::npos) << "the baseline has no chemistry: line";
+  std::ofstream(dir / "hidden.yaml") << hidden.str();
+  std::ofstream(dir / "study.yaml") << "study: diagnose\nbaseline: hidden.yaml\nmeasured:\n  - {file: " << data
+                                    << "/brines.csv, kind: solubility, observables: [co2_molality]}\n";
+  rd::app::SynthesizeOptions s;
+  s.study_file = (dir / "study.yaml").string();
+  s.seed = 1;
+  s.min_effect = 0;
+  s.out = dir / "synthetic";
+  rd::app::synthesize(s);
+  std::ifstream tmpl(data + "/study.yaml");
+  std::stringstream st;
+  for (std::string line; std::getline(tmpl, line);) {
+    if (line.rfind("baseline:", 0) == 0) line = "baseline: " + baseline;
+    if (line.rfind("  - {file: brines.csv", 0) == 0) line = "  - {file: measured_0.csv, kind: solubility, observables: [co2_molality]}";
+    st << line << "\n";
+  }
+  std::ofstream(dir / "synthetic" / "study.yaml") << st.str() << "fit: {starts: 2, seed: 1}\n";
+  rd::app::DiagnoseOptions d;
+  d.study_file = (dir / "synthetic" / "study.yaml").string();
+  d.out = dir / "diagnosis";
+  d.quiet = true;
+  d.plot = false;
+  const nlohmann::json j = rd::app::run_diagnosis(d);
+  ASSERT_FALSE(j["named_cause"].is_null()) << j["verdict"];
+  EXPECT_EQ(j["named_cause"].get<std::string>(), "co2_sulfate_interaction_curved") << j["verdict"];
+  double bic_linear = 0, bic_curved = 0;
+  const std::map<std::string, double> truth{{"a0", 0.15}, {"a_T", 2.5e-3}, {"a1", 400.0}};
+  for (const auto& c : j["candidates"]) {
+    if (c["mechanism"] == "co2_sulfate_interaction") bic_linear = c["delta_bic"].get<double>();
+    if (c["mechanism"] != "co2_sulfate_interaction_curved") continue;
+    bic_curved = c["delta_bic"].get<double>();
+    for (const auto& [name, value] : truth) {
+      const double x = c["parameters"][name].get<double>(), sx = c["parameter_sigma"][name].get<double>();
+      EXPECT_LE(std::abs(x - value), 4 * sx) << name << ": recovered " << x << " +- " << sx << ", hidden " << value;
+    }
+  }
+  // Measured: -191.1 against -147.7. 10 BIC units is "very strong" evidence (Kass & Raftery 1995).
+  EXPECT_LT(bic_curved, bic_linear - 10) << "curved " << bic_curved << ", linear " << bic_linear;
+  std::printf("curved sulfate term: delta BIC curved %.1f, linear %.1f\n", bic_curved, bic_linear);
 }
 
 // The pH of CO2-saturated water, Toews et al. 1995 (the band 2.80-2.95 at 70-200 atm, 25-70 C;

@@ -212,4 +212,13 @@ TEST(Mechanisms, RegistryIsComplete) {
   EXPECT_EQ(not_applicable(*so4, n, "solubility"), "the data hold no Na2SO4 brine (column na2so4_molal)");
   EXPECT_EQ(mechanism_overrides(*so4, s, {0.1, -1e-3}),
             std::vector<std::string>{"chemistry.pitzer_lambda={CO2: {SO4-2: {a0: 0.10000000000000001, a_T: -0.001}}}"});
+  // The curved term adds PHREEQC's a1 (1/T - 1/Tr) as its third parameter.
+  const MechanismInfo* curved = find_mechanism("co2_sulfate_interaction_curved");
+  ASSERT_NE(curved, nullptr);
+  ASSERT_EQ(curved->parameters.size(), 3u);
+  EXPECT_EQ(curved->parameters[2].name, "a1");
+  EXPECT_EQ(mechanism_extends("co2_sulfate_interaction_curved"), "co2_sulfate_interaction");
+  EXPECT_EQ(mechanism_extends("co2_sulfate_interaction"), "");
+  EXPECT_EQ(mechanism_overrides(*curved, s, {0.1, -1e-3, 250}),
+            std::vector<std::string>{"chemistry.pitzer_lambda={CO2: {SO4-2: {a0: 0.10000000000000001, a_T: -0.001, a1: 250}}}"});
 }

@@ -81,14 +81,7 @@ solver:
   # 1e-6: on computed_oedometric.yaml (30 s) the dissolved calcite moves by 4e-9 of itself from
   # rtol 1e-8, far below the split's ~7 % per coupled step, for 1.6x less chemistry time.
   rtol: 1e-6
-  # atol 1e-14 mol per kg of water (scaled to each pore's water): at 1e-20 the floor of a pore's
-  # tolerance was 1e-14 of its mineral stock, ~1e-27 mol, which the hematite extents (1e-8 of the
-  # calcite's) cannot meet where the acid and the reductive mechanism act together: 30,865 Newton
-  # convergence failures in 3 coupled steps of this chemistry on a 1,652-pore box (3 with the
-  # reductive mechanism alone, 553 with the acid one alone), 1,914 at 1e-14. There the chemistry
-  # took 4.0 s instead of 8.0 s, 94 instead of 135 CVODE steps per pore-step, and the dissolved
-  # calcite moved by 2e-9 of itself and the hematite by 1e-4 (5.9286e-17 against 5.9292e-17 mol).
-  atol: 1e-14
+  atol: 1e-20
 network:
   axis: z
   surfaces:

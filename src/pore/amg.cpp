@@ -49,11 +49,11 @@ std::vector<Index> aggregate(const Matrix& a, const Strength& s, Index& count) {
   for (Index i = 0; i < n; ++i) {
     if (first[static_cast<std::size_t>(i)] >= 0) continue;
     double best = 0;
+    const auto [b, e] = nb(i);
     for (Matrix::InnerIterator it(a, i); it; ++it) {
       const Index j = it.row();
       if (j == i || first[static_cast<std::size_t>(j)] < 0) continue;
-      const auto [b, e] = nb(i);
-      if (std::find(b, e, j) == e) continue;
+      if (!std::binary_search(b, e, j)) continue;  // strong neighbours only (sorted: column order)
       if (std::abs(it.value()) > best) {
         best = std::abs(it.value());
         agg[static_cast<std::size_t>(i)] = first[static_cast<std::size_t>(j)];
@@ -198,7 +198,7 @@ void SmoothedAggregationAmg::cycle(std::size_t l) const {
 }
 
 Eigen::VectorXd SmoothedAggregationAmg::solve(const Eigen::VectorXd& b) const {
-  if (levels_.empty()) return b;
+  if (levels_.empty() || !coarse_ || info_ != Eigen::Success) return b;  // no hierarchy: the identity
   levels_.front().b = b;
   cycle(0);
   return levels_.front().x;

@@ -51,6 +51,44 @@ inline DiagnosisOutcome hide_and_diagnose(const std::string& study, const std::s
   return o;
 }
 
+/// A mechanism hidden by hand (nothing drawn): `dir`/hidden.yaml is `baseline` with `added` inserted
+/// after its line `after`; the data are synthesized at the conditions of `measured` (a study's
+/// `measured:` entry, flow style) with noise seed `seed`, into `dir`/synthetic (measured_0.csv).
+/// Returns false when `baseline` has no line `after`.
+inline bool synthesize_hidden_by_hand(const std::filesystem::path& dir, const std::string& baseline, const std::string& after,
+                                      const std::string& added, const std::string& measured, unsigned long seed) {
+  std::ifstream in(baseline);
+  std::string text;
+  bool found = false;
+  for (std::string line; std::getline(in, line);) {
+    text += line + "\n";
+    if (line == after) {
+      text += added + "\n";
+      found = true;
+    }
+  }
+  if (!found) return false;
+  std::ofstream(dir / "hidden.yaml") << text;
+  std::ofstream(dir / "study.yaml") << "study: diagnose\nbaseline: hidden.yaml\nmeasured:\n  - " << measured << "\n";
+  rd::app::SynthesizeOptions s;
+  s.study_file = (dir / "study.yaml").string();
+  s.seed = seed;
+  s.min_effect = 0;
+  s.out = dir / "synthetic";
+  rd::app::synthesize(s);
+  return true;
+}
+
+/// run_diagnosis of `study` into `out`, quiet and without plots.
+inline nlohmann::json diagnose_quietly(const std::filesystem::path& study, const std::filesystem::path& out) {
+  rd::app::DiagnoseOptions d;
+  d.study_file = study.string();
+  d.out = out;
+  d.quiet = true;
+  d.plot = false;
+  return rd::app::run_diagnosis(d);
+}
+
 /// The named cause is `mechanism` and every hidden parameter is recovered within 4 of the fit's
 /// own sigmas (Gauss-Newton covariance from the noise): a Gaussian deviation beyond 4 sigma has
 /// probability 6e-5. Each test file states why the linearised sigma holds for its models.

@@ -107,32 +107,15 @@ TEST(Diagnosis, BitIdenticalOnOneAndTwoThreads) {
 TEST(Diagnosis, WeakInhibitionIsToldFromATransportCapByTwoFlowRates) {
   const fs::path dir = scratch("weak_inhibition");
   const std::string col = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/column";
-  std::ifstream in(col + "/baseline.yaml");
-  std::stringstream hidden;
-  for (std::string line; std::getline(in, line);) {
-    hidden << line << "\n";
-    if (line == "        pco2: fugacity_atm") hidden << "        inhibition: {species: Ca+2, log10_k: -1.30}\n";
-  }
-  ASSERT_NE(hidden.str().find("log10_k: -1.30"), std::string::npos) << "the baseline's rate section moved";
-  std::ofstream(dir / "hidden.yaml") << hidden.str();
-  std::ofstream(dir / "study.yaml") << "study: diagnose\nbaseline: hidden.yaml\nmeasured:\n  - {file: " << col
-                                    << "/effluent.csv, kind: column, observables: [pH, Ca_molal]}\n";
-  rd::app::SynthesizeOptions s;
-  s.study_file = (dir / "study.yaml").string();
-  s.seed = 2;
-  s.min_effect = 0;
-  s.out = dir / "synthetic";
-  rd::app::synthesize(s);
+  ASSERT_TRUE(rd::test::synthesize_hidden_by_hand(dir, col + "/baseline.yaml", "        pco2: fugacity_atm",
+                                                  "        inhibition: {species: Ca+2, log10_k: -1.30}",
+                                                  "{file: " + col + "/effluent.csv, kind: column, observables: [pH, Ca_molal]}", 2))
+      << "the baseline's rate section moved";
   std::ofstream(dir / "synthetic" / "study.yaml")
       << "study: diagnose\nbaseline: " << col << "/baseline.yaml\nmeasured: [{file: measured_0.csv, kind: column, "
       << "observables: [pH, Ca_molal]}]\nmechanisms: [inhibition, transport_limitation, carbonate_mechanism]\n"
       << "fit: {starts: 2, max_evaluations: 30, seed: 1}\nplot: false\n";
-  rd::app::DiagnoseOptions d;
-  d.study_file = (dir / "synthetic" / "study.yaml").string();
-  d.out = dir / "diagnosis";
-  d.quiet = true;
-  d.plot = false;
-  const nlohmann::json j = rd::app::run_diagnosis(d);
+  const nlohmann::json j = rd::test::diagnose_quietly(dir / "synthetic" / "study.yaml", dir / "diagnosis");
   ASSERT_FALSE(j["named_cause"].is_null()) << j["verdict"];
   EXPECT_EQ(j["named_cause"].get<std::string>(), "inhibition") << j["verdict"];
   double bic_inhibition = 0, bic_cap = 0;
@@ -379,22 +362,10 @@ TEST(Diagnosis, ACurvedSulfateTermIsToldFromALinearOne) {
   const fs::path dir = scratch("sulfate_curved");
   const std::string data = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/sulfate_curved";
   const std::string baseline = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/chem/co2_brines_pitzer.yaml";
-  std::ifstream in(baseline);
-  std::stringstream hidden;
-  for (std::string line; std::getline(in, line);) {
-    hidden << line << "\n";
-    if (line == "chemistry:") hidden << "  pitzer_lambda: {CO2: {SO4-2: {a0: 0.15, a_T: 2.5e-3, a1: 400}}}\n";
-  }
-  ASSERT_NE(hidden.str().find("a1: 400"), std::string::npos) << "the baseline has no chemistry: line";
-  std::ofstream(dir / "hidden.yaml") << hidden.str();
-  std::ofstream(dir / "study.yaml") << "study: diagnose\nbaseline: hidden.yaml\nmeasured:\n  - {file: " << data
-                                    << "/brines.csv, kind: solubility, observables: [co2_molality]}\n";
-  rd::app::SynthesizeOptions s;
-  s.study_file = (dir / "study.yaml").string();
-  s.seed = 1;
-  s.min_effect = 0;
-  s.out = dir / "synthetic";
-  rd::app::synthesize(s);
+  ASSERT_TRUE(rd::test::synthesize_hidden_by_hand(dir, baseline, "chemistry:",
+                                                  "  pitzer_lambda: {CO2: {SO4-2: {a0: 0.15, a_T: 2.5e-3, a1: 400}}}",
+                                                  "{file: " + data + "/brines.csv, kind: solubility, observables: [co2_molality]}", 1))
+      << "the baseline has no chemistry: line";
   std::ifstream tmpl(data + "/study.yaml");
   std::stringstream st;
   for (std::string line; std::getline(tmpl, line);) {
@@ -403,12 +374,7 @@ TEST(Diagnosis, ACurvedSulfateTermIsToldFromALinearOne) {
     st << line << "\n";
   }
   std::ofstream(dir / "synthetic" / "study.yaml") << st.str() << "fit: {starts: 2, seed: 1}\n";
-  rd::app::DiagnoseOptions d;
-  d.study_file = (dir / "synthetic" / "study.yaml").string();
-  d.out = dir / "diagnosis";
-  d.quiet = true;
-  d.plot = false;
-  const nlohmann::json j = rd::app::run_diagnosis(d);
+  const nlohmann::json j = rd::test::diagnose_quietly(dir / "synthetic" / "study.yaml", dir / "diagnosis");
   ASSERT_FALSE(j["named_cause"].is_null()) << j["verdict"];
   EXPECT_EQ(j["named_cause"].get<std::string>(), "co2_sulfate_interaction_curved") << j["verdict"];
   double bic_linear = 0, bic_curved = 0;

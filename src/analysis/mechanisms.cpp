@@ -122,7 +122,10 @@ const std::vector<MechanismInfo> kBaseLibrary = {
 /// The Pitzer neutral-ion mechanisms: lambda(CO2, ion) of pitzer.dat refitted with a temperature
 /// slope, on solubility data in a brine of the ion's salt (one row per ion; the salt column is the
 /// measured-data name, analysis/measured.cpp). `curved` adds PHREEQC's a1 (1/T - 1/Tr) term, so
-/// that lambda can fall steeply above 25 C and flatten towards 150 C (or the reverse).
+/// that lambda can fall steeply above 25 C and flatten towards 150 C (or the reverse); `ternary`
+/// refits the ternary zeta(CO2, cation, ion) with a slope beside it, which scales with
+/// m(cation) m(ion) and so sets brines of one sulfate molality but different sodium apart.
+enum class IonForm { linear, curved, ternary };
 struct IonInteraction {
   const char* id;
   const char* ion;          ///< species, as in pitzer.dat
@@ -130,12 +133,15 @@ struct IonInteraction {
   const char* salt_column;  ///< measured-data condition that holds the salt
   const char* salt;         ///< the salt, for the not-applicable reason
   double database_value;    ///< pitzer.dat's lambda(CO2, ion), kg/mol, at every T
-  bool curved = false;      ///< with the a1 (1/T - 1/Tr) term
+  IonForm form = IonForm::linear;
+  const char* cation = "";  ///< ternary: the cation of the zeta row
+  double zeta_value = 0.0;  ///< ternary: pitzer.dat's zeta(CO2, cation, ion), kg^2/mol^2, at every T
 };
 const std::vector<IonInteraction> kIonInteractions = {
     {"co2_sulfate_interaction", "SO4-2", "sulfate", "na2so4_molal", "Na2SO4", 0.075},
     {"co2_potassium_interaction", "K+", "potassium", "kcl_molal", "KCl", 0.051},
-    {"co2_sulfate_interaction_curved", "SO4-2", "sulfate", "na2so4_molal", "Na2SO4", 0.075, true},
+    {"co2_sulfate_interaction_curved", "SO4-2", "sulfate", "na2so4_molal", "Na2SO4", 0.075, IonForm::curved},
+    {"co2_sulfate_interaction_ternary", "SO4-2", "sulfate", "na2so4_molal", "Na2SO4", 0.075, IonForm::ternary, "Na+", -0.015},
 };
 
 const IonInteraction* ion_interaction(const std::string& id) {
@@ -148,22 +154,33 @@ const IonInteraction* ion_interaction(const std::string& id) {
 // neutral-ion lambdas of pitzer.dat lie in -0.14-0.24 (B(OH)3 K+, Ca+2 H4SiO4), so -0.2-0.4 is
 // generous; a slope of 3e-3 /K moves lambda by 0.375 over 25-150 C, more than any row of the file
 // does (beyond it a 2 m sulfate brine would salt CO2 in or out by a factor of 4); a1 = 500 kg K/mol
-// moves it by 0.50 over the same range (1/T falls by 9.9e-4 /K from 298 to 423 K), the same order.
+// moves it by 0.50 over the same range (1/T falls by 9.9e-4 /K from 298 to 423 K), the same order;
+// zeta within -0.1-0.1 kg^2/mol^2 (pitzer.dat's are at most 0.167) and a slope of 5e-4 move ln gamma_CO2
+// by at most 0.5 and 0.31 in the data's brines (m(Na+) m(SO4-2) <= 5 mol^2/kg^2).
 const std::vector<MechanismInfo> kLibrary = [] {
   std::vector<MechanismInfo> v = kBaseLibrary;
   for (const auto& x : kIonInteractions) {
+    const bool curved = x.form == IonForm::curved, ternary = x.form == IonForm::ternary;
     MechanismInfo m{x.id, "chemistry",
                     fmt::format("the interaction of CO2(aq) with {} (its salting-out by {}) is mis-stated by the Pitzer "
-                                "model, or lacks its temperature dependence{} (pitzer.dat's lambda(CO2, {}) = {} at every T)",
-                                x.ion_name, x.ion, x.curved ? ", curved in T" : "", x.ion, x.database_value),
-                    fmt::format("Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m({}), lambda(T) = a0 + a_T (T - 298.15 K){} "
-                                "(Harvie, Moller & Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA temperature function, "
-                                "thermo_db.hpp)",
-                                x.ion, x.curved ? " + a1 (1/T - 1/298.15 K)" : ""),
+                                "model, or lacks its temperature dependence{} (pitzer.dat's lambda(CO2, {}) = {} at every T{})",
+                                x.ion_name, x.ion, curved ? ", curved in T" : (ternary ? ", with that of the ternary term" : ""),
+                                x.ion, x.database_value,
+                                ternary ? fmt::format(", zeta(CO2, {}, {}) = {}", x.cation, x.ion, x.zeta_value) : ""),
+                    fmt::format("Pitzer neutral-ion term ln gamma_CO2 += 2 lambda m({}), lambda(T) = a0 + a_T (T - 298.15 K){}{} "
+                                "(Harvie, Moller & Weare 1984, GCA 48:723, eq. 7; PHREEQC's -LAMDA and -ZETA temperature "
+                                "function, thermo_db.hpp)",
+                                x.ion, curved ? " + a1 (1/T - 1/298.15 K)" : "",
+                                ternary ? fmt::format("; + zeta m({}) m({}), zeta(T) = z0 + z_T (T - 298.15 K)", x.cation, x.ion)
+                                        : ""),
                     {{"a0", "kg/mol", -0.2, 0.4, x.database_value, fmt::format("lambda(CO2, {}) at 25 C", x.ion)},
                      {"a_T", "kg/(mol K)", -3e-3, 3e-3, 0.0, "its temperature slope"}},
                     {"solubility"}};
-    if (x.curved) m.parameters.push_back({"a1", "kg K/mol", -500.0, 500.0, 0.0, "its 1/T term (PHREEQC's A1)"});
+    if (curved) m.parameters.push_back({"a1", "kg K/mol", -500.0, 500.0, 0.0, "its 1/T term (PHREEQC's A1)"});
+    if (ternary) {
+      m.parameters.push_back({"z0", "kg^2/mol^2", -0.1, 0.1, x.zeta_value, fmt::format("zeta(CO2, {}, {}) at 25 C", x.cation, x.ion)});
+      m.parameters.push_back({"z_T", "kg^2/(mol^2 K)", -5e-4, 5e-4, 0.0, "its temperature slope"});
+    }
     v.push_back(std::move(m));
   }
   return v;
@@ -183,9 +200,9 @@ const MechanismInfo* find_mechanism(const std::string& id) {
 
 std::string mechanism_extends(const std::string& id) {
   const IonInteraction* x = ion_interaction(id);
-  if (!x || !x->curved) return "";
+  if (!x || x->form == IonForm::linear) return "";
   for (const auto& y : kIonInteractions)
-    if (!y.curved && std::string(y.ion) == x->ion) return y.id;
+    if (y.form == IonForm::linear && std::string(y.ion) == x->ion) return y.id;
   return "";
 }
 
@@ -275,9 +292,12 @@ std::vector<std::string> mechanism_overrides(const MechanismInfo& m, const Scena
     o.push_back("chemistry.database=pitzer.dat");  // data/pitzer.dat, shipped with the program
     o.push_back("chemistry.activity_model=database");
   } else if (const IonInteraction* ion = ion_interaction(id)) {
-    const std::string a1 = ion->curved ? ", a1: " + num(x[2]) : "";
+    const std::string a1 = ion->form == IonForm::curved ? ", a1: " + num(x[2]) : "";
     o.push_back(fmt::format("chemistry.pitzer_lambda={{CO2: {{{}: {{a0: {}, a_T: {}{}}}}}}}", ion->ion, num(x[0]),
                             num(x[1]), a1));
+    if (ion->form == IonForm::ternary)
+      o.push_back(fmt::format("chemistry.pitzer_zeta={{CO2: {{{}: {{{}: {{a0: {}, a_T: {}}}}}}}}}", ion->cation, ion->ion,
+                              num(x[2]), num(x[3])));
   } else if (id == "temperature_dependence") {
     for (const auto& p : s.rate_paths) o.push_back(fmt::format("{}.activation_energy_offset={} J/mol", p, num(x[0])));
   } else if (id == "friction") {

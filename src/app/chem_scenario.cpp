@@ -52,37 +52,55 @@ void read_extra_salting_out(ConfigNode node, ChemicalSystem& sys) {
   }
 }
 
-/// chemistry.pitzer_lambda: {NEUTRAL: {ION: {a0: kg/mol, a_T: kg/(mol K), a1: kg K/mol}}} replaces (or
-/// adds) the Pitzer -LAMDA row of the pair: lambda(T) = a0 + a1 (1/T - 1/298.15 K) + a_T (T - 298.15 K),
-/// PHREEQC's temperature function with a3 = a_T and a2, a4, a5 = 0 (thermo_db.hpp); the diagnosis'
-/// co2_*_interaction mechanisms.
-/// Returns the pairs, which read_chemistry checks against the built system.
-std::vector<std::pair<std::string, std::string>> read_pitzer_lambda(ConfigNode node, ThermoDatabase& db) {
-  std::vector<std::pair<std::string, std::string>> pairs;
-  for (const auto& neutral : node.keys()) {
-    ConfigNode n = node.section(neutral);
+/// One Pitzer row read from a scenario entry {a0, a_T, a1}: P(T) = a0 + a1 (1/T - 1/298.15 K) +
+/// a_T (T - 298.15 K), PHREEQC's temperature function with a3 = a_T and a2, a4, a5 = 0
+/// (thermo_db.hpp). It replaces (or adds) the database's row of the same kind and species, in any
+/// order. `bound` is |a0|'s (kg/mol for lambda, kg^2/mol^2 for zeta).
+void replace_pitzer_row(ConfigNode e, PitzerKind kind, const std::vector<std::string>& species, double bound, ThermoDatabase& db) {
+  PitzerParameter p;
+  p.kind = kind;
+  p.species = species;
+  p.a[0] = e.number("a0", 0.0, Range::between(-bound, bound));
+  // The slope and the 1/T term may move the row by at most `bound` again between 25 and 150 C.
+  p.a[3] = e.number("a_T", 0.0, Range::between(-bound / 100.0, bound / 100.0));
+  p.a[1] = e.number("a1", 0.0, Range::between(-1000.0 * bound, 1000.0 * bound));
+  e.finish();
+  auto& rows = db.pitzer_data.parameters;
+  const auto same = [&](const PitzerParameter& r) {
+    return r.kind == kind && std::is_permutation(r.species.begin(), r.species.end(), species.begin(), species.end());
+  };
+  rows.erase(std::remove_if(rows.begin(), rows.end(), same), rows.end());
+  rows.push_back(p);
+}
+
+/// chemistry.pitzer_lambda: {NEUTRAL: {ION: {a0: kg/mol, a_T: kg/(mol K), a1: kg K/mol}}} replaces
+/// the -LAMDA row of the pair (|a0| <= 1 kg/mol: pitzer.dat's neutral-ion rows are at most 0.24,
+/// Ca+2 H4SiO4), and chemistry.pitzer_zeta: {NEUTRAL: {CATION: {ANION: {a0: kg^2/mol^2, a_T, a1}}}}
+/// the -ZETA row of the triple (|a0| <= 0.5: pitzer.dat's are at most 0.167, (H2Sg)2 Na+ SO4-2);
+/// the diagnosis' co2_*_interaction mechanisms. Returns the species of every row read, which
+/// read_chemistry checks against the built system, by the key that named them.
+std::vector<std::pair<std::string, std::vector<std::string>>> read_pitzer_rows(ConfigNode& chemistry, ThermoDatabase& db) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> rows;
+  ConfigNode lambda = chemistry.section("pitzer_lambda");
+  for (const auto& neutral : lambda.keys()) {
+    ConfigNode n = lambda.section(neutral);
     for (const auto& ion : n.keys()) {
-      ConfigNode e = n.section(ion);
-      PitzerParameter p;
-      p.kind = PitzerKind::kLambda;
-      p.species = {neutral, ion};
-      // |lambda| <= 1 kg/mol: pitzer.dat's neutral-ion rows are at most 0.24 (Ca+2 H4SiO4).
-      p.a[0] = e.number("a0", 0.0, Range::between(-1.0, 1.0));
-      p.a[3] = e.number("a_T", 0.0, Range::between(-0.01, 0.01));
-      // |a1| <= 1000 kg K/mol: it moves lambda by at most 1 kg/mol between 25 and 150 C.
-      p.a[1] = e.number("a1", 0.0, Range::between(-1000.0, 1000.0));
-      e.finish();
-      auto& rows = db.pitzer_data.parameters;
-      const auto same = [&](const PitzerParameter& r) {
-        return r.kind == PitzerKind::kLambda && r.species.size() == 2 &&
-               ((r.species[0] == neutral && r.species[1] == ion) || (r.species[0] == ion && r.species[1] == neutral));
-      };
-      rows.erase(std::remove_if(rows.begin(), rows.end(), same), rows.end());
-      rows.push_back(p);
-      pairs.emplace_back(neutral, ion);
+      replace_pitzer_row(n.section(ion), PitzerKind::kLambda, {neutral, ion}, 1.0, db);
+      rows.push_back({"pitzer_lambda", {neutral, ion}});
     }
   }
-  return pairs;
+  ConfigNode zeta = chemistry.section("pitzer_zeta");
+  for (const auto& neutral : zeta.keys()) {
+    ConfigNode n = zeta.section(neutral);
+    for (const auto& cation : n.keys()) {
+      ConfigNode c = n.section(cation);
+      for (const auto& anion : c.keys()) {
+        replace_pitzer_row(c.section(anion), PitzerKind::kZeta, {neutral, cation, anion}, 0.5, db);
+        rows.push_back({"pitzer_zeta", {neutral, cation, anion}});
+      }
+    }
+  }
+  return rows;
 }
 
 std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::string& scenario_file) {
@@ -109,7 +127,7 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
   // Errors of the database files name their own file:line; those of the system's make-up are put
   // on the scenario key that chose it.
   auto chem = load_database(db, extra);
-  const auto lambdas = read_pitzer_lambda(node.section("pitzer_lambda"), chem->db);
+  const auto pitzer_rows = read_pitzer_rows(node, chem->db);
   try {
     chem->sys = build_system(chem->db, opts);
   } catch (const InputError& e) {
@@ -119,15 +137,16 @@ std::unique_ptr<ChemistrySetup> read_chemistry(ConfigNode node, const std::strin
     if (what.find("PITZER block") != std::string::npos) node.fail("activity_model", what);
     node.fail("components", what);
   }
-  if (!lambdas.empty() && chem->sys.activity != ActivityModel::kPitzer)
-    node.fail("pitzer_lambda", fmt::format("needs the Pitzer activity model ({} has no PITZER block, or "
-                                           "chemistry.activity_model is not database); use chemistry.extra_salting_out "
-                                           "for the other models", db));
-  for (const auto& [n, i] : lambdas)
-    for (const auto& sp : {n, i})
+  for (const auto& [key, species] : pitzer_rows) {
+    if (chem->sys.activity != ActivityModel::kPitzer)
+      node.fail(key, fmt::format("needs the Pitzer activity model ({} has no PITZER block, or "
+                                 "chemistry.activity_model is not database); use chemistry.extra_salting_out "
+                                 "for the other models", db));
+    for (const auto& sp : species)
       if (chem->sys.species_index(sp) < 0)
-        node.section("pitzer_lambda").fail(n, fmt::format("species '{}' is not in the chemical system{}", sp,
-                                                          did_you_mean(sp, chem->sys.species)));
+        node.section(key).fail(species[0], fmt::format("species '{}' is not in the chemical system{}", sp,
+                                                       did_you_mean(sp, chem->sys.species)));
+  }
   read_extra_salting_out(node.section("extra_salting_out"), chem->sys);
   node.finish();
   return chem;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -259,12 +260,13 @@ TEST(PitzerLambda, ShiftsLnGammaCO2ByTwoLambdaM) {
     rd::chem::BrineRecipe r = sc.brine;
     r.co2_fugacity_atm = 50.0;
     const rd::chem::Brine b = rd::chem::make_brine(sc.chem->sys, r);
-    return std::pair{b.state.molality(sc.chem->sys, "CO2"), b.state.molality(sc.chem->sys, "SO4-2")};
+    return std::tuple{b.state.molality(sc.chem->sys, "CO2"), b.state.molality(sc.chem->sys, "SO4-2"),
+                      b.state.molality(sc.chem->sys, "Na+")};
   };
-  const auto [co2_0, so4_0] = state({});
+  const auto [co2_0, so4_0, na_0] = state({});
   const double a0 = 0.15, a_t = -4e-4, a1 = 120.0;
   const double lambda1 = a0 + a1 * (1.0 / 373.15 - 1.0 / 298.15) + a_t * (373.15 - 298.15);
-  const auto [co2_1, so4_1] =
+  const auto [co2_1, so4_1, na_1] =
       state({fmt::format("chemistry.pitzer_lambda={{CO2: {{SO4-2: {{a0: {}, a_T: {}, a1: {}}}}}}}", a0, a_t, a1)});
   // CO2's own term 2 lambda(CO2, CO2) m_CO2 moves with m_CO2: pitzer.dat's row "CO2 CO2 -1.34e-2 348
   // 0.803", lambda = a0 + a1 (1/T - 1/Tr) + a2 ln(T/Tr) (thermo_db.hpp).
@@ -272,6 +274,15 @@ TEST(PitzerLambda, ShiftsLnGammaCO2ByTwoLambdaM) {
   const double expect = -2.0 * (lambda1 * so4_1 - 0.075 * so4_0) - 2.0 * lambda_cc * (co2_1 - co2_0);
   // Left out: zeta(CO2, Na+, SO4-2) m_Na (m1 - m0) = -0.015 x 2 x -6e-5 = 2e-6, 2e-5 of the effect.
   EXPECT_NEAR(std::log(co2_1 / co2_0), expect, 1e-4 * std::abs(expect)) << "free SO4 " << so4_0 << " -> " << so4_1;
+  // chemistry.pitzer_zeta replaces zeta(CO2, Na+, SO4-2) = -0.015 the same way: ln gamma_CO2 carries
+  // zeta m(Na+) m(SO4-2) (ibid.), so ln m(CO2) falls by the change of that product's term, with the
+  // same own-term and lambda(CO2, SO4-2) corrections as m_CO2 and the free sulfate move. 1e-4 as above.
+  const double z0 = 0.05, z_t = 2e-4, zeta1 = z0 + z_t * (T - Tr);
+  const auto [co2_2, so4_2, na_2] =
+      state({fmt::format("chemistry.pitzer_zeta={{CO2: {{Na+: {{SO4-2: {{a0: {}, a_T: {}}}}}}}}}", z0, z_t)});
+  const double expect_z = -(zeta1 * na_2 * so4_2 - -0.015 * na_0 * so4_0) - 2.0 * 0.075 * (so4_2 - so4_0) -
+                          2.0 * lambda_cc * (co2_2 - co2_0);
+  EXPECT_NEAR(std::log(co2_2 / co2_0), expect_z, 1e-4 * std::abs(expect_z)) << "Na " << na_0 << " -> " << na_2;
   // The key needs the Pitzer model, and names a species the system lacks.
   auto err = [&](const std::string& db, const std::string& ion) {
     try {
@@ -293,6 +304,22 @@ TEST(PitzerLambda, ShiftsLnGammaCO2ByTwoLambdaM) {
   EXPECT_NE(m.find("needs the Pitzer activity model"), std::string::npos) << m;
   m = err("pitzer.dat", "SO4--");
   EXPECT_NE(m.find("species 'SO4--' is not in the chemical system"), std::string::npos) << m;
+  // The zeta key names its own key and the species it lacks, and bounds its value.
+  auto zeta_err = [&](const std::string& row) {
+    try {
+      auto doc = rd::ConfigDocument::from_file(base);
+      doc->apply_override("chemistry.pitzer_zeta=" + row);
+      rd::app::parse_batch_scenario(*doc);
+    } catch (const rd::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  m = zeta_err("{CO2: {Na+: {SO4--: {a0: 0.01}}}}");
+  EXPECT_NE(m.find("chemistry.pitzer_zeta"), std::string::npos) << m;
+  EXPECT_NE(m.find("species 'SO4--' is not in the chemical system"), std::string::npos) << m;
+  m = zeta_err("{CO2: {Na+: {SO4-2: {a0: 0.9}}}}");
+  EXPECT_NE(m.find("a0"), std::string::npos) << m;
 }
 
 // measured[].systematic is added in quadrature to each point's sigma: Toews' band (sigma 0.075 pH)
@@ -351,19 +378,22 @@ TEST(Diagnosis, HiddenSulfateInteractionIsNamed) {
     }
 }
 
-// A lambda(CO2, SO4-2) that falls steeply above 25 C and flattens towards 150 C (a0 0.15 kg/mol,
-// a_T 2.5e-3 kg/(mol K), a1 400 kg K/mol: 0.109, 0.068 and 0.066 at 323, 373 and 423 K), hidden by
-// hand in the baseline and synthesized at 1 % noise in 1 m Na2SO4 and 3 m NaCl + 1 m Na2SO4 at five
-// temperatures: the curved term is named over the linear one, which cannot follow the bend, and
-// its three parameters are recovered within 4 of their sigmas (expect_found's bound; the
-// linearised sigma holds here as for the linear term: the model is smooth in the parameters over
-// a sigma, and a1 and a_T, though correlated, are both determined by five temperatures).
-TEST(Diagnosis, ACurvedSulfateTermIsToldFromALinearOne) {
-  const fs::path dir = scratch("sulfate_curved");
+namespace {
+
+/// The sulfate brines of tests/data/diagnosis/sulfate_curved (1 m Na2SO4 and 3 m NaCl + 1 m Na2SO4
+/// at five temperatures, 5 and 15 MPa) synthesized at 1 % noise from the Pitzer brine baseline
+/// with `hidden` inserted under its chemistry: section, diagnosed against the plain baseline with
+/// `mechanisms`, leave one temperature out. Checks that `expected` is named over the linear
+/// sulfate term by more than 10 BIC units ("very strong" evidence, Kass & Raftery 1995) and that
+/// its parameters are recovered within 4 of their sigmas (expect_found's bound); returns the two
+/// delta BIC.
+std::pair<double, double> hidden_sulfate_term_is_named(const std::string& name, const std::string& hidden,
+                                                       const std::string& mechanisms, const std::string& expected,
+                                                       const std::map<std::string, double>& truth) {
+  const fs::path dir = scratch(name);
   const std::string data = std::string(REACTDEM_TEST_DIR) + "/data/diagnosis/sulfate_curved";
   const std::string baseline = std::string(REACTDEM_SOURCE_DIR_FOR_TESTS) + "/inputs/chem/co2_brines_pitzer.yaml";
-  ASSERT_TRUE(rd::test::synthesize_hidden_by_hand(dir, baseline, "chemistry:",
-                                                  "  pitzer_lambda: {CO2: {SO4-2: {a0: 0.15, a_T: 2.5e-3, a1: 400}}}",
+  EXPECT_TRUE(rd::test::synthesize_hidden_by_hand(dir, baseline, "chemistry:", hidden,
                                                   "{file: " + data + "/brines.csv, kind: solubility, observables: [co2_molality]}", 1))
       << "the baseline has no chemistry: line";
   std::ifstream tmpl(data + "/study.yaml");
@@ -371,26 +401,57 @@ TEST(Diagnosis, ACurvedSulfateTermIsToldFromALinearOne) {
   for (std::string line; std::getline(tmpl, line);) {
     if (line.rfind("baseline:", 0) == 0) line = "baseline: " + baseline;
     if (line.rfind("  - {file: brines.csv", 0) == 0) line = "  - {file: measured_0.csv, kind: solubility, observables: [co2_molality]}";
+    if (line.rfind("mechanisms:", 0) == 0) line = "mechanisms: " + mechanisms;
     st << line << "\n";
   }
   std::ofstream(dir / "synthetic" / "study.yaml") << st.str() << "fit: {starts: 2, seed: 1}\n";
   const nlohmann::json j = rd::test::diagnose_quietly(dir / "synthetic" / "study.yaml", dir / "diagnosis");
-  ASSERT_FALSE(j["named_cause"].is_null()) << j["verdict"];
-  EXPECT_EQ(j["named_cause"].get<std::string>(), "co2_sulfate_interaction_curved") << j["verdict"];
-  double bic_linear = 0, bic_curved = 0;
-  const std::map<std::string, double> truth{{"a0", 0.15}, {"a_T", 2.5e-3}, {"a1", 400.0}};
+  EXPECT_FALSE(j["named_cause"].is_null()) << j["verdict"];
+  if (!j["named_cause"].is_null()) {
+    EXPECT_EQ(j["named_cause"].get<std::string>(), expected) << j["verdict"];
+  }
+  double bic_linear = 0, bic_named = 0;
   for (const auto& c : j["candidates"]) {
     if (c["mechanism"] == "co2_sulfate_interaction") bic_linear = c["delta_bic"].get<double>();
-    if (c["mechanism"] != "co2_sulfate_interaction_curved") continue;
-    bic_curved = c["delta_bic"].get<double>();
-    for (const auto& [name, value] : truth) {
-      const double x = c["parameters"][name].get<double>(), sx = c["parameter_sigma"][name].get<double>();
-      EXPECT_LE(std::abs(x - value), 4 * sx) << name << ": recovered " << x << " +- " << sx << ", hidden " << value;
+    if (c["mechanism"] != expected) continue;
+    bic_named = c["delta_bic"].get<double>();
+    for (const auto& [p, value] : truth) {
+      const double x = c["parameters"][p].get<double>(), sx = c["parameter_sigma"][p].get<double>();
+      EXPECT_LE(std::abs(x - value), 4 * sx) << p << ": recovered " << x << " +- " << sx << ", hidden " << value;
     }
   }
-  // Measured: -191.1 against -147.7. 10 BIC units is "very strong" evidence (Kass & Raftery 1995).
-  EXPECT_LT(bic_curved, bic_linear - 10) << "curved " << bic_curved << ", linear " << bic_linear;
-  std::printf("curved sulfate term: delta BIC curved %.1f, linear %.1f\n", bic_curved, bic_linear);
+  EXPECT_LT(bic_named, bic_linear - 10) << expected << " " << bic_named << ", linear " << bic_linear;
+  return {bic_named, bic_linear};
+}
+
+}  // namespace
+
+// A lambda(CO2, SO4-2) that falls steeply above 25 C and flattens towards 150 C (a0 0.15 kg/mol,
+// a_T 2.5e-3 kg/(mol K), a1 400 kg K/mol: 0.109, 0.068 and 0.066 at 323, 373 and 423 K), hidden by
+// hand: the curved term is named over the linear one, which cannot follow the bend, and its three
+// parameters are recovered (the linearised sigma holds here as for the linear term: the model is
+// smooth in the parameters over a sigma, and a1 and a_T, though correlated, are both determined
+// by five temperatures). Measured: delta BIC -191.1 against -147.7.
+TEST(Diagnosis, ACurvedSulfateTermIsToldFromALinearOne) {
+  const auto [named, linear] = hidden_sulfate_term_is_named(
+      "sulfate_curved", "  pitzer_lambda: {CO2: {SO4-2: {a0: 0.15, a_T: 2.5e-3, a1: 400}}}",
+      "[co2_sulfate_interaction, co2_sulfate_interaction_curved]", "co2_sulfate_interaction_curved",
+      {{"a0", 0.15}, {"a_T", 2.5e-3}, {"a1", 400.0}});
+  std::printf("curved sulfate term: delta BIC curved %.1f, linear %.1f\n", named, linear);
+}
+
+// A ternary zeta(CO2, Na+, SO4-2) that rises with temperature (z0 -0.015 kg^2/mol^2 as pitzer.dat,
+// z_T 3e-4 kg^2/(mol^2 K): +0.0225 at 423 K) beside a linear lambda (0.12, -8e-4), hidden by hand.
+// The zeta term scales with m(Na+) m(SO4-2), 2 mol^2/kg^2 in 1 m Na2SO4 and 5 in 3 m NaCl + 1 m
+// Na2SO4, so no lambda alone can follow both brines: the ternary term is named and its four
+// parameters recovered.
+TEST(Diagnosis, ATernarySulfateTermIsToldFromALinearOne) {
+  const auto [named, linear] = hidden_sulfate_term_is_named(
+      "sulfate_ternary",
+      "  pitzer_lambda: {CO2: {SO4-2: {a0: 0.12, a_T: -8e-4}}}\n  pitzer_zeta: {CO2: {Na+: {SO4-2: {a0: -0.015, a_T: 3e-4}}}}",
+      "[co2_sulfate_interaction, co2_sulfate_interaction_ternary]", "co2_sulfate_interaction_ternary",
+      {{"a0", 0.12}, {"a_T", -8e-4}, {"z0", -0.015}, {"z_T", 3e-4}});
+  std::printf("ternary sulfate term: delta BIC ternary %.1f, linear %.1f\n", named, linear);
 }
 
 // The pH of CO2-saturated water, Toews et al. 1995 (the band 2.80-2.95 at 70-200 atm, 25-70 C;

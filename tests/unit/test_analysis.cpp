@@ -219,6 +219,15 @@ TEST(Mechanisms, RegistryIsComplete) {
   EXPECT_EQ(curved->parameters[2].name, "a1");
   EXPECT_EQ(mechanism_extends("co2_sulfate_interaction_curved"), "co2_sulfate_interaction");
   EXPECT_EQ(mechanism_extends("co2_sulfate_interaction"), "");
+  // The ternary term refits zeta(CO2, Na+, SO4-2) beside the linear lambda: two keys.
+  const MechanismInfo* ternary = find_mechanism("co2_sulfate_interaction_ternary");
+  ASSERT_NE(ternary, nullptr);
+  ASSERT_EQ(ternary->parameters.size(), 4u);
+  EXPECT_EQ(ternary->parameters[2].start, -0.015);  // pitzer.dat's zeta
+  EXPECT_EQ(mechanism_extends("co2_sulfate_interaction_ternary"), "co2_sulfate_interaction");
+  EXPECT_EQ(mechanism_overrides(*ternary, s, {0.1, -1e-3, -0.02, 2e-4}),
+            (std::vector<std::string>{"chemistry.pitzer_lambda={CO2: {SO4-2: {a0: 0.10000000000000001, a_T: -0.001}}}",
+                                      "chemistry.pitzer_zeta={CO2: {Na+: {SO4-2: {a0: -0.02, a_T: 0.00020000000000000001}}}}"}));
   EXPECT_EQ(mechanism_overrides(*curved, s, {0.1, -1e-3, 250}),
             std::vector<std::string>{"chemistry.pitzer_lambda={CO2: {SO4-2: {a0: 0.10000000000000001, a_T: -0.001, a1: 250}}}"});
 }

@@ -5,9 +5,10 @@
 # and KCl and four laboratories' Na2SO4 brines at 323-423 K (GasBrineBench co2_part1). Split by
 # file: a mechanism fitted on five sets is scored on the sixth.
 # This variant sets the linear sulfate term (co2_sulfate_interaction) against the curved one
-# (co2_sulfate_interaction_curved: + a1 (1/T - 1/298.15 K)); residuals.csv holds
-# the named one's held-out predictions for every set (report.md's "Per data set").
-# Run: reactdem diagnose inputs/diagnose/co2_solubility_sulfate_curved.yaml --out out/diagnose_sulfate_curved
+# (co2_sulfate_interaction_curved: + a1 (1/T - 1/298.15 K)) and the ternary one
+# (co2_sulfate_interaction_ternary: zeta(CO2, Na+, SO4-2) refitted with a slope beside it);
+# residuals.csv holds the named one's held-out predictions for every set (report.md's "Per data set").
+# Run: reactdem diagnose inputs/diagnose/co2_solubility_sulfate_terms.yaml --out out/diagnose_sulfate_terms
 study: diagnose
 baseline: ../chem/co2_brines_pitzer.yaml
 measured:
@@ -18,4 +19,4 @@ measured:
   - {file: ../data/measured/co2_solubility_323K_multilab.csv, kind: solubility, observables: [co2_molality]}
   - {file: ../data/measured/co2_solubility_na2so4_multilab.csv, kind: solubility, observables: [co2_molality]}
 split: {method: leave_one_condition_out, by: [file]}
-mechanisms: [co2_sulfate_interaction, co2_sulfate_interaction_curved]
+mechanisms: [co2_sulfate_interaction, co2_sulfate_interaction_curved, co2_sulfate_interaction_ternary]

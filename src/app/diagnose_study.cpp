@@ -383,8 +383,8 @@ HeldOutTables held_out_tables(const Study& s, const Assembled& a, const std::vec
     o.b2 += db * db;
     o.c2 += dc * dc;
     ++o.n;
-    const double pct_scale = p.relative ? std::abs(p.measured) / 100.0 : 1.0;  // per cent of measured
-    const double pb = (baseline[i] - p.measured) / pct_scale, pc = (v - p.measured) / pct_scale;
+    const double pct = p.relative ? 100.0 : 1.0;  // per cent of measured
+    const double pb = db * pct, pc = dc * pct;
     Sum& x = per_set[{p.dataset, p.observable}];
     x.b_abs += std::abs(pb);
     x.b += pb;

@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -121,11 +122,15 @@ int main(int argc, char** argv) {
   e.run(nsteps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double n = static_cast<double>(e.particles().size());
+  // FNV-1a of the engine's full checkpoint: equal digests = bit-identical states (thread counts,
+  // code changes that must not change the physics).
+  std::uint64_t digest = 1469598103934665603ull;
+  for (const char c : e.checkpoint()) digest = (digest ^ static_cast<unsigned char>(c)) * 1099511628211ull;
   std::printf(
       "{\"mode\": \"%s\", \"particles\": %zu, \"bonds\": %zu, \"bonds_left\": %zu, \"steps\": %ld, \"loop_s\": %.4f, "
       "\"particle_steps_per_s\": %.4g, \"threads\": %d, \"rebuilds\": %ld, \"top_wall_stress_Pa\": %.4g, "
-      "\"peak_rss_kb\": %ld}\n",
+      "\"peak_rss_kb\": %ld, \"state_digest\": \"%016llx\"}\n",
       mode.c_str(), e.particles().size(), nb, e.bonds().size(), nsteps, s, n * nsteps / s, omp_get_max_threads(),
-      e.neighbor_rebuilds(), e.walls()[5].stress, peak_rss_kb());
+      e.neighbor_rebuilds(), e.walls()[5].stress, peak_rss_kb(), static_cast<unsigned long long>(digest));
   return 0;
 }

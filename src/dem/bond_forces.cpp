@@ -39,7 +39,7 @@ void bond_forces(DemState& s) {
   const ParticleStore& p = s.p;
   BondStore& b = s.b;
   BondResults& r = s.bres;
-  parallel_for(nb, s.params.parallel_min_items, [&](std::int64_t k) {
+  team_for_nowait(nb, [&](std::int64_t k) {
     const std::int32_t a = b.i[static_cast<std::size_t>(k)], c = b.j[static_cast<std::size_t>(k)];
     const BondKinematics kin{p.x.col(a), p.x.col(c), p.v.col(a), p.v.col(c), p.omega.col(a), p.omega.col(c), p.radius[a], p.radius[c]};
     const BondLoad load = law.update(b, k, kin, dt);

@@ -1,7 +1,11 @@
 // reactdem DEM: particle contacts with the planar walls and the segmented cylinder. The walls use
 // the particle law's stiffness and damping with the particle mirrored (Rj = Ri), their own
-// friction and no rolling resistance; geometry from wall_geometry.hpp.
+// friction and no rolling resistance; geometry from wall_geometry.hpp. The candidates of each
+// boundary are shared over the team (each writes its own slots); the wall totals are summed
+// afterwards in candidate order, and the gather (gather.hpp) adds each particle's wall forces
+// through the particle -> candidates index.
 #include "dem/contact_kernel.hpp"
+#include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
 #include "dem/wall_geometry.hpp"
 
@@ -17,7 +21,8 @@ void boundary_forces_impl(DemState& s, const Law& particle_law) {
   const bool lim = s.params.limit_damping;
   const ParticleStore& p = s.p;
   BoundaryState& bd = s.bnd;
-  // One contact of particle i with a boundary moving at vw along the touch normal's frame.
+  // One contact of particle i with a boundary moving at vw along the touch normal's frame: the
+  // force on the wall, its normal part, the stiffness and the torque on the particle.
   auto contact = [&](WallContacts& wc, std::size_t c, std::int32_t i, const WallTouch& t, const Vec3& vw) {
     const auto cc = static_cast<Eigen::Index>(c);
     const double R = p.radius[i];
@@ -30,51 +35,41 @@ void boundary_forces_impl(DemState& s, const Law& particle_law) {
     wc.us.col(cc) = us;
     wc.f.col(cc) = F;
     wc.kn[c] = kn;
-    return F;
+    wc.fn[c] = F.dot(t.n);
+    wc.torque.col(cc) = ri.cross(-F);
   };
   auto release = [](WallContacts& wc, std::size_t c) {
-    wc.us.col(static_cast<Eigen::Index>(c)).setZero();
-    wc.f.col(static_cast<Eigen::Index>(c)).setZero();
+    const auto cc = static_cast<Eigen::Index>(c);
+    wc.us.col(cc).setZero();
+    wc.f.col(cc).setZero();
+    wc.torque.col(cc).setZero();
     wc.kn[c] = 0.0;
+    wc.fn[c] = 0.0;
   };
   for (std::size_t w = 0; w < bd.walls.size(); ++w) {
-    PlanarWall& wl = bd.walls[w];
+    const PlanarWall& wl = bd.walls[w];
     WallContacts& wc = bd.wall_contacts[w];
     const Vec3 vw = wl.current_velocity * wl.normal;
-    double force = 0.0, stiff = 0.0;
-    for (std::size_t c = 0; c < wc.cand.size(); ++c) {
+    team_for_nowait(static_cast<std::int64_t>(wc.cand.size()), [&](std::int64_t cs) {
+      const auto c = static_cast<std::size_t>(cs);
       const std::int32_t i = wc.cand[c];
       const WallTouch t = plane_touch(wl, p.x.col(i), p.radius[i]);
-      if (t.delta <= 0.0) {
-        release(wc, c);
-        continue;
-      }
-      const Vec3 F = contact(wc, c, i, t, vw);
-      force += F.dot(t.n);
-      stiff += wc.kn[c];
-    }
-    wl.force = force;
-    wl.stiffness = stiff;
+      if (t.delta <= 0.0) release(wc, c);
+      else contact(wc, c, i, t, vw);
+    });
   }
   if (!bd.cylinder) return;
-  CylinderWall& cy = *bd.cylinder;
+  const CylinderWall& cy = *bd.cylinder;
   WallContacts& wc = bd.cyl_contacts;
-  std::fill(cy.force.begin(), cy.force.end(), 0.0);
-  std::fill(cy.stiffness.begin(), cy.stiffness.end(), 0.0);
-  for (std::size_t c = 0; c < wc.cand.size(); ++c) {
+  team_for_nowait(static_cast<std::int64_t>(wc.cand.size()), [&](std::int64_t cs) {
+    const auto c = static_cast<std::size_t>(cs);
     const std::int32_t i = wc.cand[c];
     const int seg = cylinder_segment(cy, p.x.col(i));
     wc.seg[c] = seg;
     const WallTouch t = cylinder_touch(cy, seg, p.x.col(i), p.radius[i]);
-    if (t.delta <= 0.0) {
-      release(wc, c);
-      continue;
-    }
-    const auto k = static_cast<std::size_t>(seg);
-    const Vec3 F = contact(wc, c, i, t, cy.velocity[k] * t.n);
-    cy.force[k] += F.dot(t.n);
-    cy.stiffness[k] += wc.kn[c];
-  }
+    if (t.delta <= 0.0) release(wc, c);
+    else contact(wc, c, i, t, cy.velocity[static_cast<std::size_t>(seg)] * t.n);
+  });
 }
 
 }  // namespace
@@ -83,29 +78,60 @@ void boundary_forces(DemState& s) {
   std::visit([&](const auto& law) { boundary_forces_impl(s, law); }, s.params.contact);
 }
 
-void apply_boundary_forces(DemState& s) {
-  ParticleStore& p = s.p;
-  auto apply = [&](const WallContacts& wc, std::size_t c, const WallTouch& t) {
-    const std::int32_t i = wc.cand[c];
-    const Vec3 F = wc.f.col(static_cast<Eigen::Index>(c));
-    p.f.col(i) -= F;
-    p.torque.col(i) += (t.branch * t.n).cross(-F);
-  };
-  for (std::size_t w = 0; w < s.bnd.walls.size(); ++w) {
-    const WallContacts& wc = s.bnd.wall_contacts[w];
+void sum_boundary_forces(DemState& s) {
+  // Candidate order, touching candidates only: the sums do not depend on the thread count.
+  BoundaryState& bd = s.bnd;
+  for (std::size_t w = 0; w < bd.walls.size(); ++w) {
+    const WallContacts& wc = bd.wall_contacts[w];
+    double force = 0.0, stiff = 0.0;
     for (std::size_t c = 0; c < wc.cand.size(); ++c) {
       if (wc.kn[c] == 0.0) continue;
-      const std::int32_t i = wc.cand[c];
-      apply(wc, c, plane_touch(s.bnd.walls[w], p.x.col(i), p.radius[i]));
+      force += wc.fn[c];
+      stiff += wc.kn[c];
     }
+    bd.walls[w].force = force;
+    bd.walls[w].stiffness = stiff;
   }
-  if (!s.bnd.cylinder) return;
-  const WallContacts& wc = s.bnd.cyl_contacts;
+  if (!bd.cylinder) return;
+  CylinderWall& cy = *bd.cylinder;
+  const WallContacts& wc = bd.cyl_contacts;
+  std::fill(cy.force.begin(), cy.force.end(), 0.0);
+  std::fill(cy.stiffness.begin(), cy.stiffness.end(), 0.0);
   for (std::size_t c = 0; c < wc.cand.size(); ++c) {
     if (wc.kn[c] == 0.0) continue;
-    const std::int32_t i = wc.cand[c];
-    apply(wc, c, cylinder_touch(*s.bnd.cylinder, wc.seg[c], p.x.col(i), p.radius[i]));
+    const auto k = static_cast<std::size_t>(wc.seg[c]);
+    cy.force[k] += wc.fn[c];
+    cy.stiffness[k] += wc.kn[c];
   }
+}
+
+void index_wall_contacts(DemState& s) {
+  BoundaryState& bd = s.bnd;
+  const std::size_t n = s.p.size();
+  auto size_results = [](WallContacts& wc) {
+    const auto m = static_cast<Eigen::Index>(wc.cand.size());
+    if (wc.torque.cols() != m) wc.torque.setZero(3, m);
+    wc.fn.resize(wc.cand.size(), 0.0);
+  };
+  for (auto& wc : bd.wall_contacts) size_results(wc);
+  size_results(bd.cyl_contacts);
+  // Particle -> wall candidates, walls in ascending order and the cylinder last: the gather's order.
+  bd.pw_offset.assign(n + 1, 0);
+  auto each = [&](auto&& visit) {
+    for (std::size_t w = 0; w < bd.wall_contacts.size(); ++w)
+      for (std::size_t c = 0; c < bd.wall_contacts[w].cand.size(); ++c) visit(w, c, bd.wall_contacts[w].cand[c]);
+    for (std::size_t c = 0; c < bd.cyl_contacts.cand.size(); ++c) visit(bd.wall_contacts.size(), c, bd.cyl_contacts.cand[c]);
+  };
+  each([&](std::size_t, std::size_t, std::int32_t i) { ++bd.pw_offset[static_cast<std::size_t>(i) + 1]; });
+  for (std::size_t i = 0; i < n; ++i) bd.pw_offset[i + 1] += bd.pw_offset[i];
+  bd.pw_wall.assign(static_cast<std::size_t>(bd.pw_offset[n]), 0);
+  bd.pw_cand.assign(static_cast<std::size_t>(bd.pw_offset[n]), 0);
+  std::vector<std::int32_t> fill(bd.pw_offset.begin(), bd.pw_offset.end() - 1);
+  each([&](std::size_t w, std::size_t c, std::int32_t i) {
+    const auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(i)]++);
+    bd.pw_wall[k] = static_cast<std::int32_t>(w);
+    bd.pw_cand[k] = static_cast<std::int32_t>(c);
+  });
 }
 
 }  // namespace rd::dem

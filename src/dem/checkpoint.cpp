@@ -9,6 +9,7 @@
 #include "common/archive.hpp"
 #include "common/error.hpp"
 #include "dem/engine.hpp"
+#include "dem/rooms.hpp"
 
 namespace rd::dem {
 namespace {
@@ -184,6 +185,7 @@ DemState read_checkpoint(const std::vector<char>& bytes) {
   io_state(r, s);
   r.tag("end");
   r.finish();
+  index_wall_contacts(s);  // derived from the candidates, not stored
   return s;
 }
 

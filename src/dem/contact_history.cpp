@@ -119,6 +119,7 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
     bd.cyl_ref = cy.radius;
   }
   carry(s, h.cyl_us, bd.cyl_contacts);
+  index_wall_contacts(s);
   ps.x_ref = p.x;
   s.clock.need_rebuild = false;
   ++s.clock.rebuilds;

@@ -247,8 +247,7 @@ void DemEngine::step() {
   if (c.dt <= 0.0) c.dt = s_.params.time_step > 0.0 ? s_.params.time_step : critical_time_step();
   if (c.need_rebuild) rebuild_contacts(s_, collect_history(s_));
   follow_platens(s_);
-  compute_forces(s_);
-  integrate(s_);
+  advance_motion(s_);
   update_servos(s_);
   // Broken bonds leave in descending index order after the parallel loop: deterministic.
   for (std::size_t k = s_.bres.brk.size(); k-- > 0;)

@@ -2,9 +2,11 @@
 //   v(t + dt/2) = v(t - dt/2) + dt (F + F_damp) / m,   x(t + dt) = x(t) + dt v(t + dt/2),
 //   omega likewise with the torque and I, orientation q(t + dt) = exp(dt omega / 2) q(t);
 // local damping (Cundall 1987; P&C 2004 eq. 1): F_damp,k = -alpha |F_k| sign(v_k) per component.
-// Masses and inertias are the physical ones times the density-scaling factor.
+// Masses and inertias are the physical ones times the density-scaling factor. Each particle first
+// gathers its force and torque (gather.hpp), in the same loop.
 #include <Eigen/Geometry>
 
+#include "dem/gather.hpp"
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
 
@@ -17,7 +19,7 @@ inline Eigen::Vector3d sgn(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-void integrate(DemState& s) {
+void integrate(DemState& s, int& moved) {
   ParticleStore& p = s.p;
   const auto n = static_cast<std::int64_t>(p.size());
   const double dt = s.clock.dt, alpha = s.params.local_damping, scale = s.params.density_scaling;
@@ -25,11 +27,14 @@ void integrate(DemState& s) {
   const double lim2 = 0.25 * sk * sk;
   const Eigen::Matrix3Xd& x_ref = s.pairs.x_ref;
   const bool orientation = s.params.track_orientation;
-  const bool rebuild = parallel_any(n, s.params.parallel_min_items, [&](std::int64_t i) {
+  team_for(n, [&](std::int64_t i) {
+    Eigen::Vector3d f = p.f.col(i), t = p.torque.col(i);
+    gather_particle(s, static_cast<std::size_t>(i), f, t);
+    p.f.col(i) = f;
+    p.torque.col(i) = t;
     Eigen::Vector3d v = p.v.col(i), w = p.omega.col(i);
     if (!(p.flags[static_cast<std::size_t>(i)] & kFixed)) {  // fixed: moves with its prescribed v, omega
       const double m = p.mass[i] * scale, I = p.inertia[i] * scale;
-      Eigen::Vector3d f = p.f.col(i), t = p.torque.col(i);
       if (alpha > 0.0) {
         f -= alpha * f.cwiseAbs().cwiseProduct(sgn(v));
         t -= alpha * t.cwiseAbs().cwiseProduct(sgn(w));
@@ -50,9 +55,11 @@ void integrate(DemState& s) {
       q = (dq * q).normalized();
       p.q.col(i) << q.w(), q.x(), q.y(), q.z();
     }
-    return (p.x.col(i) - x_ref.col(i)).squaredNorm() > lim2;
+    if ((p.x.col(i) - x_ref.col(i)).squaredNorm() > lim2) {
+#pragma omp atomic write
+      moved = 1;
+    }
   });
-  if (rebuild) s.clock.need_rebuild = true;
 }
 
 }  // namespace rd::dem

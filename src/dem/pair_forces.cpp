@@ -1,7 +1,9 @@
 // reactdem DEM: the particle-particle contact loop. Each particle evaluates its half of the
 // neighbour list (partners of higher id), writes the force and torque on the partner into the
-// entry's slot and its own sums into its row; the gather (forces.cpp) adds the partner slots in a
-// fixed order, so the result does not depend on the thread count.
+// entry's slot and its own sums into its row; the gather (gather.hpp) adds the partner slots in a
+// fixed order, so the result does not depend on the thread count. Runs inside the step's parallel
+// region (parallel.hpp) without a closing barrier: the bond and wall loops that follow do not read
+// what it writes.
 #include "dem/contact_kernel.hpp"
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
@@ -20,7 +22,7 @@ void pair_forces_impl(DemState& s, const Law& full_law) {
   const bool lim = s.params.limit_damping;
   const double scale = s.params.density_scaling;
   const Vec3 g = s.params.gravity;
-  parallel_for(n, s.params.parallel_min_items, [&](std::int64_t i) {
+  team_for_nowait(n, [&](std::int64_t i) {
     const Vec3 xi = p.x.col(i), vi = p.v.col(i), wi = p.omega.col(i);
     const double Ri = p.radius[i], mi = p.mass[i] * scale;
     Vec3 fi = p.mass[i] * g, ti = Vec3::Zero();

@@ -1,7 +1,8 @@
 // reactdem DEM: the rooms of one time step, free functions over the DemState, called by the
-// engine facade in this order: (rebuild_contacts when needed), follow_platens, compute_forces
-// (pair_forces, bond_forces, boundary_forces, gather), integrate, update_servos, then the broken
-// bonds leave. Internal to src/dem: outside code uses DemEngine.
+// engine facade in this order: (rebuild_contacts when needed), follow_platens, advance_motion
+// (one parallel region: pair_forces, bond_forces, boundary_forces, then per particle the gather
+// and integrate; sum_boundary_forces after it), update_servos, then the broken bonds leave.
+// Internal to src/dem: outside code uses DemEngine.
 #pragma once
 #include <cstdint>
 #include <utility>
@@ -31,15 +32,20 @@ void rebuild_bond_index(DemState& s);
 void pair_forces(DemState& s);
 /// Parallel-bond forces into the per-bond slots; marks the bonds that break this step.
 void bond_forces(DemState& s);
-/// Planar wall and cylinder contact forces, wall forces and stiffnesses (boundary_forces.cpp).
+/// Planar wall and cylinder contact forces per candidate (boundary_forces.cpp).
 void boundary_forces(DemState& s);
-/// Adds the wall and cylinder contact forces to the particles (serially, in wall and candidate order).
-void apply_boundary_forces(DemState& s);
-/// All forces of the step: pairs, bonds and walls, gathered per particle in a fixed order (forces.cpp).
-void compute_forces(DemState& s);
-/// Leapfrog kick and drift with local damping; flags a rebuild when a particle moved half a skin
-/// (integrate.cpp).
-void integrate(DemState& s);
+/// The wall forces and stiffnesses (N, N/m) of the step, summed in candidate order.
+void sum_boundary_forces(DemState& s);
+/// The particle -> wall candidates index of the gather and the per-candidate result arrays;
+/// called after every rebuild of the candidates and after a checkpoint is read.
+void index_wall_contacts(DemState& s);
+/// The force and motion phase of a step in one parallel region: pairs, bonds and walls, then each
+/// particle's gather and leapfrog update; the wall totals after it (forces.cpp).
+void advance_motion(DemState& s);
+/// Per particle: the gather (gather.hpp), then the leapfrog kick and drift with local damping;
+/// sets `moved` when a particle moved half a skin since the last rebuild (integrate.cpp). Inside
+/// advance_motion's region; `moved` is shared by the team.
+void integrate(DemState& s, int& moved);
 /// The cylinder segments span the platens (servo.cpp).
 void follow_platens(DemState& s);
 /// Wall stresses, servo velocities and the wall motion of the step (servo.cpp).

@@ -34,7 +34,9 @@ struct WallContacts {
   std::vector<std::int32_t> cand;  ///< particle slots
   Eigen::Matrix3Xd us;             ///< tangential spring history (m)
   Eigen::Matrix3Xd f;              ///< force of the particle on the wall (N); the particle feels -f
+  Eigen::Matrix3Xd torque;         ///< torque of the contact on the particle (N m), this step
   std::vector<double> kn;          ///< normal stiffness, 0 where not touching (N/m)
+  std::vector<double> fn;          ///< normal force on the wall, f . n (N), this step
   std::vector<std::int32_t> seg;   ///< cylinder segment of each candidate (-1 for planes)
 };
 
@@ -46,6 +48,9 @@ struct BoundaryState {
   WallContacts cyl_contacts;
   std::vector<double> wall_ref;             ///< wall offsets n.x at the last rebuild (m)
   std::vector<double> cyl_ref;              ///< segment radii at the last rebuild (m)
+  /// Particle -> wall candidates (CSR over slots, walls ascending, the cylinder last as wall
+  /// index walls.size()), for the gather; derived from the candidates (index_wall_contacts).
+  std::vector<std::int32_t> pw_offset, pw_wall, pw_cand;
 };
 
 /// Per-bond results of the current step and the particle -> bonds index of the gather.

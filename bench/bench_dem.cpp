@@ -32,7 +32,7 @@ static long peak_rss_kb() {
 int main(int argc, char** argv) {
   rd::default_passive_openmp_wait(argv);
   if (argc < 4) {
-    std::cerr << "usage: bench_dem PACKDIR hertz|bonded|bonded_intact NSTEPS [REPLICATE] [THREADS]\n";
+    std::cerr << "usage: bench_dem PACKDIR hertz|bonded|bonded_intact NSTEPS [REPLICATE] [THREADS] [PARALLEL_MIN_ITEMS]\n";
     return 2;
   }
   const std::string dir = argv[1], mode = argv[2];
@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
   // bonded_intact: bonds that never break, so the bond count stays constant over the timed loop.
   if (mode == "bonded_intact") p.bond.sigma_c = p.bond.tau_c = 1e30;
   p.bond.gap_tolerance = 0.0;
+  if (argc > 6) p.parallel_min_items = std::stol(argv[6]);
   DemEngine e(p);
 
   const double L[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};

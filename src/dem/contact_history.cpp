@@ -121,6 +121,7 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
   carry(s, h.cyl_us, bd.cyl_contacts);
   index_wall_contacts(s);
   ps.x_ref = p.x;
+  ps.skin = sk;
   s.clock.need_rebuild = false;
   ++s.clock.rebuilds;
 }

@@ -23,11 +23,12 @@ void integrate(DemState& s, int& moved) {
   ParticleStore& p = s.p;
   const auto n = static_cast<std::int64_t>(p.size());
   const double dt = s.clock.dt, alpha = s.params.local_damping, scale = s.params.density_scaling;
-  const double sk = s.skin();
+  const double sk = s.pairs.skin;
   const double lim2 = 0.25 * sk * sk;
   const Eigen::Matrix3Xd& x_ref = s.pairs.x_ref;
   const bool orientation = s.params.track_orientation;
-  team_for(n, [&](std::int64_t i) {
+  // The pair loop's split (the same slots on the same thread); the region's end is the barrier.
+  team_share_nowait(n, s.pairs.nl.offset, [&](std::int64_t i) {
     Eigen::Vector3d f = p.f.col(i), t = p.torque.col(i);
     gather_particle(s, static_cast<std::size_t>(i), f, t);
     p.f.col(i) = f;

@@ -22,7 +22,7 @@ void pair_forces_impl(DemState& s, const Law& full_law) {
   const bool lim = s.params.limit_damping;
   const double scale = s.params.density_scaling;
   const Vec3 g = s.params.gravity;
-  team_for_nowait(n, [&](std::int64_t i) {
+  team_share_nowait(n, nl.offset, [&](std::int64_t i) {
     const Vec3 xi = p.x.col(i), vi = p.v.col(i), wi = p.omega.col(i);
     const double Ri = p.radius[i], mi = p.mass[i] * scale;
     Vec3 fi = p.mass[i] * g, ti = Vec3::Zero();

@@ -15,7 +15,9 @@
 #pragma once
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <vector>
 
 namespace rd::dem {
 
@@ -31,6 +33,35 @@ template <class F>
 inline void team_for_nowait(std::int64_t n, F&& f) {
 #pragma omp for schedule(static) nowait
   for (std::int64_t i = 0; i < n; ++i) f(i);
+}
+
+/// Runs f(i) for the calling thread's share of the slots [0, n): contiguous ranges, split so that
+/// every thread gets the same count of slots plus CSR entries (`offset`, size n + 1: the neighbour
+/// list's entries per owner, which set the cost of the pair loop), no barrier at the end. The same
+/// offsets give the same split in every loop, so the pair loop and the integration of a slot run
+/// on the same thread. A static split by slots alone left one thread 5 % more pair work
+/// (8000-grain benchmark, per-thread timers): the other waited at the barrier.
+template <class F>
+inline void team_share_nowait(std::int64_t n, const std::vector<std::int32_t>& offset, F&& f) {
+  const auto nt = static_cast<std::int64_t>(omp_get_num_threads()), me = static_cast<std::int64_t>(omp_get_thread_num());
+  const bool csr = static_cast<std::int64_t>(offset.size()) == n + 1;
+  // First slot whose cumulative weight (slots + entries before it) reaches share t / nt.
+  auto start = [&](std::int64_t t) -> std::int64_t {
+    if (t == 0) return 0;
+    if (t == nt) return n;
+    if (!csr) return n * t / nt;
+    const double total = static_cast<double>(n + offset[static_cast<std::size_t>(n)]);
+    const double goal = total * static_cast<double>(t) / static_cast<double>(nt);
+    std::int64_t lo = 0, hi = n;  // smallest i with i + offset[i] >= goal
+    while (lo < hi) {
+      const std::int64_t mid = (lo + hi) / 2;
+      if (static_cast<double>(mid + offset[static_cast<std::size_t>(mid)]) < goal) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
+  const std::int64_t hi = start(me + 1);
+  for (std::int64_t i = start(me); i < hi; ++i) f(i);
 }
 
 /// Waits for the whole team (a no-op outside a parallel region).

@@ -28,7 +28,7 @@ void follow_platens(DemState& s) {
 void update_servos(DemState& s) {
   const double dt = s.clock.dt;
   const ServoSettings& sv = s.params.servo;
-  const double sk = s.skin();
+  const double sk = s.pairs.skin;
   std::vector<PlanarWall>& walls = s.bnd.walls;
   std::optional<CylinderWall>& cylinder = s.bnd.cylinder;
   // Areas for the stress of each planar wall: the cross-section normal to its role's axis (a

@@ -26,6 +26,7 @@ struct PairState {
   Eigen::Matrix3Xd pf, ptj;        ///< force (N) and torque (N m) on the partner per entry (valid where touch)
   std::vector<std::uint8_t> touch; ///< 1 while the pair of an entry is in contact
   Eigen::Matrix3Xd x_ref;          ///< positions at the last rebuild (m)
+  double skin = 0.0;               ///< Verlet skin of the last rebuild (m): DemState::skin() then
 };
 
 /// Contacts of the particles with one boundary: candidates (slots within the skin, slot order)

@@ -58,7 +58,7 @@ struct ParallelBondLaw {
   double kn(double Ri, double Rj) const { return E / (Ri + Rj); }
   /// One explicit step of bond k: rotates the stored shear force and bending moment with the
   /// pair, adds the increments, stores them and the new normal in `b`, applies the break test.
-  BondLoad update(BondStore& b, Eigen::Index k, const BondKinematics& kin, double dt) const;
+  [[gnu::always_inline]] BondLoad update(BondStore& b, Eigen::Index k, const BondKinematics& kin, double dt) const;
   /// The peak stresses of P&C 2004 eqs. (12)-(13) times the area A: {sigma A, tau A} (N), with
   /// sigma the largest tensile normal stress on the disc's rim (tension positive) and tau the
   /// largest shear stress.

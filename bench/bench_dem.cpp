@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
   e.run(nsteps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double n = static_cast<double>(e.particles().size());
+  const long rss_kb = peak_rss_kb();  // before the checkpoint's copy of the state below
   // FNV-1a of the engine's full checkpoint: equal digests = bit-identical states (thread counts,
   // code changes that must not change the physics).
   std::uint64_t digest = 1469598103934665603ull;
@@ -132,6 +133,6 @@ int main(int argc, char** argv) {
       "\"particle_steps_per_s\": %.4g, \"threads\": %d, \"rebuilds\": %ld, \"top_wall_stress_Pa\": %.4g, "
       "\"peak_rss_kb\": %ld, \"state_digest\": \"%016llx\"}\n",
       mode.c_str(), e.particles().size(), nb, e.bonds().size(), nsteps, s, n * nsteps / s, omp_get_max_threads(),
-      e.neighbor_rebuilds(), e.walls()[5].stress, peak_rss_kb(), static_cast<unsigned long long>(digest));
+      e.neighbor_rebuilds(), e.walls()[5].stress, rss_kb, static_cast<unsigned long long>(digest));
   return 0;
 }

@@ -55,9 +55,9 @@ struct DemParams {
   /// Integrate the orientation quaternions (-). Spheres need no orientation for their forces and
   /// nothing in reactdem reads it, so it is off: about 80 instructions per particle-step saved.
   bool track_orientation = false;
-  /// Loops over fewer items than this run on one thread (-): parallel.hpp has the measurement
-  /// behind the default. Results are bit-identical whatever it is (tests set 0 to run every loop
-  /// on the team).
+  /// A sample of this many grains or fewer runs the whole step on one thread (-): docs/dem.md
+  /// has the measurement behind the default. Results are bit-identical whatever it is (tests set
+  /// 0 to run every loop on the team).
   std::int64_t parallel_min_items = 2500;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< (m/s^2)
   ServoSettings servo;

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "common/process.hpp"
 #include "dem/engine.hpp"
@@ -126,13 +127,25 @@ int main(int argc, char** argv) {
   const long rss_kb = peak_rss_kb();  // before the checkpoint's copy of the state below
   // FNV-1a of the engine's full checkpoint: equal digests = bit-identical states (thread counts,
   // code changes that must not change the physics).
-  std::uint64_t digest = 1469598103934665603ull;
-  for (const char c : e.checkpoint()) digest = (digest ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  auto fnv = [](const char* data, std::size_t size) {
+    std::uint64_t acc = 1469598103934665603ull;
+    for (std::size_t k = 0; k < size; ++k) acc = (acc ^ static_cast<unsigned char>(data[k])) * 1099511628211ull;
+    return acc;
+  };
+  const std::vector<char> image = e.checkpoint();
+  const std::uint64_t digest = fnv(image.data(), image.size());
+  // The motion alone (positions, velocities, spins by slot): equal when the trajectories are, even
+  // where a change of bookkeeping (what a lost contact's slots hold) changes the checkpoint.
+  const ParticleStore& ps = e.particles();
+  std::uint64_t motion = 0;
+  for (const Eigen::Matrix3Xd* m : {&ps.x, &ps.v, &ps.omega})
+    motion ^= fnv(reinterpret_cast<const char*>(m->data()), sizeof(double) * static_cast<std::size_t>(m->size())) + motion * 31;
   std::printf(
       "{\"mode\": \"%s\", \"particles\": %zu, \"bonds\": %zu, \"bonds_left\": %zu, \"steps\": %ld, \"loop_s\": %.4f, "
       "\"particle_steps_per_s\": %.4g, \"threads\": %d, \"rebuilds\": %ld, \"top_wall_stress_Pa\": %.4g, "
-      "\"peak_rss_kb\": %ld, \"state_digest\": \"%016llx\"}\n",
+      "\"peak_rss_kb\": %ld, \"state_digest\": \"%016llx\", \"motion_digest\": \"%016llx\"}\n",
       mode.c_str(), e.particles().size(), nb, e.bonds().size(), nsteps, s, n * nsteps / s, omp_get_max_threads(),
-      e.neighbor_rebuilds(), e.walls()[5].stress, rss_kb, static_cast<unsigned long long>(digest));
+      e.neighbor_rebuilds(), e.walls()[5].stress, rss_kb, static_cast<unsigned long long>(digest),
+      static_cast<unsigned long long>(motion));
   return 0;
 }

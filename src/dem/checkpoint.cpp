@@ -186,6 +186,7 @@ DemState read_checkpoint(const std::vector<char>& bytes) {
   r.tag("end");
   r.finish();
   index_wall_contacts(s);  // derived from the candidates, not stored
+  clear_untouched_entries(s);
   s.pairs.skin = s.skin();  // the radii have not changed since the last rebuild, or one is due
   return s;
 }

@@ -126,4 +126,15 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
   ++s.clock.rebuilds;
 }
 
+void clear_untouched_entries(DemState& s) {
+  PairState& ps = s.pairs;
+  const auto ne = static_cast<Eigen::Index>(ps.nl.entries());
+  if (ps.pf.cols() != ne || ps.ptj.cols() != ne || static_cast<Eigen::Index>(ps.touch.size()) != ne) return;
+  for (Eigen::Index e = 0; e < ne; ++e)
+    if (!ps.touch[static_cast<std::size_t>(e)]) {
+      ps.pf.col(e).setZero();
+      ps.ptj.col(e).setZero();
+    }
+}
+
 }  // namespace rd::dem

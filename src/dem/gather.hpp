@@ -14,9 +14,11 @@ namespace rd::dem {
 [[gnu::always_inline]] inline void gather_particle(const DemState& s, std::size_t i, Eigen::Vector3d& f, Eigen::Vector3d& t) {
   const NeighborList& nl = s.pairs.nl;
   const PairState& ps = s.pairs;
+  // Branch-free: an entry not touching holds zero force and torque (pair_forces.cpp), so every
+  // entry is added. The former touch test was a data-dependent branch per entry, mispredicted
+  // about 0.4 times per particle-step each (callgrind --branch-sim).
   for (std::int32_t r = nl.rev_offset[i]; r < nl.rev_offset[i + 1]; ++r) {
     const std::int32_t e = nl.rev_entry[static_cast<std::size_t>(r)];
-    if (!ps.touch[static_cast<std::size_t>(e)]) continue;
     f += ps.pf.col(e);
     t += ps.ptj.col(e);
   }

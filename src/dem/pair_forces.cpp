@@ -37,6 +37,8 @@ void pair_forces_impl(DemState& s, const Law& full_law) {
           ps.touch[static_cast<std::size_t>(e)] = 0;
           ps.us.col(e).setZero();
           if constexpr (Rolling) ps.ur.col(e).setZero();
+          ps.pf.col(e).setZero();  // the gather adds every entry: zero where not touching
+          ps.ptj.col(e).setZero();
         }
         continue;
       }

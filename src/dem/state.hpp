@@ -23,7 +23,7 @@ namespace rd::dem {
 struct PairState {
   NeighborList nl;
   Eigen::Matrix3Xd us, ur;         ///< tangential (m) and rolling (rad) spring history per entry
-  Eigen::Matrix3Xd pf, ptj;        ///< force (N) and torque (N m) on the partner per entry (valid where touch)
+  Eigen::Matrix3Xd pf, ptj;        ///< force (N) and torque (N m) on the partner per entry (zero where not touching)
   std::vector<std::uint8_t> touch; ///< 1 while the pair of an entry is in contact
   Eigen::Matrix3Xd x_ref;          ///< positions at the last rebuild (m)
   double skin = 0.0;               ///< Verlet skin of the last rebuild (m): DemState::skin() then

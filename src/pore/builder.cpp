@@ -599,8 +599,6 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   net.volume = Eigen::VectorXd::Zero(np);
   net.cement_volume = Eigen::VectorXd::Zero(np);
   Eigen::VectorXd solid = Eigen::VectorXd::Zero(np);
-  std::vector<std::map<int, double>> garea(static_cast<std::size_t>(np)), barea(static_cast<std::size_t>(np)),
-      bshare(static_cast<std::size_t>(np)), warea(static_cast<std::size_t>(np));
   net.grain_solid_volume = Eigen::VectorXd::Zero(np);
   for (int ci = 0; ci < nc; ++ci) {
     const int q = pore_of[static_cast<std::size_t>(ci)];
@@ -610,12 +608,6 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
     solid[q] += d.solid + d.cement;
     net.grain_solid_volume[q] += d.solid;
     net.cement_volume[q] += d.cement;
-    for (const auto& [w, a] : d.clip.wall_area)
-      if (a > 0) warea[static_cast<std::size_t>(q)][w] += a;
-    for (const auto& [w, a] : d.wall_contact) warea[static_cast<std::size_t>(q)][w] += a;
-    for (const auto& [g, a] : d.grain_area) garea[static_cast<std::size_t>(q)][g] += a;
-    for (const auto& [b, a] : d.bond_area) barea[static_cast<std::size_t>(q)][b] += a;
-    for (const auto& [b, f] : d.bond_share) bshare[static_cast<std::size_t>(q)][b] += f;
   }
   double sum_cell = 0, sum_solid = 0, sum_pore = 0;
   const double vol_floor = 1e-12 * net.health.sample_volume / std::max(np, 1);
@@ -631,25 +623,50 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
     sum_solid += solid[q];
     sum_pore += net.cell_volume[q] - solid[q];
   }
-  auto to_csr = [&](const std::vector<std::map<int, double>>& rows, Csr& out) {
+  // Per pore, the sums by grain, bond or wall of its cells' entries: the cells of a pore in
+  // ascending order, each cell's entries in the order it got them, summed per index from 0 in that
+  // order (a stable sort by index keeps it), rows by ascending index. Flat scratch arrays instead
+  // of a map per pore: the same sums, without ~400,000 node allocations on the 8000-grain packing.
+  std::vector<std::int32_t> cell_start(static_cast<std::size_t>(np) + 1, 0), cell_list(static_cast<std::size_t>(nc));
+  for (int ci = 0; ci < nc; ++ci) ++cell_start[static_cast<std::size_t>(pore_of[static_cast<std::size_t>(ci)]) + 1];
+  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  {
+    std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (int ci = 0; ci < nc; ++ci) cell_list[static_cast<std::size_t>(fill[static_cast<std::size_t>(pore_of[static_cast<std::size_t>(ci)])]++)] = ci;
+  }
+  std::vector<std::pair<int, double>> items;
+  auto to_csr = [&](Csr& out, const auto& entries_of_cell) {
     out = Csr{};
-    for (const auto& row : rows) {
-      for (const auto& [idx, a] : row) {
+    for (int q = 0; q < np; ++q) {
+      items.clear();
+      for (auto k = cell_start[static_cast<std::size_t>(q)]; k < cell_start[static_cast<std::size_t>(q) + 1]; ++k)
+        entries_of_cell(cells[static_cast<std::size_t>(cell_list[static_cast<std::size_t>(k)])], items);
+      std::stable_sort(items.begin(), items.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (std::size_t k = 0; k < items.size();) {
+        const int idx = items[k].first;
+        double sum = 0.0;
+        for (; k < items.size() && items[k].first == idx; ++k) sum += items[k].second;
         out.index.push_back(idx);
-        out.value.push_back(a);
+        out.value.push_back(sum);
       }
       out.offset.push_back(static_cast<std::int64_t>(out.index.size()));
     }
   };
-  to_csr(garea, net.pore_grain_raw);
+  auto append = [](const std::vector<std::pair<int, double>>& from, std::vector<std::pair<int, double>>& to) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  to_csr(net.pore_grain_raw, [&](const CellData& d, auto& to) { append(d.grain_area, to); });
   net.pore_grain = net.pore_grain_raw;
   grain_exposure_from_raw(net);
-  to_csr(barea, net.pore_bond);
-  to_csr(bshare, net.pore_bond_share);
+  to_csr(net.pore_bond, [&](const CellData& d, auto& to) { append(d.bond_area, to); });
+  to_csr(net.pore_bond_share, [&](const CellData& d, auto& to) { append(d.bond_share, to); });
   net.bond_radius = p.bond_radius;
-  for (auto& row : warea)  // a contact disc's share may exceed a small face: no negative wall area
-    for (auto& [w, a] : row) a = std::max(a, 0.0);
-  to_csr(warea, net.pore_wall);
+  to_csr(net.pore_wall, [&](const CellData& d, auto& to) {
+    for (const auto& [w, a] : d.clip.wall_area)
+      if (a > 0) to.emplace_back(w, a);
+    append(d.wall_contact, to);
+  });
+  for (double& a : net.pore_wall.value) a = std::max(a, 0.0);  // a contact disc's share may exceed a small face: no negative wall area
   net.health.cell_volume = sum_cell;
   net.health.solid_volume = sum_solid;
   net.health.pore_volume = sum_pore;
@@ -660,14 +677,15 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
                                  sum_cell, net.health.sample_volume));
 
   // Throats: facets between distinct pores, parallel facets of one pair combined.
-  std::map<std::pair<int, int>, std::size_t> throat_of;
+  std::unordered_map<std::uint64_t, std::size_t> throat_of;  // throats numbered in facet order
   std::vector<Eigen::Index> kept;
   for (std::size_t k = 0; k < facets.size(); ++k) {
     const Facet& f = facets[k];
     const int a = pore_of[static_cast<std::size_t>(f.a)], b = pore_of[static_cast<std::size_t>(f.b)];
     if (a == b) continue;
     const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-    auto [it, fresh] = throat_of.try_emplace(key, net.throat_a.size());
+    auto [it, fresh] = throat_of.try_emplace(static_cast<std::uint64_t>(key.first) << 32 | static_cast<std::uint32_t>(key.second),
+                                             net.throat_a.size());
     if (fresh) {
       net.throat_a.push_back(key.first);
       net.throat_b.push_back(key.second);

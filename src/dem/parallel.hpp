@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace rd::dem {
@@ -35,14 +36,13 @@ inline void team_for_nowait(std::int64_t n, F&& f) {
   for (std::int64_t i = 0; i < n; ++i) f(i);
 }
 
-/// Runs f(i) for the calling thread's share of the slots [0, n): contiguous ranges, split so that
+/// The calling thread's share [lo, hi) of the slots [0, n): contiguous ranges, split so that
 /// every thread gets the same count of slots plus CSR entries (`offset`, size n + 1: the neighbour
 /// list's entries per owner, which set the cost of the pair loop), no barrier at the end. The same
 /// offsets give the same split in every loop, so the pair loop and the integration of a slot run
 /// on the same thread. A static split by slots alone left one thread 5 % more pair work
 /// (8000-grain benchmark, per-thread timers): the other waited at the barrier.
-template <class F>
-inline void team_share_nowait(std::int64_t n, const std::vector<std::int32_t>& offset, F&& f) {
+inline std::pair<std::int64_t, std::int64_t> team_share(std::int64_t n, const std::vector<std::int32_t>& offset) {
   const auto nt = static_cast<std::int64_t>(omp_get_num_threads()), me = static_cast<std::int64_t>(omp_get_thread_num());
   const bool csr = static_cast<std::int64_t>(offset.size()) == n + 1;
   // First slot whose cumulative weight (slots + entries before it) reaches share t / nt.
@@ -60,8 +60,14 @@ inline void team_share_nowait(std::int64_t n, const std::vector<std::int32_t>& o
     }
     return lo;
   };
-  const std::int64_t hi = start(me + 1);
-  for (std::int64_t i = start(me); i < hi; ++i) f(i);
+  return {start(me), start(me + 1)};
+}
+
+/// Runs f(i) for the calling thread's slots of team_share, no barrier at the end.
+template <class F>
+inline void team_share_nowait(std::int64_t n, const std::vector<std::int32_t>& offset, F&& f) {
+  const auto [lo, hi] = team_share(n, offset);
+  for (std::int64_t i = lo; i < hi; ++i) f(i);
 }
 
 /// Waits for the whole team (a no-op outside a parallel region).

@@ -85,6 +85,28 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedRunBitForBit) {
   expect_same_state(straight, resumed);
 }
 
+TEST(Checkpoint, StaleForcesOfLostContactsInAnImageAreDropped) {
+  // The gather adds every neighbour entry, so an entry not in contact must hold zero force and
+  // torque. Images written before 2026-12-18 (same format) kept a lost contact's last force there:
+  // reading one must clear it, or the resumed run would feel forces of contacts that are gone.
+  DemEngine a = loaded_sample();
+  a.run(800);
+  dem::DemState s = dem::read_checkpoint(a.checkpoint());
+  std::size_t stale = 0;
+  for (std::size_t e = 0; e < s.pairs.touch.size(); ++e)
+    if (!s.pairs.touch[e]) {
+      s.pairs.pf.col(static_cast<Eigen::Index>(e)) = Eigen::Vector3d(1e-3, -2e-3, 3e-3);  // N
+      s.pairs.ptj.col(static_cast<Eigen::Index>(e)) = Eigen::Vector3d(1e-9, 1e-9, -1e-9);  // N m
+      ++stale;
+    }
+  ASSERT_GT(stale, 0u) << "the sample must have neighbour entries not in contact";
+  DemEngine b(dem::DemParams{});
+  b.restore(dem::write_checkpoint(s));
+  a.run(300);
+  b.run(300);
+  expect_same_state(a, b);
+}
+
 TEST(Checkpoint, RoundTripIsExactAndRelaxAfterResumeMatches) {
   DemEngine a = loaded_sample();
   a.run(500);

@@ -10,12 +10,11 @@
 // step (pair loop, gather, integration) and in every step, so a particle's data stay in that
 // core's cache. (With dynamic chunks the data of a chunk moved between the cores at each loop:
 // 2 threads spent 1.8x the CPU time of one on the 8000-grain benchmark, 1.24x with static
-// chunks; bench/results/dem_2026-12-18_*.md.) Every iteration writes its own slots only, so the
+// chunks: perf samples, 2026-12-18, docs/dem.md.) Every iteration writes its own slots only, so the
 // result does not depend on the thread count or the schedule.
 #pragma once
 #include <omp.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -38,7 +37,7 @@ inline void team_for_nowait(std::int64_t n, F&& f) {
 
 /// The calling thread's share [lo, hi) of the slots [0, n): contiguous ranges, split so that
 /// every thread gets the same count of slots plus CSR entries (`offset`, size n + 1: the neighbour
-/// list's entries per owner, which set the cost of the pair loop), no barrier at the end. The same
+/// list's entries per owner, which set the cost of the pair loop). The same
 /// offsets give the same split in every loop, so the pair loop and the integration of a slot run
 /// on the same thread. A static split by slots alone left one thread 5 % more pair work
 /// (8000-grain benchmark, per-thread timers): the other waited at the barrier.

@@ -23,8 +23,8 @@ HistoryKeyed collect_history(const DemState& s);
 /// Re-sorts the particles (spatial_sort), rebuilds the neighbour list and the wall candidates,
 /// and puts the history back on the pairs and wall contacts that survive.
 void rebuild_contacts(DemState& s, const HistoryKeyed& h);
-/// After a checkpoint is read: zeroes the forces of entries not touching (the gather adds every entry; checkpoints of format 2 written before 2026-12-18 kept a
-/// lost contact's last force there).
+/// After a checkpoint is read: zeroes the forces of entries not touching (the gather adds every
+/// entry; checkpoints of format 2 written before 2026-12-18 kept a lost contact's last force there).
 void clear_untouched_entries(DemState& s);
 /// Reorders the particle slots by cell (z-major), ties by id; remaps the bonds (spatial_sort.cpp).
 void sort_particles(DemState& s);

@@ -3,7 +3,9 @@
 // contact_history, spatial_sort, time_step, measure, checkpoint) are free functions over it. A
 // checkpoint (checkpoint.hpp) writes every field listed here, so a resumed run equals the
 // uninterrupted one bit for bit: a field added here and left out of the checkpoint fails the
-// resume test (tests/physics/test_checkpoint.cpp).
+// resume test (tests/physics/test_checkpoint.cpp). The exceptions are derived, and read_checkpoint
+// derives them again: the skin of the last rebuild, the particle -> wall candidates index, and the
+// per-step wall torques and normal forces.
 #pragma once
 #include <Eigen/Core>
 #include <array>

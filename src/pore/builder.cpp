@@ -626,7 +626,7 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   // Per pore, the sums by grain, bond or wall of its cells' entries: the cells of a pore in
   // ascending order, each cell's entries in the order it got them, summed per index from 0 in that
   // order (a stable sort by index keeps it), rows by ascending index. Flat scratch arrays instead
-  // of a map per pore: the same sums, without ~400,000 node allocations on the 8000-grain packing.
+  // of a map per pore: the same sums bit for bit, without a tree node per (pore, index).
   std::vector<std::int32_t> cell_start(static_cast<std::size_t>(np) + 1, 0), cell_list(static_cast<std::size_t>(nc));
   for (int ci = 0; ci < nc; ++ci) ++cell_start[static_cast<std::size_t>(pore_of[static_cast<std::size_t>(ci)]) + 1];
   std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());

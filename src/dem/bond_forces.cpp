@@ -1,5 +1,6 @@
 // reactdem DEM: the loop over the parallel bonds (the law is parallel_bond.cpp), the particle ->
 // bonds index the gather uses, and the removal of bonds (swap-and-pop, stable ids kept).
+#include "common/buckets.hpp"
 #include "dem/parallel.hpp"
 #include "dem/parallel_bond.hpp"
 #include "dem/rooms.hpp"
@@ -10,19 +11,12 @@ void rebuild_bond_index(DemState& s) {
   const std::size_t n = s.p.size();
   const BondStore& b = s.b;
   BondResults& r = s.bres;
-  r.pb_offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    ++r.pb_offset[static_cast<std::size_t>(b.i[k]) + 1];
-    ++r.pb_offset[static_cast<std::size_t>(b.j[k]) + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) r.pb_offset[i + 1] += r.pb_offset[i];
-  r.pb_list.assign(static_cast<std::size_t>(r.pb_offset[n]), 0);
-  std::vector<std::int32_t> fill(r.pb_offset.begin(), r.pb_offset.end() - 1);
-  // Bonds in ascending bond index: fixed gather order.
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    r.pb_list[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.i[k])]++)] = ~static_cast<std::int32_t>(k);
-    r.pb_list[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.j[k])]++)] = static_cast<std::int32_t>(k);
-  }
+  // Bonds in ascending bond index: fixed gather order. Item 2k is bond k's end i (code ~k), item
+  // 2k + 1 its end j (code k).
+  Buckets ends = bucket_items(2 * b.size(), n, [&](std::size_t e) { return e % 2 == 0 ? b.i[e / 2] : b.j[e / 2]; });
+  r.pb_offset = std::move(ends.offset);
+  r.pb_list = std::move(ends.item);
+  for (std::int32_t& code : r.pb_list) code = code % 2 == 0 ? ~(code / 2) : code / 2;
   const auto nb = static_cast<Eigen::Index>(b.size());
   r.f.setZero(3, nb);
   r.ti.setZero(3, nb);

@@ -4,6 +4,7 @@
 // boundary are shared over the team (each writes its own slots); the wall totals are summed
 // afterwards in candidate order, and the gather (gather.hpp) adds each particle's wall forces
 // through the particle -> candidates index.
+#include "common/buckets.hpp"
 #include "dem/contact_kernel.hpp"
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
@@ -116,22 +117,24 @@ void index_wall_contacts(DemState& s) {
   for (auto& wc : bd.wall_contacts) size_results(wc);
   size_results(bd.cyl_contacts);
   // Particle -> wall candidates, walls in ascending order and the cylinder last: the gather's order.
-  bd.pw_offset.assign(n + 1, 0);
-  auto each = [&](auto&& visit) {
-    for (std::size_t w = 0; w < bd.wall_contacts.size(); ++w)
-      for (std::size_t c = 0; c < bd.wall_contacts[w].cand.size(); ++c) visit(w, c, bd.wall_contacts[w].cand[c]);
-    for (std::size_t c = 0; c < bd.cyl_contacts.cand.size(); ++c) visit(bd.wall_contacts.size(), c, bd.cyl_contacts.cand[c]);
+  std::vector<std::int32_t> wall, cand, slot;  // every candidate of every boundary, in that order
+  auto list = [&](std::size_t w, const WallContacts& wc) {
+    for (std::size_t c = 0; c < wc.cand.size(); ++c) {
+      wall.push_back(static_cast<std::int32_t>(w));
+      cand.push_back(static_cast<std::int32_t>(c));
+      slot.push_back(wc.cand[c]);
+    }
   };
-  each([&](std::size_t, std::size_t, std::int32_t i) { ++bd.pw_offset[static_cast<std::size_t>(i) + 1]; });
-  for (std::size_t i = 0; i < n; ++i) bd.pw_offset[i + 1] += bd.pw_offset[i];
-  bd.pw_wall.assign(static_cast<std::size_t>(bd.pw_offset[n]), 0);
-  bd.pw_cand.assign(static_cast<std::size_t>(bd.pw_offset[n]), 0);
-  std::vector<std::int32_t> fill(bd.pw_offset.begin(), bd.pw_offset.end() - 1);
-  each([&](std::size_t w, std::size_t c, std::int32_t i) {
-    const auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(i)]++);
-    bd.pw_wall[k] = static_cast<std::int32_t>(w);
-    bd.pw_cand[k] = static_cast<std::int32_t>(c);
-  });
+  for (std::size_t w = 0; w < bd.wall_contacts.size(); ++w) list(w, bd.wall_contacts[w]);
+  list(bd.wall_contacts.size(), bd.cyl_contacts);
+  Buckets by_particle = bucket_items(slot.size(), n, [&](std::size_t k) { return slot[k]; });
+  bd.pw_offset = std::move(by_particle.offset);
+  bd.pw_wall.clear();
+  bd.pw_cand.clear();
+  for (const std::int32_t k : by_particle.item) {
+    bd.pw_wall.push_back(wall[static_cast<std::size_t>(k)]);
+    bd.pw_cand.push_back(cand[static_cast<std::size_t>(k)]);
+  }
 }
 
 }  // namespace rd::dem

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
+#include "common/buckets.hpp"
 #include "common/error.hpp"
 
 namespace rd::dem {
@@ -39,21 +39,17 @@ void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radiu
   const int nz = static_cast<int>(std::floor(ext.z() / cell)) + 1;
   const double inv = 1.0 / cell;
   std::vector<std::int32_t> cell_of(static_cast<std::size_t>(n));
-  std::vector<std::int32_t> head(static_cast<std::size_t>(nx) * ny * nz + 1, 0);
   auto cidx = [&](int a, int b, int c) { return (static_cast<std::size_t>(c) * ny + b) * nx + a; };
   for (std::int32_t i = 0; i < n; ++i) {
     const int a = std::min(nx - 1, static_cast<int>((x(0, i) - lo.x()) * inv));
     const int b = std::min(ny - 1, static_cast<int>((x(1, i) - lo.y()) * inv));
     const int c = std::min(nz - 1, static_cast<int>((x(2, i) - lo.z()) * inv));
     cell_of[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(cidx(a, b, c));
-    ++head[cidx(a, b, c) + 1];
   }
-  std::partial_sum(head.begin(), head.end(), head.begin());
-  std::vector<std::int32_t> sorted(static_cast<std::size_t>(n));
-  {
-    std::vector<std::int32_t> fill(head.begin(), head.end() - 1);
-    for (std::int32_t i = 0; i < n; ++i) sorted[static_cast<std::size_t>(fill[cell_of[i]]++)] = i;
-  }
+  const Buckets grid = bucket_items(static_cast<std::size_t>(n), static_cast<std::size_t>(nx) * ny * nz,
+                                    [&](std::size_t i) { return cell_of[i]; });
+  const std::vector<std::int32_t>& head = grid.offset;
+  const std::vector<std::int32_t>& sorted = grid.item;
 
   std::vector<std::pair<std::int64_t, std::int32_t>> cand;
   out.partner.reserve(static_cast<std::size_t>(n) * 8);
@@ -89,13 +85,9 @@ void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radiu
   }
 
   // Reverse CSR: for each particle, the entries where it is the partner, in entry order.
-  for (std::int32_t p : out.partner) ++out.rev_offset[static_cast<std::size_t>(p) + 1];
-  std::partial_sum(out.rev_offset.begin(), out.rev_offset.end(), out.rev_offset.begin());
-  out.rev_entry.resize(out.partner.size());
-  std::vector<std::int32_t> fill(out.rev_offset.begin(), out.rev_offset.end() - 1);
-  for (std::size_t e = 0; e < out.partner.size(); ++e)
-    out.rev_entry[static_cast<std::size_t>(fill[static_cast<std::size_t>(out.partner[e])]++)] =
-        static_cast<std::int32_t>(e);
+  Buckets rev = bucket_items(out.partner.size(), static_cast<std::size_t>(n), [&](std::size_t e) { return out.partner[e]; });
+  out.rev_offset = std::move(rev.offset);
+  out.rev_entry = std::move(rev.item);
 }
 
 }  // namespace rd::dem

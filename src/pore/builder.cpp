@@ -17,6 +17,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "common/buckets.hpp"
 #include "common/error.hpp"
 #include "pore/conductance.hpp"
 #include "pore/geometry.hpp"
@@ -627,13 +628,10 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   // ascending order, each cell's entries in the order it got them, summed per index from 0 in that
   // order (a stable sort by index keeps it), rows by ascending index. Flat scratch arrays instead
   // of a map per pore: the same sums bit for bit, without a tree node per (pore, index).
-  std::vector<std::int32_t> cell_start(static_cast<std::size_t>(np) + 1, 0), cell_list(static_cast<std::size_t>(nc));
-  for (int ci = 0; ci < nc; ++ci) ++cell_start[static_cast<std::size_t>(pore_of[static_cast<std::size_t>(ci)]) + 1];
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  {
-    std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (int ci = 0; ci < nc; ++ci) cell_list[static_cast<std::size_t>(fill[static_cast<std::size_t>(pore_of[static_cast<std::size_t>(ci)])]++)] = ci;
-  }
+  const Buckets cells_of_pore = bucket_items(static_cast<std::size_t>(nc), static_cast<std::size_t>(np),
+                                             [&](std::size_t ci) { return pore_of[ci]; });
+  const std::vector<std::int32_t>& cell_start = cells_of_pore.offset;
+  const std::vector<std::int32_t>& cell_list = cells_of_pore.item;
   std::vector<std::pair<int, double>> items;
   auto to_csr = [&](Csr& out, const auto& entries_of_cell) {
     out = Csr{};

@@ -138,8 +138,10 @@ int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
 // (perturbed_state: no Newton solve, hence no solver noise in the difference) when that response is
 // small (|d ln m| <= 1e-3 for every basis species: linearisation error ~5e-7); otherwise (a component at trace level,
 // e.g. Ca at t = 0, where ln m is far from linear in the total) the speciation is solved again at
-// y + h. f0 = f(y) with the solution speciated at y (r.ws). Returns 0, or 1 when a rate cannot be
+// y + h, with h first shrunk where it would more than double a total (below). f0 = f(y) with the solution speciated at y (r.ws). Returns 0, or 1 when a rate cannot be
 // evaluated.
+constexpr double kLinearResponse = 1e-3;  // largest |d ln m| of a basis species taken as the linear response
+
 int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double* J /* column-major n x n */) {
   AqueousState moved;
   const AqueousState at_y = r.ws;
@@ -179,11 +181,39 @@ int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double*
       perturbed_state(*r.p.sys, in_y, at_y, R.nu, R.nu_w, h, moved);
       double change = 0.0;
       for (int j = 0; j < nb; ++j) change = std::max(change, std::abs(moved.ln_m[j] - at_y.ln_m[j]));
-      if (change <= 1e-3) {
+      if (change <= kLinearResponse) {
         r.rates_at(yy, moved, f1, nullptr, nullptr);
       } else {
-        r.ws = at_y;
-        r.rates(yy, f1, nullptr, nullptr);  // r.in holds the totals at yy (r.totals above)
+        // Beyond the linear range the quotient is a secant. Where the increment would more than
+        // e-fold a total (change > 1: a product held at trace level by its reaction's own
+        // equilibrium, as Fe(3) of acid hematite dissolution at ~1e-13 mol/kg, where 1e-5 of the
+        // mineral's typical extent is 15 times the Fe(3) total), that secant was 37-63 times
+        // steeper than the slope near the equilibrium extent, and Newton converged too slowly to
+        // pass: 20,988 convergence failures in 3 coupled steps of the paper chemistry on
+        // computed_oedometric.yaml's box. The increment is then shrunk until its first-order
+        // response is one unit of ln m (hs = h / change, that response being linear in h: the
+        // total about doubles). The secant is then 1.5 times the slope (Omega ~ T^2 at trace
+        // level; BatchReactor.TheJacobianOfATraceProductIsASlope): a little steeper, which keeps
+        // Newton monotone on a rate concave in the extent. It is kept where it moves the
+        // reaction's own rate by more than 1e-8 of it (above round-off and the speciation's
+        // noise, as for h); else (a reactant at trace level far from equilibrium, whose rate
+        // hardly moves: Ca at t = 0) the speciation is solved at the full increment as before.
+        bool shrunk = false;
+        if (change > 1.0) {
+          yy[k] = yk + h / change;
+          if (r.totals(yy)) {
+            r.ws = at_y;
+            r.rates(yy, f1, nullptr, nullptr);
+            shrunk = std::abs(f1[k] - f0[k]) >= 1e-8 * std::abs(f0[k]);
+          }
+          if (shrunk) h = h / change;
+          else yy[k] = yk + h;
+        }
+        if (!shrunk) {
+          r.totals(yy);  // the totals at yk + h (valid: checked above)
+          r.ws = at_y;
+          r.rates(yy, f1, nullptr, nullptr);
+        }
       }
       yy[k] = yk;
     } catch (const ModelError& e) {

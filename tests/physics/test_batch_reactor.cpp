@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "chem/batch.hpp"
 #include "chem/brine.hpp"
@@ -79,6 +80,48 @@ TEST(BatchReactor, FiniteDifferenceJacobian) {
     const double ref = (batch_rates(p, a)[0] - batch_rates(p, c)[0]) / (2 * h);
     EXPECT_NEAR(J, ref, 1e-4 * std::abs(ref)) << "y = " << y;
     EXPECT_LT(J, 0.0);  // dissolution slows as the solution fills up
+  }
+}
+
+// Acid hematite dissolution (Palandri & Kharaka 2004) holds its product Fe(3) at trace level: in a
+// pore of the paper chemistry the acid extent sits near equilibrium at ~1e-13 mol Fe(3) per kg, where
+// 1e-5 of the mineral's typical extent (7 mol here, as a pore's 7e-11 mol on 1e-11 kg of water) is 14
+// times the Fe(3) total. The Jacobian must then be a slope, not a secant over that range (it was 37-63
+// times too steep at 0.7-1.2 of the equilibrium extent, and CVODE's Newton iteration failed 20,988 times in 3 coupled steps of the paper
+// chemistry on computed_oedometric.yaml's box). Reference: the central difference of re-solved rates
+// with h = 1e-3 of the extent (truncation ~(h/y)^2 = 1e-6). Bound: near the trace limit Omega ~ T^2, so
+// the secant over the one doubling of the Fe(3) total the increment is shrunk to is 1.5 times the slope
+// at its start (3 c T^2 / T against 2 c T), and never below it (the rate is concave down in T).
+TEST(BatchReactor, TheJacobianOfATraceProductIsASlope) {
+  const ChemicalSystem sys = rd::test::builtin_system({"Na", "Cl", "C", "Ca", "Fe(3)"});
+  BrineRecipe pore = co2_brine();  // a pore's brine at the start (inputs/entrada/alteration_oedometric.yaml)
+  pore.co2_fugacity_atm = 0.1;
+  pore.equilibrate_with = {"Calcite"};
+  const Brine b = make_brine(sys, pore);
+  BatchProblem p = single_mineral_problem(sys, b.input, b.phi_co2, "Hematite", 7.0, 50.0, palandri_kharaka("hematite"));
+  p.atol = 1e-16;  // a pore's 1e-27 mol on 1e-11 kg of water
+  // The equilibrium extent (rate 0), by bisection in log y; the slope matters near it, where
+  // Newton moves (far below it Omega << 1, J is ~0 and hardly enters the iteration).
+  auto rate = [&](double y) { return batch_rates(p, Eigen::VectorXd::Constant(1, y))[0]; };
+  double lo = 1e-20, hi = 1e-8;
+  ASSERT_GT(rate(lo), 0.0);
+  ASSERT_LT(rate(hi), 0.0);
+  for (int i = 0; i < 80; ++i) (rate(std::sqrt(lo * hi)) > 0.0 ? lo : hi) = std::sqrt(lo * hi);
+  const double y_eq = std::sqrt(lo * hi);
+  EXPECT_LT(2.0 * y_eq, 1e-12);  // Fe(3) at trace level: the increment would more than double it
+  for (double y : {0.7 * y_eq, 1.2 * y_eq}) {
+    Eigen::VectorXd yy(1);
+    yy[0] = y;
+    const double J = batch_jacobian(p, yy)(0, 0);
+    const double h = 1e-3 * y;
+    Eigen::VectorXd a = yy, c = yy;
+    a[0] += h;
+    c[0] -= h;
+    const double ref = (batch_rates(p, a)[0] - batch_rates(p, c)[0]) / (2 * h);
+    ASSERT_LT(ref, 0.0) << "y = " << y;
+    std::printf("y_eq %.4g mol, y/y_eq %.2f: J / slope %.4f\n", y_eq, y / y_eq, J / ref);
+    EXPECT_GE(J / ref, 1.0 - 1e-3) << "y = " << y;  // 1e-3: the reference's own truncation and noise, with margin
+    EXPECT_LE(J / ref, 1.5 + 1e-2) << "y = " << y;  // 1e-2: Omega's departure from T^2 (hydrolysis shares) and the linearised shrink
   }
 }
 

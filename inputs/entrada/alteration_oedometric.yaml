@@ -5,9 +5,9 @@
 # bonds), the hematite cement (10 %; acid mechanism of Palandri & Kharaka 2004 and the reductive
 # CH4 mechanism of inputs/chem/batch_mixed.yaml) and the pore-filling calcite grains (5 % of the
 # grains, in the largest pores). Vertical stress 20 MPa, rigid lateral wall (zero lateral strain).
-# Cost (bench/run_alteration_bench.sh --paper, 2 cores, bench/results/alteration_2026-12-18_0954c0eae93b.md):
-# 48,515 pores, 129 s of chemistry per coupled step of 1-1.25 s: far beyond the 5-min target; not
-# run in tests.
+# Cost (bench/run_alteration_bench.sh --paper, 2 cores, bench/results/alteration_2026-12-18_7026bc4622ef.md):
+# 48,515 pores, 33 s of chemistry per coupled step of 1-2.25 s (127 s before the Jacobian fix of
+# docs/alteration.md): far beyond the 5-min target; not run in tests.
 #   reactdem run inputs/entrada/alteration_oedometric.yaml --out out/entrada_alteration
 scenario: alteration
 title: Entrada sample, CO2 brine dissolving calcite and hematite cement and pore-filling calcite, oedometric

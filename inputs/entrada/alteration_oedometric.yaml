@@ -95,6 +95,7 @@ transport:
 alteration:
   duration: 30 d
   stop_when: cement_gone
+  stop_cements: [calcite]  # the carbonate cement; the hematite bonds (reductive rate ~1e-4 of calcite's) stay
   dt: 1 s
   max_radius_change: 0.02
 output:

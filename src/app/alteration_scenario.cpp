@@ -182,6 +182,29 @@ AlterationScenario parse_alteration_scenario(ConfigDocument& doc) {
     ConfigNode t = root.section("alteration");
     a.duration = t.quantity("duration", Dim::time, std::nullopt, Range::positive());
     a.stop_when_cement_gone = t.choice("stop_when", {"duration", "cement_gone"}, "duration") == "cement_gone";
+    if (t.has("stop_cements")) {
+      if (!a.stop_when_cement_gone) t.fail("stop_cements", "names the cements that stop_when: cement_gone waits for: set stop_when: cement_gone");
+      // The cements that dissolve here: the network's bond surfaces, or prescribed.cements.
+      const std::vector<std::string>& table = sc.base.dem.minerals;
+      std::array<bool, dem::kMaxMinerals> dissolves{};
+      if (sc.computed) {
+        for (const auto& s : sc.network.surfaces)
+          if (s.on_bonds) dissolves[static_cast<std::size_t>(s.code)] = true;
+      } else {
+        dissolves = sc.prescribed.cement_dissolves;
+      }
+      std::vector<std::string> soluble;
+      for (std::size_t m = 0; m < table.size(); ++m)
+        if (dissolves[m]) soluble.push_back(table[m]);
+      for (const auto& name : t.strings("stop_cements", std::nullopt)) {
+        const int code = mineral_code(t, "stop_cements", name, table);
+        if (!dissolves[static_cast<std::size_t>(code)])
+          t.fail("stop_cements", fmt::format("cement '{}' does not dissolve in this scenario (the dissolving cements: {}); "
+                                             "the run would stop at once",
+                                             name, soluble.empty() ? std::string("none") : join(soluble, ", ")));
+        a.stop_cements.push_back(static_cast<dem::MineralId>(code));
+      }
+    }
     a.dt_initial = t.quantity("dt", Dim::time, a.duration / 20.0, Range::positive());
     a.dt_max = t.quantity("dt_max", Dim::time, a.duration, Range::positive());
     const coupler::AlterationSpec d;

@@ -336,7 +336,7 @@ bool AlterationRun::advance(DemEngine& engine, ChemistryModel& chem, const Alter
   chem.sync(engine);
   res_.sync_s += secs(s0);
   record(engine, chem, dt, rs, cons, obs, probe);
-  if (spec_.stop_when_cement_gone && chem.exhausted(engine)) {
+  if (spec_.stop_when_cement_gone && chem.exhausted(engine, spec_.stop_cements)) {
     res_.stop_reason = "cement_gone";
     done_ = true;
     return false;

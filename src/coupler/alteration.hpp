@@ -33,6 +33,7 @@ struct AlterationSpec {
   RelaxCriterion relax;
   double duration = 1.0;             ///< simulated time (s)
   bool stop_when_cement_gone = false;  ///< also stop when the chemistry is exhausted (no dissolving cement left where it acts)
+  std::vector<dem::MineralId> stop_cements;  ///< the cements that must be gone for that (empty: every dissolving cement)
   double dt_initial = 0.01;          ///< (s)
   double dt_max = std::numeric_limits<double>::infinity();  ///< (s)
   double dt_min = 0.0;               ///< below this a rejected step is taken anyway (s); 0 = duration * 1e-9

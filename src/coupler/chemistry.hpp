@@ -4,6 +4,7 @@
 // only in accept() (a model that cannot redo says so, can_redo()). Moles are per bond slot (of that bond's cement mineral) and per particle slot
 // (of that grain's mineral), in the engine's slot order at the time of the call.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -22,6 +23,12 @@ struct Dissolution {
   /// with it, as dissolved cement does. Empty: 0 for every bond.
   std::vector<double> bond_kept_fraction;
 };
+
+/// Whether a bond of cement `c` counts for ChemistryModel::exhausted: every cement when `cements`
+/// is empty, else the listed ones.
+inline bool counts_for_exhaustion(const std::vector<dem::MineralId>& cements, dem::MineralId c) {
+  return cements.empty() || std::find(cements.begin(), cements.end(), c) != cements.end();
+}
 
 /// Outlet readings of the brine (NaN where the model has no flowing brine).
 struct Effluent {
@@ -47,8 +54,12 @@ class ChemistryModel {
   /// The largest step the model's own dynamics allow (s).
   virtual double max_step() const { return std::numeric_limits<double>::infinity(); }
   virtual Effluent effluent() const { return {}; }
-  /// Nothing the model dissolves is left in `engine` (no bond of a dissolving cement where it acts).
-  virtual bool exhausted(const dem::DemEngine& /*engine*/) const { return false; }
+  /// No bond of a dissolving cement is left in `engine` where the model acts; with `cements`
+  /// (mineral ids) given, only those cements count (`alteration.stop_cements`: the carbonate cement
+  /// gone while slower hematite stays).
+  virtual bool exhausted(const dem::DemEngine& /*engine*/, const std::vector<dem::MineralId>& /*cements*/) const {
+    return false;
+  }
   /// Permeability of the current sample (m^2) along the flow axis, NaN when the model has none.
   virtual double permeability() const { return std::numeric_limits<double>::quiet_NaN(); }
   /// Whether save()/load() hold the model's whole state (a resumed run then equals the

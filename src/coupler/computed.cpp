@@ -424,10 +424,10 @@ void NetworkChemistry::load(const std::vector<char>& bytes) {
                [&](ArchiveReader& r) { io_state(r, *this); });
 }
 
-bool NetworkChemistry::exhausted(const dem::DemEngine& engine) const {
+bool NetworkChemistry::exhausted(const dem::DemEngine& engine, const std::vector<dem::MineralId>& cements) const {
   for (auto c : engine.bonds().cement)
     for (const auto& s : spec_.surfaces)
-      if (s.on_bonds && s.code == static_cast<int>(c)) return false;
+      if (s.on_bonds && s.code == static_cast<int>(c) && counts_for_exhaustion(cements, c)) return false;
   return true;
 }
 

@@ -88,7 +88,7 @@ class NetworkChemistry final : public ChemistryModel {
   void sync(const dem::DemEngine& engine) override;
   Effluent effluent() const override { return effluent_; }
   double permeability() const override { return nt_.flow.permeability; }
-  bool exhausted(const dem::DemEngine& engine) const override;
+  bool exhausted(const dem::DemEngine& engine, const std::vector<dem::MineralId>& cements) const override;
   double max_step() const override { return spec_.max_step_pore_volumes * pore_volume_time(); }
   bool checkpointable() const override { return true; }
   std::vector<char> save() const override;

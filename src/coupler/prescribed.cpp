@@ -78,10 +78,12 @@ void PrescribedChemistry::load(const std::vector<char>& bytes) {
   first_ = first;
 }
 
-bool PrescribedChemistry::exhausted(const dem::DemEngine& engine) const {
+bool PrescribedChemistry::exhausted(const dem::DemEngine& engine, const std::vector<dem::MineralId>& cements) const {
   const auto& B = engine.bonds();
   for (std::size_t b = 0; b < B.size(); ++b)
-    if (spec_.cement_dissolves[static_cast<std::size_t>(B.cement[b])] && bonds_in_zone_.count(B.id[b])) return false;
+    if (spec_.cement_dissolves[static_cast<std::size_t>(B.cement[b])] && counts_for_exhaustion(cements, B.cement[b]) &&
+        bonds_in_zone_.count(B.id[b]))
+      return false;
   return true;
 }
 

@@ -69,7 +69,7 @@ class PrescribedChemistry final : public ChemistryModel {
   Dissolution dissolve(const dem::DemEngine& engine, double dt) override;
   void accept() override { first_ = false; }
   /// No bond of a dissolving cement with its centre in the zone is left.
-  bool exhausted(const dem::DemEngine& engine) const override;
+  bool exhausted(const dem::DemEngine& engine, const std::vector<dem::MineralId>& cements) const override;
   /// The zone's bonds and grains, the initial grain radii and the first-step flag.
   bool checkpointable() const override { return true; }
   std::vector<char> save() const override;

@@ -189,6 +189,38 @@ TEST(Alteration, BondsAndPoreFillingGrainsDissolveWithVolumeConserved) {
             << " dissolved bonds " << res.rows.back().bonds_dissolved << " strain " << res.rows.back().axial_strain << "\n";
 }
 
+// `alteration.stop_cements`: cement_gone waits only for the named cements. A box bonded half with
+// calcite and half with hematite, both dissolving: with every calcite bond gone (removed here as
+// dissolution removes them) the run is exhausted for [calcite] but not for every dissolving
+// cement, nor for [hematite] (the paper's case: the carbonate cement gone while hematite, 10^4 times
+// slower, stays).
+TEST(Alteration, CementGoneWaitsOnlyForTheNamedCements) {
+  dem::DemParams dp = params();
+  const auto calcite = dem::default_minerals::calcite, hematite = dem::default_minerals::hematite;
+  dp.bond.cement_fraction[calcite] = 0.5;
+  dp.bond.cement_fraction[hematite] = 0.5;
+  DemEngine e = box_sample(5, 0.0, dp);
+  coupler::PrescribedSpec p;
+  p.bond_area_rate = 0.04;
+  p.cement_dissolves.fill(false);
+  p.cement_dissolves[calcite] = p.cement_dissolves[hematite] = true;
+  coupler::PrescribedChemistry chem(p, molar_volumes(), e);
+  long n_calcite = 0, n_hematite = 0;
+  for (auto c : e.bonds().cement) (c == calcite ? n_calcite : n_hematite) += 1;
+  ASSERT_GT(n_calcite, 0);
+  ASSERT_GT(n_hematite, 0);
+  EXPECT_FALSE(chem.exhausted(e, {}));
+  EXPECT_FALSE(chem.exhausted(e, {calcite}));
+  std::vector<std::int64_t> ids;
+  for (std::size_t b = 0; b < e.bonds().size(); ++b)
+    if (e.bonds().cement[b] == calcite) ids.push_back(e.bonds().id[b]);
+  EXPECT_EQ(e.set_bond_radii(ids, std::vector<double>(ids.size(), 0.0)), ids.size());  // below removal_fraction: dissolved
+  EXPECT_TRUE(chem.exhausted(e, {calcite}));
+  EXPECT_FALSE(chem.exhausted(e, {}));
+  EXPECT_FALSE(chem.exhausted(e, {hematite}));
+  EXPECT_FALSE(chem.exhausted(e, {calcite, hematite}));
+}
+
 TEST(Alteration, OedometricK0RisesFromPointTwoIntoThePublishedBand) {
   // Sac-Morane et al. (2024): from k0 = 0.2, dissolving the bonds under oedometric load raises k0
   // towards an attractor of 0.3-0.4. Three seeds; each must cross into the band from below and

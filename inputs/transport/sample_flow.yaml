@@ -31,7 +31,11 @@ kinetics:                    # the rate law; amounts and areas come from the net
       area: 1 m2
       rate: {model: transition_state, preset: palandri_kharaka_calcite, pco2: fugacity_atm}
 solver:
-  rtol: 1e-8
+  # 1e-6: from a saved sample, 5 pore volumes (lie) take 163.6 s instead of 247.7 s at 1e-8 on 2 cores
+  # (AMD EPYC, 2026-12-18), 93 instead of 165 CVODE steps per pore-step; the dissolved calcite moves by
+  # 3.9e-8 of itself and the effluent Ca by 2e-8, far below the split's first-order error (3.7 %
+  # between lie and source at these half-pore-volume steps, docs/pore_network.md).
+  rtol: 1e-6
   atol: 1e-20                # per 1 kg of brine; scaled to each pore's water
 network:
   kind: sample

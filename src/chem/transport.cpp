@@ -1,6 +1,7 @@
 #include "chem/transport.hpp"
 #include "common/constants.hpp"
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
 
@@ -79,10 +80,25 @@ ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(probl
   bal_.stored = bal_.stored0;
 }
 
+// The backward-Euler matrix is solved by BiCGSTAB preconditioned by an incomplete LU with
+// threshold (Eigen's IncompleteLUT, Saad 1994, Numer. Linear Algebra Appl. 1, 387), from the
+// cells' concentrations at the start of the step. The matrix is a diagonally dominant M-matrix
+// (per row, W/dt + outflow + exchange against the same outflow + exchange off the diagonal, the
+// network's flow being divergence-free); on the paper sample's 48,606 pores the iteration reaches
+// kTransportTolerance in 5-6 iterations (a Jacobi preconditioner needed 400-700: the pore volumes
+// span orders of magnitude). A sparse LU (Eigen's SparseLU, COLAMD) was the solver before: the
+// fill of a 3-D network made each factorisation take 9.1 s there (KLU 8.1 s), and the coupler
+// refactorises at every coupled step (the flow follows the cement). It stays as the fallback, per
+// component, where the iteration does not reach kTransportTolerance.
+constexpr double kTransportTolerance = 1e-13;  // true residual over the right-hand side, 1-norms: below the 1e-12 mass-balance checks
+constexpr int kTransportRestarts = 3;
+
 struct ReactiveTransport::Implicit {
   double dt = 0;
   std::vector<double> water;  // kg per cell, the carrier the matrix was built with
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  Eigen::SparseMatrix<double> a;
+  Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::IncompleteLUT<double>> iterative;
+  std::unique_ptr<Eigen::SparseLU<Eigen::SparseMatrix<double>>> lu;  // the fallback, factorised when first needed
 };
 
 ReactiveTransport::~ReactiveTransport() = default;
@@ -113,15 +129,14 @@ void ReactiveTransport::factorise(double dt, const std::vector<double>& water) {
   }
   for (const auto& [c, r] : g.outflow) t.emplace_back(c, c, r);
   for (const auto& [c, e] : g.inlet_exchange) t.emplace_back(c, c, e);
-  Eigen::SparseMatrix<double> A(n, n);
+  Eigen::SparseMatrix<double>& A = implicit_->a;
+  A.resize(n, n);
   A.setFromTriplets(t.begin(), t.end());
   A.makeCompressed();
   for (std::size_t i = 0; i < nc; ++i)
     if (!(water[i] > 0)) throw ModelError(fmt::format("reactive transport: cell {} holds no water ({} kg)", i, water[i]));
-  implicit_->lu.compute(A);
-  if (implicit_->lu.info() != Eigen::Success)
-    throw ModelError(fmt::format("reactive transport: the implicit transport matrix could not be factorised ({})",
-                                 implicit_->lu.lastErrorMessage()));
+  implicit_->iterative.setTolerance(0.1 * kTransportTolerance);  // its own estimate, in the 2-norm
+  implicit_->iterative.compute(A);
 }
 
 void ReactiveTransport::transport_implicit(double dt) {
@@ -142,8 +157,35 @@ void ReactiveTransport::transport_implicit(double dt) {
     qin += r;
   }
   for (const auto& [c, e] : g.inlet_exchange) rhs.row(c) += e * cb.transpose();
-  const Eigen::MatrixXd conc = implicit_->lu.solve(rhs);
-  if (implicit_->lu.info() != Eigen::Success) throw ModelError("reactive transport: the implicit transport solve failed");
+  Eigen::MatrixXd conc(n, nq);  // from the concentrations at the start of the step
+  for (std::size_t i = 0; i < nc; ++i) conc.row(static_cast<Eigen::Index>(i)) = rhs.row(static_cast<Eigen::Index>(i)) * (dt / W[i]);
+  for (int q = 0; q < nq; ++q) {
+    // BiCGSTAB's own error estimate is its recursively updated residual, which can drift from the
+    // true one: on a field spanning three decades (a component at the trace floor in pores of
+    // very different water) it reported 1e-15 while the true residual broke the balance by 1.3 %.
+    // So the true residual is checked in the 1-norm, which bounds the balance error (|sum r| <=
+    // |r|_1), and the iteration restarted from its result, at most kTransportRestarts times.
+    const Eigen::VectorXd b = rhs.col(q);
+    const double b1 = b.lpNorm<1>();
+    Eigen::VectorXd x = conc.col(q);
+    bool ok = false;
+    for (int round = 0; round <= kTransportRestarts && !ok; ++round) {
+      x = implicit_->iterative.solveWithGuess(b, x);
+      ok = x.allFinite() && (b - implicit_->a * x).lpNorm<1>() <= kTransportTolerance * b1;
+    }
+    if (ok) {
+      conc.col(q) = x;
+      continue;
+    }
+    auto& lu = implicit_->lu;
+    if (!lu) {
+      lu = std::make_unique<Eigen::SparseLU<Eigen::SparseMatrix<double>>>(implicit_->a);
+      if (lu->info() != Eigen::Success)
+        throw ModelError(fmt::format("reactive transport: the implicit transport matrix could not be factorised ({})", lu->lastErrorMessage()));
+    }
+    conc.col(q) = lu->solve(rhs.col(q));
+    if (lu->info() != Eigen::Success) throw ModelError("reactive transport: the implicit transport solve failed");
+  }
   Eigen::VectorXd out = Eigen::VectorXd::Zero(nq);
   double qout = 0;
   for (const auto& [c, r] : g.outflow) {

@@ -51,9 +51,10 @@ struct TransportGraph {
   /// first cell with solution 0 at flux boundaries; the solute that diffuses back leaves the column).
   std::vector<std::pair<int, double>> inlet_exchange;
   /// Backward-Euler advection and dispersion (for pore networks, whose smallest pores would
-  /// force an explicit scheme into millions of sub-steps): one sparse LU of
-  /// diag(W/dt + outflow + exchange) - upstream inflow - exchange, factorised once per dt and
-  /// reused for every component and step; exactly conservative (flux form), first order in dt.
+  /// force an explicit scheme into millions of sub-steps): the matrix
+  /// diag(W/dt + outflow + exchange) - upstream inflow - exchange, built (with its ILUT
+  /// preconditioner) once per dt and solved per component by BiCGSTAB to a true residual of 1e-13
+  /// in the 1-norm (SparseLU the fallback); conservative to that (flux form), first order in dt.
   bool implicit = false;
 };
 
@@ -120,7 +121,7 @@ class ReactiveTransport {
   void set_rates(const TransportGraph& g);
   const TransportGraph& graph() const { return p_.graph; }
   /// The whole mutable state (every cell, the booked balance, the clock, the effluent, the graph's
-  /// rates, and the backward-Euler matrix's step and carrier water, refactorised on load) into or
+  /// rates, and the backward-Euler matrix's step and carrier water, rebuilt on load) into or
   /// out of a checkpoint: a transport made from the same problem and loaded continues bit for bit.
   void save(ArchiveWriter& a) const;
   void load(ArchiveReader& a);
@@ -142,7 +143,7 @@ class ReactiveTransport {
   double t_ = 0, water_in_ = 0;
   int nadv_ = 0, ndisp_ = 0;
   TransportTotals bal_;
-  struct Implicit;  // the factorised backward-Euler matrix (per dt)
+  struct Implicit;  // the backward-Euler matrix and its solvers (per dt)
   std::unique_ptr<Implicit> implicit_;
 };
 

@@ -206,11 +206,14 @@ int fd_jacobian(Rhs& r, double* yy, const double* f0, double* f1, int n, double*
             r.rates(yy, f1, nullptr, nullptr);
             shrunk = std::abs(f1[k] - f0[k]) >= 1e-8 * std::abs(f0[k]);
           }
-          if (shrunk) h = h / change;
-          else yy[k] = yk + h;
+          if (shrunk) {
+            h = h / change;
+          } else {
+            yy[k] = yk + h;
+            r.totals(yy);  // back to the totals at yk + h (valid: checked above)
+          }
         }
-        if (!shrunk) {
-          r.totals(yy);  // the totals at yk + h (valid: checked above)
+        if (!shrunk) {  // r.in holds the totals at yk + h
           r.ws = at_y;
           r.rates(yy, f1, nullptr, nullptr);
         }

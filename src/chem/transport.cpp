@@ -183,7 +183,7 @@ void ReactiveTransport::transport_implicit(double dt) {
       if (lu->info() != Eigen::Success)
         throw ModelError(fmt::format("reactive transport: the implicit transport matrix could not be factorised ({})", lu->lastErrorMessage()));
     }
-    conc.col(q) = lu->solve(rhs.col(q));
+    conc.col(q) = lu->solve(b);
     if (lu->info() != Eigen::Success) throw ModelError("reactive transport: the implicit transport solve failed");
   }
   Eigen::VectorXd out = Eigen::VectorXd::Zero(nq);

@@ -9,6 +9,8 @@
 #include <exception>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <random>
 #include <set>
 
@@ -21,7 +23,12 @@ namespace rd::analysis {
 namespace {
 constexpr double kFailed = 1e30;  // objective of a parameter set the model cannot evaluate
 
-/// Evaluates the model at the points of the runs in `use` (others stay NaN).
+/// Evaluates the model at the points of the runs in `use` (others stay NaN), remembering every
+/// run it made. A forward model is a pure function of its overrides and run (the same bits on any
+/// thread count and in any order: ForwardModel's contract, and each kind's bit-identity test), so
+/// a run asked for again is read back rather than recomputed, its failure included. The fits of
+/// the held-out folds scan the same grid as the fit on all points, and a time-split fold uses the
+/// same runs: those scans cost nothing the second time.
 class Evaluator {
  public:
   Evaluator(const std::vector<DataPoint>& pts, ForwardModel& m) : pts_(pts), model_(m), of_run_(m.runs()) {
@@ -29,43 +36,104 @@ class Evaluator {
   }
   /// Values per point; false if the model failed on any run used.
   /// Runs are independent: with a thread-safe model they run on OpenMP threads, each writing only
-  /// its own points, so the values do not depend on the thread count. An exception other than a
-  /// ModelError (bad input) is rethrown, the one of the lowest run first.
+  /// its own slot, so the values do not depend on the thread count. An exception other than a
+  /// ModelError (bad input) is rethrown, the one of the lowest run first, and nothing of that call
+  /// is remembered.
+  /// Callable from several threads at once (the folds' fits) when the model is reentrant.
   bool values(const std::vector<std::string>& overrides, const std::vector<char>& use_run, std::vector<double>& out) {
+    make({overrides}, use_run, model_.thread_safe());
     out.assign(pts_.size(), std::numeric_limits<double>::quiet_NaN());
-    const long nr = static_cast<long>(of_run_.size());
-    std::vector<char> ok(of_run_.size(), 1);
-    std::vector<std::exception_ptr> error(of_run_.size());
-#pragma omp parallel for schedule(dynamic) if (model_.thread_safe())
-    for (long r = 0; r < nr; ++r) {
-      const auto ur = static_cast<std::size_t>(r);
-      if (!use_run[ur] || of_run_[ur].empty()) continue;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const std::vector<Made>& made = made_[key_of(overrides)];
+    bool ok = true;
+    for (std::size_t r = 0; r < of_run_.size(); ++r) {
+      if (!use_run[r] || of_run_[r].empty()) continue;
+      ok = ok && made[r].ok;
+      for (std::size_t k = 0; k < made[r].values.size(); ++k) out[of_run_[r][k]] = made[r].values[k];
+    }
+    return ok;
+  }
+  /// Makes the runs in `use_run` of every overrides set in `sets` that were not made yet, all on
+  /// OpenMP threads together when the model is reentrant (otherwise they are made when asked for):
+  /// the points of a scan or a Jacobian, whose values are then read back in order.
+  void prefetch(const std::vector<std::vector<std::string>>& sets, const std::vector<char>& use_run) {
+    if (model_.reentrant()) make(sets, use_run, true);
+  }
+  std::size_t runs() const { return of_run_.size(); }
+  /// How many runs the model has made (runs read back from memory not counted).
+  long model_runs() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return model_runs_;
+  }
+
+ private:
+  struct Made {
+    bool done = false, ok = false;
+    std::vector<double> values;  ///< as predict gave them (non-finite ones included: ok is false then)
+  };
+  static std::string key_of(const std::vector<std::string>& overrides) {
+    std::string key;
+    for (const auto& o : overrides) key += o + '\n';
+    return key;
+  }
+  /// Makes the missing runs of `sets` (on threads when `parallel` and not inside a parallel
+  /// region already), then remembers them. Nothing of a call that throws is remembered. Two
+  /// threads that make the same run at once both make it; it is remembered (and counted) once,
+  /// and both made the same bits.
+  void make(const std::vector<std::vector<std::string>>& sets, const std::vector<char>& use_run, bool parallel) {
+    struct Task {
+      std::size_t set, run;
+    };
+    std::vector<Task> todo;
+    std::vector<std::vector<Made>*> slots;
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      std::vector<Made>& made = made_[key_of(sets[i])];
+      if (made.empty()) made.resize(of_run_.size());
+      slots.push_back(&made);
+      for (std::size_t r = 0; r < of_run_.size(); ++r)
+        if (use_run[r] && !of_run_[r].empty() && !made[r].done &&
+            std::none_of(todo.begin(), todo.end(), [&](const Task& t) { return t.run == r && slots[t.set] == &made; }))
+          todo.push_back({i, r});
+    }
+    lock.unlock();
+    std::vector<Made> fresh(todo.size());
+    std::vector<std::exception_ptr> error(todo.size());
+    const long nt = static_cast<long>(todo.size());
+#pragma omp parallel for schedule(dynamic) if (parallel && nt > 1)
+    for (long t = 0; t < nt; ++t) {
+      const auto ut = static_cast<std::size_t>(t);
+      const std::size_t r = todo[ut].run;
       try {
-        const std::vector<double> v = model_.predict(static_cast<int>(r), overrides);
-        if (v.size() != of_run_[ur].size())
-          throw ModelError(fmt::format("forward model: run {} gave {} values for {} points", r, v.size(), of_run_[ur].size()));
-        for (std::size_t k = 0; k < v.size(); ++k) {
-          if (!std::isfinite(v[k])) ok[ur] = 0;
-          out[of_run_[ur][k]] = v[k];
-        }
+        std::vector<double> v = model_.predict(static_cast<int>(r), sets[todo[ut].set]);
+        if (v.size() != of_run_[r].size())
+          throw ModelError(fmt::format("forward model: run {} gave {} values for {} points", r, v.size(), of_run_[r].size()));
+        fresh[ut].ok = std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+        fresh[ut].values = std::move(v);
       } catch (const ModelError&) {
-        ok[ur] = 0;
+        fresh[ut].ok = false;
       } catch (...) {
-        error[ur] = std::current_exception();
+        error[ut] = std::current_exception();
       }
     }
     for (const auto& e : error)
       if (e) std::rethrow_exception(e);
-    for (char c : ok)
-      if (!c) return false;
-    return true;
+    lock.lock();
+    for (std::size_t t = 0; t < todo.size(); ++t) {
+      Made& slot = (*slots[todo[t].set])[todo[t].run];
+      if (slot.done) continue;
+      fresh[t].done = true;
+      slot = std::move(fresh[t]);
+      ++model_runs_;
+    }
   }
-  std::size_t runs() const { return of_run_.size(); }
 
- private:
   const std::vector<DataPoint>& pts_;
   ForwardModel& model_;
   std::vector<std::vector<std::size_t>> of_run_;
+  std::map<std::string, std::vector<Made>> made_;  ///< by the overrides, one line each; per run
+  long model_runs_ = 0;
+  mutable std::mutex mutex_;  ///< guards made_ and model_runs_
 };
 
 double normalised(const DataPoint& p, double v) { return (v - p.measured) / p.sigma; }
@@ -170,10 +238,15 @@ FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::ve
     double best = kFailed;
     std::size_t cells = 1;
     for (std::size_t j = 0; j < k; ++j) cells *= static_cast<std::size_t>(opt.scan);
+    std::vector<std::vector<double>> grid(cells, std::vector<double>(k));
+    std::vector<std::vector<std::string>> sets;
     for (std::size_t c = 0; c < cells; ++c) {
-      std::vector<double> u(k);
       for (std::size_t j = 0, r = c; j < k; ++j, r /= static_cast<std::size_t>(opt.scan))
-        u[j] = (static_cast<double>(r % static_cast<std::size_t>(opt.scan)) + 0.5) / opt.scan;
+        grid[c][j] = (static_cast<double>(r % static_cast<std::size_t>(opt.scan)) + 0.5) / opt.scan;
+      sets.push_back(mechanism_overrides(m, opt.shape, obj.physical(grid[c].data())));
+    }
+    ev.prefetch(sets, obj.use);
+    for (const auto& u : grid) {
       const double f = obj(u.data());
       if (f < best) {
         best = f;
@@ -229,6 +302,14 @@ std::vector<double> parameter_sigma(const MechanismInfo& m, const DiagnosisOptio
     const bool clamped = x[j] - 2.0 * h < p.lo || x[j] + 2.0 * h > p.hi;
     std::vector<double> xs;
     std::vector<std::vector<double>> vs;
+    std::vector<std::vector<std::string>> sets;
+    if (clamped) sets.push_back(mechanism_overrides(m, opt.shape, x));
+    for (double step : {-2.0 * h, -h, h, 2.0 * h}) {
+      std::vector<double> xp = x;
+      xp[j] = std::clamp(x[j] + step, p.lo, p.hi);
+      sets.push_back(mechanism_overrides(m, opt.shape, xp));
+    }
+    ev.prefetch(sets, all);
     if (clamped) {
       if (v0.empty() && !ev.values(mechanism_overrides(m, opt.shape, x), all, v0)) return out;
       xs.push_back(x[j]);
@@ -407,6 +488,7 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
     }
     say("fit " + m->id);
     const auto c0 = std::chrono::steady_clock::now();
+    const long runs0 = ev.model_runs();
     const unsigned long seed = opt.seed * 1000003ul + c;
     FitResult full = fit(*m, opt, pts, ev, all_folds, seed);
     cand.evaluations += full.evaluations;
@@ -428,35 +510,58 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
     bool failed = false;
     cand.held_out_values.assign(pts.size(), std::numeric_limits<double>::quiet_NaN());
     if (folds > 1) {
-      for (int f = 0; f < folds && !failed; ++f) {
-        say(fmt::format("fit {} without fold {}", m->id, f));
-        std::vector<char> train(static_cast<std::size_t>(folds), 1), test(static_cast<std::size_t>(folds), 0);
-        train[static_cast<std::size_t>(f)] = 0;
-        test[static_cast<std::size_t>(f)] = 1;
-        FitResult part = fit(*m, opt, pts, ev, train, seed + 7919ul * static_cast<unsigned long>(f + 1));
-        cand.evaluations += part.evaluations;
-        cand.failed_evaluations += part.failed;
-        std::vector<char> use(ev.runs(), 0);
-        for (const auto& p : pts)
-          if (p.fold == f) use[static_cast<std::size_t>(p.run)] = 1;
+      // The folds' fits are independent: with a reentrant model they run on OpenMP threads
+      // together (each evaluation's runs then on that thread), and are read back in fold order,
+      // the counts of folds after a failed one left out as when they ran one after the other.
+      struct Fold {
+        FitResult part;
+        bool ok = false;
         std::vector<double> v;
-        if (part.chi2 >= kFailed || !ev.values(mechanism_overrides(*m, opt.shape, part.x), use, v)) {
+        std::exception_ptr error;
+      };
+      std::vector<Fold> fo(static_cast<std::size_t>(folds));
+      say(folds == 2 ? fmt::format("fit {} without fold 0, without fold 1", m->id)
+                     : fmt::format("fit {} without each of its {} folds", m->id, folds));
+#pragma omp parallel for schedule(dynamic) if (model.reentrant())
+      for (int f = 0; f < folds; ++f) {
+        Fold& o = fo[static_cast<std::size_t>(f)];
+        try {
+          std::vector<char> train(static_cast<std::size_t>(folds), 1);
+          train[static_cast<std::size_t>(f)] = 0;
+          o.part = fit(*m, opt, pts, ev, train, seed + 7919ul * static_cast<unsigned long>(f + 1));
+          std::vector<char> use(ev.runs(), 0);
+          for (const auto& p : pts)
+            if (p.fold == f) use[static_cast<std::size_t>(p.run)] = 1;
+          o.ok = o.part.chi2 < kFailed && ev.values(mechanism_overrides(*m, opt.shape, o.part.x), use, o.v);
+        } catch (...) {
+          o.error = std::current_exception();
+        }
+      }
+      for (int f = 0; f < folds && !failed; ++f) {
+        const Fold& o = fo[static_cast<std::size_t>(f)];
+        if (o.error) std::rethrow_exception(o.error);
+        cand.evaluations += o.part.evaluations;
+        cand.failed_evaluations += o.part.failed;
+        if (!o.ok) {
           failed = true;
           break;
         }
+        std::vector<char> test(static_cast<std::size_t>(folds), 0);
+        test[static_cast<std::size_t>(f)] = 1;
         int n = 0;
-        const double chi2_fold = chi2_of(pts, v, test, n);
+        const double chi2_fold = chi2_of(pts, o.v, test, n);
         s += chi2_fold;
         n_test += n;
         cand.rmse_test_by_fold.push_back(std::sqrt(chi2_fold / std::max(n, 1)));
         for (std::size_t i = 0; i < pts.size(); ++i)
-          if (pts[i].fold == f) cand.held_out_values[i] = v[i];
+          if (pts[i].fold == f) cand.held_out_values[i] = o.v[i];
       }
     }
     cand.rmse_test = folds > 1 && !failed ? std::sqrt(s / std::max(n_test, 1)) : std::numeric_limits<double>::quiet_NaN();
     // Significant: very strong evidence on the training data AND a gain on data the fit did not see.
     const bool test_gain = folds > 1 ? (!failed && cand.rmse_test < res.rmse_test_baseline) : true;
     cand.significant = cand.delta_bic <= opt.significance_delta_bic && test_gain;
+    cand.model_runs = ev.model_runs() - runs0;
     cand.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     res.candidates.push_back(cand);
   }

@@ -47,7 +47,12 @@ class ForwardModel {
   virtual int runs() const = 0;
   /// True when predict() may run for different runs at once (OpenMP threads, one run each).
   virtual bool thread_safe() const { return false; }
-  /// Values at the points of run `run`, in the order of `points_of_run(run)`.
+  /// True when predict() may run for any runs and any overrides at once (no state shared between
+  /// calls): the points of a fit's scan and of its Jacobian are then made on OpenMP threads together.
+  virtual bool reentrant() const { return false; }
+  /// Values at the points of run `run`, in the order of `points_of_run(run)`. A pure function of
+  /// `run` and `overrides`, the same bits whatever was asked before: the diagnosis remembers each
+  /// run it made and never asks for it twice.
   virtual std::vector<double> predict(int run, const std::vector<std::string>& overrides) = 0;
 };
 
@@ -81,6 +86,7 @@ struct Candidate {
   double chi2_train = 0, rmse_train = 0, rmse_test = 0, delta_bic = 0;
   bool significant = false;
   int evaluations = 0, failed_evaluations = 0;
+  long model_runs = 0;  ///< runs the model made for this candidate (those read back from earlier evaluations not counted)
   double wall_time_s = 0;
   std::vector<double> rmse_test_by_fold;  ///< normalised RMS on each held-out fold
   std::vector<double> held_out_values;    ///< per point: the prediction of the fit that did not see it (NaN: none)

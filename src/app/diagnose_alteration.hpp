@@ -26,6 +26,7 @@ class AlterationForwardModel final : public BaselineForwardModel {
   /// measured time lies outside [0, alteration.duration].
   AlterationForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
   bool thread_safe() const override { return true; }
+  bool reentrant() const override { return true; }
   /// ModelError when the alteration does not run as asked (the relaxation lost its servo, a
   /// conservation failure, an observable the run does not record: permeability without
   /// alteration.permeability_every).

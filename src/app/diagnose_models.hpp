@@ -95,12 +95,13 @@ class SolubilityForwardModel final : public BaselineForwardModel {
 /// and condition tuple, in memory; the values are the effluent columns (histories/effluent.csv:
 /// pH, Ca_molal, ...) at the measured times t_s, linear between the effluent's rows (one per
 /// shift). Conditions set both brines: temperature_K and pressure_Pa -> brine.* and initial.*,
-/// nacl_molal -> the Na and Cl molalities of both. Thread-safe across runs. CVODE is capped as in
+/// nacl_molal -> the Na and Cl molalities of both. Reentrant (nothing is shared between calls). CVODE is capped as in
 /// the batch model.
 class ColumnForwardModel final : public BaselineForwardModel {
  public:
   using BaselineForwardModel::BaselineForwardModel;
   bool thread_safe() const override { return true; }
+  bool reentrant() const override { return true; }  ///< each run reads its scenario from the text anew
   std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;
 };
 

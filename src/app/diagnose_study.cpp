@@ -516,7 +516,8 @@ nlohmann::json run_diagnosis(const DiagnoseOptions& o) {
                {"rmse_test_by_fold", c.rmse_test_by_fold}, {"parameters", pj}, {"parameter_sigma", sj}, {"rmse_train", c.rmse_train},
                {"rmse_test", std::isfinite(c.rmse_test) ? nlohmann::json(c.rmse_test) : nlohmann::json(nullptr)},
                {"delta_bic", c.delta_bic}, {"significant", c.significant}, {"chi2_train", c.chi2_train},
-               {"evaluations", c.evaluations}, {"failed_evaluations", c.failed_evaluations}, {"wall_time_s", c.wall_time_s},
+               {"evaluations", c.evaluations}, {"failed_evaluations", c.failed_evaluations},
+               {"model_runs", c.model_runs}, {"wall_time_s", c.wall_time_s},
                {"scenario_keys", c.overrides}});
     cands.push_back(cj);
   }

@@ -28,6 +28,7 @@ class TriaxialForwardModel final : public BaselineForwardModel {
   /// triaxial (or compression) scenario, or a run has no confining_stress_Pa.
   TriaxialForwardModel(std::string baseline_file, std::vector<DiagnosisRun> runs);
   bool thread_safe() const override { return true; }
+  bool reentrant() const override { return true; }
   /// ModelError when the test cannot be run as asked (consolidation cut by its step cap, the
   /// confining servo lost, an unstable time step): a failed evaluation, not the end of the study.
   std::vector<double> predict(int run, const std::vector<std::string>& overrides) override;

@@ -5,9 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <omp.h>
 
+#include "analysis/diagnosis.hpp"
 #include "analysis/mechanisms.hpp"
 #include "analysis/measured.hpp"
 #include "analysis/statistics.hpp"
@@ -230,4 +235,125 @@ TEST(Mechanisms, RegistryIsComplete) {
                                       "chemistry.pitzer_zeta={CO2: {Na+: {SO4-2: {a0: -0.02, a_T: 0.00020000000000000001}}}}"}));
   EXPECT_EQ(mechanism_overrides(*curved, s, {0.1, -1e-3, 250}),
             std::vector<std::string>{"chemistry.pitzer_lambda={CO2: {SO4-2: {a0: 0.10000000000000001, a_T: -0.001, a1: 250}}}"});
+}
+
+namespace {
+/// A closed-form triaxial model for the diagnosis' own machinery: q_peak = c + mu sigma_3 tan-like
+/// slope 4 mu (a Mohr-Coulomb line in q, c = 2 MPa), mu from the friction mechanism's key
+/// (dem.contact.friction, baseline 0.5). It counts every (overrides, run) it is asked for and how
+/// many calls overlap, and may claim to be reentrant or not.
+class CountingModel final : public ForwardModel {
+ public:
+  CountingModel(std::vector<double> sigma3, bool reentrant) : sigma3_(std::move(sigma3)), reentrant_(reentrant) {}
+  int runs() const override { return static_cast<int>(sigma3_.size()); }
+  bool thread_safe() const override { return true; }
+  bool reentrant() const override { return reentrant_; }
+  std::vector<double> predict(int run, const std::vector<std::string>& overrides) override {
+    double mu = 0.5;
+    std::string key;
+    for (const auto& o : overrides) {
+      key += o + ";";
+      if (o.rfind("dem.contact.friction=", 0) == 0) mu = std::stod(o.substr(o.find('=') + 1));
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      ++asked_[{key, run}];
+      max_overlap_ = std::max(max_overlap_, ++inside_);
+    }
+    // Some work, so that concurrent calls overlap.
+    volatile double w = 0.0;
+    for (int i = 0; i < 200000; ++i) w = w + 1e-9 * i;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      --inside_;
+    }
+    return {2e6 + 4.0 * mu * sigma3_[static_cast<std::size_t>(run)]};
+  }
+  std::map<std::pair<std::string, int>, int> asked_;
+  int max_overlap_ = 0;
+
+ private:
+  std::vector<double> sigma3_;
+  bool reentrant_;
+  std::mutex mutex_;
+  int inside_ = 0;
+};
+
+/// Six peaks at mu = 0.3 with a fixed +-2 % pattern, alternate folds; diagnosed for friction and
+/// rolling resistance (which the model ignores) on `threads` threads.
+DiagnosisResult diagnose_counting(CountingModel& model, int threads) {
+  std::vector<DataPoint> pts;
+  const double pattern[] = {0.02, -0.015, 0.01, -0.02, 0.015, -0.01};
+  for (int r = 0; r < model.runs(); ++r) {
+    DataPoint p;
+    p.observable = "peak_deviatoric_stress_Pa";
+    p.row = r;
+    p.run = r;
+    p.fold = r % 2;
+    const double s3 = 1e6 * (1 + r);
+    p.conditions = {{"confining_stress_Pa", s3}};
+    p.measured = (2e6 + 4.0 * 0.3 * s3) * (1.0 + pattern[r]);
+    p.sigma = 0.02 * p.measured;
+    p.sigma_given = true;
+    p.relative = true;
+    pts.push_back(p);
+  }
+  DiagnosisOptions opt;
+  opt.kind = "triaxial";
+  opt.mechanisms = {"friction", "rolling_resistance"};
+  opt.starts = 1;
+  opt.max_evaluations = 6;
+  opt.scan = 7;
+  opt.jacobian_step = 0.05;
+  omp_set_num_threads(threads);
+  DiagnosisResult r = diagnose(pts, model, opt);
+  omp_set_num_threads(omp_get_num_procs());
+  return r;
+}
+}  // namespace
+
+// The diagnosis never asks the model for the same run twice (the folds' scans, the held-out
+// predictions and the extended values are read back), counts what it asked for, and a reentrant
+// model's scans, Jacobians and folds run concurrently without changing a bit of the result.
+TEST(Diagnosis, EachRunIsMadeOnceAndConcurrencyChangesNoBit) {
+  const std::vector<double> s3{1e6, 2e6, 3e6, 4e6, 5e6, 6e6};
+  CountingModel serial(s3, false), together(s3, true);
+  const DiagnosisResult a = diagnose_counting(serial, 1);
+  const DiagnosisResult b = diagnose_counting(together, 2);
+  EXPECT_EQ(a.named_cause, "friction") << a.verdict;
+  for (const auto* m : {&serial, &together}) {
+    long made = 0;
+    for (const auto& [key, n] : m->asked_) {
+      EXPECT_EQ(n, 1) << key.first << " run " << key.second;
+      made += n;
+    }
+    long counted = 0;
+    for (const auto& c : (m == &serial ? a : b).candidates) counted += c.model_runs;
+    // The baseline's runs are made before the first candidate.
+    EXPECT_EQ(counted + static_cast<long>(s3.size()), made);
+  }
+  // Concurrent calls happened with the reentrant model (2 threads), never with the serial one.
+  EXPECT_EQ(serial.max_overlap_, 1);
+  if (omp_get_num_procs() > 1) {
+    EXPECT_GT(together.max_overlap_, 1);
+  }
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (std::size_t i = 0; i < a.candidates.size(); ++i) {
+    const Candidate &x = a.candidates[i], &y = b.candidates[i];
+    EXPECT_EQ(x.parameters, y.parameters);
+    // A parameter the model ignores has no finite sigma (NaN): compared bit for bit.
+    ASSERT_EQ(x.parameter_sigma.size(), y.parameter_sigma.size());
+    for (std::size_t k = 0; k < x.parameter_sigma.size(); ++k) {
+      EXPECT_EQ(std::memcmp(&x.parameter_sigma[k], &y.parameter_sigma[k], sizeof(double)), 0) << x.mechanism;
+    }
+    EXPECT_EQ(x.delta_bic, y.delta_bic);
+    EXPECT_EQ(x.rmse_test, y.rmse_test);
+    EXPECT_EQ(x.rmse_test_by_fold, y.rmse_test_by_fold);
+    EXPECT_EQ(x.evaluations, y.evaluations);
+    EXPECT_EQ(x.model_runs, y.model_runs);
+  }
+  // friction is recovered near the 0.3 the peaks were made at (their +-2 % pattern moves it by
+  // about 0.01 at sigma_3 ~ 3 MPa: 2 % of 5.6 MPa over 4 x 3 MPa).
+  EXPECT_NEAR(a.candidates[0].parameters[0], 0.3, 0.02);
+  EXPECT_TRUE(std::isfinite(a.candidates[0].parameter_sigma[0]));
 }

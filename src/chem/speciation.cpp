@@ -1,4 +1,5 @@
 #include "chem/speciation.hpp"
+#include "chem/small_lu.hpp"
 #include "common/constants.hpp"
 
 #include <fmt/format.h>
@@ -116,25 +117,26 @@ double solution_charge(const ChemicalSystem& sys, const AqueousState& st) {
 namespace {
 
 // The scratch of one solve: the species' log gamma and its derivative, d ln m / d(ln m_b, I, ln a_w)
-// (D), A M and A M D, the residuals, steps and unknowns, the LU of the Jacobian.
+// (D), A M D, the residuals, steps and unknowns, the LU of the Jacobian.
 struct Scratch {
-  Eigen::MatrixXd D, AM, AMD, A;  // A: the balance matrix when the system has none of this size
+  Eigen::MatrixXd D, AMD, A;  // A: the balance matrix when the system has none of this size
   Eigen::VectorXd lg, dlg, F, Fn, dx, xn, x, pz_new;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  SmallLU lu;
   std::vector<char> positive;
+  std::vector<int> rows;  // the nonzero rows of one column of A (assemble_amd)
 };
 
 // The solve's views of its scratch and of what the state keeps for the next warm start (J, m, sums,
 // the Pitzer terms); A and `positive` are the system's, or the scratch's copies for a system built
 // without them (Newton::A, positive).
 struct Workspace {
-  Eigen::MatrixXd &D, &AM, &AMD, &J;
+  Eigen::MatrixXd &D, &AMD, &J;
   Eigen::VectorXd &lg, &dlg, &m, &sums, &F, &Fn, &dx, &xn, &x, &pz_new;
-  Eigen::PartialPivLU<Eigen::MatrixXd>& lu;
+  SmallLU& lu;
   Eigen::VectorXd& pz_lng;
   double& pz_ln_aw;
   Workspace(Scratch& sc, SpeciationWorkspace& k)
-      : D(sc.D), AM(sc.AM), AMD(sc.AMD), J(k.J), lg(sc.lg), dlg(sc.dlg), m(k.m), sums(k.sums), F(sc.F),
+      : D(sc.D), AMD(sc.AMD), J(k.J), lg(sc.lg), dlg(sc.dlg), m(k.m), sums(k.sums), F(sc.F),
         Fn(sc.Fn), dx(sc.dx), xn(sc.xn), x(sc.x), pz_new(sc.pz_new), lu(sc.lu), pz_lng(k.pz_lng), pz_ln_aw(k.pz_ln_aw) {}
 };
 
@@ -171,7 +173,7 @@ struct Newton {
     w.dlg.resize(ns);
     if (w.m.size() != ns) w.m.resize(ns);
     w.D.resize(ns, nb + 2);
-    w.AM.resize(nb + 3, ns);
+    scratch.rows.resize(static_cast<std::size_t>(nb + 3));
     w.AMD.resize(nb + 3, nb + 2);
     if (w.sums.size() != nb + 3) w.sums.resize(nb + 3);
     if (pitzer && w.pz_lng.size() != ns) {
@@ -220,14 +222,37 @@ struct Newton {
     if (sys.electron >= 0) w.m[sys.electron] = 0.0;  // e-: a master variable, not a solute
   }
 
+  // A M D = A diag(m) D, the derivative of the balance sums A m by (ln m_b, I, ln a_w), over the
+  // nonzeros of A's columns and D's rows only: a species enters a few balances (charge, its
+  // components, I, a_w) and depends on a few basis species, so this is ~16 multiply-adds per
+  // species where the dense product (Eigen's GEMM, 11 % of a column run with its packing) took
+  // (nb + 3)(nb + 2).
+  void assemble_amd() {
+    const Eigen::MatrixXd& a = A.get();
+    const int rows = nb + 3, cols = nb + 2;
+    w.AMD.setZero();
+    int* nz = scratch.rows.data();
+    for (int i = 0; i < ns; ++i) {
+      const double mi = w.m[i];
+      if (mi == 0.0) continue;
+      int nr = 0;
+      for (int r = 0; r < rows; ++r)
+        if (a(r, i) != 0.0) nz[nr++] = r;
+      for (int c = 0; c < cols; ++c) {
+        const double d = w.D(i, c);
+        if (d == 0.0) continue;
+        for (int q = 0; q < nr; ++q) w.AMD(nz[q], c) += a(nz[q], i) * mi * d;
+      }
+    }
+  }
+
   // Scaled residual F (and Jacobian w.J if `jac`).
   void residual(const Eigen::VectorXd& x, Eigen::VectorXd& F, bool jac) {
     species(x);
     const double W = x[iW];
     w.sums.noalias() = A.get() * w.m;
     if (jac) {
-      w.AM.noalias() = A.get() * w.m.asDiagonal();
-      w.AMD.noalias() = w.AM * w.D;
+      assemble_amd();
       w.J.setZero();
     }
     // Charge (row 0) and component balances: W sum_i A_ji m_i = target_j.
@@ -532,7 +557,8 @@ struct Newton {
     if (F.lpNorm<Eigen::Infinity>() < kTol) return 0;
     for (int it = 1; it <= kMaxIter; ++it) {
       w.lu.compute(w.J);
-      w.dx.noalias() = w.lu.solve(-F);
+      w.dx = -F;
+      w.lu.solve_in_place(w.dx);
       if (!w.dx.allFinite()) return -1;
       double lim = 1.0;
       for (int j = 0; j < nb; ++j) lim = std::min(lim, kMaxStep / std::max(std::abs(w.dx[j]), 1e-300));

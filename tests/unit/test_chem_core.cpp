@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 
 #include "chem/brine.hpp"
 #include "chem/peng_robinson.hpp"
+#include "chem/small_lu.hpp"
 #include "chem/speciation.hpp"
 #include "chem/water.hpp"
 #include "common/error.hpp"
@@ -218,4 +220,36 @@ TEST(Speciation, HardStartsFromAbsentComponents) {
   const Eigen::VectorXd T = component_totals(sys, b.state);
   EXPECT_NEAR(T[sys.basis_index("Ca")], T[sys.basis_index("C")], 1e-12);
   EXPECT_NEAR(b.state.ph(), 9.9, 0.1);
+}
+
+// The speciation's small LU against Eigen's PartialPivLU: the same pivots (largest magnitude in
+// the column), so on random 12 x 12 systems, and on one that needs every row exchanged (a
+// permuted triangle), the solutions agree to rounding: |x - x_eigen| <= 1e3 eps |x| (the condition
+// numbers of these matrices are below 1e3, checked). A singular matrix gives non-finite values,
+// which is what the Newton callers test for.
+TEST(SmallLU, SolvesAsEigenDoesAndFlagsSingular) {
+  std::srand(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 4 + trial % 9;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n) + 3.0 * Eigen::MatrixXd::Identity(n, n);
+    if (trial == 0) {  // a permuted lower triangle: the largest entry of each column in another row
+      a = Eigen::MatrixXd::Zero(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j <= i; ++j) a((i + 1) % n, j) = 1.0 + i + 0.1 * j;
+    }
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a);
+    ASSERT_LT(svd.singularValues()(0) / svd.singularValues()(n - 1), 1e3) << trial;
+    SmallLU lu;
+    lu.compute(a);
+    const Eigen::VectorXd x = lu.solve(b);
+    const Eigen::VectorXd xe = a.partialPivLu().solve(b);
+    EXPECT_LE((x - xe).norm(), 1e3 * 2.2e-16 * xe.norm()) << trial;
+    EXPECT_LE((a * x - b).norm(), 1e3 * 2.2e-16 * a.norm() * x.norm()) << trial;
+  }
+  Eigen::MatrixXd s = Eigen::MatrixXd::Identity(5, 5);
+  s.row(3) = s.row(1);  // two equal rows
+  SmallLU lu;
+  lu.compute(s);
+  EXPECT_FALSE(lu.solve(Eigen::VectorXd::Ones(5)).allFinite());
 }

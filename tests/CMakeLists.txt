@@ -51,6 +51,8 @@ reactdem_test(test_pore physics LINK reactdem_pore SOURCES
 reactdem_test(test_pore_unit unit LINK reactdem_pore SOURCES
   unit/test_amg.cpp)
 # The coupler (above dem, pore and chem): network transport and alteration under constant boundary stress.
+reactdem_test(test_coupler_unit unit LINK reactdem_coupler SOURCES
+  unit/test_remap.cpp)
 reactdem_test(test_coupler physics LINK reactdem_coupler SOURCES
   physics/test_network_transport.cpp
   physics/test_alteration.cpp)

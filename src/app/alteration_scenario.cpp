@@ -500,6 +500,14 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["network"]["rebuilds"] = net->rebuilds();
     summary["alteration"]["network"]["last_rebuild_reason"] = net->last_rebuild_reason();
     summary["alteration"]["network"]["rebuild_water_change_kg"] = net->rebuild_water_change_kg();
+    summary["alteration"]["network"]["rebuild_gross_exchange_kg"] = net->rebuild_gross_exchange_kg();
+    {
+      nlohmann::json sc_mol = nlohmann::json::object();
+      const chem::ChemicalSystem& sys = *net->network().problem.sys;
+      for (int k = 1; k < sys.n_basis(); ++k)
+        sc_mol[chem::valence_label(sys.basis_element[static_cast<std::size_t>(k)])] = net->rebuild_solute_change_mol()[k];
+      summary["alteration"]["network"]["rebuild_solute_change_mol"] = sc_mol;
+    }
     summary["alteration"]["network"]["pores_without_reactions"] = net->network().tiny_pores;
     const chem::BatchStats st = net->integration();
     summary["alteration"]["network"]["cvode_continuations"] = st.continuations;

@@ -6,7 +6,8 @@ add_library(reactdem_coupler
   boundary_path.cpp
   alteration.cpp
   network_transport.cpp
-  computed.cpp)
+  computed.cpp
+  remap.cpp)
 reactdem_module_includes(reactdem_coupler coupler)
 target_link_libraries(reactdem_coupler PUBLIC reactdem_dem reactdem_pore reactdem_chem reactdem_common fmt::fmt)
 reactdem_warnings(reactdem_coupler)

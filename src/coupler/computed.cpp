@@ -11,6 +11,7 @@
 #include "common/error.hpp"
 #include "coupler/cement.hpp"
 #include "coupler/packing_sync.hpp"
+#include "coupler/remap.hpp"
 #include "pore/nearest.hpp"
 
 namespace rd::coupler {
@@ -88,37 +89,38 @@ std::string NetworkChemistry::rebuild_reason(const dem::DemEngine& engine) const
 void NetworkChemistry::rebuild(const dem::DemEngine& engine) {
   balance_before_ = balance_error();
   stats_before_ = integration();
-  // The new network of the engine as it is; each new pore takes its nearest old pore's solution
-  // per kg of free water, for its own water (the header comment states what this conserves).
+  // The new network of the engine as it is; the old pores' solutions are carried onto it
+  // conserving every component (coupler/remap.hpp), each new pore at its own free water.
   const pore::Packing fresh = packing_from_engine(engine);
-  const int nb = spec_.kinetics.sys->n_basis();
-  Eigen::VectorXd before = Eigen::VectorXd::Zero(nb), after = Eigen::VectorXd::Zero(nb);
   double water_before = 0.0, water_after = 0.0;  // kg, as the transports carry it
   // Each old solution's free water by its speciation (a cell without reactions carries the water
   // of its H2O component instead: chem/transport.cpp), so that a new cell of fluid volume V holds
   // rho V of free water, as the cells of the start do.
+  std::vector<PoreContent> content(rt_->cells());
   std::vector<double> free_water(rt_->cells());
   for (std::size_t i = 0; i < rt_->cells(); ++i) {
-    before += rt_->cell(i).solution().totals;
+    const chem::SpeciationInput& s = rt_->cell(i).solution();
+    content[i] = {s.totals, s.water_moles, s.charge};
     water_before += rt_->cell_water_kg(i);
     free_water[i] = rt_->cell(i).state().water_kg;
   }
   pore::PoreNetwork net = pore::build_network(fresh, spec_.build);
-  const std::vector<std::int32_t> from = pore::nearest_sites(nt_.net.centroid, net.centroid);
-  const chem::ReactiveTransport& old = *rt_;
+  std::vector<double> new_water(net.pores());
+  for (std::size_t q = 0; q < net.pores(); ++q) new_water[q] = kWaterDensity * net.volume[static_cast<Eigen::Index>(q)];
+  const Remapped moved = remap_solutions(content, free_water, pore::nearest_sites(nt_.net.centroid, net.centroid),
+                                         pore::nearest_sites(net.centroid, nt_.net.centroid), new_water);
   auto remap = [&](std::size_t q, double water_kg, chem::BatchProblem& cell) {
-    const auto i = static_cast<std::size_t>(from[q]);
-    const chem::SpeciationInput& s = old.cell(i).solution();
-    const double f = water_kg / free_water[i];
-    cell.initial.totals = f * s.totals;
-    cell.initial.water_moles = f * s.water_moles;
-    cell.initial.charge = f * s.charge;
-    after += cell.initial.totals;
+    if (water_kg != new_water[q]) throw ModelError("network rebuild: a pore's water differs from the remap's");
+    const PoreContent& c = moved.content[q];
+    cell.initial.totals = c.totals;
+    cell.initial.water_moles = c.water_moles;
+    cell.initial.charge = c.charge;
   };
   assemble(std::move(net), fresh, remap);
   for (std::size_t i = 0; i < rt_->cells(); ++i) water_after += rt_->cell_water_kg(i);
   water_change_ += water_after - water_before;
-  solute_change_ += after - before;
+  gross_exchange_ += moved.gross_exchange_kg;
+  solute_change_ += moved.solute_change_mol;
   ++rebuilds_;
 }
 
@@ -210,7 +212,7 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
 
 namespace {
 // 2: per-mineral arrays of dem::kMaxMinerals; 3: the rebuilt network's packing and solutions.
-constexpr const char* kNetworkTag = "RDCOMPUTED3";
+constexpr const char* kNetworkTag = "RDCOMPUTED4";  // 4: rebuild.gross_exchange (2026-12-24)
 constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 3";
 
 // A packing as plain lists (Region's planes split into normals, offsets and names).
@@ -376,6 +378,7 @@ template <class A, class Self> void NetworkChemistry::io_state(A& a, Self& self)
   if constexpr (A::reading) self.rebuilds_ = rebuilds;
   a.io("rebuild.water_change", self.water_change_);
   a.io("rebuild.solute_change", self.solute_change_);
+  a.io("rebuild.gross_exchange", self.gross_exchange_);
   if constexpr (A::reading)
     if (self.solute_change_.size() != nbasis) a.fail("rebuild.solute_change", "a list of another length than the components");
   a.io("rebuild.balance_before", self.balance_before_);

@@ -14,12 +14,13 @@
 //     positions, areas and pores of the last build.
 //     Rebuild (a grain left, or grains or walls moved or grains shrank past the thresholds since
 //     the last build): a new triangulation of the engine's packing as it is now (positions, radii,
-//     bonds, walls), a new flow and a new transport; every new pore takes the solution of the
-//     nearest old pore (by centroid, pore::nearest_sites) per kg of free water, for its own water
-//     (its fluid volume x 1000 kg/m3). Solute is thus conserved per kg of water where the pore
-//     space did not change; the water the new pore space holds more (a removed grain's volume) or
-//     less (compaction) carries the local solution in or out, and that exchange is booked
-//     (rebuild_water_change_kg, rebuild_solute_change_mol) rather than hidden. The moles dissolved
+//     bonds, walls), a new flow and a new transport; the old pores' solutions are carried onto
+//     the new pores conserving every component (coupler/remap.hpp: each old pore's content shared
+//     among the new pores nearest to it by centroid, pore::nearest_sites), each new pore at its own
+//     water (its fluid volume x 1000 kg/m3). The water the new pore space holds more (a removed
+//     grain's volume) or less (compaction) carries the local solution in or out, and that
+//     exchange is booked (rebuild_water_change_kg, rebuild_solute_change_mol,
+//     rebuild_gross_exchange_kg) rather than hidden. The moles dissolved
 //     are booked per bond and grain by id, so the solids' ledger runs on across a rebuild.
 // save()/load(): the model's whole mutable state (the network's cement-dependent fields, the
 //   surfaces, every kinetic cell and the transport, the booking and the effluent's warm start, and
@@ -106,9 +107,12 @@ class NetworkChemistry final : public ChemistryModel {
   long rebuilds() const { return rebuilds_; }
   const std::string& last_rebuild_reason() const { return last_rebuild_reason_; }
   /// Water (kg) and solute (mol per basis component) the rebuilds' new pore space took in (+) or
-  /// gave off (-), with the local solution.
+  /// gave off (-), with the local solution (coupler/remap.hpp: the mapping itself conserves).
   double rebuild_water_change_kg() const { return water_change_; }
   const Eigen::VectorXd& rebuild_solute_change_mol() const { return solute_change_; }
+  /// sum over the rebuilds and their new pores of |w_j - F_j| (kg): the water exchanged in either
+  /// direction, which bounds the solute change (|change_k| <= max c_k x this).
+  double rebuild_gross_exchange_kg() const { return gross_exchange_; }
   /// The worst relative mass-balance error of the transports of this run (each rebuild starts a
   /// new one; chem::TransportTotals::relative_error).
   double balance_error() const;
@@ -132,7 +136,7 @@ class NetworkChemistry final : public ChemistryModel {
   chem::AqueousState effluent_state_;
   long rebuilds_ = 0;
   Eigen::VectorXd built_bond_radius_;  ///< m, the bond radii of the last build
-  double water_change_ = 0, balance_before_ = 0;
+  double water_change_ = 0, gross_exchange_ = 0, balance_before_ = 0;
   chem::BatchStats stats_before_;  ///< of the transports the rebuilds replaced
   Eigen::VectorXd solute_change_;
   std::string last_rebuild_reason_;

@@ -66,7 +66,7 @@ assert float(last["permeability_m2"]) > 0, last["permeability_m2"]
 a = json.load(open(out + "/summary.json"))["alteration"]
 assert a["chemistry"] == "computed" and a["max_conservation_error"] < 1e-9, a["max_conservation_error"]
 for k in ("pores", "permeability_m2", "pore_volumes", "mass_balance_relative_error", "rebuilds",
-          "last_rebuild_reason", "rebuild_water_change_kg"):
+          "last_rebuild_reason", "rebuild_water_change_kg", "rebuild_gross_exchange_kg", "rebuild_solute_change_mol"):
     assert k in a["network"], k
 assert a["network"]["mass_balance_relative_error"] < 1e-9
 assert "Calcite" in a["unbooked_mol"] and set(a["time_s"]) == {"chemistry", "relax", "network_update"}

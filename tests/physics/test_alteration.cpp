@@ -658,6 +658,19 @@ TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
       ++bonds;
     }
   ASSERT_GT(bonds, 0);
+  // Every component's total over the pores, and its largest concentration per mole of the H2O
+  // component (the transport's own composition; a mixture of pores stays within their range).
+  auto totals_and_peak = [](const chem::ReactiveTransport& rt) {
+    const Eigen::Index nc = rt.cell(0).solution().totals.size();
+    std::pair<Eigen::VectorXd, Eigen::VectorXd> tp{Eigen::VectorXd::Zero(nc), Eigen::VectorXd::Zero(nc)};
+    for (std::size_t i = 0; i < rt.cells(); ++i) {
+      const chem::SpeciationInput& s = rt.cell(i).solution();
+      tp.first += s.totals;
+      tp.second = tp.second.cwiseMax(s.totals.cwiseAbs() / s.water_moles);
+    }
+    return tp;
+  };
+  const auto [total_before, peak_before] = totals_and_peak(a.transport());
   e.remove_particles({P.id[g]});
   EXPECT_NE(a.rebuild_reason(e).find("left"), std::string::npos) << a.rebuild_reason(e);
   a.sync(e);
@@ -667,6 +680,16 @@ TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
   EXPECT_LT(h.volume_closure, 1e-9);
   // The new pore space took water in (rho x the freed volume, less the bound-water difference).
   EXPECT_GT(a.rebuild_water_change_kg(), 0.0);
+  // The remap conserves every component but for the water exchange (coupler/remap.hpp; its exact
+  // identities in tests/unit/test_remap.cpp): the booked change is what the pores hold more (1e-12
+  // of the totals: one sum over ~1,700 pores in another order), and the new pores hold mixtures of
+  // old ones, so no composition exceeds the old pores' largest (1e-12: one scaling each).
+  const auto [total_after, peak_after] = totals_and_peak(a.transport());
+  for (Eigen::Index k = 1; k < total_before.size(); ++k) {
+    EXPECT_NEAR(total_after[k] - total_before[k], a.rebuild_solute_change_mol()[k], 1e-12 * std::fabs(total_before[k])) << k;
+    EXPECT_LE(peak_after[k], peak_before[k] * (1.0 + 1e-12)) << k;
+  }
+  EXPECT_GE(a.rebuild_gross_exchange_kg(), std::fabs(a.rebuild_water_change_kg()) * (1.0 - 1e-9));
   const std::array<double, dem::kMaxMinerals> unbooked0 = a.unbooked_mol();
   const coupler::Dissolution d = a.dissolve(e, dt);
   ASSERT_EQ(d.bond_mol.size(), e.bonds().size());
@@ -677,7 +700,8 @@ TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
   EXPECT_NEAR(booked + a.unbooked_mol()[1] - unbooked0[1], reacted, 1e-12 * reacted);
   EXPECT_LT(a.balance_error(), 1e-9);
   std::cout << "freed " << freed << " m3 (" << bonds << " bonds), pore volume +" << h.pore_volume - pore_before
-            << ", water change " << a.rebuild_water_change_kg() << " kg\n";
+            << ", water change " << a.rebuild_water_change_kg() << " kg (gross " << a.rebuild_gross_exchange_kg()
+            << "), solute change " << a.rebuild_solute_change_mol().transpose() << " mol of " << total_before.transpose() << "\n";
 }
 
 TEST(NetworkRebuild, AFloatingGrainCountsOnlyOnceItLeftItsCage) {

@@ -347,18 +347,21 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   // Cells inside the box.
   std::vector<CellData> cells;
   std::vector<Cell> handles;
+  cells.reserve(cell_order.size());
+  handles.reserve(cell_order.size());
   for (const auto& [key, c] : cell_order) {
     const auto sv = sorted_vertices(c);
     const std::array<Vector3d, 4> v = {P(sv[0]), P(sv[1]), P(sv[2]), P(sv[3])};
     ClippedCell cl = clip_tet(v, box);
     if (!(cl.volume > 0)) continue;
     CellData d;
-    d.clip = cl;
+    d.clip = std::move(cl);
+    d.grain_area.reserve(12);  // its 4 grains' sectors and the caps of the lenses on its 6 edges
     const auto pc = power_centre(sv[0]->point(), sv[1]->point(), sv[2]->point(), sv[3]->point());
     d.power_centre = Vector3d(pc.x(), pc.y(), pc.z());
     // A flat (sliver) cell's power centre is at infinity in floating point: use its centroid.
-    if (!d.power_centre.allFinite() || (d.power_centre - cl.centroid).norm() > 1e3 * rmax) {
-      d.power_centre = cl.centroid;
+    if (!d.power_centre.allFinite() || (d.power_centre - d.clip.centroid).norm() > 1e3 * rmax) {
+      d.power_centre = d.clip.centroid;
       ++net.health.sliver_cells;
     }
     for (int k = 0; k < 4; ++k) {
@@ -426,12 +429,33 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
     wall_seen.insert({g, w});
     around_edge(e, va, vb, [&](CellData& d, double frac) { share_wall_cap(d, g, w, frac); });
   };
+  // The edges that carry something: a bond, a lens (overlapping grains) or a wall cap (a grain
+  // and its single mirror image), each once, in the order of their ends' input indices. Found from
+  // the finite cells' six edges each, filtered before sorting: CGAL's finite-edge iterator visits
+  // every edge of the triangulation and circulates around each to find its canonical cell, which
+  // on the 8000-grain packing took a quarter of the extraction; the edges it gave beyond these
+  // contributed nothing (the loop below skips them).
+  std::vector<int> image_grain(pos.size(), -1);  // vertex -> the grain it mirrors once, else -1
+  for (const auto& [v, gw] : wall_image) image_grain[v] = gw.first;
+  auto carries = [&](int ia, int ib) {
+    const int ga = grain_of[static_cast<std::size_t>(ia)], gb = grain_of[static_cast<std::size_t>(ib)];
+    if (ga >= 0 && gb >= 0)
+      return bond_of.count(pair_key(ga, gb)) > 0 ||
+             sphere_overlap(p.radius[ga], p.radius[gb], (p.centre.col(ga) - p.centre.col(gb)).norm()).lens > 0;
+    if (ga >= 0) return image_grain[static_cast<std::size_t>(ib)] == ga;
+    if (gb >= 0) return image_grain[static_cast<std::size_t>(ia)] == gb;
+    return false;
+  };
   std::vector<std::pair<std::pair<int, int>, Rt::Edge>> edge_order;
-  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-    const int ia = e->first->vertex(e->second)->info(), ib = e->first->vertex(e->third)->info();
-    edge_order.push_back({{std::min(ia, ib), std::max(ia, ib)}, *e});
-  }
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c)
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const int ia = c->vertex(i)->info(), ib = c->vertex(j)->info();
+        if (carries(ia, ib)) edge_order.push_back({{std::min(ia, ib), std::max(ia, ib)}, Rt::Edge(c, i, j)});
+      }
   std::sort(edge_order.begin(), edge_order.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  edge_order.erase(std::unique(edge_order.begin(), edge_order.end(), [](const auto& x, const auto& y) { return x.first == y.first; }),
+                   edge_order.end());
   for (const auto& [key, e] : edge_order) {
     auto va = e.first->vertex(e.second), vb = e.first->vertex(e.third);
     if (va->info() > vb->info()) std::swap(va, vb);
@@ -506,6 +530,7 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   };
   std::vector<Facet> facets;
   const int nc = static_cast<int>(cells.size());
+  facets.reserve(2 * cells.size());  // about two facets per cell
   UnionFind uf(nc);
   // Per cell, the neighbour across its largest facet (where a cell too small to hold fluid goes).
   std::vector<std::pair<double, int>> widest(static_cast<std::size_t>(nc), {-1.0, -1});

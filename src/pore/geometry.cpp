@@ -97,6 +97,10 @@ ClippedCell clip_tet(const std::array<Vector3d, 4>& v, const Region& region) {
     out.centroid = 0.25 * (v[0] + v[1] + v[2] + v[3]);
     return out;
   }
+  // Every vertex strictly beyond one plane: nothing is left (what the clipping below returns then,
+  // without its polygons; most of the mirror images' cells are such).
+  for (const HalfSpace& h : region.planes)
+    if (h.distance(v[0]) > 0 && h.distance(v[1]) > 0 && h.distance(v[2]) > 0 && h.distance(v[3]) > 0) return out;
   // Faces oriented outward.
   std::vector<Polygon> faces = {{v[0], v[2], v[1]}, {v[0], v[1], v[3]}, {v[1], v[2], v[3]}, {v[0], v[3], v[2]}};
   if ((v[1] - v[0]).dot((v[2] - v[0]).cross(v[3] - v[0])) < 0)

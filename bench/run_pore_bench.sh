@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Pore network and reactive transport benchmark, side by side with YADE FlowEngine in one run:
 # - extraction + flow on the 8000-grain dense packing (tests/data/packing8000, the DEM peers'
-#   packing): `reactdem permeability --json` on one thread (median of 5) and YADE 2023.02a's
-#   FlowEngine on one core (bench/peers/yade_permeability.py; Debian package yade; skipped with a
-#   note when absent); pores, permeability, time;
+#   packing): `reactdem permeability --json` on one thread and YADE 2023.02a's FlowEngine on one
+#   core (bench/peers/yade_permeability.py; Debian package yade; skipped with a note when absent),
+#   five interleaved pairs (medians, and the median of the pairs' ratios); pores, permeability, time;
 # - the PHREEQC kinetic calcite column (inputs/transport/column_kin.yaml) as posed (split lie,
 #   rtol 1e-5), at rtol 1e-9 (the accuracy reference), split strang at rtol 1e-9 and split source:
 #   CPU per cell-step beside PHREEQC's 2.8 ms (../shared/reference/README.md; PHREEQC is not a
@@ -21,10 +21,14 @@ commit=$(git rev-parse --short=12 HEAD)
 date=$(date +%F)
 out=bench/results/pore_${date}_${commit}.md
 tmp=$(mktemp -d)
-for k in 1 2 3 4 5; do OMP_NUM_THREADS=1 "$EXE" permeability tests/data/packing8000/packing.txt --json > "$tmp/perm$k.json"; done
-if command -v yade > /dev/null; then
-  yade -n -x -j1 bench/peers/yade_permeability.py tests/data/packing8000 "$tmp/yade.json" > "$tmp/yade.log" 2>&1 || true
-fi
+# Interleaved: reactdem, then YADE, five times, so that both see the same machine (this VM's speed
+# drifts by 25-50 % within minutes); the ratio is the median of the five pairs' ratios.
+for k in 1 2 3 4 5; do
+  OMP_NUM_THREADS=1 "$EXE" permeability tests/data/packing8000/packing.txt --json > "$tmp/perm$k.json"
+  if command -v yade > /dev/null; then
+    yade -n -x -j1 bench/peers/yade_permeability.py tests/data/packing8000 "$tmp/yade$k.json" > "$tmp/yade$k.log" 2>&1 || true
+  fi
+done
 # The column as the scenario poses it (split lie, rtol 1e-5), the same at rtol 1e-9 (the accuracy
 # reference), Strang at rtol 1e-9 and the source split; three runs each (CPU: the median).
 for k in 1 2 3; do
@@ -50,7 +54,11 @@ flow = statistics.median(r["time_s"]["flow"] for r in runs)
 both = statistics.median(r["time_s"]["extraction"] + r["time_s"]["flow"] for r in runs)
 cpuinfo = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
 r = runs[0]
-y = json.load(open(f"{tmp}/yade.json")) if os.path.exists(f"{tmp}/yade.json") else None
+ys = [json.load(open(f"{tmp}/yade{k}.json")) for k in range(1, 6) if os.path.exists(f"{tmp}/yade{k}.json")]
+y = ys[0] if len(ys) == 5 else None
+if y:
+    y_time = statistics.median(v["time_triangulation_and_solve_s"] for v in ys)
+    pair = sorted(v["time_triangulation_and_solve_s"] / (r_["time_s"]["extraction"] + r_["time_s"]["flow"]) for v, r_ in zip(ys, runs))
 with open(out, "w") as f:
     f.write(f"# Pore network and transport benchmark, {date}, commit {commit}\n\n")
     f.write(f"Machine: {cpuinfo}, {os.cpu_count()} cores. Command: bench/run_pore_bench.sh\n\n")
@@ -58,8 +66,9 @@ with open(out, "w") as f:
     f.write(f"| extraction, 8000 grains, 1 thread | {ext:.3f} s | target < 2 s |\n")
     f.write(f"| flow solve (AMG-preconditioned CG, {r['cg_iterations']} iterations), 1 thread | {flow:.3f} s | target < 0.5 s |\n")
     if y:
-        f.write(f"| extraction + flow, 1 core | {both:.3f} s | YADE FlowEngine {y['time_triangulation_and_solve_s']:.3f} s "
-                f"({y['time_triangulation_and_solve_s'] / both:.2f}x reactdem's time; target >= 2x) |\n")
+        f.write(f"| extraction + flow, 1 core (median of 5, interleaved with YADE) | {both:.3f} s | YADE FlowEngine {y_time:.3f} s "
+                f"(median of 5); YADE / reactdem per interleaved pair: median {statistics.median(pair):.2f}x, "
+                f"range {pair[0]:.2f}-{pair[-1]:.2f}x; target >= 2x |\n")
         f.write(f"| pores (cells) | {r['pores']} ({r['pores'] + r['health']['merged_cells']} cells before merging) | YADE {y['cells']} cells |\n")
         f.write(f"| permeability along z | {r['permeability_m2']:.4e} m2 | YADE {y['permeability_m2']:.4e} m2 ({r['permeability_m2'] / y['permeability_m2']:.3f}x) |\n")
     else:

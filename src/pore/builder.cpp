@@ -431,10 +431,11 @@ PoreNetwork build_network(const Packing& p, const BuildOptions& opt) {
   };
   // The edges that carry something: a bond, a lens (overlapping grains) or a wall cap (a grain
   // and its single mirror image), each once, in the order of their ends' input indices. Found from
-  // the finite cells' six edges each, filtered before sorting: CGAL's finite-edge iterator visits
-  // every edge of the triangulation and circulates around each to find its canonical cell, which
-  // on the 8000-grain packing took a quarter of the extraction; the edges it gave beyond these
-  // contributed nothing (the loop below skips them).
+  // the finite cells' six edges each, filtered before sorting, rather than by CGAL's finite-edge
+  // iterator, which visits every edge and circulates around it to keep it at one cell only: on the
+  // 8000-grain packing the edge phase (listing and the loop below) went from about a quarter of
+  // the extraction to a fifth, the network bit for bit the same. The edges the iterator gave
+  // beyond these contributed nothing (the loop skips them).
   std::vector<int> image_grain(pos.size(), -1);  // vertex -> the grain it mirrors once, else -1
   for (const auto& [v, gw] : wall_image) image_grain[v] = gw.first;
   auto carries = [&](int ia, int ib) {

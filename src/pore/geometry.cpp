@@ -98,7 +98,7 @@ ClippedCell clip_tet(const std::array<Vector3d, 4>& v, const Region& region) {
     return out;
   }
   // Every vertex strictly beyond one plane: nothing is left (what the clipping below returns then,
-  // without its polygons; most of the mirror images' cells are such).
+  // without building its polygons), as for the cells among the mirror images and far corners.
   for (const HalfSpace& h : region.planes)
     if (h.distance(v[0]) > 0 && h.distance(v[1]) > 0 && h.distance(v[2]) > 0 && h.distance(v[3]) > 0) return out;
   // Faces oriented outward.

@@ -123,7 +123,7 @@ struct Scratch {
   Eigen::VectorXd lg, dlg, F, Fn, dx, xn, x, pz_new;
   SmallLU lu;
   std::vector<char> positive;
-  std::vector<int> rows;  // the nonzero rows of one column of A (assemble_amd)
+  std::vector<int> a_start, a_row, nu_start, nu_col;  // the sparsity of A and nu (ChemicalSystem's)
 };
 
 // The solve's views of its scratch and of what the state keeps for the next warm start (J, m, sums,
@@ -154,26 +154,36 @@ struct Newton {
   Newton(const ChemicalSystem& s, const SpeciationInput& i, AqueousState& a)
       : sys(s), in(i), st(a), w(scratch, a.work), nb(s.n_basis()), ns(static_cast<int>(s.species.size())),
         nc(static_cast<int>(i.constraints.size())), pitzer(s.activity == ActivityModel::kPitzer), A(s.balance),
-        positive(s.log_form_rows) {
+        positive(s.log_form_rows), a_start(s.balance_nz_start), a_row(s.balance_nz_row), nu_start(s.nu_nz_start),
+        nu_col(s.nu_nz_col) {
     iI = nb;
     iAw = nb + 1;
     iW = nb + 2;
     iXi = nb + 3;
     n = nb + 3 + nc;
     if (sys.balance.rows() != nb + 3 || sys.balance.cols() != ns ||
-        sys.log_form_rows.size() != static_cast<std::size_t>(nb)) {  // a system made without build_system
+        sys.log_form_rows.size() != static_cast<std::size_t>(nb) ||
+        sys.balance_nz_start.size() != static_cast<std::size_t>(ns) + 1 ||
+        sys.nu_nz_start.size() != static_cast<std::size_t>(ns) + 1) {  // a system made without build_system
       ChemicalSystem copy = sys;
       build_balance(copy);
       scratch.A = std::move(copy.balance);
       scratch.positive = std::move(copy.log_form_rows);
+      scratch.a_start = std::move(copy.balance_nz_start);
+      scratch.a_row = std::move(copy.balance_nz_row);
+      scratch.nu_start = std::move(copy.nu_nz_start);
+      scratch.nu_col = std::move(copy.nu_nz_col);
       A = scratch.A;
       positive = scratch.positive;
+      a_start = scratch.a_start;
+      a_row = scratch.a_row;
+      nu_start = scratch.nu_start;
+      nu_col = scratch.nu_col;
     }
     w.lg.resize(ns);
     w.dlg.resize(ns);
     if (w.m.size() != ns) w.m.resize(ns);
     w.D.resize(ns, nb + 2);
-    scratch.rows.resize(static_cast<std::size_t>(nb + 3));
     w.AMD.resize(nb + 3, nb + 2);
     if (w.sums.size() != nb + 3) w.sums.resize(nb + 3);
     if (pitzer && w.pz_lng.size() != ns) {
@@ -186,9 +196,11 @@ struct Newton {
     w.xn.resize(n);
     w.J.resize(n, n);
   }
-  // The balance matrix and its log-form rows (ChemicalSystem::balance, log_form_rows).
+  // The balance matrix, its log-form rows and the sparsity of it and of nu (ChemicalSystem::balance,
+  // log_form_rows, balance_nz_*, nu_nz_*).
   std::reference_wrapper<const Eigen::MatrixXd> A;
   std::reference_wrapper<const std::vector<char>> positive;
+  std::reference_wrapper<const std::vector<int>> a_start, a_row, nu_start, nu_col;
 
   // Species from the unknowns x = (ln m_b, I, ln a_w, W, xi): molalities m, d ln m/d(ln m_b, I, ln a_w).
   void species(const Eigen::VectorXd& x, bool all_phases = false) {
@@ -207,9 +219,10 @@ struct Newton {
       } else {
         lnm = kLn10 * (lk[i] - w.lg[i]) + sys.nu_w[i] * x[iAw];
         double dI = kLn10 * (dlk[i] - w.dlg[i]);
-        for (int j = 0; j < nb; ++j) {
+        const std::vector<int>& cols = nu_col.get();
+        for (int k = nu_start.get()[static_cast<std::size_t>(i)]; k < nu_start.get()[static_cast<std::size_t>(i) + 1]; ++k) {
+          const int j = cols[static_cast<std::size_t>(k)];
           const double v = sys.nu(i, j);
-          if (v == 0.0) continue;
           lnm += v * (x[j] + kLn10 * w.lg[j]);
           dI += v * kLn10 * w.dlg[j];
           w.D(i, j) = v;
@@ -223,26 +236,34 @@ struct Newton {
   }
 
   // A M D = A diag(m) D, the derivative of the balance sums A m by (ln m_b, I, ln a_w), over the
-  // nonzeros of A's columns and D's rows only: a species enters a few balances (charge, its
-  // components, I, a_w) and depends on a few basis species, so this is ~16 multiply-adds per
-  // species where the dense product (Eigen's GEMM, 11 % of a column run with its packing) took
-  // (nb + 3)(nb + 2).
+  // nonzeros of A's columns and D's rows only (the system's sparsity, ChemicalSystem::
+  // balance_nz_*, nu_nz_*): a species enters a few balances (charge, its components, I, a_w) and
+  // depends on a few basis species (D's row: 1 at its own column for a basis species; nu's
+  // nonzeros, then I and a_w for the others), where the dense product (Eigen's GEMM, 11 % of a
+  // column run with its packing) took (nb + 3)(nb + 2) per species.
   void assemble_amd() {
     const Eigen::MatrixXd& a = A.get();
-    const int rows = nb + 3, cols = nb + 2;
+    const std::vector<int>&ast = a_start.get(), &arow = a_row.get(), &nst = nu_start.get(), &ncol = nu_col.get();
     w.AMD.setZero();
-    int* nz = scratch.rows.data();
     for (int i = 0; i < ns; ++i) {
       const double mi = w.m[i];
       if (mi == 0.0) continue;
-      int nr = 0;
-      for (int r = 0; r < rows; ++r)
-        if (a(r, i) != 0.0) nz[nr++] = r;
-      for (int c = 0; c < cols; ++c) {
+      const int r0 = ast[static_cast<std::size_t>(i)], r1 = ast[static_cast<std::size_t>(i) + 1];
+      auto add = [&](int c) {
         const double d = w.D(i, c);
-        if (d == 0.0) continue;
-        for (int q = 0; q < nr; ++q) w.AMD(nz[q], c) += a(nz[q], i) * mi * d;
+        if (d == 0.0) return;
+        for (int q = r0; q < r1; ++q) {
+          const int r = arow[static_cast<std::size_t>(q)];
+          w.AMD(r, c) += a(r, i) * mi * d;
+        }
+      };
+      if (i < nb) {
+        add(i);
+        continue;
       }
+      for (int k = nst[static_cast<std::size_t>(i)]; k < nst[static_cast<std::size_t>(i) + 1]; ++k) add(ncol[static_cast<std::size_t>(k)]);
+      add(nb);
+      add(nb + 1);
     }
   }
 

@@ -571,6 +571,18 @@ void build_balance(ChemicalSystem& sys) {
   for (int j = 0; j < nb; ++j)
     for (int q = 0; q < ns; ++q)
       if (sys.nu(q, j) < 0.0) sys.log_form_rows[static_cast<std::size_t>(j)] = 0;
+  sys.balance_nz_start.assign(1, 0);
+  sys.balance_nz_row.clear();
+  sys.nu_nz_start.assign(1, 0);
+  sys.nu_nz_col.clear();
+  for (int i = 0; i < ns; ++i) {
+    for (int r = 0; r < nb + 3; ++r)
+      if (A(r, i) != 0.0) sys.balance_nz_row.push_back(r);
+    sys.balance_nz_start.push_back(static_cast<int>(sys.balance_nz_row.size()));
+    for (int j = 0; j < nb; ++j)
+      if (sys.nu(i, j) != 0.0) sys.nu_nz_col.push_back(j);
+    sys.nu_nz_start.push_back(static_cast<int>(sys.nu_nz_col.size()));
+  }
 }
 
 namespace {

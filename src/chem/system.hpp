@@ -96,6 +96,10 @@ struct ChemicalSystem {
   /// by build_system (build_balance), shared by every solution of the system.
   Eigen::MatrixXd balance;
   std::vector<char> log_form_rows;
+  /// The sparsity of `balance` and `nu`, per species (CSR, built with them by build_balance): the
+  /// rows of its column of `balance` that are nonzero, and the basis columns j < n_basis with
+  /// nu(i, j) != 0, ascending. The speciation's Jacobian runs over these only.
+  std::vector<int> balance_nz_start, balance_nz_row, nu_nz_start, nu_nz_col;
   /// Redox: the valence of each basis species' element (Fe+2: 2, CO3-2: 4), NaN where the element
   /// has one valence only (Na+, Cl-) and for H+ and e-.
   std::vector<double> basis_valence;

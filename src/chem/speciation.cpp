@@ -243,7 +243,7 @@ struct Newton {
   // column run with its packing) took (nb + 3)(nb + 2) per species.
   void assemble_amd() {
     const Eigen::MatrixXd& a = A.get();
-    const std::vector<int>&ast = a_start.get(), &arow = a_row.get(), &nst = nu_start.get(), &ncol = nu_col.get();
+    const std::vector<int> &ast = a_start.get(), &arow = a_row.get(), &nst = nu_start.get(), &ncol = nu_col.get();
     w.AMD.setZero();
     for (int i = 0; i < ns; ++i) {
       const double mi = w.m[i];

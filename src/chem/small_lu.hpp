@@ -6,9 +6,9 @@
 // large matrices: a blocked driver around an unblocked kernel of Block expressions, which on a
 // 10 x 10 system spends about 3,000 instructions (callgrind on inputs/transport/column_kin.yaml:
 // 10.7 % of the run in partial_lu_impl::unblocked_lu) against the ~n^3/3 = 330 multiply-adds the
-// factorisation needs. The algorithm is LAPACK's dgetf2 (Golub & Van Loan 2013, Matrix
-// Computations, 4th ed., algorithm 3.4.1, "gaxpy" row pivoting on the largest magnitude in the
-// column): the same pivots as Eigen's, so the same solution to rounding.
+// factorisation needs. The algorithm is LAPACK's dgetf2: right-looking (outer-product) elimination
+// with row pivoting on the largest magnitude in the column (Golub & Van Loan 2013, Matrix
+// Computations, 4th ed., sec. 3.4): the same pivots as Eigen's, so the same solution to rounding.
 //
 // A zero pivot column is left unscaled (as dgetf2 and Eigen do) and the solve then gives
 // non-finite values, which the Newton callers test for (allFinite).

@@ -211,9 +211,10 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
 }
 
 namespace {
-// 2: per-mineral arrays of dem::kMaxMinerals; 3: the rebuilt network's packing and solutions.
-constexpr const char* kNetworkTag = "RDCOMPUTED4";  // 4: rebuild.gross_exchange (2026-12-24)
-constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 3";
+// 2: per-mineral arrays of dem::kMaxMinerals; 3: the rebuilt network's packing and solutions;
+// 4: rebuild.gross_exchange (2026-12-24).
+constexpr const char* kNetworkTag = "RDCOMPUTED4";
+constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 4";
 
 // A packing as plain lists (Region's planes split into normals, offsets and names).
 template <class A, class P> void io_packing(A& a, P& p) {

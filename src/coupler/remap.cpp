@@ -25,16 +25,11 @@ Remapped remap_solutions(const std::vector<PoreContent>& old_content, const std:
   r.content.resize(nn);
   for (auto& c : r.content) c.totals.setZero(nb);
   r.received_water_kg.assign(nn, 0.0);
+  // A whole pore is handed over with phi = w / w = 1 exactly, and 1 x a is a: an unchanged network
+  // maps bit for bit.
   auto give = [&](std::size_t i, std::size_t j, double phi) {
     PoreContent& c = r.content[j];
     const PoreContent& s = old_content[i];
-    if (phi == 1.0) {  // the whole pore: no rounding (an unchanged network maps bit for bit)
-      c.totals += s.totals;
-      c.water_moles += s.water_moles;
-      c.charge += s.charge;
-      r.received_water_kg[j] += old_free_water_kg[i];
-      return;
-    }
     c.totals += phi * s.totals;
     c.water_moles += phi * s.water_moles;
     c.charge += phi * s.charge;
@@ -42,7 +37,7 @@ Remapped remap_solutions(const std::vector<PoreContent>& old_content, const std:
   };
   for (std::size_t j = 0; j < nn; ++j) {
     const auto i = static_cast<std::size_t>(nearest_old[j]);
-    give(i, j, new_water_kg[j] == share[i] ? 1.0 : new_water_kg[j] / share[i]);
+    give(i, j, new_water_kg[j] / share[i]);
   }
   for (std::size_t i = 0; i < no; ++i)
     if (!picked[i]) give(i, static_cast<std::size_t>(nearest_new[i]), 1.0);

@@ -87,7 +87,7 @@ echo "SIGKILL: equal to the uninterrupted run"
 # alteration.time_s (wall-clock costs) is left out of the comparison. The computed run is cut to
 # 10 s of alteration (7 coupled steps of about 1 s of chemistry each); its second case rebuilds the
 # pore network at every coupled step (any grain motion triggers it), so that stops fall after
-# rebuilds and the checkpoint's rebuilt network (format 3) is what the resumes continue from.
+# rebuilds and the checkpoint's rebuilt network (format 4) is what the resumes continue from.
 for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedometric 1s alteration.duration=10s" \
             "computed_oedometric:rebuilt 1s alteration.duration=10s network.rebuild.displacement=1e-6"; do
   read -r name limit extra <<< "$case"

@@ -31,7 +31,7 @@ static long peak_rss_kb() {
 }
 
 int main(int argc, char** argv) {
-  rd::default_passive_openmp_wait(argv);
+  rd::default_process_environment(argv);
   if (argc < 4) {
     std::cerr << "usage: bench_dem PACKDIR hertz|bonded|bonded_intact NSTEPS [REPLICATE] [THREADS] [PARALLEL_MIN_ITEMS]\n";
     return 2;

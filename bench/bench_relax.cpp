@@ -23,7 +23,7 @@
 using namespace rd::dem;
 
 int main(int argc, char** argv) {
-  rd::default_passive_openmp_wait(argv);
+  rd::default_process_environment(argv);
   SampleSpec spec;  // the seed paper's sample at the struct defaults
   spec.shape = SampleShape::cylinder;
   if (argc >= 5) {

@@ -16,7 +16,7 @@ command -v lmp > /dev/null || { echo "bench: LAMMPS (lmp) missing: scripts/insta
 commit=$(git -C "$root" rev-parse --short=12 HEAD); day=$(date -u +%Y-%m-%d)
 out=$here/results; mkdir -p "$out"; tmp=$(mktemp -d)
 steps=${STEPS:-5000}
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}  # explicit: the programs would re-exec themselves to set it
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}  # explicit (the programs would set it themselves: common/process.hpp)
 json=$tmp/runs.jsonl; : > "$json"
 
 rd() { # label mode steps replicate threads

@@ -77,7 +77,7 @@ double parse_time_limit(const std::string& text) {
 }
 
 int main(int argc, char** argv) {
-  rd::default_passive_openmp_wait(argv);
+  rd::default_process_environment(argv);
   CLI::App app{"reactdem: CO2-driven chemo-mechanical alteration of cemented sandstone (bonded-particle DEM)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("reactdem ") + REACTDEM_VERSION);

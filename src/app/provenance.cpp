@@ -1,5 +1,7 @@
 #include "app/provenance.hpp"
 
+#include <cstdlib>
+
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
 #include <fmt/format.h>
@@ -52,6 +54,13 @@ nlohmann::json provenance(int threads, const std::vector<std::string>& command_l
       {"date_utc", date},
       {"dirty_tree", std::string(REACTDEM_GIT_COMMIT).ends_with("-dirty")},
   };
+  // The process settings that change speed but no number (common/process.hpp), null when unset.
+  nlohmann::json env = nlohmann::json::object();
+  for (const char* name : {"OMP_WAIT_POLICY", "GLIBC_TUNABLES"}) {
+    const char* v = std::getenv(name);
+    env[name] = v ? nlohmann::json(v) : nlohmann::json(nullptr);
+  }
+  p["environment"] = env;
   if (!command_line.empty()) p["command_line"] = command_line;
   if (!scenario_text.empty()) p["scenario_sha256"] = sha256_hex(scenario_text);
   return p;

@@ -32,13 +32,14 @@ void install_stop_handlers() {
 
 int stop_signal() { return g_stop_signal; }
 
-void default_passive_openmp_wait(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+void default_process_environment(char** argv) {
   // Under valgrind /proc/self/exe is the tool, not the program (its preload library is in
-  // LD_PRELOAD): leave the policy alone there.
+  // LD_PRELOAD): leave the environment alone there.
   if (const char* pre = std::getenv("LD_PRELOAD"); pre != nullptr && std::strstr(pre, "vgpreload") != nullptr) return;
-  if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
-  execv("/proc/self/exe", argv);  // returns only on failure: go on as we are
+  bool changed = false;
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr) changed |= setenv("OMP_WAIT_POLICY", "passive", 0) == 0;
+  if (std::getenv("GLIBC_TUNABLES") == nullptr) changed |= setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0) == 0;
+  if (changed) execv("/proc/self/exe", argv);  // returns only on failure: go on as we are
 }
 
 }  // namespace rd

@@ -3,13 +3,20 @@
 
 namespace rd {
 
-/// OpenMP's wait policy is read once, when the runtime loads (before main), so it cannot be set
-/// from inside the program. With OMP_WAIT_POLICY unset this sets it to "passive" and re-executes
-/// the program (/proc/self/exe, same arguments): idle threads then sleep instead of spinning, which
-/// on a shared or loaded machine is the difference between 0.5 and 5.5 M particle-steps/s on two
-/// threads (issue 11, measured). A user's own OMP_WAIT_POLICY is kept. Returns normally when
-/// nothing needs doing or when the re-execution fails (the run then goes on with the default).
-void default_passive_openmp_wait(char** argv);
+/// The process environment reactdem runs best in, set before main's work by re-executing the
+/// program once (/proc/self/exe, same arguments), because both settings are read only when the
+/// process starts:
+/// - OMP_WAIT_POLICY=passive: idle OpenMP threads sleep instead of spinning, which on a shared or
+///   loaded machine is the difference between 0.5 and 5.5 M particle-steps/s on two threads
+///   (issue 11, measured);
+/// - GLIBC_TUNABLES=glibc.malloc.hugetlb=1: glibc's malloc asks for transparent huge pages
+///   (madvise) for the heap and its large blocks. The pore network's build and flow solve touch
+///   ~90 MB of fresh memory once; with 2 MB pages they ran in 0.47-0.59 s instead of 0.70-0.72 s
+///   (8000 grains, one thread, 2026-12-24: bench/results/pore_*). No number changes: only
+///   where the memory lies. Ignored where the kernel has THP off or glibc is older than 2.35.
+/// A variable the user has set is kept as it is. Returns normally when nothing needs doing or
+/// when the re-execution fails (the run then goes on as it is).
+void default_process_environment(char** argv);
 
 /// Installs handlers for SIGINT and SIGTERM that only record the signal: a long run checks
 /// stop_signal() between two chunks of work, writes its checkpoint and ends (exit 5). A second

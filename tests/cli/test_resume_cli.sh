@@ -15,11 +15,21 @@ scenario="$src/inputs/examples/triaxial_small.yaml"
 # Two of the example's three tests and no plots: about 5 s uninterrupted on one core.
 args=(--set 'test.confining_stresses=[0.5 MPa, 5 MPa]' --set output.plot=false --set output.checkpoint_interval=0.2s)
 compare() { $py "$src/tests/cli/compare_runs.py" "$out/ref" "$1" || fail "$1 differs from the uninterrupted run"; }
+# The stop counts below must not depend on the machine's speed (CI once ran a 10 s alteration in
+# under 2 s, so a fixed 1 s limit stopped it once). Each case's --time-limit is therefore the
+# smaller of its nominal value and a fraction of what its uninterrupted reference run took here:
+# limit_for NOMINAL_S REF_S DIVISOR.
+now() { date +%s.%N; }
+limit_for() { awk -v a="$1" -v r="$2" -v d="$3" 'BEGIN { l = r / d; if (l > a) l = a; if (l < 0.01) l = 0.01; printf "%.3fs", l }'; }
 
-"$exe" run "$scenario" --out "$out/ref" -j 2 -q "${args[@]}" || fail "reference run"
+t0=$(now)
+env -u GLIBC_TUNABLES "$exe" run "$scenario" --out "$out/ref" -j 2 -q "${args[@]}" || fail "reference run"
+ref_s=$(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')
 [ -e "$out/ref/checkpoint.bin" ] && fail "a completed run left its checkpoint"
 grep -q '"scenario_sha256": "'"$(sha256sum "$scenario" | cut -d' ' -f1)"'"' "$out/ref/summary.json" || fail "scenario hash"
 grep -q '"command_line"' "$out/ref/summary.json" && grep -q '"dirty_tree"' "$out/ref/summary.json" || fail "provenance"
+# The program sets its own process environment when the user has not (common/process.hpp).
+grep -q '"GLIBC_TUNABLES": "glibc.malloc.hugetlb=1"' "$out/ref/summary.json" || fail "provenance: environment"
 # One XDMF time series per specimen, with the walls (issue 12); ParaView opens them when installed.
 for sp in triaxial_0.50MPa triaxial_5.00MPa; do
   for f in "$sp.xdmf" "${sp}_particles.xdmf" "${sp}_bonds.xdmf" "${sp}_walls.xdmf"; do [ -s "$out/ref/$f" ] || fail "missing $f"; done
@@ -34,19 +44,21 @@ else
   echo "skipped: the ParaView check of the series XDMF (no pvpython/pvbatch or xvfb-run; scripts/install-deps.sh --peers installs them)"
 fi
 
-# 1. --time-limit: stop, resume, stop again ... on 1 and 2 threads in turn.
-"$exe" run "$scenario" --out "$out/limit" -j 1 -q --time-limit 0.5s "${args[@]}"
+# 1. --time-limit: stop, resume, stop again ... on 1 and 2 threads in turn. The reference ran on
+# 2 threads, these stops alternate 1 and 2: a tenth of its time gives about ten stops.
+lim=$(limit_for 0.5 "$ref_s" 10)
+"$exe" run "$scenario" --out "$out/limit" -j 1 -q --time-limit "$lim" "${args[@]}"
 rc=$?; [ $rc = 5 ] || fail "--time-limit exit status $rc (expected 5)"
 [ -s "$out/limit/checkpoint.bin" ] || fail "no checkpoint after --time-limit"
 stops=1
-for i in $(seq 1 40); do
-  "$exe" run --resume "$out/limit" -j $((1 + i % 2)) -q --time-limit 0.5s 2> "$out/limit.err"; rc=$?
+for i in $(seq 1 60); do
+  "$exe" run --resume "$out/limit" -j $((1 + i % 2)) -q --time-limit "$lim" 2> "$out/limit.err"; rc=$?
   [ $rc = 0 ] && break
   [ $rc = 5 ] || { cat "$out/limit.err"; fail "resume $i exit status $rc"; }
   grep -q "continue with 'reactdem run --resume" "$out/limit.err" || fail "the stop message says how to continue"
   stops=$((stops + 1))
 done
-[ $rc = 0 ] || fail "the run did not finish in 40 resumes"
+[ $rc = 0 ] || fail "the run did not finish in 60 resumes"
 [ $stops -ge 3 ] || fail "only $stops stops: the test did not interrupt the loading"
 # The sample build (about 2 s) is checkpointed and resumed too: the first stops fall in it.
 grep -q "checkpoint: sample build" "$out/limit/run.log" && grep -q "resumed from .*: the sample build" "$out/limit/run.log" \
@@ -95,7 +107,9 @@ for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedomet
   [ "$name" != "$ex" ] && { tag=${name#*:}; name="${ex}_$tag"; }
   set_args=(--set output.plot=false)
   for s in $extra; do set_args+=(--set "$s"); done
+  t0=$(now)
   "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${name}_ref" -q "${set_args[@]}" || fail "$name reference"
+  limit=$(limit_for "${limit%s}" "$(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')" 6)
   "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${name}_cut" -q "${set_args[@]}" --time-limit $limit
   rc=$?; [ $rc = 5 ] || fail "$name --time-limit: exit $rc"
   n=1
@@ -121,13 +135,15 @@ done
 
 # 3c. `reactdem sample` checkpoints its build too: stopped by --time-limit, resumed on 1 and 2
 # threads, its sample.h5 equals the uninterrupted build's in every dataset (provenance aside).
+t0=$(now)
 "$exe" sample "$scenario" --out "$out/sample_ref" -q || fail "sample reference"
-"$exe" sample "$scenario" --out "$out/sample_cut" -q --time-limit 0.5s; rc=$?
+slim=$(limit_for 0.5 "$(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')" 4)
+"$exe" sample "$scenario" --out "$out/sample_cut" -q --time-limit "$slim"; rc=$?
 [ $rc = 5 ] || fail "sample --time-limit: exit $rc"
 "$exe" sample "$scenario" --out "$out/sample_cut" -q 2> "$out/sample_busy.err"; rc=$?
 [ $rc = 2 ] && grep -q "reactdem sample --resume" "$out/sample_busy.err" || { cat "$out/sample_busy.err"; fail "interrupted sample folder: status $rc"; }
 for i in $(seq 1 30); do
-  "$exe" sample --resume "$out/sample_cut" -q -j $((1 + i % 2)) --time-limit 0.5s 2> /dev/null; rc=$?
+  "$exe" sample --resume "$out/sample_cut" -q -j $((1 + i % 2)) --time-limit "$slim" 2> /dev/null; rc=$?
   [ $rc = 0 ] && break
   [ $rc = 5 ] || fail "sample resume $i: exit $rc"
 done

@@ -73,7 +73,8 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
   const double sk = s.skin();
   const ParticleStore& p = s.p;
   PairState& ps = s.pairs;
-  build_neighbor_list(p.x, p.radius, p.id, sk, s.params.max_cells_per_particle, ps.nl);
+  build_neighbor_list(p.x, p.radius, p.id, sk, s.params.max_cells_per_particle, ps.nl,
+                      static_cast<std::int64_t>(p.size()) > s.params.parallel_min_items);
   const auto ne = static_cast<Eigen::Index>(ps.nl.entries());
   ps.us.setZero(3, ne);
   ps.ur.setZero(3, ne);

@@ -1,6 +1,7 @@
 #include "dem/neighbor.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,7 @@ namespace rd::dem {
 
 void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radius,
                          const std::vector<std::int64_t>& id, double skin, double max_cells_per_particle,
-                         NeighborList& out) {
+                         NeighborList& out, bool parallel) {
   const auto n = static_cast<std::int32_t>(x.cols());
   out.offset.assign(static_cast<std::size_t>(n) + 1, 0);
   out.partner.clear();
@@ -51,37 +52,63 @@ void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radiu
   const std::vector<std::int32_t>& head = grid.offset;
   const std::vector<std::int32_t>& sorted = grid.item;
 
-  std::vector<std::pair<std::int64_t, std::int32_t>> cand;
-  out.partner.reserve(static_cast<std::size_t>(n) * 8);
-  for (std::int32_t i = 0; i < n; ++i) {
-    cand.clear();
-    const std::size_t ci = static_cast<std::size_t>(cell_of[static_cast<std::size_t>(i)]);
-    const int a = static_cast<int>(ci % nx), b = static_cast<int>((ci / nx) % ny), c = static_cast<int>(ci / (nx * ny));
-    const Eigen::Vector3d xi = x.col(i);
-    const double ri = radius[i];
-    const std::int64_t idi = id[static_cast<std::size_t>(i)];
-    for (int dc = -1; dc <= 1; ++dc) {
-      const int cc = c + dc;
-      if (cc < 0 || cc >= nz) continue;
-      for (int db = -1; db <= 1; ++db) {
-        const int bb = b + db;
-        if (bb < 0 || bb >= ny) continue;
-        for (int da = -1; da <= 1; ++da) {
-          const int aa = a + da;
-          if (aa < 0 || aa >= nx) continue;
-          const std::size_t k = cidx(aa, bb, cc);
-          for (std::int32_t s = head[k]; s < head[k + 1]; ++s) {
-            const std::int32_t j = sorted[static_cast<std::size_t>(s)];
-            if (id[static_cast<std::size_t>(j)] <= idi) continue;
-            const double cut = ri + radius[j] + skin;
-            if ((x.col(j) - xi).squaredNorm() < cut * cut) cand.emplace_back(id[static_cast<std::size_t>(j)], j);
+  // The owners in contiguous ranges, one per thread, each range's partners in its own buffer; the
+  // buffers are joined in range order. The list is the same for any thread count: each owner's
+  // partners depend on the positions only, and the ranges keep the owners in slot order.
+  std::vector<std::vector<std::int32_t>> part;
+  std::vector<std::int32_t> range_start;
+#pragma omp parallel if (parallel)
+  {
+#pragma omp single
+    {
+      const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+      part.resize(nt);
+      range_start.resize(nt + 1);
+      for (std::size_t t = 0; t <= nt; ++t)
+        range_start[t] = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * static_cast<std::int64_t>(t) / static_cast<std::int64_t>(nt));
+    }  // the single's barrier: every thread sees part and range_start
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<std::int32_t>& mine = part[me];
+    mine.reserve(static_cast<std::size_t>(range_start[me + 1] - range_start[me]) * 8);
+    std::vector<std::pair<std::int64_t, std::int32_t>> cand;
+    for (std::int32_t i = range_start[me]; i < range_start[me + 1]; ++i) {
+      cand.clear();
+      const std::size_t ci = static_cast<std::size_t>(cell_of[static_cast<std::size_t>(i)]);
+      const int a = static_cast<int>(ci % nx), b = static_cast<int>((ci / nx) % ny), c = static_cast<int>(ci / (nx * ny));
+      const Eigen::Vector3d xi = x.col(i);
+      const double ri = radius[i];
+      const std::int64_t idi = id[static_cast<std::size_t>(i)];
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int cc = c + dc;
+        if (cc < 0 || cc >= nz) continue;
+        for (int db = -1; db <= 1; ++db) {
+          const int bb = b + db;
+          if (bb < 0 || bb >= ny) continue;
+          for (int da = -1; da <= 1; ++da) {
+            const int aa = a + da;
+            if (aa < 0 || aa >= nx) continue;
+            const std::size_t k = cidx(aa, bb, cc);
+            for (std::int32_t s = head[k]; s < head[k + 1]; ++s) {
+              const std::int32_t j = sorted[static_cast<std::size_t>(s)];
+              if (id[static_cast<std::size_t>(j)] <= idi) continue;
+              const double cut = ri + radius[j] + skin;
+              if ((x.col(j) - xi).squaredNorm() < cut * cut) cand.emplace_back(id[static_cast<std::size_t>(j)], j);
+            }
           }
         }
       }
+      std::sort(cand.begin(), cand.end());
+      for (const auto& pr : cand) mine.push_back(pr.second);
+      out.offset[static_cast<std::size_t>(i) + 1] = static_cast<std::int32_t>(mine.size());  // within the range
     }
-    std::sort(cand.begin(), cand.end());
-    for (const auto& p : cand) out.partner.push_back(p.second);
-    out.offset[static_cast<std::size_t>(i) + 1] = static_cast<std::int32_t>(out.partner.size());
+  }
+  std::size_t total = 0;
+  for (const auto& v : part) total += v.size();
+  out.partner.reserve(total);
+  for (std::size_t t = 0; t < part.size(); ++t) {
+    const auto base = static_cast<std::int32_t>(out.partner.size());
+    for (std::int32_t i = range_start[t]; i < range_start[t + 1]; ++i) out.offset[static_cast<std::size_t>(i) + 1] += base;
+    out.partner.insert(out.partner.end(), part[t].begin(), part[t].end());
   }
 
   // Reverse CSR: for each particle, the entries where it is the partner, in entry order.

@@ -21,9 +21,11 @@ struct NeighborList {
 
 /// Builds the half list. `max_cells` bounds the grid (the cell size grows if the packing's box
 /// would need more cells); throws ModelError naming dem.neighbor.max_cells_per_particle if the
-/// particles are spread so thinly that no grid within the bound is possible.
+/// particles are spread so thinly that no grid within the bound is possible. `parallel`: search
+/// on the OpenMP team (the list is the same as on one thread; a serial search was 21 % of a
+/// 7,900-grain sample build on 2 threads, perf 2026-12-24).
 void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radius,
                          const std::vector<std::int64_t>& id, double skin, double max_cells_per_particle,
-                         NeighborList& out);
+                         NeighborList& out, bool parallel = false);
 
 }  // namespace rd::dem

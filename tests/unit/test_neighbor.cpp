@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <random>
 #include <set>
@@ -45,6 +46,36 @@ TEST(NeighborList, MatchesBruteForceAndIsOrderedById) {
       ++rev;
     }
   EXPECT_EQ(rev, nl.entries());
+}
+
+// The search on the team gives the same list as on one thread, on any thread count (3 threads:
+// ranges of unequal length, one thread with more owners than another).
+TEST(NeighborList, TheParallelSearchGivesTheSerialList) {
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(0.0, 1e-3), ur(20e-6, 50e-6);
+  const int n = 2000;
+  Eigen::Matrix3Xd x(3, n);
+  Eigen::VectorXd r(n);
+  std::vector<std::int64_t> id(n);
+  for (int i = 0; i < n; ++i) {
+    x.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    r[i] = ur(rng);
+    id[static_cast<std::size_t>(i)] = (i * 7919) % n;
+  }
+  NeighborList serial;
+  build_neighbor_list(x, r, id, 5e-6, 8.0, serial, false);
+  ASSERT_GT(serial.entries(), static_cast<std::size_t>(n));  // a dense enough packing to test anything
+  const int saved = omp_get_max_threads();
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    NeighborList par;
+    build_neighbor_list(x, r, id, 5e-6, 8.0, par, true);
+    EXPECT_EQ(par.offset, serial.offset) << threads << " threads";
+    EXPECT_EQ(par.partner, serial.partner) << threads << " threads";
+    EXPECT_EQ(par.rev_offset, serial.rev_offset) << threads << " threads";
+    EXPECT_EQ(par.rev_entry, serial.rev_entry) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
 }
 
 TEST(NeighborList, SpreadOutParticlesStillBuildWithinTheCellBudget) {

@@ -18,16 +18,13 @@ include(cmake/Warnings.cmake)
 include(cmake/Dependencies.cmake)
 include(cmake/Modules.cmake)
 
-# Provenance baked into the binary (git commit, compiler); the run writes it into every output.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE REACTDEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE _dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT REACTDEM_GIT_COMMIT)
-  set(REACTDEM_GIT_COMMIT "unknown")
-elseif(_dirty)
-  set(REACTDEM_GIT_COMMIT "${REACTDEM_GIT_COMMIT}-dirty")
-endif()
+# Provenance baked into the binary: the git commit, stamped at every build (cmake/GitStamp.cmake
+# writes generated/git_commit.hpp, rewritten only when it changes; src/app/provenance.cpp reads it).
+set(REACTDEM_GIT_STAMP ${CMAKE_BINARY_DIR}/generated/git_commit.hpp)
+add_custom_target(reactdem_git_stamp ALL
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${REACTDEM_GIT_STAMP} -P ${CMAKE_SOURCE_DIR}/cmake/GitStamp.cmake
+                  BYPRODUCTS ${REACTDEM_GIT_STAMP}
+                  COMMENT "git commit stamp")
 
 add_subdirectory(src/common)
 add_subdirectory(src/io)

@@ -22,8 +22,9 @@ add_library(reactdem_app_lib
 reactdem_module_includes(reactdem_app_lib app)
 target_link_libraries(reactdem_app_lib PUBLIC reactdem_analysis reactdem_coupler reactdem_dem reactdem_pore reactdem_chem reactdem_io reactdem_common CLI11::CLI11 nlohmann_json::nlohmann_json NLopt::nlopt
   OpenSSL::Crypto)
+add_dependencies(reactdem_app_lib reactdem_git_stamp)
+target_include_directories(reactdem_app_lib PRIVATE ${CMAKE_BINARY_DIR}/generated)  # git_commit.hpp only
 target_compile_definitions(reactdem_app_lib PRIVATE
-  REACTDEM_GIT_COMMIT="${REACTDEM_GIT_COMMIT}"
   REACTDEM_VERSION="${PROJECT_VERSION}"
   REACTDEM_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   REACTDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,9 +14,7 @@
 
 #include "io/hdf5_file.hpp"
 
-#ifndef REACTDEM_GIT_COMMIT
-#define REACTDEM_GIT_COMMIT "unknown"
-#endif
+#include "git_commit.hpp"  // REACTDEM_GIT_COMMIT, stamped at build time (cmake/GitStamp.cmake)
 
 namespace rd::app {
 

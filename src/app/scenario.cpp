@@ -357,6 +357,7 @@ nlohmann::json make_sample(const RunOptions& opt) {
                               {"grains_by_mineral", by_grain},
                               {"bonds_by_cement", by_cement},
                               {"build_steps", smp.build.steps},
+                              {"build_neighbor_rebuilds", smp.build.neighbor_rebuilds},
                               {"build_consolidated", smp.build.consolidated},
                               {"build_unconverged_relaxes", smp.build.unconverged_relaxes}}},
                             {"provenance", prov},

@@ -90,9 +90,11 @@ void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radiu
             const std::size_t k = cidx(aa, bb, cc);
             for (std::int32_t s = head[k]; s < head[k + 1]; ++s) {
               const std::int32_t j = sorted[static_cast<std::size_t>(s)];
-              if (id[static_cast<std::size_t>(j)] <= idi) continue;
+              const std::int64_t idj = id[static_cast<std::size_t>(j)];
               const double cut = ri + radius[j] + skin;
-              if ((x.col(j) - xi).squaredNorm() < cut * cut) cand.emplace_back(id[static_cast<std::size_t>(j)], j);
+              // One branch on both tests, taken by about 1 candidate in 10: the id test alone was a
+              // coin toss for the branch predictor (half the candidates have the larger id).
+              if ((idj > idi) & ((x.col(j) - xi).squaredNorm() < cut * cut)) cand.emplace_back(idj, j);
             }
           }
         }

@@ -268,6 +268,7 @@ void SampleBuilder::step_phase(DemEngine& engine, const BuildProgress& progress)
         for (std::size_t k = 0; k < count; ++k) engine.set_mineral(order[k], spec_.pore_filling_mineral);
       }
       rep_.particles = engine.particles().size();
+      rep_.neighbor_rebuilds = engine.neighbor_rebuilds();
       phase_ = Phase::done;
       return;
     case Phase::done:
@@ -330,6 +331,7 @@ template <class A, class B> void io_build(A& a, B& b) {
   a.io("build.report.porosity_packed", b.rep_.porosity_packed);
   a.io("build.report.porosity_consolidated", b.rep_.porosity_consolidated);
   a.io("build.report.steps", b.rep_.steps);
+  a.io("build.report.neighbor_rebuilds", b.rep_.neighbor_rebuilds);
   a.io("build.report.unconverged_relaxes", b.rep_.unconverged_relaxes);
   a.io("build.report.consolidated", b.rep_.consolidated);
   if constexpr (A::reading)

@@ -48,6 +48,7 @@ struct BuildReport {
   double porosity_packed = 0.0;       ///< after radius expansion (-)
   double porosity_consolidated = 0.0; ///< after seating (-)
   long steps = 0;
+  long neighbor_rebuilds = 0;  ///< neighbour-list rebuilds over the whole build (the engine's count)
   /// Relaxations (the four expansion stages and the seating's last) that ended at their step cap
   /// above the tolerance (the seating's bracketing probes are capped by design), and
   /// whether the servo consolidation reached the seating stress before its cap (10 x

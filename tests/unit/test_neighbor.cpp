@@ -8,18 +8,30 @@
 
 using namespace rd::dem;
 
-TEST(NeighborList, MatchesBruteForceAndIsOrderedById) {
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> u(0.0, 1e-3), ur(20e-6, 50e-6);
-  const int n = 600;
-  Eigen::Matrix3Xd x(3, n);
-  Eigen::VectorXd r(n);
-  std::vector<std::int64_t> id(n);
-  for (int i = 0; i < n; ++i) {
-    x.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
-    r[i] = ur(rng);
-    id[static_cast<std::size_t>(i)] = (i * 7919) % n;  // ids are not slot order
+namespace {
+/// n spheres at random in a 1 mm cube, radii 20-50 um, ids not in slot order.
+struct RandomPacking {
+  Eigen::Matrix3Xd x;
+  Eigen::VectorXd r;
+  std::vector<std::int64_t> id;
+  RandomPacking(int n, unsigned seed) : x(3, n), r(n), id(static_cast<std::size_t>(n)) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1e-3), ur(20e-6, 50e-6);
+    for (int i = 0; i < n; ++i) {
+      x.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      r[i] = ur(rng);
+      id[static_cast<std::size_t>(i)] = (i * 7919) % n;
+    }
   }
+};
+}  // namespace
+
+TEST(NeighborList, MatchesBruteForceAndIsOrderedById) {
+  const int n = 600;
+  const RandomPacking pk(n, 1);
+  const Eigen::Matrix3Xd& x = pk.x;
+  const Eigen::VectorXd& r = pk.r;
+  const std::vector<std::int64_t>& id = pk.id;
   const double skin = 5e-6;
   NeighborList nl;
   build_neighbor_list(x, r, id, skin, 8.0, nl);
@@ -51,25 +63,16 @@ TEST(NeighborList, MatchesBruteForceAndIsOrderedById) {
 // The search on the team gives the same list as on one thread, on any thread count (3 threads:
 // ranges of unequal length, one thread with more owners than another).
 TEST(NeighborList, TheParallelSearchGivesTheSerialList) {
-  std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> u(0.0, 1e-3), ur(20e-6, 50e-6);
   const int n = 2000;
-  Eigen::Matrix3Xd x(3, n);
-  Eigen::VectorXd r(n);
-  std::vector<std::int64_t> id(n);
-  for (int i = 0; i < n; ++i) {
-    x.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
-    r[i] = ur(rng);
-    id[static_cast<std::size_t>(i)] = (i * 7919) % n;
-  }
+  const RandomPacking pk(n, 2);
   NeighborList serial;
-  build_neighbor_list(x, r, id, 5e-6, 8.0, serial, false);
+  build_neighbor_list(pk.x, pk.r, pk.id, 5e-6, 8.0, serial, false);
   ASSERT_GT(serial.entries(), static_cast<std::size_t>(n));  // a dense enough packing to test anything
   const int saved = omp_get_max_threads();
   for (int threads : {2, 3}) {
     omp_set_num_threads(threads);
     NeighborList par;
-    build_neighbor_list(x, r, id, 5e-6, 8.0, par, true);
+    build_neighbor_list(pk.x, pk.r, pk.id, 5e-6, 8.0, par, true);
     EXPECT_EQ(par.offset, serial.offset) << threads << " threads";
     EXPECT_EQ(par.partner, serial.partner) << threads << " threads";
     EXPECT_EQ(par.rev_offset, serial.rev_offset) << threads << " threads";

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <functional>
 #include <cmath>
+#include <memory>
 
 #include "common/error.hpp"
 #include "common/text.hpp"
@@ -140,11 +141,35 @@ struct Workspace {
         Fn(sc.Fn), dx(sc.dx), xn(sc.xn), x(sc.x), pz_new(sc.pz_new), lu(sc.lu), pz_lng(k.pz_lng), pz_ln_aw(k.pz_ln_aw) {}
 };
 
+// The scratch of the solves running on this thread, reused from one solve to the next so that a
+// solve allocates nothing once the sizes are set (the allocations were ~8 % of a reactive flow's
+// time: perf, 2026-12-24). A lease takes the next free one (solves may nest: a start may speciate)
+// and gives it back when the solve ends. Scratch holds nothing from one solve that the next reads:
+// every field is written before it is read (as with a fresh one), so results are the same bits.
+// Per thread, not per state: a network keeps one state per pore, and the scratch would double it.
+struct ScratchPool {
+  std::vector<std::unique_ptr<Scratch>> items;
+  std::size_t used = 0;
+};
+thread_local ScratchPool t_scratch_pool;  // a cache of buffers, no state: see above
+struct ScratchLease {
+  Scratch* s;
+  ScratchLease() {
+    ScratchPool& p = t_scratch_pool;
+    if (p.used == p.items.size()) p.items.push_back(std::make_unique<Scratch>());
+    s = p.items[p.used++].get();
+  }
+  ~ScratchLease() { --t_scratch_pool.used; }
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+};
+
 struct Newton {
   const ChemicalSystem& sys;
   const SpeciationInput& in;
   AqueousState& st;
-  Scratch scratch;
+  ScratchLease lease;
+  Scratch& scratch = *lease.s;
   Workspace w;
   int nb, ns, nc, n;
   int iI, iAw, iW, iXi;

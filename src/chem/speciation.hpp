@@ -56,9 +56,9 @@ struct SpeciationInput {
 /// sums of the last species evaluation (the predictor's total_change), and the Pitzer model's ln
 /// gamma per species and ln a_w held fixed during one Newton solve (they depend on every molality;
 /// the outer iteration recomputes them until they change by less than 1e-12, speciation.cpp).
-/// The solve's scratch (the species derivatives, A M, A M D, residuals, LU) is made per call and
-/// the balance matrix per system (ChemicalSystem::balance), so a state is small (issue 8: a
-/// network holds one per pore).
+/// The solve's scratch (the species derivatives, A M, A M D, residuals, LU) is per thread, reused
+/// from solve to solve (speciation.cpp, ScratchLease), and the balance matrix per system
+/// (ChemicalSystem::balance), so a state is small (issue 8: a network holds one per pore).
 struct SpeciationWorkspace {
   Eigen::MatrixXd J;
   Eigen::VectorXd m, sums;

@@ -11,9 +11,10 @@ namespace rd {
 ///   (issue 11, measured);
 /// - GLIBC_TUNABLES=glibc.malloc.hugetlb=1: glibc's malloc asks for transparent huge pages
 ///   (madvise) for the heap and its large blocks. The pore network's build and flow solve touch
-///   ~90 MB of fresh memory once; with 2 MB pages they ran in 0.47-0.59 s instead of 0.70-0.72 s
-///   (8000 grains, one thread, 2026-12-24: bench/results/pore_*). No number changes: only
-///   where the memory lies. Ignored where the kernel has THP off or glibc is older than 2.35.
+///   ~90 MB of fresh memory once; with 2 MB pages they ran in 0.51-0.60 s instead of 0.69-0.73 s
+///   (8000 grains, one thread, interleaved runs, 2026-12-24; bench/results/
+///   pore_2026-12-24_be009fd11911.md). No number changes: only where the memory lies. Ignored
+///   where the kernel has THP off or glibc is older than 2.35.
 /// A variable the user has set is kept as it is. Returns normally when nothing needs doing or
 /// when the re-execution fails (the run then goes on as it is).
 void default_process_environment(char** argv);

@@ -31,11 +31,12 @@ kinetics:                    # the rate law; amounts and areas come from the net
       area: 1 m2
       rate: {model: transition_state, preset: palandri_kharaka_calcite, pco2: fugacity_atm}
 solver:
-  # 1e-6: from a saved sample, 5 pore volumes (lie) take 163.6 s instead of 247.7 s at 1e-8 on 2 cores
-  # (AMD EPYC, 2026-12-18), 93 instead of 165 CVODE steps per pore-step; the dissolved calcite moves by
-  # 3.9e-8 of itself and the effluent Ca by 2e-8, far below the split's first-order error (3.7 %
-  # between lie and source at these half-pore-volume steps, docs/pore_network.md).
-  rtol: 1e-6
+  # 1e-5: from a saved sample, 5 pore volumes (split source) take 32.9 s of transport instead of
+  # 42.6 s at 1e-6 on 2 cores (AMD EPYC, 2026-12-24); the dissolved calcite moves by 2.0e-7 of
+  # itself, the effluent Ca by at most 1.7e-6 and the pH by 1.6e-7 over the history. (1e-6 against
+  # 1e-8, 2026-12-18: 3.9e-8 and 2e-8.) All far below the split's first-order error (3.7 % between
+  # lie and source at these half-pore-volume steps, docs/pore_network.md).
+  rtol: 1e-5
   atol: 1e-20                # per 1 kg of brine; scaled to each pore's water
 network:
   kind: sample

@@ -1,4 +1,6 @@
 #include "chem/transport.hpp"
+
+#include <exception>
 #include "common/constants.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -60,7 +62,22 @@ ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(probl
   for (std::size_t c = 0; c < g.a.size(); ++c)
     if (g.a[c] < 0 || g.b[c] < 0 || static_cast<std::size_t>(g.a[c]) >= nc || static_cast<std::size_t>(g.b[c]) >= nc)
       throw ModelError(fmt::format("reactive transport: connection {} joins cells outside 0..{}", c, nc - 1));
-  for (const auto& cp : p_.cells) cells_.push_back(std::make_unique<KineticCell>(cp));
+  // The cells are independent (each its own state, CVODE memory and SUNDIALS context): made on
+  // the team (48,606 of them took 1.4 s on one thread for the paper sample). An error is the
+  // first cell's in cell order, whatever the thread count.
+  cells_.resize(nc);
+  std::vector<std::exception_ptr> failed(nc);
+  const auto ncl = static_cast<long>(nc);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long i = 0; i < ncl; ++i) {
+    try {
+      cells_[static_cast<std::size_t>(i)] = std::make_unique<KineticCell>(p_.cells[static_cast<std::size_t>(i)]);
+    } catch (...) {
+      failed[static_cast<std::size_t>(i)] = std::current_exception();
+    }
+  }
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
   reacted_.assign(nc, Eigen::VectorXd());
   for (std::size_t i = 0; i < nc; ++i) reacted_[i] = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p_.cells[i].reactions.size()));
   const int nb = p_.sys->n_basis();

@@ -1,7 +1,5 @@
 #include "app/provenance.hpp"
 
-#include <cstdlib>
-
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
 #include <fmt/format.h>
@@ -10,8 +8,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 
+#include "common/process.hpp"
 #include "io/hdf5_file.hpp"
 
 #include "git_commit.hpp"  // REACTDEM_GIT_COMMIT, stamped at build time (cmake/GitStamp.cmake)
@@ -54,9 +54,9 @@ nlohmann::json provenance(int threads, const std::vector<std::string>& command_l
   };
   // The process settings that change speed but no number (common/process.hpp), null when unset.
   nlohmann::json env = nlohmann::json::object();
-  for (const char* name : {"OMP_WAIT_POLICY", "GLIBC_TUNABLES"}) {
-    const char* v = std::getenv(name);
-    env[name] = v ? nlohmann::json(v) : nlohmann::json(nullptr);
+  for (const ProcessSetting& s : kProcessEnvironment) {
+    const char* v = std::getenv(s.name);
+    env[s.name] = v ? nlohmann::json(v) : nlohmann::json(nullptr);
   }
   p["environment"] = env;
   if (!command_line.empty()) p["command_line"] = command_line;

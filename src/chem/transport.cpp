@@ -1,6 +1,4 @@
 #include "chem/transport.hpp"
-
-#include <exception>
 #include "common/constants.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -9,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <string>
 
 #include "chem/brine.hpp"

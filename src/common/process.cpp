@@ -37,8 +37,8 @@ void default_process_environment(char** argv) {
   // LD_PRELOAD): leave the environment alone there.
   if (const char* pre = std::getenv("LD_PRELOAD"); pre != nullptr && std::strstr(pre, "vgpreload") != nullptr) return;
   bool changed = false;
-  if (std::getenv("OMP_WAIT_POLICY") == nullptr) changed |= setenv("OMP_WAIT_POLICY", "passive", 0) == 0;
-  if (std::getenv("GLIBC_TUNABLES") == nullptr) changed |= setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0) == 0;
+  for (const ProcessSetting& v : kProcessEnvironment)
+    if (std::getenv(v.name) == nullptr) changed |= setenv(v.name, v.value, 0) == 0;
   if (changed) execv("/proc/self/exe", argv);  // returns only on failure: go on as we are
 }
 

@@ -19,6 +19,15 @@ namespace rd {
 /// when the re-execution fails (the run then goes on as it is).
 void default_process_environment(char** argv);
 
+/// The variables default_process_environment sets, with the value it gives each one unset; the
+/// provenance of every output records them (app/provenance.cpp).
+struct ProcessSetting {
+  const char* name;
+  const char* value;
+};
+inline constexpr ProcessSetting kProcessEnvironment[] = {{"OMP_WAIT_POLICY", "passive"},
+                                                         {"GLIBC_TUNABLES", "glibc.malloc.hugetlb=1"}};
+
 /// Installs handlers for SIGINT and SIGTERM that only record the signal: a long run checks
 /// stop_signal() between two chunks of work, writes its checkpoint and ends (exit 5). A second
 /// signal of either kind ends the process at once (the default action), for a run that hangs.

@@ -20,11 +20,12 @@ compare() { $py "$src/tests/cli/compare_runs.py" "$out/ref" "$1" || fail "$1 dif
 # smaller of its nominal value and a fraction of what its uninterrupted reference run took here:
 # limit_for NOMINAL_S REF_S DIVISOR.
 now() { date +%s.%N; }
+since() { awk -v a="$1" -v b="$(now)" 'BEGIN { print b - a }'; }  # seconds since the time T0 of now
 limit_for() { awk -v a="$1" -v r="$2" -v d="$3" 'BEGIN { l = r / d; if (l > a) l = a; if (l < 0.01) l = 0.01; printf "%.3fs", l }'; }
 
 t0=$(now)
 env -u GLIBC_TUNABLES "$exe" run "$scenario" --out "$out/ref" -j 2 -q "${args[@]}" || fail "reference run"
-ref_s=$(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')
+ref_s=$(since "$t0")
 [ -e "$out/ref/checkpoint.bin" ] && fail "a completed run left its checkpoint"
 grep -q '"scenario_sha256": "'"$(sha256sum "$scenario" | cut -d' ' -f1)"'"' "$out/ref/summary.json" || fail "scenario hash"
 grep -q '"command_line"' "$out/ref/summary.json" && grep -q '"dirty_tree"' "$out/ref/summary.json" || fail "provenance"
@@ -109,7 +110,7 @@ for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedomet
   for s in $extra; do set_args+=(--set "$s"); done
   t0=$(now)
   "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${name}_ref" -q "${set_args[@]}" || fail "$name reference"
-  limit=$(limit_for "${limit%s}" "$(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')" 6)
+  limit=$(limit_for "${limit%s}" "$(since "$t0")" 6)
   "$exe" run "$src/inputs/examples/$ex.yaml" --out "$out/${name}_cut" -q "${set_args[@]}" --time-limit $limit
   rc=$?; [ $rc = 5 ] || fail "$name --time-limit: exit $rc"
   n=1
@@ -137,7 +138,7 @@ done
 # threads, its sample.h5 equals the uninterrupted build's in every dataset (provenance aside).
 t0=$(now)
 "$exe" sample "$scenario" --out "$out/sample_ref" -q || fail "sample reference"
-slim=$(limit_for 0.5 "$(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')" 4)
+slim=$(limit_for 0.5 "$(since "$t0")" 4)
 "$exe" sample "$scenario" --out "$out/sample_cut" -q --time-limit "$slim"; rc=$?
 [ $rc = 5 ] || fail "sample --time-limit: exit $rc"
 "$exe" sample "$scenario" --out "$out/sample_cut" -q 2> "$out/sample_busy.err"; rc=$?

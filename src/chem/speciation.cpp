@@ -121,10 +121,11 @@ namespace {
 // (D), A M D, the residuals, steps and unknowns, the LU of the Jacobian.
 struct Scratch {
   Eigen::MatrixXd D, AMD, A;  // A: the balance matrix when the system has none of this size
-  Eigen::VectorXd lg, dlg, F, Fn, dx, xn, x, pz_new;
+  Eigen::VectorXd lg, dlg, F, Fn, dx, xn, x, pz_new, species_x;
   SmallLU lu;
   std::vector<char> positive;
   std::vector<int> a_start, a_row, nu_start, nu_col;  // the sparsity of A and nu (ChemicalSystem's)
+  std::vector<ChemicalSystem::JacobianTerm> terms, terms_i;  // ChemicalSystem::jacobian_terms(_i)
 };
 
 // The solve's views of its scratch and of what the state keeps for the next warm start (J, m, sums,
@@ -180,7 +181,7 @@ struct Newton {
       : sys(s), in(i), st(a), w(scratch, a.work), nb(s.n_basis()), ns(static_cast<int>(s.species.size())),
         nc(static_cast<int>(i.constraints.size())), pitzer(s.activity == ActivityModel::kPitzer), A(s.balance),
         positive(s.log_form_rows), a_start(s.balance_nz_start), a_row(s.balance_nz_row), nu_start(s.nu_nz_start),
-        nu_col(s.nu_nz_col) {
+        nu_col(s.nu_nz_col), terms(s.jacobian_terms), terms_i(s.jacobian_terms_i) {
     iI = nb;
     iAw = nb + 1;
     iW = nb + 2;
@@ -189,7 +190,8 @@ struct Newton {
     if (sys.balance.rows() != nb + 3 || sys.balance.cols() != ns ||
         sys.log_form_rows.size() != static_cast<std::size_t>(nb) ||
         sys.balance_nz_start.size() != static_cast<std::size_t>(ns) + 1 ||
-        sys.nu_nz_start.size() != static_cast<std::size_t>(ns) + 1) {  // a system made without build_system
+        sys.nu_nz_start.size() != static_cast<std::size_t>(ns) + 1 ||
+        (ns > 0 && sys.jacobian_terms.empty())) {  // a system made without build_system
       ChemicalSystem copy = sys;
       build_balance(copy);
       scratch.A = std::move(copy.balance);
@@ -198,12 +200,16 @@ struct Newton {
       scratch.a_row = std::move(copy.balance_nz_row);
       scratch.nu_start = std::move(copy.nu_nz_start);
       scratch.nu_col = std::move(copy.nu_nz_col);
+      scratch.terms = std::move(copy.jacobian_terms);
+      scratch.terms_i = std::move(copy.jacobian_terms_i);
       A = scratch.A;
       positive = scratch.positive;
       a_start = scratch.a_start;
       a_row = scratch.a_row;
       nu_start = scratch.nu_start;
       nu_col = scratch.nu_col;
+      terms = scratch.terms;
+      terms_i = scratch.terms_i;
     }
     w.lg.resize(ns);
     w.dlg.resize(ns);
@@ -226,11 +232,20 @@ struct Newton {
   std::reference_wrapper<const Eigen::MatrixXd> A;
   std::reference_wrapper<const std::vector<char>> positive;
   std::reference_wrapper<const std::vector<int>> a_start, a_row, nu_start, nu_col;
+  std::reference_wrapper<const std::vector<ChemicalSystem::JacobianTerm>> terms, terms_i;
+
+  // The unknowns of the last species() call, whether it updated the phases' log K too, and whether
+  // m, lg and log K are still those of that call (update_pitzer changes the activities it used).
+  Eigen::VectorXd& species_x = scratch.species_x;
+  bool species_phases = false, species_current = false;
 
   // Species from the unknowns x = (ln m_b, I, ln a_w, W, xi): molalities m, d ln m/d(ln m_b, I, ln a_w).
   void species(const Eigen::VectorXd& x, bool all_phases = false) {
     const double I = x[iI];
-    update_log_k(sys, I, st.cond, all_phases || nc > 0);
+    species_x = x;
+    species_phases = all_phases || nc > 0;
+    species_current = true;
+    update_log_k(sys, I, st.cond, species_phases);
     const Eigen::VectorXd& lk = st.cond.log_k;
     const Eigen::VectorXd& dlk = st.cond.dlog_k;
     for (int i = 0; i < ns; ++i) activity_coefficient(sys, st.cond, i, I, w.lg[i], w.dlg[i]);
@@ -261,35 +276,21 @@ struct Newton {
   }
 
   // A M D = A diag(m) D, the derivative of the balance sums A m by (ln m_b, I, ln a_w), over the
-  // nonzeros of A's columns and D's rows only (the system's sparsity, ChemicalSystem::
-  // balance_nz_*, nu_nz_*): a species enters a few balances (charge, its components, I, a_w) and
+  // nonzeros of A's columns and D's rows only (ChemicalSystem::jacobian_terms, built from the
+  // system's sparsity): a species enters a few balances (charge, its components, I, a_w) and
   // depends on a few basis species (D's row: 1 at its own column for a basis species; nu's
   // nonzeros, then I and a_w for the others), where the dense product (Eigen's GEMM, 11 % of a
-  // column run with its packing) took (nb + 3)(nb + 2) per species.
+  // column run with its packing) took (nb + 3)(nb + 2) per species. A flat list, each entry's
+  // terms in species order and each term (a m) d, as the nested loops over species, D's columns
+  // and A's rows summed it: the same bits, at about half the cost of those loops.
   void assemble_amd() {
-    const Eigen::MatrixXd& a = A.get();
-    const std::vector<int> &ast = a_start.get(), &arow = a_row.get(), &nst = nu_start.get(), &ncol = nu_col.get();
     w.AMD.setZero();
-    for (int i = 0; i < ns; ++i) {
-      const double mi = w.m[i];
-      if (mi == 0.0) continue;
-      const int r0 = ast[static_cast<std::size_t>(i)], r1 = ast[static_cast<std::size_t>(i) + 1];
-      auto add = [&](int c) {
-        const double d = w.D(i, c);
-        if (d == 0.0) return;
-        for (int q = r0; q < r1; ++q) {
-          const int r = arow[static_cast<std::size_t>(q)];
-          w.AMD(r, c) += a(r, i) * mi * d;
-        }
-      };
-      if (i < nb) {
-        add(i);
-        continue;
-      }
-      for (int k = nst[static_cast<std::size_t>(i)]; k < nst[static_cast<std::size_t>(i) + 1]; ++k) add(ncol[static_cast<std::size_t>(k)]);
-      add(nb);
-      add(nb + 1);
-    }
+    double* out = w.AMD.data();
+    const double* m = w.m.data();
+    for (const auto& t : terms.get()) out[t.at] += t.a * m[t.species] * t.d;
+    const Eigen::Index ld = w.D.rows();
+    const double* dI = w.D.data() + static_cast<Eigen::Index>(nb) * ld;  // column nb of D: d ln m / dI
+    for (const auto& t : terms_i.get()) out[t.at] += t.a * m[t.species] * dI[t.species];
   }
 
   // Scaled residual F (and Jacobian w.J if `jac`).
@@ -564,7 +565,17 @@ struct Newton {
   }
 
   void to_state(const Eigen::VectorXd& x) {
-    species(x, true);
+    // The accepted Newton iterate is where the last residual was evaluated: its species are
+    // reused (the same function of the same x, so the same bits) and only the phases' log K, if
+    // that call left them out, are brought to x's ionic strength.
+    if (species_current && species_x.size() == x.size() && species_x == x) {
+      if (!species_phases) {
+        update_log_k(sys, x[iI], st.cond, true);
+        species_phases = true;
+      }
+    } else {
+      species(x, true);
+    }
     st.ln_m.resize(ns);
     for (int i = 0; i < ns; ++i) st.ln_m[i] = std::log(std::max(w.m[i], 1e-300));
     if (sys.electron >= 0) st.ln_m[sys.electron] = x[sys.electron];  // ln a(e-) = -pe ln 10
@@ -584,6 +595,7 @@ struct Newton {
     const double change = std::max((lng - w.pz_lng).lpNorm<Eigen::Infinity>(), std::abs(ln_aw - w.pz_ln_aw));
     w.pz_lng = lng;
     w.pz_ln_aw = ln_aw;
+    species_current = false;  // lg = log K terms + pz_lng / ln 10 has changed
     return change;
   }
 

@@ -583,6 +583,31 @@ void build_balance(ChemicalSystem& sys) {
       if (sys.nu(i, j) != 0.0) sys.nu_nz_col.push_back(j);
     sys.nu_nz_start.push_back(static_cast<int>(sys.nu_nz_col.size()));
   }
+  // The terms of A diag(m) D in the order the species' rows of D are visited (a species' own
+  // column for a basis species; nu's nonzero columns, then I and ln a_w for the others): each entry
+  // of the product then sums its terms in species order, whatever list a term sits in.
+  sys.jacobian_terms.clear();
+  sys.jacobian_terms_i.clear();
+  const int ld = nb + 3;
+  for (int i = 0; i < ns; ++i) {
+    auto add = [&](int c, double d, bool dynamic) {
+      if (!dynamic && d == 0.0) return;
+      for (int q = sys.balance_nz_start[static_cast<std::size_t>(i)]; q < sys.balance_nz_start[static_cast<std::size_t>(i) + 1]; ++q) {
+        const int r = sys.balance_nz_row[static_cast<std::size_t>(q)];
+        (dynamic ? sys.jacobian_terms_i : sys.jacobian_terms).push_back({r + c * ld, i, A(r, i), d});
+      }
+    };
+    if (i < nb) {
+      add(i, 1.0, false);
+      continue;
+    }
+    for (int k = sys.nu_nz_start[static_cast<std::size_t>(i)]; k < sys.nu_nz_start[static_cast<std::size_t>(i) + 1]; ++k) {
+      const int j = sys.nu_nz_col[static_cast<std::size_t>(k)];
+      add(j, sys.nu(i, j), false);
+    }
+    add(nb, 0.0, true);
+    add(nb + 1, sys.nu_w[i], false);
+  }
 }
 
 namespace {

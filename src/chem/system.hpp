@@ -100,6 +100,17 @@ struct ChemicalSystem {
   /// rows of its column of `balance` that are nonzero, and the basis columns j < n_basis with
   /// nu(i, j) != 0, ascending. The speciation's Jacobian runs over these only.
   std::vector<int> balance_nz_start, balance_nz_row, nu_nz_start, nu_nz_col;
+  /// The terms of A diag(m) D (the speciation's Jacobian of the balance sums; D = d ln m /
+  /// d(ln m_b, I, ln a_w)) as a flat list in species order, built by build_balance: each adds
+  /// balance(r, i) m_i d to entry `at` = r + c (n_basis + 3) of the column-major product. `d` is
+  /// D(i, c) where that is a constant of the system (1 for a basis species' own column, nu(i, j),
+  /// nu_w(i)); the terms of the I column (D(i, n_basis) = d ln m_i / dI, which depends on I) are
+  /// listed apart with d unused.
+  struct JacobianTerm {
+    int at, species;
+    double a, d;
+  };
+  std::vector<JacobianTerm> jacobian_terms, jacobian_terms_i;
   /// Redox: the valence of each basis species' element (Fe+2: 2, CO3-2: 4), NaN where the element
   /// has one valence only (Na+, Cl-) and for H+ and e-.
   std::vector<double> basis_valence;

@@ -31,12 +31,15 @@ kinetics:                    # the rate law; amounts and areas come from the net
       area: 1 m2
       rate: {model: transition_state, preset: palandri_kharaka_calcite, pco2: fugacity_atm}
 solver:
-  # 1e-5: from a saved sample, 5 pore volumes (split source) take 32.9 s of transport instead of
-  # 42.6 s at 1e-6 on 2 cores (AMD EPYC, 2026-12-24); the dissolved calcite moves by 2.0e-7 of
-  # itself, the effluent Ca by at most 1.7e-6 and the pH by 1.6e-7 over the history. (1e-6 against
-  # 1e-8, 2026-12-18: 3.9e-8 and 2e-8.) All far below the split's first-order error (3.7 % between
-  # lie and source at these half-pore-volume steps, docs/pore_network.md).
-  rtol: 1e-5
+  # 1e-4: from a saved sample, 5 pore volumes (split source) take 27.6 s of transport instead of
+  # 35.2 s at 1e-5 on 2 cores (AMD EPYC, 2026-12-24). Against rtol 1e-8 the dissolved calcite moves
+  # by 6.6e-7 of itself (1e-5: 2.1e-7), the effluent Ca by at most 1.3e-5 and the pH by 5.9e-6 over
+  # the history (1e-5: 1.7e-6, 7.4e-7), each bond's dissolved calcite by at most 1.2e-4 (1e-5:
+  # 1.3e-5; bonds above 1e-3 of the largest). Under split lie (this file's): dissolved calcite
+  # 4.9e-7, effluent Ca 6.6e-6, pH 3.0e-6, each bond 3.4e-4, at 58.5 CVODE steps per pore-step
+  # against 165 at 1e-8. All far below the split's first-order error (3.7 % between lie and source
+  # at these half-pore-volume steps, docs/pore_network.md).
+  rtol: 1e-4
   atol: 1e-20                # per 1 kg of brine; scaled to each pore's water
 network:
   kind: sample

@@ -15,6 +15,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace rd::chem {
@@ -26,7 +28,39 @@ class SmallLU {
     lu_ = a;
     const Eigen::Index n = lu_.rows();
     perm_.resize(static_cast<std::size_t>(n));
-    double* m = lu_.data();  // column-major, leading dimension n
+    dispatch(n, [&](auto size) { factor(lu_.data(), perm_.data(), size); });
+  }
+  /// x = A^-1 b with the last factorisation.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    Eigen::VectorXd x = b;
+    solve_in_place(x);
+    return x;
+  }
+  /// x <- A^-1 x.
+  void solve_in_place(Eigen::VectorXd& x) const {
+    dispatch(lu_.rows(), [&](auto size) { substitute(lu_.data(), perm_.data(), x.data(), size); });
+  }
+
+ private:
+  // The sizes the speciation meets (basis + 3 + constraints) get loops of a compile-time length,
+  // which the compiler unrolls; the others the same loops of a run-time length. Both execute the
+  // same operations in the same order, so they give the same bits.
+  template <class F> static void dispatch(Eigen::Index n, F&& f) {
+    switch (n) {
+#define RD_SMALL_LU_CASE(N) \
+  case N:                   \
+    f(std::integral_constant<Eigen::Index, N>{}); \
+    return;
+      RD_SMALL_LU_CASE(4) RD_SMALL_LU_CASE(5) RD_SMALL_LU_CASE(6) RD_SMALL_LU_CASE(7) RD_SMALL_LU_CASE(8)
+      RD_SMALL_LU_CASE(9) RD_SMALL_LU_CASE(10) RD_SMALL_LU_CASE(11) RD_SMALL_LU_CASE(12)
+#undef RD_SMALL_LU_CASE
+      default:
+        f(n);
+    }
+  }
+  // dgetf2 on the column-major n x n matrix m (leading dimension n); perm[k]: the row swapped with k.
+  template <class Size> static void factor(double* m, Eigen::Index* perm, Size size) {
+    const Eigen::Index n = size;
     for (Eigen::Index k = 0; k < n; ++k) {
       Eigen::Index p = k;
       double big = std::abs(m[k + k * n]);
@@ -37,7 +71,7 @@ class SmallLU {
           p = i;
         }
       }
-      perm_[static_cast<std::size_t>(k)] = p;
+      perm[k] = p;
       if (p != k)
         for (Eigen::Index j = 0; j < n; ++j) std::swap(m[k + j * n], m[p + j * n]);
       if (big == 0.0) continue;  // singular column: nothing to eliminate with
@@ -52,18 +86,10 @@ class SmallLU {
       }
     }
   }
-  /// x = A^-1 b with the last factorisation.
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
-    Eigen::VectorXd x = b;
-    solve_in_place(x);
-    return x;
-  }
-  /// x <- A^-1 x.
-  void solve_in_place(Eigen::VectorXd& x) const {
-    const Eigen::Index n = lu_.rows();
-    const double* m = lu_.data();
+  template <class Size> static void substitute(const double* m, const Eigen::Index* perm, double* x, Size size) {
+    const Eigen::Index n = size;
     for (Eigen::Index k = 0; k < n; ++k) {
-      const Eigen::Index p = perm_[static_cast<std::size_t>(k)];
+      const Eigen::Index p = perm[k];
       if (p != k) std::swap(x[k], x[p]);
     }
     for (Eigen::Index j = 0; j < n; ++j) {  // L y = P b (unit diagonal), column by column
@@ -79,7 +105,6 @@ class SmallLU {
     }
   }
 
- private:
   Eigen::MatrixXd lu_;
   std::vector<Eigen::Index> perm_;
 };

@@ -9,7 +9,8 @@
 #   CPU per cell-step beside PHREEQC's 2.8 ms (../shared/reference/README.md; PHREEQC is not a
 #   Debian package), the plateau's error and the largest effluent difference from the reference;
 # - with --sample-flow: inputs/transport/sample_flow.yaml (builds the 7,900-grain sample, 5 pore
-#   volumes of reactive flow) on 2 threads, with its time breakdown, in both splits (many minutes).
+#   volumes of reactive flow) on 2 threads, with its time breakdown, in both splits (source is the
+#   example's own, lie is set; about 2.5 minutes).
 # Peak memory from /usr/bin/time when present. Writes bench/results/pore_<date>_<commit>.md.
 # Usage: bench/run_pore_bench.sh [BUILD_DIR] [--sample-flow]
 set -euo pipefail
@@ -38,7 +39,7 @@ for k in 1 2 3; do
   "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_source_$k" --quiet --set transport.split=source
 done
 if [[ $SAMPLE_FLOW == 1 ]]; then
-  "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow" --quiet
+  "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow" --quiet --set transport.split=lie
   "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow_source" --quiet --set transport.split=source
 fi
 mem="n/a"

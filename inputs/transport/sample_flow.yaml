@@ -35,7 +35,7 @@ solver:
   # 35.2 s at 1e-5 on 2 cores (AMD EPYC, 2026-12-24). Against rtol 1e-8 the dissolved calcite moves
   # by 6.6e-7 of itself (1e-5: 2.1e-7), the effluent Ca by at most 1.3e-5 and the pH by 5.9e-6 over
   # the history (1e-5: 1.7e-6, 7.4e-7), each bond's dissolved calcite by at most 1.2e-4 (1e-5:
-  # 1.3e-5; bonds above 1e-3 of the largest). Under split lie (this file's): dissolved calcite
+  # 1.3e-5; bonds above 1e-3 of the largest). Under split lie: dissolved calcite
   # 4.9e-7, effluent Ca 6.6e-6, pH 3.0e-6, each bond 3.4e-4, at 58.5 CVODE steps per pore-step
   # against 165 at 1e-8. All far below the split's first-order error (3.7 % between lie and source
   # at these half-pore-volume steps, docs/pore_network.md).
@@ -53,6 +53,13 @@ transport:
   steps: 10
   dispersivity: 50 um
   diffusion_coefficient: 1e-9   # m2/s
-  split: lie                    # one reaction solve per step (Strang needs two)
+  # source: the step's transport is a source spread over the step while the pores react, so CVODE
+  # never resolves the relaxation of a closed pore of fresh inflow (docs/pore_network.md). On a
+  # network it converges to Lie's limit (ComputedAlteration.TheSourceSplitConvergesToLiesLimitWith
+  # FewerSteps); at these half-pore-volume steps the two differ by 3.7 % in dissolved calcite over
+  # 5 pore volumes, and over the first pore volume lie is 20 % and source 24 % below source at 32
+  # steps (2026-12-24, rtol 1e-4). Source costs 25 s of transport against lie's 60 s (2 cores).
+  # `lie` is PHREEQC's shift-then-react, the posing of the column (column_kin.yaml).
+  split: source
 output:
   plot: true

@@ -57,7 +57,7 @@ transport:
   # never resolves the relaxation of a closed pore of fresh inflow (docs/pore_network.md). On a
   # network it converges to Lie's limit (ComputedAlteration.TheSourceSplitConvergesToLiesLimitWith
   # FewerSteps); at these half-pore-volume steps the two differ by 3.7 % in dissolved calcite over
-  # 5 pore volumes, and over the first pore volume lie is 20 % and source 24 % below source at 32
+  # 5 pore volumes, and over the first pore volume lie is 17 % and source 21 % below source at 32
   # steps (2026-12-24, rtol 1e-4). Source costs 25 s of transport against lie's 60 s (2 cores).
   # `lie` is PHREEQC's shift-then-react, the posing of the column (column_kin.yaml).
   split: source

@@ -27,9 +27,10 @@ constexpr int kPitzerMaxIter = 300;
 }  // namespace
 
 namespace {
-void model_activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
+// s = sqrt(max(I, 1e-30)), given by the caller so that a loop over the species takes it once.
+inline void model_activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double s,
+                                       double& lg, double& dlg) {
   const double z = sys.z[i];
-  const double s = std::sqrt(std::max(I, 1e-30));
   const double z2a = z * z * c.dh_a;
   switch (sys.gamma_kind[i]) {
     case 0: {  // extended Debye-Hueckel with b (WATEQ)
@@ -68,14 +69,28 @@ void model_activity_coefficient(const ChemicalSystem& sys, const Conditions& c, 
 }
 }  // namespace
 
-void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
-  model_activity_coefficient(sys, c, i, I, lg, dlg);
-  if (sys.extra_b.empty()) return;
-  // Extra Setschenow (1889) salting-out term, log10 gamma += (b + b_T (T - 298.15 K)) I: the
-  // diagnosis' activity_model extension (ChemicalSystem::extra_b).
+namespace {
+// Extra Setschenow (1889) salting-out term, log10 gamma += (b + b_T (T - 298.15 K)) I: the
+// diagnosis' activity_model extension (ChemicalSystem::extra_b; empty when not in use).
+inline void add_extra_salting_out(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
   const double b = sys.extra_b[i] + sys.extra_b_t[i] * (c.temperature - 298.15);
   lg += b * I;
   dlg += b;
+}
+// Every species' log10 gamma and its I derivative at I (the same values, bit for bit, as
+// activity_coefficient species by species).
+void activity_coefficients(const ChemicalSystem& sys, const Conditions& c, double I, Eigen::VectorXd& lg, Eigen::VectorXd& dlg) {
+  const double s = std::sqrt(std::max(I, 1e-30));
+  const int ns = static_cast<int>(lg.size());
+  for (int i = 0; i < ns; ++i) model_activity_coefficient(sys, c, i, I, s, lg[i], dlg[i]);
+  if (!sys.extra_b.empty())
+    for (int i = 0; i < ns; ++i) add_extra_salting_out(sys, c, i, I, lg[i], dlg[i]);
+}
+}  // namespace
+
+void activity_coefficient(const ChemicalSystem& sys, const Conditions& c, int i, double I, double& lg, double& dlg) {
+  model_activity_coefficient(sys, c, i, I, std::sqrt(std::max(I, 1e-30)), lg, dlg);
+  if (!sys.extra_b.empty()) add_extra_salting_out(sys, c, i, I, lg, dlg);
 }
 
 double AqueousState::ph() const { return -(ln_m[0] / kLn10 + log_gamma[0]); }
@@ -248,7 +263,7 @@ struct Newton {
     update_log_k(sys, I, st.cond, species_phases);
     const Eigen::VectorXd& lk = st.cond.log_k;
     const Eigen::VectorXd& dlk = st.cond.dlog_k;
-    for (int i = 0; i < ns; ++i) activity_coefficient(sys, st.cond, i, I, w.lg[i], w.dlg[i]);
+    activity_coefficients(sys, st.cond, I, w.lg, w.dlg);
     if (pitzer) w.lg += w.pz_lng / kLn10;  // held fixed in this solve (the outer iteration updates them)
     w.D.setZero();
     for (int i = 0; i < ns; ++i) {

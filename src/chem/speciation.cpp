@@ -139,7 +139,7 @@ struct Scratch {
   Eigen::VectorXd lg, dlg, F, Fn, dx, xn, x, pz_new, species_x;
   SmallLU lu;
   std::vector<char> positive;
-  std::vector<int> a_start, a_row, nu_start, nu_col;  // the sparsity of A and nu (ChemicalSystem's)
+  std::vector<int> nu_start, nu_col;  // the sparsity of nu (ChemicalSystem's)
   std::vector<ChemicalSystem::JacobianTerm> terms, terms_i;  // ChemicalSystem::jacobian_terms(_i)
 };
 
@@ -195,7 +195,7 @@ struct Newton {
   Newton(const ChemicalSystem& s, const SpeciationInput& i, AqueousState& a)
       : sys(s), in(i), st(a), w(scratch, a.work), nb(s.n_basis()), ns(static_cast<int>(s.species.size())),
         nc(static_cast<int>(i.constraints.size())), pitzer(s.activity == ActivityModel::kPitzer), A(s.balance),
-        positive(s.log_form_rows), a_start(s.balance_nz_start), a_row(s.balance_nz_row), nu_start(s.nu_nz_start),
+        positive(s.log_form_rows), nu_start(s.nu_nz_start),
         nu_col(s.nu_nz_col), terms(s.jacobian_terms), terms_i(s.jacobian_terms_i) {
     iI = nb;
     iAw = nb + 1;
@@ -211,16 +211,12 @@ struct Newton {
       build_balance(copy);
       scratch.A = std::move(copy.balance);
       scratch.positive = std::move(copy.log_form_rows);
-      scratch.a_start = std::move(copy.balance_nz_start);
-      scratch.a_row = std::move(copy.balance_nz_row);
       scratch.nu_start = std::move(copy.nu_nz_start);
       scratch.nu_col = std::move(copy.nu_nz_col);
       scratch.terms = std::move(copy.jacobian_terms);
       scratch.terms_i = std::move(copy.jacobian_terms_i);
       A = scratch.A;
       positive = scratch.positive;
-      a_start = scratch.a_start;
-      a_row = scratch.a_row;
       nu_start = scratch.nu_start;
       nu_col = scratch.nu_col;
       terms = scratch.terms;
@@ -242,11 +238,11 @@ struct Newton {
     w.xn.resize(n);
     w.J.resize(n, n);
   }
-  // The balance matrix, its log-form rows and the sparsity of it and of nu (ChemicalSystem::balance,
-  // log_form_rows, balance_nz_*, nu_nz_*).
+  // The balance matrix, its log-form rows, the sparsity of nu and the terms of A M D
+  // (ChemicalSystem::balance, log_form_rows, nu_nz_*, jacobian_terms*).
   std::reference_wrapper<const Eigen::MatrixXd> A;
   std::reference_wrapper<const std::vector<char>> positive;
-  std::reference_wrapper<const std::vector<int>> a_start, a_row, nu_start, nu_col;
+  std::reference_wrapper<const std::vector<int>> nu_start, nu_col;
   std::reference_wrapper<const std::vector<ChemicalSystem::JacobianTerm>> terms, terms_i;
 
   // The unknowns of the last species() call, whether it updated the phases' log K too, and whether

@@ -227,10 +227,43 @@ TEST(Speciation, HardStartsFromAbsentComponents) {
 // permuted triangle), the solutions agree to rounding: |x - x_eigen| <= 1e3 eps |x| (the condition
 // numbers of these matrices are below 1e3, checked). A singular matrix gives non-finite values,
 // which is what the Newton callers test for.
+// The speciation's Jacobian of the balance sums, A diag(m) D, from the system's flat term list
+// (ChemicalSystem::jacobian_terms and _i) against the dense product of the same matrices: D has
+// the structure the speciation gives it (a basis species' own column 1; nu's row, d ln m/dI and
+// nu_w for the others), m and d ln m/dI are arbitrary. Both sum a few exact small-integer
+// products per entry: 1e-14 relative to the entry's absolute sum.
+TEST(System, JacobianTermsAreTheDenseProduct) {
+  for (const auto& comps : {std::vector<std::string>{"Na", "Cl", "C", "Ca"}, std::vector<std::string>{"Cl", "Fe(3)", "Fe(2)", "S(6)"}}) {
+    const ChemicalSystem sys = phreeqc(comps);
+    const int nb = sys.n_basis(), ns = static_cast<int>(sys.species.size());
+    std::srand(11);
+    const Eigen::VectorXd m = (Eigen::VectorXd::Random(ns).array() + 1.5).matrix();
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(ns, nb + 2);
+    for (int i = 0; i < ns; ++i) {
+      if (i < nb) {
+        D(i, i) = 1.0;
+        continue;
+      }
+      for (int j = 0; j < nb; ++j) D(i, j) = sys.nu(i, j);
+      D(i, nb) = 0.3 * std::sin(1.0 + i);
+      D(i, nb + 1) = sys.nu_w[i];
+    }
+    const Eigen::MatrixXd dense = sys.balance * m.asDiagonal() * D;
+    const Eigen::MatrixXd scale = sys.balance.cwiseAbs() * m.asDiagonal() * D.cwiseAbs();
+    Eigen::MatrixXd listed = Eigen::MatrixXd::Zero(nb + 3, nb + 2);
+    for (const auto& t : sys.jacobian_terms) listed.data()[t.at] += t.a * m[t.species] * t.d;
+    for (const auto& t : sys.jacobian_terms_i) listed.data()[t.at] += t.a * m[t.species] * D(t.species, nb);
+    for (Eigen::Index c = 0; c < dense.cols(); ++c)
+      for (Eigen::Index r = 0; r < dense.rows(); ++r)
+        EXPECT_NEAR(listed(r, c), dense(r, c), 1e-14 * scale(r, c) + 1e-300) << comps[1] << " entry " << r << ", " << c;
+    EXPECT_FALSE(sys.jacobian_terms_i.empty());
+  }
+}
+
 TEST(SmallLU, SolvesAsEigenDoesAndFlagsSingular) {
   std::srand(7);
   for (int trial = 0; trial < 20; ++trial) {
-    const int n = 4 + trial % 9;
+    const int n = 4 + trial % 11;  // 4..12: the loops of compile-time length; 13, 14: of run-time length
     Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n) + 3.0 * Eigen::MatrixXd::Identity(n, n);
     if (trial == 0) {  // a permuted lower triangle: the largest entry of each column in another row
       a = Eigen::MatrixXd::Zero(n, n);

@@ -12,7 +12,7 @@
 namespace rd::chem {
 
 namespace {
-constexpr double kB = 1.2;         // Pitzer's b (kg^1/2 mol^-1/2), HMW 1984
+constexpr double kB = kPitzerB;    // Pitzer's b (kg^1/2 mol^-1/2), HMW 1984
 constexpr double kTr = 298.15;     // K, reference temperature of the parameters' function
 
 double at_temperature(const std::array<double, 6>& a, double T) {
@@ -289,6 +289,24 @@ void pitzer_coefficients(const PitzerModel& m, double T, PitzerCoefficients& c) 
   for (std::size_t k = 0; k < 4; ++k) c.kcl[k] = at_temperature(m.kcl[k], T);
 }
 
+void pitzer_pressure_terms(double T, double P, PitzerCoefficients& c) {
+  const double patm = P / 101325.0;
+  c.b_charge1 = c.b_charge2 = kB;
+  if (!(patm > 1.0)) return;
+  const double d1 = (7e-5 + 1.93e-9 * (T - 250.0) * (T - 250.0)) * patm;
+  const double d2 = T > 263.0 ? 9.65e-10 * std::pow(T - 263.0, 2.773) * std::pow(patm, 0.623) : d1;
+  c.b_charge1 = kB - std::min(d1, 0.2);
+  c.b_charge2 = kB - std::min(d2, 0.2);
+}
+
+namespace {
+// The Debye-Hueckel part of ln gamma per unit z^2, -A_phi (sqrt I/(1 + b sqrt I) + (2/b) ln(1 + b sqrt I))
+// (= f'(I)/2 of the header's f at b).
+double debye_hueckel_ln_gamma(double a_phi, double s, double b) {
+  return -a_phi * (s / (1.0 + b * s) + 2.0 / b * std::log1p(b * s));
+}
+}  // namespace
+
 double pitzer_activity(const PitzerModel& m, const PitzerCoefficients& c, double a_phi, const double* mol,
                        double* lng) {
   const int ns = static_cast<int>(m.z.size());
@@ -371,12 +389,27 @@ double pitzer_activity(const PitzerModel& m, const PitzerCoefficients& c, double
     sum_ml += mol[i] * lng[i];
   }
   const double ln_aw = -kWaterMolarMass * (sum_m - g + sum_ml);
+  // PHREEQC's pressure term (pitzer_pressure_terms): the ions' Debye-Hueckel part at their b, after
+  // a_w (which keeps b = 1.2). The KCl mean of the MacInnes scale takes b1 as Cl- does, so the
+  // scale's shift does not move with it.
+  double kcl_pressure = 0.0;
+  if (charged && (c.b_charge1 != kB || c.b_charge2 != kB)) {
+    const double f0 = debye_hueckel_ln_gamma(a_phi, s, kB);
+    const double d1 = debye_hueckel_ln_gamma(a_phi, s, c.b_charge1) - f0;
+    const double d2 = debye_hueckel_ln_gamma(a_phi, s, c.b_charge2) - f0;
+    for (int i = 0; i < ns; ++i) {
+      const double az = std::abs(m.z[i]);
+      if (az == 1.0) lng[i] += d1;
+      else if (az == 2.0) lng[i] += 4.0 * d2;
+    }
+    kcl_pressure = d1;
+  }
   if (m.macinnes_cl >= 0 && charged) {
     // ln gamma+-KCl in pure KCl at this ionic strength (alpha1 = 2: a 1-1 salt), then the shift.
     const double mk = I;
     double B, Bp;
     b_terms(c.kcl[0], c.kcl[1], c.kcl[2], 2.0, 12.0, s, B, Bp);
-    const double ln_kcl = 0.5 * f_prime + 2.0 * mk * B + mk * mk * Bp + 1.5 * mk * mk * c.kcl[3];
+    const double ln_kcl = 0.5 * f_prime + kcl_pressure + 2.0 * mk * B + mk * mk * Bp + 1.5 * mk * mk * c.kcl[3];
     const double shift = lng[m.macinnes_cl] - ln_kcl;
     for (int i = 0; i < ns; ++i) lng[i] += m.z[i] * shift;
   }

@@ -19,7 +19,8 @@
 // by its charge, ln gamma_i += z_i (ln gamma_Cl - ln gamma+-KCl(I)), which leaves every neutral
 // combination (and so every molality, saturation index and a_w) unchanged and sets the pH scale.
 //   ln gamma+-KCl(I) = f'(I)/2 + 2 m B + m^2 B' + 1.5 m^2 C-phi,  m = I  (the model above for KCl).
-// The parameters' temperature function and the alpha defaults are in thermo_db.hpp.
+// The parameters' temperature function and the alpha defaults are in thermo_db.hpp. Above 1 atm
+// PHREEQC adds an empirical pressure term to the ions' ln gamma alone (pitzer_pressure_terms).
 // Molalities in mol/kg, T in K.
 #pragma once
 #include <array>
@@ -54,11 +55,17 @@ struct PitzerModel {
   std::vector<std::array<double, 6>> psi;
 };
 
+/// Pitzer's b of the Debye-Hueckel term (kg^1/2 mol^-1/2; Harvie, Moller & Weare 1984).
+inline constexpr double kPitzerB = 1.2;
+
 /// The parameters at one temperature (same order as the model's lists).
 struct PitzerCoefficients {
   double temperature = -1;  ///< K
   std::vector<double> b0, b1, b2, cphi, theta, lambda, zeta, psi;
   std::array<double, 4> kcl{};  ///< K+ Cl- B0, B1, B2, C-phi at T (MacInnes scaling)
+  /// The b of the Debye-Hueckel term in ln gamma of the ions of charge +-1 and +-2 (kg^1/2
+  /// mol^-1/2): kPitzerB, or PHREEQC's pressure-reduced values (pitzer_pressure_terms).
+  double b_charge1 = kPitzerB, b_charge2 = kPitzerB;
 };
 
 /// Builds the model for the given species (names and charges as in ChemicalSystem). Rows naming a
@@ -69,6 +76,17 @@ PitzerModel build_pitzer_model(const PitzerData& data, const std::vector<std::st
 
 /// The parameters at temperature T (K).
 void pitzer_coefficients(const PitzerModel& model, double temperature, PitzerCoefficients& out);
+
+/// PHREEQC's empirical pressure term of its Pitzer model (PHREEQC 3, Parkhurst & Appelo 2013; the
+/// program's pitzer.cpp, which pitzer.dat's parameters were fitted with, Appelo 2015, Appl.
+/// Geochem. 55:62): above 1 atm the Debye-Hueckel b of ln gamma is lowered for the ions of charge
+/// +-1 and +-2, with P in atm and T in K,
+///   b1 = 1.2 - min(0.2, (7e-5 + 1.93e-9 (T - 250)^2) P),
+///   b2 = 1.2 - min(0.2, 9.65e-10 (T - 263)^2.773 P^0.623)   (T > 263 K; else b2 = b1),
+/// ions of charge 3 or more keep 1.2, and so do the osmotic coefficient (a_w) and the KCl mean
+/// activity of the MacInnes scale. Above 1 atm ln gamma is then not the gradient of the one Gibbs
+/// energy of the header; below or at 1 atm (and without this call) it is.
+void pitzer_pressure_terms(double temperature, double pressure, PitzerCoefficients& c);
 
 /// ln gamma of every species (written to ln_gamma, size = number of species) and ln a_w, from the
 /// molalities m (mol/kg) at Debye-Hueckel A_phi (kg^1/2 mol^-1/2). Returns ln a_w.

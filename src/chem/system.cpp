@@ -638,6 +638,7 @@ void evaluate_conditions(const ChemicalSystem& sys, double T, double P, Conditio
   }
   if (sys.activity == ActivityModel::kPitzer) {
     pitzer_coefficients(sys.pitzer, T, c.pitzer);
+    pitzer_pressure_terms(T, P, c.pitzer);
     c.a_phi = c.dh_a * kLn10 / 3.0;
   }
   // Molar volumes (cm3/mol) of the species at (T, P) and I = 0; the I terms' coefficients.

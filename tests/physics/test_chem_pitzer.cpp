@@ -66,14 +66,10 @@ TEST(PitzerPhreeqc, Co2SolubilityPhAndCalciteAt50C) {
       const double ca = component_totals(sys, b.state)[sys.basis_index("Ca")] / b.state.water_kg;
       const double rca = std::abs(ca / c.num(r, "Ca_molal") - 1.0);
       worst_ca = std::max(worst_ca, rca);
-      // Ca is low by a deviation that grows with pressure and salinity (at 20 MPa: 0.06 % in water,
-      // 0.31 % at 1 mol/kg, 0.51 % at 3 mol/kg NaCl; at 1 MPa below 0.05 %): a pressure effect on
-      // Ca+2 in PHREEQC's Pitzer mode that reactdem does not reproduce (phreeqc.dat, with the same
-      // Ca+2 -Vm, matches to 0.005 %; not the Debye-Hueckel slope, which the pH of the Ca-free
-      // rows pins). The 0.5 % holds everywhere but at 20 MPa and 3 mol/kg, where the
-      // measured 0.514 % is kept as the bound so that the known miss cannot grow unseen.
-      const bool known_miss = c.num(r, "P_MPa") == 20.0 && c.num(r, "NaCl_molal") == 3.0;
-      EXPECT_LT(rca, known_miss ? 0.0052 : 0.005) << "row " << r << ": Ca " << ca << " vs PHREEQC " << c.num(r, "Ca_molal");
+      // The 0.5 %. Measured: 0.009 % at worst. Until 2026-12-24 Ca was low by a deviation
+      // that grew with pressure and salinity (0.51 % at 20 MPa and 3 mol/kg NaCl): PHREEQC lowers
+      // the Debye-Hueckel b of the ions of charge 1 and 2 above 1 atm (pitzer_pressure_terms).
+      EXPECT_LT(rca, 0.005) << "row " << r << ": Ca " << ca << " vs PHREEQC " << c.num(r, "Ca_molal");
     }
   }
   std::printf("pitzer.dat vs PHREEQC: worst CO2 %.3f %%, pH %.4f, Ca %.3f %%, gamma_CO2 %.3f %%, a_w %.2e\n",

@@ -256,14 +256,14 @@ struct Cvode {
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   N_Vector abstol = nullptr;  ///< per-extent absolute tolerances (KineticCell::advance with a source)
-  bool scaled = false;        ///< abstol is in use (else the problem's scalar atol)
   std::string message;  ///< CVODE's last error message (kept here instead of printed to stderr)
   /// CVODE's error handler: the message goes into the ModelError the caller throws, not to stderr
   /// (a diagnosis that tries thousands of parameter sets must not flood the terminal).
   static void keep_message(int, const char* module, const char* function, char* msg, void* self) {
     static_cast<Cvode*>(self)->message = fmt::format("{} {}: {}", module, function, msg);
   }
-  Cvode(int n, Rhs* rhs, double rtol, double atol, long max_steps) {
+  int n = 0;                  ///< extents (the size CVODE was made for)
+  Cvode(int n_extents, Rhs* rhs, double rtol, double atol, long max_steps) : n(n_extents) {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(n, ctx);
     abstol = N_VNew_Serial(n, ctx);
@@ -303,7 +303,7 @@ struct Cvode {
     abstol = nullptr;
     ctx = nullptr;
   }
-  void add_stats(BatchStats& s, int n) const {
+  void add_stats(BatchStats& s) const {
     long v = 0;
     CVodeGetNumSteps(mem, &v);
     s.steps += v;
@@ -320,19 +320,51 @@ struct Cvode {
     s.convergence_failures += v;
   }
 };
+
+// The CVODE instances of the kinetic cells advanced on this thread, one per number of extents in
+// use at a time. A cell's advance() re-initialises CVODE (CVodeReInit: every integrator quantity
+// and counter starts afresh; only the optional inputs stay, and the lease sets those that differ
+// between problems: user data, tolerances, step limit), so nothing of one advance reaches the
+// next, and a cell needs CVODE only while it advances. One per cell held ~10 KB each (SUNDIALS'
+// context, a dozen N_Vectors with their operation tables, the dense matrix and solver): 0.5 GB of
+// the 48,606 pores of the paper-size sample flow. Like the speciation's scratch pool, a cache of
+// buffers, not state: results are the same bits on any thread and with any pool history.
+struct CvodePool {
+  std::vector<std::unique_ptr<Cvode>> items;
+  std::vector<char> busy;
+};
+thread_local CvodePool t_cvode_pool;  // a cache of CVODE instances, no state: see above
+struct CvodeLease {
+  Cvode* cv = nullptr;
+  std::size_t slot = 0;
+  CvodeLease(int n, Rhs* rhs, const BatchProblem& p) {
+    CvodePool& pool = t_cvode_pool;
+    for (slot = 0; slot < pool.items.size(); ++slot)
+      if (!pool.busy[slot] && pool.items[slot]->n == n) break;
+    if (slot == pool.items.size()) {
+      pool.items.push_back(std::make_unique<Cvode>(n, rhs, p.rtol, p.atol, p.max_steps));
+      pool.busy.push_back(0);
+    }
+    pool.busy[slot] = 1;
+    cv = pool.items[slot].get();
+    cv->message.clear();
+    check(CVodeSetUserData(cv->mem, rhs), "CVodeSetUserData");
+    check(CVodeSetMaxNumSteps(cv->mem, p.max_steps), "CVodeSetMaxNumSteps");
+  }
+  ~CvodeLease() { t_cvode_pool.busy[slot] = 0; }
+  CvodeLease(const CvodeLease&) = delete;
+  CvodeLease& operator=(const CvodeLease&) = delete;
+};
 }  // namespace
 
 struct KineticCell::Impl {
   BatchProblem p;
   Rhs rhs;
-  std::unique_ptr<Cvode> cv;  // none for a cell without kinetic reactions (a tracer cell)
   Eigen::VectorXd step;
   BatchStats stats;
   bool state_current = false;
   explicit Impl(const BatchProblem& pr)
-      : p(pr), rhs(p), step(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.reactions.size()))) {
-    if (!p.reactions.empty()) cv = std::make_unique<Cvode>(static_cast<int>(p.reactions.size()), &rhs, p.rtol, p.atol, p.max_steps);
-  }
+      : p(pr), rhs(p), step(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.reactions.size()))) {}
 };
 
 KineticCell::KineticCell(const BatchProblem& problem) {
@@ -381,8 +413,10 @@ const Eigen::VectorXd& KineticCell::advance(double dt, const Eigen::VectorXd* so
   m.rhs.source = source;
   m.rhs.t = 0.0;
   m.rhs.load(m.p.initial);
-  for (int k = 0; k < n; ++k) NV_Ith_S(m.cv->y, k) = 0.0;
-  check(CVodeReInit(m.cv->mem, 0.0, m.cv->y), "CVodeReInit");
+  CvodeLease lease(n, &m.rhs, m.p);
+  Cvode* cv = lease.cv;
+  for (int k = 0; k < n; ++k) NV_Ith_S(cv->y, k) = 0.0;
+  check(CVodeReInit(cv->mem, 0.0, cv->y), "CVodeReInit");
   // With a source, each extent's absolute tolerance is rtol times the previous step's extent of
   // the same reaction (the source makes steps alike: its extent is the scale of this one), and at
   // least atol: the moles of a step are then accurate to rtol of a step's moles, and the start of
@@ -392,12 +426,10 @@ const Eigen::VectorXd& KineticCell::advance(double dt, const Eigen::VectorXd* so
   // 2e-8 relative. Without a source (Lie, Strang: every step a new relaxation of a closed cell)
   // the tolerances stay the problem's.
   if (source) {
-    for (int k = 0; k < n; ++k) NV_Ith_S(m.cv->abstol, k) = std::max(m.p.atol, m.p.rtol * std::abs(m.step[k]));
-    check(CVodeSVtolerances(m.cv->mem, m.p.rtol, m.cv->abstol), "CVodeSVtolerances");
-    m.cv->scaled = true;
-  } else if (m.cv->scaled) {
-    check(CVodeSStolerances(m.cv->mem, m.p.rtol, m.p.atol), "CVodeSStolerances");
-    m.cv->scaled = false;
+    for (int k = 0; k < n; ++k) NV_Ith_S(cv->abstol, k) = std::max(m.p.atol, m.p.rtol * std::abs(m.step[k]));
+    check(CVodeSVtolerances(cv->mem, m.p.rtol, cv->abstol), "CVodeSVtolerances");
+  } else {
+    check(CVodeSStolerances(cv->mem, m.p.rtol, m.p.atol), "CVodeSStolerances");
   }
   double t = 0.0;
   const double c0 = cpu_seconds();
@@ -406,13 +438,13 @@ const Eigen::VectorXd& KineticCell::advance(double dt, const Eigen::VectorXd* so
   // is accepted, and CVODE continues from there when called again (SUNDIALS 6 CVODE guide,
   // CVode return values). A pore near equilibrium whose rate carries the speciation's noise can
   // need more steps than one allowance; kCvodeContinuations more are given before the step fails.
-  int flag = CVode(m.cv->mem, dt, m.cv->y, &t, CV_NORMAL);
+  int flag = CVode(cv->mem, dt, cv->y, &t, CV_NORMAL);
   for (int k = 0; flag == CV_TOO_MUCH_WORK && k < kCvodeContinuations; ++k) {
     ++m.stats.continuations;
-    flag = CVode(m.cv->mem, dt, m.cv->y, &t, CV_NORMAL);
+    flag = CVode(cv->mem, dt, cv->y, &t, CV_NORMAL);
   }
   m.stats.cpu_integration_s += cpu_seconds() - c0;
-  m.cv->add_stats(m.stats, n);
+  cv->add_stats(m.stats);
   m.stats.speciations += m.rhs.speciations - spec0;
   m.stats.speciation_iterations += m.rhs.iterations - it0;
   m.rhs.source = nullptr;
@@ -421,10 +453,10 @@ const Eigen::VectorXd& KineticCell::advance(double dt, const Eigen::VectorXd* so
     std::string held = fmt::format("; the cell: {:.4g} mol water, atol {:.3g}", m.p.initial.water_moles, m.p.atol);
     for (const auto& mn : m.p.minerals) held += fmt::format(", {} {:.4g} mol on {:.4g} m2", mn.name, mn.moles0, mn.area0);
     throw ModelError(fmt::format("CVODE failed at t = {:g} s of a {:g} s step (flag {}{}){}{}", t, dt, flag,
-                                 m.cv->message.empty() ? "" : ", " + m.cv->message,
+                                 cv->message.empty() ? "" : ", " + cv->message,
                                  m.rhs.last_error.empty() ? "" : ": " + m.rhs.last_error, held));
   }
-  for (int k = 0; k < n; ++k) m.step[k] = NV_Ith_S(m.cv->y, k);
+  for (int k = 0; k < n; ++k) m.step[k] = NV_Ith_S(cv->y, k);
   add_source();
   for (int k = 0; k < n; ++k) {
     const auto& R = m.p.reactions[static_cast<std::size_t>(k)];
@@ -677,7 +709,7 @@ BatchResult run_batch(const BatchProblem& problem) {
       rhs.speciations = spec;  // output speciations are not part of the integration's cost
       rhs.iterations = its;
     }
-    cv.add_stats(res.stats, n);
+    cv.add_stats(res.stats);
     res.stats.speciations = rhs.speciations;
     res.stats.speciation_iterations = rhs.iterations;
   }

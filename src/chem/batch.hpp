@@ -125,7 +125,8 @@ BatchResult run_batch(const BatchProblem& problem);
 
 /// One kinetic cell (a batch reactor, a pore, a column cell): the solution, its kinetic minerals
 /// with amounts and areas that the owner may set between steps (the pore network's exposure maps),
-/// and CVODE (BDF, dense Newton, the batch reactor's Jacobian) held for the cell's lifetime.
+/// and CVODE (BDF, dense Newton, the batch reactor's Jacobian), taken from the advancing thread's
+/// pool for each advance (batch.cpp, CvodeLease) and re-initialised there.
 /// advance(dt) integrates the extents over dt and folds them into the solution's totals and the
 /// minerals' amounts, so that the next step (after the owner has changed the totals, e.g. by
 /// transport) starts from there. Not copyable; one per cell.

@@ -39,8 +39,16 @@ for k in 1 2 3; do
   "$EXE" run inputs/transport/column_kin.yaml --out "$tmp/col_source_$k" --quiet --set transport.split=source
 done
 if [[ $SAMPLE_FLOW == 1 ]]; then
-  "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow" --quiet --set transport.split=lie
-  "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/sflow_source" --quiet --set transport.split=source
+  timed=()
+  [[ -x /usr/bin/time ]] && timed=(/usr/bin/time -f "%M")
+  for split in lie source; do
+    tag=sflow; [[ $split == source ]] && tag=sflow_source
+    if [[ ${#timed[@]} -gt 0 ]]; then
+      "${timed[@]}" -o "$tmp/$tag.rss" "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/$tag" --quiet --set transport.split=$split
+    else
+      "$EXE" run inputs/transport/sample_flow.yaml --out "$tmp/$tag" --quiet --set transport.split=$split
+    fi
+  done
 fi
 mem="n/a"
 if [[ -x /usr/bin/time ]]; then
@@ -101,5 +109,9 @@ with open(out, "w") as f:
                 f"network+flow {c['wall_network_and_flow_s']:.1f}, cells {c['wall_cells_s']:.1f}, transport+reactions {c['wall_transport_s']:.1f}) | target < 60 s |\n")
         f.write(f"| sample_flow (split {s['split']}): permeability, dissolved calcite | {s['permeability_m2']:.4e} m2, {s['dissolved']['dissolved_Calcite_mol']:.4e} mol "
                 f"of {s['minerals_initial']['Calcite_mol']:.4e} | balance {s['mass_balance_relative_error']:.1e} |\n")
+        if os.path.exists(f"{tmp}/{tag}.rss"):
+            rss = int(open(f"{tmp}/{tag}.rss").read().split()[-1])
+            f.write(f"| sample_flow (split {s['split']}): peak memory (sample build included) | {rss / 1024:.0f} MB, "
+                    f"{rss / s['pores']:.1f} KB per pore | |\n")
 print(open(out).read())
 PY

@@ -290,7 +290,7 @@ void pitzer_coefficients(const PitzerModel& m, double T, PitzerCoefficients& c) 
 }
 
 void pitzer_pressure_terms(double T, double P, PitzerCoefficients& c) {
-  const double patm = P / 101325.0;
+  const double patm = P / kAtmosphere;
   c.b_charge1 = c.b_charge2 = kB;
   if (!(patm > 1.0)) return;
   const double d1 = (7e-5 + 1.93e-9 * (T - 250.0) * (T - 250.0)) * patm;

@@ -35,6 +35,10 @@ struct Rhs {
   int co2g = -1;
   long speciations = 0, iterations = 0;
   std::string last_error;
+  // Work space of rates_at (saturation indices, the basis activities, the minerals' amounts),
+  // reused from one right-hand side to the next: written before every read.
+  mutable Eigen::VectorXd si_work, la_work;
+  mutable std::vector<double> moles_work;
 
   explicit Rhs(const BatchProblem& pr) : p(pr), in(pr.initial) {
     if (p.warm_start && p.warm_start->valid) {
@@ -90,14 +94,16 @@ struct Rhs {
 
   // The rates at extents y with the solution in state `st` (already speciated).
   void rates_at(const double* y, const AqueousState& st, double* ydot, Eigen::VectorXd* si_out, double* fco2_out) const {
-    const Eigen::VectorXd si = saturation_indices(*p.sys, st);
+    Eigen::VectorXd& si = si_work;
+    saturation_indices(*p.sys, st, la_work, si);
     RateInput ri;
     ri.sys = p.sys;
     ri.state = &st;
     ri.temperature = in.temperature;
     ri.f_co2_atm = co2g >= 0 ? std::pow(10.0, si[co2g]) : 0.0;
     ri.phi_co2 = p.phi_co2;
-    std::vector<double> moles(p.minerals.size());
+    std::vector<double>& moles = moles_work;
+    moles.resize(p.minerals.size());
     for (std::size_t m = 0; m < p.minerals.size(); ++m) moles[m] = p.minerals[m].moles0;
     for (std::size_t k = 0; k < p.reactions.size(); ++k) moles[p.reactions[k].mineral] -= y[k];
     const double phi_ratio = porosity_ratio(p, moles);

@@ -109,11 +109,18 @@ double AqueousState::molality(const ChemicalSystem& s, const std::string& sp) co
   return i < 0 ? 0.0 : std::exp(ln_m[i]);
 }
 
-Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState& st) {
+void saturation_indices(const ChemicalSystem& sys, const AqueousState& st, Eigen::VectorXd& la, Eigen::VectorXd& si) {
   const int nb = sys.n_basis();
-  Eigen::VectorXd la(nb);
+  la.resize(nb);
   for (int j = 0; j < nb; ++j) la[j] = st.activity_log10(j);
-  return sys.phase_nu * la + sys.phase_nu_w * (st.ln_aw / kLn10) - st.cond.phase_log_k;
+  si.noalias() = sys.phase_nu * la;
+  si += sys.phase_nu_w * (st.ln_aw / kLn10);
+  si -= st.cond.phase_log_k;
+}
+Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState& st) {
+  Eigen::VectorXd la, si;
+  saturation_indices(sys, st, la, si);
+  return si;
 }
 
 Eigen::VectorXd component_totals(const ChemicalSystem& sys, const AqueousState& st) {

@@ -122,6 +122,9 @@ void scale_state(AqueousState& state, double factor);
 
 /// Saturation index log10(IAP/K) of every phase.
 Eigen::VectorXd saturation_indices(const ChemicalSystem& sys, const AqueousState& st);
+/// The same into `si`, with `la` (log10 activities of the basis species) as work space: no
+/// allocation once their sizes are set (the kinetics' right-hand side calls it for every rate).
+void saturation_indices(const ChemicalSystem& sys, const AqueousState& st, Eigen::VectorXd& la, Eigen::VectorXd& si);
 /// Total moles of every basis component in solution (entry 0: total H+ component).
 Eigen::VectorXd component_totals(const ChemicalSystem& sys, const AqueousState& st);
 /// Moles of the H2O component in solution (free water plus H2O bound in the formation reactions).

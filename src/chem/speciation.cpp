@@ -143,7 +143,7 @@ namespace {
 // (D), A M D, the residuals, steps and unknowns, the LU of the Jacobian.
 struct Scratch {
   Eigen::MatrixXd D, AMD, A;  // A: the balance matrix when the system has none of this size
-  Eigen::VectorXd lg, dlg, F, Fn, dx, xn, x, pz_new, species_x;
+  Eigen::VectorXd lg, dlg, F, Fn, dx, xn, x, pz_new, species_x, predictor_dT;
   SmallLU lu;
   std::vector<char> positive;
   std::vector<int> nu_start, nu_col;  // the sparsity of nu (ChemicalSystem's)
@@ -553,8 +553,9 @@ struct Newton {
 
   // -dF/dT (dT, dTw, dQ): the change of the scaled residual when the totals move, with the species
   // of the last species() call (at x). At F = 0 the scales' own change is second order.
-  Eigen::VectorXd total_change(const Eigen::VectorXd& x, const Eigen::VectorXd& dT, double dTw, double dQ) const {
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  // Written into `rhs` (resized to the unknowns).
+  void total_change(const Eigen::VectorXd& x, const Eigen::VectorXd& dT, double dTw, double dQ, Eigen::VectorXd& rhs) const {
+    rhs.setZero(n);
     const double W = x[iW];
     for (int j = 0; j < nb; ++j) {
       if (j == 0 && in.fixed_ph) continue;
@@ -579,7 +580,6 @@ struct Newton {
       rhs[j] = (j == 0 ? dQ : dT[j]) / std::max({W * abs_sum, scale, 1e-30});
     }
     rhs[iW] = dTw / std::max(in.water_moles, 1e-30);
-    return rhs;
   }
 
   void to_state(const Eigen::VectorXd& x) {
@@ -769,11 +769,15 @@ bool speciate_once(const ChemicalSystem& sys, const SpeciationInput& in, Aqueous
     // Predictor: the first-order response of the previous state to the change of the totals, with
     // that state's Jacobian (what a right-hand side of the kinetics needs: 1-2 iterations fewer).
     if (have_jacobian && st.solved_totals.size() == in.totals.size()) {
-      const Eigen::VectorXd dT = in.totals - st.solved_totals;
+      // In the scratch's vectors (dx is Newton's step, which its solve writes before it reads it).
+      Eigen::VectorXd& dT = nw.scratch.predictor_dT;
+      dT = in.totals - st.solved_totals;
       const double dTw = in.water_moles - st.solved_water, dQ = in.charge - st.solved_charge;
       if (dT.lpNorm<Eigen::Infinity>() > 0.0 || dTw != 0.0 || dQ != 0.0) {
         nw.w.lu.compute(st.work.J);
-        Eigen::VectorXd dx = nw.w.lu.solve(nw.total_change(x, dT, dTw, dQ));
+        Eigen::VectorXd& dx = nw.w.dx;
+        nw.total_change(x, dT, dTw, dQ, dx);
+        nw.w.lu.solve_in_place(dx);
         const double big = dx.head(nw.nb).lpNorm<Eigen::Infinity>();
         if (dx.allFinite() && big < 1.0 && x[nw.iI] + dx[nw.iI] > 0.0 && x[nw.iW] + dx[nw.iW] > 0.0) x += dx;
       }
@@ -849,7 +853,8 @@ void perturbed_state(const ChemicalSystem& sys, const SpeciationInput& in, const
   Eigen::VectorXd x;
   nw.from_state(x);
   nw.residual(x, nw.w.F, true);
-  const Eigen::VectorXd rhs = nw.total_change(x, dT, dTw, 0.0);
+  Eigen::VectorXd rhs;
+  nw.total_change(x, dT, dTw, 0.0, rhs);
   nw.w.lu.compute(out.work.J);
   const Eigen::VectorXd dx = nw.w.lu.solve(rhs);
   x += eps * dx;

@@ -394,7 +394,7 @@ double pitzer_activity(const PitzerModel& m, const PitzerCoefficients& c, double
   // scale's shift does not move with it.
   double kcl_pressure = 0.0;
   if (charged && (c.b_charge1 != kB || c.b_charge2 != kB)) {
-    const double f0 = debye_hueckel_ln_gamma(a_phi, s, kB);
+    const double f0 = 0.5 * f_prime;  // the Debye-Hueckel part at b = 1.2, already in every ln gamma
     const double d1 = debye_hueckel_ln_gamma(a_phi, s, c.b_charge1) - f0;
     const double d2 = debye_hueckel_ln_gamma(a_phi, s, c.b_charge2) - f0;
     for (int i = 0; i < ns; ++i) {

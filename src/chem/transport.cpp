@@ -61,9 +61,9 @@ ReactiveTransport::ReactiveTransport(const TransportProblem& problem) : p_(probl
   for (std::size_t c = 0; c < g.a.size(); ++c)
     if (g.a[c] < 0 || g.b[c] < 0 || static_cast<std::size_t>(g.a[c]) >= nc || static_cast<std::size_t>(g.b[c]) >= nc)
       throw ModelError(fmt::format("reactive transport: connection {} joins cells outside 0..{}", c, nc - 1));
-  // The cells are independent (each its own state, CVODE memory and SUNDIALS context): made on
-  // the team (48,606 of them took 1.4 s on one thread for the paper sample). An error is the
-  // first cell's in cell order, whatever the thread count.
+  // The cells are independent (each its own problem, solution and warm start; CVODE is leased per
+  // advance from the thread's pool, batch.cpp): made on the team. An error is the first cell's in
+  // cell order, whatever the thread count.
   cells_.resize(nc);
   std::vector<std::exception_ptr> failed(nc);
   const auto ncl = static_cast<long>(nc);

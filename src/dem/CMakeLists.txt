@@ -23,3 +23,8 @@ add_library(reactdem_dem
 reactdem_module_includes(reactdem_dem dem)
 target_link_libraries(reactdem_dem PUBLIC reactdem_common Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
 reactdem_warnings(reactdem_dem)
+# -fno-math-errno: std::sqrt becomes the bare sqrtsd. With errno GCC guards every root with a
+# compare and a branch to the library call that sets errno for a negative argument; nothing here
+# reads errno, and the root itself is the same IEEE operation, so no result changes (the
+# benchmark's state digests are the same), only the branches and their scheduling go.
+target_compile_options(reactdem_dem PRIVATE -fno-math-errno)

@@ -187,6 +187,7 @@ DemState read_checkpoint(const std::vector<char>& bytes) {
   r.finish();
   index_wall_contacts(s);  // derived from the candidates, not stored
   clear_untouched_entries(s);
+  index_pair_entries(s.pairs);
   s.pairs.skin = s.skin();  // the radii have not changed since the last rebuild, or one is due
   return s;
 }

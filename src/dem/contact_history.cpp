@@ -81,6 +81,7 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
   ps.pf.setZero(3, ne);
   ps.ptj.setZero(3, ne);
   ps.touch.assign(static_cast<std::size_t>(ne), 0);
+  index_pair_entries(ps);
   const std::size_t n = p.size();
   if (!h.pair_key.empty()) {
     for (std::size_t i = 0; i < n; ++i)
@@ -125,6 +126,18 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
   ps.skin = sk;
   s.clock.need_rebuild = false;
   ++s.clock.rebuilds;
+}
+
+void index_pair_entries(PairState& ps) {
+  const NeighborList& nl = ps.nl;
+  const std::size_t ne = nl.entries();
+  ps.owner.resize(ne);
+  for (std::size_t i = 0; i + 1 < nl.offset.size(); ++i)
+    for (std::int32_t e = nl.offset[i]; e < nl.offset[i + 1]; ++e) ps.owner[static_cast<std::size_t>(e)] = static_cast<std::int32_t>(i);
+  ps.hit.resize(ne);
+  // Owner torques are written by the step for touching entries only: zero where not touching,
+  // as pf and ptj.
+  ps.pti.setZero(3, static_cast<Eigen::Index>(ne));
 }
 
 void clear_untouched_entries(DemState& s) {

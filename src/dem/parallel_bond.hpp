@@ -107,9 +107,22 @@ inline std::pair<double, double> ParallelBondLaw::peak_stresses(const BondStore&
 inline std::uint8_t ParallelBondLaw::break_mode(double fn, const Eigen::Vector3d& fs, double mt, const Eigen::Vector3d& mb, double R,
                                          double sigma_c, double tau_c) {
   // The test against the strengths needs no division by A (sigma_c, tau_c > 0).
-  const auto [sigma_a, tau_a] = peak_stress_forces(fn, fs, mt, mb, R);
   const double A = kPi * R * R;
   const double sc = sigma_c * A, tc = tau_c * A;
+  const double inv_r = 1.0 / R;
+  // A filter without square roots for the common case, an intact bond far from its strength:
+  // sigma A = -Fn + 4 |Mb| / R < sc  <=>  16 |Mb|^2 / R^2 < (sc + Fn)^2 with sc + Fn > 0, and
+  // tau A = |Fs| + 2 |Mt| / R < tc  <=>  |Fs|^2 < (tc - 2 |Mt| / R)^2 with the bracket > 0. Each
+  // right side is lowered by 1e-12 of the magnitudes involved, far above the rounding of either
+  // form (~1e-15), so the filter passes a bond only where the exact test below says intact too:
+  // the decisions, and so the results, are those of the exact test alone.
+  const double m_term = 2.0 * std::fabs(mt) * inv_r;
+  const double s_room = sc + fn - 1e-12 * (sc + std::fabs(fn));
+  const double t_room = tc - m_term - 1e-12 * (tc + m_term);
+  if (s_room > 0.0 && t_room > 0.0 && 16.0 * mb.squaredNorm() * inv_r * inv_r < s_room * s_room &&
+      fs.squaredNorm() < t_room * t_room)
+    return 0;
+  const auto [sigma_a, tau_a] = peak_stress_forces(fn, fs, mt, mb, R);
   if (sigma_a >= sc || tau_a >= tc) return sigma_a * tc >= tau_a * sc ? 1 : 2;  // the larger ratio decides
   return 0;
 }

@@ -4,8 +4,9 @@
 // checkpoint (checkpoint.hpp) writes every field listed here, so a resumed run equals the
 // uninterrupted one bit for bit: a field added here and left out of the checkpoint fails the
 // resume test (tests/physics/test_checkpoint.cpp). The exceptions are derived, and read_checkpoint
-// derives them again: the skin of the last rebuild, the particle -> wall candidates index, and the
-// per-step wall torques and normal forces.
+// derives them again: the skin of the last rebuild, the particle -> wall candidates index, the
+// per-step wall torques and normal forces, and the pair entries' owners, owner torques and the
+// pair loop's hit buffer (index_pair_entries).
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -26,7 +27,11 @@ struct PairState {
   NeighborList nl;
   Eigen::Matrix3Xd us, ur;         ///< tangential (m) and rolling (rad) spring history per entry
   Eigen::Matrix3Xd pf, ptj;        ///< force (N) and torque (N m) on the partner per entry (zero where not touching)
+  Eigen::Matrix3Xd pti;            ///< torque (N m) on the owner per entry, subtracted by the owner (zero where not touching)
   std::vector<std::uint8_t> touch; ///< 1 while the pair of an entry is in contact
+  // Derived from the list (index_pair_entries), not stored in checkpoints:
+  std::vector<std::int32_t> owner; ///< owner slot per entry
+  std::vector<std::int32_t> hit;   ///< the pair loop's touching entries of the step, per thread from its first entry
   Eigen::Matrix3Xd x_ref;          ///< positions at the last rebuild (m)
   double skin = 0.0;               ///< Verlet skin of the last rebuild (m): DemState::skin() then
 };

@@ -32,7 +32,7 @@ void boundary_forces_impl(DemState& s, const Law& particle_law) {
     const Vec3 vr = vw - (p.v.col(i) + wi.cross(ri));
     Vec3 us = wc.us.col(cc), ur = Vec3::Zero(), F, M;
     double kn;
-    contact_kernel<false>(law, lim, R, R, R, s.dyn_mass(i), t.delta, t.n, vr, -wi, dt, us, ur, F, M, kn);
+    contact_kernel<false>(law, lim, R, R, R, s.dyn_mass(i), t.delta, t.n, vr, Vec3(-wi), dt, us, ur, F, M, kn);
     wc.us.col(cc) = us;
     wc.f.col(cc) = F;
     wc.kn[c] = kn;

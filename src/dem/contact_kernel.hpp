@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "dem/contact_laws.hpp"
+#include "dem/simd.hpp"
 
 namespace rd::dem {
 
@@ -17,47 +18,55 @@ using Vec3 = Eigen::Vector3d;
 /// Projects a history vector onto the current tangent plane (the contact frame rotated by less
 /// than 1e-3 rad in a step; as LAMMPS gran/*/history does, the length is not restored: the loss is
 /// second order in the rotation per step).
-[[gnu::always_inline]] inline void project_into_plane(Vec3& u, const Vec3& n) { u -= u.dot(n) * n; }
+template <class V>
+[[gnu::always_inline]] inline void project_into_plane(V& u, const V& n) { u -= dot(u, n) * n; }
 
-/// One contact: the law's normal force, incremental tangential spring with Coulomb limit, and
-/// optional rolling resistance. `n` points from body i to body j, `vr` is the velocity of j
-/// relative to i at the contact point, `wrel` = omega_j - omega_i. Returns the force on j, the
-/// rolling moment on j and the normal tangent stiffness.
-template <bool Rolling, class Law>
-[[gnu::always_inline]] inline void contact_kernel(const Law& law, bool limit_damping, double ri, double rj, double reff, double meff,
-                           double delta, const Vec3& n, const Vec3& vr, const Vec3& wrel, double dt, Vec3& us,
-                           Vec3& ur, Vec3& force_j, Vec3& mroll_j, double& kn) {
-  const ContactCoeffs c = law.coeffs(ri, rj, reff, meff, delta);
+/// One contact (T = double, V = Vec3) or kLanes contacts side by side (T = Pack, V = Vec3P; the
+/// branches are selects, each lane computes what the scalar code computes): the law's normal
+/// force, incremental tangential spring with Coulomb limit, and optional rolling resistance. `n`
+/// points from body i to body j, `vr` is the velocity of j relative to i at the contact point,
+/// `wrel` = omega_j - omega_i. Returns the force on j, the rolling moment on j and the normal
+/// tangent stiffness.
+template <bool Rolling, class Law, class T, class V>
+[[gnu::always_inline]] inline void contact_kernel(const Law& law, bool limit_damping, T ri, T rj, T reff, T meff, T delta,
+                                                  const V& n, const V& vr, const V& wrel, double dt, V& us, V& ur,
+                                                  V& force_j, V& mroll_j, T& kn) {
+  const ContactCoeffsT<T> c = law.coeffs(ri, rj, reff, meff, delta);
   kn = c.kn;
-  const double vn = vr.dot(n);
-  const Vec3 vt = vr - vn * n;
-  double fn = c.fn_elastic - c.gn * vn;
-  if (limit_damping && fn < 0.0) fn = 0.0;
+  const T zero = T{} * 0.0;
+  const T vn = dot(vr, n);
+  const V vt = vr - vn * n;
+  T fn = c.fn_elastic - c.gn * vn;
+  if (limit_damping) fn = pick(fn < 0.0, zero, fn);
   project_into_plane(us, n);
-  us += vt * dt;
-  Vec3 ft = -c.kt * us - c.gt * vt;
-  const double fmax = law.mu * (fn > 0.0 ? fn : 0.0);
-  const double ft2 = ft.squaredNorm();
-  if (ft2 > fmax * fmax) {
-    ft *= (ft2 > 0.0 ? fmax / std::sqrt(ft2) : 0.0);
-    us = -(ft + c.gt * vt) / c.kt;  // spring stretched to the sliding limit
+  us += dt * vt;
+  V ft = -c.kt * us - c.gt * vt;
+  const T fmax = law.mu * pick(fn > 0.0, fn, zero);
+  const T ft2 = squared_norm(ft);
+  const auto slide = ft2 > fmax * fmax;
+  if (any(slide)) {
+    const V ft_s = pick(ft2 > 0.0, fmax / root(ft2), zero) * ft;
+    ft = pick(slide, ft_s, ft);
+    us = pick(slide, V(-(ft + c.gt * vt) / c.kt), us);  // spring stretched to the sliding limit
   }
   force_j = fn * n + ft;
   if constexpr (Rolling) {
     project_into_plane(ur, n);
-    const Vec3 wt = wrel - wrel.dot(n) * n;
-    ur += wt * dt;
-    const double kr = 2.25 * c.kn * law.mu_roll * law.mu_roll * reff * reff;
-    Vec3 m = -kr * ur;
-    const double mmax = law.mu_roll * reff * (fn > 0.0 ? fn : 0.0);
-    const double m2 = m.squaredNorm();
-    if (m2 > mmax * mmax) {
-      m *= (m2 > 0.0 ? mmax / std::sqrt(m2) : 0.0);
-      ur = -m / kr;
+    const V wt = wrel - dot(wrel, n) * n;
+    ur += dt * wt;
+    const T kr = 2.25 * c.kn * law.mu_roll * law.mu_roll * reff * reff;
+    V m = -kr * ur;
+    const T mmax = law.mu_roll * reff * pick(fn > 0.0, fn, zero);
+    const T m2 = squared_norm(m);
+    const auto roll = m2 > mmax * mmax;
+    if (any(roll)) {
+      const V m_s = pick(m2 > 0.0, mmax / root(m2), zero) * m;
+      m = pick(roll, m_s, m);
+      ur = pick(roll, V(-m / kr), ur);
     }
     mroll_j = m;
   } else {
-    mroll_j.setZero();
+    mroll_j = zero_vec3(zero);
   }
 }
 

@@ -24,17 +24,22 @@
 #include <type_traits>
 #include <variant>
 
+#include "dem/simd.hpp"
+
 namespace rd::dem {
 
 /// How a contact is evaluated at given overlap: elastic normal force and the stiffnesses and
 /// damping coefficients used for the tangential spring and the dashpots.
-struct ContactCoeffs {
-  double fn_elastic;  ///< elastic normal force (N), >= 0
-  double kn;          ///< tangent normal stiffness dF/d(delta) (N/m), for time-step estimates and rolling
-  double kt;          ///< tangential spring stiffness (N/m)
-  double gn;          ///< normal dashpot coefficient (N s/m)
-  double gt;          ///< tangential dashpot coefficient (N s/m)
+/// T: double for one contact, Pack for kLanes contacts side by side (simd.hpp).
+template <class T>
+struct ContactCoeffsT {
+  T fn_elastic;  ///< elastic normal force (N), >= 0
+  T kn;          ///< tangent normal stiffness dF/d(delta) (N/m), for time-step estimates and rolling
+  T kt;          ///< tangential spring stiffness (N/m)
+  T gn;          ///< normal dashpot coefficient (N s/m)
+  T gt;          ///< tangential dashpot coefficient (N s/m)
 };
+using ContactCoeffs = ContactCoeffsT<double>;
 
 /// Dashpot ratio beta for a target coefficient of restitution e of a linear spring-dashpot:
 /// e = exp(-pi beta / sqrt(1 - beta^2))  <=>  beta = -ln e / sqrt(pi^2 + ln^2 e)
@@ -62,10 +67,11 @@ struct LinearLaw {
   struct Prepared {
     double e_pi, inv_ratio, two_beta, sqrt_inv_ratio, mu, mu_roll;
     bool rc_mean;
-    ContactCoeffs coeffs(double ri, double rj, double /*reff*/, double meff, double delta) const {
-      const double rc = rc_mean ? 0.5 * (ri + rj) : (ri < rj ? ri : rj);
-      const double kn = e_pi * rc * rc / (ri + rj);
-      const double gn = two_beta * std::sqrt(meff * kn);
+    template <class T>
+    ContactCoeffsT<T> coeffs(T ri, T rj, T /*reff*/, T meff, T delta) const {
+      const T rc = rc_mean ? T(0.5 * (ri + rj)) : T(ri < rj ? ri : rj);
+      const T kn = e_pi * rc * rc / (ri + rj);
+      const T gn = two_beta * root(meff * kn);
       return {kn * delta, kn, kn * inv_ratio, gn, gn * sqrt_inv_ratio};
     }
     /// Fn = kn delta: E = kn delta^2 / 2 = Fn delta / 2 (J).
@@ -98,11 +104,12 @@ struct HertzMindlinLaw {
   /// The law with its material constants evaluated once (the force loop calls coeffs per contact).
   struct Prepared {
     double es, gs8, c_beta, gt_over_gn, mu, mu_roll;
-    ContactCoeffs coeffs(double /*ri*/, double /*rj*/, double reff, double meff, double delta) const {
-      const double a = std::sqrt(reff * delta);
-      const double sn = 2.0 * es * a;
+    template <class T>
+    ContactCoeffsT<T> coeffs(T /*ri*/, T /*rj*/, T reff, T meff, T delta) const {
+      const T a = root(reff * delta);
+      const T sn = 2.0 * es * a;
       // gt / gn = sqrt(St / Sn) = sqrt(4 G* / E*): one square root serves both dashpots.
-      const double gn = c_beta * std::sqrt(sn * meff);
+      const T gn = c_beta * root(sn * meff);
       return {4.0 / 3.0 * es * a * delta, sn, gs8 * a, gn, gn * gt_over_gn};
     }
     /// Fn = c delta^1.5: E = integral Fn = c delta^2.5 / 2.5 = 2/5 Fn delta (J).

@@ -8,12 +8,13 @@
 #include "dem/contact_kernel.hpp"
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
+#include "dem/simd.hpp"
 
 namespace rd::dem {
 namespace {
 
 template <bool Rolling, class Law>
-void pair_forces_impl(DemState& s, const Law& full_law) {
+[[gnu::always_inline]] inline void pair_forces_impl(DemState& s, const Law& full_law) {
   const typename Law::Prepared law = full_law.prepare();
   const ParticleStore& p = s.p;
   PairState& ps = s.pairs;
@@ -46,53 +47,83 @@ void pair_forces_impl(DemState& s, const Law& full_law) {
       ps.pti.col(e).setZero();
     }
   }
-  // Pass 2, over the touching entries: the contact law. Each writes its entry's slots only (the
-  // force and torque on the partner, the torque on the owner); the owner's sums are taken in the
-  // gather, in entry order.
-  for (std::int32_t k = 0; k < nh; ++k) {
-    const std::int32_t e = hit[k];
-    const auto ue = static_cast<std::size_t>(e);
-    const std::int32_t i = ps.owner[ue], j = nl.partner[ue];
-    const Vec3 xi = p.x.col(i);
-    const Vec3 d = p.x.col(j) - xi;
-    const double Ri = p.radius[i], Rj = p.radius[j];
-    const double sum = Ri + Rj;
-    const double dist = std::sqrt(d.squaredNorm());
-    const Vec3 nrm = d / dist;
-    const double delta = sum - dist;
+  // Pass 2, over the touching entries in packs of kLanes (simd.hpp; the last pack repeats the
+  // last entry, whose lanes write the same values): the contact law. Each entry writes its own
+  // slots only (the force and torque on the partner, the torque on the owner); the owner's sums
+  // are taken in the gather, in entry order.
+  for (std::int32_t k0 = 0; k0 < nh; k0 += kLanes) {
+    std::int32_t e[kLanes], i[kLanes], j[kLanes];
+    Pack Ri, Rj, mi, mj;
+    Vec3P xi, xj, vi, vj, wi, wj, us, ur;
+    for (int l = 0; l < kLanes; ++l) {
+      e[l] = hit[k0 + l < nh ? k0 + l : nh - 1];
+      const auto ue = static_cast<std::size_t>(e[l]);
+      i[l] = ps.owner[ue];
+      j[l] = nl.partner[ue];
+      Ri[l] = p.radius[i[l]];
+      Rj[l] = p.radius[j[l]];
+      mi[l] = p.mass[i[l]];
+      mj[l] = p.mass[j[l]];
+      set_lane(xi, l, p.x.col(i[l]));
+      set_lane(xj, l, p.x.col(j[l]));
+      set_lane(vi, l, p.v.col(i[l]));
+      set_lane(vj, l, p.v.col(j[l]));
+      set_lane(wi, l, p.omega.col(i[l]));
+      set_lane(wj, l, p.omega.col(j[l]));
+      set_lane(us, l, ps.us.col(e[l]));
+      if constexpr (Rolling) set_lane(ur, l, ps.ur.col(e[l]));
+    }
+    const Vec3P d = xj - xi;
+    const Pack sum = Ri + Rj;
+    const Pack dist = root(squared_norm(d));
+    const Vec3P nrm = d / dist;
+    const Pack delta = sum - dist;
     // Branch vectors to the contact point: ri = li n, rj = -lj n. Both cross products of a side
     // share n, so one cross product serves each pair: w_i x r_i + ... = (li wi + lj wj) x n and
     // r_i x F = li (n x F), r_j x F = -lj (n x F).
-    const double li = Ri - 0.5 * delta, lj = Rj - 0.5 * delta;
-    const Vec3 wi = p.omega.col(i), wj = p.omega.col(j);
-    const Vec3 vr = (p.v.col(j) - p.v.col(i)) - (li * wi + lj * wj).cross(nrm);
-    const double mi = p.mass[i] * scale, mj = p.mass[j] * scale;
-    Vec3 us = ps.us.col(e), ur, F, M;
-    if constexpr (Rolling) ur = ps.ur.col(e);
-    double kn;
-    contact_kernel<Rolling>(law, lim, Ri, Rj, Ri * Rj / sum, mi * mj / (mi + mj), delta, nrm, vr, wj - wi, dt, us, ur, F, M, kn);
-    ps.us.col(e) = us;
-    if constexpr (Rolling) ps.ur.col(e) = ur;
-    ps.touch[ue] = 1;
-    ps.pf.col(e) = F;
-    const Vec3 nxf = nrm.cross(F);
+    const Pack li = Ri - 0.5 * delta, lj = Rj - 0.5 * delta;
+    const Vec3P vr = (vj - vi) - cross(li * wi + lj * wj, nrm);
+    const Pack msi = mi * scale, msj = mj * scale;
+    Vec3P F, M;
+    Pack kn;
+    contact_kernel<Rolling>(law, lim, Ri, Rj, Ri * Rj / sum, msi * msj / (msi + msj), delta, nrm, vr, wj - wi, dt, us, ur, F, M, kn);
+    const Vec3P nxf = cross(nrm, F);
+    Vec3P ti, tj;
     if constexpr (Rolling) {
-      ps.pti.col(e) = li * nxf + M;
-      ps.ptj.col(e) = M - lj * nxf;
+      ti = li * nxf + M;
+      tj = M - lj * nxf;
     } else {
-      ps.pti.col(e) = li * nxf;
-      ps.ptj.col(e) = -lj * nxf;
+      ti = li * nxf;
+      tj = -lj * nxf;
+    }
+    for (int l = 0; l < kLanes; ++l) {
+      const std::int32_t el = e[l];
+      ps.us.col(el) = lane(us, l);
+      if constexpr (Rolling) ps.ur.col(el) = lane(ur, l);
+      ps.touch[static_cast<std::size_t>(el)] = 1;
+      ps.pf.col(el) = lane(F, l);
+      ps.pti.col(el) = lane(ti, l);
+      ps.ptj.col(el) = lane(tj, l);
     }
   }
 }
 
+// The loop compiled twice: for the x86-64 baseline (a pack is two SSE2 registers) and for AVX2
+// (one register), chosen at run time. AVX2 without FMA: the same IEEE operations in the same
+// order, so both give the same bits (the benchmark's digests agree).
+template <bool Rolling, class Law>
+void pair_forces_baseline(DemState& s, const Law& law) { pair_forces_impl<Rolling>(s, law); }
+template <bool Rolling, class Law>
+[[gnu::target("avx2")]] void pair_forces_avx2(DemState& s, const Law& law) { pair_forces_impl<Rolling>(s, law); }
+
 }  // namespace
 
 void pair_forces(DemState& s) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
   std::visit(
       [&](const auto& law) {
-        if (law.mu_roll > 0.0) pair_forces_impl<true>(s, law);
-        else pair_forces_impl<false>(s, law);
+        if (law.mu_roll > 0.0) avx2 ? pair_forces_avx2<true>(s, law) : pair_forces_baseline<true>(s, law);
+        else avx2 ? pair_forces_avx2<false>(s, law) : pair_forces_baseline<false>(s, law);
       },
       s.params.contact);
 }

@@ -1,0 +1,83 @@
+// reactdem DEM: a pack of kLanes contacts or bonds evaluated side by side (GCC vector extensions:
+// each lane does the same IEEE operations in the same order as the scalar code, so a lane's
+// result equals the scalar result bit for bit; no fused multiply-add is formed, as none is enabled).
+// The kernels (contact_laws.hpp, contact_kernel.hpp) are templates on the scalar type: `double`
+// for one contact (walls, measurements), `Pack` for kLanes contacts (the pair loop). The helpers
+// below give both types the same spelling: root, pick (a select), and a 3-vector of packs whose
+// dot product and squared norm associate as Eigen 3.4's fixed-size ones do with SSE2 (one packet
+// of two, then the third): (x0 y0 + x1 y1) + x2 y2, checked on 1e5 random pairs (the other order
+// differed in 31 % of them); the cross product is the textbook formula, as Eigen's.
+#pragma once
+// Packs pass between always_inline functions only, so the ABI of passing a 32-byte vector
+// without AVX, which GCC warns about, never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+
+namespace rd::dem {
+
+/// Lanes per pack: four doubles, one AVX2 register (two SSE2 registers on the x86-64 baseline).
+inline constexpr int kLanes = 4;
+using Pack = double __attribute__((vector_size(8 * kLanes)));
+using PackMask = decltype(Pack{} < Pack{});  ///< the lanes' comparison result: all bits set where true
+
+[[gnu::always_inline]] inline double root(double x) { return std::sqrt(x); }
+[[gnu::always_inline]] inline Pack root(Pack x) {
+  Pack r;
+  for (int l = 0; l < kLanes; ++l) r[l] = __builtin_sqrt(x[l]);
+  return r;
+}
+/// c ? a : b, per lane for packs.
+[[gnu::always_inline]] inline double pick(bool c, double a, double b) { return c ? a : b; }
+[[gnu::always_inline]] inline Pack pick(PackMask c, Pack a, Pack b) { return c ? a : b; }
+[[gnu::always_inline]] inline bool any(bool c) { return c; }
+[[gnu::always_inline]] inline bool any(PackMask c) {
+  std::int64_t a = 0;
+  for (int l = 0; l < kLanes; ++l) a |= c[l];
+  return a != 0;
+}
+
+/// Three packs: the x, y, z components of kLanes vectors.
+struct Vec3P {
+  Pack x, y, z;
+};
+[[gnu::always_inline]] inline Vec3P operator+(const Vec3P& a, const Vec3P& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+[[gnu::always_inline]] inline Vec3P operator-(const Vec3P& a, const Vec3P& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+[[gnu::always_inline]] inline Vec3P operator-(const Vec3P& a) { return {-a.x, -a.y, -a.z}; }
+template <class S>
+[[gnu::always_inline]] inline Vec3P operator*(S s, const Vec3P& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class S>
+[[gnu::always_inline]] inline Vec3P operator/(const Vec3P& a, S s) { return {a.x / s, a.y / s, a.z / s}; }
+[[gnu::always_inline]] inline Vec3P& operator+=(Vec3P& a, const Vec3P& b) { return a = a + b; }
+[[gnu::always_inline]] inline Vec3P& operator-=(Vec3P& a, const Vec3P& b) { return a = a - b; }
+[[gnu::always_inline]] inline Pack dot(const Vec3P& a, const Vec3P& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+[[gnu::always_inline]] inline Pack squared_norm(const Vec3P& a) { return (a.x * a.x + a.y * a.y) + a.z * a.z; }
+[[gnu::always_inline]] inline Vec3P cross(const Vec3P& a, const Vec3P& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+[[gnu::always_inline]] inline Vec3P pick(PackMask c, const Vec3P& a, const Vec3P& b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
+[[gnu::always_inline]] inline Vec3P zero_vec3(Pack) { return {Pack{}, Pack{}, Pack{}}; }
+
+// The same spelling for one Eigen vector.
+[[gnu::always_inline]] inline double dot(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.dot(b); }
+[[gnu::always_inline]] inline double squared_norm(const Eigen::Vector3d& a) { return a.squaredNorm(); }
+[[gnu::always_inline]] inline Eigen::Vector3d cross(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.cross(b); }
+[[gnu::always_inline]] inline Eigen::Vector3d pick(bool c, const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return c ? a : b; }
+[[gnu::always_inline]] inline Eigen::Vector3d zero_vec3(double) { return Eigen::Vector3d::Zero(); }
+
+/// The 3-vector type of a scalar type: Eigen's for double, Vec3P for a pack.
+template <class T> struct Vec3Of;
+template <> struct Vec3Of<double> { using type = Eigen::Vector3d; };
+template <> struct Vec3Of<Pack> { using type = Vec3P; };
+template <class T> using Vec3T = typename Vec3Of<T>::type;
+
+/// Lane l of a pack vector as an Eigen vector, and the reverse.
+[[gnu::always_inline]] inline Eigen::Vector3d lane(const Vec3P& a, int l) { return {a.x[l], a.y[l], a.z[l]}; }
+[[gnu::always_inline]] inline void set_lane(Vec3P& a, int l, const Eigen::Vector3d& v) {
+  a.x[l] = v.x();
+  a.y[l] = v.y();
+  a.z[l] = v.z();
+}
+
+}  // namespace rd::dem

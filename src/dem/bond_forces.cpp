@@ -4,6 +4,7 @@
 #include "dem/parallel.hpp"
 #include "dem/parallel_bond.hpp"
 #include "dem/rooms.hpp"
+#include "dem/simd.hpp"
 
 namespace rd::dem {
 
@@ -25,7 +26,12 @@ void rebuild_bond_index(DemState& s) {
   r.dirty = false;
 }
 
-void bond_forces(DemState& s) {
+namespace {
+
+// The bonds in packs of kLanes (simd.hpp), pack q holding bonds kLanes q .. kLanes q + kLanes - 1
+// (the last pack repeats the last bond, whose lanes write the same values), so the grouping does
+// not depend on the thread count. Each lane computes what the scalar law computes (same bits).
+[[gnu::always_inline]] inline void bond_forces_impl(DemState& s) {
   const auto nb = static_cast<std::int64_t>(s.b.size());
   if (nb == 0) return;
   const double dt = s.clock.dt;
@@ -33,15 +39,74 @@ void bond_forces(DemState& s) {
   const ParticleStore& p = s.p;
   BondStore& b = s.b;
   BondResults& r = s.bres;
-  team_for_nowait(nb, [&](std::int64_t k) {
-    const std::int32_t a = b.i[static_cast<std::size_t>(k)], c = b.j[static_cast<std::size_t>(k)];
-    const BondKinematics kin{p.x.col(a), p.x.col(c), p.v.col(a), p.v.col(c), p.omega.col(a), p.omega.col(c), p.radius[a], p.radius[c]};
-    const BondLoad load = law.update(b, k, kin, dt);
-    r.brk[static_cast<std::size_t>(k)] = load.brk;
-    r.f.col(k) = load.force_b;
-    r.ti.col(k) = load.torque_a;
-    r.tj.col(k) = load.torque_b;
-  });
+  // The loop is team_for_nowait's, written out: a lambda's body would be compiled once, for the
+  // baseline, and not in the AVX2 copy of this function.
+  const std::int64_t npack = (nb + kLanes - 1) / kLanes;
+#pragma omp for schedule(static) nowait
+  for (std::int64_t q = 0; q < npack; ++q) {
+    Eigen::Index k[kLanes];
+    BondKinematicsT<Pack> kin;
+    BondStoredT<Pack> st;
+    Pack R, sigma_c, tau_c;
+    for (int l = 0; l < kLanes; ++l) {
+      const std::int64_t kl = kLanes * q + l;
+      k[l] = static_cast<Eigen::Index>(kl < nb ? kl : nb - 1);
+      const std::int32_t a = b.i[static_cast<std::size_t>(k[l])], c = b.j[static_cast<std::size_t>(k[l])];
+      set_lane(kin.xa, l, p.x.col(a));
+      set_lane(kin.xb, l, p.x.col(c));
+      set_lane(kin.va, l, p.v.col(a));
+      set_lane(kin.vb, l, p.v.col(c));
+      set_lane(kin.wa, l, p.omega.col(a));
+      set_lane(kin.wb, l, p.omega.col(c));
+      kin.Ra[l] = p.radius[a];
+      kin.Rb[l] = p.radius[c];
+      st.fn[l] = b.fn[k[l]];
+      st.mt[l] = b.mt[k[l]];
+      set_lane(st.fs, l, b.fs.col(k[l]));
+      set_lane(st.mb, l, b.mb.col(k[l]));
+      set_lane(st.n_prev, l, b.n_prev.col(k[l]));
+      R[l] = b.radius[k[l]];
+      sigma_c[l] = b.sigma_c[k[l]];
+      tau_c[l] = b.tau_c[k[l]];
+    }
+    const BondLoadT<Pack> load = law.advance(st, kin, R, dt);
+    const auto holds = ParallelBondLaw::surely_holds(st.fn, st.fs, st.mt, st.mb, R, sigma_c, tau_c);
+    for (int l = 0; l < kLanes; ++l) {
+      const Eigen::Index kl = k[l];
+      b.fn[kl] = st.fn[l];
+      b.mt[kl] = st.mt[l];
+      b.fs.col(kl) = lane(st.fs, l);
+      b.mb.col(kl) = lane(st.mb, l);
+      b.n_prev.col(kl) = lane(st.n_prev, l);
+      // P&C 2004 eqs. (12)-(13) on the updated loads; a broken bond carries nothing this step
+      // (it is removed after the step).
+      const std::uint8_t brk = holds[l] ? 0
+                                        : ParallelBondLaw::break_mode(st.fn[l], lane(st.fs, l), st.mt[l], lane(st.mb, l), R[l],
+                                                                      sigma_c[l], tau_c[l]);
+      r.brk[static_cast<std::size_t>(kl)] = brk;
+      if (brk) {
+        r.f.col(kl).setZero();
+        r.ti.col(kl).setZero();
+        r.tj.col(kl).setZero();
+      } else {
+        r.f.col(kl) = lane(load.force_b, l);
+        r.ti.col(kl) = lane(load.torque_a, l);
+        r.tj.col(kl) = lane(load.torque_b, l);
+      }
+    }
+  }
+}
+
+void bond_forces_baseline(DemState& s) { bond_forces_impl(s); }
+[[gnu::target("avx2")]] void bond_forces_avx2(DemState& s) { bond_forces_impl(s); }
+
+}  // namespace
+
+void bond_forces(DemState& s) {
+  // As the pair loop (pair_forces.cpp): AVX2 without FMA where the CPU has it, same bits.
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) bond_forces_avx2(s);
+  else bond_forces_baseline(s);
 }
 
 void remove_bond(DemState& s, std::size_t b, BreakCause cause) {

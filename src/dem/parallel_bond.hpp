@@ -26,25 +26,39 @@
 #include "dem/bonds.hpp"
 #include "common/constants.hpp"
 #include "dem/params.hpp"
+#include "dem/simd.hpp"
 
 namespace rd::dem {
 
-struct BondSection {
-  double A, I, J;  ///< area (m^2), bending (m^4) and polar (m^4) moments of the cement disc
+template <class T>
+struct BondSectionT {
+  T A, I, J;  ///< area (m^2), bending (m^4) and polar (m^4) moments of the cement disc
 };
+using BondSection = BondSectionT<double>;
 
+/// T: double for one bond, Pack for kLanes bonds side by side (simd.hpp).
 /// The motion of the two bonded particles that the bond update reads.
-struct BondKinematics {
-  Eigen::Vector3d xa, xb, va, vb, wa, wb;  ///< positions (m), velocities (m/s), spins (rad/s)
-  double Ra, Rb;                            ///< particle radii (m)
+template <class T>
+struct BondKinematicsT {
+  Vec3T<T> xa, xb, va, vb, wa, wb;  ///< positions (m), velocities (m/s), spins (rad/s)
+  T Ra, Rb;                          ///< particle radii (m)
 };
 
-/// What one bond does to its particles this step.
-struct BondLoad {
-  Eigen::Vector3d force_b;   ///< force on particle j (N); particle i feels -force_b
-  Eigen::Vector3d torque_a;  ///< torque on i (N m)
-  Eigen::Vector3d torque_b;  ///< torque on j (N m)
-  std::uint8_t brk;          ///< 0 intact, 1 tension, 2 shear (then the load is zero)
+/// The loads a bond stores between steps (P&C 2004 eqs. 9-10 are increments on them).
+template <class T>
+struct BondStoredT {
+  T fn;               ///< normal force, compression positive (N)
+  T mt;               ///< twisting moment on j about n (N m)
+  Vec3T<T> fs, mb;    ///< shear force (N) and bending moment (N m) on j
+  Vec3T<T> n_prev;    ///< unit normal of the previous step
+};
+
+/// What one bond does to its particles this step, if it holds.
+template <class T>
+struct BondLoadT {
+  Vec3T<T> force_b;   ///< force on particle j (N); particle i feels -force_b
+  Vec3T<T> torque_a;  ///< torque on i (N m)
+  Vec3T<T> torque_b;  ///< torque on j (N m)
 };
 
 struct ParallelBondLaw {
@@ -53,12 +67,24 @@ struct ParallelBondLaw {
 
   explicit ParallelBondLaw(const BondParams& p) : E(p.E), kn_kt(p.kn_kt) {}
 
-  static BondSection section(double R);
+  template <class T>
+  static BondSectionT<T> section(T R) {
+    const T A = kPi * R * R, I = 0.25 * kPi * R * R * R * R;
+    return {A, I, 2.0 * I};
+  }
   /// Normal stiffness per area kn = Eb / (Ri + Rj) (Pa/m).
-  double kn(double Ri, double Rj) const { return E / (Ri + Rj); }
-  /// One explicit step of bond k: rotates the stored shear force and bending moment with the
-  /// pair, adds the increments, stores them and the new normal in `b`, applies the break test.
-  [[gnu::always_inline]] BondLoad update(BondStore& b, Eigen::Index k, const BondKinematics& kin, double dt) const;
+  template <class T>
+  T kn(T Ri, T Rj) const { return E / (Ri + Rj); }
+  /// One explicit step of a bond of cement radius R (m): rotates the stored shear force and
+  /// bending moment with the pair, adds the increments (eqs. 9-10), updates `st` (loads and the
+  /// new normal) and returns the loads on the particles. The break test is separate
+  /// (holds / break_mode), on the updated loads.
+  template <class T>
+  [[gnu::always_inline]] BondLoadT<T> advance(BondStoredT<T>& st, const BondKinematicsT<T>& kin, T R, double dt) const;
+  /// A test without square roots that passes only bonds the exact test (break_mode) finds
+  /// intact: true, or per lane, where the bond surely holds; where it fails, break_mode decides.
+  template <class T>
+  [[gnu::always_inline]] static auto surely_holds(T fn, const Vec3T<T>& fs, T mt, const Vec3T<T>& mb, T R, T sigma_c, T tau_c);
   /// The peak stresses of P&C 2004 eqs. (12)-(13) times the area A: {sigma A, tau A} (N), with
   /// sigma the largest tensile normal stress on the disc's rim (tension positive) and tau the
   /// largest shear stress.
@@ -84,11 +110,6 @@ struct ParallelBondLaw {
 
 // ---- inline: called for every bond at every step
 
-inline BondSection ParallelBondLaw::section(double R) {
-  const double A = kPi * R * R, I = 0.25 * kPi * R * R * R * R;
-  return {A, I, 2.0 * I};
-}
-
 inline std::pair<double, double> ParallelBondLaw::peak_stress_forces(double fn, const Eigen::Vector3d& fs, double mt,
                                                                      const Eigen::Vector3d& mb, double R) {
   // P&C 2004 eq. (12)-(13): sigma_max = -Fn/A + |Ms| R/I, tau_max = |Fs|/A + |Mn| R/J. With
@@ -104,78 +125,68 @@ inline std::pair<double, double> ParallelBondLaw::peak_stresses(const BondStore&
   return {sa / A, ta / A};
 }
 
-inline std::uint8_t ParallelBondLaw::break_mode(double fn, const Eigen::Vector3d& fs, double mt, const Eigen::Vector3d& mb, double R,
-                                         double sigma_c, double tau_c) {
-  // The test against the strengths needs no division by A (sigma_c, tau_c > 0).
-  const double A = kPi * R * R;
-  const double sc = sigma_c * A, tc = tau_c * A;
-  const double inv_r = 1.0 / R;
-  // A filter without square roots for the common case, an intact bond far from its strength:
+template <class T>
+inline auto ParallelBondLaw::surely_holds(T fn, const Vec3T<T>& fs, T mt, const Vec3T<T>& mb, T R, T sigma_c, T tau_c) {
   // sigma A = -Fn + 4 |Mb| / R < sc  <=>  16 |Mb|^2 / R^2 < (sc + Fn)^2 with sc + Fn > 0, and
   // tau A = |Fs| + 2 |Mt| / R < tc  <=>  |Fs|^2 < (tc - 2 |Mt| / R)^2 with the bracket > 0. Each
   // right side is lowered by 1e-12 of the magnitudes involved, far above the rounding of either
-  // form (~1e-15), so the filter passes a bond only where the exact test below says intact too:
-  // the decisions, and so the results, are those of the exact test alone.
-  const double m_term = 2.0 * std::fabs(mt) * inv_r;
-  const double s_room = sc + fn - 1e-12 * (sc + std::fabs(fn));
-  const double t_room = tc - m_term - 1e-12 * (tc + m_term);
-  if (s_room > 0.0 && t_room > 0.0 && 16.0 * mb.squaredNorm() * inv_r * inv_r < s_room * s_room &&
-      fs.squaredNorm() < t_room * t_room)
-    return 0;
+  // form (~1e-15), so the test passes a bond only where the exact one says intact too: the
+  // decisions, and so the results, are those of the exact test alone.
+  const T A = kPi * R * R;
+  const T sc = sigma_c * A, tc = tau_c * A;
+  const T inv_r = 1.0 / R;
+  const T abs_mt = pick(mt < 0.0, T(-mt), mt), abs_fn = pick(fn < 0.0, T(-fn), fn);
+  const T m_term = 2.0 * abs_mt * inv_r;
+  const T s_room = sc + fn - 1e-12 * (sc + abs_fn);
+  const T t_room = tc - m_term - 1e-12 * (tc + m_term);
+  return (s_room > 0.0) & (t_room > 0.0) & (16.0 * squared_norm(mb) * inv_r * inv_r < s_room * s_room) &
+         (squared_norm(fs) < t_room * t_room);
+}
+
+inline std::uint8_t ParallelBondLaw::break_mode(double fn, const Eigen::Vector3d& fs, double mt, const Eigen::Vector3d& mb, double R,
+                                         double sigma_c, double tau_c) {
+  if (surely_holds(fn, fs, mt, mb, R, sigma_c, tau_c)) return 0;
+  // The test against the strengths needs no division by A (sigma_c, tau_c > 0).
   const auto [sigma_a, tau_a] = peak_stress_forces(fn, fs, mt, mb, R);
+  const double A = kPi * R * R;
+  const double sc = sigma_c * A, tc = tau_c * A;
   if (sigma_a >= sc || tau_a >= tc) return sigma_a * tc >= tau_a * sc ? 1 : 2;  // the larger ratio decides
   return 0;
 }
 
-inline BondLoad ParallelBondLaw::update(BondStore& b, Eigen::Index k, const BondKinematics& q, double dt) const {
-  const Eigen::Vector3d d = q.xb - q.xa;
-  const double dist = d.norm();
-  const Eigen::Vector3d nrm = d / dist;
+template <class T>
+inline BondLoadT<T> ParallelBondLaw::advance(BondStoredT<T>& st, const BondKinematicsT<T>& q, T R, double dt) const {
+  using V = Vec3T<T>;
+  const V d = q.xb - q.xa;
+  const T dist = root(squared_norm(d));
+  const V nrm = d / dist;
   // Rotate the stored shear force and bending moment with the bond: tilt of the normal plus
   // the mean spin about it (P&C 2004 sec. 2.2; as in PFC and LAMMPS bpm).
-  const Eigen::Vector3d tilt = b.n_prev.col(k).cross(nrm) + (0.5 * (q.wa + q.wb).dot(nrm) * dt) * nrm;
-  Eigen::Vector3d fs = b.fs.col(k), mb = b.mb.col(k);
-  fs += tilt.cross(fs);
-  mb += tilt.cross(mb);
-  fs -= fs.dot(nrm) * nrm;
-  mb -= mb.dot(nrm) * nrm;
-  const double gap_half = 0.5 * (dist - q.Ra - q.Rb);
+  const V tilt = cross(st.n_prev, nrm) + T(0.5 * dot(V(q.wa + q.wb), nrm) * dt) * nrm;
+  V fs = st.fs + cross(tilt, st.fs), mb = st.mb + cross(tilt, st.mb);
+  fs -= dot(fs, nrm) * nrm;
+  mb -= dot(mb, nrm) * nrm;
+  const T gap_half = 0.5 * (dist - q.Ra - q.Rb);
   // Branch vectors to the bond centre: ra = la n, rb = -lb n (one cross product each side, as
   // in the contact loop).
-  const double la = q.Ra + gap_half, lb = q.Rb + gap_half;
-  const Eigen::Vector3d vr = (q.vb - q.va) - (la * q.wa + lb * q.wb).cross(nrm);
-  const double vn = vr.dot(nrm);
-  const Eigen::Vector3d vt = vr - vn * nrm;
-  const double R = b.radius[k];
-  const BondSection s = section(R);
-  const double knb = kn(q.Ra, q.Rb), ksb = knb / kn_kt;  // (Pa/m), P&C 2004 with L = Ri + Rj
-  const Eigen::Vector3d dw = (q.wb - q.wa) * dt;
-  const double dwn = dw.dot(nrm);
+  const T la = q.Ra + gap_half, lb = q.Rb + gap_half;
+  const V vr = V(q.vb - q.va) - cross(V(la * q.wa + lb * q.wb), nrm);
+  const T vn = dot(vr, nrm);
+  const V vt = vr - vn * nrm;
+  const BondSectionT<T> s = section(R);
+  const T knb = kn(q.Ra, q.Rb), ksb = knb / kn_kt;  // (Pa/m), P&C 2004 with L = Ri + Rj
+  const V dw = dt * V(q.wb - q.wa);
+  const T dwn = dot(dw, nrm);
   // P&C 2004 eq. (9)-(10): dFn = kn A dUn, dFs = -ks A dUs, dMn = -ks J dThn, dMs = -kn I dThs
-  const double fn = b.fn[k] - knb * s.A * vn * dt;
-  fs -= ksb * s.A * vt * dt;
-  const double mt = b.mt[k] - ksb * s.J * dwn;
-  mb -= knb * s.I * (dw - dwn * nrm);
-  b.fn[k] = fn;
-  b.fs.col(k) = fs;
-  b.mt[k] = mt;
-  b.mb.col(k) = mb;
-  b.n_prev.col(k) = nrm;
-  BondLoad out;
-  out.brk = break_mode(fn, fs, mt, mb, R, b.sigma_c[k], b.tau_c[k]);
-  if (out.brk) {
-    out.force_b.setZero();
-    out.torque_a.setZero();
-    out.torque_b.setZero();
-    return out;
-  }
-  const Eigen::Vector3d F = fn * nrm + fs;  // on b
-  const Eigen::Vector3d M = mt * nrm + mb;  // on b
-  const Eigen::Vector3d nxf = nrm.cross(F);
-  out.force_b = F;
-  out.torque_b = M - lb * nxf;
-  out.torque_a = -la * nxf - M;
-  return out;
+  st.fn = st.fn - knb * s.A * vn * dt;
+  st.fs = fs - dt * V(T(ksb * s.A) * vt);
+  st.mt = st.mt - ksb * s.J * dwn;
+  st.mb = mb - T(knb * s.I) * V(dw - dwn * nrm);
+  st.n_prev = nrm;
+  const V F = st.fn * nrm + st.fs;  // on b
+  const V M = st.mt * nrm + st.mb;  // on b
+  const V nxf = cross(nrm, F);
+  return {F, V(-la * nxf - M), V(M - lb * nxf)};  // force_b, torque_a, torque_b
 }
 
 }  // namespace rd::dem

@@ -25,7 +25,8 @@ reactdem_test(test_dem_unit unit LINK reactdem_dem SOURCES
   unit/test_neighbor.cpp
   unit/test_engine_api.cpp
   unit/test_curve_metrics.cpp
-  unit/test_team_share.cpp)
+  unit/test_team_share.cpp
+  unit/test_simd_kernels.cpp)
 reactdem_test(test_dem physics LINK reactdem_dem SOURCES
   physics/test_contacts.cpp
   physics/test_bonds.cpp

@@ -135,9 +135,6 @@ void index_pair_entries(PairState& ps) {
   for (std::size_t i = 0; i + 1 < nl.offset.size(); ++i)
     for (std::int32_t e = nl.offset[i]; e < nl.offset[i + 1]; ++e) ps.owner[static_cast<std::size_t>(e)] = static_cast<std::int32_t>(i);
   ps.hit.resize(ne);
-  // Owner torques are written by the step for touching entries only: zero where not touching,
-  // as pf and ptj.
-  ps.pti.setZero(3, static_cast<Eigen::Index>(ne));
 }
 
 void clear_untouched_entries(DemState& s) {

@@ -27,10 +27,9 @@ void integrate(DemState& s, int& moved) {
   const double lim2 = 0.25 * sk * sk;
   const Eigen::Matrix3Xd& x_ref = s.pairs.x_ref;
   const bool orientation = s.params.track_orientation;
-  const Eigen::Vector3d g = s.params.gravity;
   // The pair loop's split (the same slots on the same thread); the region's end is the barrier.
   team_share_nowait(n, s.pairs.nl.offset, [&](std::int64_t i) {
-    Eigen::Vector3d f = p.mass[i] * g, t = Eigen::Vector3d::Zero();
+    Eigen::Vector3d f = p.f.col(i), t = p.torque.col(i);
     gather_particle(s, static_cast<std::size_t>(i), f, t);
     p.f.col(i) = f;
     p.torque.col(i) = t;

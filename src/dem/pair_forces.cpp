@@ -1,8 +1,8 @@
 // reactdem DEM: the particle-particle contact loop over the half neighbour list (owner = the
-// particle of lower id). Every touching entry writes the force on the partner, the torque on the
-// partner and the torque on the owner into its own slots; the gather (gather.hpp) takes each
-// particle's sums in a fixed order (its own entries, then the entries where it is the partner),
-// so the result does not depend on the thread count. Runs inside the step's parallel
+// particle of lower id). Every touching entry writes the force and torque on the partner into its
+// own slots and subtracts its reaction from the owner's row, in entry order; the gather
+// (gather.hpp) adds the partner slots in a fixed order, so the result does not depend on the
+// thread count. Runs inside the step's parallel
 // region (parallel.hpp) without a closing barrier: the bond and wall loops that follow do not read
 // what it writes.
 #include "dem/contact_kernel.hpp"
@@ -16,14 +16,20 @@ namespace {
 template <bool Rolling, class Law>
 [[gnu::always_inline]] inline void pair_forces_impl(DemState& s, const Law& full_law) {
   const typename Law::Prepared law = full_law.prepare();
-  const ParticleStore& p = s.p;
+  ParticleStore& p = s.p;
   PairState& ps = s.pairs;
   const NeighborList& nl = ps.nl;
   const auto n = static_cast<std::int64_t>(p.size());
   const double dt = s.clock.dt;
   const bool lim = s.params.limit_damping;
   const double scale = s.params.density_scaling;
+  const Vec3 g = s.params.gravity;
   const auto [lo, hi] = team_share(n, nl.offset);
+  // Each owner's sums start from its weight; the hits subtract their reactions below.
+  for (std::int64_t i = lo; i < hi; ++i) {
+    p.f.col(i) = p.mass[i] * g;
+    p.torque.col(i).setZero();
+  }
   const std::int32_t e0 = nl.offset[static_cast<std::size_t>(lo)], e1 = nl.offset[static_cast<std::size_t>(hi)];
   // Pass 1, over the thread's entries as one flat range: which pairs touch. The hit list is
   // written without a branch (the index is stored, the count advances by the test), so the
@@ -44,13 +50,13 @@ template <bool Rolling, class Law>
       if constexpr (Rolling) ps.ur.col(e).setZero();
       ps.pf.col(e).setZero();  // the gather adds every entry: zero where not touching
       ps.ptj.col(e).setZero();
-      ps.pti.col(e).setZero();
     }
   }
   // Pass 2, over the touching entries in packs of kLanes (simd.hpp; the last pack repeats the
-  // last entry, whose lanes write the same values): the contact law. Each entry writes its own
-  // slots only (the force and torque on the partner, the torque on the owner); the owner's sums
-  // are taken in the gather, in entry order.
+  // last entry, whose lanes write the same values into its slots and are not summed again): the
+  // contact law. Each entry writes the force and torque on the partner into its slots; the hits
+  // are in entry order, so each owner subtracts its reactions in entry order, as one loop per
+  // owner would (entries not touching hold zero: leaving them out subtracts nothing).
   for (std::int32_t k0 = 0; k0 < nh; k0 += kLanes) {
     std::int32_t e[kLanes], i[kLanes], j[kLanes];
     Pack Ri, Rj, mi, mj;
@@ -96,14 +102,19 @@ template <bool Rolling, class Law>
       ti = li * nxf;
       tj = -lj * nxf;
     }
+    const int valid = nh - k0 < kLanes ? nh - k0 : kLanes;
     for (int l = 0; l < kLanes; ++l) {
       const std::int32_t el = e[l];
+      const Vec3 Fl = lane(F, l);
       ps.us.col(el) = lane(us, l);
       if constexpr (Rolling) ps.ur.col(el) = lane(ur, l);
       ps.touch[static_cast<std::size_t>(el)] = 1;
-      ps.pf.col(el) = lane(F, l);
-      ps.pti.col(el) = lane(ti, l);
+      ps.pf.col(el) = Fl;
       ps.ptj.col(el) = lane(tj, l);
+      if (l < valid) {
+        p.f.col(i[l]) -= Fl;
+        p.torque.col(i[l]) -= lane(ti, l);
+      }
     }
   }
 }

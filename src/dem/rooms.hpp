@@ -26,16 +26,16 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h);
 /// After a checkpoint is read: zeroes the forces of entries not touching (the gather adds every
 /// entry; checkpoints of format 2 written before 2026-12-18 kept a lost contact's last force there).
 void clear_untouched_entries(DemState& s);
-/// Sizes the pair entries' derived arrays from the neighbour list: the owner of every entry, the
-/// owner torques (zero) and the pair loop's hit buffer; after every rebuild and checkpoint read.
+/// Sizes the pair entries' derived arrays from the neighbour list: the owner of every entry and
+/// the pair loop's hit buffer; after every rebuild and checkpoint read.
 void index_pair_entries(PairState& ps);
 /// Reorders the particle slots by cell (z-major), ties by id; remaps the bonds (spatial_sort.cpp).
 void sort_particles(DemState& s);
 
 /// The particle -> bonds index of the gather and the per-bond result arrays (bond_forces.cpp).
 void rebuild_bond_index(DemState& s);
-/// Particle-particle contact forces into the per-entry slots (partner force and torque, owner
-/// torque); the owner subtracts its entries in the gather.
+/// Particle-particle contact forces: the partner's force and torque into the per-entry slots,
+/// each particle's own sums (from its weight) into its row.
 void pair_forces(DemState& s);
 /// Parallel-bond forces into the per-bond slots; marks the bonds that break this step.
 void bond_forces(DemState& s);

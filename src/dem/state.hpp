@@ -5,8 +5,8 @@
 // uninterrupted one bit for bit: a field added here and left out of the checkpoint fails the
 // resume test (tests/physics/test_checkpoint.cpp). The exceptions are derived, and read_checkpoint
 // derives them again: the skin of the last rebuild, the particle -> wall candidates index, the
-// per-step wall torques and normal forces, and the pair entries' owners, owner torques and the
-// pair loop's hit buffer (index_pair_entries).
+// per-step wall torques and normal forces, and the pair entries' owners and the pair loop's hit
+// buffer (index_pair_entries).
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -27,7 +27,6 @@ struct PairState {
   NeighborList nl;
   Eigen::Matrix3Xd us, ur;         ///< tangential (m) and rolling (rad) spring history per entry
   Eigen::Matrix3Xd pf, ptj;        ///< force (N) and torque (N m) on the partner per entry (zero where not touching)
-  Eigen::Matrix3Xd pti;            ///< torque (N m) on the owner per entry, subtracted by the owner (zero where not touching)
   std::vector<std::uint8_t> touch; ///< 1 while the pair of an entry is in contact
   // Derived from the list (index_pair_entries), not stored in checkpoints:
   std::vector<std::int32_t> owner; ///< owner slot per entry

@@ -48,6 +48,10 @@ namespace {
     BondKinematicsT<Pack> kin;
     BondStoredT<Pack> st;
     Pack R, sigma_c, tau_c;
+    const Eigen::Index k0 = static_cast<Eigen::Index>(kLanes * q);
+    // A full pack is four consecutive slots: its per-bond arrays load as packs (simd.hpp). The
+    // last pack, if short, loads lane by lane. Either way the same values.
+    const bool full = kLanes * q + kLanes <= nb;
     for (int l = 0; l < kLanes; ++l) {
       const std::int64_t kl = kLanes * q + l;
       k[l] = static_cast<Eigen::Index>(kl < nb ? kl : nb - 1);
@@ -60,24 +64,52 @@ namespace {
       set_lane(kin.wb, l, p.omega.col(c));
       kin.Ra[l] = p.radius[a];
       kin.Rb[l] = p.radius[c];
-      st.fn[l] = b.fn[k[l]];
-      st.mt[l] = b.mt[k[l]];
-      set_lane(st.fs, l, b.fs.col(k[l]));
-      set_lane(st.mb, l, b.mb.col(k[l]));
-      set_lane(st.n_prev, l, b.n_prev.col(k[l]));
-      R[l] = b.radius[k[l]];
-      sigma_c[l] = b.sigma_c[k[l]];
-      tau_c[l] = b.tau_c[k[l]];
+      if (!full) {
+        st.fn[l] = b.fn[k[l]];
+        st.mt[l] = b.mt[k[l]];
+        set_lane(st.fs, l, b.fs.col(k[l]));
+        set_lane(st.mb, l, b.mb.col(k[l]));
+        set_lane(st.n_prev, l, b.n_prev.col(k[l]));
+        R[l] = b.radius[k[l]];
+        sigma_c[l] = b.sigma_c[k[l]];
+        tau_c[l] = b.tau_c[k[l]];
+      }
+    }
+    if (full) {
+      st.fn = load_pack(b.fn.data() + k0);
+      st.mt = load_pack(b.mt.data() + k0);
+      st.fs = load_vec3_pack(b.fs.data() + 3 * k0);
+      st.mb = load_vec3_pack(b.mb.data() + 3 * k0);
+      st.n_prev = load_vec3_pack(b.n_prev.data() + 3 * k0);
+      R = load_pack(b.radius.data() + k0);
+      sigma_c = load_pack(b.sigma_c.data() + k0);
+      tau_c = load_pack(b.tau_c.data() + k0);
     }
     const BondLoadT<Pack> load = law.advance(st, kin, R, dt);
     const auto holds = ParallelBondLaw::surely_holds(st.fn, st.fs, st.mt, st.mb, R, sigma_c, tau_c);
+    if (full) {
+      store_pack(b.fn.data() + k0, st.fn);
+      store_pack(b.mt.data() + k0, st.mt);
+      store_vec3_pack(b.fs.data() + 3 * k0, st.fs);
+      store_vec3_pack(b.mb.data() + 3 * k0, st.mb);
+      store_vec3_pack(b.n_prev.data() + 3 * k0, st.n_prev);
+    }
+    if (full && !any(holds == 0)) {  // every bond of the pack holds: its loads as packs
+      for (int l = 0; l < kLanes; ++l) r.brk[static_cast<std::size_t>(k0 + l)] = 0;
+      store_vec3_pack(r.f.data() + 3 * k0, load.force_b);
+      store_vec3_pack(r.ti.data() + 3 * k0, load.torque_a);
+      store_vec3_pack(r.tj.data() + 3 * k0, load.torque_b);
+      continue;
+    }
     for (int l = 0; l < kLanes; ++l) {
       const Eigen::Index kl = k[l];
-      b.fn[kl] = st.fn[l];
-      b.mt[kl] = st.mt[l];
-      b.fs.col(kl) = lane(st.fs, l);
-      b.mb.col(kl) = lane(st.mb, l);
-      b.n_prev.col(kl) = lane(st.n_prev, l);
+      if (!full) {
+        b.fn[kl] = st.fn[l];
+        b.mt[kl] = st.mt[l];
+        b.fs.col(kl) = lane(st.fs, l);
+        b.mb.col(kl) = lane(st.mb, l);
+        b.n_prev.col(kl) = lane(st.n_prev, l);
+      }
       // P&C 2004 eqs. (12)-(13) on the updated loads; a broken bond carries nothing this step
       // (it is removed after the step).
       const std::uint8_t brk = holds[l] ? 0

@@ -80,4 +80,30 @@ template <class T> using Vec3T = typename Vec3Of<T>::type;
   a.z[l] = v.z();
 }
 
+/// Four consecutive doubles from `src` (unaligned), and back.
+[[gnu::always_inline]] inline Pack load_pack(const double* src) {
+  Pack v;
+  __builtin_memcpy(&v, src, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store_pack(double* dst, Pack v) { __builtin_memcpy(dst, &v, sizeof v); }
+
+/// The columns k .. k + 3 of a 3 x N column-major matrix (12 consecutive doubles, x0 y0 z0 x1 ...)
+/// as a pack vector: three loads and a de-interleave, and back. The values are moved, not
+/// computed: the same bits as four lane loads.
+[[gnu::always_inline]] inline Vec3P load_vec3_pack(const double* src) {
+  using Idx = std::int64_t __attribute__((vector_size(8 * kLanes)));
+  const Pack a = load_pack(src), b = load_pack(src + 4), c = load_pack(src + 8);  // x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3
+  const Pack x = __builtin_shuffle(__builtin_shuffle(a, b, Idx{0, 3, 6, 0}), c, Idx{0, 1, 2, 5});
+  const Pack y = __builtin_shuffle(__builtin_shuffle(a, b, Idx{1, 4, 7, 1}), c, Idx{0, 1, 2, 6});
+  const Pack z = __builtin_shuffle(__builtin_shuffle(a, b, Idx{2, 5, 2, 2}), c, Idx{0, 1, 4, 7});
+  return {x, y, z};
+}
+[[gnu::always_inline]] inline void store_vec3_pack(double* dst, const Vec3P& v) {
+  using Idx = std::int64_t __attribute__((vector_size(8 * kLanes)));
+  store_pack(dst, __builtin_shuffle(__builtin_shuffle(v.x, v.y, Idx{0, 4, 0, 1}), v.z, Idx{0, 1, 4, 3}));
+  store_pack(dst + 4, __builtin_shuffle(__builtin_shuffle(v.y, v.z, Idx{1, 5, 1, 2}), v.x, Idx{0, 1, 6, 3}));
+  store_pack(dst + 8, __builtin_shuffle(__builtin_shuffle(v.z, v.x, Idx{2, 7, 2, 3}), v.y, Idx{0, 1, 7, 3}));
+}
+
 }  // namespace rd::dem

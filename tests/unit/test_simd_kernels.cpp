@@ -209,3 +209,22 @@ TEST(SimdKernels, TheRootFreeBreakFilterAgreesWithTheExactTestAtItsThreshold) {
   }
   EXPECT_GE(passed_below, 4) << "of " << below;  // all but the 1e-9 cases
 }
+
+TEST(SimdKernels, PackLoadsAndStoresMoveTheColumnsUnchanged) {
+  // The bond loop loads four consecutive columns of a 3 x N matrix as a pack vector; it must hold
+  // what four lane loads hold, and the store must put every value back where it came from.
+  Rand r;
+  Eigen::Matrix3Xd m(3, 9);
+  for (Eigen::Index c = 0; c < m.cols(); ++c) m.col(c) = r.v(1.0);
+  for (Eigen::Index k0 = 0; k0 + kLanes <= m.cols(); ++k0) {
+    const Vec3P v = load_vec3_pack(m.data() + 3 * k0);
+    for (int l = 0; l < kLanes; ++l) expect_same(m.col(k0 + l), v, l, "load");
+    Eigen::Matrix3Xd out = Eigen::Matrix3Xd::Zero(3, m.cols());
+    store_vec3_pack(out.data() + 3 * k0, v);
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      for (int a = 0; a < 3; ++a) EXPECT_EQ(out(a, c), c >= k0 && c < k0 + kLanes ? m(a, c) : 0.0) << "column " << c;
+  }
+  const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(6, 1.0, 6.0);
+  const Pack p = load_pack(s.data() + 1);
+  for (int l = 0; l < kLanes; ++l) EXPECT_EQ(p[l], s[1 + l]);
+}

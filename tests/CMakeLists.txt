@@ -27,6 +27,8 @@ reactdem_test(test_dem_unit unit LINK reactdem_dem SOURCES
   unit/test_curve_metrics.cpp
   unit/test_team_share.cpp
   unit/test_simd_kernels.cpp)
+# The pack-against-scalar checks are compiled as the DEM is (src/dem/CMakeLists.txt: no fused multiply-add).
+target_compile_options(test_dem_unit PRIVATE -ffp-contract=off)
 reactdem_test(test_dem physics LINK reactdem_dem SOURCES
   physics/test_contacts.cpp
   physics/test_bonds.cpp

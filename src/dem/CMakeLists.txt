@@ -27,4 +27,6 @@ reactdem_warnings(reactdem_dem)
 # compare and a branch to the library call that sets errno for a negative argument; nothing here
 # reads errno, and the root itself is the same IEEE operation, so no result changes (the
 # benchmark's state digests are the same), only the branches and their scheduling go.
-target_compile_options(reactdem_dem PRIVATE -fno-math-errno)
+# -ffp-contract=off: no multiply-add is fused even where a build enables FMA (-march=native), so
+# the packs of simd.hpp and the scalar walls stay the same IEEE operations, and so the same bits.
+target_compile_options(reactdem_dem PRIVATE -fno-math-errno -ffp-contract=off)

@@ -130,13 +130,13 @@ namespace {
 }
 
 void bond_forces_baseline(DemState& s) { bond_forces_impl(s); }
-[[gnu::target("avx2")]] void bond_forces_avx2(DemState& s) { bond_forces_impl(s); }
+REACTDEM_TARGET_AVX2 void bond_forces_avx2(DemState& s) { bond_forces_impl(s); }
 
 }  // namespace
 
 void bond_forces(DemState& s) {
   // As the pair loop (pair_forces.cpp): AVX2 without FMA where the CPU has it, same bits.
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = cpu_has_avx2();
   if (avx2) bond_forces_avx2(s);
   else bond_forces_baseline(s);
 }

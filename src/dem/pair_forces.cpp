@@ -125,12 +125,12 @@ template <bool Rolling, class Law>
 template <bool Rolling, class Law>
 void pair_forces_baseline(DemState& s, const Law& law) { pair_forces_impl<Rolling>(s, law); }
 template <bool Rolling, class Law>
-[[gnu::target("avx2")]] void pair_forces_avx2(DemState& s, const Law& law) { pair_forces_impl<Rolling>(s, law); }
+REACTDEM_TARGET_AVX2 void pair_forces_avx2(DemState& s, const Law& law) { pair_forces_impl<Rolling>(s, law); }
 
 }  // namespace
 
 void pair_forces(DemState& s) {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = cpu_has_avx2();
   std::visit(
       [&](const auto& law) {
         if (law.mu_roll > 0.0) avx2 ? pair_forces_avx2<true>(s, law) : pair_forces_baseline<true>(s, law);

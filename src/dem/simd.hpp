@@ -2,7 +2,8 @@
 // each lane does the same IEEE operations in the same order as the scalar code, so a lane's
 // result equals the scalar result bit for bit; no fused multiply-add is formed, as none is enabled).
 // The kernels (contact_laws.hpp, contact_kernel.hpp) are templates on the scalar type: `double`
-// for one contact (walls, measurements), `Pack` for kLanes contacts (the pair loop). The helpers
+// for one contact (walls, measurements), `Pack` for kLanes contacts or bonds (the pair and bond
+// loops). The helpers
 // below give both types the same spelling: root, pick (a select), and a 3-vector of packs whose
 // dot product and squared norm associate as Eigen 3.4's fixed-size ones do with SSE2 (one packet
 // of two, then the third): (x0 y0 + x1 y1) + x2 y2, checked on 1e5 random pairs (the other order
@@ -16,6 +17,17 @@
 #include <cstdint>
 
 namespace rd::dem {
+
+/// The pair and bond loops are compiled twice, for the baseline and for AVX2 without FMA (the
+/// same operations, so the same bits), and choose at run time; other architectures run the
+/// baseline copy.
+#if defined(__x86_64__) || defined(__i386__)
+#define REACTDEM_TARGET_AVX2 [[gnu::target("avx2")]]
+inline bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
+#else
+#define REACTDEM_TARGET_AVX2
+inline bool cpu_has_avx2() { return false; }
+#endif
 
 /// Lanes per pack: four doubles, one AVX2 register (two SSE2 registers on the x86-64 baseline).
 inline constexpr int kLanes = 4;

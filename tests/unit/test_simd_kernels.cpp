@@ -77,12 +77,12 @@ template <bool Rolling, class Law>
 
 // The pair loop's AVX2 copy (pair_forces.cpp): the same checks compiled for AVX2.
 template <bool Rolling, class Law>
-[[gnu::target("avx2")]] void check_contacts_avx2(const Law& full, Rand& r) { check_contacts<Rolling>(full, r); }
+REACTDEM_TARGET_AVX2 void check_contacts_avx2(const Law& full, Rand& r) { check_contacts<Rolling>(full, r); }
 
 template <bool Rolling, class Law>
 void check_contacts_both(const Law& full, Rand& r) {
   check_contacts<Rolling>(full, r);
-  if (__builtin_cpu_supports("avx2")) check_contacts_avx2<Rolling>(full, r);
+  if (cpu_has_avx2()) check_contacts_avx2<Rolling>(full, r);
 }
 
 }  // namespace

@@ -45,12 +45,12 @@ template <bool Rolling, class Law>
     hit[nh] = e;
     nh += touching;
     if (ps.touch[ue] > static_cast<std::uint8_t>(touching)) {  // contact lost: history and stored loads go
-      ps.touch[ue] = 0;
       ps.us.col(e).setZero();
       if constexpr (Rolling) ps.ur.col(e).setZero();
       ps.pf.col(e).setZero();  // the gather adds every entry: zero where not touching
       ps.ptj.col(e).setZero();
     }
+    ps.touch[ue] = static_cast<std::uint8_t>(touching);
   }
   // Pass 2, over the touching entries in packs of kLanes (simd.hpp; the last pack repeats the
   // last entry, whose lanes write the same values into its slots and are not summed again): the
@@ -108,7 +108,6 @@ template <bool Rolling, class Law>
       const Vec3 Fl = lane(F, l);
       ps.us.col(el) = lane(us, l);
       if constexpr (Rolling) ps.ur.col(el) = lane(ur, l);
-      ps.touch[static_cast<std::size_t>(el)] = 1;
       ps.pf.col(el) = Fl;
       ps.ptj.col(el) = lane(tj, l);
       if (l < valid) {

@@ -219,6 +219,38 @@ struct Objective {
   static double thunk(unsigned, const double* u, double*, void* self) { return (*static_cast<Objective*>(self))(u); }
 };
 
+/// BOBYQA in the unit cube [0, 1]^k from u, at most `max_evaluations` calls of f (which keeps the
+/// best point it saw: NLopt's own result is not read). A start on the roundoff limit or a
+/// degenerate step ends quietly: the best point seen stands.
+void bobyqa(std::vector<double> u, int max_evaluations, double xtol, nlopt::func f, void* data) {
+  const auto k = static_cast<unsigned>(u.size());
+  nlopt::opt solver(nlopt::LN_BOBYQA, k);
+  solver.set_lower_bounds(std::vector<double>(k, 0.0));
+  solver.set_upper_bounds(std::vector<double>(k, 1.0));
+  solver.set_min_objective(f, data);
+  solver.set_maxeval(max_evaluations);
+  solver.set_xtol_abs(xtol);
+  solver.set_ftol_abs(1e-4);  // of chi2: far below the 1-unit change that matters to a fit
+  solver.set_initial_step(std::vector<double>(k, 0.15));
+  double value = 0.0;
+  try {
+    solver.optimize(u, value);
+  } catch (const nlopt::roundoff_limited&) {
+  } catch (const std::invalid_argument&) {
+  }
+}
+
+/// The scan's grid: `per` cell centres per parameter in the unit cube, parameter 0 fastest.
+std::vector<std::vector<double>> scan_grid(std::size_t k, int per) {
+  std::size_t cells = 1;
+  for (std::size_t j = 0; j < k; ++j) cells *= static_cast<std::size_t>(per);
+  std::vector<std::vector<double>> grid(cells, std::vector<double>(k));
+  for (std::size_t c = 0; c < cells; ++c)
+    for (std::size_t j = 0, r = c; j < k; ++j, r /= static_cast<std::size_t>(per))
+      grid[c][j] = (static_cast<double>(r % static_cast<std::size_t>(per)) + 0.5) / per;
+  return grid;
+}
+
 /// Fits a mechanism's parameters on the training folds: BOBYQA in the unit cube of the bounds,
 /// from the start values and from opt.starts - 1 seeded random points; the best point seen wins.
 FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::vector<DataPoint>& pts, Evaluator& ev,
@@ -236,15 +268,9 @@ FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::ve
   std::vector<double> scan_best;
   if (opt.scan > 0) {
     double best = kFailed;
-    std::size_t cells = 1;
-    for (std::size_t j = 0; j < k; ++j) cells *= static_cast<std::size_t>(opt.scan);
-    std::vector<std::vector<double>> grid(cells, std::vector<double>(k));
+    const std::vector<std::vector<double>> grid = scan_grid(k, opt.scan);
     std::vector<std::vector<std::string>> sets;
-    for (std::size_t c = 0; c < cells; ++c) {
-      for (std::size_t j = 0, r = c; j < k; ++j, r /= static_cast<std::size_t>(opt.scan))
-        grid[c][j] = (static_cast<double>(r % static_cast<std::size_t>(opt.scan)) + 0.5) / opt.scan;
-      sets.push_back(mechanism_overrides(m, opt.shape, obj.physical(grid[c].data())));
-    }
+    for (const auto& u : grid) sets.push_back(mechanism_overrides(m, opt.shape, obj.physical(u.data())));
     ev.prefetch(sets, obj.use);
     for (const auto& u : grid) {
       const double f = obj(u.data());
@@ -260,22 +286,23 @@ FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::ve
       const auto& p = m.parameters[j];
       u[j] = s == 0 ? (scan_best.empty() ? (p.start - p.lo) / (p.hi - p.lo) : scan_best[j]) : uniform(gen);
     }
-    nlopt::opt solver(nlopt::LN_BOBYQA, static_cast<unsigned>(k));
-    solver.set_lower_bounds(std::vector<double>(k, 0.0));
-    solver.set_upper_bounds(std::vector<double>(k, 1.0));
-    solver.set_min_objective(&Objective::thunk, &obj);
-    solver.set_maxeval(opt.max_evaluations * static_cast<int>(k));
-    solver.set_xtol_abs(1e-5);   // of the unit cube: 1e-5 of every parameter's range
-    solver.set_ftol_abs(1e-4);   // of chi2: far below the 1-unit change that matters to a fit
-    solver.set_initial_step(std::vector<double>(k, 0.15));
-    double f = 0.0;
-    try {
-      solver.optimize(u, f);
-    } catch (const nlopt::roundoff_limited&) {
-    } catch (const std::invalid_argument&) {
-    }
+    // xtol 1e-5 of the unit cube: 1e-5 of every parameter's range.
+    bobyqa(u, opt.max_evaluations * static_cast<int>(k), 1e-5, &Objective::thunk, &obj);
   }
   return obj.best;
+}
+
+/// The 1-sigma uncertainties sqrt(diag (J^T J)^-1) of a Jacobian J of normalised residuals (one
+/// row per point, one column per parameter, in the parameters' units); NaN where J^T J is singular.
+std::vector<double> gauss_newton_sigma(const Eigen::MatrixXd& J) {
+  const auto k = static_cast<std::size_t>(J.cols());
+  std::vector<double> out(k, std::numeric_limits<double>::quiet_NaN());
+  const Eigen::MatrixXd H = J.transpose() * J;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(H);
+  if (!lu.isInvertible()) return out;
+  const Eigen::MatrixXd C = lu.inverse();
+  for (std::size_t j = 0; j < k; ++j) out[j] = std::sqrt(std::max(C(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)), 0.0));
+  return out;
 }
 
 /// 1-sigma parameter uncertainties from the Gauss-Newton covariance (J^T J)^-1 of the normalised
@@ -336,12 +363,182 @@ std::vector<double> parameter_sigma(const MechanismInfo& m, const DiagnosisOptio
       J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = sxy / sxx / pts[i].sigma;
     }
   }
-  const Eigen::MatrixXd H = J.transpose() * J;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(H);
-  if (!lu.isInvertible()) return out;
-  const Eigen::MatrixXd C = lu.inverse();
-  for (std::size_t j = 0; j < k; ++j) out[j] = std::sqrt(std::max(C(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)), 0.0));
-  return out;
+  return gauss_newton_sigma(J);
+}
+
+/// A response surface of the model over a mechanism's parameters (Box & Wilson 1951, J. R. Stat.
+/// Soc. B 13:1; for the calibration of bonded-particle models, Yoon 2007, IJRMMS 44:871): for
+/// every point, the least-squares polynomial of total degree <= d in the centred unit-cube
+/// parameters u - 1/2 through the model's values at the scan's cells (the design). A DEM's peaks
+/// and compaction histories are rough in the micro-parameters (a failure mode changes between
+/// close values, a bond breaks a step earlier): the surface follows the trend the data constrain,
+/// and the fits then cost no model runs but one at each optimum.
+class ResponseSurface {
+ public:
+  /// Fits the surface to `values` (per cell, per point) at `cells` (unit cube). False, and
+  /// nothing fitted, when there are fewer cells than the polynomial's terms + 1 (no degree of
+  /// freedom left to measure the misfit).
+  bool fit(int degree, std::size_t k, const std::vector<std::vector<double>>& cells,
+           const std::vector<std::vector<double>>& values) {
+    exps_.clear();
+    std::vector<int> e(k, 0);
+    monomials(degree, 0, e);
+    if (cells.empty() || cells.size() < exps_.size() + 1) return false;
+    const auto nc = static_cast<Eigen::Index>(cells.size()), nt = static_cast<Eigen::Index>(exps_.size()),
+               np = static_cast<Eigen::Index>(values[0].size());
+    Eigen::MatrixXd A(nc, nt), B(nc, np);
+    for (Eigen::Index r = 0; r < nc; ++r) {
+      A.row(r) = basis(cells[static_cast<std::size_t>(r)].data()).transpose();
+      for (Eigen::Index i = 0; i < np; ++i) B(r, i) = values[static_cast<std::size_t>(r)][static_cast<std::size_t>(i)];
+    }
+    coef_ = A.colPivHouseholderQr().solve(B);  // terms x points
+    return true;
+  }
+  /// The surface's value at every point.
+  void values(const double* u, std::vector<double>& out) const {
+    const Eigen::VectorXd v = coef_.transpose() * basis(u);
+    out.assign(v.data(), v.data() + v.size());
+  }
+  /// d value / d u_j at every point.
+  std::vector<double> slope(const double* u, std::size_t j) const {
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(exps_.size()));
+    for (std::size_t t = 0; t < exps_.size(); ++t) {
+      if (exps_[t][j] == 0) continue;
+      double x = exps_[t][j];
+      for (std::size_t q = 0; q < exps_[t].size(); ++q)
+        x *= std::pow(u[q] - 0.5, exps_[t][q] - (q == j ? 1 : 0));
+      b(static_cast<Eigen::Index>(t)) = x;
+    }
+    const Eigen::VectorXd d = coef_.transpose() * b;
+    return {d.data(), d.data() + d.size()};
+  }
+
+ private:
+  /// Every exponent vector of total degree <= left over parameters j.. (parameter 0 slowest).
+  void monomials(int left, std::size_t j, std::vector<int>& e) {
+    if (j == e.size()) {
+      exps_.push_back(e);
+      return;
+    }
+    for (int p = 0; p <= left; ++p) {
+      e[j] = p;
+      monomials(left - p, j + 1, e);
+    }
+    e[j] = 0;
+  }
+  Eigen::VectorXd basis(const double* u) const {
+    Eigen::VectorXd b(static_cast<Eigen::Index>(exps_.size()));
+    for (std::size_t t = 0; t < exps_.size(); ++t) {
+      double x = 1.0;
+      for (std::size_t q = 0; q < exps_[t].size(); ++q) x *= std::pow(u[q] - 0.5, exps_[t][q]);
+      b(static_cast<Eigen::Index>(t)) = x;
+    }
+    return b;
+  }
+  std::vector<std::vector<int>> exps_;
+  Eigen::MatrixXd coef_;
+};
+
+/// The surface's chi2 on the training folds; keeps the best point seen.
+struct SurfaceObjective {
+  const ResponseSurface& surface;
+  const std::vector<DataPoint>& pts;
+  const std::vector<char>& train_fold;
+  std::vector<double> best_u;
+  double best = kFailed;
+  std::vector<double> v;
+  double operator()(const double* u) {
+    surface.values(u, v);
+    int n = 0;
+    const double c = chi2_of(pts, v, train_fold, n);
+    if (c < best) {
+      best = c;
+      best_u.assign(u, u + best_u.size());
+    }
+    return c;
+  }
+  static double thunk(unsigned, const double* u, double*, void* self) { return (*static_cast<SurfaceObjective*>(self))(u); }
+};
+
+/// A candidate's design and surface: the scan's cells, run on every run, and the surface through
+/// those the model could evaluate.
+struct Design {
+  bool used = false;
+  std::string note;                          ///< why the surface was not used ("" when it was)
+  std::vector<std::vector<double>> cells;    ///< unit cube, the evaluated ones
+  std::vector<double> chi2;                  ///< of the model at each, on all points
+  ResponseSurface surface;
+  double misfit_rms = std::numeric_limits<double>::quiet_NaN();  ///< RMS of (model - surface)/sigma over cells and points
+  int evaluations = 0, failed = 0;
+};
+
+/// Runs the scan's grid on every run (on threads for a reentrant model) and fits the surface of
+/// degree opt.response_surface through it.
+Design design_of(const MechanismInfo& m, const DiagnosisOptions& opt, const std::vector<DataPoint>& pts, Evaluator& ev,
+                 const std::vector<char>& all_folds) {
+  Design d;
+  const std::size_t k = m.parameters.size();
+  const std::vector<char> all_runs(ev.runs(), 1);
+  const std::vector<std::vector<double>> grid = scan_grid(k, opt.scan);
+  auto physical = [&](const std::vector<double>& u) {
+    std::vector<double> x(k);
+    for (std::size_t j = 0; j < k; ++j) x[j] = m.parameters[j].lo + u[j] * (m.parameters[j].hi - m.parameters[j].lo);
+    return x;
+  };
+  std::vector<std::vector<std::string>> sets;
+  for (const auto& u : grid) sets.push_back(mechanism_overrides(m, opt.shape, physical(u)));
+  ev.prefetch(sets, all_runs);
+  std::vector<std::vector<double>> values;
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    std::vector<double> v;
+    ++d.evaluations;
+    if (!ev.values(sets[c], all_runs, v)) {
+      ++d.failed;
+      continue;
+    }
+    int n = 0;
+    d.cells.push_back(grid[c]);
+    d.chi2.push_back(chi2_of(pts, v, all_folds, n));
+    values.push_back(std::move(v));
+  }
+  if (!d.surface.fit(opt.response_surface, k, d.cells, values)) {
+    d.note = fmt::format("response surface not used: {} of the {} design points ran, a degree-{} surface in {} "
+                         "parameter(s) needs more", d.cells.size(), grid.size(), opt.response_surface, k);
+    return d;
+  }
+  d.used = true;
+  double s = 0.0;
+  std::vector<double> sv;
+  for (std::size_t c = 0; c < d.cells.size(); ++c) {
+    d.surface.values(d.cells[c].data(), sv);
+    for (std::size_t i = 0; i < pts.size(); ++i) s += std::pow((values[c][i] - sv[i]) / pts[i].sigma, 2);
+  }
+  d.misfit_rms = std::sqrt(s / static_cast<double>(d.cells.size() * pts.size()));
+  return d;
+}
+
+/// The surface's optimum on the training folds: BOBYQA from every design cell (cheap: a
+/// polynomial; a quadratic per point makes chi2 a quartic, with up to two minima per parameter).
+std::vector<double> surface_optimum(const Design& d, const std::vector<DataPoint>& pts, const std::vector<char>& train_fold) {
+  const std::size_t k = d.cells[0].size();
+  SurfaceObjective o{d.surface, pts, train_fold, std::vector<double>(k), kFailed, {}};
+  // xtol 1e-7 of the unit cube: the surface is smooth and costs nothing.
+  for (const auto& u : d.cells) bobyqa(u, 200 * static_cast<int>(k), 1e-7, &SurfaceObjective::thunk, &o);
+  return o.best_u;
+}
+
+/// The Gauss-Newton sigmas of the parameters at u from the surface's slopes.
+std::vector<double> surface_sigma(const MechanismInfo& m, const Design& d, const std::vector<DataPoint>& pts,
+                                  const std::vector<double>& u) {
+  const std::size_t k = m.parameters.size();
+  Eigen::MatrixXd J(static_cast<Eigen::Index>(pts.size()), static_cast<Eigen::Index>(k));
+  for (std::size_t j = 0; j < k; ++j) {
+    const std::vector<double> g = d.surface.slope(u.data(), j);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          g[i] / (m.parameters[j].hi - m.parameters[j].lo) / pts[i].sigma;
+  }
+  return gauss_newton_sigma(J);
 }
 
 std::string unit_of(const std::string& name) {
@@ -490,7 +687,49 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
     const auto c0 = std::chrono::steady_clock::now();
     const long runs0 = ev.model_runs();
     const unsigned long seed = opt.seed * 1000003ul + c;
-    FitResult full = fit(*m, opt, pts, ev, all_folds, seed);
+    // With a response surface (opt.response_surface > 0, a scan and parameters to fit): the scan
+    // is the design, run on every run once; every fit minimises the surface's chi2, and the model
+    // runs only at the optima (the full fit's on every run, each fold's on its held-out runs).
+    Design design;
+    if (opt.response_surface > 0 && opt.scan > 0 && !m->parameters.empty()) {
+      design = design_of(*m, opt, pts, ev, all_folds);
+      cand.evaluations += design.evaluations;
+      cand.failed_evaluations += design.failed;
+      cand.surface_note = design.note;
+      if (design.used) {
+        cand.surface_degree = opt.response_surface;
+        cand.surface_design_points = static_cast<int>(design.cells.size());
+        cand.surface_misfit_rms = design.misfit_rms;
+      }
+    }
+    auto to_physical = [&](const std::vector<double>& u) {
+      std::vector<double> x(u.size());
+      for (std::size_t j = 0; j < u.size(); ++j)
+        x[j] = m->parameters[j].lo + u[j] * (m->parameters[j].hi - m->parameters[j].lo);
+      return x;
+    };
+    FitResult full;
+    std::vector<double> u_full;
+    if (design.used) {
+      u_full = surface_optimum(design, pts, all_folds);
+      full.x = to_physical(u_full);
+      std::vector<double> v;
+      ++full.evaluations;
+      if (ev.values(mechanism_overrides(*m, opt.shape, full.x), all_runs, v)) {
+        int n = 0;
+        full.chi2 = chi2_of(pts, v, all_folds, n);
+      } else {
+        // The model fails at the surface's optimum: the best design point stands (said in the note).
+        ++full.failed;
+        const auto b = static_cast<std::size_t>(std::min_element(design.chi2.begin(), design.chi2.end()) - design.chi2.begin());
+        u_full = design.cells[b];
+        full.x = to_physical(u_full);
+        full.chi2 = design.chi2[b];
+        cand.surface_note = "the model failed at the response surface's optimum: the best design point stands";
+      }
+    } else {
+      full = fit(*m, opt, pts, ev, all_folds, seed);
+    }
     cand.evaluations += full.evaluations;
     cand.failed_evaluations += full.failed;
     if (full.chi2 >= kFailed) {
@@ -503,7 +742,7 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
     cand.rmse_train = std::sqrt(full.chi2 / n_all);
     cand.delta_bic = bic(full.chi2, static_cast<int>(m->parameters.size()), n_all) - bic(chi2_base, 0, n_all);
     cand.overrides = mechanism_overrides(*m, opt.shape, full.x);
-    cand.parameter_sigma = parameter_sigma(*m, opt, pts, ev, full.x);
+    cand.parameter_sigma = design.used ? surface_sigma(*m, design, pts, u_full) : parameter_sigma(*m, opt, pts, ev, full.x);
     // Held-out score: each fold predicted by the fit on the others (one fold: no held-out data).
     double s = 0.0;
     int n_test = 0;
@@ -528,7 +767,12 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
         try {
           std::vector<char> train(static_cast<std::size_t>(folds), 1);
           train[static_cast<std::size_t>(f)] = 0;
-          o.part = fit(*m, opt, pts, ev, train, seed + 7919ul * static_cast<unsigned long>(f + 1));
+          if (design.used) {
+            o.part.x = to_physical(surface_optimum(design, pts, train));
+            o.part.chi2 = 0.0;  // the surface's; what is scored is the model on the held-out runs
+          } else {
+            o.part = fit(*m, opt, pts, ev, train, seed + 7919ul * static_cast<unsigned long>(f + 1));
+          }
           std::vector<char> use(ev.runs(), 0);
           for (const auto& p : pts)
             if (p.fold == f) use[static_cast<std::size_t>(p.run)] = 1;

@@ -70,6 +70,11 @@ struct DiagnosisOptions {
   /// rough ones a secant across the roughness, so that the sigma measures the trend the data
   /// constrain, not a local wiggle.
   double jacobian_step = 1e-3;
+  /// Degree d of a response surface through the scan (0: none, the fits run the model). With
+  /// d >= 1 and a scan, the scan is the design: every fit minimises the chi2 of the per-point
+  /// least-squares polynomial of total degree d through it, the model runs only at the fits'
+  /// optima, and the parameters' sigmas come from the surface's slopes (diagnosis.cpp).
+  int response_surface = 0;
   double significance_delta_bic = -10;  ///< Kass & Raftery (1995): <= -10 is very strong evidence
   double confounded_delta_bic = 2;      ///< within this BIC of the best: not worth more than a bare mention
   double trend_p_value = 0.01;          ///< a trend or a runs test is reported as significant below this
@@ -91,6 +96,10 @@ struct Candidate {
   std::vector<double> rmse_test_by_fold;  ///< normalised RMS on each held-out fold
   std::vector<double> held_out_values;    ///< per point: the prediction of the fit that did not see it (NaN: none)
   std::vector<std::string> overrides;   ///< the scenario keys of the fitted mechanism
+  int surface_degree = 0;               ///< of the response surface the fits used (0: none)
+  int surface_design_points = 0;        ///< design points it was fitted through
+  double surface_misfit_rms = 0;        ///< RMS of (model - surface)/sigma over them and the points
+  std::string surface_note;             ///< why a surface asked for was not used, or its optimum not taken
 };
 
 struct DiagnosisResult {

@@ -391,12 +391,17 @@ class ResponseSurface {
       A.row(r) = basis(cells[static_cast<std::size_t>(r)].data()).transpose();
       for (Eigen::Index i = 0; i < np; ++i) B(r, i) = values[static_cast<std::size_t>(r)][static_cast<std::size_t>(i)];
     }
+    // The polynomial fits the deviations from each point's value at the first design point: a
+    // point the parameters do not move gets a flat surface exactly (zero slope, not one at
+    // rounding, which a mean over the design would leave).
+    ref_ = B.row(0).transpose();
+    B.rowwise() -= ref_.transpose();
     coef_ = A.colPivHouseholderQr().solve(B);  // terms x points
     return true;
   }
   /// The surface's value at every point.
   void values(const double* u, std::vector<double>& out) const {
-    const Eigen::VectorXd v = coef_.transpose() * basis(u);
+    const Eigen::VectorXd v = ref_ + coef_.transpose() * basis(u);
     out.assign(v.data(), v.data() + v.size());
   }
   /// d value / d u_j at every point.
@@ -436,7 +441,8 @@ class ResponseSurface {
     return b;
   }
   std::vector<std::vector<int>> exps_;
-  Eigen::MatrixXd coef_;
+  Eigen::VectorXd ref_;   ///< per point, its value at the first design point
+  Eigen::MatrixXd coef_;  ///< terms x points, of the deviations from ref_
 };
 
 /// The surface's chi2 on the training folds; keeps the best point seen.
@@ -522,6 +528,9 @@ Design design_of(const MechanismInfo& m, const DiagnosisOptions& opt, const std:
 std::vector<double> surface_optimum(const Design& d, const std::vector<DataPoint>& pts, const std::vector<char>& train_fold) {
   const std::size_t k = d.cells[0].size();
   SurfaceObjective o{d.surface, pts, train_fold, std::vector<double>(k), kFailed, {}};
+  // The design points first (BOBYQA moves a start that lies within its first step of a bound):
+  // where the surface is flat the first of them stands, and its runs are read back.
+  for (const auto& u : d.cells) o(u.data());
   // xtol 1e-7 of the unit cube: the surface is smooth and costs nothing.
   for (const auto& u : d.cells) bobyqa(u, 200 * static_cast<int>(k), 1e-7, &SurfaceObjective::thunk, &o);
   return o.best_u;

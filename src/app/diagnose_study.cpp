@@ -153,8 +153,13 @@ Study read_study(const std::string& file) {
     // of 300 simulated draws per mechanism (docs/diagnosis.md, "Response surface").
     s.opt.response_surface =
         static_cast<int>(f.integer("response_surface", rough ? 2 : s.opt.response_surface, 0, 3));
-    if (s.opt.response_surface > 0 && s.opt.scan == 0)
-      f.fail("response_surface", "a response surface is fitted through the scan: set scan (e.g. 7) or response_surface: 0");
+    // A degree-d surface in one parameter has d + 1 terms; one point more measures its misfit
+    // (in k parameters the scan's scan^k cells outgrow the terms faster).
+    if (s.opt.response_surface > 0 && s.opt.scan < s.opt.response_surface + 2)
+      f.fail("response_surface", fmt::format("a degree-{} response surface is fitted through the scan, which needs at "
+                                             "least {} points per parameter (scan is {}): raise scan or set "
+                                             "response_surface: 0 (fit on the model itself)",
+                                             s.opt.response_surface, s.opt.response_surface + 2, s.opt.scan));
     f.finish();
   }
   {

@@ -173,6 +173,10 @@ TEST(DiagnosisStudy, LocatedErrors) {
   EXPECT_NE(m.find("takes one value in the data"), std::string::npos) << m;
   m = msg("s6.yaml", "", "{file: " + data.string() + ", observables: [Ca_molal], colour: red}");
   EXPECT_NE(m.find("colour"), std::string::npos) << m;
+  m = msg("s7.yaml", "fit: {scan: 3, response_surface: 2}\n", ok);
+  EXPECT_NE(m.find("s7.yaml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("fit.response_surface"), std::string::npos) << m;
+  EXPECT_NE(m.find("needs at least 4 points per parameter (scan is 3)"), std::string::npos) << m;
 }
 
 // Every registered mechanism has parameters inside sane bounds with the start within them, a doc
@@ -281,9 +285,10 @@ class CountingModel final : public ForwardModel {
 
 /// Six peaks at mu = 0.3 with a fixed +-2 % pattern, alternate folds; diagnosed for friction and
 /// rolling resistance (which the model ignores) on `threads` threads.
-DiagnosisResult diagnose_counting(CountingModel& model, int threads) {
+DiagnosisResult diagnose_counting(CountingModel& model, int threads, int response_surface = 0, bool exact = false) {
   std::vector<DataPoint> pts;
   const double pattern[] = {0.02, -0.015, 0.01, -0.02, 0.015, -0.01};
+  const double scale = exact ? 0.0 : 1.0;
   for (int r = 0; r < model.runs(); ++r) {
     DataPoint p;
     p.observable = "peak_deviatoric_stress_Pa";
@@ -292,7 +297,7 @@ DiagnosisResult diagnose_counting(CountingModel& model, int threads) {
     p.fold = r % 2;
     const double s3 = 1e6 * (1 + r);
     p.conditions = {{"confining_stress_Pa", s3}};
-    p.measured = (2e6 + 4.0 * 0.3 * s3) * (1.0 + pattern[r]);
+    p.measured = (2e6 + 4.0 * 0.3 * s3) * (1.0 + scale * pattern[r]);
     p.sigma = 0.02 * p.measured;
     p.sigma_given = true;
     p.relative = true;
@@ -305,6 +310,8 @@ DiagnosisResult diagnose_counting(CountingModel& model, int threads) {
   opt.max_evaluations = 6;
   opt.scan = 7;
   opt.jacobian_step = 0.05;
+  opt.response_surface = response_surface;
+  if (response_surface > 0) opt.scan = 5;
   omp_set_num_threads(threads);
   DiagnosisResult r = diagnose(pts, model, opt);
   omp_set_num_threads(omp_get_num_procs());
@@ -314,12 +321,13 @@ DiagnosisResult diagnose_counting(CountingModel& model, int threads) {
 
 // The diagnosis never asks the model for the same run twice (the folds' scans, the held-out
 // predictions and the extended values are read back), counts what it asked for, and a reentrant
-// model's scans, Jacobians and folds run concurrently without changing a bit of the result.
-TEST(Diagnosis, EachRunIsMadeOnceAndConcurrencyChangesNoBit) {
+// model's scans, Jacobians and folds run concurrently without changing a bit of the result; on
+// the model itself (response_surface 0) and on a response surface through the scan.
+void each_run_once_and_concurrency_changes_no_bit(int response_surface) {
   const std::vector<double> s3{1e6, 2e6, 3e6, 4e6, 5e6, 6e6};
   CountingModel serial(s3, false), together(s3, true);
-  const DiagnosisResult a = diagnose_counting(serial, 1);
-  const DiagnosisResult b = diagnose_counting(together, 2);
+  const DiagnosisResult a = diagnose_counting(serial, 1, response_surface);
+  const DiagnosisResult b = diagnose_counting(together, 2, response_surface);
   EXPECT_EQ(a.named_cause, "friction") << a.verdict;
   for (const auto* m : {&serial, &together}) {
     long made = 0;
@@ -356,4 +364,46 @@ TEST(Diagnosis, EachRunIsMadeOnceAndConcurrencyChangesNoBit) {
   // about 0.01 at sigma_3 ~ 3 MPa: 2 % of 5.6 MPa over 4 x 3 MPa).
   EXPECT_NEAR(a.candidates[0].parameters[0], 0.3, 0.02);
   EXPECT_TRUE(std::isfinite(a.candidates[0].parameter_sigma[0]));
+}
+
+TEST(Diagnosis, EachRunIsMadeOnceAndConcurrencyChangesNoBit) { each_run_once_and_concurrency_changes_no_bit(0); }
+
+TEST(Diagnosis, OnAResponseSurfaceEachRunIsMadeOnceAndConcurrencyChangesNoBit) {
+  each_run_once_and_concurrency_changes_no_bit(2);
+}
+
+// A response surface reproduces a model that is a polynomial of its degree or less: the counting
+// model's peaks are linear in mu, so a quadratic through the 5-point scan is exact (misfit at
+// rounding), the fit on exact data at mu = 0.3 lands on 0.3 (to BOBYQA's xtol of 1e-7 of the
+// range, times the conditioning of a 6-point chi2: 1e-6), its sigma is the analytic Gauss-Newton
+// one, and the model runs only at the design points and the optima: 5 x 6 runs of the design, 6
+// at the full fit's optimum, 3 + 3 at the folds' (each fold's optimum on its held-out runs; none
+// where a fold's optimum equals the full fit's to the bit: read back).
+TEST(Diagnosis, AResponseSurfaceIsExactForAPolynomialModelAndRunsOnlyTheDesignAndTheOptima) {
+  const std::vector<double> s3{1e6, 2e6, 3e6, 4e6, 5e6, 6e6};
+  CountingModel model(s3, true);
+  const DiagnosisResult r = diagnose_counting(model, 2, 2, true);
+  ASSERT_EQ(r.candidates.size(), 2u);
+  const Candidate& f = r.candidates[0];
+  ASSERT_EQ(f.mechanism, "friction");
+  EXPECT_EQ(r.named_cause, "friction") << r.verdict;
+  EXPECT_EQ(f.surface_degree, 2);
+  EXPECT_EQ(f.surface_design_points, 5);
+  EXPECT_TRUE(f.surface_note.empty()) << f.surface_note;
+  EXPECT_LT(f.surface_misfit_rms, 1e-6);
+  EXPECT_NEAR(f.parameters[0], 0.3, 1e-6);
+  // sigma_mu = 1 / sqrt(sum_i (dq_i/dmu / sigma_i)^2), dq/dmu = 4 sigma_3, sigma_i = 2 % of q_i.
+  double h = 0.0;
+  for (double s : s3) h += std::pow(4.0 * s / (0.02 * (2e6 + 1.2 * s)), 2);
+  EXPECT_NEAR(f.parameter_sigma[0], 1.0 / std::sqrt(h), 1e-6 / std::sqrt(h));
+  EXPECT_GE(f.model_runs, 5 * 6 + 6);
+  EXPECT_LE(f.model_runs, 5 * 6 + 6 + 3 + 3);
+  EXPECT_EQ(f.evaluations, 5 + 1);
+  EXPECT_LT(f.rmse_train, 1e-3);
+  // rolling resistance changes nothing in this model: a flat surface, no finite sigma, and no run
+  // beyond the design (its optimum stays on the first design point, read back).
+  const Candidate& q = r.candidates[1];
+  EXPECT_EQ(q.model_runs, 5 * 6);
+  EXPECT_FALSE(std::isfinite(q.parameter_sigma[0]));
+  EXPECT_FALSE(q.significant);
 }

@@ -184,6 +184,13 @@ struct FitResult {
   int evaluations = 0, failed = 0;
 };
 
+/// A mechanism's parameters from the unit cube of their bounds: x_j = lo_j + u_j (hi_j - lo_j).
+std::vector<double> physical(const MechanismInfo& m, const double* u) {
+  std::vector<double> x(m.parameters.size());
+  for (std::size_t j = 0; j < x.size(); ++j) x[j] = m.parameters[j].lo + u[j] * (m.parameters[j].hi - m.parameters[j].lo);
+  return x;
+}
+
 /// The objective of a fit: chi2 on the training folds of the mechanism at parameters x (in the
 /// unit cube of the bounds); it keeps the best point seen.
 struct Objective {
@@ -195,13 +202,8 @@ struct Objective {
   std::vector<char> use;
   FitResult best;
 
-  std::vector<double> physical(const double* u) const {
-    std::vector<double> x(m.parameters.size());
-    for (std::size_t j = 0; j < x.size(); ++j) x[j] = m.parameters[j].lo + u[j] * (m.parameters[j].hi - m.parameters[j].lo);
-    return x;
-  }
   double operator()(const double* u) {
-    const std::vector<double> x = physical(u);
+    const std::vector<double> x = physical(m, u);
     std::vector<double> v;
     ++best.evaluations;
     if (!ev.values(mechanism_overrides(m, opt.shape, x), use, v)) {
@@ -270,7 +272,7 @@ FitResult fit(const MechanismInfo& m, const DiagnosisOptions& opt, const std::ve
     double best = kFailed;
     const std::vector<std::vector<double>> grid = scan_grid(k, opt.scan);
     std::vector<std::vector<std::string>> sets;
-    for (const auto& u : grid) sets.push_back(mechanism_overrides(m, opt.shape, obj.physical(u.data())));
+    for (const auto& u : grid) sets.push_back(mechanism_overrides(m, opt.shape, physical(m, u.data())));
     ev.prefetch(sets, obj.use);
     for (const auto& u : grid) {
       const double f = obj(u.data());
@@ -486,13 +488,8 @@ Design design_of(const MechanismInfo& m, const DiagnosisOptions& opt, const std:
   const std::size_t k = m.parameters.size();
   const std::vector<char> all_runs(ev.runs(), 1);
   const std::vector<std::vector<double>> grid = scan_grid(k, opt.scan);
-  auto physical = [&](const std::vector<double>& u) {
-    std::vector<double> x(k);
-    for (std::size_t j = 0; j < k; ++j) x[j] = m.parameters[j].lo + u[j] * (m.parameters[j].hi - m.parameters[j].lo);
-    return x;
-  };
   std::vector<std::vector<std::string>> sets;
-  for (const auto& u : grid) sets.push_back(mechanism_overrides(m, opt.shape, physical(u)));
+  for (const auto& u : grid) sets.push_back(mechanism_overrides(m, opt.shape, physical(m, u.data())));
   ev.prefetch(sets, all_runs);
   std::vector<std::vector<double>> values;
   for (std::size_t c = 0; c < grid.size(); ++c) {
@@ -711,17 +708,11 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
         cand.surface_misfit_rms = design.misfit_rms;
       }
     }
-    auto to_physical = [&](const std::vector<double>& u) {
-      std::vector<double> x(u.size());
-      for (std::size_t j = 0; j < u.size(); ++j)
-        x[j] = m->parameters[j].lo + u[j] * (m->parameters[j].hi - m->parameters[j].lo);
-      return x;
-    };
     FitResult full;
     std::vector<double> u_full;
     if (design.used) {
       u_full = surface_optimum(design, pts, all_folds);
-      full.x = to_physical(u_full);
+      full.x = physical(*m, u_full.data());
       std::vector<double> v;
       ++full.evaluations;
       if (ev.values(mechanism_overrides(*m, opt.shape, full.x), all_runs, v)) {
@@ -732,7 +723,7 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
         ++full.failed;
         const auto b = static_cast<std::size_t>(std::min_element(design.chi2.begin(), design.chi2.end()) - design.chi2.begin());
         u_full = design.cells[b];
-        full.x = to_physical(u_full);
+        full.x = physical(*m, u_full.data());
         full.chi2 = design.chi2[b];
         cand.surface_note = "the model failed at the response surface's optimum: the best design point stands";
       }
@@ -777,7 +768,7 @@ DiagnosisResult diagnose(std::vector<DataPoint>& pts, ForwardModel& model, const
           std::vector<char> train(static_cast<std::size_t>(folds), 1);
           train[static_cast<std::size_t>(f)] = 0;
           if (design.used) {
-            o.part.x = to_physical(surface_optimum(design, pts, train));
+            o.part.x = physical(*m, surface_optimum(design, pts, train).data());
             o.part.chi2 = 0.0;  // the surface's; what is scored is the model on the held-out runs
           } else {
             o.part = fit(*m, opt, pts, ev, train, seed + 7919ul * static_cast<unsigned long>(f + 1));

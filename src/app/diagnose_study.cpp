@@ -451,6 +451,20 @@ std::string report_md(const Study& s, const Assembled& a, const analysis::Diagno
     md += fmt::format("| {} | {} | {} | {} | {:.1f} | {} |\n", c.mechanism, ps.empty() ? "(none)" : join(ps, "; "),
                       fmt_num(c.rmse_train), fmt_num(c.rmse_test), c.delta_bic, c.significant ? "yes" : "no");
   }
+  // How the rough models were fitted: on a response surface through the scan, and how far the
+  // model strays from it (its roughness, in units of the data's sigma).
+  std::vector<std::string> surfaces, surface_notes;
+  for (const auto& c : r.candidates) {
+    if (c.surface_degree > 0)
+      surfaces.push_back(fmt::format("{} {:.2f} ({} points)", c.mechanism, c.surface_misfit_rms, c.surface_design_points));
+    if (!c.surface_note.empty()) surface_notes.push_back(fmt::format("{}: {}", c.mechanism, c.surface_note));
+  }
+  if (!surfaces.empty())
+    md += fmt::format("\nFitted on a degree-{} response surface through the scan (the model runs at the design points "
+                      "and at each fit's optimum; the scores above are the model's). RMS of the model about the surface, "
+                      "in sigma: {}.\n",
+                      s.opt.response_surface, join(surfaces, ", "));
+  for (const auto& n : surface_notes) md += "\n" + n + ".\n";
   md += fmt::format("\nCriterion: delta BIC <= {} (very strong evidence, Kass & Raftery 1995) and a lower held-out RMSE "
                     "than the baseline's; candidates within {} of the best BIC are confounded.\n\n",
                     s.opt.significance_delta_bic, s.opt.confounded_delta_bic);

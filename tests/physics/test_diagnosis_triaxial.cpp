@@ -38,11 +38,12 @@ Outcome hide_and_diagnose(const std::string& mechanism, unsigned long seed) {
   return rd::test::hide_and_diagnose(kStudy, mechanism, seed, kNoise, scratch(mechanism + "_" + std::to_string(seed)));
 }
 
-// rd::test::expect_found: recovered within 4 of the fit's sigmas. The sigma is the Gauss-Newton one with the Jacobian as a
-// secant over 5 % of the parameter's range (the triaxial default): the peaks of a 170-grain sample
-// are rough in the micro-parameters (a sweep of mu over 0.30-0.40 moved the 2 MPa peak by -3.7 %
-// between 0.33 and 0.34, a change of failure mode, while the trend is +1 % per 0.01), so a local
-// derivative would measure the roughness, not what the data constrain.
+// rd::test::expect_found: recovered within 4 of the fit's sigmas. The sigma is the Gauss-Newton
+// one from the slope of the quadratic response surface through the 5-point scan (the triaxial
+// default, docs/diagnosis.md "Response surface"): the peaks of a 170-grain sample are rough in the
+// micro-parameters (a sweep of mu over 0.30-0.40 moved the 2 MPa peak by -3.7 % between 0.33 and
+// 0.34, a change of failure mode, while the trend is +1 % per 0.01), so a local derivative would
+// measure the roughness, not what the data constrain; the surface's slope is the trend's.
 using rd::test::expect_found;
 }  // namespace
 

@@ -5,4 +5,4 @@ study: diagnose
 baseline: baseline_grains.yaml
 measured:
   - {file: history_grains.csv, kind: alteration, observables: [axial_strain]}
-fit: {seed: 1}    # alteration defaults: starts 1, max_evaluations 14, scan 11, jacobian_step 0.05
+fit: {seed: 1}    # alteration defaults: scan 11, response_surface 2

@@ -5,5 +5,5 @@ baseline: baseline.yaml
 measured:
   - {file: peaks.csv, kind: triaxial, observables: [peak_deviatoric_stress_Pa]}
 split: {method: alternate, by: [confining_stress_Pa]}
-fit: {seed: 1}    # triaxial defaults: starts 1, max_evaluations 6, scan 7, jacobian_step 0.05
+fit: {seed: 1}    # triaxial defaults: scan 5, response_surface 2
 plot: false

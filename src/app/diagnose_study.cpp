@@ -147,12 +147,14 @@ Study read_study(const std::string& file) {
     s.opt.seed = static_cast<unsigned long>(f.integer("seed", static_cast<long>(s.opt.seed), 0));
     s.opt.scan = static_cast<int>(f.integer("scan", rough ? rough_scan : s.opt.scan, 0, 50));
     s.opt.jacobian_step = f.number("jacobian_step", rough ? 0.05 : s.opt.jacobian_step, Range::between(1e-6, 0.5));
-    // Rough models are fitted on a quadratic response surface through the scan (the model then
-    // runs at the design points and at the fits' optima only): on the triaxial test sample a
-    // quadratic through 7 points recovered hidden parameters within 4 of its sigmas in 98-100 %
-    // of 300 simulated draws per mechanism (docs/diagnosis.md, "Response surface").
+    // Rough models are fitted on a response surface through the scan (the model then runs at
+    // the design points and at the fits' optima only): on the triaxial test sample a quadratic
+    // through 5 points recovered hidden parameters within 4 of its sigmas in 98-100 % of 300
+    // simulated draws per mechanism; the 11-point alteration scan carries a cubic, which followed
+    // the compaction histories' bend near the bounds better (docs/diagnosis.md, "Response surface").
+    const int rough_surface = s.kind == "alteration" ? 3 : 2;
     s.opt.response_surface =
-        static_cast<int>(f.integer("response_surface", rough ? 2 : s.opt.response_surface, 0, 3));
+        static_cast<int>(f.integer("response_surface", rough ? rough_surface : s.opt.response_surface, 0, 3));
     // A degree-d surface in one parameter has d + 1 terms; one point more measures its misfit
     // (in k parameters the scan's scan^k cells outgrow the terms faster).
     if (s.opt.response_surface > 0 && s.opt.scan < s.opt.response_surface + 2)

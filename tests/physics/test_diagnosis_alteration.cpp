@@ -46,7 +46,7 @@ rd::test::DiagnosisOutcome hide_and_diagnose(const std::string& study, const std
 }  // namespace
 
 // rd::test::expect_found: recovered within 4 of the fit's sigmas (Gauss-Newton, from the slope of
-// the quadratic response surface through the 11-point scan, the alteration default).
+// the cubic response surface through the 11-point scan, the alteration default).
 TEST(AlterationDiagnosis, GrainDissolutionIsNamedAndItsParameterRecovered) {
   rd::test::expect_found(hide_and_diagnose("study.yaml", "grain_dissolution", 1), "grain_dissolution");
 }

@@ -5,4 +5,4 @@ study: diagnose
 baseline: baseline.yaml
 measured:
   - {file: history.csv, kind: alteration, observables: [axial_strain]}
-fit: {seed: 1}    # alteration defaults: scan 11, response_surface 2
+fit: {seed: 1}    # alteration defaults: scan 11, response_surface 3

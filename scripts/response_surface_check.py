@@ -8,7 +8,8 @@ size and degree: 300 hidden parameters drawn uniformly in the inner 90 % of the 
 four peaks there times (1 + 0.05 N(0, 1)) (5 % noise, the scatter of rock-strength replicates),
 sigma = 5 % of the measured value; the parameter is the minimum of the surface's chi2 on a grid
 of 2001 points, its sigma the Gauss-Newton one from the surface's slope. Prints the fraction of
-draws off by more than 4 sigma and the median |error|/sigma.
+draws off by more than 4 and by more than 2 sigma (a Gaussian: 6e-5 and 0.046) and the median
+|error|/sigma (a Gaussian: 0.674).
 
 Usage: python3 scripts/response_surface_check.py [docs/studies/data/triaxial_mechanics_sweep.csv]
 """
@@ -33,7 +34,7 @@ def main():
     path = sys.argv[1] if len(sys.argv) > 1 else "docs/studies/data/triaxial_mechanics_sweep.csv"
     sweep = read_sweep(path)
     rng = np.random.default_rng(1)
-    print("mechanism            scan degree  beyond_4_sigma  median_z")
+    print("mechanism            scan degree  beyond_4_sigma  beyond_2_sigma  median_z")
     for mech, rows in sweep.items():
         lo, hi = BOUNDS[mech]
         u_swept = (rows[:, 0] - lo) / (hi - lo)
@@ -68,7 +69,7 @@ def main():
                     s = 1.0 / np.sqrt((slope**2).sum()) if (slope**2).sum() > 0 else np.inf
                     z.append(abs(best - hidden) / s)
                 z = np.array(z)
-                print(f"{mech:20s} {scan:4d} {degree:6d}  {np.mean(z > 4):14.3f}  {np.median(z):8.2f}")
+                print(f"{mech:20s} {scan:4d} {degree:6d}  {np.mean(z > 4):14.3f}  {np.mean(z > 2):14.3f}  {np.median(z):8.2f}")
 
 
 if __name__ == "__main__":

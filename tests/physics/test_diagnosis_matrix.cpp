@@ -4,8 +4,9 @@
 // matrix must be diagonal and the false-positive rate on null data at most 5 % (1 in 20). The same
 // for the mechanics mechanisms on the triaxial test study (tests/data/diagnosis/triaxial: peaks of a
 // 170-grain bonded cylinder at four confining stresses, noise 5 %, test_diagnosis_triaxial.cpp), 3
-// seeds each and 20 null data sets (about 40 min on 2 cores); and the alteration mechanisms on the
-// alteration test studies, and the column mechanisms on the column test study (last tests below).
+// seeds each and 20 null data sets (about 10 min on 2 cores on the response surface, 40 before);
+// and the alteration mechanisms on the alteration test studies, and the column mechanisms on the
+// column test study (last tests below).
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -6,10 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <exception>
 #include <map>
 #include <iterator>
 #include <random>
 #include <set>
+
+#include <omp.h>
 
 #include "analysis/measured.hpp"
 #include "app/diagnose_models.hpp"
@@ -646,14 +649,28 @@ nlohmann::json synthesize(const SynthesizeOptions& o) {
     if (!why.empty()) throw InputError(fmt::format("--mechanism {}: cannot act on this study: {}", o.mechanism, why));
   }
   if (!(o.noise > 0.0) || o.noise > 0.5) throw InputError(fmt::format("--noise {:g}: give a noise level in (0, 0.5]", o.noise));
+  // The model's values at every point: its runs on OpenMP threads when it allows (each writes
+  // only its own points; the first failure in run order is rethrown).
   auto values = [&](const std::vector<std::string>& ov) {
     std::vector<double> v(a.points.size());
     std::vector<std::vector<std::size_t>> of_run(a.runs.size());
     for (std::size_t i = 0; i < a.points.size(); ++i) of_run[static_cast<std::size_t>(a.points[i].run)].push_back(i);
-    for (std::size_t r = 0; r < a.runs.size(); ++r) {
-      const auto x = model->predict(static_cast<int>(r), ov);
-      for (std::size_t k = 0; k < x.size(); ++k) v[of_run[r][k]] = x[k];
+    const long nr = static_cast<long>(a.runs.size());
+    std::vector<std::exception_ptr> error(a.runs.size());
+#pragma omp parallel for schedule(dynamic) if (model->thread_safe() && nr > 1)
+    for (long r = 0; r < nr; ++r) {
+      const auto ur = static_cast<std::size_t>(r);
+      try {
+        const auto x = model->predict(static_cast<int>(r), ov);
+        if (x.size() != of_run[ur].size())
+          throw ModelError(fmt::format("forward model: run {} gave {} values for {} points", r, x.size(), of_run[ur].size()));
+        for (std::size_t k = 0; k < x.size(); ++k) v[of_run[ur][k]] = x[k];
+      } catch (...) {
+        error[ur] = std::current_exception();
+      }
     }
+    for (const auto& e : error)
+      if (e) std::rethrow_exception(e);
     return v;
   };
   const std::vector<double> base = values({});
@@ -670,20 +687,49 @@ nlohmann::json synthesize(const SynthesizeOptions& o) {
   double effect = 0.0;
   int draws = 0, max_draws = 0;
   if (m) {
-    // At least one draw; a mechanism without parameters has only the one.
+    // At least one draw; a mechanism without parameters has only the one. Draws are made in
+    // batches on OpenMP threads when the model may run several parameter sets at once; the first
+    // draw in order that reaches the effect is taken, and the generator is left where drawing one
+    // by one leaves it (k numbers per draw), so the data do not depend on the thread count.
     max_draws = m->parameters.empty() ? 1 : 200;
-    for (; draws < max_draws && (draws == 0 || effect < o.min_effect); ++draws) {
-      params.clear();
-      for (const auto& p : m->parameters) params.push_back(p.lo + u01() * (p.hi - p.lo));
-      try {
-        truth = values(analysis::mechanism_overrides(*m, shape, params));
-      } catch (const ModelError&) {
-        continue;
+    const std::size_t k = m->parameters.size();
+    const int batch = model->reentrant() ? std::max(1, omp_get_max_threads()) : 1;
+    bool found = false;
+    while (!found && draws < max_draws) {
+      const int nb = std::min(batch, max_draws - draws);
+      const std::mt19937_64 before = gen;
+      std::vector<std::vector<double>> drawn(static_cast<std::size_t>(nb)), made(drawn.size());
+      for (auto& x : drawn)
+        for (const auto& p : m->parameters) x.push_back(p.lo + u01() * (p.hi - p.lo));
+      std::vector<char> ok(drawn.size(), 0);
+      std::vector<std::exception_ptr> error(drawn.size());
+#pragma omp parallel for schedule(dynamic) if (nb > 1)
+      for (int b = 0; b < nb; ++b) {
+        const auto ub = static_cast<std::size_t>(b);
+        try {
+          made[ub] = values(analysis::mechanism_overrides(*m, shape, drawn[ub]));
+          ok[ub] = 1;
+        } catch (const ModelError&) {
+        } catch (...) {
+          error[ub] = std::current_exception();
+        }
       }
-      set_sigma(truth);
-      double s2 = 0.0;
-      for (std::size_t i = 0; i < truth.size(); ++i) s2 += std::pow((truth[i] - base[i]) / sigma[i], 2);
-      effect = std::sqrt(s2 / static_cast<double>(truth.size()));
+      for (std::size_t b = 0; b < drawn.size() && !found; ++b) {
+        if (error[b]) std::rethrow_exception(error[b]);
+        ++draws;
+        params = drawn[b];
+        if (!ok[b]) continue;  // a draw the model cannot run is skipped
+        truth = made[b];
+        set_sigma(truth);
+        double s2 = 0.0;
+        for (std::size_t i = 0; i < truth.size(); ++i) s2 += std::pow((truth[i] - base[i]) / sigma[i], 2);
+        effect = std::sqrt(s2 / static_cast<double>(truth.size()));
+        if (effect >= o.min_effect) {
+          found = true;
+          gen = before;
+          gen.discard(static_cast<unsigned long long>((b + 1) * k));
+        }
+      }
     }
     if (effect < o.min_effect)
       throw ModelError(fmt::format("synthesize: no draw of {} in {} reached an effect of {:g} sigma RMS at noise {:g} "

@@ -99,6 +99,39 @@ TEST(Diagnosis, BitIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(runs[0].dump(), runs[1].dump());
 }
 
+// The generator draws in batches on threads when the model may run several parameter sets at
+// once (the column model): the first draw in order that reaches the effect is taken and the
+// generator left where drawing one by one leaves it, so the data are the same bits on 1, 2 and 3
+// threads. Seed 2 at --min-effect 100 takes 5 draws (measured), so the taken draw sits at another
+// place of its batch on each thread count.
+TEST(Diagnosis, SynthesizedDataAreTheSameOnAnyThreadCount) {
+  const fs::path dir = scratch("synthesize_threads");
+  std::vector<std::string> csv, truth;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    rd::app::SynthesizeOptions s;
+    s.study_file = kColumnStudy;
+    s.mechanism = "inhibition";
+    s.seed = 2;
+    s.min_effect = 100;
+    s.out = dir / ("synthetic_" + std::to_string(threads));
+    nlohmann::json t = rd::app::synthesize(s);
+    EXPECT_EQ(t["draws"], 5) << threads << " threads";
+    t.erase("study");
+    truth.push_back(t.dump());
+    std::ifstream in(s.out / "measured_0.csv");
+    std::stringstream b;
+    b << in.rdbuf();
+    csv.push_back(b.str());
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_FALSE(csv[0].empty());
+  EXPECT_EQ(csv[0], csv[1]);
+  EXPECT_EQ(csv[0], csv[2]);
+  EXPECT_EQ(truth[0], truth[1]);
+  EXPECT_EQ(truth[0], truth[2]);
+}
+
 // The case that one flow rate could not tell apart (2026-12-17, seed 2 of the column matrix): a weak
 // product inhibition, log10 K_I = -1.30 (an effect of about 3 sigma RMS), which at one flow rate
 // fitted as well as a transport cap (delta BIC -397.8 against -397.1). Hidden by hand (the baseline

@@ -9,10 +9,10 @@
 # - with --triaxial: a triaxial diagnosis of the 500-grain triaxial_small sample (bench/data/
 #   triaxial_500: four confining stresses, friction hidden, 5 % noise; target < 10 min on 2 cores);
 # - with --zigong: the Zigong sandstone study (inputs/diagnose/triaxial_zigong.yaml, 170 grains,
-#   22 points, about 20 min);
+#   22 points, about 3 min on the response surface, 20 before);
 # - with --alteration: an alteration diagnosis of the 240-grain test box (tests/data/diagnosis/
 #   alteration: axial strain at 15 times, grain_dissolution hidden, noise 1e-4; no target in the
-#   issue, about 1.5 min).
+#   issue, about 5 s on the response surface, 1.5 min before).
 # No peer code runs a diagnosis. Writes bench/results/diagnosis_<date>_<commit>.md.
 # Usage: bench/run_diagnosis_bench.sh [BUILD_DIR] [--triaxial] [--zigong] [--alteration]
 set -euo pipefail

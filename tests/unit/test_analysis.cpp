@@ -1,5 +1,6 @@
 // The analysis module's statistics against closed forms, and the located errors of measured data
 // files and diagnosis studies.
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -370,6 +371,84 @@ TEST(Diagnosis, EachRunIsMadeOnceAndConcurrencyChangesNoBit) { each_run_once_and
 
 TEST(Diagnosis, OnAResponseSurfaceEachRunIsMadeOnceAndConcurrencyChangesNoBit) {
   each_run_once_and_concurrency_changes_no_bit(2);
+}
+
+namespace {
+/// A closed-form two-parameter model for the response surface in k = 2: the value of run r is
+/// 1 + a0 g_r + a_T h_r + a0 a_T c_r (bilinear, so a quadratic surface with its cross term is exact),
+/// a0 and a_T read from co2_sulfate_interaction's key (chemistry.pitzer_lambda={CO2: {SO4-2: {a0:
+/// .., a_T: ..}}}).
+class BilinearModel final : public ForwardModel {
+ public:
+  int runs() const override { return 6; }
+  bool thread_safe() const override { return true; }
+  bool reentrant() const override { return true; }
+  std::vector<double> predict(int run, const std::vector<std::string>& overrides) override {
+    double a0 = 0.075, aT = 0.0;
+    for (const auto& o : overrides) {
+      const auto i = o.find("a0: "), j = o.find("a_T: ");
+      if (i != std::string::npos) a0 = std::stod(o.substr(i + 4));
+      if (j != std::string::npos) aT = std::stod(o.substr(j + 5));
+    }
+    return {value(run, a0, aT)};
+  }
+  static double g(int r) { return 1.0 + 0.5 * r; }
+  static double h(int r) { return 100.0 * (r % 3) - 80.0; }
+  static double c(int r) { return 40.0 * (r % 2) + 10.0 * r; }
+  static double value(int r, double a0, double aT) { return 1.0 + a0 * g(r) + aT * h(r) + a0 * aT * c(r); }
+};
+}  // namespace
+
+// The surface in two parameters: a 5 x 5 design through a bilinear model is exact, so the fit on
+// exact data lands on the hidden (a0, a_T) (to 1e-6 of each range: BOBYQA's xtol 1e-7 of the unit
+// cube times the conditioning of six points), the sigmas are the analytic Gauss-Newton ones
+// (J = dv/d(a0, a_T) = (g + a_T c, h + a0 c) / sigma), and the model runs 25 x 6 design runs, 6 at
+// the optimum and at most 3 + 3 at the folds' optima.
+TEST(Diagnosis, AResponseSurfaceInTwoParametersIsExactForABilinearModel) {
+  BilinearModel model;
+  const double a0 = 0.1, aT = 1e-3;
+  std::vector<DataPoint> pts;
+  for (int r = 0; r < model.runs(); ++r) {
+    DataPoint p;
+    p.observable = "co2_molality";
+    p.row = r;
+    p.run = r;
+    p.fold = r % 2;
+    p.conditions = {{"temperature_K", 300.0 + 20.0 * r}};
+    p.measured = BilinearModel::value(r, a0, aT);
+    p.sigma = 0.01 * p.measured;
+    p.sigma_given = true;
+    p.relative = true;
+    pts.push_back(p);
+  }
+  DiagnosisOptions opt;
+  opt.kind = "solubility";
+  opt.mechanisms = {"co2_sulfate_interaction"};
+  opt.shape.pitzer = true;
+  opt.shape.salts = {"na2so4_molal"};
+  opt.scan = 5;
+  opt.response_surface = 2;
+  const DiagnosisResult res = diagnose(pts, model, opt);
+  ASSERT_EQ(res.candidates.size(), 1u);
+  const Candidate& f = res.candidates[0];
+  ASSERT_TRUE(f.skipped.empty()) << f.skipped;
+  EXPECT_EQ(f.surface_design_points, 25);
+  EXPECT_LT(f.surface_misfit_rms, 1e-6);
+  ASSERT_EQ(f.parameters.size(), 2u);
+  EXPECT_NEAR(f.parameters[0], a0, 1e-6 * 0.6);   // a0 in -0.2-0.4
+  EXPECT_NEAR(f.parameters[1], aT, 1e-6 * 6e-3);  // a_T in -3e-3-3e-3
+  Eigen::MatrixXd J(6, 2);
+  for (int r = 0; r < 6; ++r) {
+    const double s = pts[static_cast<std::size_t>(r)].sigma;
+    J(r, 0) = (BilinearModel::g(r) + aT * BilinearModel::c(r)) / s;
+    J(r, 1) = (BilinearModel::h(r) + a0 * BilinearModel::c(r)) / s;
+  }
+  const Eigen::Matrix2d C = (J.transpose() * J).inverse();
+  EXPECT_NEAR(f.parameter_sigma[0], std::sqrt(C(0, 0)), 1e-5 * std::sqrt(C(0, 0)));
+  EXPECT_NEAR(f.parameter_sigma[1], std::sqrt(C(1, 1)), 1e-5 * std::sqrt(C(1, 1)));
+  EXPECT_GE(f.model_runs, 25 * 6 + 6);
+  EXPECT_LE(f.model_runs, 25 * 6 + 6 + 3 + 3);
+  EXPECT_EQ(res.named_cause, "co2_sulfate_interaction") << res.verdict;
 }
 
 // A response surface reproduces a model that is a polynomial of its degree or less: the counting

@@ -284,6 +284,23 @@ class CountingModel final : public ForwardModel {
   int inside_ = 0;
 };
 
+/// The measured point of run r (its own row; alternate folds), a relative observable with a given
+/// sigma of `rel` times the value.
+DataPoint point_of_run(int r, const std::string& observable, std::map<std::string, double> conditions, double measured,
+                       double rel) {
+  DataPoint p;
+  p.observable = observable;
+  p.row = r;
+  p.run = r;
+  p.fold = r % 2;
+  p.conditions = std::move(conditions);
+  p.measured = measured;
+  p.sigma = rel * measured;
+  p.sigma_given = true;
+  p.relative = true;
+  return p;
+}
+
 /// Six peaks at mu = 0.3 with a fixed +-2 % pattern, alternate folds; diagnosed for friction and
 /// rolling resistance (which the model ignores) on `threads` threads.
 DiagnosisResult diagnose_counting(CountingModel& model, int threads, int response_surface = 0, bool exact = false) {
@@ -291,18 +308,9 @@ DiagnosisResult diagnose_counting(CountingModel& model, int threads, int respons
   const double pattern[] = {0.02, -0.015, 0.01, -0.02, 0.015, -0.01};
   const double scale = exact ? 0.0 : 1.0;
   for (int r = 0; r < model.runs(); ++r) {
-    DataPoint p;
-    p.observable = "peak_deviatoric_stress_Pa";
-    p.row = r;
-    p.run = r;
-    p.fold = r % 2;
     const double s3 = 1e6 * (1 + r);
-    p.conditions = {{"confining_stress_Pa", s3}};
-    p.measured = (2e6 + 4.0 * 0.3 * s3) * (1.0 + scale * pattern[r]);
-    p.sigma = 0.02 * p.measured;
-    p.sigma_given = true;
-    p.relative = true;
-    pts.push_back(p);
+    pts.push_back(point_of_run(r, "peak_deviatoric_stress_Pa", {{"confining_stress_Pa", s3}},
+                               (2e6 + 4.0 * 0.3 * s3) * (1.0 + scale * pattern[r]), 0.02));
   }
   DiagnosisOptions opt;
   opt.kind = "triaxial";
@@ -409,17 +417,7 @@ TEST(Diagnosis, AResponseSurfaceInTwoParametersIsExactForABilinearModel) {
   const double a0 = 0.1, aT = 1e-3;
   std::vector<DataPoint> pts;
   for (int r = 0; r < model.runs(); ++r) {
-    DataPoint p;
-    p.observable = "co2_molality";
-    p.row = r;
-    p.run = r;
-    p.fold = r % 2;
-    p.conditions = {{"temperature_K", 300.0 + 20.0 * r}};
-    p.measured = BilinearModel::value(r, a0, aT);
-    p.sigma = 0.01 * p.measured;
-    p.sigma_given = true;
-    p.relative = true;
-    pts.push_back(p);
+    pts.push_back(point_of_run(r, "co2_molality", {{"temperature_K", 300.0 + 20.0 * r}}, BilinearModel::value(r, a0, aT), 0.01));
   }
   DiagnosisOptions opt;
   opt.kind = "solubility";

@@ -20,6 +20,10 @@
 
 namespace rd::analysis {
 
+void check_run_values(std::size_t run, std::size_t got, std::size_t points) {
+  if (got != points) throw ModelError(fmt::format("forward model: run {} gave {} values for {} points", run, got, points));
+}
+
 namespace {
 constexpr double kFailed = 1e30;  // objective of a parameter set the model cannot evaluate
 
@@ -106,8 +110,7 @@ class Evaluator {
       const std::size_t r = todo[ut].run;
       try {
         std::vector<double> v = model_.predict(static_cast<int>(r), sets[todo[ut].set]);
-        if (v.size() != of_run_[r].size())
-          throw ModelError(fmt::format("forward model: run {} gave {} values for {} points", r, v.size(), of_run_[r].size()));
+        check_run_values(r, v.size(), of_run_[r].size());
         fresh[ut].ok = std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
         fresh[ut].values = std::move(v);
       } catch (const ModelError&) {

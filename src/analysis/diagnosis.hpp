@@ -56,6 +56,9 @@ class ForwardModel {
   virtual std::vector<double> predict(int run, const std::vector<std::string>& overrides) = 0;
 };
 
+/// ModelError unless run `run` gave one value per point of the run (`got` against `points`).
+void check_run_values(std::size_t run, std::size_t got, std::size_t points);
+
 struct DiagnosisOptions {
   std::vector<std::string> mechanisms;  ///< ids to try (empty: every applicable one)
   int starts = 3;                       ///< multi-start count (the first from the parameters' start values)

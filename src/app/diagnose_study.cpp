@@ -662,8 +662,7 @@ nlohmann::json synthesize(const SynthesizeOptions& o) {
       const auto ur = static_cast<std::size_t>(r);
       try {
         const auto x = model->predict(static_cast<int>(r), ov);
-        if (x.size() != of_run[ur].size())
-          throw ModelError(fmt::format("forward model: run {} gave {} values for {} points", r, x.size(), of_run[ur].size()));
+        analysis::check_run_values(ur, x.size(), of_run[ur].size());
         for (std::size_t k = 0; k < x.size(); ++k) v[of_run[ur][k]] = x[k];
       } catch (...) {
         error[ur] = std::current_exception();

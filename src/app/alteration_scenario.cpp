@@ -123,6 +123,14 @@ AlterationScenario parse_alteration_scenario(ConfigDocument& doc) {
         n.max_step_pore_volumes = t.number("max_step_pore_volumes", coupler::NetworkChemistrySpec{}.max_step_pore_volumes,
                                            Range::positive());
         n.split = parse_split(t, "lie");
+        if (t.has("quasi_steady")) {
+          ConfigNode q = t.section("quasi_steady");
+          const coupler::QuasiSteady d;  // the defaults live in the struct (one source)
+          n.quasi_steady.acceleration = q.number("acceleration", d.acceleration, Range::between(1.0, 1e6));
+          n.quasi_steady.spin_up_pore_volumes =
+              q.number("spin_up_pore_volumes", d.spin_up_pore_volumes, Range::non_negative());
+          q.finish();
+        }
         t.finish();
       }
       n.surfaces = resolve_surfaces(sc.surface_keys, sc.base.dem.minerals, sc.kin);
@@ -496,6 +504,11 @@ nlohmann::json run_alteration_scenario(const RunOptions& opt) {
     summary["alteration"]["network"]["permeability_m2"] = net->permeability();
     summary["alteration"]["network"]["pore_volume_time_s"] = net->pore_volume_time();
     summary["alteration"]["network"]["pore_volumes"] = res.rows.back().t / net->pore_volume_time();
+    summary["alteration"]["network"]["quasi_steady"] = {
+        {"acceleration", sc.network.quasi_steady.acceleration},
+        {"spin_up_pore_volumes", sc.network.quasi_steady.spin_up_pore_volumes},
+        {"aqueous_time_s", net->aqueous_time()},
+        {"aqueous_pore_volumes", net->aqueous_time() / net->pore_volume_time()}};
     summary["alteration"]["network"]["mass_balance_relative_error"] = net->balance_error();
     summary["alteration"]["network"]["rebuilds"] = net->rebuilds();
     summary["alteration"]["network"]["last_rebuild_reason"] = net->last_rebuild_reason();

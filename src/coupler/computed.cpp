@@ -134,10 +134,31 @@ chem::BatchStats NetworkChemistry::integration() const {
 
 NetworkChemistry::~NetworkChemistry() = default;
 
+bool NetworkChemistry::accelerating() const {
+  return spec_.quasi_steady.acceleration > 1.0 &&
+         aqueous_time_ >= spec_.quasi_steady.spin_up_pore_volumes * pore_volume_time() * (1.0 - 1e-12);
+}
+
+double NetworkChemistry::max_step() const {
+  const double aqueous = spec_.max_step_pore_volumes * pore_volume_time();
+  return accelerating() ? spec_.quasi_steady.acceleration * aqueous : aqueous;
+}
+
 Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) {
-  rt_->step(dt, spec_.split);
-  const SurfaceBooking book = book_dissolution(nt_, *rt_, packing_.bonds(), packing_.grains(), &reacted_before_);
-  reacted_before_ = rt_->reacted();
+  // A coupled step takes one reactive-transport step: of dt, or, accelerated (QuasiSteady), of one
+  // aqueous step at most, whose booking is asked again at another dt when the coupler redoes it.
+  if (!pending_) {
+    pending_accelerated_ = accelerating();
+    pending_aqueous_dt_ = pending_accelerated_ ? std::fmin(dt, spec_.max_step_pore_volumes * pore_volume_time()) : dt;
+    rt_->step(pending_aqueous_dt_, spec_.split);
+    pending_book_ = book_dissolution(nt_, *rt_, packing_.bonds(), packing_.grains(), &reacted_before_);
+    reacted_before_ = rt_->reacted();
+    pending_ = true;
+    effluent_from_transport();
+  }
+  // The mean rate of the aqueous step over the coupled step (1 when it is not accelerated).
+  const double scale = dt / pending_aqueous_dt_;
+  pending_unbooked_.fill(0.0);
   const auto& P = engine.particles();
   const auto& B = engine.bonds();
   Dissolution d;
@@ -147,8 +168,9 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
   auto take = [&](const std::vector<std::vector<double>>& booked, std::int32_t k, std::size_t mineral, double held_m3) {
     double n = 0.0;
     for (const auto& m : booked) n += m[static_cast<std::size_t>(k)];
+    if (scale != 1.0) n *= scale;
     const double held = held_m3 / molar_volume_[mineral];
-    if (n > held) unbooked_[mineral] += n - held;
+    if (n > held) pending_unbooked_[mineral] += n - held;
     return std::fmax(std::fmin(n, held), 0.0);
   };
   for (std::size_t b = 0; b < B.size(); ++b) {
@@ -156,14 +178,25 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
     if (f == bond_index_.end()) continue;
     const auto i = static_cast<Eigen::Index>(B.i[b]), j = static_cast<Eigen::Index>(B.j[b]);
     const double v = cement_volume(P.radius[i], P.radius[j], (P.x.col(j) - P.x.col(i)).norm(), B.radius[static_cast<Eigen::Index>(b)]);
-    d.bond_mol[b] = take(book.bonds, f->second, static_cast<std::size_t>(B.cement[b]), v);
+    d.bond_mol[b] = take(pending_book_.bonds, f->second, static_cast<std::size_t>(B.cement[b]), v);
   }
   for (std::size_t g = 0; g < P.size(); ++g) {
     const auto f = grain_index_.find(P.id[g]);
     if (f == grain_index_.end()) continue;
-    d.grain_mol[g] = take(book.grains, f->second, static_cast<std::size_t>(P.mineral[g]),
+    d.grain_mol[g] = take(pending_book_.grains, f->second, static_cast<std::size_t>(P.mineral[g]),
                           sphere_volume(P.radius[static_cast<Eigen::Index>(g)]));
   }
+  return d;
+}
+
+void NetworkChemistry::accept() {
+  if (!pending_) return;
+  for (std::size_t m = 0; m < unbooked_.size(); ++m) unbooked_[m] += pending_unbooked_[m];
+  aqueous_time_ += pending_aqueous_dt_;
+  pending_ = false;
+}
+
+void NetworkChemistry::effluent_from_transport() {
   // The effluent: the outflow's mean composition over the step, speciated.
   const chem::ChemicalSystem& sys = *spec_.kinetics.sys;
   const Eigen::VectorXd& e = rt_->effluent_per_kg();
@@ -183,7 +216,6 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
     if (el == "Ca") effluent_.Ca_molal += e[k];
     if (el == "Fe" || el.rfind("Fe(", 0) == 0) effluent_.Fe_molal += e[k];
   }
-  return d;
 }
 
 void NetworkChemistry::sync(const dem::DemEngine& engine) {
@@ -213,8 +245,8 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
 namespace {
 // 2: per-mineral arrays of dem::kMaxMinerals; 3: the rebuilt network's packing and solutions;
 // 4: rebuild.gross_exchange (2026-12-24).
-constexpr const char* kNetworkTag = "RDCOMPUTED4";
-constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 4";
+constexpr const char* kNetworkTag = "RDCOMPUTED5";
+constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 5";
 
 // A packing as plain lists (Region's planes split into normals, offsets and names).
 template <class A, class P> void io_packing(A& a, P& p) {
@@ -415,6 +447,7 @@ template <class A, class Self> void NetworkChemistry::io_state(A& a, Self& self)
       if (v.size() != n) a.fail("reacted_before", "a cell with another number of reactions");
   }
   a.io("unbooked", self.unbooked_);
+  a.io("aqueous_time", self.aqueous_time_);  // a checkpoint falls between coupled steps: none pending
   a.io("effluent", self.effluent_);
   chem::io_aqueous_state(a, self.effluent_state_);
 }

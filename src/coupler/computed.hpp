@@ -29,7 +29,8 @@
 //   continues bit for bit: a save taken after a rebuild rebuilds that network on load. One made
 //   from a later engine is refused by load (its network does not have the saved one's size) or
 //   would differ, so the run keeps that engine's image.
-// The step is bounded by max_step_pore_volumes pore volumes of flow (see there); Lie splitting by
+// The step is bounded by max_step_pore_volumes pore volumes of flow (see there), or by QuasiSteady's
+// acceleration times that once the brine is spun up (see there); Lie splitting by
 // default, Strang or the transport as a source as options (NetworkChemistrySpec::split, scenario
 // key transport.split).
 // A bond can be booked more than its ring still holds within one step (its pores' dissolution is
@@ -60,6 +61,23 @@ struct NetworkRebuild {
   double radius_change = 0.05;  ///< largest relative change of a grain radius since the last build (-)
 };
 
+/// Quasi-steady coupling (Lichtner 1988, GCA 52:143, the quasi-stationary state approximation):
+/// the brine in the pores relaxes to a stationary state in about a pore volume of flow, while the
+/// cement takes tens to hundreds of pore volumes to dissolve. Once the brine is spun up, every
+/// coupled step advances the reactive transport by one aqueous step of max_step_pore_volumes pore
+/// volumes and books its mean dissolution rate over the coupled step dt, which may be up to
+/// `acceleration` aqueous steps long: the minerals advance dt, the brine dt / (dt / aqueous step).
+/// The stationary state the brine tracks moves with the solids, so the approximation holds while
+/// the solids change little per pore volume of aqueous time; its error is measured against the
+/// unaccelerated coupling (docs/alteration.md, "Quasi-steady coupling").
+struct QuasiSteady {
+  /// Largest ratio of a coupled step to its aqueous step (-); 1: off, every step as plain.
+  double acceleration = 1.0;
+  /// Aqueous time at ratio 1 first, in pore volumes (-): the initial brine flushed and the
+  /// dissolution profile formed before the rates are taken as stationary.
+  double spin_up_pore_volumes = 2.0;
+};
+
 struct NetworkChemistrySpec {
   pore::BuildOptions build;
   pore::FlowOptions flow;
@@ -77,6 +95,7 @@ struct NetworkChemistrySpec {
   /// as a source during the reactions.
   chem::Split split = chem::Split::lie;
   NetworkRebuild rebuild;
+  QuasiSteady quasi_steady;
 };
 
 class NetworkChemistry final : public ChemistryModel {
@@ -84,13 +103,18 @@ class NetworkChemistry final : public ChemistryModel {
   NetworkChemistry(const NetworkChemistrySpec& spec, const dem::DemEngine& engine);
   ~NetworkChemistry() override;
   std::string name() const override { return "computed"; }
-  bool can_redo() const override { return false; }
+  /// An accelerated step (QuasiSteady) can be asked again: its aqueous step is taken once, and
+  /// a shorter coupled step books the same rate over less time. A plain step cannot.
+  bool can_redo() const override { return pending_ && pending_accelerated_; }
   Dissolution dissolve(const dem::DemEngine& engine, double dt) override;
+  void accept() override;
   void sync(const dem::DemEngine& engine) override;
   Effluent effluent() const override { return effluent_; }
   double permeability() const override { return nt_.flow.permeability; }
   bool exhausted(const dem::DemEngine& engine, const std::vector<dem::MineralId>& cements) const override;
-  double max_step() const override { return spec_.max_step_pore_volumes * pore_volume_time(); }
+  /// One aqueous step (max_step_pore_volumes pore volumes), or `acceleration` of them once the
+  /// quasi-steady coupling is spun up (s).
+  double max_step() const override;
   bool checkpointable() const override { return true; }
   std::vector<char> save() const override;
   void load(const std::vector<char>& bytes) override;
@@ -118,12 +142,19 @@ class NetworkChemistry final : public ChemistryModel {
   double balance_error() const;
   /// The kinetic cells' integration counters over the run (every transport since the start).
   chem::BatchStats integration() const;
+  /// Time the reactive transport has advanced since the start (s): the alteration's time when the
+  /// quasi-steady coupling is off, less once it accelerates.
+  double aqueous_time() const { return aqueous_time_; }
+  /// Whether the next coupled step may be accelerated (QuasiSteady: spun up, acceleration > 1).
+  bool accelerating() const;
 
  private:
   template <class A, class Self> static void io_state(A& a, Self& self);  // save / load (computed.cpp)
   // Flow, transport and id maps of the network `net` of `packing` (as built: its bond radii are
   // those of the build), each pore's solution from `initial` when given.
   void assemble(pore::PoreNetwork net, const pore::Packing& packing, const PoreInitial& initial);
+  // effluent_ from the transport's last step: its outflow's mean composition, speciated.
+  void effluent_from_transport();
   NetworkChemistrySpec spec_;
   pore::Packing packing_;  ///< as built (positions, radii), bond radii following the engine
   NetworkTransport nt_;
@@ -134,6 +165,14 @@ class NetworkChemistry final : public ChemistryModel {
   std::array<double, dem::kMaxMinerals> molar_volume_{};  ///< by mineral id, from the surfaces
   Effluent effluent_;
   chem::AqueousState effluent_state_;
+  // The coupled step in progress (dissolve to accept): the aqueous step it took (s), whether it is
+  // accelerated, its booking per packing item (mol over the aqueous step) and what it leaves
+  // unbooked; a redo of an accelerated step rescales that booking.
+  bool pending_ = false, pending_accelerated_ = false;
+  double pending_aqueous_dt_ = 0;
+  SurfaceBooking pending_book_;
+  std::array<double, dem::kMaxMinerals> pending_unbooked_{};
+  double aqueous_time_ = 0;  ///< s, over every transport of the run
   long rebuilds_ = 0;
   Eigen::VectorXd built_bond_radius_;  ///< m, the bond radii of the last build
   double water_change_ = 0, gross_exchange_ = 0, balance_before_ = 0;

@@ -425,14 +425,18 @@ struct ComputedRun {
   coupler::AlterationResult res;
   double reacted = 0, unbooked = 0, balance = 0, pv_time = 0;
   double cvode_steps_per_cell_step = 0;
+  double aqueous_time = 0;  ///< s the reactive transport advanced
 };
 
 ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, double max_step_pv,
-                         chem::Split split = chem::Split::lie) {
+                         chem::Split split = chem::Split::lie, const coupler::QuasiSteady& qs = {},
+                         double max_radius_change = 0.05) {
   DemEngine e = sample(11);
   auto a = oedometric(duration, 0.3);
   a.dt_initial = duration;  // every step at the chemistry's bound, max_step_pv pore volumes
-  const coupler::NetworkChemistrySpec ns = calcite_network(sys, max_step_pv, split);
+  a.max_radius_change = max_radius_change;
+  coupler::NetworkChemistrySpec ns = calcite_network(sys, max_step_pv, split);
+  ns.quasi_steady = qs;
   std::unique_ptr<coupler::ChemistryModel> kept;
   ComputedRun out;
   out.res = coupler::run_alteration(
@@ -444,6 +448,7 @@ ComputedRun computed_run(const chem::ChemicalSystem& sys, double duration, doubl
   out.pv_time = net.pore_volume_time();
   const chem::BatchStats st = net.integration();
   out.cvode_steps_per_cell_step = static_cast<double>(st.steps) / static_cast<double>(st.advances);
+  out.aqueous_time = net.aqueous_time();
   return out;
 }
 
@@ -692,6 +697,7 @@ TEST(NetworkRebuild, ARemovedGrainsSpaceJoinsThePores) {
   EXPECT_GE(a.rebuild_gross_exchange_kg(), std::fabs(a.rebuild_water_change_kg()) * (1.0 - 1e-9));
   const std::array<double, dem::kMaxMinerals> unbooked0 = a.unbooked_mol();
   const coupler::Dissolution d = a.dissolve(e, dt);
+  a.accept();  // what the step left unbooked is booked when it is taken
   ASSERT_EQ(d.bond_mol.size(), e.bonds().size());
   double booked = 0.0, reacted = 0.0;
   for (double n : d.bond_mol) booked += n;
@@ -811,4 +817,45 @@ TEST(ComputedAlteration, TheSourceSplitConvergesToLiesLimitWithFewerSteps) {
     EXPECT_LT(r.res.max_conservation_error, 1e-9);
   }
   EXPECT_LT(src[2].cvode_steps_per_cell_step, 0.7 * lie[1].cvode_steps_per_cell_step);
+}
+
+TEST(ComputedAlteration, TheQuasiSteadyCouplingFollowsThePlainOneInFewerAqueousSteps) {
+  // QuasiSteady (Lichtner 1988's quasi-stationary state): once the brine is spun up (2 pore
+  // volumes here), a coupled step books one aqueous step's mean rate over up to `acceleration`
+  // aqueous steps. Over 8 pore volumes at 0.25 per aqueous step, with the radius bound loose (0.5)
+  // so that the acceleration, not the dying bonds, sets the step:
+  // - the spin-up is the plain coupling: every row before 2 pore volumes is the same bits;
+  // - the dissolved moles converge to the plain run's as the acceleration falls to 1: the error at
+  //   2 is well below that at 8 (asserted below 0.7 of it; measured -0.36 % and -0.80 %, a ratio of
+  //   0.45; over 12 pore volumes -0.44 %, -0.96 %, -1.79 % at 2, 4, 8: the error grows more slowly
+  //   than the acceleration), and at 8 within 3 %, under half the plain coupling's own first-order
+  //   error at 0.1 pore volumes per step (7 %, TheLieSplitConvergesAsTheStepShrinks), so that the
+  //   acceleration does not dominate the error budget;
+  // - the brine advances less: at 8, under half the duration (measured 3.47 of 8 pore volumes, in
+  //   14 coupled steps against the plain run's 33);
+  // - the solids' ledger and the transport's balance hold as in every run (1e-9).
+  const chem::ChemicalSystem sys = test::builtin_system();
+  const double pv = computed_run(sys, 1.0, 0.25).pv_time;
+  const double duration = 8.0 * pv, spin_up = 2.0;
+  std::vector<ComputedRun> runs;
+  for (double f : {1.0, 2.0, 8.0})
+    runs.push_back(computed_run(sys, duration, 0.25, chem::Split::lie, {f, spin_up}, 0.5));
+  auto moles = [](const ComputedRun& r) { return r.res.rows.back().dissolved_mol[1]; };
+  for (const auto& r : runs)
+    std::cout << "dissolved " << moles(r) << " mol, brine advanced " << r.aqueous_time / pv << " of " << duration / pv
+              << " pore volumes, " << r.res.coupled_steps << " coupled steps (" << r.res.rejected_steps << " redone)\n";
+  const double plain = moles(runs[0]);
+  ASSERT_GT(plain, 0.0);
+  EXPECT_LT(std::fabs(moles(runs[1]) - plain), 0.7 * std::fabs(moles(runs[2]) - plain));
+  EXPECT_LT(std::fabs(moles(runs[2]) / plain - 1.0), 0.03);
+  EXPECT_LT(runs[2].aqueous_time, 0.5 * duration);
+  EXPECT_EQ(runs[0].aqueous_time, runs[0].res.rows.back().t);  // plain: the brine keeps the solids' time
+  for (const auto& r : runs) {
+    EXPECT_LT(r.res.max_conservation_error, 1e-9);
+    EXPECT_LT(r.balance, 1e-9);
+    for (std::size_t i = 0; i < r.res.rows.size() && r.res.rows[i].t <= spin_up * pv; ++i) {
+      EXPECT_EQ(r.res.rows[i].t, runs[0].res.rows[i].t) << i;
+      EXPECT_EQ(r.res.rows[i].dissolved_mol[1], runs[0].res.rows[i].dissolved_mol[1]) << i;
+    }
+  }
 }

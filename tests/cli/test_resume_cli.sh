@@ -100,9 +100,12 @@ echo "SIGKILL: equal to the uninterrupted run"
 # alteration.time_s (wall-clock costs) is left out of the comparison. The computed run is cut to
 # 10 s of alteration (7 coupled steps of about 1 s of chemistry each); its second case rebuilds the
 # pore network at every coupled step (any grain motion triggers it), so that stops fall after
-# rebuilds and the checkpoint's rebuilt network (format 4) is what the resumes continue from.
+# rebuilds and the checkpoint's rebuilt network (format 5) is what the resumes continue from; its
+# third case accelerates (the quasi-steady coupling, spun up after 0.2 pore volumes), so that the
+# aqueous time the checkpoint holds decides which steps accelerate after a resume.
 for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedometric 1s alteration.duration=10s" \
-            "computed_oedometric:rebuilt 1s alteration.duration=10s network.rebuild.displacement=1e-6"; do
+            "computed_oedometric:rebuilt 1s alteration.duration=10s network.rebuild.displacement=1e-6" \
+            "computed_oedometric:accelerated 1s alteration.duration=20s transport.quasi_steady.acceleration=4 transport.quasi_steady.spin_up_pore_volumes=0.2"; do
   read -r name limit extra <<< "$case"
   ex=${name%%:*}
   [ "$name" != "$ex" ] && { tag=${name#*:}; name="${ex}_$tag"; }
@@ -127,6 +130,10 @@ for case in "prescribed_k0 0.7s" "altered_triaxial_small 0.7s" "computed_oedomet
     grep -q "resumed from .*: the sample build" "$out/${name}_cut/run.log" || fail "$name: no stop fell in the sample build"
   fi
   $py "$src/tests/cli/compare_runs.py" "$out/${name}_ref" "$out/${name}_cut" time_s || fail "$name resumed differs"
+  if [ "$name" = computed_oedometric_accelerated ]; then
+    $py -c "import json, sys; a = json.load(open(sys.argv[1]))['alteration']; q = a['network']['quasi_steady']; assert q['aqueous_time_s'] < 0.9 * a['final']['t_s'], q" \
+      "$out/${name}_ref/summary.json" || fail "$name: the coupling did not accelerate"
+  fi
   if [ "$name" = computed_oedometric_rebuilt ]; then
     $py -c "import json, sys; n = json.load(open(sys.argv[1]))['alteration']['network']['rebuilds']; assert n >= 3, n" \
       "$out/${name}_ref/summary.json" || fail "$name: the network was not rebuilt"

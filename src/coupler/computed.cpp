@@ -244,7 +244,7 @@ void NetworkChemistry::sync(const dem::DemEngine& engine) {
 
 namespace {
 // 2: per-mineral arrays of dem::kMaxMinerals; 3: the rebuilt network's packing and solutions;
-// 4: rebuild.gross_exchange (2026-12-24).
+// 4: rebuild.gross_exchange (2026-12-24); 5: aqueous_time, the quasi-steady coupling's (2026-12-25).
 constexpr const char* kNetworkTag = "RDCOMPUTED5";
 constexpr const char* kNetworkWhat = "reactdem computed-chemistry checkpoint of format 5";
 

@@ -3,8 +3,10 @@
 // pore-filling grain at the rate its own pores' brine gives it.
 //   dissolve(dt): one reactive-transport step of dt (the flow field of the start); the moles each
 //     pore's kinetic cell dissolved are booked to its surfaces by area and mapped to the engine's
-//     bonds and grains by id. A step cannot be redone (the transport state is not copied), so the
-//     coupler takes it and shortens the next one instead.
+//     bonds and grains by id. A plain step cannot be redone (the transport state is not copied),
+//     so the coupler takes it and shortens the next one instead; an accelerated one (QuasiSteady)
+//     books its aqueous step's mean rate over dt, so a redo at a smaller dt rescales that booking
+//     and runs no transport. accept() takes the step (its unbooked moles, the aqueous time).
 //   sync(engine): the network is updated or rebuilt (NetworkRebuild says when).
 //     Update: the network follows the new cement radii (pore::update_bond_radii, no
 //     retriangulation: pore volumes, exposures and the throats' cement sections) and every pore's

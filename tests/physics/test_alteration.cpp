@@ -48,13 +48,14 @@ dem::DemParams params() {
   return p;
 }
 
-/// A bonded box (0.5 mm cube, grains 50-100 um), `calcite_grains` of them pore-filling calcite.
-DemEngine box_sample(unsigned seed, double calcite_grains = 0.0, const dem::DemParams& p = params()) {
+/// A bonded box (a cube of `side`, 0.5 mm by default; grains 50-100 um), `calcite_grains` of them
+/// pore-filling calcite.
+DemEngine box_sample(unsigned seed, double calcite_grains = 0.0, const dem::DemParams& p = params(), double side = 0.5e-3) {
   DemEngine e(p);
   std::mt19937_64 rng(seed);
   dem::SampleSpec s;
   s.shape = dem::SampleShape::box;
-  s.box = Eigen::Vector3d(0.5e-3, 0.5e-3, 0.5e-3);
+  s.box = Eigen::Vector3d(side, side, side);
   s.calcite_grain_fraction = calcite_grains;
   s.calcite_in_largest_pores = calcite_grains > 0.0;
   dem::build_sample(e, s, rng);
@@ -244,6 +245,40 @@ TEST(Alteration, OedometricK0RisesFromPointTwoIntoThePublishedBand) {
     std::cout << "seed " << seed << " k0 final " << res.rows.back().k0 << " strain " << res.rows.back().axial_strain
               << " steps " << res.coupled_steps << " relax mean " << res.relax_steps_total / std::max<long>(1, res.coupled_steps)
               << " err " << max_err << "\n";
+  }
+}
+
+TEST(Alteration, OedometricK0EndsInThePublishedBandAtThePublishedStressToStiffnessRatio) {
+  // Sac-Morane et al. (2024) report k0 tending to 0.3-0.4 once every bond has dissolved. At our
+  // default stiffness (E = 1 GPa under 2 MPa) k0 ends at 0.53-0.58 (docs/alteration.md); the
+  // contact stiffness relative to the vertical stress is what differs. Their public YADE script
+  // (AcidOedo_Rock.py, cement "11BB": young 760 MPa, P_load 10 MPa; contact stiffness
+  // kn = 2 E Ra Rb / (Ra + Rb) = E r for equal spheres, YADE's FrictPhys convention) has
+  // sigma_v / (kn / r) = 10 / 760 = 0.013. Ours is kn = E pi r^2 / (2 r) = 1.571 E r (LinearLaw,
+  // "min" rc), so under 2 MPa the same ratio is E = 2 MPa / (0.013 x 1.571) = 98 MPa, bond modulus
+  // alike. There, from k0 = 0.2 to full dissolution, k0 must end inside 0.3-0.4 on three seeds,
+  // with sigma_v held within 1 % throughout (measured here: 0.386, 0.392, 0.371). The box is
+  // inputs/examples/prescribed_k0.yaml's 0.6 mm (510-560 grains; theirs has 3000): with that
+  // example's build, seeds 11-17 end at 0.347-0.386 (at 50 MPa 0.347-0.375, at 152 MPa
+  // 0.378-0.425), while on the 0.5 mm box (about 300 grains) they scatter more (0.349, 0.414,
+  // 0.368 for seeds 11-13).
+  dem::DemParams p = params();
+  std::get<dem::LinearLaw>(p.contact).E = 98e6;
+  p.bond.E = 98e6;
+  for (unsigned seed : {11u, 12u, 13u}) {
+    DemEngine e = box_sample(seed, 0.0, p, 0.6e-3);
+    auto a = oedometric(200.0);
+    a.stop_when_cement_gone = true;
+    const auto res = dissolve_bonds(e, a, 0.02);
+    double max_err = 0.0;
+    for (const auto& r : res.rows) max_err = std::fmax(max_err, std::fabs(r.sigma_axial / a.path.sigma_v - 1.0));
+    EXPECT_EQ(res.stop_reason, "cement_gone") << seed;
+    EXPECT_NEAR(res.rows.front().k0, 0.2, 0.01) << seed;
+    EXPECT_GE(res.rows.back().k0, 0.3) << seed;
+    EXPECT_LE(res.rows.back().k0, 0.4) << seed;
+    EXPECT_LT(max_err, 0.01) << seed;
+    std::cout << "seed " << seed << " k0 final " << res.rows.back().k0 << " axial strain " << res.rows.back().axial_strain
+              << " steps " << res.coupled_steps << "\n";
   }
 }
 

@@ -168,7 +168,7 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
   auto take = [&](const std::vector<std::vector<double>>& booked, std::int32_t k, std::size_t mineral, double held_m3) {
     double n = 0.0;
     for (const auto& m : booked) n += m[static_cast<std::size_t>(k)];
-    if (scale != 1.0) n *= scale;
+    n *= scale;  // exact when 1 (dt / dt): a plain step books its moles unchanged
     const double held = held_m3 / molar_volume_[mineral];
     if (n > held) pending_unbooked_[mineral] += n - held;
     return std::fmax(std::fmin(n, held), 0.0);

@@ -115,12 +115,14 @@ template <class A, class S> void io_state(A& a, S& s) {
   s.b.for_each_field([&](const char* name, auto& f) { a.io(name, f); });
   a.io("nl.offset", s.pairs.nl.offset);
   a.io("nl.partner", s.pairs.nl.partner);
+  a.io("nl.block_shift", s.pairs.nl.block_shift);
   a.io("nl.rev_offset", s.pairs.nl.rev_offset);
-  a.io("nl.rev_entry", s.pairs.nl.rev_entry);
+  a.io("nl.rev_pos", s.pairs.nl.rev_pos);
   a.io("pairs.us", s.pairs.us);
   a.io("pairs.ur", s.pairs.ur);
   a.io("pairs.pf", s.pairs.pf);
-  a.io("pairs.ptj", s.pairs.ptj);
+  a.io("pairs.xf", s.pairs.xf);
+  a.io("pairs.xtj", s.pairs.xtj);
   a.io("pairs.touch", s.pairs.touch);
   a.io("pairs.x_ref", s.pairs.x_ref);
   // Counts go through ArchiveReader::count, which refuses a count larger than the bytes left (a
@@ -185,6 +187,13 @@ DemState read_checkpoint(const std::vector<char>& bytes) {
   io_state(r, s);
   r.tag("end");
   r.finish();
+  // The parked loads are written through rev_pos: a list that does not match them is refused.
+  const NeighborList& nl = s.pairs.nl;
+  const auto cross = static_cast<Eigen::Index>(nl.cross_entries());
+  bool parked_ok = nl.rev_pos.size() == nl.partner.size() && s.pairs.xf.cols() == cross && s.pairs.xtj.cols() == cross &&
+                   s.pairs.pf.cols() == static_cast<Eigen::Index>(nl.partner.size());
+  for (std::size_t e = 0; e < nl.rev_pos.size() && parked_ok; ++e) parked_ok = nl.rev_pos[e] < cross;
+  if (!parked_ok) r.fail("pairs.xf", "the parked pair loads do not match the neighbour list");
   index_wall_contacts(s);  // derived from the candidates, not stored
   clear_untouched_entries(s);
   index_pair_entries(s.pairs);

@@ -79,7 +79,8 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
   ps.us.setZero(3, ne);
   ps.ur.setZero(3, ne);
   ps.pf.setZero(3, ne);
-  ps.ptj.setZero(3, ne);
+  ps.xf.setZero(3, static_cast<Eigen::Index>(ps.nl.cross_entries()));
+  ps.xtj.setZero(3, static_cast<Eigen::Index>(ps.nl.cross_entries()));
   ps.touch.assign(static_cast<std::size_t>(ne), 0);
   index_pair_entries(ps);
   const std::size_t n = p.size();
@@ -135,16 +136,24 @@ void index_pair_entries(PairState& ps) {
   for (std::size_t i = 0; i + 1 < nl.offset.size(); ++i)
     for (std::int32_t e = nl.offset[i]; e < nl.offset[i + 1]; ++e) ps.owner[static_cast<std::size_t>(e)] = static_cast<std::int32_t>(i);
   ps.hit.resize(ne);
+  ps.hit_cross.resize(ne);
 }
 
 void clear_untouched_entries(DemState& s) {
   PairState& ps = s.pairs;
   const auto ne = static_cast<Eigen::Index>(ps.nl.entries());
-  if (ps.pf.cols() != ne || ps.ptj.cols() != ne || static_cast<Eigen::Index>(ps.touch.size()) != ne) return;
+  const auto nx = static_cast<Eigen::Index>(ps.nl.cross_entries());
+  if (ps.pf.cols() != ne || ps.xf.cols() != nx || ps.xtj.cols() != nx || static_cast<Eigen::Index>(ps.touch.size()) != ne ||
+      static_cast<Eigen::Index>(ps.nl.rev_pos.size()) != ne)
+    return;
   for (Eigen::Index e = 0; e < ne; ++e)
     if (!ps.touch[static_cast<std::size_t>(e)]) {
       ps.pf.col(e).setZero();
-      ps.ptj.col(e).setZero();
+      const std::int32_t r = ps.nl.rev_pos[static_cast<std::size_t>(e)];
+      if (r >= 0 && r < nx) {
+        ps.xf.col(r).setZero();
+        ps.xtj.col(r).setZero();
+      }
     }
 }
 

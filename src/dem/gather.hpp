@@ -1,7 +1,7 @@
 // reactdem DEM: the deterministic gather of one particle's force and torque. To the particle's
-// own pair sums (pair_forces.cpp) it adds, in a fixed order: the entries where it is the partner
-// (entry order), its bonds (ascending bond slot), then its wall contacts (walls ascending, the
-// cylinder last). No force is summed in thread order, so results are bit-identical for any number
+// pair sums within its block (pair_forces.cpp) it adds, in a fixed order: the cross-block entries
+// where it is the partner (entry order), its bonds (ascending bond slot), then its wall contacts
+// (walls ascending, the cylinder last). No force is summed in thread order, so results are bit-identical for any number
 // of threads. Called per particle by the integration (integrate.cpp), inside the same loop.
 #pragma once
 #include <Eigen/Core>
@@ -14,13 +14,13 @@ namespace rd::dem {
 [[gnu::always_inline]] inline void gather_particle(const DemState& s, std::size_t i, Eigen::Vector3d& f, Eigen::Vector3d& t) {
   const NeighborList& nl = s.pairs.nl;
   const PairState& ps = s.pairs;
-  // Branch-free: an entry not touching holds zero force and torque (pair_forces.cpp), so every
-  // entry is added. The former touch test was a data-dependent branch per entry, mispredicted
-  // about 0.4 times per particle-step each (callgrind --branch-sim).
+  // The cross-block entries' loads, parked by reverse slot (neighbor.hpp) in entry order: one
+  // forward sweep, no index. Branch-free: an entry not touching holds zero force and torque
+  // (pair_forces.cpp), so every slot is added. (A touch test was a data-dependent branch per
+  // entry, mispredicted about 0.4 times per particle-step each: callgrind --branch-sim.)
   for (std::int32_t r = nl.rev_offset[i]; r < nl.rev_offset[i + 1]; ++r) {
-    const std::int32_t e = nl.rev_entry[static_cast<std::size_t>(r)];
-    f += ps.pf.col(e);
-    t += ps.ptj.col(e);
+    f += ps.xf.col(r);
+    t += ps.xtj.col(r);
   }
   const BondResults& br = s.bres;
   for (std::int32_t r = br.pb_offset[i]; r < br.pb_offset[i + 1]; ++r) {

@@ -28,7 +28,7 @@ void integrate(DemState& s, int& moved) {
   const Eigen::Matrix3Xd& x_ref = s.pairs.x_ref;
   const bool orientation = s.params.track_orientation;
   // The pair loop's split (the same slots on the same thread); the region's end is the barrier.
-  team_share_nowait(n, s.pairs.nl.offset, [&](std::int64_t i) {
+  team_share_nowait(n, s.pairs.nl.offset, s.pairs.nl.block_shift, [&](std::int64_t i) {
     Eigen::Vector3d f = p.f.col(i), t = p.torque.col(i);
     gather_particle(s, static_cast<std::size_t>(i), f, t);
     p.f.col(i) = f;

@@ -18,7 +18,8 @@ void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radiu
   out.offset.assign(static_cast<std::size_t>(n) + 1, 0);
   out.partner.clear();
   out.rev_offset.assign(static_cast<std::size_t>(n) + 1, 0);
-  out.rev_entry.clear();
+  out.rev_pos.clear();
+  out.block_shift = pair_block_shift(static_cast<std::size_t>(n));
   if (n == 0) return;
 
   const Eigen::Vector3d lo = x.rowwise().minCoeff(), hi = x.rowwise().maxCoeff();
@@ -113,10 +114,26 @@ void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radiu
     out.partner.insert(out.partner.end(), part[t].begin(), part[t].end());
   }
 
-  // Reverse CSR: for each particle, the entries where it is the partner, in entry order.
-  Buckets rev = bucket_items(out.partner.size(), static_cast<std::size_t>(n), [&](std::size_t e) { return out.partner[e]; });
+  // Reverse CSR of the cross-block entries: for each particle, those where it is the partner, in
+  // entry order; each entry's slot in it (-1 within a block).
+  const int sh = out.block_shift;
+  out.rev_pos.assign(out.partner.size(), -1);
+  std::vector<std::int32_t> cross;
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t e = out.offset[static_cast<std::size_t>(i)]; e < out.offset[static_cast<std::size_t>(i) + 1]; ++e)
+      if (crosses_blocks(i, out.partner[static_cast<std::size_t>(e)], sh)) cross.push_back(e);
+  Buckets rev = bucket_items(cross.size(), static_cast<std::size_t>(n),
+                             [&](std::size_t c) { return out.partner[static_cast<std::size_t>(cross[c])]; });
   out.rev_offset = std::move(rev.offset);
-  out.rev_entry = std::move(rev.item);
+  for (std::size_t r = 0; r < rev.item.size(); ++r)
+    out.rev_pos[static_cast<std::size_t>(cross[static_cast<std::size_t>(rev.item[r])])] = static_cast<std::int32_t>(r);
+}
+
+int pair_block_shift(std::size_t n) {
+  if (n < kPairBlocksMinGrains) return -1;
+  int sh = 12;  // 16384 / 4
+  while (sh < 13 && (std::size_t{1} << (sh + 1)) * 4 <= n) ++sh;
+  return sh;
 }
 
 }  // namespace rd::dem

@@ -1,10 +1,15 @@
 // reactdem DEM: the particle-particle contact loop over the half neighbour list (owner = the
-// particle of lower id). Every touching entry writes the force and torque on the partner into its
-// own slots and subtracts its reaction from the owner's row, in entry order; the gather
-// (gather.hpp) adds the partner slots in a fixed order, so the result does not depend on the
-// thread count. Runs inside the step's parallel
-// region (parallel.hpp) without a closing barrier: the bond and wall loops that follow do not read
-// what it writes.
+// particle of lower id). The slots fall in pair blocks (neighbor.hpp), each one thread's (the
+// split of team_share is block-aligned). A touching entry subtracts its reaction from the owner's
+// sums and, where the partner lies in the owner's block, adds the load to the partner's sums at
+// once, in entry order; a cross-block entry parks the load on the partner in its reverse slot,
+// which the gather (gather.hpp) adds after the loop in entry order. Blocks depend on N alone, so
+// the sums and their order do not depend on the thread count. Adding within the block, not
+// parking every load, halves the memory traffic per entry: 64,000 grains on one core ran 1.5x
+// faster, 8,000 about 2 % (bench_dem, 2026-12-25). Every entry's force is also written in entry
+// order (PairState::pf) for the measurements. Runs inside the step's parallel region
+// (parallel.hpp) without a closing barrier: the bond and wall loops that follow do not read what
+// it writes.
 #include "dem/contact_kernel.hpp"
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
@@ -13,50 +18,19 @@
 namespace rd::dem {
 namespace {
 
-template <bool Rolling, class Law>
-[[gnu::always_inline]] inline void pair_forces_impl(DemState& s, const Law& full_law) {
-  const typename Law::Prepared law = full_law.prepare();
+/// The contact law on the hits hit[0 .. nh) in packs of kLanes (simd.hpp; the last pack repeats
+/// the last hit, whose lanes write the same values into its slots and are not summed again). Each
+/// hit subtracts its reaction from the owner's sums; `Cross` false: the hits lie within a block
+/// and add their load to the partner's sums; true: they cross blocks and park it in the entry's
+/// reverse slot. The hits are in entry order, so every particle takes its loads in entry order.
+template <bool Rolling, bool Cross, class Prepared>
+[[gnu::always_inline]] inline void law_on_hits(DemState& s, const Prepared& law, const std::int32_t* hit, std::int32_t nh) {
   ParticleStore& p = s.p;
   PairState& ps = s.pairs;
   const NeighborList& nl = ps.nl;
-  const auto n = static_cast<std::int64_t>(p.size());
   const double dt = s.clock.dt;
   const bool lim = s.params.limit_damping;
   const double scale = s.params.density_scaling;
-  const Vec3 g = s.params.gravity;
-  const auto [lo, hi] = team_share(n, nl.offset);
-  // Each owner's sums start from its weight; the hits subtract their reactions below.
-  for (std::int64_t i = lo; i < hi; ++i) {
-    p.f.col(i) = p.mass[i] * g;
-    p.torque.col(i).setZero();
-  }
-  const std::int32_t e0 = nl.offset[static_cast<std::size_t>(lo)], e1 = nl.offset[static_cast<std::size_t>(hi)];
-  // Pass 1, over the thread's entries as one flat range: which pairs touch. The hit list is
-  // written without a branch (the index is stored, the count advances by the test), so the
-  // outcome of the distance test, which follows the packing at random, is never predicted; a
-  // lost contact (rare) clears its history and its stored force and torques.
-  std::int32_t* const hit = ps.hit.data() + e0;
-  std::int32_t nh = 0;
-  for (std::int32_t e = e0; e < e1; ++e) {
-    const auto ue = static_cast<std::size_t>(e);
-    const std::int32_t i = ps.owner[ue], j = nl.partner[ue];
-    const double sum = p.radius[i] + p.radius[j];
-    const bool touching = (p.x.col(j) - p.x.col(i)).squaredNorm() < sum * sum;
-    hit[nh] = e;
-    nh += touching;
-    if (ps.touch[ue] > static_cast<std::uint8_t>(touching)) {  // contact lost: history and stored loads go
-      ps.us.col(e).setZero();
-      if constexpr (Rolling) ps.ur.col(e).setZero();
-      ps.pf.col(e).setZero();  // the gather adds every entry: zero where not touching
-      ps.ptj.col(e).setZero();
-    }
-    ps.touch[ue] = static_cast<std::uint8_t>(touching);
-  }
-  // Pass 2, over the touching entries in packs of kLanes (simd.hpp; the last pack repeats the
-  // last entry, whose lanes write the same values into its slots and are not summed again): the
-  // contact law. Each entry writes the force and torque on the partner into its slots; the hits
-  // are in entry order, so each owner subtracts its reactions in entry order, as one loop per
-  // owner would (entries not touching hold zero: leaving them out subtracts nothing).
   for (std::int32_t k0 = 0; k0 < nh; k0 += kLanes) {
     std::int32_t e[kLanes], i[kLanes], j[kLanes];
     Pack Ri, Rj, mi, mj;
@@ -109,13 +83,73 @@ template <bool Rolling, class Law>
       ps.us.col(el) = lane(us, l);
       if constexpr (Rolling) ps.ur.col(el) = lane(ur, l);
       ps.pf.col(el) = Fl;
-      ps.ptj.col(el) = lane(tj, l);
+      if constexpr (Cross) {
+        const std::int32_t r = nl.rev_pos[static_cast<std::size_t>(el)];
+        ps.xf.col(r) = Fl;
+        ps.xtj.col(r) = lane(tj, l);
+      }
       if (l < valid) {
         p.f.col(i[l]) -= Fl;
         p.torque.col(i[l]) -= lane(ti, l);
+        if constexpr (!Cross) {
+          p.f.col(j[l]) += Fl;
+          p.torque.col(j[l]) += lane(tj, l);
+        }
       }
     }
   }
+}
+
+template <bool Rolling, class Law>
+[[gnu::always_inline]] inline void pair_forces_impl(DemState& s, const Law& full_law) {
+  const typename Law::Prepared law = full_law.prepare();
+  ParticleStore& p = s.p;
+  PairState& ps = s.pairs;
+  const NeighborList& nl = ps.nl;
+  const auto n = static_cast<std::int64_t>(p.size());
+  const Vec3 g = s.params.gravity;
+  const int sh = nl.block_shift;
+  const auto [lo, hi] = team_share(n, nl.offset, sh);
+  // Each particle's sums start from its weight; the hits add their loads below.
+  for (std::int64_t i = lo; i < hi; ++i) {
+    p.f.col(i) = p.mass[i] * g;
+    p.torque.col(i).setZero();
+  }
+  const std::int32_t e0 = nl.offset[static_cast<std::size_t>(lo)], e1 = nl.offset[static_cast<std::size_t>(hi)];
+  // Pass 1, over the thread's entries as one flat range: which pairs touch, in two hit lists
+  // (within a block, across blocks). Both are written without a branch (the index is stored, the
+  // count advances by the test), so neither the distance test nor the block test, which follow
+  // the packing at random, is ever predicted; a lost contact (rare) clears its history and its
+  // stored loads.
+  std::int32_t* const hit = ps.hit.data() + e0;
+  std::int32_t* const hit_x = ps.hit_cross.data() + e0;
+  std::int32_t nh = 0, nx = 0;
+  for (std::int32_t e = e0; e < e1; ++e) {
+    const auto ue = static_cast<std::size_t>(e);
+    const std::int32_t i = ps.owner[ue], j = nl.partner[ue];
+    const double sum = p.radius[i] + p.radius[j];
+    const bool touching = (p.x.col(j) - p.x.col(i)).squaredNorm() < sum * sum;
+    const bool across = crosses_blocks(i, j, sh);
+    hit[nh] = e;
+    hit_x[nx] = e;
+    nh += touching & !across;
+    nx += touching & across;
+    if (ps.touch[ue] > static_cast<std::uint8_t>(touching)) {  // contact lost: history and stored loads go
+      ps.us.col(e).setZero();
+      if constexpr (Rolling) ps.ur.col(e).setZero();
+      ps.pf.col(e).setZero();
+      if (const std::int32_t r = nl.rev_pos[ue]; r >= 0) {  // the gather adds every slot: zero where not touching
+        ps.xf.col(r).setZero();
+        ps.xtj.col(r).setZero();
+      }
+    }
+    ps.touch[ue] = static_cast<std::uint8_t>(touching);
+  }
+  // Pass 2, the law on the pairs within blocks; pass 3 on those across (their owners' reactions
+  // after the block's loads: the order is fixed by the blocks, which do not depend on the thread
+  // count).
+  law_on_hits<Rolling, false>(s, law, hit, nh);
+  law_on_hits<Rolling, true>(s, law, hit_x, nx);
 }
 
 // The loop compiled twice: for the x86-64 baseline (a pack is two SSE2 registers) and for AVX2

@@ -15,6 +15,7 @@
 #pragma once
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -40,8 +41,11 @@ inline void team_for_nowait(std::int64_t n, F&& f) {
 /// list's entries per owner, which set the cost of the pair loop). The same
 /// offsets give the same split in every loop, so the pair loop and the integration of a slot run
 /// on the same thread. A static split by slots alone left one thread 5 % more pair work
-/// (8000-grain benchmark, per-thread timers): the other waited at the barrier.
-inline std::pair<std::int64_t, std::int64_t> team_share(std::int64_t n, const std::vector<std::int32_t>& offset) {
+/// (8000-grain benchmark, per-thread timers): the other waited at the barrier. `block_shift` >= 0:
+/// every range starts on a multiple of 2^block_shift (the pair blocks, neighbor.hpp), so a block
+/// is one thread's; < 0: no blocks.
+inline std::pair<std::int64_t, std::int64_t> team_share(std::int64_t n, const std::vector<std::int32_t>& offset,
+                                                        int block_shift = -1) {
   const auto nt = static_cast<std::int64_t>(omp_get_num_threads()), me = static_cast<std::int64_t>(omp_get_thread_num());
   const bool csr = static_cast<std::int64_t>(offset.size()) == n + 1;
   // First slot whose cumulative weight (slots + entries before it) reaches share t / nt.
@@ -57,15 +61,17 @@ inline std::pair<std::int64_t, std::int64_t> team_share(std::int64_t n, const st
       if (static_cast<double>(mid + offset[static_cast<std::size_t>(mid)]) < goal) lo = mid + 1;
       else hi = mid;
     }
-    return lo;
+    if (block_shift <= 0) return lo;
+    const std::int64_t half = std::int64_t{1} << (block_shift - 1);  // to the nearest block start
+    return std::min(n, ((lo + half) >> block_shift) << block_shift);
   };
   return {start(me), start(me + 1)};
 }
 
 /// Runs f(i) for the calling thread's slots of team_share, no barrier at the end.
 template <class F>
-inline void team_share_nowait(std::int64_t n, const std::vector<std::int32_t>& offset, F&& f) {
-  const auto [lo, hi] = team_share(n, offset);
+inline void team_share_nowait(std::int64_t n, const std::vector<std::int32_t>& offset, int block_shift, F&& f) {
+  const auto [lo, hi] = team_share(n, offset, block_shift);
   for (std::int64_t i = lo; i < hi; ++i) f(i);
 }
 

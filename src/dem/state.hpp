@@ -26,11 +26,13 @@ namespace rd::dem {
 struct PairState {
   NeighborList nl;
   Eigen::Matrix3Xd us, ur;         ///< tangential (m) and rolling (rad) spring history per entry
-  Eigen::Matrix3Xd pf, ptj;        ///< force (N) and torque (N m) on the partner per entry (zero where not touching)
+  Eigen::Matrix3Xd pf;             ///< force on the partner per entry (N; zero where not touching), for the measurements
+  Eigen::Matrix3Xd xf, xtj;        ///< force (N) and torque (N m) on the partner of each cross-block entry, by its reverse slot nl.rev_pos[e] (zero where not touching)
   std::vector<std::uint8_t> touch; ///< 1 while the pair of an entry is in contact
   // Derived from the list (index_pair_entries), not stored in checkpoints:
   std::vector<std::int32_t> owner; ///< owner slot per entry
-  std::vector<std::int32_t> hit;   ///< the pair loop's touching entries of the step, per thread from its first entry
+  std::vector<std::int32_t> hit;   ///< the pair loop's touching entries within a block, per thread from its first entry
+  std::vector<std::int32_t> hit_cross;  ///< ... and those across blocks
   Eigen::Matrix3Xd x_ref;          ///< positions at the last rebuild (m)
   double skin = 0.0;               ///< Verlet skin of the last rebuild (m): DemState::skin() then
 };

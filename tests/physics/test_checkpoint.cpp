@@ -4,7 +4,10 @@
 // damaged buffer is refused with the field it failed at.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cstring>
+#include <random>
 
 #include "common/error.hpp"
 #include "dem/boundary.hpp"
@@ -96,7 +99,10 @@ TEST(Checkpoint, StaleForcesOfLostContactsInAnImageAreDropped) {
   for (std::size_t e = 0; e < s.pairs.touch.size(); ++e)
     if (!s.pairs.touch[e]) {
       s.pairs.pf.col(static_cast<Eigen::Index>(e)) = Eigen::Vector3d(1e-3, -2e-3, 3e-3);  // N
-      s.pairs.ptj.col(static_cast<Eigen::Index>(e)) = Eigen::Vector3d(1e-9, 1e-9, -1e-9);  // N m
+      if (const std::int32_t r = s.pairs.nl.rev_pos[e]; r >= 0) {
+        s.pairs.xf.col(r) = Eigen::Vector3d(1e-3, -2e-3, 3e-3);    // N
+        s.pairs.xtj.col(r) = Eigen::Vector3d(1e-9, 1e-9, -1e-9);   // N m
+      }
       ++stale;
     }
   ASSERT_GT(stale, 0u) << "the sample must have neighbour entries not in contact";
@@ -148,9 +154,84 @@ TEST(Checkpoint, DamagedBuffersAreRefusedWithTheField) {
   std::vector<char> trailing = bytes;
   trailing.push_back(0);
   EXPECT_NE(message(trailing).find("follow the end"), std::string::npos);
+  // Parked pair loads that do not match the list (rev_pos beyond the crossing entries).
+  dem::DemState bad = dem::read_checkpoint(bytes);
+  ASSERT_FALSE(bad.pairs.nl.rev_pos.empty());
+  bad.pairs.nl.rev_pos[0] = static_cast<std::int32_t>(bad.pairs.nl.cross_entries()) + 5;
+  const std::string parked = message(dem::write_checkpoint(bad));
+  EXPECT_NE(parked.find("checkpoint field 'pairs.xf'"), std::string::npos) << parked;
+  EXPECT_NE(parked.find("parked pair loads do not match the neighbour list"), std::string::npos) << parked;
   // The engine that refused a buffer keeps its state.
   b.restore(bytes);
   EXPECT_EQ(b.checkpoint(), bytes);
+}
+
+/// 26^3 = 17,576 spheres (radii 47.5-52.5 um) on a lattice of 99.9 um between six fixed walls: the
+/// overlaps push the lattice apart, so contacts form, load and are lost. Above
+/// dem::kPairBlocksMinGrains: the pair loop runs in pair blocks.
+DemEngine pressed_lattice() {
+  dem::DemParams p;
+  p.parallel_min_items = 0;
+  p.local_damping = 0.0;
+  DemEngine e(p);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  const int m = 26;
+  const double a = 99.9e-6, r0 = 50e-6;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < m; ++k)
+        e.add_particle(Eigen::Vector3d(a * (i + 0.5 + 0.02 * jitter(rng)), a * (j + 0.5 + 0.02 * jitter(rng)), a * (k + 0.5)),
+                       r0 * (1.0 + 0.05 * jitter(rng)));
+  const double L = a * m;
+  auto wall = [&](dem::WallRole role, Eigen::Vector3d pt, Eigen::Vector3d n) {
+    dem::PlanarWall w;
+    w.role = role;
+    w.point = pt;
+    w.normal = n;
+    e.add_wall(w);
+  };
+  wall(dem::WallRole::x_low, Eigen::Vector3d::Zero(), {1, 0, 0});
+  wall(dem::WallRole::x_high, Eigen::Vector3d(L, 0, 0), {-1, 0, 0});
+  wall(dem::WallRole::y_low, Eigen::Vector3d::Zero(), {0, 1, 0});
+  wall(dem::WallRole::y_high, Eigen::Vector3d(0, L, 0), {0, -1, 0});
+  wall(dem::WallRole::bottom, Eigen::Vector3d::Zero(), {0, 0, 1});
+  wall(dem::WallRole::top, Eigen::Vector3d(0, 0, L), {0, 0, -1});
+  return e;
+}
+
+// Above 16,384 grains the pair loop adds the loads within a pair block at once and parks those
+// across blocks (docs/dem.md, "Pair blocks"): the state is the same bits on 1, 2 and 3 threads,
+// and a run resumed from a checkpoint equals the uninterrupted one.
+TEST(Checkpoint, PairBlocksGiveTheSameBitsOnAnyThreadCountAndAfterAResume) {
+  const int saved = omp_get_max_threads();
+  std::vector<std::vector<char>> images;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    DemEngine e = pressed_lattice();
+    e.run(150);
+    images.push_back(e.checkpoint());
+  }
+  omp_set_num_threads(saved);
+  const dem::DemState st = dem::read_checkpoint(images[0]);
+  ASSERT_EQ(st.pairs.nl.block_shift, 12);  // 17,576 / 4 -> blocks of 4,096
+  ASSERT_GT(st.pairs.nl.cross_entries(), 0u);
+  ASSERT_LT(st.pairs.nl.cross_entries(), st.pairs.nl.entries());
+  std::size_t touching = 0;
+  for (const std::uint8_t t : st.pairs.touch) touching += t;
+  ASSERT_GT(touching, 17576u);  // the lattice is pressed: most neighbours touch
+  EXPECT_EQ(images[1], images[0]) << "2 threads";
+  EXPECT_EQ(images[2], images[0]) << "3 threads";
+
+  DemEngine straight = pressed_lattice();
+  straight.run(80);
+  const std::vector<char> half = straight.checkpoint();
+  straight.run(70);
+  DemEngine resumed(dem::DemParams{});
+  resumed.restore(half);
+  resumed.run(70);
+  EXPECT_EQ(resumed.checkpoint(), straight.checkpoint());
+  EXPECT_EQ(straight.checkpoint(), images[0]);
 }
 
 }  // namespace

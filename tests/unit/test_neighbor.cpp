@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -24,6 +25,33 @@ struct RandomPacking {
     }
   }
 };
+
+/// Checks the reverse index of the crossing entries (crosses_blocks): each has one slot, under its
+/// partner, in entry order; the others have none. Returns the count of crossing entries.
+std::size_t expect_reverse_index(const NeighborList& nl, int n) {
+  EXPECT_EQ(nl.rev_pos.size(), nl.entries());
+  std::vector<int> seen(nl.cross_entries(), 0);
+  std::vector<std::int32_t> last(static_cast<std::size_t>(n), -1);
+  std::size_t cross = 0;
+  for (int i = 0; i < n; ++i)
+    for (int e = nl.offset[static_cast<std::size_t>(i)]; e < nl.offset[static_cast<std::size_t>(i) + 1]; ++e) {
+      const auto j = static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(e)]);
+      const std::int32_t slot = nl.rev_pos[static_cast<std::size_t>(e)];
+      if (!crosses_blocks(i, static_cast<std::int32_t>(j), nl.block_shift)) {
+        EXPECT_EQ(slot, -1) << "entry " << e << " lies within one block";
+        continue;
+      }
+      ++cross;
+      EXPECT_GE(slot, nl.rev_offset[j]);
+      EXPECT_LT(slot, nl.rev_offset[j + 1]);
+      EXPECT_GT(slot, last[j]);  // entry order within a partner
+      last[j] = slot;
+      if (slot >= 0 && static_cast<std::size_t>(slot) < seen.size()) ++seen[static_cast<std::size_t>(slot)];
+    }
+  EXPECT_EQ(cross, nl.cross_entries());
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(cross));
+  return cross;
+}
 }  // namespace
 
 TEST(NeighborList, MatchesBruteForceAndIsOrderedById) {
@@ -50,14 +78,35 @@ TEST(NeighborList, MatchesBruteForceAndIsOrderedById) {
     }
   }
   EXPECT_EQ(got, brute);
-  // Reverse index lists every entry once, under its partner.
-  std::size_t rev = 0;
-  for (int j = 0; j < n; ++j)
-    for (int k = nl.rev_offset[static_cast<std::size_t>(j)]; k < nl.rev_offset[static_cast<std::size_t>(j) + 1]; ++k) {
-      EXPECT_EQ(nl.partner[static_cast<std::size_t>(nl.rev_entry[static_cast<std::size_t>(k)])], j);
-      ++rev;
-    }
-  EXPECT_EQ(rev, nl.entries());
+  // No pair blocks at n = 600: every entry crosses and has its slot in the reverse index.
+  ASSERT_EQ(nl.block_shift, -1);
+  expect_reverse_index(nl, n);
+  EXPECT_EQ(nl.cross_entries(), nl.entries());
+}
+
+// Above kPairBlocksMinGrains the reverse index holds the entries that cross blocks only (blocks of
+// 2^12 slots at 20,000 grains); those within a block have none.
+TEST(NeighborList, TheReverseIndexHoldsTheEntriesAcrossPairBlocks) {
+  const int n = 20000;
+  const RandomPacking pk(n, 3);
+  NeighborList nl;
+  build_neighbor_list(pk.x, pk.r, pk.id, 5e-6, 8.0, nl);
+  ASSERT_EQ(nl.block_shift, 12);
+  const std::size_t cross = expect_reverse_index(nl, n);
+  EXPECT_GT(cross, 0u);
+  EXPECT_LT(cross, nl.entries());
+}
+
+TEST(NeighborList, PairBlocksGrowWithTheSampleBetweenTheirBounds) {
+  EXPECT_EQ(pair_block_shift(0), -1);
+  EXPECT_EQ(pair_block_shift(8000), -1);                      // the paper's sample: no blocks
+  EXPECT_EQ(pair_block_shift(kPairBlocksMinGrains - 1), -1);
+  EXPECT_EQ(pair_block_shift(kPairBlocksMinGrains), 12);      // 16384 / 4 = 4096
+  EXPECT_EQ(pair_block_shift(64000), 13);                     // 16000 -> the largest block, 8192
+  EXPECT_EQ(pair_block_shift(10000000), 13);
+  EXPECT_TRUE(crosses_blocks(3, 4, -1));
+  EXPECT_FALSE(crosses_blocks(4095, 0, 12));
+  EXPECT_TRUE(crosses_blocks(4095, 4096, 12));
 }
 
 // The search on the team gives the same list as on one thread, on any thread count (3 threads:
@@ -76,7 +125,7 @@ TEST(NeighborList, TheParallelSearchGivesTheSerialList) {
     EXPECT_EQ(par.offset, serial.offset) << threads << " threads";
     EXPECT_EQ(par.partner, serial.partner) << threads << " threads";
     EXPECT_EQ(par.rev_offset, serial.rev_offset) << threads << " threads";
-    EXPECT_EQ(par.rev_entry, serial.rev_entry) << threads << " threads";
+    EXPECT_EQ(par.rev_pos, serial.rev_pos) << threads << " threads";
   }
   omp_set_num_threads(saved);
 }

@@ -100,6 +100,47 @@ template <bool Rolling, bool Cross, class Prepared>
   }
 }
 
+/// Pass 1 of the pair loop over the entries [e0, e1): which pairs touch, in two hit lists (within
+/// a block: hit, nh; across blocks: hit_x, nx). Both are written without a branch (the index is
+/// stored, the count advances by the test), so neither the distance test nor the block test,
+/// which follow the packing at random, is ever predicted; a lost contact (rare) clears its history
+/// and its stored loads. `Blocks` false: no pair blocks, every hit goes to hit_x (and the block test
+/// costs nothing).
+template <bool Rolling, bool Blocks>
+[[gnu::always_inline]] inline void find_hits(DemState& s, std::int32_t e0, std::int32_t e1, std::int32_t* hit, std::int32_t* hit_x,
+                                             std::int32_t& nh, std::int32_t& nx) {
+  const ParticleStore& p = s.p;
+  PairState& ps = s.pairs;
+  const NeighborList& nl = ps.nl;
+  const int sh = nl.block_shift;
+  for (std::int32_t e = e0; e < e1; ++e) {
+    const auto ue = static_cast<std::size_t>(e);
+    const std::int32_t i = ps.owner[ue], j = nl.partner[ue];
+    const double sum = p.radius[i] + p.radius[j];
+    const bool touching = (p.x.col(j) - p.x.col(i)).squaredNorm() < sum * sum;
+    if constexpr (Blocks) {
+      const bool across = crosses_blocks(i, j, sh);
+      hit[nh] = e;
+      nh += touching & !across;
+      hit_x[nx] = e;
+      nx += touching & across;
+    } else {
+      hit_x[nx] = e;
+      nx += touching;
+    }
+    if (ps.touch[ue] > static_cast<std::uint8_t>(touching)) {  // contact lost: history and stored loads go
+      ps.us.col(e).setZero();
+      if constexpr (Rolling) ps.ur.col(e).setZero();
+      ps.pf.col(e).setZero();
+      if (const std::int32_t r = nl.rev_pos[ue]; r >= 0) {  // the gather adds every slot: zero where not touching
+        ps.xf.col(r).setZero();
+        ps.xtj.col(r).setZero();
+      }
+    }
+    ps.touch[ue] = static_cast<std::uint8_t>(touching);
+  }
+}
+
 template <bool Rolling, class Law>
 [[gnu::always_inline]] inline void pair_forces_impl(DemState& s, const Law& full_law) {
   const typename Law::Prepared law = full_law.prepare();
@@ -116,35 +157,12 @@ template <bool Rolling, class Law>
     p.torque.col(i).setZero();
   }
   const std::int32_t e0 = nl.offset[static_cast<std::size_t>(lo)], e1 = nl.offset[static_cast<std::size_t>(hi)];
-  // Pass 1, over the thread's entries as one flat range: which pairs touch, in two hit lists
-  // (within a block, across blocks). Both are written without a branch (the index is stored, the
-  // count advances by the test), so neither the distance test nor the block test, which follow
-  // the packing at random, is ever predicted; a lost contact (rare) clears its history and its
-  // stored loads.
+  // Pass 1, over the thread's entries as one flat range (find_hits).
   std::int32_t* const hit = ps.hit.data() + e0;
   std::int32_t* const hit_x = ps.hit_cross.data() + e0;
   std::int32_t nh = 0, nx = 0;
-  for (std::int32_t e = e0; e < e1; ++e) {
-    const auto ue = static_cast<std::size_t>(e);
-    const std::int32_t i = ps.owner[ue], j = nl.partner[ue];
-    const double sum = p.radius[i] + p.radius[j];
-    const bool touching = (p.x.col(j) - p.x.col(i)).squaredNorm() < sum * sum;
-    const bool across = crosses_blocks(i, j, sh);
-    hit[nh] = e;
-    hit_x[nx] = e;
-    nh += touching & !across;
-    nx += touching & across;
-    if (ps.touch[ue] > static_cast<std::uint8_t>(touching)) {  // contact lost: history and stored loads go
-      ps.us.col(e).setZero();
-      if constexpr (Rolling) ps.ur.col(e).setZero();
-      ps.pf.col(e).setZero();
-      if (const std::int32_t r = nl.rev_pos[ue]; r >= 0) {  // the gather adds every slot: zero where not touching
-        ps.xf.col(r).setZero();
-        ps.xtj.col(r).setZero();
-      }
-    }
-    ps.touch[ue] = static_cast<std::uint8_t>(touching);
-  }
+  if (sh >= 0) find_hits<Rolling, true>(s, e0, e1, hit, hit_x, nh, nx);
+  else find_hits<Rolling, false>(s, e0, e1, hit, hit_x, nh, nx);
   // Pass 2, the law on the pairs within blocks; pass 3 on those across (their owners' reactions
   // after the block's loads: the order is fixed by the blocks, which do not depend on the thread
   // count).

@@ -84,6 +84,10 @@ set_tests_properties(cli.default_run_and_export PROPERTIES LABELS regression TIM
 add_test(NAME cli.sample_sweep_calibrate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_studies.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/studies_out)
 set_tests_properties(cli.sample_sweep_calibrate PROPERTIES LABELS regression TIMEOUT 900)
+add_test(NAME cli.format2_sample
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_format2_sample.sh $<TARGET_FILE:reactdem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/format2 ${CMAKE_CURRENT_BINARY_DIR}/format2_out)
+set_tests_properties(cli.format2_sample PROPERTIES LABELS regression TIMEOUT 300)
 add_test(NAME cli.chemistry
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_chem_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/chem_out)
 set_tests_properties(cli.chemistry PROPERTIES LABELS regression TIMEOUT 300)

@@ -55,8 +55,40 @@ template <class A, class S> void io_cylinder(A& a, S& cy) {
   a.io("cyl.velocity", cy.velocity);
 }
 
-/// Every field of the state, in one order, for writing (S const) and reading.
-template <class A, class S> void io_state(A& a, S& s) {
+/// Reads the pair arrays of a format-2 image (before the pair blocks): the reverse index of every
+/// entry (rev_entry) and the partner torques per entry (ptj). Those are the arrays of format 3
+/// without blocks (block_shift -1: every entry parks its load), so the state is the same. (The
+/// parked loads of touching entries are written again by the next pair loop before the gather
+/// reads them; those of the others are zero.)
+void read_pairs_format2(ArchiveReader& a, PairState& ps) {
+  std::vector<std::int32_t> rev_entry;
+  Eigen::Matrix3Xd ptj;
+  a.io("nl.rev_offset", ps.nl.rev_offset);
+  a.io("nl.rev_entry", rev_entry);
+  a.io("pairs.us", ps.us);
+  a.io("pairs.ur", ps.ur);
+  a.io("pairs.pf", ps.pf);
+  a.io("pairs.ptj", ptj);
+  const std::size_t ne = ps.nl.partner.size();
+  if (rev_entry.size() != ne || ptj.cols() != static_cast<Eigen::Index>(ne) || ps.pf.cols() != static_cast<Eigen::Index>(ne))
+    a.fail("pairs.ptj", "the pair loads do not match the neighbour list");
+  ps.nl.block_shift = -1;
+  ps.nl.rev_pos.assign(ne, -1);
+  ps.xf.resize(3, static_cast<Eigen::Index>(ne));
+  ps.xtj.resize(3, static_cast<Eigen::Index>(ne));
+  for (std::size_t r = 0; r < ne; ++r) {
+    const std::int32_t e = rev_entry[r];
+    if (e < 0 || static_cast<std::size_t>(e) >= ne || ps.nl.rev_pos[static_cast<std::size_t>(e)] >= 0)
+      a.fail("nl.rev_entry", "not a permutation of the entries");
+    ps.nl.rev_pos[static_cast<std::size_t>(e)] = static_cast<std::int32_t>(r);
+    ps.xf.col(static_cast<Eigen::Index>(r)) = ps.pf.col(e);
+    ps.xtj.col(static_cast<Eigen::Index>(r)) = ptj.col(e);
+  }
+}
+
+/// Every field of the state, in one order, for writing (S const) and reading (`version`: the
+/// image's format, 2 or kCheckpointVersion).
+template <class A, class S> void io_state(A& a, S& s, std::uint32_t version = kCheckpointVersion) {
   // Structs go field by field: a struct's padding bytes are not copied by assignment, so a raw
   // image of one would differ between two equal states.
   auto& P = s.params;
@@ -115,14 +147,19 @@ template <class A, class S> void io_state(A& a, S& s) {
   s.b.for_each_field([&](const char* name, auto& f) { a.io(name, f); });
   a.io("nl.offset", s.pairs.nl.offset);
   a.io("nl.partner", s.pairs.nl.partner);
-  a.io("nl.block_shift", s.pairs.nl.block_shift);
-  a.io("nl.rev_offset", s.pairs.nl.rev_offset);
-  a.io("nl.rev_pos", s.pairs.nl.rev_pos);
-  a.io("pairs.us", s.pairs.us);
-  a.io("pairs.ur", s.pairs.ur);
-  a.io("pairs.pf", s.pairs.pf);
-  a.io("pairs.xf", s.pairs.xf);
-  a.io("pairs.xtj", s.pairs.xtj);
+  if constexpr (!std::is_const_v<S>) {
+    if (version == 2) read_pairs_format2(a, s.pairs);
+  }
+  if (version != 2) {
+    a.io("nl.block_shift", s.pairs.nl.block_shift);
+    a.io("nl.rev_offset", s.pairs.nl.rev_offset);
+    a.io("nl.rev_pos", s.pairs.nl.rev_pos);
+    a.io("pairs.us", s.pairs.us);
+    a.io("pairs.ur", s.pairs.ur);
+    a.io("pairs.pf", s.pairs.pf);
+    a.io("pairs.xf", s.pairs.xf);
+    a.io("pairs.xtj", s.pairs.xtj);
+  }
   a.io("pairs.touch", s.pairs.touch);
   a.io("pairs.x_ref", s.pairs.x_ref);
   // Counts go through ArchiveReader::count, which refuses a count larger than the bytes left (a
@@ -182,9 +219,10 @@ DemState read_checkpoint(const std::vector<char>& bytes) {
   if (std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail("magic", "not a reactdem DEM checkpoint");
   std::uint32_t v = 0;
   r.raw("version", &v, sizeof v);
-  if (v != kCheckpointVersion) r.fail("version", fmt::format("format {} (this build reads {})", v, kCheckpointVersion));
+  if (v != kCheckpointVersion && v != 2)
+    r.fail("version", fmt::format("format {} (this build reads 2 and {})", v, kCheckpointVersion));
   DemState s;
-  io_state(r, s);
+  io_state(r, s, v);
   r.tag("end");
   r.finish();
   // The parked loads are written through rev_pos: a list that does not match them is refused.

@@ -16,7 +16,7 @@
 
 namespace rd::dem {
 
-inline constexpr unsigned kCheckpointVersion = 3;  // 2: the mineral table (params.minerals), cement fractions by up to kMaxMinerals; 3: pair blocks (NeighborList::block_shift), cross-block loads by reverse slot
+inline constexpr unsigned kCheckpointVersion = 3;  // 2: the mineral table (params.minerals), cement fractions by up to kMaxMinerals; 3: pair blocks (NeighborList::block_shift), cross-block loads by reverse slot. Format 2 is still read (read_pairs_format2; tests/data/format2)
 
 /// The fields of one bond-break event for an archive (common/archive.hpp; A writes or reads,
 /// and a read cause outside BreakCause is refused).

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# A sample file written before the pair blocks (DEM checkpoint format 2, tests/data/format2/: made
+# by commit c9dada5) still loads exactly: its state image is read, not rebuilt from the arrays,
+# and a short triaxial test on it gives the numbers c9dada5 gave, bit for bit (summary.json
+# entries written with 17 significant digits; the sample has fewer grains than
+# kPairBlocksMinGrains, so the order of the sums is the one of that commit).
+set -u
+exe=$1; data=$2; out=$3
+rm -rf "$out"; mkdir -p "$out"
+fail() { echo "FAIL: $*"; exit 1; }
+py=/usr/bin/python3; [ -x $py ] || py=python3
+"$exe" run --set "sample={file: $data/sample.h5}" --set test.strain_limit=0.002 --set output.plot=false \
+  --out "$out/run" --quiet || fail "run on the format-2 sample"
+$py - "$data/expected_summary.json" "$out/run/summary.json" <<'PY' || fail "the run differs from c9dada5's"
+import json, sys
+want = json.load(open(sys.argv[1]))
+got = json.load(open(sys.argv[2]))
+def walk(w, g, path):
+    if isinstance(w, dict):
+        for k, v in w.items():
+            if k not in g: sys.exit(f"{path}/{k}: missing")
+            walk(v, g[k], f"{path}/{k}")
+    elif w != g:
+        sys.exit(f"{path}: {g!r}, c9dada5 gave {w!r}")
+walk(want, got, "")
+print("format-2 sample: the run equals c9dada5's")
+PY

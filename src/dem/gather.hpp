@@ -1,8 +1,10 @@
 // reactdem DEM: the deterministic gather of one particle's force and torque. To the particle's
-// pair sums within its block (pair_forces.cpp) it adds, in a fixed order: the cross-block entries
+// sums from the pair loop (pair_forces.cpp: its reactions as owner and, with pair blocks, the
+// loads within its block) it adds, in a fixed order: the parked loads of the crossing entries
 // where it is the partner (entry order), its bonds (ascending bond slot), then its wall contacts
-// (walls ascending, the cylinder last). No force is summed in thread order, so results are bit-identical for any number
-// of threads. Called per particle by the integration (integrate.cpp), inside the same loop.
+// (walls ascending, the cylinder last). No force is summed in thread order, so results are
+// bit-identical for any number of threads. Called per particle by the integration
+// (integrate.cpp), inside the same loop.
 #pragma once
 #include <Eigen/Core>
 

@@ -1,15 +1,15 @@
 // reactdem DEM: the particle-particle contact loop over the half neighbour list (owner = the
-// particle of lower id). The slots fall in pair blocks (neighbor.hpp), each one thread's (the
-// split of team_share is block-aligned). A touching entry subtracts its reaction from the owner's
-// sums and, where the partner lies in the owner's block, adds the load to the partner's sums at
-// once, in entry order; a cross-block entry parks the load on the partner in its reverse slot,
-// which the gather (gather.hpp) adds after the loop in entry order. Blocks depend on N alone, so
-// the sums and their order do not depend on the thread count. Adding within the block, not
-// parking every load, halves the memory traffic per entry: 64,000 grains on one core ran 1.5x
-// faster, 8,000 about 2 % (bench_dem, 2026-12-25). Every entry's force is also written in entry
-// order (PairState::pf) for the measurements. Runs inside the step's parallel region
-// (parallel.hpp) without a closing barrier: the bond and wall loops that follow do not read what
-// it writes.
+// particle of lower id). Above kPairBlocksMinGrains the slots fall in pair blocks (neighbor.hpp),
+// each one thread's (the split of team_share is block-aligned). A touching entry subtracts its
+// reaction from the owner's sums and, where the partner lies in the owner's block, adds the load
+// to the partner's sums at once, in entry order; a crossing entry (every entry, below the
+// threshold) parks the load on the partner in its reverse slot, which the gather (gather.hpp)
+// adds after the loop in entry order. Blocks depend on N alone, so the sums and their order do
+// not depend on the thread count. Adding within the block halves the memory traffic of those
+// entries: 64,000 grains ran 14-21 % faster on one core (docs/dem.md, "Pair blocks"). Every
+// entry's force is also written in entry order (PairState::pf) for the measurements. Runs inside
+// the step's parallel region (parallel.hpp) without a closing barrier: the bond and wall loops that
+// follow do not read what it writes.
 #include "dem/contact_kernel.hpp"
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"

@@ -5,7 +5,11 @@
 # threads, LAMMPS gran/hertz/history on 1 and 2 MPI ranks, the cost at N = 1k, 8k, 64k,
 # instructions per particle-step from callgrind (difference of 100- and 300-step runs, as
 # ../shared/peers/dem/callgrind_peers.sh does), and peak memory. Writes
-# bench/results/dem_<date>_<commit>.md and .json.
+# bench/results/dem_<date>_<commit>.md and .json. The timed runs go in REPEATS rounds (default 3),
+# each round every run once in the same order, so that a slow phase of a shared machine hits every
+# run alike; each run reports its fastest round, with the range of all rounds beside it (one round
+# of the 2026-12-25 runs put reactdem's two threads 28 % slower than the same binary ran minutes
+# later).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd); root=$(dirname "$here")
 build=${1:-$root/build}
@@ -16,6 +20,7 @@ command -v lmp > /dev/null || { echo "bench: LAMMPS (lmp) missing: scripts/insta
 commit=$(git -C "$root" rev-parse --short=12 HEAD); day=$(date -u +%Y-%m-%d)
 out=$here/results; mkdir -p "$out"; tmp=$(mktemp -d)
 steps=${STEPS:-5000}
+repeats=${REPEATS:-3}
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}  # explicit (the programs would set it themselves: common/process.hpp)
 json=$tmp/runs.jsonl; : > "$json"
 
@@ -28,17 +33,20 @@ lmp_run() { # label ranks
   echo "{\"label\": \"$1\", \"code\": \"lammps gran/hertz/history\", \"run\": {\"particles\": 8000, \"steps\": $steps, \"loop_s\": $loop, \"particle_steps_per_s\": $(python3 -c "print(8000*$steps/$loop)"), \"threads\": $2}}" >> "$json"
   echo "$1: loop $loop s"; }
 
-lmp_run lammps_1 1
-rd hertz_8k_1t hertz "$steps" 1 1
-lmp_run lammps_2 2
-rd hertz_8k_2t hertz "$steps" 1 2
-rd bonded_8k_1t bonded "$steps" 1 1
-rd bonded_8k_2t bonded "$steps" 1 2
-rd bonded_intact_8k_1t bonded_intact "$steps" 1 1
-rd bonded_intact_8k_2t bonded_intact "$steps" 1 2
-rd hertz_1k_1t hertz "$steps" 0.125 1
-rd hertz_64k_1t hertz $((steps / 5)) 8 1
-rd hertz_64k_2t hertz $((steps / 5)) 8 2
+for round in $(seq "$repeats"); do
+  echo "round $round of $repeats"
+  lmp_run lammps_1 1
+  rd hertz_8k_1t hertz "$steps" 1 1
+  lmp_run lammps_2 2
+  rd hertz_8k_2t hertz "$steps" 1 2
+  rd bonded_8k_1t bonded "$steps" 1 1
+  rd bonded_8k_2t bonded "$steps" 1 2
+  rd bonded_intact_8k_1t bonded_intact "$steps" 1 1
+  rd bonded_intact_8k_2t bonded_intact "$steps" 1 2
+  rd hertz_1k_1t hertz "$steps" 0.125 1
+  rd hertz_64k_1t hertz $((steps / 5)) 8 1
+  rd hertz_64k_2t hertz $((steps / 5)) 8 2
+done
 
 # Instructions per particle-step (callgrind), reactdem and LAMMPS, 100 and 300 steps.
 ir() { grep -E '^(summary|totals):' "$1" | head -1 | awk '{print $2}'; }
@@ -55,11 +63,26 @@ done
 
 python3 - "$json" "$out/dem_${day}_${commit}" "$commit" "$day" <<'PY'
 import json, sys, platform, os
-rows = [json.loads(l) for l in open(sys.argv[1])]
-by = {r["label"]: r for r in rows}
+rows_all = [json.loads(l) for l in open(sys.argv[1])]
+# One row per label: the fastest round, with every round's loop time beside it.
+by, rows = {}, []
+for r in rows_all:
+    if "run" in r:
+        r["run"]["loop_s_all"] = [r["run"]["loop_s"]]
+    k = r["label"]
+    if k not in by:
+        by[k] = r
+        rows.append(r)
+    elif "run" in r:
+        every = by[k]["run"]["loop_s_all"] + [r["run"]["loop_s"]]
+        if r["run"]["loop_s"] < by[k]["run"]["loop_s"]:
+            rows[rows.index(by[k])] = r
+            by[k] = r
+        by[k]["run"]["loop_s_all"] = every
 def ps(label): return by[label]["run"]["particle_steps_per_s"]
 cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
-meta = {"commit": sys.argv[3], "date": sys.argv[4], "machine": f"{platform.node()} {cpu}, {os.cpu_count()} cores"}
+meta = {"commit": sys.argv[3], "date": sys.argv[4], "machine": f"{platform.node()} {cpu}, {os.cpu_count()} cores",
+        "rounds": max(len(r["run"]["loop_s_all"]) for r in rows if "run" in r)}
 res = {"meta": meta, "runs": rows}
 res["ratios"] = {
   "hertz_vs_lammps_1core": ps("hertz_8k_1t") / ps("lammps_1"),
@@ -73,13 +96,16 @@ res["ratios"] = {
 json.dump(res, open(sys.argv[2] + ".json", "w"), indent=2)
 with open(sys.argv[2] + ".md", "w") as f:
     f.write(f"# DEM benchmark, {meta['date']}, commit {meta['commit']}\n\nMachine: {meta['machine']}\n\n")
-    f.write("Command: `bench/run_bench.sh` (peer problem ../shared/peers/dem, 5000 steps unless noted)\n\n")
-    f.write("| run | code | particles | bonds | steps | threads/ranks | loop s | particle-steps/s | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|\n")
+    f.write("Command: `bench/run_bench.sh` (peer problem ../shared/peers/dem, 5000 steps unless noted); "
+            f"{meta['rounds']} rounds, each run's fastest shown, the range of its rounds beside it\n\n")
+    f.write("| run | code | particles | bonds | steps | threads/ranks | loop s | rounds, s | particle-steps/s | peak RSS MB |\n"
+            "|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         if "run" not in r: continue
         u = r["run"]
         f.write(f"| {r['label']} | {r['code']} | {u['particles']} | {u.get('bonds', '-')} | {u['steps']} | {u['threads']} | "
-                f"{u['loop_s']:.3f} | {u['particle_steps_per_s']/1e6:.2f} M | {u.get('peak_rss_kb', 0)/1024:.1f} |\n")
+                f"{u['loop_s']:.3f} | {min(u['loop_s_all']):.3f}-{max(u['loop_s_all']):.3f} | "
+                f"{u['particle_steps_per_s']/1e6:.2f} M | {u.get('peak_rss_kb', 0)/1024:.1f} |\n")
     f.write("\n| callgrind | instructions per particle-step |\n|---|---|\n")
     for r in rows:
         if "instructions_per_particle_step" in r:

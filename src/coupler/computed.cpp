@@ -139,9 +139,10 @@ bool NetworkChemistry::accelerating() const {
          aqueous_time_ >= spec_.quasi_steady.spin_up_pore_volumes * pore_volume_time() * (1.0 - 1e-12);
 }
 
+double NetworkChemistry::aqueous_step() const { return spec_.max_step_pore_volumes * pore_volume_time(); }
+
 double NetworkChemistry::max_step() const {
-  const double aqueous = spec_.max_step_pore_volumes * pore_volume_time();
-  return accelerating() ? spec_.quasi_steady.acceleration * aqueous : aqueous;
+  return accelerating() ? spec_.quasi_steady.acceleration * aqueous_step() : aqueous_step();
 }
 
 Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) {
@@ -149,7 +150,7 @@ Dissolution NetworkChemistry::dissolve(const dem::DemEngine& engine, double dt) 
   // aqueous step at most, whose booking is asked again at another dt when the coupler redoes it.
   if (!pending_) {
     pending_accelerated_ = accelerating();
-    pending_aqueous_dt_ = pending_accelerated_ ? std::fmin(dt, spec_.max_step_pore_volumes * pore_volume_time()) : dt;
+    pending_aqueous_dt_ = pending_accelerated_ ? std::fmin(dt, aqueous_step()) : dt;
     rt_->step(pending_aqueous_dt_, spec_.split);
     pending_book_ = book_dissolution(nt_, *rt_, packing_.bonds(), packing_.grains(), &reacted_before_);
     reacted_before_ = rt_->reacted();

@@ -155,6 +155,8 @@ class NetworkChemistry final : public ChemistryModel {
   // Flow, transport and id maps of the network `net` of `packing` (as built: its bond radii are
   // those of the build), each pore's solution from `initial` when given.
   void assemble(pore::PoreNetwork net, const pore::Packing& packing, const PoreInitial& initial);
+  // One aqueous step: max_step_pore_volumes pore volumes of flow (s).
+  double aqueous_step() const;
   // effluent_ from the transport's last step: its outflow's mean composition, speciated.
   void effluent_from_transport();
   NetworkChemistrySpec spec_;

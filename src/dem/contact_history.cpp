@@ -136,21 +136,18 @@ void index_pair_entries(PairState& ps) {
   for (std::size_t i = 0; i + 1 < nl.offset.size(); ++i)
     for (std::int32_t e = nl.offset[i]; e < nl.offset[i + 1]; ++e) ps.owner[static_cast<std::size_t>(e)] = static_cast<std::int32_t>(i);
   ps.hit.resize(ne);
-  ps.hit_cross.resize(ne);
+  ps.hit_cross.resize(nl.block_shift >= 0 ? ne : 0);  // the second hit list, with pair blocks only
 }
 
 void clear_untouched_entries(DemState& s) {
   PairState& ps = s.pairs;
   const auto ne = static_cast<Eigen::Index>(ps.nl.entries());
-  const auto nx = static_cast<Eigen::Index>(ps.nl.cross_entries());
-  if (ps.pf.cols() != ne || ps.xf.cols() != nx || ps.xtj.cols() != nx || static_cast<Eigen::Index>(ps.touch.size()) != ne ||
-      static_cast<Eigen::Index>(ps.nl.rev_pos.size()) != ne)
-    return;
+  // read_checkpoint has checked pf, xf, xtj and rev_pos against the list.
+  if (static_cast<Eigen::Index>(ps.touch.size()) != ne) return;
   for (Eigen::Index e = 0; e < ne; ++e)
     if (!ps.touch[static_cast<std::size_t>(e)]) {
       ps.pf.col(e).setZero();
-      const std::int32_t r = ps.nl.rev_pos[static_cast<std::size_t>(e)];
-      if (r >= 0 && r < nx) {
+      if (const std::int32_t r = ps.nl.rev_pos[static_cast<std::size_t>(e)]; r >= 0) {
         ps.xf.col(r).setZero();
         ps.xtj.col(r).setZero();
       }

@@ -104,8 +104,8 @@ template <bool Rolling, bool Cross, class Prepared>
 /// a block: hit, nh; across blocks: hit_x, nx). Both are written without a branch (the index is
 /// stored, the count advances by the test), so neither the distance test nor the block test,
 /// which follow the packing at random, is ever predicted; a lost contact (rare) clears its history
-/// and its stored loads. `Blocks` false: no pair blocks, every hit goes to hit_x (and the block test
-/// costs nothing).
+/// and its stored loads. `Blocks` false: no pair blocks, every hit crosses and goes to hit (the
+/// block test costs nothing, hit_x is not used).
 template <bool Rolling, bool Blocks>
 [[gnu::always_inline]] inline void find_hits(DemState& s, std::int32_t e0, std::int32_t e1, std::int32_t* hit, std::int32_t* hit_x,
                                              std::int32_t& nh, std::int32_t& nx) {
@@ -125,8 +125,8 @@ template <bool Rolling, bool Blocks>
       hit_x[nx] = e;
       nx += touching & across;
     } else {
-      hit_x[nx] = e;
-      nx += touching;
+      hit[nh] = e;
+      nh += touching;
     }
     if (ps.touch[ue] > static_cast<std::uint8_t>(touching)) {  // contact lost: history and stored loads go
       ps.us.col(e).setZero();
@@ -159,10 +159,14 @@ template <bool Rolling, class Law>
   const std::int32_t e0 = nl.offset[static_cast<std::size_t>(lo)], e1 = nl.offset[static_cast<std::size_t>(hi)];
   // Pass 1, over the thread's entries as one flat range (find_hits).
   std::int32_t* const hit = ps.hit.data() + e0;
-  std::int32_t* const hit_x = ps.hit_cross.data() + e0;
   std::int32_t nh = 0, nx = 0;
-  if (sh >= 0) find_hits<Rolling, true>(s, e0, e1, hit, hit_x, nh, nx);
-  else find_hits<Rolling, false>(s, e0, e1, hit, hit_x, nh, nx);
+  if (sh < 0) {  // no blocks: every hit parks its load
+    find_hits<Rolling, false>(s, e0, e1, hit, nullptr, nh, nx);
+    law_on_hits<Rolling, true>(s, law, hit, nh);
+    return;
+  }
+  std::int32_t* const hit_x = ps.hit_cross.data() + e0;
+  find_hits<Rolling, true>(s, e0, e1, hit, hit_x, nh, nx);
   // Pass 2, the law on the pairs within blocks; pass 3 on those across (their owners' reactions
   // after the block's loads: the order is fixed by the blocks, which do not depend on the thread
   // count).

@@ -31,8 +31,8 @@ struct PairState {
   std::vector<std::uint8_t> touch; ///< 1 while the pair of an entry is in contact
   // Derived from the list (index_pair_entries), not stored in checkpoints:
   std::vector<std::int32_t> owner; ///< owner slot per entry
-  std::vector<std::int32_t> hit;   ///< the pair loop's touching entries within a block, per thread from its first entry
-  std::vector<std::int32_t> hit_cross;  ///< ... and those across blocks
+  std::vector<std::int32_t> hit;   ///< the pair loop's touching entries (within a block, with pair blocks), per thread from its first entry
+  std::vector<std::int32_t> hit_cross;  ///< ... those across blocks (with pair blocks only; else empty)
   Eigen::Matrix3Xd x_ref;          ///< positions at the last rebuild (m)
   double skin = 0.0;               ///< Verlet skin of the last rebuild (m): DemState::skin() then
 };

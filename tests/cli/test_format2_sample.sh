@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A sample file written before the pair blocks (DEM checkpoint format 2, tests/data/format2/: made
-# by commit c9dada5) still loads exactly: its state image is read, not rebuilt from the arrays,
-# and a short triaxial test on it gives the numbers c9dada5 gave, bit for bit (summary.json
+# by commit c9dada5) still loads: a refused state image would end the run with an error, and a
+# short triaxial test on it gives the numbers c9dada5 gave, bit for bit (summary.json
 # entries written with 17 significant digits; the sample has fewer grains than
 # kPairBlocksMinGrains, so the order of the sums is the one of that commit).
 set -u

@@ -94,8 +94,17 @@ analysis::ScenarioShape alteration_shape(const std::string& baseline_file) {
   const coupler::PrescribedSpec& p = sc.prescribed;
   s.grains_dissolve = p.grain_mineral >= 0 && (p.grain_radius_rate > 0.0 || p.remove_grains);
   s.grains_shrink = p.grain_mineral >= 0 && p.grain_radius_rate > 0.0 && !p.remove_grains;
-  const bool pore_filling = sc.base.sample_file.empty() && sc.base.sample.calcite_grain_fraction > 0.0;
-  if (pore_filling) s.pore_filling_mineral = sc.base.dem.minerals[sc.base.sample.pore_filling_mineral];
+  if (sc.base.sample_file.empty()) {
+    if (sc.base.sample.calcite_grain_fraction > 0.0)
+      s.pore_filling_mineral = sc.base.dem.minerals[sc.base.sample.pore_filling_mineral];
+  } else {
+    // A saved sample: its pore-filling grains are those of a mineral other than the framework's
+    // (the first such grain's, in id order; a sample holds one pore-filling mineral).
+    const dem::Snapshot snap = BaselineSample(sc.base).engine(sc.base).snapshot();
+    const auto it = std::find_if(snap.mineral.begin(), snap.mineral.end(),
+                                 [](dem::MineralId m) { return m != dem::kDefaultGrainMineral; });
+    if (it != snap.mineral.end()) s.pore_filling_mineral = sc.base.dem.minerals[*it];
+  }
   return s;
 }
 

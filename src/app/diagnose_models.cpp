@@ -248,13 +248,17 @@ analysis::ScenarioShape batch_shape(const std::string& file) {
 std::string extended_scenario_text(const std::string& file, const std::vector<std::string>& overrides) {
   auto doc = ConfigDocument::from_file(file);
   for (const auto& o : overrides) doc->apply_override(o);
-  ConfigNode chem = doc->root().section("chemistry");
+  // The file is written elsewhere (the diagnosis folder): the baseline's relative paths are made
+  // absolute, so that it reads the same database and sample.
   const fs::path dir = fs::absolute(fs::path(file)).parent_path();
-  if (chem.has("database")) {
-    const std::string db = chem.string("database", std::nullopt);
-    if (db != "builtin" && fs::path(db).is_relative() && fs::exists(dir / db))
-      doc->apply_override("chemistry.database=" + (dir / db).lexically_normal().string());
-  }
+  const auto absolute_path = [&](const std::string& section, const std::string& key, const char* keep) {
+    if (!doc->root().has(section) || !doc->root().section(section).has(key)) return;
+    const std::string f = doc->root().section(section).string(key, std::nullopt);
+    if (f != keep && fs::path(f).is_relative() && fs::exists(dir / f))
+      doc->apply_override(section + "." + key + "=" + (dir / f).lexically_normal().string());
+  };
+  absolute_path("chemistry", "database", "builtin");
+  absolute_path("sample", "file", "");
   return doc->to_yaml();
 }
 

@@ -683,7 +683,7 @@ nlohmann::json synthesize(const SynthesizeOptions& o) {
   std::mt19937_64 gen(o.seed);
   auto u01 = [&] { return static_cast<double>(gen() >> 11) * 0x1.0p-53; };
   std::vector<double> truth = base, params;
-  double effect = 0.0;
+  double effect = 0.0, largest = 0.0;  // the draw taken's effect, and the largest of all drawn
   int draws = 0, max_draws = 0;
   if (m) {
     // At least one draw; a mechanism without parameters has only the one. Draws are made in
@@ -723,6 +723,7 @@ nlohmann::json synthesize(const SynthesizeOptions& o) {
         double s2 = 0.0;
         for (std::size_t i = 0; i < truth.size(); ++i) s2 += std::pow((truth[i] - base[i]) / sigma[i], 2);
         effect = std::sqrt(s2 / static_cast<double>(truth.size()));
+        largest = std::max(largest, effect);
         if (effect >= o.min_effect) {
           found = true;
           gen = before;
@@ -733,7 +734,7 @@ nlohmann::json synthesize(const SynthesizeOptions& o) {
     if (effect < o.min_effect)
       throw ModelError(fmt::format("synthesize: no draw of {} in {} reached an effect of {:g} sigma RMS at noise {:g} "
                                    "(largest {:.3g}); lower --noise or --min-effect",
-                                   m->id, max_draws, o.min_effect, o.noise, effect));
+                                   m->id, max_draws, o.min_effect, o.noise, largest));
   }
   // Gaussian noise by Box-Muller on the same generator (portable, seeded).
   std::vector<double> meas(truth.size());

@@ -132,6 +132,36 @@ TEST(Diagnosis, SynthesizedDataAreTheSameOnAnyThreadCount) {
   EXPECT_EQ(truth[0], truth[2]);
 }
 
+// A mechanism no draw of which reaches the effect asked for is refused, and the message names the
+// largest effect among the 200 draws (not the last draw's), so that a user knows how far
+// --min-effect is off: asked for 1 % more than that, the draws fail again; for 1 % less, one of
+// them is taken (the message prints 3 significant digits, within 0.5 %).
+TEST(Diagnosis, AnUnreachableEffectIsRefusedWithTheLargestDrawn) {
+  const fs::path dir = scratch("synthesize_unreachable");
+  rd::app::SynthesizeOptions s;
+  s.study_file = kStudy;
+  s.mechanism = "temperature_dependence";
+  s.seed = 3;
+  const auto refusal = [&](double min_effect) -> std::string {
+    s.min_effect = min_effect;
+    s.out = dir / "out";
+    try {
+      rd::app::synthesize(s);
+    } catch (const rd::ModelError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string m = refusal(1e3);
+  EXPECT_NE(m.find("no draw of temperature_dependence in 200 reached an effect of 1000 sigma RMS"), std::string::npos) << m;
+  EXPECT_NE(m.find("lower --noise or --min-effect"), std::string::npos) << m;
+  const auto at = m.find("(largest ");
+  ASSERT_NE(at, std::string::npos) << m;
+  const double largest = std::stod(m.substr(at + 9));
+  EXPECT_NE(refusal(1.01 * largest), "") << "a draw reached 1 % above the largest reported, " << largest;
+  EXPECT_EQ(refusal(0.99 * largest), "") << "no draw reached 1 % below the largest reported, " << largest;
+}
+
 // The case that one flow rate could not tell apart (2026-12-17, seed 2 of the column matrix): a weak
 // product inhibition, log10 K_I = -1.30 (an effect of about 3 sigma RMS), which at one flow rate
 // fitted as well as a transport cap (delta BIC -397.8 against -397.1). Hidden by hand (the baseline

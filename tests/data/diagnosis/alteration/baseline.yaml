@@ -4,7 +4,6 @@
 # (prescribed dissolution, no chemistry). The grains do not dissolve in the baseline.
 scenario: alteration
 title: diagnosis baseline, small oedometric box, bonds dissolving
-seed: 5
 dem:
   density: 2650 kg/m3
   density_scaling: 100
@@ -12,15 +11,7 @@ dem:
   contact: {law: linear, E: 1 GPa, kn_kt: 2.5, friction: 0.5}
   bond: {lambda: 0.5, E: 1 GPa, kn_kt: 2.5, tensile_strength: 10 MPa, shear_strength: 10 MPa, gap_tolerance: 0.05,
          cement: calcite}
-sample:
-  shape: box
-  size: [0.45 mm, 0.45 mm, 0.45 mm]
-  diameter_min: 50 um
-  diameter_max: 100 um
-  porosity: 0.39
-  seating_stress: 0.5 MPa
-  calcite_grain_fraction: 0.1
-  calcite_placement: largest_pores
+sample: {file: sample.h5, bonds: install}   # the specimen of sample.yaml (seed, genesis: README.md)
 boundary:
   path: oedometric
   axial_stress: 2 MPa

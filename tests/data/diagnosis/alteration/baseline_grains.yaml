@@ -7,7 +7,6 @@
 # effect was 2 sigma RMS at the tests' noise.
 scenario: alteration
 title: diagnosis baseline, small oedometric box, bonds and grains dissolving
-seed: 5
 dem:
   density: 2650 kg/m3
   density_scaling: 100
@@ -15,15 +14,7 @@ dem:
   contact: {law: linear, E: 1 GPa, kn_kt: 2.5, friction: 0.5}
   bond: {lambda: 0.5, E: 1 GPa, kn_kt: 2.5, tensile_strength: 10 MPa, shear_strength: 10 MPa, gap_tolerance: 0.05,
          cement: calcite}
-sample:
-  shape: box
-  size: [0.45 mm, 0.45 mm, 0.45 mm]
-  diameter_min: 40 um
-  diameter_max: 120 um
-  porosity: 0.39
-  seating_stress: 0.5 MPa
-  calcite_grain_fraction: 0.1
-  calcite_placement: random
+sample: {file: sample_grains.h5, bonds: install}   # the specimen of sample_grains.yaml (seed, genesis: README.md)
 boundary:
   path: oedometric
   axial_stress: 2 MPa

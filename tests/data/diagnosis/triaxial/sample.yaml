@@ -1,0 +1,21 @@
+# The specimen of triaxial/baseline.yaml, which reads it as sample.file (sample.h5): the seed, dem and
+# sample sections that built the baseline's sample in place until 2026-12-25. `reactdem sample` on
+# this file made sample.h5 (../README.md: commands, provenance and why the tests read a file).
+scenario: triaxial
+seed: 7
+dem:
+  density: 2650 kg/m3
+  density_scaling: 100
+  local_damping: 0.7
+  contact: {law: linear, E: 1 GPa, kn_kt: 2.5, friction: 0.5}
+  bond: {lambda: 0.5, E: 1 GPa, kn_kt: 2.5, tensile_strength: 10 MPa, shear_strength: 10 MPa, gap_tolerance: 0.05}
+sample:
+  shape: cylinder
+  diameter: 0.35 mm
+  height: 0.7 mm
+  segments_z: 3
+  segments_theta: 8
+  diameter_min: 50 um
+  diameter_max: 100 um
+  porosity: 0.39
+  seating_stress: 0.5 MPa

@@ -56,7 +56,7 @@ template <bool Rolling, bool Cross, class Prepared>
     const Vec3P d = xj - xi;
     const Pack sum = Ri + Rj;
     const Pack dist = root(squared_norm(d));
-    const Vec3P nrm = d / dist;
+    const Vec3P nrm = Pack(1.0 / dist) * d;  // one division, not three
     const Pack delta = sum - dist;
     // Branch vectors to the contact point: ri = li n, rj = -lj n. Both cross products of a side
     // share n, so one cross product serves each pair: w_i x r_i + ... = (li wi + lj wj) x n and

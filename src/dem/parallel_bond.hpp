@@ -159,7 +159,7 @@ inline BondLoadT<T> ParallelBondLaw::advance(BondStoredT<T>& st, const BondKinem
   using V = Vec3T<T>;
   const V d = q.xb - q.xa;
   const T dist = root(squared_norm(d));
-  const V nrm = d / dist;
+  const V nrm = T(1.0 / dist) * d;  // one division, not three
   // Rotate the stored shear force and bending moment with the bond: tilt of the normal plus
   // the mean spin about it (P&C 2004 sec. 2.2; as in PFC and LAMMPS bpm).
   const V tilt = cross(st.n_prev, nrm) + T(0.5 * dot(V(q.wa + q.wb), nrm) * dt) * nrm;

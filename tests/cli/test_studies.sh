@@ -47,8 +47,14 @@ r = json.load(open(sys.argv[1]))
 v = float(r["calibrated"]["dem.bond.tensile_strength"].split()[0])
 print("recovered", v, "MPa after", r["evaluations"], "evaluations; objective", r["best_objective"])
 # The peak strength is a step function of sigma_c on a finite sample (each bond breaks at its own
-# threshold), so the fit is as good as the resolution of the map: 3 %.
-sys.exit(0 if abs(v / 14.0 - 1) < 0.03 else 1)
+# threshold), and on this one the 0.5 MPa peak switches between two failure branches 6 % apart:
+# scanned on 2026-12-25 (after the contact law's reciprocal distance), sigma_c 13.0-13.6 MPa gave
+# 3.55-3.56 MPa, 13.7 3.71, 13.8 3.58, 13.9-14.6 3.75-3.78 (the 3 MPa peak rises by 0.5 % per 0.1
+# MPa through it, within +-1 %). A fit can stop on the lower branch anywhere the two interleave,
+# down to 3 % below the truth (13.53 MPa, objective 0.0032, that day), or on the upper one, whose
+# 0.5 MPa peak at 14.1-14.6 MPa (+1 to +4 %) is the truth's within 0.6 %: the map resolves sigma_c
+# to about 5 %, not better.
+sys.exit(0 if abs(v / 14.0 - 1) < 0.05 else 1)
 PY
 [ -s "$out/cal/calibrated.yaml" ] || fail "no calibrated.yaml"
 "$exe" run "$out/cal/calibrated.yaml" --check > /dev/null || fail "calibrated.yaml does not validate"

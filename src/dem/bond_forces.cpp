@@ -36,7 +36,6 @@ namespace {
   if (nb == 0) return;
   const double dt = s.clock.dt;
   const ParallelBondLaw law(s.params.bond);
-  const ParticleStore& p = s.p;
   BondStore& b = s.b;
   BondResults& r = s.bres;
   // The loop is team_for_nowait's, written out: a lambda's body would be compiled once, for the
@@ -52,18 +51,12 @@ namespace {
     // A full pack is four consecutive slots: its per-bond arrays load as packs (simd.hpp). The
     // last pack, if short, loads lane by lane. Either way the same values.
     const bool full = kLanes * q + kLanes <= nb;
+    std::int32_t ends_a[kLanes], ends_b[kLanes];
     for (int l = 0; l < kLanes; ++l) {
       const std::int64_t kl = kLanes * q + l;
       k[l] = static_cast<Eigen::Index>(kl < nb ? kl : nb - 1);
-      const std::int32_t a = b.i[static_cast<std::size_t>(k[l])], c = b.j[static_cast<std::size_t>(k[l])];
-      set_lane(kin.xa, l, p.x.col(a));
-      set_lane(kin.xb, l, p.x.col(c));
-      set_lane(kin.va, l, p.v.col(a));
-      set_lane(kin.vb, l, p.v.col(c));
-      set_lane(kin.wa, l, p.omega.col(a));
-      set_lane(kin.wb, l, p.omega.col(c));
-      kin.Ra[l] = p.radius[a];
-      kin.Rb[l] = p.radius[c];
+      ends_a[l] = b.i[static_cast<std::size_t>(k[l])];
+      ends_b[l] = b.j[static_cast<std::size_t>(k[l])];
       if (!full) {
         st.fn[l] = b.fn[k[l]];
         st.mt[l] = b.mt[k[l]];
@@ -74,6 +67,11 @@ namespace {
         sigma_c[l] = b.sigma_c[k[l]];
         tau_c[l] = b.tau_c[k[l]];
       }
+    }
+    {  // the two ends' motion from the motion rows (simd.hpp)
+      const MotionPack ma = gather_motion(s.rows.data(), ends_a), mb = gather_motion(s.rows.data(), ends_b);
+      kin.xa = ma.x, kin.va = ma.v, kin.wa = ma.w, kin.Ra = ma.r;
+      kin.xb = mb.x, kin.vb = mb.v, kin.wb = mb.w, kin.Rb = mb.r;
     }
     if (full) {
       st.fn = load_pack(b.fn.data() + k0);

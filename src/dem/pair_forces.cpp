@@ -9,7 +9,7 @@
 // entries: 64,000 grains ran 14-21 % faster on one core (docs/dem.md, "Pair blocks"). Every
 // entry's force is also written in entry order (PairState::pf) for the measurements. Runs inside
 // the step's parallel region (parallel.hpp) without a closing barrier: the bond and wall loops that
-// follow do not read what it writes.
+// follow do not read what it writes. The particles' motion comes from the motion rows (simd.hpp).
 #include "dem/contact_kernel.hpp"
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
@@ -33,26 +33,18 @@ template <bool Rolling, bool Cross, class Prepared>
   const double scale = s.params.density_scaling;
   for (std::int32_t k0 = 0; k0 < nh; k0 += kLanes) {
     std::int32_t e[kLanes], i[kLanes], j[kLanes];
-    Pack Ri, Rj, mi, mj;
-    Vec3P xi, xj, vi, vj, wi, wj, us, ur;
+    Vec3P us, ur;
     for (int l = 0; l < kLanes; ++l) {
       e[l] = hit[k0 + l < nh ? k0 + l : nh - 1];
       const auto ue = static_cast<std::size_t>(e[l]);
       i[l] = ps.owner[ue];
       j[l] = nl.partner[ue];
-      Ri[l] = p.radius[i[l]];
-      Rj[l] = p.radius[j[l]];
-      mi[l] = p.mass[i[l]];
-      mj[l] = p.mass[j[l]];
-      set_lane(xi, l, p.x.col(i[l]));
-      set_lane(xj, l, p.x.col(j[l]));
-      set_lane(vi, l, p.v.col(i[l]));
-      set_lane(vj, l, p.v.col(j[l]));
-      set_lane(wi, l, p.omega.col(i[l]));
-      set_lane(wj, l, p.omega.col(j[l]));
       set_lane(us, l, ps.us.col(e[l]));
       if constexpr (Rolling) set_lane(ur, l, ps.ur.col(e[l]));
     }
+    const MotionPack a = gather_motion(s.rows.data(), i), b = gather_motion(s.rows.data(), j);
+    const Vec3P &xi = a.x, &xj = b.x, &vi = a.v, &vj = b.v, &wi = a.w, &wj = b.w;
+    const Pack &Ri = a.r, &Rj = b.r, &mi = a.m, &mj = b.m;
     const Vec3P d = xj - xi;
     const Pack sum = Ri + Rj;
     const Pack dist = root(squared_norm(d));

@@ -118,4 +118,38 @@ template <class T> using Vec3T = typename Vec3Of<T>::type;
   store_pack(dst + 8, __builtin_shuffle(__builtin_shuffle(v.z, v.x, Idx{2, 7, 2, 3}), v.y, Idx{0, 1, 7, 3}));
 }
 
+/// The motion rows (DemState::rows): per particle slot 12 doubles, x y z R | vx vy vz m | wx wy
+/// wz 0 (m, m, m/s, kg, rad/s; m the physical mass). A pack's gather reads each lane's row as
+/// three 4-double loads and transposes them: the values are moved, not computed (the same bits as
+/// loading the particle arrays), and a lane touches two cache lines instead of five arrays'.
+inline constexpr int kMotionRow = 12;
+struct MotionPack {
+  Vec3P x, v, w;  ///< positions (m), velocities (m/s), spins (rad/s)
+  Pack r, m;      ///< radii (m), physical masses (kg)
+};
+/// Rows a, b, c, d (one per lane) of four doubles as four packs, X = (a0 b0 c0 d0) ... W = (a3 ...).
+[[gnu::always_inline]] inline void transpose4(Pack a, Pack b, Pack c, Pack d, Pack& X, Pack& Y, Pack& Z, Pack& W) {
+  using Idx = std::int64_t __attribute__((vector_size(8 * kLanes)));
+  const Pack t0 = __builtin_shuffle(a, b, Idx{0, 4, 2, 6}), t1 = __builtin_shuffle(a, b, Idx{1, 5, 3, 7});
+  const Pack t2 = __builtin_shuffle(c, d, Idx{0, 4, 2, 6}), t3 = __builtin_shuffle(c, d, Idx{1, 5, 3, 7});
+  X = __builtin_shuffle(t0, t2, Idx{0, 1, 4, 5});
+  Z = __builtin_shuffle(t0, t2, Idx{2, 3, 6, 7});
+  Y = __builtin_shuffle(t1, t3, Idx{0, 1, 4, 5});
+  W = __builtin_shuffle(t1, t3, Idx{2, 3, 6, 7});
+}
+/// The motion of the particles slot[0 .. kLanes) from the rows.
+[[gnu::always_inline]] inline MotionPack gather_motion(const double* rows, const std::int32_t* slot) {
+  static_assert(kLanes == 4, "the transpose is 4 x 4");
+  const double* r0 = rows + kMotionRow * static_cast<std::int64_t>(slot[0]);
+  const double* r1 = rows + kMotionRow * static_cast<std::int64_t>(slot[1]);
+  const double* r2 = rows + kMotionRow * static_cast<std::int64_t>(slot[2]);
+  const double* r3 = rows + kMotionRow * static_cast<std::int64_t>(slot[3]);
+  MotionPack g;
+  Pack pad;
+  transpose4(load_pack(r0), load_pack(r1), load_pack(r2), load_pack(r3), g.x.x, g.x.y, g.x.z, g.r);
+  transpose4(load_pack(r0 + 4), load_pack(r1 + 4), load_pack(r2 + 4), load_pack(r3 + 4), g.v.x, g.v.y, g.v.z, g.m);
+  transpose4(load_pack(r0 + 8), load_pack(r1 + 8), load_pack(r2 + 8), load_pack(r3 + 8), g.w.x, g.w.y, g.w.z, pad);
+  return g;
+}
+
 }  // namespace rd::dem

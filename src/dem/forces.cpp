@@ -1,7 +1,8 @@
 // reactdem DEM: the force and motion phase of a step in one parallel region: the motion rows
-// (simd.hpp) and a barrier, the pair, bond and wall loops (each writes its own slots, without barriers between them), one barrier, then per
-// particle the deterministic gather (gather.hpp) with the leapfrog update (integrate.cpp). The
-// wall totals for the servos are summed after the region in candidate order.
+// (simd.hpp) and a barrier, the pair, bond and wall loops (each writes its own slots, without
+// barriers between them), one barrier, then per particle the deterministic gather (gather.hpp)
+// with the leapfrog update (integrate.cpp). The wall totals for the servos are summed after the
+// region in candidate order.
 #include "dem/parallel.hpp"
 #include "dem/rooms.hpp"
 #include "dem/simd.hpp"

@@ -32,6 +32,17 @@ const std::string kColumnStudy = std::string(REACTDEM_TEST_DIR) + "/data/diagnos
 
 fs::path scratch(const std::string& name) { return rd::test::diagnosis_scratch("reactdem_diagnosis", name); }
 
+/// reactdem synthesize's options: `mechanism` hidden in `study` at `seed`, into `out`.
+rd::app::SynthesizeOptions synthesize_options(const std::string& study, const std::string& mechanism, unsigned long seed,
+                                              const fs::path& out) {
+  rd::app::SynthesizeOptions s;
+  s.study_file = study;
+  s.mechanism = mechanism;
+  s.seed = seed;
+  s.out = out;
+  return s;
+}
+
 using Outcome = rd::test::DiagnosisOutcome;
 using rd::test::expect_found;  // 4 sigma: the chemistry mechanisms are mildly nonlinear in their
                                // parameters at the noise used, so the linearised sigma holds
@@ -76,12 +87,7 @@ TEST(Diagnosis, HiddenCO2SupplyIsNamed) { expect_found(hide_and_diagnose("co2_su
 // OpenMP threads, each writing its own points).
 TEST(Diagnosis, BitIdenticalOnOneAndTwoThreads) {
   const fs::path dir = scratch("threads");
-  rd::app::SynthesizeOptions s;
-  s.study_file = kStudy;
-  s.mechanism = "inhibition";
-  s.seed = 2;
-  s.out = dir / "synthetic";
-  rd::app::synthesize(s);
+  rd::app::synthesize(synthesize_options(kStudy, "inhibition", 2, dir / "synthetic"));
   std::ofstream(dir / "synthetic" / "study.yaml", std::ios::app) << "mechanisms: [inhibition, affinity_order]\n";
   std::vector<nlohmann::json> runs;
   for (int threads : {1, 2}) {
@@ -109,12 +115,9 @@ TEST(Diagnosis, SynthesizedDataAreTheSameOnAnyThreadCount) {
   std::vector<std::string> csv, truth;
   for (int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
-    rd::app::SynthesizeOptions s;
-    s.study_file = kColumnStudy;
-    s.mechanism = "inhibition";
-    s.seed = 2;
+    rd::app::SynthesizeOptions s =
+        synthesize_options(kColumnStudy, "inhibition", 2, dir / ("synthetic_" + std::to_string(threads)));
     s.min_effect = 100;
-    s.out = dir / ("synthetic_" + std::to_string(threads));
     nlohmann::json t = rd::app::synthesize(s);
     EXPECT_EQ(t["draws"], 5) << threads << " threads";
     t.erase("study");
@@ -138,13 +141,9 @@ TEST(Diagnosis, SynthesizedDataAreTheSameOnAnyThreadCount) {
 // them is taken (the message prints 3 significant digits, within 0.5 %).
 TEST(Diagnosis, AnUnreachableEffectIsRefusedWithTheLargestDrawn) {
   const fs::path dir = scratch("synthesize_unreachable");
-  rd::app::SynthesizeOptions s;
-  s.study_file = kStudy;
-  s.mechanism = "temperature_dependence";
-  s.seed = 3;
+  rd::app::SynthesizeOptions s = synthesize_options(kStudy, "temperature_dependence", 3, dir / "out");
   const auto refusal = [&](double min_effect) -> std::string {
     s.min_effect = min_effect;
-    s.out = dir / "out";
     try {
       rd::app::synthesize(s);
     } catch (const rd::ModelError& e) {

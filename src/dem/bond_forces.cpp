@@ -69,7 +69,8 @@ namespace {
       }
     }
     {  // the two ends' motion from the motion rows (simd.hpp)
-      const MotionPack ma = gather_motion(s.rows.data(), ends_a), mb = gather_motion(s.rows.data(), ends_b);
+      const MotionPack ma = gather_motion(s.motion_rows.data(), ends_a);
+      const MotionPack mb = gather_motion(s.motion_rows.data(), ends_b);
       kin.xa = ma.x, kin.va = ma.v, kin.wa = ma.w, kin.Ra = ma.r;
       kin.xb = mb.x, kin.vb = mb.v, kin.wb = mb.w, kin.Rb = mb.r;
     }

@@ -42,7 +42,8 @@ template <bool Rolling, bool Cross, class Prepared>
       set_lane(us, l, ps.us.col(e[l]));
       if constexpr (Rolling) set_lane(ur, l, ps.ur.col(e[l]));
     }
-    const MotionPack a = gather_motion(s.rows.data(), i), b = gather_motion(s.rows.data(), j);
+    const MotionPack a = gather_motion(s.motion_rows.data(), i);
+    const MotionPack b = gather_motion(s.motion_rows.data(), j);
     const Vec3P &xi = a.x, &xj = b.x, &vi = a.v, &vj = b.v, &wi = a.w, &wj = b.w;
     const Pack &Ri = a.r, &Rj = b.r, &mi = a.m, &mj = b.m;
     const Vec3P d = xj - xi;

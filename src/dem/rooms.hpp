@@ -34,8 +34,8 @@ void sort_particles(DemState& s);
 
 /// The particle -> bonds index of the gather and the per-bond result arrays (bond_forces.cpp).
 void rebuild_bond_index(DemState& s);
-/// Copies the calling thread's slots of team_share into s.rows (sized before the parallel region);
-/// the pair and bond loops read every slot's row after the barrier that follows.
+/// Copies the calling thread's slots of team_share into s.motion_rows (sized before the parallel
+/// region); the pair and bond loops read every slot's row after the barrier that follows.
 void fill_motion_rows(DemState& s);
 /// Particle-particle contact forces: the partner's force and torque into the per-entry slots,
 /// each particle's own sums (from its weight) into its row.

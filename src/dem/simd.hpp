@@ -118,8 +118,8 @@ template <class T> using Vec3T = typename Vec3Of<T>::type;
   store_pack(dst + 8, __builtin_shuffle(__builtin_shuffle(v.z, v.x, Idx{2, 7, 2, 3}), v.y, Idx{0, 1, 7, 3}));
 }
 
-/// The motion rows (DemState::rows): per particle slot 12 doubles, x y z R | vx vy vz m | wx wy
-/// wz 0 (m, m, m/s, kg, rad/s; m the physical mass). A pack's gather reads each lane's row as
+/// The motion rows (DemState::motion_rows): per particle slot 12 doubles, x y z R | vx vy vz m |
+/// wx wy wz 0 (m, m, m/s, kg, rad/s; m the physical mass). A pack's gather reads each lane's row as
 /// three 4-double loads and transposes them: the values are moved, not computed (the same bits as
 /// loading the particle arrays), and a lane touches two cache lines instead of five arrays'.
 inline constexpr int kMotionRow = 12;

@@ -100,7 +100,7 @@ struct DemState {
   /// Per slot, the motion rows of simd.hpp (kMotionRow doubles: x, R, v, m, omega), copied from
   /// the particle arrays at the start of every force phase (fill_motion_rows) for the pair and bond
   /// loops' gathers; derived, never stored, never read outside that phase.
-  std::vector<double> rows;
+  std::vector<double> motion_rows;
 
   double dyn_mass(Eigen::Index i) const { return p.mass[i] * params.density_scaling; }
   /// Verlet skin (m): the configured one or 0.1 x the mean radius.

@@ -14,7 +14,7 @@ dem:
   contact: {law: linear, E: 1 GPa, kn_kt: 2.5, friction: 0.5}
   bond: {lambda: 0.5, E: 1 GPa, kn_kt: 2.5, tensile_strength: 10 MPa, shear_strength: 10 MPa, gap_tolerance: 0.05,
          cement: calcite}
-sample: {file: sample_grains.h5, bonds: install}   # the specimen of sample_grains.yaml (seed, genesis: README.md)
+sample: {file: sample_grains.h5, bonds: install}   # the specimen of sample_grains.yaml (its seed and genesis: ../README.md)
 boundary:
   path: oedometric
   axial_stress: 2 MPa

@@ -10,7 +10,7 @@ dem:
   local_damping: 0.7
   contact: {law: linear, E: 1 GPa, kn_kt: 2.5, friction: 0.5}
   bond: {lambda: 0.5, E: 1 GPa, kn_kt: 2.5, tensile_strength: 10 MPa, shear_strength: 10 MPa, gap_tolerance: 0.05}
-sample: {file: sample.h5, bonds: install}   # the specimen of sample.yaml (seed, genesis: README.md)
+sample: {file: sample.h5, bonds: install}   # the specimen of sample.yaml (its seed and genesis: ../README.md)
 test:
   confining_stresses: [1 MPa]
   lateral: servo

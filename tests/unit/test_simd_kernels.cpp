@@ -6,7 +6,9 @@
 // off, both contact laws, and bonds under arbitrary motion.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
+#include <vector>
 
 #include "dem/contact_kernel.hpp"
 #include "dem/parallel_bond.hpp"
@@ -227,4 +229,27 @@ TEST(SimdKernels, PackLoadsAndStoresMoveTheColumnsUnchanged) {
   const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(6, 1.0, 6.0);
   const Pack p = load_pack(s.data() + 1);
   for (int l = 0; l < kLanes; ++l) EXPECT_EQ(p[l], s[1 + l]);
+}
+
+TEST(SimdKernels, TheMotionRowsGatherEachLanesParticle) {
+  // The pair and bond loops gather a pack's particles from the motion rows (x, R, v, m, omega per
+  // slot): every lane must hold its own slot's values, whatever the slots' order or repeats (the
+  // last pack of a loop repeats its last entry).
+  Rand r;
+  const int n = 7;
+  std::vector<double> rows(kMotionRow * n);
+  for (double& x : rows) x = r.u(-1.0, 1.0);
+  for (const std::array<std::int32_t, kLanes> slot : {std::array<std::int32_t, kLanes>{0, 1, 2, 3},
+                                                       std::array<std::int32_t, kLanes>{6, 2, 5, 2},
+                                                       std::array<std::int32_t, kLanes>{4, 4, 4, 4}}) {
+    const MotionPack g = gather_motion(rows.data(), slot.data());
+    for (int l = 0; l < kLanes; ++l) {
+      const double* row = rows.data() + kMotionRow * slot[static_cast<std::size_t>(l)];
+      expect_same(Vector3d(row[0], row[1], row[2]), g.x, l, "x");
+      EXPECT_EQ(g.r[l], row[3]) << "radius, lane " << l;
+      expect_same(Vector3d(row[4], row[5], row[6]), g.v, l, "v");
+      EXPECT_EQ(g.m[l], row[7]) << "mass, lane " << l;
+      expect_same(Vector3d(row[8], row[9], row[10]), g.w, l, "omega");
+    }
+  }
 }

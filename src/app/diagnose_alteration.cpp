@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "app/alteration_scenario.hpp"
+#include "app/sample_file.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
 
@@ -99,11 +100,13 @@ analysis::ScenarioShape alteration_shape(const std::string& baseline_file) {
       s.pore_filling_mineral = sc.base.dem.minerals[sc.base.sample.pore_filling_mineral];
   } else {
     // A saved sample: its pore-filling grains are those of a mineral other than the framework's
-    // (the first such grain's, in id order; a sample holds one pore-filling mineral).
-    const dem::Snapshot snap = BaselineSample(sc.base).engine(sc.base).snapshot();
-    const auto it = std::find_if(snap.mineral.begin(), snap.mineral.end(),
-                                 [](dem::MineralId m) { return m != dem::kDefaultGrainMineral; });
-    if (it != snap.mineral.end()) s.pore_filling_mineral = sc.base.dem.minerals[*it];
+    // (the first such grain's, in slot order; a sample holds one pore-filling mineral). Its grains
+    // alone are read, without bonds.
+    dem::DemEngine e(sc.base.dem);
+    load_sample(e, sc.base.sample_file, false);
+    const std::vector<dem::MineralId>& mineral = e.particles().mineral;
+    const auto it = std::find_if(mineral.begin(), mineral.end(), [](dem::MineralId m) { return m != dem::kDefaultGrainMineral; });
+    if (it != mineral.end()) s.pore_filling_mineral = sc.base.dem.minerals[*it];
   }
   return s;
 }

@@ -29,10 +29,9 @@ struct NeighborList {
 };
 
 /// Samples of fewer grains run without pair blocks: every load is parked and gathered, the order
-/// of the sums before blocks existed, so their results (the paper's 7,900-grain sample, every test
-/// sample) are the bits they were. Blocks pay where the loads' memory traffic outgrows the caches:
-/// on one core 64,000 grains ran 14 % faster with them, 8,000 grains 2 % slower (2 threads: 10 %
-/// faster; bench_dem, 2026-12-25).
+/// of the sums before blocks existed. Blocks pay where the loads' memory traffic outgrows the
+/// caches: on one core 64,000 grains ran 14 % faster with them, 8,000 grains 2 % slower (2
+/// threads: 10 % faster; bench_dem, 2026-12-25), so the paper's 7,900-grain sample runs without.
 inline constexpr std::size_t kPairBlocksMinGrains = 16384;
 
 /// log2 of the pair block size for n particles, -1 below kPairBlocksMinGrains: n/4 rounded down

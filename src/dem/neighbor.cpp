@@ -131,7 +131,8 @@ void build_neighbor_list(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radiu
 
 int pair_block_shift(std::size_t n) {
   if (n < kPairBlocksMinGrains) return -1;
-  int sh = 12;  // 16384 / 4
+  int sh = 0;  // the smallest block, kPairBlocksMinGrains / 4
+  while ((std::size_t{4} << sh) < kPairBlocksMinGrains) ++sh;
   while (sh < 13 && (std::size_t{1} << (sh + 1)) * 4 <= n) ++sh;
   return sh;
 }

@@ -30,14 +30,16 @@ struct NeighborList {
 
 /// Samples of fewer grains run without pair blocks: every load is parked and gathered, the order
 /// of the sums before blocks existed. Blocks pay where the loads' memory traffic outgrows the
-/// caches: on one core 64,000 grains ran 14 % faster with them, 8,000 grains 2 % slower (2
-/// threads: 10 % faster; bench_dem, 2026-12-25), so the paper's 7,900-grain sample runs without.
-inline constexpr std::size_t kPairBlocksMinGrains = 16384;
+/// caches and where two threads share the loads: on one core 64,000 grains ran 14 % faster with
+/// them; at 8,000 grains (blocks of 1,024) 2.6 % faster on one thread and 12 % on two (bench_dem
+/// hertz 3000, three interleaved rounds, 2026-12-25 sixth session); at 988 grains (blocks of 128)
+/// no faster, so the small samples of the tests keep the bits they had.
+inline constexpr std::size_t kPairBlocksMinGrains = 4096;
 
 /// log2 of the pair block size for n particles, -1 below kPairBlocksMinGrains: n/4 rounded down
-/// to a power of two, at most 2^13. Four blocks or more, so a team of up to four threads each gets
-/// whole blocks (more threads than blocks wait); blocks up to 8,192 slots, so that most contacts
-/// lie within a block: in the cell order of the slots (spatial_sort.cpp) 9 % of the contacts cross
+/// to a power of two, at least kPairBlocksMinGrains / 4 = 2^10, at most 2^13. Four blocks or
+/// more, so a team of up to four threads each gets whole blocks (more threads than blocks wait);
+/// blocks up to 8,192 slots, so that most contacts lie within a block: in the cell order of the slots (spatial_sort.cpp) 9 % of the contacts cross
 /// blocks at 64,000 grains (a Morton order would make it 6 %, but it was 9 % slower at 8,000).
 int pair_block_shift(std::size_t n);
 

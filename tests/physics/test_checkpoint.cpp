@@ -200,8 +200,8 @@ DemEngine pressed_lattice() {
   return e;
 }
 
-// Above 16,384 grains the pair loop adds the loads within a pair block at once and parks those
-// across blocks (docs/dem.md, "Pair blocks"): the state is the same bits on 1, 2 and 3 threads,
+// From kPairBlocksMinGrains (4,096 grains) the pair loop adds the loads within a pair block at
+// once and parks those across blocks (docs/dem.md, "Pair blocks"): the state is the same bits on 1, 2 and 3 threads,
 // and a run resumed from a checkpoint equals the uninterrupted one.
 TEST(Checkpoint, PairBlocksGiveTheSameBitsOnAnyThreadCountAndAfterAResume) {
   const int saved = omp_get_max_threads();

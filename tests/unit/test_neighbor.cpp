@@ -99,9 +99,12 @@ TEST(NeighborList, TheReverseIndexHoldsTheEntriesAcrossPairBlocks) {
 
 TEST(NeighborList, PairBlocksGrowWithTheSampleBetweenTheirBounds) {
   EXPECT_EQ(pair_block_shift(0), -1);
-  EXPECT_EQ(pair_block_shift(8000), -1);                      // the paper's sample: no blocks
+  EXPECT_EQ(pair_block_shift(988), -1);                       // the default sample: no blocks
   EXPECT_EQ(pair_block_shift(kPairBlocksMinGrains - 1), -1);
-  EXPECT_EQ(pair_block_shift(kPairBlocksMinGrains), 12);      // 16384 / 4 = 4096
+  EXPECT_EQ(pair_block_shift(kPairBlocksMinGrains), 10);      // 4096 / 4 = 1024
+  EXPECT_EQ(pair_block_shift(8000), 10);                      // the paper's sample: 2000 -> 1024
+  EXPECT_EQ(pair_block_shift(8192), 11);
+  EXPECT_EQ(pair_block_shift(20000), 12);
   EXPECT_EQ(pair_block_shift(64000), 13);                     // 16000 -> the largest block, 8192
   EXPECT_EQ(pair_block_shift(10000000), 13);
   EXPECT_TRUE(crosses_blocks(3, 4, -1));

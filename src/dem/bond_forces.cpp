@@ -1,6 +1,15 @@
-// reactdem DEM: the loop over the parallel bonds (the law is parallel_bond.cpp), the particle ->
-// bonds index the gather uses, and the removal of bonds (swap-and-pop, stable ids kept).
+// reactdem DEM: the loop over the parallel bonds (the law is parallel_bond.cpp), the bonds by pair
+// block and the particle -> bonds index the gather uses, and the removal of bonds (swap-and-pop,
+// stable ids kept). With pair blocks (neighbor.hpp) a bond within one block adds its loads to both
+// particles in the loop, on the block's thread after the block's pair loads, in ascending bond
+// slot; a bond across blocks (every bond, below kPairBlocksMinGrains) leaves them in BondResults
+// for the gather (gather.hpp). Blocks depend on N alone, so the sums and their order do not depend
+// on the thread count.
+#include <algorithm>
+#include <numeric>
+
 #include "common/buckets.hpp"
+#include "dem/neighbor.hpp"
 #include "dem/parallel.hpp"
 #include "dem/parallel_bond.hpp"
 #include "dem/rooms.hpp"
@@ -8,16 +17,75 @@
 
 namespace rd::dem {
 
+namespace {
+
+/// The group of bond k: the pair block q of both its ends, or nq where they lie in two blocks
+/// (every bond, without blocks).
+inline std::size_t bond_group(const BondStore& b, std::size_t k, int sh, std::size_t nq) {
+  return crosses_blocks(b.i[k], b.j[k], sh) ? nq : static_cast<std::size_t>(b.i[k] >> sh);
+}
+
+inline std::size_t block_count(const DemState& s, int sh) {
+  return sh < 0 ? 0 : ((s.p.size() + (std::size_t{1} << sh) - 1) >> sh);
+}
+
+/// BondResults::group_start read off the store: the groups' starts if the store is grouped in
+/// ascending group order, else empty.
+std::vector<std::int32_t> scan_groups(const DemState& s) {
+  const int sh = s.pairs.nl.block_shift;
+  const std::size_t nq = block_count(s, sh), nb = s.b.size();
+  std::vector<std::int32_t> start(nq + 2, 0);
+  std::size_t g = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    const std::size_t q = bond_group(s.b, k, sh, nq);
+    if (q < g) return {};
+    while (g < q) start[++g] = static_cast<std::int32_t>(k);
+  }
+  while (g < nq + 1) start[++g] = static_cast<std::int32_t>(nb);
+  return start;
+}
+
+}  // namespace
+
 void rebuild_bond_index(DemState& s) {
   const std::size_t n = s.p.size();
   const BondStore& b = s.b;
   BondResults& r = s.bres;
-  // Bonds in ascending bond index: fixed gather order. Item 2k is bond k's end i (code ~k), item
-  // 2k + 1 its end j (code k).
-  Buckets ends = bucket_items(2 * b.size(), n, [&](std::size_t e) { return e % 2 == 0 ? b.i[e / 2] : b.j[e / 2]; });
+  const int sh = s.pairs.nl.block_shift;
+  // Bonds by pair block, ascending within each; bucket nq holds those across blocks (all bonds,
+  // without blocks).
+  const std::size_t nq = block_count(s, sh);
+  Buckets by_block = bucket_items(b.size(), nq + 1, [&](std::size_t k) { return bond_group(b, k, sh, nq); });
+  // The store itself in that order (stable: a sorted store stays as it is, so a restored state
+  // sorts to the same slots), so that each block's bonds are consecutive slots and load as packs.
+  // Without blocks every bond is in bucket nq: the order does not change.
+  bool sorted = true;
+  for (std::size_t k = 0; k < by_block.item.size() && sorted; ++k) sorted = by_block.item[k] == static_cast<std::int32_t>(k);
+  if (!sorted) {
+    s.b.permute(std::vector<std::size_t>(by_block.item.begin(), by_block.item.end()));
+    for (std::size_t k = 0; k < b.size(); ++k) s.ids.slot_of_bid[static_cast<std::size_t>(b.id[k])] = static_cast<std::int64_t>(k);
+    std::iota(by_block.item.begin(), by_block.item.end(), 0);
+  }
+  r.group_start = by_block.offset;
+  r.groups_current = true;
+  r.in_offset.assign(by_block.offset.begin(), by_block.offset.end() - 1);
+  r.cross.assign(by_block.item.begin() + by_block.offset[nq], by_block.item.end());
+  by_block.item.resize(static_cast<std::size_t>(by_block.offset[nq]));
+  r.in_block = std::move(by_block.item);
+  r.block_shift = sh;
+  // The crossing bonds in ascending bond index: fixed gather order. Item 2c is crossing bond c's
+  // end i (code ~k), item 2c + 1 its end j (code k).
+  const std::vector<std::int32_t>& cross = r.cross;
+  Buckets ends = bucket_items(2 * cross.size(), n, [&](std::size_t e) {
+    const auto k = static_cast<std::size_t>(cross[e / 2]);
+    return e % 2 == 0 ? b.i[k] : b.j[k];
+  });
   r.pb_offset = std::move(ends.offset);
   r.pb_list = std::move(ends.item);
-  for (std::int32_t& code : r.pb_list) code = code % 2 == 0 ? ~(code / 2) : code / 2;
+  for (std::int32_t& code : r.pb_list) {
+    const std::int32_t k = cross[static_cast<std::size_t>(code / 2)];
+    code = code % 2 == 0 ? ~k : k;
+  }
   const auto nb = static_cast<Eigen::Index>(b.size());
   r.f.setZero(3, nb);
   r.ti.setZero(3, nb);
@@ -28,36 +96,46 @@ void rebuild_bond_index(DemState& s) {
 
 namespace {
 
-// The bonds in packs of kLanes (simd.hpp), pack q holding bonds kLanes q .. kLanes q + kLanes - 1
-// (the last pack repeats the last bond, whose lanes write the same values), so the grouping does
-// not depend on the thread count. Each lane computes what the scalar law computes (same bits).
-[[gnu::always_inline]] inline void bond_forces_impl(DemState& s) {
-  const auto nb = static_cast<std::int64_t>(s.b.size());
-  if (nb == 0) return;
+// The bonds of list[0 .. nl) (ascending slots) in packs of kLanes (simd.hpp), pack q holding
+// list[kLanes q .. kLanes q + kLanes) (the last pack repeats the last bond, whose lanes write the
+// same values), so the grouping does not depend on the thread count. Each lane computes what the
+// scalar law computes (same bits). Every bond's results go to BondResults (f, ti, tj, brk);
+// `Direct`: the bonds lie within the calling thread's pair blocks, and each intact one also adds
+// its loads to both particles' sums, lane by lane in list order (after the block's pair loads).
+template <bool Direct>
+[[gnu::always_inline]] inline void bonds_on_packs(DemState& s, const ParallelBondLaw& law, const std::int32_t* list,
+                                                  std::int64_t q0, std::int64_t q1, std::int64_t nl) {
   const double dt = s.clock.dt;
-  const ParallelBondLaw law(s.params.bond);
   BondStore& b = s.b;
   BondResults& r = s.bres;
-  // The loop is team_for_nowait's, written out: a lambda's body would be compiled once, for the
-  // baseline, and not in the AVX2 copy of this function.
-  const std::int64_t npack = (nb + kLanes - 1) / kLanes;
-#pragma omp for schedule(static) nowait
-  for (std::int64_t q = 0; q < npack; ++q) {
+  ParticleStore& p = s.p;
+  for (std::int64_t q = q0; q < q1; ++q) {
     Eigen::Index k[kLanes];
     BondKinematicsT<Pack> kin;
     BondStoredT<Pack> st;
     Pack R, sigma_c, tau_c;
-    const Eigen::Index k0 = static_cast<Eigen::Index>(kLanes * q);
-    // A full pack is four consecutive slots: its per-bond arrays load as packs (simd.hpp). The
-    // last pack, if short, loads lane by lane. Either way the same values.
-    const bool full = kLanes * q + kLanes <= nb;
+    const std::int64_t valid = std::min<std::int64_t>(kLanes, nl - kLanes * q);
     std::int32_t ends_a[kLanes], ends_b[kLanes];
     for (int l = 0; l < kLanes; ++l) {
-      const std::int64_t kl = kLanes * q + l;
-      k[l] = static_cast<Eigen::Index>(kl < nb ? kl : nb - 1);
+      k[l] = list[kLanes * q + (l < valid ? l : valid - 1)];
       ends_a[l] = b.i[static_cast<std::size_t>(k[l])];
       ends_b[l] = b.j[static_cast<std::size_t>(k[l])];
-      if (!full) {
+    }
+    // Four consecutive slots (the list ascends: the last minus the first is 3): the per-bond arrays
+    // load as packs (simd.hpp). Otherwise lane by lane. Either way the same values.
+    const bool full = valid == kLanes && k[kLanes - 1] - k[0] == kLanes - 1;
+    const Eigen::Index k0 = k[0];
+    if (full) {
+      st.fn = load_pack(b.fn.data() + k0);
+      st.mt = load_pack(b.mt.data() + k0);
+      st.fs = load_vec3_pack(b.fs.data() + 3 * k0);
+      st.mb = load_vec3_pack(b.mb.data() + 3 * k0);
+      st.n_prev = load_vec3_pack(b.n_prev.data() + 3 * k0);
+      R = load_pack(b.radius.data() + k0);
+      sigma_c = load_pack(b.sigma_c.data() + k0);
+      tau_c = load_pack(b.tau_c.data() + k0);
+    } else {
+      for (int l = 0; l < kLanes; ++l) {
         st.fn[l] = b.fn[k[l]];
         st.mt[l] = b.mt[k[l]];
         set_lane(st.fs, l, b.fs.col(k[l]));
@@ -74,18 +152,9 @@ namespace {
       kin.xa = ma.x, kin.va = ma.v, kin.wa = ma.w, kin.Ra = ma.r;
       kin.xb = mb.x, kin.vb = mb.v, kin.wb = mb.w, kin.Rb = mb.r;
     }
-    if (full) {
-      st.fn = load_pack(b.fn.data() + k0);
-      st.mt = load_pack(b.mt.data() + k0);
-      st.fs = load_vec3_pack(b.fs.data() + 3 * k0);
-      st.mb = load_vec3_pack(b.mb.data() + 3 * k0);
-      st.n_prev = load_vec3_pack(b.n_prev.data() + 3 * k0);
-      R = load_pack(b.radius.data() + k0);
-      sigma_c = load_pack(b.sigma_c.data() + k0);
-      tau_c = load_pack(b.tau_c.data() + k0);
-    }
     const BondLoadT<Pack> load = law.advance(st, kin, R, dt);
     const auto holds = ParallelBondLaw::surely_holds(st.fn, st.fs, st.mt, st.mb, R, sigma_c, tau_c);
+    bool all_hold = !any(holds == 0);
     if (full) {
       store_pack(b.fn.data() + k0, st.fn);
       store_pack(b.mt.data() + k0, st.mt);
@@ -93,39 +162,76 @@ namespace {
       store_vec3_pack(b.mb.data() + 3 * k0, st.mb);
       store_vec3_pack(b.n_prev.data() + 3 * k0, st.n_prev);
     }
-    if (full && !any(holds == 0)) {  // every bond of the pack holds: its loads as packs
+    if (full && all_hold) {  // every bond of the pack holds: its loads as packs
       for (int l = 0; l < kLanes; ++l) r.brk[static_cast<std::size_t>(k0 + l)] = 0;
       store_vec3_pack(r.f.data() + 3 * k0, load.force_b);
       store_vec3_pack(r.ti.data() + 3 * k0, load.torque_a);
       store_vec3_pack(r.tj.data() + 3 * k0, load.torque_b);
-      continue;
-    }
-    for (int l = 0; l < kLanes; ++l) {
-      const Eigen::Index kl = k[l];
-      if (!full) {
-        b.fn[kl] = st.fn[l];
-        b.mt[kl] = st.mt[l];
-        b.fs.col(kl) = lane(st.fs, l);
-        b.mb.col(kl) = lane(st.mb, l);
-        b.n_prev.col(kl) = lane(st.n_prev, l);
+    } else {
+      for (int l = 0; l < kLanes; ++l) {
+        const Eigen::Index kl = k[l];
+        if (!full) {
+          b.fn[kl] = st.fn[l];
+          b.mt[kl] = st.mt[l];
+          b.fs.col(kl) = lane(st.fs, l);
+          b.mb.col(kl) = lane(st.mb, l);
+          b.n_prev.col(kl) = lane(st.n_prev, l);
+        }
+        // P&C 2004 eqs. (12)-(13) on the updated loads; a broken bond carries nothing this step
+        // (it is removed after the step).
+        const std::uint8_t brk = holds[l] ? 0
+                                          : ParallelBondLaw::break_mode(st.fn[l], lane(st.fs, l), st.mt[l], lane(st.mb, l), R[l],
+                                                                        sigma_c[l], tau_c[l]);
+        r.brk[static_cast<std::size_t>(kl)] = brk;
+        if (brk) {
+          r.f.col(kl).setZero();
+          r.ti.col(kl).setZero();
+          r.tj.col(kl).setZero();
+          if (l < valid) all_hold = false;
+        } else {
+          r.f.col(kl) = lane(load.force_b, l);
+          r.ti.col(kl) = lane(load.torque_a, l);
+          r.tj.col(kl) = lane(load.torque_b, l);
+        }
       }
-      // P&C 2004 eqs. (12)-(13) on the updated loads; a broken bond carries nothing this step
-      // (it is removed after the step).
-      const std::uint8_t brk = holds[l] ? 0
-                                        : ParallelBondLaw::break_mode(st.fn[l], lane(st.fs, l), st.mt[l], lane(st.mb, l), R[l],
-                                                                      sigma_c[l], tau_c[l]);
-      r.brk[static_cast<std::size_t>(kl)] = brk;
-      if (brk) {
-        r.f.col(kl).setZero();
-        r.ti.col(kl).setZero();
-        r.tj.col(kl).setZero();
-      } else {
-        r.f.col(kl) = lane(load.force_b, l);
-        r.ti.col(kl) = lane(load.torque_a, l);
-        r.tj.col(kl) = lane(load.torque_b, l);
+    }
+    if constexpr (Direct) {
+      for (int l = 0; l < valid; ++l) {
+        if (!all_hold && r.brk[static_cast<std::size_t>(k[l])]) continue;
+        const Eigen::Vector3d F = lane(load.force_b, l);
+        p.f.col(ends_a[l]) -= F;
+        p.torque.col(ends_a[l]) += lane(load.torque_a, l);
+        p.f.col(ends_b[l]) += F;
+        p.torque.col(ends_b[l]) += lane(load.torque_b, l);
       }
     }
   }
+}
+
+[[gnu::always_inline]] inline void bond_forces_impl(DemState& s) {
+  if (s.b.size() == 0) return;
+  const ParallelBondLaw law(s.params.bond);
+  const BondResults& r = s.bres;
+  const int sh = r.block_shift;
+  if (sh >= 0) {  // the bonds within the calling thread's blocks (the pair loop's split)
+    const auto n = static_cast<std::int64_t>(s.p.size());
+    const auto [lo, hi] = team_share(n, s.pairs.nl.offset, sh);
+    const std::size_t nq = r.in_offset.size() - 1;  // lo and hi are block starts, or n
+    const std::size_t q_lo = lo == n ? nq : static_cast<std::size_t>(lo) >> sh;
+    const std::size_t q_hi = hi == n ? nq : static_cast<std::size_t>(hi) >> sh;
+    if (q_lo < q_hi) {
+      const std::int32_t b0 = r.in_offset[q_lo];
+      const std::int64_t nl = r.in_offset[q_hi] - b0;
+      bonds_on_packs<true>(s, law, r.in_block.data() + b0, 0, (nl + kLanes - 1) / kLanes, nl);
+    }
+  }
+  // The bonds across blocks, shared out by packs (their loads are gathered per particle). The
+  // loop is team_for_nowait's, written out: a lambda's body would be compiled once, for the
+  // baseline, and not in the AVX2 copy of this function.
+  const auto nc = static_cast<std::int64_t>(r.cross.size());
+  const std::int64_t npack = (nc + kLanes - 1) / kLanes;
+#pragma omp for schedule(static) nowait
+  for (std::int64_t q = 0; q < npack; ++q) bonds_on_packs<false>(s, law, r.cross.data(), q, q + 1, nc);
 }
 
 void bond_forces_baseline(DemState& s) { bond_forces_impl(s); }
@@ -142,25 +248,46 @@ void bond_forces(DemState& s) {
 
 void remove_bond(DemState& s, std::size_t b, BreakCause cause) {
   BondStore& B = s.b;
-  const auto k = static_cast<Eigen::Index>(b);
+  BondResults& r = s.bres;
   const auto a = static_cast<Eigen::Index>(B.i[b]), c = static_cast<Eigen::Index>(B.j[b]);
   s.events.push_back({B.id[b], s.p.id[static_cast<std::size_t>(a)], s.p.id[static_cast<std::size_t>(c)], s.clock.t,
                       0.5 * (s.p.x.col(a) + s.p.x.col(c)), cause});
   ++s.broken[static_cast<std::size_t>(cause)];
   s.ids.slot_of_bid[static_cast<std::size_t>(B.id[b])] = -1;
   const std::size_t last = B.size() - 1;
-  if (b != last) {
-    B.move_slot(last, b);
-    s.ids.slot_of_bid[static_cast<std::size_t>(B.id[b])] = static_cast<std::int64_t>(b);
-    BondResults& r = s.bres;
-    if (r.f.cols() > static_cast<Eigen::Index>(last)) {
-      r.f.col(k) = r.f.col(static_cast<Eigen::Index>(last));
-      r.ti.col(k) = r.ti.col(static_cast<Eigen::Index>(last));
-      r.tj.col(k) = r.tj.col(static_cast<Eigen::Index>(last));
+  const auto move = [&](std::size_t from, std::size_t to) {
+    if (from == to) return;
+    B.move_slot(from, to);
+    s.ids.slot_of_bid[static_cast<std::size_t>(B.id[to])] = static_cast<std::int64_t>(to);
+    if (r.f.cols() > static_cast<Eigen::Index>(from)) {
+      const auto f = static_cast<Eigen::Index>(from), t = static_cast<Eigen::Index>(to);
+      r.f.col(t) = r.f.col(f);
+      r.ti.col(t) = r.ti.col(f);
+      r.tj.col(t) = r.tj.col(f);
+    }
+  };
+  if (!r.groups_current) {
+    r.group_start = scan_groups(s);
+    r.groups_current = true;
+  }
+  std::vector<std::int32_t>& g = r.group_start;
+  if (g.empty()) {
+    move(last, b);  // swap-and-pop
+  } else {
+    // Swap-and-pop group by group, so the store stays grouped: the last bond of b's group fills
+    // b's slot, the last of the next group the slot so freed, ..., and the last slot goes. Without
+    // blocks there is one group: plain swap-and-pop.
+    const auto q = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), static_cast<std::int32_t>(b)) - g.begin()) - 1;
+    std::size_t hole = b;
+    for (std::size_t k = q + 1; k < g.size(); ++k) {
+      const auto tail = static_cast<std::size_t>(g[k] - 1);
+      move(tail, hole);
+      hole = tail;
+      --g[k];
     }
   }
   B.resize(last);
-  s.bres.dirty = true;
+  r.dirty = true;
 }
 
 }  // namespace rd::dem

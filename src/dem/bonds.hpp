@@ -35,6 +35,8 @@ struct BondStore {
   /// Grows or shrinks every array to n entries (new entries zero, cement kDefaultCementMineral, slots -1).
   void resize(std::size_t n);
   void move_slot(std::size_t from, std::size_t to);
+  /// Reorders the slots: new slot k holds old slot order[k].
+  void permute(const std::vector<std::size_t>& order);
 
   /// The field table (as ParticleStore::for_each_field): every per-bond array with its name.
   template <class F> void for_each_field(F&& visit) {

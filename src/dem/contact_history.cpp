@@ -75,6 +75,7 @@ void rebuild_contacts(DemState& s, const HistoryKeyed& h) {
   PairState& ps = s.pairs;
   build_neighbor_list(p.x, p.radius, p.id, sk, s.params.max_cells_per_particle, ps.nl,
                       static_cast<std::int64_t>(p.size()) > s.params.parallel_min_items);
+  s.bres.groups_current = false;  // the blocks may have changed with N
   const auto ne = static_cast<Eigen::Index>(ps.nl.entries());
   ps.us.setZero(3, ne);
   ps.ur.setZero(3, ne);

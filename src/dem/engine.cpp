@@ -64,6 +64,7 @@ std::int64_t DemEngine::add_particle(const Vec3& x, double radius, MineralId min
                                  s_.params.minerals.size()));
   const std::size_t k = s_.p.size();
   s_.p.resize(k + 1);
+  s_.bres.groups_current = false;  // the block count follows N
   const std::int64_t id = s_.ids.next_pid++;
   s_.p.id[k] = id;
   s_.p.x.col(static_cast<Eigen::Index>(k)) = x;
@@ -115,6 +116,7 @@ std::int64_t DemEngine::add_bond(std::size_t a, std::size_t b, MineralId cement,
   B.tau_c[kk] = tau_c;
   B.cement[k] = cement;
   s_.bres.dirty = true;
+  s_.bres.groups_current = false;
   return id;
 }
 
@@ -354,6 +356,7 @@ void DemEngine::remove_particles(const std::vector<std::int64_t>& ids) {
       }
     }
     p.resize(last);
+    s_.bres.groups_current = false;  // the slots moved: remove_bond reads the groups off the store again
   }
   s_.bres.dirty = true;
   rebuild_contacts(s_, h);

@@ -130,7 +130,8 @@ class DemEngine {
   void remove_particle(std::size_t slot);
   /// Slot of a particle id, or -1.
   std::int64_t slot_of(std::int64_t id) const;
-  /// Slot of a bond id, or -1 once it broke or dissolved.
+  /// Slot of a bond id, or -1 once it broke or dissolved. Bond slots change within a step (breaks
+  /// swap-and-pop; with pair blocks the bonds are regrouped by block, bond_forces.cpp): hold ids.
   std::int64_t bond_slot_of(std::int64_t bond_id) const;
   /// Plain arrays by id: positions, radii, minerals, bonds with cement radius, walls.
   Snapshot snapshot() const;

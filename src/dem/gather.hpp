@@ -1,7 +1,8 @@
 // reactdem DEM: the deterministic gather of one particle's force and torque. To the particle's
-// sums from the pair loop (pair_forces.cpp: its reactions as owner and, with pair blocks, the
-// loads within its block) it adds, in a fixed order: the parked loads of the crossing entries
-// where it is the partner (entry order), its bonds (ascending bond slot), then its wall contacts
+// sums from the pair and bond loops (pair_forces.cpp, bond_forces.cpp: its reactions as owner and,
+// with pair blocks, the pair and bond loads within its block) it adds, in a fixed order: the parked
+// loads of the crossing entries where it is the partner (entry order), its bonds across blocks
+// (ascending bond slot; every bond without blocks), then its wall contacts
 // (walls ascending, the cylinder last). No force is summed in thread order, so results are
 // bit-identical for any number of threads. Called per particle by the integration
 // (integrate.cpp), inside the same loop.

@@ -42,6 +42,7 @@ void sort_particles(DemState& s) {
     s.b.j[k] = new_slot[static_cast<std::size_t>(s.b.j[k])];
   }
   s.bres.dirty = true;
+  s.bres.groups_current = false;
 }
 
 }  // namespace rd::dem

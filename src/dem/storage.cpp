@@ -75,4 +75,8 @@ void BondStore::move_slot(std::size_t from, std::size_t to) {
   for_each_field([=](const char*, auto& m) { move_entry(m, from, to); });
 }
 
+void BondStore::permute(const std::vector<std::size_t>& order) {
+  for_each_field([&](const char*, auto& m) { permute_field(m, order); });
+}
+
 }  // namespace rd::dem

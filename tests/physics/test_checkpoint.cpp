@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -13,6 +14,7 @@
 #include "dem/boundary.hpp"
 #include "dem/checkpoint.hpp"
 #include "dem/compression.hpp"
+#include "dem/neighbor.hpp"
 #include "../test_util.hpp"
 
 using namespace rd;
@@ -169,8 +171,8 @@ TEST(Checkpoint, DamagedBuffersAreRefusedWithTheField) {
 /// 26^3 = 17,576 spheres (radii 47.5-52.5 um) on a lattice of 99.9 um between six fixed walls: the
 /// overlaps push the lattice apart, so contacts form, load and are lost. Above
 /// dem::kPairBlocksMinGrains: the pair loop runs in pair blocks.
-DemEngine pressed_lattice() {
-  dem::DemParams p;
+DemEngine pressed_lattice(const dem::DemParams& base = dem::DemParams{}) {
+  dem::DemParams p = base;
   p.parallel_min_items = 0;
   p.local_damping = 0.0;
   DemEngine e(p);
@@ -200,19 +202,44 @@ DemEngine pressed_lattice() {
   return e;
 }
 
-// From kPairBlocksMinGrains (4,096 grains) the pair loop adds the loads within a pair block at
-// once and parks those across blocks (docs/dem.md, "Pair blocks"): the state is the same bits on 1, 2 and 3 threads,
-// and a run resumed from a checkpoint equals the uninterrupted one.
-TEST(Checkpoint, PairBlocksGiveTheSameBitsOnAnyThreadCountAndAfterAResume) {
+/// The engine make() returns, run `steps` on 1, 2 and 3 threads: the three checkpoints.
+template <class Make>
+std::vector<std::vector<char>> images_on_1_2_3_threads(const Make& make, long steps) {
   const int saved = omp_get_max_threads();
   std::vector<std::vector<char>> images;
   for (int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
-    DemEngine e = pressed_lattice();
-    e.run(150);
+    DemEngine e = make();
+    e.run(steps);
     images.push_back(e.checkpoint());
   }
   omp_set_num_threads(saved);
+  return images;
+}
+
+/// make() run `first` steps, checkpointed, restored into a fresh engine and run `rest` more equals
+/// the uninterrupted run, whose image is `want`; `between` acts on both at the checkpoint.
+template <class Make, class Between = void (*)(DemEngine&)>
+void expect_resume_matches(const Make& make, long first, long rest, const std::vector<char>& want,
+                           Between between = [](DemEngine&) {}) {
+  DemEngine straight = make();
+  straight.run(first);
+  const std::vector<char> half = straight.checkpoint();
+  between(straight);
+  straight.run(rest);
+  DemEngine resumed(dem::DemParams{});
+  resumed.restore(half);
+  between(resumed);
+  resumed.run(rest);
+  EXPECT_EQ(resumed.checkpoint(), straight.checkpoint());
+  EXPECT_EQ(straight.checkpoint(), want);
+}
+
+// From kPairBlocksMinGrains (4,096 grains) the pair loop adds the loads within a pair block at
+// once and parks those across blocks (docs/dem.md, "Pair blocks"): the state is the same bits on 1, 2 and 3 threads,
+// and a run resumed from a checkpoint equals the uninterrupted one.
+TEST(Checkpoint, PairBlocksGiveTheSameBitsOnAnyThreadCountAndAfterAResume) {
+  const std::vector<std::vector<char>> images = images_on_1_2_3_threads([] { return pressed_lattice(); }, 150);
   const dem::DemState st = dem::read_checkpoint(images[0]);
   ASSERT_EQ(st.pairs.nl.block_shift, 12);  // 17,576 / 4 -> blocks of 4,096
   ASSERT_GT(st.pairs.nl.cross_entries(), 0u);
@@ -222,16 +249,94 @@ TEST(Checkpoint, PairBlocksGiveTheSameBitsOnAnyThreadCountAndAfterAResume) {
   ASSERT_GT(touching, 17576u);  // the lattice is pressed: most neighbours touch
   EXPECT_EQ(images[1], images[0]) << "2 threads";
   EXPECT_EQ(images[2], images[0]) << "3 threads";
+  expect_resume_matches([] { return pressed_lattice(); }, 80, 70, images[0]);
+}
 
-  DemEngine straight = pressed_lattice();
-  straight.run(80);
-  const std::vector<char> half = straight.checkpoint();
-  straight.run(70);
-  DemEngine resumed(dem::DemParams{});
-  resumed.restore(half);
-  resumed.run(70);
-  EXPECT_EQ(resumed.checkpoint(), straight.checkpoint());
-  EXPECT_EQ(straight.checkpoint(), images[0]);
+// With pair blocks a bond whose ends share a block adds its loads in the bond loop, on the block's
+// thread; the others are gathered (bond_forces.cpp). The pressed lattice with its touching pairs
+// bonded, weak enough that some bonds break (swap-and-pop) and the slots are re-sorted at the list
+// rebuilds: the same bits on 1, 2 and 3 threads, and after a resume.
+TEST(Checkpoint, BondsWithinPairBlocksGiveTheSameBitsOnAnyThreadCountAndAfterAResume) {
+  dem::DemParams p;
+  p.bond.sigma_c = p.bond.tau_c = 5e7;  // Pa: 3.9 % of the bonds break in the 150 steps (at 20 MPa, 93 %)
+  const auto bonded = [&] {
+    DemEngine e = pressed_lattice(p);
+    std::mt19937_64 rng(9);
+    e.install_bonds(rng);
+    return e;
+  };
+  const std::vector<std::vector<char>> images = images_on_1_2_3_threads(bonded, 150);
+  const std::size_t installed = bonded().bonds().size();
+  const dem::DemState st = dem::read_checkpoint(images[0]);
+  ASSERT_GT(installed, 17576u);
+  EXPECT_LT(st.b.size(), installed) << "no bond broke";
+  EXPECT_GT(st.b.size(), installed / 2);
+  ASSERT_EQ(st.pairs.nl.block_shift, 12);
+  EXPECT_EQ(images[1], images[0]) << "2 threads";
+  EXPECT_EQ(images[2], images[0]) << "3 threads";
+  expect_resume_matches(bonded, 80, 70, images[0]);
+  // Bonds dissolved at once after the restore: the removals read the store's grouping off the
+  // state (it is not stored), so they move the same slots as in the uninterrupted run.
+  const auto dissolve = [](DemEngine& e) {
+    std::vector<std::int64_t> ids;
+    for (std::size_t k = 0; k < e.bonds().size(); k += 97) ids.push_back(e.bonds().id[k]);
+    EXPECT_EQ(e.set_bond_radii(ids, std::vector<double>(ids.size(), 0.0)), ids.size());
+  };
+  DemEngine whole = bonded();
+  whole.run(80);
+  dissolve(whole);
+  whole.run(70);
+  expect_resume_matches(bonded, 80, 70, whole.checkpoint(), dissolve);
+}
+
+// Newton's third law per bond, within and across pair blocks: on a bonded lattice without touching
+// pairs or walls, shaken, each particle's force after a step is its weight plus the loads of its
+// bonds (engine.bond_forces(): +f on j, -f on i), each bond counted once at both ends, whichever
+// loop applied it. Summed here in another order, so equal to the rounding of ~12 terms (1e-12 of
+// the largest bond force; a missing or doubled bond is off by a whole bond force).
+TEST(Checkpoint, EveryBondLoadsBothEndsOnceWithinAndAcrossPairBlocks) {
+  dem::DemParams p;
+  p.parallel_min_items = 0;
+  p.local_damping = 0.0;
+  p.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  DemEngine e(p);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int m = 26;
+  const double a = 100.5e-6, r0 = 50e-6;  // gaps 0.5 um +- 0.2 um: bonded (< 2.5 um), not touching
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < m; ++k) e.add_particle(Eigen::Vector3d(a * (i + 0.5), a * (j + 0.5), a * (k + 0.5)), r0 * (1.0 + 0.002 * u(rng)));
+  e.install_bonds(rng);
+  ASSERT_EQ(e.bonds().size(), static_cast<std::size_t>(3 * m * m * (m - 1)));
+  for (std::size_t i = 0; i < e.particles().size(); ++i) e.set_velocity(i, Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-3);
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    e.run(3);
+    const auto& P = e.particles();
+    const auto& B = e.bonds();
+    const Eigen::Matrix3Xd& bf = e.bond_forces();
+    Eigen::Matrix3Xd want(3, static_cast<Eigen::Index>(P.size()));
+    for (std::size_t i = 0; i < P.size(); ++i) want.col(static_cast<Eigen::Index>(i)) = P.mass[static_cast<Eigen::Index>(i)] * p.gravity;
+    double fmax = 0.0;
+    for (std::size_t k = 0; k < B.size(); ++k) {
+      const Eigen::Vector3d f = bf.col(static_cast<Eigen::Index>(k));
+      want.col(B.i[k]) -= f;
+      want.col(B.j[k]) += f;
+      fmax = std::max(fmax, f.norm());
+    }
+    ASSERT_GT(fmax, 0.0);
+    EXPECT_LT((P.f.leftCols(want.cols()) - want).cwiseAbs().maxCoeff(), 1e-12 * fmax) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+  // Both kinds were there: the state has pair blocks, so bonds within them and across them.
+  const dem::DemState st = dem::read_checkpoint(e.checkpoint());
+  ASSERT_EQ(st.pairs.nl.block_shift, 12);
+  std::size_t across = 0;
+  for (std::size_t k = 0; k < st.b.size(); ++k) across += dem::crosses_blocks(st.b.i[k], st.b.j[k], 12);
+  EXPECT_GT(across, 0u);
+  EXPECT_LT(across, st.b.size() / 2);
 }
 
 }  // namespace

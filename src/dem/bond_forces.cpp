@@ -48,62 +48,68 @@ std::vector<std::int32_t> scan_groups(const DemState& s) {
 }  // namespace
 
 void rebuild_bond_index(DemState& s) {
-  const std::size_t n = s.p.size();
+  const std::size_t n = s.p.size(), nb = s.b.size();
   const BondStore& b = s.b;
   BondResults& r = s.bres;
   const int sh = s.pairs.nl.block_shift;
-  // Bonds by pair block, ascending within each; bucket nq holds those across blocks (all bonds,
-  // without blocks).
+  // The store grouped by pair block (group q: the bonds with both ends in block q; group nq: those
+  // across blocks, every bond without blocks), so each block's bonds are consecutive slots and
+  // load as packs. A stable counting sort: a grouped store stays as it is (a restored state groups
+  // to the same slots); without blocks nothing moves.
   const std::size_t nq = block_count(s, sh);
-  Buckets by_block = bucket_items(b.size(), nq + 1, [&](std::size_t k) { return bond_group(b, k, sh, nq); });
-  // The store itself in that order (stable: a sorted store stays as it is, so a restored state
-  // sorts to the same slots), so that each block's bonds are consecutive slots and load as packs.
-  // Without blocks every bond is in bucket nq: the order does not change.
-  bool sorted = true;
-  for (std::size_t k = 0; k < by_block.item.size() && sorted; ++k) sorted = by_block.item[k] == static_cast<std::int32_t>(k);
-  if (!sorted) {
-    s.b.permute(std::vector<std::size_t>(by_block.item.begin(), by_block.item.end()));
-    for (std::size_t k = 0; k < b.size(); ++k) s.ids.slot_of_bid[static_cast<std::size_t>(b.id[k])] = static_cast<std::int64_t>(k);
-    std::iota(by_block.item.begin(), by_block.item.end(), 0);
+  std::vector<std::int32_t>& g = r.group_start;
+  g.assign(nq + 2, 0);
+  bool grouped = true;
+  for (std::size_t k = 0, last = 0; k < nb; ++k) {
+    const std::size_t q = bond_group(b, k, sh, nq);
+    ++g[q + 1];
+    grouped = grouped && q >= last;
+    last = q;
   }
-  r.group_start = by_block.offset;
+  std::partial_sum(g.begin(), g.end(), g.begin());
+  if (!grouped) {
+    std::vector<std::int32_t> next(g.begin(), g.end() - 1);
+    std::vector<std::size_t> order(nb);
+    for (std::size_t k = 0; k < nb; ++k) order[static_cast<std::size_t>(next[bond_group(b, k, sh, nq)]++)] = k;
+    s.b.permute(order);
+    for (std::size_t k = 0; k < nb; ++k) s.ids.slot_of_bid[static_cast<std::size_t>(b.id[k])] = static_cast<std::int64_t>(k);
+  }
   r.groups_current = true;
-  r.in_offset.assign(by_block.offset.begin(), by_block.offset.end() - 1);
-  r.cross.assign(by_block.item.begin() + by_block.offset[nq], by_block.item.end());
-  by_block.item.resize(static_cast<std::size_t>(by_block.offset[nq]));
-  r.in_block = std::move(by_block.item);
   r.block_shift = sh;
-  // The crossing bonds in ascending bond index: fixed gather order. Item 2c is crossing bond c's
-  // end i (code ~k), item 2c + 1 its end j (code k).
-  const std::vector<std::int32_t>& cross = r.cross;
-  Buckets ends = bucket_items(2 * cross.size(), n, [&](std::size_t e) {
-    const auto k = static_cast<std::size_t>(cross[e / 2]);
+  // The bonds across blocks, slots g[nq] .. nb, in ascending slot: fixed gather order. Item 2c is
+  // their c-th bond's end i (code ~k), item 2c + 1 its end j (code k).
+  const std::int32_t c0 = g[nq];
+  Buckets ends = bucket_items(2 * (nb - static_cast<std::size_t>(c0)), n, [&](std::size_t e) {
+    const std::size_t k = static_cast<std::size_t>(c0) + e / 2;
     return e % 2 == 0 ? b.i[k] : b.j[k];
   });
   r.pb_offset = std::move(ends.offset);
   r.pb_list = std::move(ends.item);
   for (std::int32_t& code : r.pb_list) {
-    const std::int32_t k = cross[static_cast<std::size_t>(code / 2)];
+    const std::int32_t k = c0 + code / 2;
     code = code % 2 == 0 ? ~k : k;
   }
-  const auto nb = static_cast<Eigen::Index>(b.size());
-  r.f.setZero(3, nb);
-  r.ti.setZero(3, nb);
-  r.tj.setZero(3, nb);
-  r.brk.assign(b.size(), 0);
+  // Every bond's results are written by the next bond loop before anything reads them: resized,
+  // not cleared (a shrink keeps the allocation's start; a break step rebuilds this index).
+  const auto cols = static_cast<Eigen::Index>(nb);
+  r.f.conservativeResize(3, cols);
+  r.ti.conservativeResize(3, cols);
+  r.tj.conservativeResize(3, cols);
+  r.brk.assign(nb, 0);
   r.dirty = false;
 }
 
 namespace {
 
-// The bonds of list[0 .. nl) (ascending slots) in packs of kLanes (simd.hpp), pack q holding
-// list[kLanes q .. kLanes q + kLanes) (the last pack repeats the last bond, whose lanes write the
-// same values), so the grouping does not depend on the thread count. Each lane computes what the
-// scalar law computes (same bits). Every bond's results go to BondResults (f, ti, tj, brk);
-// `Direct`: the bonds lie within the calling thread's pair blocks, and each intact one also adds
-// its loads to both particles' sums, lane by lane in list order (after the block's pair loads).
+// The bonds in slots first .. first + nl - 1 in packs of kLanes (simd.hpp), pack q holding slots
+// first + kLanes q .. first + kLanes q + kLanes - 1 (the last pack repeats the last bond, whose
+// lanes write the same values), so the grouping does not depend on the thread count. Each lane
+// computes what the scalar law computes (same bits). Every bond's results go to BondResults (f,
+// ti, tj, brk); `Direct`: the bonds lie within the calling thread's pair blocks, and each intact
+// one also adds its loads to both particles' sums, lane by lane in slot order (after the block's
+// pair loads).
 template <bool Direct>
-[[gnu::always_inline]] inline void bonds_on_packs(DemState& s, const ParallelBondLaw& law, const std::int32_t* list,
+[[gnu::always_inline]] inline void bonds_on_packs(DemState& s, const ParallelBondLaw& law, std::int64_t first,
                                                   std::int64_t q0, std::int64_t q1, std::int64_t nl) {
   const double dt = s.clock.dt;
   BondStore& b = s.b;
@@ -117,13 +123,13 @@ template <bool Direct>
     const std::int64_t valid = std::min<std::int64_t>(kLanes, nl - kLanes * q);
     std::int32_t ends_a[kLanes], ends_b[kLanes];
     for (int l = 0; l < kLanes; ++l) {
-      k[l] = list[kLanes * q + (l < valid ? l : valid - 1)];
+      k[l] = static_cast<Eigen::Index>(first + kLanes * q + (l < valid ? l : valid - 1));
       ends_a[l] = b.i[static_cast<std::size_t>(k[l])];
       ends_b[l] = b.j[static_cast<std::size_t>(k[l])];
     }
-    // Four consecutive slots (the list ascends: the last minus the first is 3): the per-bond arrays
-    // load as packs (simd.hpp). Otherwise lane by lane. Either way the same values.
-    const bool full = valid == kLanes && k[kLanes - 1] - k[0] == kLanes - 1;
+    // A full pack is four consecutive slots: its per-bond arrays load as packs (simd.hpp). The
+    // last pack, if short, loads lane by lane. Either way the same values.
+    const bool full = valid == kLanes;
     const Eigen::Index k0 = k[0];
     if (full) {
       st.fn = load_pack(b.fn.data() + k0);
@@ -211,27 +217,24 @@ template <bool Direct>
 [[gnu::always_inline]] inline void bond_forces_impl(DemState& s) {
   if (s.b.size() == 0) return;
   const ParallelBondLaw law(s.params.bond);
-  const BondResults& r = s.bres;
-  const int sh = r.block_shift;
+  const std::vector<std::int32_t>& g = s.bres.group_start;  // grouped by rebuild_bond_index
+  const std::size_t nq = g.size() - 2;
+  const int sh = s.bres.block_shift;
   if (sh >= 0) {  // the bonds within the calling thread's blocks (the pair loop's split)
     const auto n = static_cast<std::int64_t>(s.p.size());
     const auto [lo, hi] = team_share(n, s.pairs.nl.offset, sh);
-    const std::size_t nq = r.in_offset.size() - 1;  // lo and hi are block starts, or n
-    const std::size_t q_lo = lo == n ? nq : static_cast<std::size_t>(lo) >> sh;
+    const std::size_t q_lo = lo == n ? nq : static_cast<std::size_t>(lo) >> sh;  // lo, hi: block starts, or n
     const std::size_t q_hi = hi == n ? nq : static_cast<std::size_t>(hi) >> sh;
-    if (q_lo < q_hi) {
-      const std::int32_t b0 = r.in_offset[q_lo];
-      const std::int64_t nl = r.in_offset[q_hi] - b0;
-      bonds_on_packs<true>(s, law, r.in_block.data() + b0, 0, (nl + kLanes - 1) / kLanes, nl);
-    }
+    const std::int64_t nl = g[q_hi] - g[q_lo];
+    if (nl > 0) bonds_on_packs<true>(s, law, g[q_lo], 0, (nl + kLanes - 1) / kLanes, nl);
   }
   // The bonds across blocks, shared out by packs (their loads are gathered per particle). The
   // loop is team_for_nowait's, written out: a lambda's body would be compiled once, for the
   // baseline, and not in the AVX2 copy of this function.
-  const auto nc = static_cast<std::int64_t>(r.cross.size());
+  const std::int64_t c0 = g[nq], nc = static_cast<std::int64_t>(s.b.size()) - c0;
   const std::int64_t npack = (nc + kLanes - 1) / kLanes;
 #pragma omp for schedule(static) nowait
-  for (std::int64_t q = 0; q < npack; ++q) bonds_on_packs<false>(s, law, r.cross.data(), q, q + 1, nc);
+  for (std::int64_t q = 0; q < npack; ++q) bonds_on_packs<false>(s, law, c0, q, q + 1, nc);
 }
 
 void bond_forces_baseline(DemState& s) { bond_forces_impl(s); }
@@ -272,7 +275,8 @@ void remove_bond(DemState& s, std::size_t b, BreakCause cause) {
   }
   std::vector<std::int32_t>& g = r.group_start;
   if (g.empty()) {
-    move(last, b);  // swap-and-pop
+    move(last, b);  // swap-and-pop on a store out of group order
+    r.groups_current = false;  // which may now be in order: the next removal reads it off again
   } else {
     // Swap-and-pop group by group, so the store stays grouped: the last bond of b's group fills
     // b's slot, the last of the next group the slot so freed, ..., and the last slot goes. Without

@@ -233,7 +233,6 @@ DemState read_checkpoint(const std::vector<char>& bytes) {
   for (std::size_t e = 0; e < nl.rev_pos.size() && parked_ok; ++e) parked_ok = nl.rev_pos[e] < cross;
   if (!parked_ok) r.fail("pairs.xf", "the parked pair loads do not match the neighbour list");
   index_wall_contacts(s);  // derived from the candidates, not stored
-  s.bres.block_shift = -2;  // the bonds by block are not stored: rebuilt at the next step (forces.cpp)
   clear_untouched_entries(s);
   index_pair_entries(s.pairs);
   s.pairs.skin = s.skin();  // the radii have not changed since the last rebuild, or one is due

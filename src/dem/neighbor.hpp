@@ -39,8 +39,9 @@ inline constexpr std::size_t kPairBlocksMinGrains = 4096;
 /// log2 of the pair block size for n particles, -1 below kPairBlocksMinGrains: n/4 rounded down
 /// to a power of two, at least kPairBlocksMinGrains / 4 = 2^10, at most 2^13. Four blocks or
 /// more, so a team of up to four threads each gets whole blocks (more threads than blocks wait);
-/// blocks up to 8,192 slots, so that most contacts lie within a block: in the cell order of the slots (spatial_sort.cpp) 9 % of the contacts cross
-/// blocks at 64,000 grains (a Morton order would make it 6 %, but it was 9 % slower at 8,000).
+/// blocks up to 8,192 slots, so that most contacts lie within a block: in the cell order of the
+/// slots (spatial_sort.cpp) 9 % of the contacts cross blocks at 64,000 grains (a Morton order
+/// would make it 6 %, but it was 9 % slower at 8,000).
 int pair_block_shift(std::size_t n);
 
 /// Whether the pair of slots i, j crosses blocks of 2^shift (always, without blocks).

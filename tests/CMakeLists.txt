@@ -97,6 +97,9 @@ set_tests_properties(cli.pore_transport PROPERTIES LABELS regression TIMEOUT 300
 add_test(NAME cli.alteration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_alteration_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/alteration_out)
 set_tests_properties(cli.alteration PROPERTIES LABELS regression TIMEOUT 300)
+add_test(NAME cli.alteration_pair_blocks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_alteration_blocks.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/alteration_blocks_out)
+set_tests_properties(cli.alteration_pair_blocks PROPERTIES LABELS regression TIMEOUT 600)
 add_test(NAME cli.diagnose
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_diagnose_cli.sh $<TARGET_FILE:reactdem> ${CMAKE_CURRENT_BINARY_DIR}/diagnose_out)
 set_tests_properties(cli.diagnose PROPERTIES LABELS regression TIMEOUT 300)

@@ -6,7 +6,6 @@
 // for the gather (gather.hpp). Blocks depend on N alone, so the sums and their order do not depend
 // on the thread count.
 #include <algorithm>
-#include <numeric>
 
 #include "common/buckets.hpp"
 #include "dem/neighbor.hpp"
@@ -54,28 +53,20 @@ void rebuild_bond_index(DemState& s) {
   const int sh = s.pairs.nl.block_shift;
   // The store grouped by pair block (group q: the bonds with both ends in block q; group nq: those
   // across blocks, every bond without blocks), so each block's bonds are consecutive slots and
-  // load as packs. A stable counting sort: a grouped store stays as it is (a restored state groups
-  // to the same slots); without blocks nothing moves.
-  const std::size_t nq = block_count(s, sh);
-  std::vector<std::int32_t>& g = r.group_start;
-  g.assign(nq + 2, 0);
-  bool grouped = true;
-  for (std::size_t k = 0, last = 0; k < nb; ++k) {
-    const std::size_t q = bond_group(b, k, sh, nq);
-    ++g[q + 1];
-    grouped = grouped && q >= last;
-    last = q;
-  }
-  std::partial_sum(g.begin(), g.end(), g.begin());
-  if (!grouped) {
-    std::vector<std::int32_t> next(g.begin(), g.end() - 1);
-    std::vector<std::size_t> order(nb);
-    for (std::size_t k = 0; k < nb; ++k) order[static_cast<std::size_t>(next[bond_group(b, k, sh, nq)]++)] = k;
-    s.b.permute(order);
+  // load as packs. A store out of that order is regrouped by the stable counting sort of
+  // common/buckets.hpp: a grouped store stays as it is (a restored state groups to the same
+  // slots); without blocks nothing moves.
+  r.group_start = scan_groups(s);
+  if (r.group_start.empty()) {
+    const std::size_t nq = block_count(s, sh);
+    const Buckets by = bucket_items(nb, nq + 1, [&](std::size_t k) { return bond_group(b, k, sh, nq); });
+    s.b.permute(std::vector<std::size_t>(by.item.begin(), by.item.end()));
     for (std::size_t k = 0; k < nb; ++k) s.ids.slot_of_bid[static_cast<std::size_t>(b.id[k])] = static_cast<std::int64_t>(k);
+    r.group_start = by.offset;
   }
   r.groups_current = true;
-  r.block_shift = sh;
+  const std::vector<std::int32_t>& g = r.group_start;
+  const std::size_t nq = g.size() - 2;
   // The bonds across blocks, slots g[nq] .. nb, in ascending slot: fixed gather order. Item 2c is
   // their c-th bond's end i (code ~k), item 2c + 1 its end j (code k).
   const std::int32_t c0 = g[nq];
@@ -219,7 +210,7 @@ template <bool Direct>
   const ParallelBondLaw law(s.params.bond);
   const std::vector<std::int32_t>& g = s.bres.group_start;  // grouped by rebuild_bond_index
   const std::size_t nq = g.size() - 2;
-  const int sh = s.bres.block_shift;
+  const int sh = s.pairs.nl.block_shift;  // the groups' blocks (rebuilt with the list)
   if (sh >= 0) {  // the bonds within the calling thread's blocks (the pair loop's split)
     const auto n = static_cast<std::int64_t>(s.p.size());
     const auto [lo, hi] = team_share(n, s.pairs.nl.offset, sh);

@@ -22,7 +22,7 @@ void fill_motion_rows(DemState& s) {
 void advance_motion(DemState& s) {
   // The bond index and groups (bond_forces.cpp), where bonds, slots or blocks changed (a restored
   // state has groups_current false: it is not stored).
-  if (s.bres.dirty || !s.bres.groups_current || s.bres.block_shift != s.pairs.nl.block_shift) rebuild_bond_index(s);
+  if (s.bres.dirty || !s.bres.groups_current) rebuild_bond_index(s);
   const bool team = static_cast<std::int64_t>(s.p.size()) > s.params.parallel_min_items;
   int moved = 0;  // set by any particle that moved half a skin since the last rebuild
   s.motion_rows.resize(kMotionRow * s.p.size());

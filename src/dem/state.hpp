@@ -70,13 +70,12 @@ struct BondResults {
   Eigen::Matrix3Xd f, ti, tj;              ///< force on j (N), torques on i and j (N m)
   std::vector<std::uint8_t> brk;           ///< 0 intact, 1 tension, 2 shear (this step)
   std::vector<std::int32_t> pb_offset, pb_list;  ///< particle -> crossing bonds (~b when the particle is i)
-  int block_shift = -2;                    ///< the pair blocks the index was built for (-2: none built)
   /// The store's groups: the bonds of pair block q at slots group_start[q] .. group_start[q + 1],
   /// those across blocks (every bond, without blocks) last, to group_start.back() = the bond
   /// count; empty where the store is not so grouped. rebuild_bond_index groups the store and sets
   /// it; remove_bond keeps the groups. Known when groups_current (cleared by whatever moves bonds
-  /// or their particles' slots); otherwise remove_bond reads it off the store, so it is a function
-  /// of the state alone.
+  /// or their particles' slots, and by every neighbour-list build, which sets the blocks);
+  /// otherwise remove_bond reads it off the store, so it is a function of the state alone.
   std::vector<std::int32_t> group_start;
   bool groups_current = false;
   bool dirty = true;                       ///< bond set changed: index and result arrays rebuilt

@@ -16,9 +16,11 @@ for t in 1 2; do
     --set "prescribed.bond_area_rate=0.2 /s" --set output.plot=false || fail "alteration run on $t threads"
 done
 cmp "$out/t1/histories/alteration.csv" "$out/t2/histories/alteration.csv" || fail "alteration.csv differs between 1 and 2 threads"
-$py - "$out/t1/summary.json" <<'PY' || fail "summary"
+$py - "$out/t1/summary.json" "$out/t2/summary.json" <<'PY' || fail "summary"
 import json, sys
 s = json.load(open(sys.argv[1]))
+# The comparison means something only if the second run used two threads.
+assert [json.load(open(f))["run"]["threads"] for f in sys.argv[1:]] == [1, 2], "thread counts"
 n, nb = s["sample"]["particles"], s["sample"]["bonds"]
 assert n >= 4096, f"{n} grains: below the pair-block threshold, the test would not test blocks"
 f = s["alteration"]["final"]

@@ -236,8 +236,8 @@ void expect_resume_matches(const Make& make, long first, long rest, const std::v
 }
 
 // From kPairBlocksMinGrains (4,096 grains) the pair loop adds the loads within a pair block at
-// once and parks those across blocks (docs/dem.md, "Pair blocks"): the state is the same bits on 1, 2 and 3 threads,
-// and a run resumed from a checkpoint equals the uninterrupted one.
+// once and parks those across blocks (docs/dem.md, "Pair blocks"): the state is the same bits on
+// 1, 2 and 3 threads, and a run resumed from a checkpoint equals the uninterrupted one.
 TEST(Checkpoint, PairBlocksGiveTheSameBitsOnAnyThreadCountAndAfterAResume) {
   const std::vector<std::vector<char>> images = images_on_1_2_3_threads([] { return pressed_lattice(); }, 150);
   const dem::DemState st = dem::read_checkpoint(images[0]);
